@@ -1,0 +1,78 @@
+"""Construction time and memory against dimension and depth (plain script; prints a table).
+
+For n_d = 3..6 drawings and levels 1..max, times: building the subdivision level
+(cold, then cached), computing the question order with every point of the level
+unknown but the coarser ones answered, and reconstructing the complex from labels; and
+the peak memory of the whole step (tracemalloc). The labels come from a smooth synthetic
+rule (a ball around the centre plus one corner) so that the complex has boundary faces.
+
+    .venv/bin/python benchmarks/bench_construction.py [--json benchmarks/results/construction.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+from sfwidgets.authoring import subdivision as sub
+from sfwidgets.authoring.diffusion import diffuse, neighbour_operator
+from sfwidgets.authoring.reconstruction import reconstruct
+
+LEVELS = {3: 6, 4: 4, 5: 3, 6: 3}
+
+
+def rule(w: np.ndarray) -> np.ndarray:
+    n = w.shape[1]
+    return (np.linalg.norm(w - 1.0 / n, axis=1) < 0.35) | (w[:, 0] > 0.8)
+
+
+def measure(n_d: int, level: int) -> dict:
+    d = n_d - 1
+    sub.subdivision_level.cache_clear()
+    sub._leaf_lookup.cache_clear()
+    neighbour_operator.cache_clear()
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    lv = sub.subdivision_level(d, level)
+    t1 = time.perf_counter()
+    status = np.where(rule(lv.weights), 1.0, -1.0)
+    status[lv.numerators.min(axis=1) % 2 == 1] = 0  # new points unknown
+    v = diffuse(status, d, level)
+    order = np.lexsort((np.arange(len(v)), np.abs(v)))
+    t2 = time.perf_counter()
+    cx = reconstruct(rule(lv.weights), d, level)
+    t3 = time.perf_counter()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return {"n_d": n_d, "level": level, "points": len(lv.weights), "leaves": len(lv.simplices),
+            "simplices": len(cx), "subdivide_s": t1 - t0, "order_s": t2 - t1, "reconstruct_s": t3 - t2,
+            "total_s": t3 - t0, "peak_MiB": peak / 2 ** 20, "order_len": int(len(order))}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", default="benchmarks/results/construction.json")
+    args = ap.parse_args()
+    rows = [measure(n_d, level) for n_d, top in LEVELS.items() for level in range(1, top + 1)]
+    head = f"{'n_d':>3} {'lvl':>3} {'points':>7} {'leaves':>7} {'cx':>6} {'subdiv s':>9} {'order s':>8} " \
+           f"{'recon s':>8} {'total s':>8} {'peak MiB':>9}"
+    print(f"# construction on {platform.node()} ({platform.processor() or platform.machine()}), "
+          f"python {platform.python_version()}, numpy {np.__version__}")
+    print(head)
+    for r in rows:
+        print(f"{r['n_d']:>3} {r['level']:>3} {r['points']:>7} {r['leaves']:>7} {r['simplices']:>6} "
+              f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
+              f"{r['peak_MiB']:>9.1f}")
+    out = Path(args.json)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()

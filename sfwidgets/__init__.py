@@ -1,0 +1,52 @@
+"""sfwidgets: Jupyter widgets for simplicial families of drawings.
+
+Kovar & Gleicher, "Simplicial Families of Drawings" (UIST 2001). A few registered
+example drawings become a *family*: the author answers yes/no questions about
+generated in-between drawings, the legal region is stored as a simplicial complex,
+and users sample, morph, project and tug drawings inside it.
+
+The compute core (`Drawing`, `register`, `Family`, `SimplicialComplex`, `examples`) has
+no widget dependency; the widgets (`ClassifyCarousel`, `ComplexView`, `TugCanvas`,
+`Studio`) are imported on first use.
+"""
+
+from importlib import import_module
+
+from .geometry.drawing import Drawing
+
+__version__ = "0.1.0"
+
+_LAZY = {
+    "Family": ("sfwidgets.family", "Family"),
+    "Question": ("sfwidgets.family", "Question"),
+    "Projection": ("sfwidgets.family", "Projection"),
+    "SimplicialComplex": ("sfwidgets.complex", "SimplicialComplex"),
+    "register": ("sfwidgets.geometry.registration", "register"),
+    "RegistrationError": ("sfwidgets.geometry.registration", "RegistrationError"),
+    "rendering_map": ("sfwidgets.geometry.rendering", "rendering_map"),
+    "strip_svg": ("sfwidgets.geometry.svg_write", "strip_svg"),
+    "examples": ("sfwidgets.examples", None),
+    "fonts": ("sfwidgets.fonts", None),
+    "widgets": ("sfwidgets.widgets", None),
+    "ClassifyCarousel": ("sfwidgets.widgets", "ClassifyCarousel"),
+    "ComplexView": ("sfwidgets.widgets", "ComplexView"),
+    "TugCanvas": ("sfwidgets.widgets", "TugCanvas"),
+    "Studio": ("sfwidgets.widgets", "Studio"),
+}
+
+__all__ = ["Drawing", *_LAZY]
+
+
+def __getattr__(name):
+    try:
+        module_name, attr = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'sfwidgets' has no attribute {name!r}") from None
+    module = import_module(module_name)
+    value = module if attr is None else getattr(module, attr)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

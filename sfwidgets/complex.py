@@ -1,0 +1,270 @@
+"""SimplicialComplex: the legal region as simplices over barycentric weights.
+
+The complex lives in the interpolation simplex of n_d drawings: its vertices are weight
+vectors (rows of ``points``, each summing to 1) and its simplices are tuples of vertex
+indices of mixed dimension (only maximal ones are stored). Everything the operations
+and widgets need is here as arrays: padded simplex index arrays, volumes, edges, the
+vertex-edge graph and the simplex adjacency (networkx), point location and the
+subdivision hierarchy the complex was built on (for branch and bound).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import cached_property
+
+import networkx as nx
+import numpy as np
+
+from .geometry.simplex import simplex_volumes
+
+DEFAULT_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Hierarchy:
+    """Where a complex came from in the Freudenthal subdivision (see authoring.subdivision).
+
+    dim: d = n_d - 1; level: the leaf level; leaf_of_simplex: (S,) the leaf each maximal
+    simplex is a face of; grid_vertex: (m,) the level's point index of every complex vertex;
+    leaf_simplex: (leaves,) for every leaf of the level, a maximal simplex that contains the
+    leaf's legal face (-1 when the leaf has no legal vertex).
+    """
+
+    dim: int
+    level: int
+    leaf_of_simplex: np.ndarray
+    grid_vertex: np.ndarray
+    leaf_simplex: np.ndarray
+
+    def level_data(self, level: int | None = None):
+        from .authoring.subdivision import subdivision_level
+
+        return subdivision_level(self.dim, self.level if level is None else level)
+
+
+class SimplicialComplex:
+    """A simplicial complex of legal simplices in the (n_d - 1)-simplex of weights.
+
+    Parameters
+    ----------
+    points : (m, n_d) barycentric weights of the vertices.
+    simplices : iterable of tuples of vertex indices (maximal simplices, any dimension).
+    hierarchy : optional `Hierarchy` for fast point location and branch and bound.
+    """
+
+    def __init__(self, points, simplices, hierarchy: Hierarchy | None = None):
+        pts = np.array(points, dtype=np.float64)
+        if pts.ndim != 2:
+            raise ValueError(f"points must be (m, n_d), got shape {pts.shape}")
+        if len(pts) and not np.allclose(pts.sum(axis=1), 1.0, atol=1e-9):
+            bad = int(np.argmax(np.abs(pts.sum(axis=1) - 1.0)))
+            raise ValueError(f"point {bad} of the complex is not a convex weight vector (sums to {pts[bad].sum()})")
+        simp = [tuple(int(i) for i in s) for s in simplices]
+        for j, s in enumerate(simp):
+            if not s:
+                raise ValueError(f"simplex {j} is empty")
+            if len(set(s)) != len(s):
+                raise ValueError(f"simplex {j} repeats a vertex: {s}")
+            if min(s) < 0 or max(s) >= len(pts):
+                raise ValueError(f"simplex {j} refers to a vertex outside 0..{len(pts) - 1}: {s}")
+        pts.setflags(write=False)
+        self.points = pts
+        self.simplices = simp
+        self.hierarchy = hierarchy
+
+    # ------------------------------------------------------------------ basic facts
+    @property
+    def n_d(self) -> int:
+        return self.points.shape[1]
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.points)
+
+    def __len__(self) -> int:
+        return len(self.simplices)
+
+    def __repr__(self) -> str:
+        dims = ", ".join(f"{n} of dim {k}" for k, n in sorted(self.counts_by_dim().items(), reverse=True))
+        return f"SimplicialComplex({self.n_vertices} vertices; {len(self)} simplices: {dims or 'none'})"
+
+    @cached_property
+    def sizes(self) -> np.ndarray:
+        """(S,) number of vertices of each simplex."""
+        return np.array([len(s) for s in self.simplices], dtype=np.int64)
+
+    @property
+    def dims(self) -> np.ndarray:
+        return self.sizes - 1
+
+    def counts_by_dim(self) -> dict[int, int]:
+        vals, counts = np.unique(self.dims, return_counts=True)
+        return {int(v): int(c) for v, c in zip(vals, counts)}
+
+    @cached_property
+    def simplex_array(self) -> np.ndarray:
+        """(S, n_max) vertex indices, padded with -1."""
+        n_max = int(self.sizes.max()) if len(self) else 1
+        arr = np.full((len(self), n_max), -1, dtype=np.int64)
+        for j, s in enumerate(self.simplices):
+            arr[j, : len(s)] = s
+        return arr
+
+    def simplex_points(self, j: int) -> np.ndarray:
+        """(k, n_d) weights of simplex j's vertices."""
+        return self.points[list(self.simplices[j])]
+
+    @cached_property
+    def volumes(self) -> np.ndarray:
+        """(S,) k-volume of each simplex in weight space (Gram determinant; points count 1)."""
+        vol = np.empty(len(self))
+        for k in np.unique(self.sizes):
+            idx = np.flatnonzero(self.sizes == k)
+            verts = self.points[self.simplex_array[idx, :k]]
+            vol[idx] = simplex_volumes(verts)
+        return vol
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """(E, 2) sorted unique edges of all simplices."""
+        out = []
+        for k in np.unique(self.sizes):
+            if k < 2:
+                continue
+            arr = self.simplex_array[self.sizes == k, :k]
+            pairs = np.array(list(itertools.combinations(range(k), 2)))
+            out.append(np.sort(arr[:, pairs].reshape(-1, 2), axis=1))
+        if not out:
+            return np.zeros((0, 2), dtype=np.int64)
+        return np.unique(np.concatenate(out), axis=0)
+
+    @cached_property
+    def vertex_simplices(self) -> list[np.ndarray]:
+        """For every vertex, the indices of the simplices that contain it."""
+        members: list[list[int]] = [[] for _ in range(self.n_vertices)]
+        for j, s in enumerate(self.simplices):
+            for v in s:
+                members[v].append(j)
+        return [np.array(m, dtype=np.int64) for m in members]
+
+    @cached_property
+    def graph(self) -> nx.Graph:
+        """The vertex-edge graph (nodes are vertex indices; attribute 'weights' on nodes)."""
+        g = nx.Graph()
+        used = np.unique(self.simplex_array[self.simplex_array >= 0]) if len(self) else []
+        g.add_nodes_from(int(v) for v in used)
+        g.add_edges_from((int(a), int(b)) for a, b in self.edges)
+        return g
+
+    @cached_property
+    def adjacency(self) -> nx.Graph:
+        """Simplices as nodes, an edge where two simplices share a face ('face': shared vertices)."""
+        g = nx.Graph()
+        g.add_nodes_from(range(len(self)))
+        sets = [frozenset(s) for s in self.simplices]
+        for members in self.vertex_simplices:
+            for a, b in itertools.combinations(members.tolist(), 2):
+                if not g.has_edge(a, b):
+                    g.add_edge(a, b, face=tuple(sorted(sets[a] & sets[b])))
+        return g
+
+    def n_components(self) -> int:
+        """Connected components of the complex (simplices joined through shared faces)."""
+        return nx.number_connected_components(self.adjacency) if len(self) else 0
+
+    # ------------------------------------------------------------------ point location
+    def locate(self, weights, tol: float = DEFAULT_TOL) -> tuple[np.ndarray, np.ndarray]:
+        """The simplex containing each weight vector, and the point's coordinates in it.
+
+        Returns (simplex (k,) int, -1 where outside; local (k, n_max) barycentric coordinates
+        aligned with `simplex_array` columns, NaN where outside). Inclusive of boundaries up
+        to ``tol``.
+        """
+        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
+        if w.shape[1] != self.n_d:
+            raise ValueError(f"weights must have {self.n_d} columns (one per drawing), got {w.shape[1]}")
+        if self.hierarchy is not None and tol <= 1e-6:
+            return self._locate_grid(w, tol)
+        return self._locate_generic(w, tol)
+
+    def contains(self, weights, tol: float = DEFAULT_TOL) -> np.ndarray:
+        """(k,) bool: is each weight vector inside the complex (boundaries included)."""
+        return self.locate(weights, tol)[0] >= 0
+
+    def _locate_generic(self, w: np.ndarray, tol: float, chunk: int = 2_000_000):
+        k = len(w)
+        n_max = self.simplex_array.shape[1]
+        found = np.full(k, -1, dtype=np.int64)
+        local = np.full((k, n_max), np.nan)
+        for size in np.unique(self.sizes)[::-1]:
+            idx = np.flatnonzero(self.sizes == size)
+            verts = self.points[self.simplex_array[idx, :size]]  # (s, size, n_d)
+            p0 = verts[:, 0, :]
+            if size > 1:
+                dmat = np.swapaxes(verts[:, 1:, :] - p0[:, None, :], 1, 2)  # (s, n_d, size-1)
+                dpinv = np.linalg.pinv(dmat)  # (s, size-1, n_d)
+            step = max(1, chunk // max(1, len(idx) * self.n_d * size))
+            for start in range(0, k, step):
+                todo = np.flatnonzero(found[start:start + step] < 0) + start
+                if len(todo) == 0:
+                    continue
+                diff = w[todo][:, None, :] - p0[None, :, :]  # (q, s, n_d)
+                if size > 1:
+                    coef = np.einsum("sjn,qsn->qsj", dpinv, diff)
+                    lam = np.concatenate([1.0 - coef.sum(axis=2, keepdims=True), coef], axis=2)
+                    recon = np.einsum("qsj,sjn->qsn", lam, verts)
+                else:
+                    lam = np.ones((len(todo), len(idx), 1))
+                    recon = np.broadcast_to(p0[None], diff.shape)
+                resid = np.linalg.norm(recon - w[todo][:, None, :], axis=2)
+                ok = (lam.min(axis=2) >= -tol) & (resid <= tol * 10 + tol)
+                hit = ok.any(axis=1)
+                first = np.argmax(ok, axis=1)
+                rows = todo[hit]
+                found[rows] = idx[first[hit]]
+                local[rows, :size] = np.clip(lam[hit, first[hit]], 0.0, None)
+                local[rows, :size] /= local[rows, :size].sum(axis=1, keepdims=True)
+        return found, local
+
+    def _locate_grid(self, w: np.ndarray, tol: float):
+        from .authoring.subdivision import leaf_index
+
+        h = self.hierarchy
+        level = h.level_data()
+        leaf, loc = leaf_index(w, h.dim, h.level)
+        grid_ids = level.simplices[leaf]  # (k, n_d) grid point indices
+        vertex_of_grid = self._vertex_of_grid
+        cvert = vertex_of_grid[grid_ids]  # -1 where that grid point is not a complex vertex
+        support = loc > tol
+        inside = ~np.any(support & (cvert < 0), axis=1)
+        simplex = np.where(inside, h.leaf_simplex[leaf], -1)
+        simplex[simplex < 0] = -1
+        n_max = self.simplex_array.shape[1]
+        local = np.full((len(w), n_max), np.nan)
+        rows = np.flatnonzero(simplex >= 0)
+        if len(rows):
+            sa = self.simplex_array[simplex[rows]]  # (r, n_max)
+            match = sa[:, :, None] == cvert[rows][:, None, :]  # (r, n_max, n_d)
+            vals = np.where(support[rows][:, None, :], loc[rows][:, None, :], 0.0)
+            local[rows] = (match * vals).sum(axis=2)
+            local[rows] = np.where(sa >= 0, local[rows], 0.0)
+            local[rows] /= local[rows].sum(axis=1, keepdims=True)
+        return simplex, local
+
+    @cached_property
+    def _vertex_of_grid(self) -> np.ndarray:
+        h = self.hierarchy
+        n_grid = len(h.level_data().numerators)
+        out = np.full(n_grid, -1, dtype=np.int64)
+        out[h.grid_vertex] = np.arange(len(h.grid_vertex))
+        return out
+
+    # ------------------------------------------------------------------ plain data
+    def to_dict(self) -> dict:
+        return {"points": self.points.tolist(), "simplices": [list(s) for s in self.simplices]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "SimplicialComplex":
+        return cls(data["points"], [tuple(s) for s in data["simplices"]])

@@ -1,0 +1,169 @@
+"""Drawing: curves (polylines, open or closed) with a style per curve.
+
+A drawing's *image vector* is all of its point coordinates concatenated; ``points``
+gives them as an (N, 2) array with the curves in order.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+import numpy as np
+
+DEFAULT_STYLE = {"stroke": "currentColor", "fill": "none", "stroke-width": 2.0}
+
+
+class Drawing:
+    """Curves with per-curve style; immutable by convention (operations return new drawings).
+
+    Parameters
+    ----------
+    curves : sequence of (n_i, 2) array-likes
+        The polylines. A closed curve does not repeat its first point at the end.
+    closed : sequence of bool, or a bool for every curve (default: all open)
+    style : sequence of dicts (SVG presentation attributes: stroke, fill,
+        stroke-width, opacity, ...), one per curve; missing entries take defaults.
+    """
+
+    __slots__ = ("curves", "closed", "style", "_points")
+
+    def __init__(self, curves: Sequence, closed=None, style=None):
+        arrays = []
+        for i, curve in enumerate(curves):
+            a = np.array(curve, dtype=np.float64)
+            if a.ndim != 2 or a.shape[1] != 2:
+                raise ValueError(f"curve {i}: expected an (n, 2) array of points, got shape {a.shape}")
+            if len(a) == 0:
+                raise ValueError(f"curve {i}: is empty (a curve needs at least one point)")
+            if not np.all(np.isfinite(a)):
+                bad = int(np.argwhere(~np.isfinite(a))[0][0])
+                raise ValueError(f"curve {i}: point {bad} has a NaN or infinite coordinate")
+            arrays.append(a)
+        n = len(arrays)
+        if closed is None or isinstance(closed, (bool, np.bool_)):
+            closed = [bool(closed)] * n
+        closed = [bool(c) for c in closed]
+        if len(closed) != n:
+            raise ValueError(f"closed has {len(closed)} entries for {n} curves")
+        if style is None:
+            style = [{} for _ in range(n)]
+        style = [dict(s or {}) for s in style]
+        if len(style) != n:
+            raise ValueError(f"style has {len(style)} entries for {n} curves")
+        self.curves = arrays
+        self.closed = closed
+        self.style = style
+        self._points = None
+
+    # ------------------------------------------------------------------ topology
+    @property
+    def counts(self) -> list[int]:
+        """Number of points per curve."""
+        return [len(c) for c in self.curves]
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Start index of every curve in ``points``, plus the total at the end."""
+        return np.concatenate([[0], np.cumsum(self.counts)]).astype(np.int64)
+
+    @property
+    def n_points(self) -> int:
+        return int(sum(self.counts))
+
+    def same_topology(self, other: "Drawing") -> bool:
+        return self.counts == other.counts and self.closed == other.closed
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def points(self) -> np.ndarray:
+        """(N, 2) array of all points, curves concatenated in order (read-only view)."""
+        if self._points is None:
+            pts = np.concatenate(self.curves, axis=0) if self.curves else np.zeros((0, 2))
+            pts.setflags(write=False)
+            self._points = pts
+        return self._points
+
+    @property
+    def image_vector(self) -> np.ndarray:
+        """The drawing as one flat vector (x0, y0, x1, y1, ...)."""
+        return self.points.reshape(-1)
+
+    def with_points(self, points) -> "Drawing":
+        """A drawing with this topology and style but new point positions ((N, 2) or flat)."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(pts) != self.n_points:
+            raise ValueError(f"expected {self.n_points} points for this topology, got {len(pts)}")
+        off = self.offsets
+        curves = [pts[off[i]:off[i + 1]] for i in range(len(self.curves))]
+        return Drawing(curves, closed=self.closed, style=self.style)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of all points."""
+        p = self.points
+        return (float(p[:, 0].min()), float(p[:, 1].min()), float(p[:, 0].max()), float(p[:, 1].max()))
+
+    # ------------------------------------------------------------------ SVG
+    def to_svg(self, **kwargs) -> str:
+        """Standalone SVG text with a fitted viewBox and the curves' styles."""
+        from .svg_write import drawing_to_svg
+
+        return drawing_to_svg(self, **kwargs)
+
+    def save_svg(self, path, **kwargs) -> None:
+        from pathlib import Path
+
+        Path(path).write_text(self.to_svg(**kwargs), encoding="utf-8")
+
+    def _repr_svg_(self) -> str:
+        return self.to_svg(width=240)
+
+    @classmethod
+    def from_svg(cls, source, **kwargs) -> "Drawing":
+        """Read a drawing from SVG text or a file path (see ``geometry.svg_read``)."""
+        from .svg_read import read_svg
+
+        return read_svg(source, **kwargs)
+
+    # ------------------------------------------------------------------ plain data
+    def to_dict(self) -> dict:
+        return {
+            "curves": [c.tolist() for c in self.curves],
+            "closed": list(self.closed),
+            "style": [dict(s) for s in self.style],
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Drawing":
+        return cls(data["curves"], closed=data.get("closed"), style=data.get("style"))
+
+    def __repr__(self) -> str:
+        return f"Drawing({len(self.curves)} curves, {self.n_points} points)"
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Drawing):
+            return NotImplemented
+        return (
+            self.closed == other.closed
+            and self.style == other.style
+            and self.counts == other.counts
+            and all(np.array_equal(a, b) for a, b in zip(self.curves, other.curves))
+        )
+
+    __hash__ = None
+
+
+def stack_points(drawings: Iterable[Drawing]) -> np.ndarray:
+    """(n_d, N, 2) array of registered drawings' points; raises if topologies differ."""
+    drawings = list(drawings)
+    if not drawings:
+        raise ValueError("no drawings given")
+    first = drawings[0]
+    for i, d in enumerate(drawings[1:], start=1):
+        if d.counts != first.counts or d.closed != first.closed:
+            raise ValueError(
+                f"drawing {i} is not registered to drawing 0: "
+                f"{len(d.curves)} curves with point counts {d.counts} (closed {d.closed}) against "
+                f"{len(first.curves)} curves with point counts {first.counts} (closed {first.closed}); "
+                "call sfwidgets.register(drawings) first"
+            )
+    return np.stack([d.points for d in drawings])

@@ -1,0 +1,504 @@
+"""Read SVG files into drawings: every subpath of every shape becomes one polyline.
+
+The XML is parsed with defusedxml first, so files that declare XML entities (billion
+laughs, external entities) are refused before any expansion happens; only then does
+svgelements compute the geometry, styles and ``<use>`` instances. Coordinates are the
+root element's user units (its viewBox coordinates): the root viewport mapping is not
+applied, every other transform is.
+
+Curves are flattened by this rule (``tol`` = ``tolerance``, in user units after all
+transforms, segments measured after transforming their control points):
+
+* straight segments contribute their end points only;
+* a Bezier of degree n (2 or 3) with control points P_i is split into
+  m = ceil(sqrt(n (n - 1) / 8 * max_i |P_i - 2 P_{i+1} + P_{i+2}| / tol)) pieces of
+  equal parameter length (Wang's bound: the chords then stay within tol of the curve);
+* an elliptical arc is the affine image c + u cos t + v sin t of a circular arc; with
+  s the largest singular value of [u v] it is split into
+  m = ceil(|sweep| / (2 arccos(1 - tol / s))) pieces of equal t, so each chord's sagitta
+  s (1 - cos(dt / 2)) is at most tol.
+
+So every point of the true curve is within ``tolerance`` of the polyline and back.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import numbers
+import os
+import re
+import warnings
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import defusedxml
+import defusedxml.ElementTree as DET
+import numpy as np
+import svgelements as se
+
+from .drawing import Drawing
+
+__all__ = ["read_svg", "SVGError", "SVGWarning"]
+
+
+class SVGError(ValueError):
+    """The SVG cannot be read as a drawing (the message names the file and element)."""
+
+
+class SVGWarning(UserWarning):
+    """Parts of the SVG were ignored (text, images, ...)."""
+
+
+_SVG_NS = "{http://www.w3.org/2000/svg}"
+_XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+_MARK = "data-sfwidgets-index"
+_SHAPES = {"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"}
+_CLOSED_SHAPES = {"polygon", "rect", "circle", "ellipse"}
+# Containers whose content is only drawn when referenced (by <use>, clip-path, ...).
+_HIDDEN = {"defs", "clipPath", "mask", "pattern", "marker", "symbol"}
+# Structure and non-graphic elements: silently ignored.
+_IGNORED = {
+    "svg", "g", "defs", "use", "symbol", "a", "switch", "title", "desc", "metadata", "style",
+    "script", "clipPath", "mask", "pattern", "marker", "linearGradient", "radialGradient",
+    "meshgradient", "meshrow", "meshpatch", "solidcolor", "stop", "filter", "tspan", "textPath",
+    "view", "cursor", "animate", "animateMotion", "animateTransform", "animateColor", "set",
+    "mpath", "font", "font-face", "glyph", "missing-glyph", "hkern", "vkern", "color-profile",
+}
+_NUMBER = re.compile(se.PATTERN_FLOAT)
+_EXTRA_STYLE = ("stroke-linejoin", "stroke-linecap", "fill-rule")
+
+
+class _Element:
+    """What the XML says about one element: for naming it and for deciding what to expect."""
+
+    __slots__ = ("tag", "svg_ns", "id", "ordinal", "hidden", "points")
+
+    def __init__(self, tag, svg_ns, id_, ordinal, hidden):
+        self.tag, self.svg_ns, self.id, self.ordinal, self.hidden = tag, svg_ns, id_, ordinal, hidden
+        self.points = None  # polyline / polygon: the points attribute as an (n, 2) array
+
+    def __str__(self):
+        if self.id:
+            return f'<{self.tag} id="{self.id}">'
+        return f"<{self.tag}> #{self.ordinal}"
+
+
+def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Drawing:
+    """Read SVG text, bytes or a file path into a :class:`Drawing`.
+
+    Supported elements: path, polyline, polygon, line, rect (also rounded), circle and
+    ellipse, with all nested transforms and ``<use>`` instances, in document order. Each
+    subpath becomes one curve, closed if it ends with Z or the element is a polygon, rect,
+    circle or ellipse; the first point is not repeated at the end and consecutive duplicate
+    points are dropped. A subpath that is only a moveto is dropped unless it is the
+    element's only one (then it is a one-point curve). Curved segments are flattened as
+    described in the module docstring, within ``tolerance`` user units.
+
+    Styles are the computed ones: stroke and fill as '#rrggbb' or 'none' (currentColor is
+    resolved, paint servers become their fallback colour or 'none'), stroke-width scaled by
+    the transform, opacity / fill-opacity / stroke-opacity when not 1, and linejoin,
+    linecap and fill-rule when set. Text, images, foreignObject and other elements that
+    are not shapes are listed in one :class:`SVGWarning`.
+
+    Raises :class:`SVGError` (naming the file, "<svg text>" for text input, and the
+    element as ``<tag id="...">`` or ``<tag> #k``, the k-th element with that tag counted
+    from 1 in document order) for XML entities or entity-declaring DTDs, malformed XML,
+    path or points data, NaN or infinite coordinates, an element without points, a file
+    without usable curves, or more than ``max_points`` points in total.
+    """
+    if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
+            math.isfinite(tolerance) and tolerance > 0):
+        raise ValueError(f"tolerance must be a positive finite number, got {tolerance!r}")
+    if isinstance(max_points, bool) or not isinstance(max_points, numbers.Integral) or max_points < 1:
+        raise ValueError(f"max_points must be a positive integer, got {max_points!r}")
+    data, name = _load(source)
+    root = _parse_xml(data, name)
+    info = _annotate(root, name, int(max_points))
+    svg = _parse_geometry(root, name, info, parse_display_none=False)
+
+    curves, closed, styles, unusable, seen = [], [], [], [], set()
+    total = 0
+    for element, elem_info in _rendered(svg, info):
+        if not isinstance(element, se.Shape):
+            if elem_info is not None and elem_info.svg_ns and elem_info.tag not in _IGNORED:
+                unusable.append(elem_info)
+            continue
+        seen.add(_index(element))
+        pieces = _flatten(element, elem_info, float(tolerance), int(max_points), total, name)
+        if not pieces:
+            raise SVGError(f"{name}: {elem_info}: the element has no points")
+        style = _style(element)
+        for pts, is_closed in pieces:
+            curves.append(pts)
+            closed.append(is_closed or elem_info.tag in _CLOSED_SHAPES)
+            styles.append(dict(style))
+            total += len(pts)
+
+    _check_missing(root, name, info, seen)
+    if not curves:
+        found = f" (found only {', '.join(map(str, unusable))})" if unusable else ""
+        raise SVGError(f"{name}: no usable curves (path, polyline, polygon, line, rect, circle, ellipse){found}")
+    if unusable:
+        listed = ", ".join(str(u) for u in dict.fromkeys(unusable))
+        warnings.warn(f"{name}: ignored elements that are not shapes: {listed}", SVGWarning, stacklevel=2)
+    return Drawing(curves, closed=closed, style=styles)
+
+
+# ---------------------------------------------------------------------- input and XML
+def _load(source) -> tuple[bytes | str, str]:
+    if isinstance(source, (bytes, bytearray, memoryview)):
+        return bytes(source).lstrip(b" \t\r\n"), "<svg text>"
+    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
+        return source.lstrip("\ufeff \t\r\n"), "<svg text>"
+    if isinstance(source, (str, os.PathLike)):
+        path = Path(source)
+        return path.read_bytes(), str(path)
+    raise TypeError(f"read_svg: expected SVG text, bytes or a file path, got {type(source).__name__}")
+
+
+def _parse_xml(data, name: str) -> ET.Element:
+    try:
+        root = DET.fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    except defusedxml.DefusedXmlException as e:
+        what = f" (entity {e.name!r})" if getattr(e, "name", None) else ""
+        raise SVGError(f"{name}: the file uses XML entities or a DTD declaring them{what}; "
+                       "these are refused for safety") from None
+    except ET.ParseError as e:
+        raise SVGError(f"{name}: not well-formed XML: {e}") from None
+    tag = _local(root.tag)
+    if tag != "svg":
+        raise SVGError(f"{name}: the root element is <{tag}>, not <svg>")
+    return root
+
+
+def _local(tag) -> str:
+    if not isinstance(tag, str):  # comments and processing instructions
+        return ""
+    return tag.rsplit("}", 1)[-1] if tag.startswith("{") else tag
+
+
+def _annotate(root: ET.Element, name: str, max_points: int) -> list[_Element]:
+    """Number every element (for naming), check points data and <use> expansion, fix the root viewport."""
+    info: list[_Element] = []
+    ordinals: dict[str, int] = {}
+    stack = [(root, False)]
+    while stack:
+        elem, hidden = stack.pop()
+        if not isinstance(elem.tag, str):
+            continue
+        tag = _local(elem.tag)
+        ordinals[tag] = ordinals.get(tag, 0) + 1
+        e = _Element(tag, elem.tag.startswith(_SVG_NS) or not elem.tag.startswith("{"),
+                     elem.get("id"), ordinals[tag], hidden)
+        elem.set(_MARK, str(len(info)))
+        info.append(e)
+        if e.svg_ns and tag in ("polyline", "polygon"):
+            e.points = _points_attr(elem.get("points", ""), name, e)
+        if e.svg_ns and tag == "path" and elem.get("d") is None:
+            elem.set("d", "")  # svgelements cannot take a missing d
+        child_hidden = hidden or (e.svg_ns and tag in _HIDDEN)
+        stack.extend((child, child_hidden) for child in reversed(list(elem)))
+    _check_use_expansion(root, name, info, limit=len(info) + max_points)
+    _drop_root_viewport(root, name)
+    return info
+
+
+def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
+    rest = _NUMBER.sub(" ", text)
+    if rest.strip(" \t\r\n,"):
+        raise SVGError(f"{name}: {e}: malformed points data {text[:60]!r}")
+    numbers_ = _NUMBER.findall(text)
+    if len(numbers_) % 2:
+        raise SVGError(f"{name}: {e}: malformed points data (odd number of coordinates) {text[:60]!r}")
+    return np.array(numbers_, dtype=np.float64).reshape(-1, 2)
+
+
+def _href(elem: ET.Element):
+    url = elem.get("href", elem.get(_XLINK_HREF))
+    return url[1:] if url and url.startswith("#") else None
+
+
+def _check_use_expansion(root: ET.Element, name: str, info, limit: int) -> None:
+    """Refuse <use> cycles and <use> chains that expand to a huge tree, before svgelements expands them."""
+    by_id = {}
+    for elem in root.iter():
+        if isinstance(elem.tag, str) and elem.get("id") is not None:
+            by_id[elem.get("id")] = elem  # the last one wins, as in svgelements
+    size: dict[int, int] = {}
+    active: set[int] = set()
+    stack = [(root, False)]
+    while stack:
+        elem, done = stack.pop()
+        key = id(elem)
+        if key in size:
+            continue
+        kids = [c for c in elem if isinstance(c.tag, str)]
+        ref = by_id.get(_href(elem)) if _local(elem.tag) == "use" else None
+        if ref is not None:
+            kids.append(ref)
+        if done:
+            active.discard(key)
+            size[key] = 1 + sum(size[id(k)] for k in kids)
+            if size[key] > limit:
+                raise SVGError(f"{name}: {info[int(elem.get(_MARK))]}: <use> references expand to more "
+                               f"than {limit} elements")
+            continue
+        active.add(key)
+        stack.append((elem, True))
+        for k in kids:
+            if id(k) in active:
+                raise SVGError(f"{name}: {info[int(elem.get(_MARK))]}: <use> reference cycle through "
+                               f"{info[int(k.get(_MARK))]}")
+            if id(k) not in size:
+                stack.append((k, False))
+
+
+def _drop_root_viewport(root: ET.Element, name: str) -> None:
+    """Keep user units: replace the root viewBox by a width/height of the same size."""
+    vb = root.get("viewBox")
+    if vb is None:
+        return
+    nums = vb.replace(",", " ").split()
+    try:
+        _, _, w, h = (float(v) for v in nums)
+    except ValueError:
+        raise SVGError(f"{name}: malformed viewBox {vb!r}") from None
+    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
+        raise SVGError(f"{name}: the viewBox {vb!r} has no area, so nothing is drawn")
+    del root.attrib["viewBox"]
+    root.attrib.pop("preserveAspectRatio", None)
+    root.set("width", repr(w))
+    root.set("height", repr(h))
+
+
+# ---------------------------------------------------------------------- geometry
+def _parse_geometry(root: ET.Element, name: str, info, parse_display_none: bool) -> se.SVG:
+    data = ET.tostring(root, encoding="utf-8")
+    try:
+        svg = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=parse_display_none,
+                           on_error="raise")
+    except RecursionError:
+        raise SVGError(f"{name}: the elements are nested too deeply to read") from None
+    except Exception as e:
+        culprit = _find_bad_path(root, info)
+        if culprit is not None:
+            raise SVGError(f"{name}: {culprit[0]}: malformed path data {culprit[1][:60]!r}") from None
+        raise SVGError(f"{name}: svgelements could not read the file: {type(e).__name__}: {e}") from None
+    if not isinstance(svg, se.SVG):
+        raise SVGError(f"{name}: svgelements found no <svg> element")
+    return svg
+
+
+def _find_bad_path(root: ET.Element, info):
+    for elem in root.iter():
+        if isinstance(elem.tag, str) and _local(elem.tag) == "path":
+            d = elem.get("d", "")
+            try:
+                se.Path(d)
+            except Exception:
+                return info[int(elem.get(_MARK))], d
+    return None
+
+
+def _index(element) -> int:
+    return int(element.values[se.SVG_STRUCT_ATTRIB][_MARK])
+
+
+def _rendered(svg: se.SVG, info):
+    """(element, its _Element) for every drawn element in document order, <use> instances included."""
+    stack = [(child, False) for child in reversed(list(svg))]
+    while stack:
+        element, under_use = stack.pop()
+        attrs = getattr(element, "values", None) or {}
+        mark = attrs.get(se.SVG_STRUCT_ATTRIB, {}).get(_MARK)
+        elem_info = info[int(mark)] if mark is not None else None
+        if elem_info is not None and elem_info.hidden and not under_use:
+            continue  # content of e.g. a <symbol> or <mask> outside <defs>, not referenced here
+        yield element, elem_info
+        if isinstance(element, list):
+            inner = under_use or isinstance(element, se.Use)
+            stack.extend((child, inner) for child in reversed(list(element)))
+
+
+def _check_missing(root: ET.Element, name: str, info, seen: set) -> None:
+    """Shapes that svgelements dropped as degenerate (not display:none, not in <defs>) have no points."""
+    expected = [i for i, e in enumerate(info) if e.svg_ns and e.tag in _SHAPES and not e.hidden]
+    missing = [i for i in expected if i not in seen]
+    if not missing:
+        return
+    svg = _parse_geometry(root, name, info, parse_display_none=True)
+    drawn = {_index(el) for el, _ in _rendered(svg, info) if isinstance(el, se.Shape)}
+    for i in missing:
+        if i not in drawn:
+            raise SVGError(f"{name}: {info[i]}: the element has no points "
+                           "(zero size, or empty or unreadable geometry attributes)")
+
+
+def _affine(matrix: se.Matrix) -> tuple[np.ndarray, np.ndarray]:
+    lin = np.array([[matrix.a, matrix.c], [matrix.b, matrix.d]], dtype=np.float64)
+    return lin, np.array([matrix.e, matrix.f], dtype=np.float64)
+
+
+def _xy(point) -> np.ndarray:
+    return np.array([[point.x, point.y]], dtype=np.float64)
+
+
+def _pieces(x: float) -> int:
+    """ceil(x), at least 1; huge or non-finite counts become one too many for any max_points."""
+    if not x <= 1e18:
+        return 10**18
+    return max(1, math.ceil(x))
+
+
+def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int, used: int, name: str):
+    """[(points, closed)] for each subpath of the element, in user units."""
+    lin, shift = _affine(element.transform)
+    if not (np.all(np.isfinite(lin)) and np.all(np.isfinite(shift))):
+        raise SVGError(f"{name}: {elem_info}: the transform has a NaN or infinite entry")
+
+    def bad_number():
+        return SVGError(f"{name}: {elem_info}: NaN or infinite coordinate")
+
+    def user(points) -> np.ndarray:
+        with np.errstate(over="ignore", invalid="ignore"):  # non-finite results are reported below
+            return np.asarray(points, dtype=np.float64).reshape(-1, 2) @ lin.T + shift
+
+    subpaths = []  # (list of local (k, 2) chunks, closed, has segments)
+    chunks, has_segments = None, False
+    raw = used  # points read so far (before dropping duplicates), a bound for the total
+
+    def reserve(m: int) -> None:
+        if raw + m > max_points:
+            raise SVGError(f"{name}: {elem_info}: the file has more than max_points={max_points} points "
+                           "in total; raise max_points or tolerance")
+
+    pending: list[tuple[float, float]] = []  # straight-segment end points not yet in chunks
+
+    def flush():
+        if pending:
+            chunks.append(np.array(pending, dtype=np.float64))
+            pending.clear()
+
+    if elem_info.points is not None:  # polyline / polygon: the parsed points attribute, no segments
+        reserve(len(elem_info.points))
+        raw += len(elem_info.points)
+        segments = []
+        subpaths.append(([elem_info.points], elem_info.tag == "polygon", len(elem_info.points) > 1))
+    else:
+        segments = element.segments(transformed=False)
+    for seg in segments:
+        if isinstance(seg, se.Move):
+            reserve(1)
+            if chunks is not None:
+                flush()
+                subpaths.append((chunks, False, has_segments))
+            chunks, has_segments = [_xy(seg.end)], False
+            raw += 1
+            continue
+        if chunks is None:  # a segment after Z starts at the previous subpath's start
+            reserve(1)
+            chunks, has_segments = [_xy(seg.start)], False
+            raw += 1
+        has_segments = True
+        if isinstance(seg, se.Close):
+            flush()
+            subpaths.append((chunks, True, True))
+            chunks = None
+            continue
+        if isinstance(seg, (se.QuadraticBezier, se.CubicBezier)):
+            ctrl = user(np.concatenate([_xy(p) for p in seg]))
+            if not np.all(np.isfinite(ctrl)):
+                raise bad_number()
+            degree = len(ctrl) - 1
+            with np.errstate(over="ignore", invalid="ignore"):  # overflow: too many pieces, reported
+                second = np.linalg.norm(ctrl[:-2] - 2 * ctrl[1:-1] + ctrl[2:], axis=1).max()
+            m = _pieces(math.sqrt(degree * (degree - 1) / 8 * second / tol))
+        elif isinstance(seg, se.Arc):
+            pts = np.concatenate([_xy(p) for p in (seg.start, seg.end, seg.center, seg.prx, seg.pry)])
+            if not np.all(np.isfinite(pts)) or not math.isfinite(seg.sweep):
+                raise bad_number()
+            with np.errstate(over="ignore", invalid="ignore"):
+                axes = lin @ np.stack([pts[3] - pts[2], pts[4] - pts[2]], axis=1)
+                s = float(np.linalg.norm(axes, 2)) if np.all(np.isfinite(axes)) else math.inf
+            if s == 0 or seg.sweep == 0:
+                m = 1
+            else:  # 2 arccos(1 - tol / s), in a form that stays accurate for tol << s
+                step = 4 * math.asin(min(1.0, math.sqrt(tol / (2 * s))))
+                m = _pieces(abs(seg.sweep) / step if step > 0 else math.inf)
+        else:  # Line (and any other straight segment)
+            reserve(1)
+            pending.append((seg.end.x, seg.end.y))
+            raw += 1
+            continue
+        reserve(m)
+        flush()
+        t = np.arange(1, m + 1, dtype=np.float64) / m
+        local = np.asarray(seg.npoint(t), dtype=np.float64).reshape(-1, 2)
+        local[-1] = _xy(seg.end)[0]
+        chunks.append(local)
+        raw += m
+    if chunks is not None:
+        flush()
+        subpaths.append((chunks, False, has_segments))
+
+    if len(subpaths) > 1:
+        subpaths = [sp for sp in subpaths if sp[2]] or subpaths[:1]
+    out = []
+    for chunks, is_closed, _ in subpaths:
+        pts = user(np.concatenate(chunks))
+        if not np.all(np.isfinite(pts)):
+            raise bad_number()
+        eps = 1e-10 * max(1.0, float(np.abs(pts).max()))
+        keep = np.ones(len(pts), dtype=bool)
+        keep[1:] = np.abs(np.diff(pts, axis=0)).max(axis=1) > eps
+        pts = pts[keep]
+        if is_closed and len(pts) > 1 and np.abs(pts[-1] - pts[0]).max() <= eps:
+            pts = pts[:-1]
+        out.append((pts, is_closed))
+    return out
+
+
+# ---------------------------------------------------------------------- style
+def _opacity(value) -> float | None:
+    if value is None:
+        return None
+    text = str(value).strip()
+    try:
+        v = float(text[:-1]) / 100 if text.endswith("%") else float(text)
+    except ValueError:
+        return None
+    return min(1.0, max(0.0, v)) if math.isfinite(v) else None
+
+
+def _paint(raw) -> tuple[str, float]:
+    """('#rrggbb' or 'none', the colour's own alpha) of a computed paint value."""
+    text = "none" if raw is None else str(raw).strip()
+    if text.startswith("url("):  # a paint server: use its fallback colour
+        text = text.split(")", 1)[1].strip() or "none"
+    color = se.Color(text) if text != "none" else None
+    if color is None or color.value is None:
+        return "none", 1.0
+    return color.hexrgb, color.alpha / 255.0
+
+
+def _style(element: se.Shape) -> dict:
+    values = element.values
+    stroke, stroke_alpha = _paint(values.get("stroke"))
+    fill, fill_alpha = _paint(values.get("fill"))
+    width = element.implicit_stroke_width
+    width = float(width) if width is not None and math.isfinite(float(width)) else 1.0
+    style = {"stroke": stroke, "fill": fill, "stroke-width": width}
+    # svgelements rounds *-opacity into the colour's alpha (1/255 steps): use the exact values.
+    for key, paint, alpha in (("stroke-opacity", stroke, stroke_alpha), ("fill-opacity", fill, fill_alpha)):
+        given = _opacity(values.get(key))
+        value = alpha * (1.0 if given is None else given)
+        if paint != "none" and value != 1:
+            style[key] = value
+    opacity = _opacity(values.get("opacity"))
+    if opacity is not None and opacity != 1:
+        style["opacity"] = opacity
+    for key in _EXTRA_STYLE:
+        if values.get(key) is not None:
+            style[key] = str(values[key]).strip()
+    return style
