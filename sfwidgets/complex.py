@@ -185,9 +185,19 @@ class SimplicialComplex:
         w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
         if w.shape[1] != self.n_d:
             raise ValueError(f"weights must have {self.n_d} columns (one per drawing), got {w.shape[1]}")
-        if self.hierarchy is not None and tol <= 1e-6:
-            return self._locate_grid(w, tol)
-        return self._locate_generic(w, tol)
+        in_simplex = np.all(np.isfinite(w), axis=1) & (w.min(axis=1) >= -tol) \
+            & (np.abs(w.sum(axis=1) - 1.0) <= max(tol, 1e-12) * self.n_d)
+        found = np.full(len(w), -1, dtype=np.int64)
+        local = np.full((len(w), self.simplex_array.shape[1]), np.nan)
+        rows = np.flatnonzero(in_simplex)
+        if len(rows) and len(self):
+            wr = np.clip(w[rows], 0.0, None)
+            wr /= wr.sum(axis=1, keepdims=True)
+            if self.hierarchy is not None and tol <= 1e-6:
+                found[rows], local[rows] = self._locate_grid(wr, tol)
+            else:
+                found[rows], local[rows] = self._locate_generic(wr, tol)
+        return found, local
 
     def contains(self, weights, tol: float = DEFAULT_TOL) -> np.ndarray:
         """(k,) bool: is each weight vector inside the complex (boundaries included)."""

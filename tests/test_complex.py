@@ -124,3 +124,11 @@ def test_reconstruction_equals_brute_force_maximal_faces(d, level, p):
             assert face <= {int(cx.hierarchy.grid_vertex[v]) for v in cx.simplices[sid]}
         else:
             assert sid == -1
+
+
+def test_weights_outside_the_interpolation_simplex_are_outside():
+    lv = subdivision_level(2, 3)
+    cx = reconstruct(np.ones(len(lv.weights), dtype=bool), 2, 3)
+    w = np.array([[1.2, -0.2, 0.0], [0.5, 0.5, 0.1], [np.nan, 0.5, 0.5], [0.2, 0.3, 0.5]])
+    assert cx.contains(w).tolist() == [False, False, False, True]
+    assert cx._locate_generic(w[3:], 1e-9)[0][0] >= 0

@@ -1,0 +1,419 @@
+"""Family: the one shared model behind every widget.
+
+A Family holds the registered example drawings, the rendering map, the authoring state
+(questions and answers), the simplicial complex built from them and the current drawing
+(as weights). Widgets observe its traits; nothing here imports a widget library.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+import traitlets
+
+from .authoring.questions import AuthoringState
+from .complex import SimplicialComplex
+from .geometry.drawing import Drawing, stack_points
+from .geometry.rendering import rendering_map
+from .persistence import FamilyFile, Journal, read_family_file, write_family_file
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Question:
+    """A sample point to classify: its id, its weights and the drawing it renders to."""
+
+    id: int
+    weights: np.ndarray
+    drawing: Drawing
+    level: int
+
+    def _repr_svg_(self) -> str:
+        return self.drawing._repr_svg_()
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The closest legal drawing to a given one (L2 in image space)."""
+
+    weights: np.ndarray
+    drawing: Drawing
+    distance: float
+
+
+class Family(traitlets.HasTraits):
+    """A simplicial family of drawings.
+
+    Parameters
+    ----------
+    drawings : registered example drawings (same curves and point counts; see `register`).
+    rendering : "linear" (blend point positions) or "intrinsic" (blend edge lengths and angles).
+    strategy : order of the questions: "paper" (Eq. 1 diffusion, level by level) or "random".
+    seed : seeds the tie-breaking of the question order (and nothing else).
+    oracle : optional function Drawing -> bool, used by `classify_with()` when none is
+        passed and by the widgets to show agreement.
+    max_level : deepest subdivision level offered (default depends on the number of drawings).
+    """
+
+    version = traitlets.Int(0, help="bumps on every change of the family")
+    answers_version = traitlets.Int(0, help="bumps on every answer or undo")
+    complex_version = traitlets.Int(0, help="bumps on every build")
+    current = traitlets.Any(help="weights (n_d,) of the current drawing")
+    pending = traitlets.Any(None, allow_none=True, help="the next Question, or None when done")
+
+    def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "paper", seed: int = 0,
+                 oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
+                 names: Sequence[str] | None = None, **kwargs):
+        if kwargs:
+            raise TypeError(f"Family() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
+                            "accepted: rendering, strategy, seed, oracle, max_level, names")
+        super().__init__()
+        drawings = list(drawings)
+        if len(drawings) < 2:
+            raise ValueError(f"a family needs at least 2 example drawings, got {len(drawings)}")
+        for i, d in enumerate(drawings):
+            if not isinstance(d, Drawing):
+                raise TypeError(f"drawing {i} is a {type(d).__name__}, not a sfwidgets.Drawing")
+        self._points = stack_points(drawings)  # raises naming the drawing that is not registered
+        self.drawings = drawings
+        self.template = drawings[0]
+        self.names = list(names) if names is not None else [f"drawing {i + 1}" for i in range(len(drawings))]
+        if len(self.names) != len(drawings):
+            raise ValueError(f"names has {len(self.names)} entries for {len(drawings)} drawings")
+        self.rendering = rendering_map(rendering, self.template)
+        self.example_params = self.rendering.params_batch(self._points)
+        self.oracle = oracle
+        self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
+        self.complex: SimplicialComplex | None = None
+        self.space = None
+        self._built_answers_version = -1
+        self._journal: Journal | None = None
+        self.path: Path | None = None
+        self.current = np.eye(self.n_d)[0]
+        self._refresh_pending()
+
+    # ------------------------------------------------------------------ basic facts
+    @property
+    def n_d(self) -> int:
+        return len(self.drawings)
+
+    @property
+    def strategy(self) -> str:
+        return self._state.strategy
+
+    @property
+    def seed(self) -> int:
+        return self._state.seed
+
+    @property
+    def max_level(self) -> int:
+        return self._state.max_level
+
+    @property
+    def example_points(self) -> np.ndarray:
+        """(n_d, N, 2) points of the example drawings."""
+        return self._points
+
+    def __repr__(self) -> str:
+        p = self.progress()
+        cx = "not built" if self.complex is None else repr(self.complex)
+        return (f"Family({self.n_d} drawings, {self.template.n_points} points each, rendering={self.rendering.name!r}, "
+                f"strategy={self.strategy!r}; {p['answered']} answers, level {p['level']}; complex {cx})")
+
+    @traitlets.validate("current")
+    def _validate_current(self, proposal):
+        w = np.array(proposal["value"], dtype=np.float64).reshape(-1)
+        if w.shape != (self.n_d,):
+            raise traitlets.TraitError(f"current must be {self.n_d} weights, got shape {w.shape}")
+        if np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-9 or not np.all(np.isfinite(w)):
+            raise traitlets.TraitError(f"current must be convex weights (>= 0, sum 1), got {w.tolist()}")
+        w = np.clip(w, 0.0, None)
+        w.setflags(write=False)
+        return w / w.sum()
+
+    @traitlets.observe("current")
+    def _on_current(self, change):
+        self.version += 1
+
+    def _changed(self, answers: bool = False, built: bool = False) -> None:
+        with self.hold_trait_notifications():
+            if answers:
+                self.answers_version += 1
+            if built:
+                self.complex_version += 1
+            self.version += 1
+
+    # ------------------------------------------------------------------ rendering
+    def render(self, weights) -> Drawing:
+        """The drawing at the given weights (with the first example's styles)."""
+        w = np.asarray(weights, dtype=np.float64)
+        if w.shape != (self.n_d,):
+            raise ValueError(f"render() needs {self.n_d} weights, got shape {w.shape}")
+        return self.template.with_points(self.rendering.blend(w, self.example_params))
+
+    def render_batch(self, weights) -> np.ndarray:
+        """(k, N, 2) points of the drawings at k weight vectors."""
+        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
+        return self.rendering.blend(w, self.example_params)
+
+    def render_drawings(self, weights) -> list[Drawing]:
+        return [self.template.with_points(p) for p in self.render_batch(weights)]
+
+    # ------------------------------------------------------------------ authoring
+    def _question(self, pid: int) -> Question:
+        w = np.array(self._state.index.weights(int(pid)))
+        return Question(id=int(pid), weights=w, drawing=self.render(w), level=self._state.index.level_of(int(pid)))
+
+    def _refresh_pending(self) -> None:
+        ids = self._state.next_ids(1)
+        self.pending = self._question(int(ids[0])) if len(ids) else None
+
+    def next_question(self) -> Question | None:
+        """The question to ask next (the paper's order), or None when every point is classified."""
+        return self.pending
+
+    def upcoming(self, k: int = 4) -> list[Question]:
+        """The next k questions in order, the pending one first."""
+        return [self._question(int(pid)) for pid in self._state.next_ids(k)]
+
+    def question(self, qid: int) -> Question:
+        """Any sample point as a question (the carousel may show several)."""
+        if not 0 <= int(qid) < self._state.index.n_points:
+            raise KeyError(f"unknown question id {qid}")
+        return self._question(int(qid))
+
+    def answer(self, qid: int, legal: bool) -> None:
+        """Classify sample point `qid`; answering an id again replaces the earlier answer."""
+        if isinstance(legal, str) or legal is None:
+            raise TypeError(f"legal must be True or False, got {legal!r}")
+        self._state.answer(int(qid), bool(legal))
+        if self._journal is not None:
+            self._journal.append({"op": "answer", "id": int(qid), "legal": bool(legal)})
+        self._refresh_pending()
+        self._changed(answers=True)
+
+    def undo(self) -> tuple[int, bool] | None:
+        """Take the last answer back; returns it (None when there is nothing to undo)."""
+        undone = self._state.undo()
+        if undone is None:
+            return None
+        if self._journal is not None:
+            self._journal.append({"op": "undo", "id": undone[0]})
+        self._refresh_pending()
+        self._changed(answers=True)
+        return undone
+
+    @property
+    def answers(self) -> list[tuple[int, bool]]:
+        """(question id, legal) in the order given; a re-answered id counts once."""
+        return self._state.answers
+
+    def progress(self) -> dict:
+        """answered, level, settled (share of the level's unknown points with |v| > 0.5), ..."""
+        return self._state.progress()
+
+    def classify_with(self, oracle: Callable[[Drawing], bool] | None = None, budget: int = 200,
+                      on_progress: Callable[[int, int], None] | None = None) -> int:
+        """Answer up to `budget` more questions with an automatic oracle; returns how many were asked."""
+        oracle = oracle if oracle is not None else self.oracle
+        if oracle is None:
+            raise ValueError("classify_with() needs an oracle (a function Drawing -> bool), and the family has none")
+        if budget < 0:
+            raise ValueError(f"budget must be >= 0, got {budget}")
+        asked = 0
+        while asked < budget and self.pending is not None:
+            q = self.pending
+            self.answer(q.id, bool(oracle(q.drawing)))
+            asked += 1
+            if on_progress is not None:
+                on_progress(asked, budget)
+        return asked
+
+    def sample_points(self, level: int | None = None):
+        """(ids, weights, status) of every sample point of a level (default: the current one).
+
+        status: +1 answered legal, -1 answered illegal (or example drawings: +1), 0 unknown.
+        """
+        level = self._state.current_level() if level is None else int(level)
+        ids = self._state.index.ids_of_level(level)
+        return ids, self._state.index.weights(ids), self._state.status[ids].astype(np.int8)
+
+    def diffusion_values(self, level: int | None = None) -> np.ndarray:
+        """Eq. 1 values of the points of a level (aligned with `sample_points(level)`)."""
+        return self._state.values(level)
+
+    # ------------------------------------------------------------------ the complex
+    def build(self) -> SimplicialComplex:
+        """Reconstruct the complex from the answers so far (unknown points by diffusion sign)."""
+        cx = self._state.build()
+        self.complex = cx
+        self._built_answers_version = self.answers_version
+        from .ops.imagespace import ImageSpace
+
+        self.space = ImageSpace(cx, self.rendering, self.example_params)
+        if len(cx) and not bool(cx.contains(self.current[None])[0]):
+            nearest = int(np.argmin(np.linalg.norm(cx.points - self.current, axis=1)))
+            self.current = cx.points[nearest]
+        self._changed(built=True)
+        return cx
+
+    @property
+    def is_stale(self) -> bool:
+        """True when answers were given after the last build."""
+        return self._built_answers_version != self.answers_version
+
+    def _require_complex(self) -> SimplicialComplex:
+        if self.complex is None:
+            self.build()
+        if len(self.complex) == 0:
+            raise ValueError("the complex is empty: every sample point is illegal")
+        return self.complex
+
+    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
+        """Share of n uniform random weights where the complex and the oracle agree."""
+        cx = self._require_complex()
+        rng = np.random.default_rng(seed)
+        w = rng.dirichlet(np.ones(self.n_d), size=n)
+        inside = cx.contains(w)
+        if batch is not None:
+            legal = np.asarray(batch(self.render_batch(w)), dtype=bool)
+        else:
+            oracle = oracle if oracle is not None else self.oracle
+            if oracle is None:
+                raise ValueError("agreement() needs an oracle")
+            legal = np.array([bool(oracle(d)) for d in self.render_drawings(w)])
+        return float(np.mean(inside == legal))
+
+    # ------------------------------------------------------------------ operations
+    def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
+        """(k, n_d) random weights inside the complex (volume x density^(vertices-1) per simplex)."""
+        from .ops.sampling import sample
+
+        cx = self._require_complex()
+        return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
+
+    def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        return self.render_drawings(self.sample(k, **kwargs))
+
+    def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
+        """(steps, n_d) weights from w_from to w_to, every row inside the complex."""
+        from .ops.morphing import morph
+
+        self._require_complex()
+        return morph(self.space, self._weights_arg(w_from, "w_from"), self._weights_arg(w_to, "w_to"),
+                     steps=int(steps), shorten=shorten).weights
+
+    def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
+
+    def project(self, drawing, register: bool = False) -> Projection:
+        """The closest legal drawing to `drawing` (L2 distance of the points)."""
+        from .ops.projection import project
+
+        self._require_complex()
+        if isinstance(drawing, Drawing):
+            if not drawing.same_topology(self.template):
+                if not register:
+                    raise ValueError(
+                        f"project(): the drawing has {len(drawing.curves)} curves with point counts {drawing.counts} "
+                        f"(closed {drawing.closed}) but the family's drawings have {len(self.template.curves)} curves "
+                        f"with {self.template.counts} (closed {self.template.closed}); pass register=True to resample "
+                        "it onto the family's topology first")
+                from .geometry.registration import register as register_drawings
+
+                drawing = register_drawings([self.template, drawing], points_per_curve=self.template.counts)[1]
+            pts = drawing.points
+        else:
+            pts = np.asarray(drawing, dtype=np.float64).reshape(-1, 2)
+            if len(pts) != self.template.n_points:
+                raise ValueError(f"project(): expected {self.template.n_points} points, got {len(pts)}")
+        res = project(self.space, pts)
+        w = np.asarray(res.weights)
+        return Projection(weights=w, drawing=self.render(w), distance=float(res.distance))
+
+    def tug(self, w, point_index, target_xy, **kwargs) -> np.ndarray:
+        """Weights inside the complex after dragging point `point_index` toward `target_xy`."""
+        return self.tug_result(w, point_index, target_xy, **kwargs).weights
+
+    def tug_result(self, w, point_index, target_xy, **kwargs):
+        """Like `tug` but returns the full result (weights, simplex, local, blocked, ...)."""
+        from .ops.tugging import tug
+
+        self._require_complex()
+        n = self.template.n_points
+        idx = np.atleast_1d(np.asarray(point_index))
+        if np.any(idx < 0) or np.any(idx >= n):
+            raise IndexError(f"tug(): point index {point_index} outside 0..{n - 1}")
+        return tug(self.space, self._weights_arg(w, "w"), point_index, np.asarray(target_xy, dtype=np.float64),
+                   **kwargs)
+
+    def _weights_arg(self, w, name: str) -> np.ndarray:
+        w = np.asarray(w, dtype=np.float64).reshape(-1)
+        if w.shape != (self.n_d,):
+            raise ValueError(f"{name} must have {self.n_d} weights, got shape {w.shape}")
+        if np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-6:
+            raise ValueError(f"{name} must be convex weights (>= 0, sum 1), got {w.tolist()}")
+        return w
+
+    # ------------------------------------------------------------------ save / load
+    def to_file_data(self) -> FamilyFile:
+        return FamilyFile(
+            drawings=[d.to_dict() for d in self.drawings],
+            names=list(self.names),
+            rendering=self.rendering.to_dict(),
+            strategy=self.strategy,
+            seed=self.seed,
+            max_level=self.max_level,
+            events=[[pid, legal] for pid, legal, _ in self._state.events],
+            current=self.current.tolist(),
+        )
+
+    def save(self, path) -> Path:
+        """Write the family (drawings, styles, rendering map, every answer in order, seed) as JSON.
+
+        The write is atomic. From now on every answer is also appended to a journal beside the
+        file (`<path>.journal`, fsync'd), so a killed kernel loses none; `load` replays it.
+        """
+        path = Path(path)
+        write_family_file(path, self.to_file_data())
+        if self._journal is not None:
+            self._journal.close()
+        self._journal = Journal(path, reset=True)
+        self.path = path
+        return path
+
+    @classmethod
+    def load(cls, path, oracle=None) -> "Family":
+        """Read a family saved with `save` and replay its journal: same answers, same next question."""
+        path = Path(path)
+        data, journal_events = read_family_file(path)
+        drawings = [Drawing.from_dict(d) for d in data.drawings]
+        fam = cls(drawings, rendering=data.rendering["name"], strategy=data.strategy, seed=data.seed,
+                  max_level=data.max_level, oracle=oracle, names=data.names)
+        from .persistence import FamilyFileError
+
+        try:
+            for pid, legal in data.events:
+                fam._state.answer(pid, legal)
+        except (KeyError, ValueError) as exc:
+            raise FamilyFileError(f"{path}: an event names a question that does not exist ({exc})") from None
+        try:
+            for ev in journal_events:
+                if ev["op"] == "answer":
+                    fam._state.answer(ev["id"], ev["legal"])
+                elif ev["op"] == "undo":
+                    fam._state.undo()
+        except (KeyError, ValueError) as exc:
+            raise FamilyFileError(f"{path}.journal: an event names a question that does not exist ({exc})") from None
+        fam._refresh_pending()
+        fam._changed(answers=True)
+        if data.current is not None:
+            fam.current = data.current
+        fam._journal = Journal(path, reset=False)
+        fam.path = path
+        return fam

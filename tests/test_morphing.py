@@ -1,0 +1,131 @@
+"""Morphing: endpoints exact, every row inside, shortening never lengthens, a U is walked around."""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.complex import SimplicialComplex
+from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.ops import morph, sample
+from sfwidgets.ops.morphing import segments_inside
+from strategies import complex_from_labels, font_complex, make_space, seeds, spaces
+
+CORNERS = [Drawing([np.array([[0.0, 0.0]])]), Drawing([np.array([[1.0, 0.0]])]),
+           Drawing([np.array([[0.5, np.sqrt(0.75)]])])]  # 1-point drawings: image space = the triangle
+
+
+def u_space(level: int = 4):
+    """Legal everywhere except a slot that comes down from corner 2: the complex is a U."""
+    lev = subdivision_level(2, level)
+    w = lev.weights
+    legal = ~((w[:, 2] >= 0.3) & (np.abs(w[:, 0] - w[:, 1]) <= 0.15))
+    return make_space(complex_from_labels(2, level, legal), CORNERS)
+
+
+def check_rows(space, res, a, b, steps):
+    assert res.weights.shape == (steps, space.n_d)
+    np.testing.assert_array_equal(res.weights[0], a)
+    np.testing.assert_array_equal(res.weights[-1], b)
+    assert space.complex.contains(res.weights).all()
+    assert res.shortened_length <= res.dijkstra_length + 1e-12 * max(1.0, res.dijkstra_length)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(max_points=6), seeds)
+def test_rows_inside_and_shortening_never_lengthens(space_rng, seed):
+    space, _ = space_rng
+    rng = np.random.default_rng(seed)
+    a, b = sample(space.complex, 2, rng)
+    cx = space.complex
+    comp = {j: i for i, c in enumerate(nx.connected_components(cx.adjacency)) for j in c}
+    sa, sb = cx.locate(np.stack([a, b]))[0]
+    if comp[int(sa)] != comp[int(sb)]:
+        with pytest.raises(ValueError, match="different components"):
+            morph(space, a, b)
+        return
+    res = morph(space, a, b, steps=20)
+    check_rows(space, res, a, b, 20)
+    assert res.dijkstra_length == pytest.approx(
+        float(space.image_distance(np.vstack([a, space.mesh.points[res.path_vertices]]),
+                                   np.vstack([space.mesh.points[res.path_vertices], b])).sum()))
+    plain = morph(space, a, b, steps=20, shorten=False)
+    check_rows(space, plain, a, b, 20)
+    assert plain.shortened_length == plain.dijkstra_length
+
+
+def test_u_shaped_complex_is_walked_around():
+    space = u_space()
+    cx = space.complex
+    a = np.array([0.6, 0.05, 0.35])
+    b = np.array([0.05, 0.6, 0.35])
+    assert cx.contains(np.stack([a, b])).all()
+    t = np.linspace(0, 1, 101)[:, None]
+    assert not cx.contains((1 - t) * a + t * b).all()  # the straight morph leaves the complex
+    assert not segments_inside(space, a[None], b[None])[0]
+    res = morph(space, a, b, steps=60)
+    check_rows(space, res, a, b, 60)
+    assert res.shortened_length < res.dijkstra_length
+    # the path has to go below the slot, whose bottom is at w2 = 0.3
+    assert res.weights[:, 2].min() < 0.3
+    # a straight-line morph would be |a - b| in image space; around the slot it is longer
+    assert res.shortened_length > float(space.image_distance(a, b)[0])
+    assert segments_inside(space, res.weights[:-1], res.weights[1:]).mean() > 0.5
+    # the shortest path in a polygonal domain runs through its vertices: Dijkstra on the
+    # visibility graph of the complex's vertices (plus a and b) gives the true geodesic
+    P = np.vstack([a, b, space.mesh.points])
+    i, j = np.triu_indices(len(P), 1)
+    seen = segments_inside(space, P[i], P[j])
+    d = space.image_distance(P[i], P[j])
+    g = nx.Graph()
+    g.add_weighted_edges_from(zip(i[seen].tolist(), j[seen].tolist(), d[seen].tolist()))
+    geodesic = nx.dijkstra_path_length(g, 0, 1)
+    assert res.shortened_length == pytest.approx(geodesic, rel=1e-6)
+    assert res.dijkstra_length > 1.1 * geodesic
+
+
+def test_same_simplex_morph_is_a_straight_line():
+    space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
+    a, b = np.array([0.7, 0.2, 0.1]), np.array([0.1, 0.3, 0.6])
+    res = morph(space, a, b, steps=11)
+    check_rows(space, res, a, b, 11)
+    assert res.path_vertices == []
+    assert res.dijkstra_length == pytest.approx(float(space.image_distance(a, b)[0]))
+    np.testing.assert_allclose(res.weights, np.linspace(a, b, 11), atol=1e-9)
+
+
+def test_separate_components_and_outside_points_are_refused():
+    pts = np.array([[1, 0, 0], [0.6, 0.4, 0], [0.6, 0, 0.4], [0, 1, 0], [0, 0.6, 0.4], [0.4, 0.6, 0]])
+    space = make_space(SimplicialComplex(pts, [(0, 1, 2), (3, 4, 5)]), CORNERS)
+    with pytest.raises(ValueError, match="different components"):
+        morph(space, [0.8, 0.1, 0.1], [0.1, 0.8, 0.1])
+    with pytest.raises(ValueError, match="not inside"):
+        morph(space, [0.4, 0.3, 0.3], [0.8, 0.1, 0.1])
+    with pytest.raises(ValueError, match="steps"):
+        morph(space, [0.8, 0.1, 0.1], [0.8, 0.1, 0.1], steps=1)
+
+
+def test_segment_test_is_exact_on_a_notch():
+    pts = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0.5, 0]])
+    space = make_space(SimplicialComplex(pts, [(0, 3, 2), (3, 1, 2)]), CORNERS)  # the whole triangle, split
+    P = np.array([[0.9, 0.05, 0.05], [0.9, 0.05, 0.05], [0.5, 0.5, 0.0]])
+    Q = np.array([[0.05, 0.9, 0.05], [0.05, 0.05, 0.9], [0.0, 0.5, 0.5]])
+    assert segments_inside(space, P, Q).all()  # crossing the shared edge is fine
+    space2 = make_space(SimplicialComplex(pts, [(0, 3, 2), (3, 1)]), CORNERS)  # second triangle gone
+    assert segments_inside(space2, P, Q).tolist() == [False, True, False]
+
+
+def test_glyph_morph_intrinsic():
+    cx, drawings = font_complex("robotoflex_guillemotright_3masters", 3)
+    space = make_space(cx, drawings, rendering="intrinsic")
+    W = sample(cx, 40, np.random.default_rng(4))
+    comp = {j: i for i, c in enumerate(nx.connected_components(cx.adjacency)) for j in c}
+    s = cx.locate(W)[0]
+    pair = next((i, j) for i in range(40) for j in range(i + 1, 40) if comp[s[i]] == comp[s[j]]
+                and np.linalg.norm(W[i] - W[j]) > 0.3)
+    a, b = W[pair[0]], W[pair[1]]
+    res = morph(space, a, b, steps=30)
+    check_rows(space, res, a, b, 30)

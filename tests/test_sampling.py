@@ -1,0 +1,93 @@
+"""Sampling: samples are inside, simplices are chosen by volume x density^(k-1), `near` is exact."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.stats import chisquare
+
+from sfwidgets.complex import SimplicialComplex
+from sfwidgets.ops import sample
+from strategies import build_labelled_complex, delaunay_complexes, labelled_complexes, seeds
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.one_of(delaunay_complexes(), labelled_complexes()), seeds, st.floats(0.2, 5.0))
+def test_samples_are_inside(cx, seed, density):
+    W = sample(cx, 64, np.random.default_rng(seed), density=density)
+    assert W.shape == (64, cx.n_d)
+    assert cx.contains(W).all()
+    np.testing.assert_allclose(W.sum(axis=1), 1.0, atol=1e-12)
+
+
+def mixed_complex() -> SimplicialComplex:
+    """Two triangles of different areas, a hanging edge and a lone vertex."""
+    pts = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0.5, 0], [0.5, 0, 0.5], [0.2, 0.4, 0.4],
+                    [0.1, 0.1, 0.8], [0.4, 0.1, 0.5]])
+    return SimplicialComplex(pts, [(0, 3, 4), (3, 1, 5), (2, 6), (7,)])
+
+
+@pytest.mark.parametrize("density", [1.0, 4.0])
+def test_counts_follow_volume_weights(density):
+    cx = mixed_complex()
+    n = 20_000
+    W = sample(cx, n, np.random.default_rng(11), density=density)
+    found, _ = cx.locate(W)
+    assert (found >= 0).all()
+    observed = np.bincount(found, minlength=len(cx))
+    weight = cx.volumes * density ** (cx.sizes - 1.0)
+    expected = n * weight / weight.sum()
+    assert chisquare(observed, expected).pvalue > 1e-3
+    # and the test can tell: the counts are not those of plain (density-free) volumes mixed with edges
+    if density != 1.0:
+        wrong = n * cx.volumes / cx.volumes.sum()
+        assert chisquare(observed, wrong).pvalue < 1e-6
+
+
+def test_counts_on_subdivision_complex():
+    cx = build_labelled_complex(np.random.default_rng(5), 2, 2, 0.75)
+    n = 20_000
+    W = sample(cx, n, np.random.default_rng(2), density=2.0)
+    found, _ = cx.locate(W)
+    observed = np.bincount(found, minlength=len(cx))
+    weight = cx.volumes * 2.0 ** (cx.sizes - 1.0)
+    assert chisquare(observed, n * weight / weight.sum()).pvalue > 1e-3
+
+
+def test_near_matches_the_gaussian_weighted_density():
+    """Per-simplex counts of `near` samples match a large uniform sample weighted by the Gaussian."""
+    cx = build_labelled_complex(np.random.default_rng(8), 2, 2, 0.8)
+    w0 = np.array([0.6, 0.3, 0.1])
+    spread = 0.15
+    W = sample(cx, 6000, np.random.default_rng(1), near=w0, spread=spread)
+    assert cx.contains(W).all()
+    found, _ = cx.locate(W)
+    observed = np.bincount(found, minlength=len(cx))
+    U = sample(cx, 400_000, np.random.default_rng(2))
+    g = np.exp(-((U - w0) ** 2).sum(axis=1) / (2 * spread**2))
+    fu, _ = cx.locate(U)
+    ref = np.bincount(fu, weights=g, minlength=len(cx))
+    expected = len(W) * ref / ref.sum()
+    keep = expected > 5
+    obs = observed[keep] * (expected[keep].sum() / observed[keep].sum())
+    assert chisquare(obs, expected[keep]).pvalue > 1e-3
+    plain = sample(cx, 6000, np.random.default_rng(1))
+    assert np.linalg.norm(W - w0, axis=1).mean() < np.linalg.norm(plain - w0, axis=1).mean()
+
+
+def test_seeds_reproduce_and_errors_are_clear():
+    cx = mixed_complex()
+    np.testing.assert_array_equal(sample(cx, 10, 3), sample(cx, 10, 3))
+    assert sample(cx, 0, 1).shape == (0, 3)
+    with pytest.raises(ValueError, match="k must"):
+        sample(cx, -1, 0)
+    with pytest.raises(ValueError, match="density"):
+        sample(cx, 5, 0, density=0)
+    with pytest.raises(ValueError, match="near"):
+        sample(cx, 5, 0, near=[0.5, 0.5])
+    with pytest.raises(ValueError, match="spread"):
+        sample(cx, 5, 0, near=[0.5, 0.5, 0], spread=0)
+    with pytest.raises(ValueError, match="no simplices"):
+        sample(SimplicialComplex(np.eye(3), []), 5, 0)

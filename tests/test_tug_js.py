@@ -1,0 +1,81 @@
+"""js/tug_math.js computes the same tugs as sfwidgets.ops.tug (to 1e-9), run under node."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sfwidgets.ops import sample, tug, tug_state
+from strategies import (build_delaunay_complex, build_labelled_complex, font_complex, make_space,
+                        random_drawings)
+
+ROOT = Path(__file__).resolve().parents[1]
+NODE = shutil.which("node") or "/usr/bin/node"
+
+
+def _spaces():
+    rng = np.random.default_rng(20240601)
+    out = []
+    for n_d in (3, 4, 3, 4):
+        cx = build_delaunay_complex(rng, n_d, 8)
+        out.append(make_space(cx, random_drawings(rng, n_d, int(rng.integers(2, 9)))))
+    for d, level in ((2, 3), (3, 2)):
+        cx = build_labelled_complex(rng, d, level, 0.7)
+        out.append(make_space(cx, random_drawings(rng, d + 1, 6)))
+    cx, drawings = font_complex("robotoflex_y_3masters", 3)
+    out.append(make_space(cx, drawings))
+    cx, drawings = font_complex("robotoflex_guillemotright_3masters", 3)
+    out.append(make_space(cx, drawings, rendering="intrinsic", refine=1))
+    return out, rng
+
+
+def _at(space, simplex, local, rows):
+    """local @ rows[vertices of the mesh simplex]: a point of the mesh's piecewise-linear image."""
+    k = int(space.mesh.sizes[simplex])
+    return local[:k] @ rows[space.mesh.simplex_array[simplex, :k]]
+
+
+def _cases():
+    spaces, rng = _spaces()
+    payload, cases = [], []
+    for si, space in enumerate(spaces):
+        arrays = space.tug_arrays()
+        payload.append({k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()})
+        W = sample(space.complex, 8, rng)
+        for w in W:
+            p = int(rng.integers(space.n_points))
+            s, local = tug_state(space, w)
+            H = space.handle_positions(p)
+            here = _at(space, s, local, H)
+            spread = float(np.ptp(H, axis=0).max()) or 1.0
+            target = here + rng.normal(size=2) * spread * rng.choice([0.05, 0.3, 2.0])
+            res = tug(space, w, p, target, simplex=s)
+            pts = _at(space, res.simplex, res.local, space.vertex_images)  # the mesh's image of the end state
+            cases.append({
+                "space": si, "point": p, "target": target.tolist(), "maxIter": 64,
+                "start": {"simplex": s, "local": local.tolist()},
+                "handles": H.ravel().tolist(),
+                "expect": {"weights": res.weights.tolist(), "blocked": bool(res.blocked),
+                           "iterations": int(res.iterations), "points": np.ravel(pts).tolist()},
+            })
+    return {"spaces": payload, "cases": cases}
+
+
+@pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
+def test_js_matches_python(tmp_path):
+    data = _cases()
+    assert len(data["cases"]) >= 50
+    blocked = sum(c["expect"]["blocked"] for c in data["cases"])
+    assert 0 < blocked < len(data["cases"])
+    path = tmp_path / "tug_cases.json"
+    path.write_text(json.dumps(data))
+    proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "tug_math.test.mjs")],
+                          env={**os.environ, "TUG_CASES": str(path)}, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
+    assert "# pass 2" in proc.stdout, proc.stdout[-2000:]

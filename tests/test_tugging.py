@@ -1,0 +1,143 @@
+"""Tugging: stays inside, never moves the handle away, slides along faces, stops at holes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.complex import SimplicialComplex
+from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.ops import project_point_to_simplex, sample, tug, tug_state
+from strategies import complex_from_labels, font_complex, make_space, seeds, spaces
+
+TRI = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(0.75)]])
+CORNERS = [Drawing([TRI[i:i + 1]]) for i in range(3)]
+
+
+def handle_position(space, res, p):
+    sa = space.mesh.simplex_array[res.simplex]
+    k = int(space.mesh.sizes[res.simplex])
+    return res.local[:k] @ space.handle_positions(p)[sa[:k]]
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(), seeds, st.sampled_from([0.05, 0.5, 3.0]))
+def test_tug_stays_inside_and_never_moves_away(space_rng, seed, reach):
+    space, _ = space_rng
+    rng = np.random.default_rng(seed)
+    w = sample(space.complex, 1, rng)[0]
+    p = int(rng.integers(space.n_points))
+    H = space.handle_positions(p)
+    target = H.mean(axis=0) + rng.normal(size=2) * reach * (np.ptp(H, axis=0).max() + 1e-3)
+    res = tug(space, w, p, target, max_iter=40)
+    assert space.complex.contains(res.weights[None])[0]
+    assert res.local.min() >= 0 and res.local.sum() == pytest.approx(1.0, abs=1e-12)
+    np.testing.assert_allclose(res.weights.sum(), 1.0, atol=1e-12)
+    d = np.array(res.distances)
+    assert len(d) == res.iterations + 1
+    assert np.all(np.diff(d) <= 1e-12 * (d[0] + 1.0))
+    assert res.distance == pytest.approx(np.linalg.norm(handle_position(space, res, p) - target))
+    # the handle's linear-map position is the rendered point
+    np.testing.assert_allclose(space.render_weights(res.weights)[0, p], handle_position(space, res, p),
+                               atol=1e-9 * (np.abs(H).max() + 1))
+
+
+def test_reaches_a_target_inside_and_projects_a_target_outside():
+    space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
+    w = np.array([0.8, 0.1, 0.1])
+    res = tug(space, w, 0, [0.5, 0.3])
+    assert not res.blocked and res.distance < 1e-9
+    np.testing.assert_allclose(space.render_weights(res.weights)[0, 0], [0.5, 0.3], atol=1e-9)
+    G = TRI @ TRI.T
+    for target in ([2.0, -1.0], [-1.0, 3.0], [0.5, -2.0], [3.0, 3.0]):
+        target = np.array(target)
+        res = tug(space, w, 0, target)
+        assert res.blocked
+        lam, dist = project_point_to_simplex(G, TRI @ target, target @ target)
+        assert res.distance == pytest.approx(dist, rel=1e-9)  # convex image: slides to the closest point
+        np.testing.assert_allclose(res.weights, lam, atol=1e-9)
+
+
+def test_walks_across_neighbouring_simplices():
+    lev = subdivision_level(2, 3)
+    cx = complex_from_labels(2, 3, np.ones(len(lev.weights), dtype=bool))  # 64 small triangles
+    space = make_space(cx, CORNERS)
+    res = tug(space, np.array([0.9, 0.05, 0.05]), 0, [0.45, 0.7])
+    assert not res.blocked and res.distance < 1e-9
+    assert res.iterations > 3  # had to cross several triangles
+
+
+def test_stops_at_a_hole_and_slides_along_it():
+    lev = subdivision_level(2, 4)
+    w = lev.weights
+    legal = ~((w[:, 2] >= 0.3) & (np.abs(w[:, 0] - w[:, 1]) <= 0.15))  # a U: slot from corner 2 down
+    cx = complex_from_labels(2, 4, legal)
+    space = make_space(cx, CORNERS)
+    start = np.array([0.6, 0.05, 0.35])
+    for goal in ([0.325, 0.325, 0.35], [0.0, 0.0, 1.0]):  # the middle of the slot, its top
+        target = np.array(goal) @ TRI
+        res = tug(space, start, 0, target)
+        assert res.blocked and res.distance > 0.05
+        assert cx.contains(res.weights[None])[0]
+        assert res.distance < np.linalg.norm(start @ TRI - target)
+        assert res.weights[0] - res.weights[1] > 0.15 - 1e-9  # still in the left arm, at the wall
+        assert res.iterations > 1
+    # a target across the slot at the same height is reached by a monotone walk under the slot
+    res = tug(space, start, 0, np.array([0.05, 0.6, 0.35]) @ TRI)
+    assert not res.blocked and res.distance < 1e-9
+
+
+def test_pinned_point_stays_put():
+    rng = np.random.default_rng(0)
+    base = rng.normal(size=(2, 2))
+    drawings = [Drawing([base + rng.normal(size=(2, 2))]) for _ in range(4)]
+    space = make_space(SimplicialComplex(np.eye(4), [(0, 1, 2, 3)]), drawings)
+    w = np.full(4, 0.25)
+    p1_start = space.render_weights(w)[0, 1]
+    target = space.render_weights(w)[0, 0] + np.array([0.3, -0.2])
+    free = tug(space, w, 0, target)
+    held = tug(space, w, 0, target, pinned=[1], pin_weight=10.0)
+    moved_free = np.linalg.norm(space.render_weights(free.weights)[0, 1] - p1_start)
+    moved_held = np.linalg.norm(space.render_weights(held.weights)[0, 1] - p1_start)
+    assert moved_held < 0.2 * moved_free
+    assert space.complex.contains(held.weights[None])[0]
+
+
+def test_two_handles_at_once():
+    rng = np.random.default_rng(1)
+    drawings = [Drawing([rng.normal(size=(3, 2))]) for _ in range(5)]
+    space = make_space(SimplicialComplex(np.eye(5), [(0, 1, 2, 3, 4)]), drawings)
+    goal = np.array([0.1, 0.3, 0.2, 0.25, 0.15])
+    targets = space.render_weights(goal)[0, [0, 2]]
+    res = tug(space, np.full(5, 0.2), [0, 2], targets)
+    assert res.distance < 1e-8 and not res.blocked
+    np.testing.assert_allclose(space.render_weights(res.weights)[0, [0, 2]], targets, atol=1e-8)
+
+
+def test_simplex_hint_and_nonlinear_map():
+    cx, drawings = font_complex("robotoflex_y_3masters", 3)
+    space = make_space(cx, drawings)
+    w = sample(cx, 1, np.random.default_rng(2))[0]
+    s, _ = tug_state(space, w)
+    target = space.render_weights(w)[0, 10] + [40.0, -25.0]
+    a, b = tug(space, w, 10, target), tug(space, w, 10, target, simplex=s)
+    np.testing.assert_allclose(a.weights, b.weights, atol=1e-12)
+    nl = make_space(cx, drawings, rendering="intrinsic", refine=1)
+    res = tug(nl, w, 10, target)
+    assert cx.contains(res.weights[None])[0]
+    assert res.distance < np.linalg.norm(nl.render_weights(w)[0, 10] - target)
+
+
+def test_bad_input_is_refused():
+    space = make_space(SimplicialComplex(np.eye(3)[:2], [(0, 1)]), CORNERS)
+    with pytest.raises(ValueError, match="not inside"):
+        tug(space, [0.2, 0.2, 0.6], 0, [0, 0])
+    with pytest.raises(ValueError, match="target_xy"):
+        tug(space, [0.5, 0.5, 0.0], 0, [0, 0, 0])
+    with pytest.raises(ValueError, match="out of range"):
+        tug(space, [0.5, 0.5, 0.0], 3, [0, 0])
+    with pytest.raises(ValueError, match="both dragged and pinned"):
+        tug(space, [0.5, 0.5, 0.0], 0, [0, 0], pinned=[0])
