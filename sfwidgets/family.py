@@ -53,7 +53,8 @@ class Family(traitlets.HasTraits):
     ----------
     drawings : registered example drawings (same curves and point counts; see `register`).
     rendering : "linear" (blend point positions) or "intrinsic" (blend edge lengths and angles).
-    strategy : order of the questions: "paper" (Eq. 1 diffusion, level by level) or "random".
+    strategy : order of the questions: "adaptive" (default: Eq. 1 order, asking only where coarse
+        labels disagree), "paper" (Eq. 1 diffusion, every point level by level) or "random".
     seed : seeds the tie-breaking of the question order (and nothing else).
     oracle : optional function Drawing -> bool, used by `classify_with()` when none is
         passed and by the widgets to show agreement.
@@ -66,7 +67,7 @@ class Family(traitlets.HasTraits):
     current = traitlets.Any(help="weights (n_d,) of the current drawing")
     pending = traitlets.Any(None, allow_none=True, help="the next Question, or None when done")
 
-    def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "paper", seed: int = 0,
+    def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "adaptive", seed: int = 0,
                  oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
                  names: Sequence[str] | None = None, **kwargs):
         if kwargs:

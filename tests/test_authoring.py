@@ -50,7 +50,7 @@ def test_ties_are_broken_by_the_seed():
 
 
 def test_answer_replace_undo_and_errors():
-    st = AuthoringState(3)
+    st = AuthoringState(3, strategy="paper")
     q = int(st.next_ids(1)[0])
     st.answer(q, True)
     st.answer(q, False)
@@ -71,7 +71,7 @@ def test_answer_replace_undo_and_errors():
 
 
 def test_progress_reports_level_and_settledness():
-    st = AuthoringState(3, max_level=3)
+    st = AuthoringState(3, strategy="paper", max_level=3)
     p = st.progress()
     assert p["answered"] == 0 and p["level"] == 1 and p["unknown_in_level"] == 3
     for pid in st.index.new_ids(1):
@@ -91,7 +91,7 @@ def test_random_strategy_is_a_permutation_of_the_level():
 
 
 def test_build_fills_unknown_points_by_diffusion_sign():
-    st = AuthoringState(3, max_level=4)
+    st = AuthoringState(3, strategy="paper", max_level=4)
     for pid in st.index.new_ids(1):
         st.answer(pid, True)
     cx = st.build()  # level 1 fully legal: the whole triangle
@@ -102,3 +102,35 @@ def test_build_fills_unknown_points_by_diffusion_sign():
     cx = st.build()
     assert cx.hierarchy.level == 2
     assert not cx.contains(st.index.weights(q)[None])[0]
+
+
+def test_adaptive_infers_only_from_uniform_diamonds_and_answers_win():
+    st = AuthoringState(3, strategy="adaptive", max_level=4)
+    for pid in st.index.new_ids(1):
+        st.answer(pid, bool(st.index.weights(pid)[0] > 0.2))
+    known = st.known
+    ids, dia = st._diamond(2)
+    for pid, row in zip(ids, dia):
+        vals = {int(known[v]) for v in row if v >= 0}
+        if len(vals) == 1:
+            assert known[pid] == vals.pop()  # inferred from a uniform diamond
+        else:
+            assert known[pid] == 0  # mixed: asked
+    assert set(st.open_order()) == {int(p) for p in ids if known[p] == 0}
+    inferred = int(st.inferred[0])
+    st.answer(inferred, known[inferred] < 0)  # an answer overrides the inference
+    assert st.known[inferred] == (1 if known[inferred] < 0 else -1)
+    assert st.progress()["inferred"] == len(st.inferred)
+
+
+def test_adaptive_build_looks_one_level_ahead():
+    st = AuthoringState(3, strategy="adaptive", max_level=5)
+    for pid in st.index.new_ids(1):
+        st.answer(pid, True)
+    assert st.current_level() == 5 and st.progress()["done"]  # every deeper point inferred legal
+    assert len(st.next_ids(1)) == 0
+    cx = st.build()
+    assert cx.hierarchy.level == 5 and cx.counts_by_dim() == {2: 4 ** 5}
+    st.answer(int(st.index.new_ids(3)[0]), False)  # one illegal point at level 3
+    assert st.current_level() == 4
+    assert st.build().hierarchy.level == 5

@@ -21,6 +21,7 @@ def triangle_family(**kwargs):
     shifts = [(0, 0), (4, 0), (0, 4)]
     drawings = [sf.Drawing([sq + s, stick + s], closed=[True, False],
                            style=[{"fill": "#cc8844"}, {"stroke": "#224488"}]) for s in shifts]
+    kwargs.setdefault("strategy", "paper")  # asks every point: long sessions for these tests
     return sf.Family(drawings, **kwargs)
 
 
@@ -73,6 +74,18 @@ def test_same_id_twice_counts_once_and_unknown_id_errors():
         fam.answer(999999, True)
     with pytest.raises(TypeError, match="unexpected keyword"):
         triangle_family(colour="red")
+
+
+def test_default_strategy_is_adaptive_and_beats_the_paper_order_at_equal_budget():
+    ex = sf.examples.load("islands")
+    assert sf.Family(ex.drawings).strategy == "adaptive"
+    w = np.random.default_rng(0).dirichlet(np.ones(3), size=3000)
+    scores = {}
+    for strategy in ("adaptive", "paper"):
+        fam = sf.Family(ex.drawings, strategy=strategy)
+        fam.classify_with(ex.oracle, budget=120)
+        scores[strategy] = fam.agreement(n=3000, batch=ex.oracle_batch)
+    assert scores["adaptive"] > scores["paper"] + 0.02, scores
 
 
 def test_unregistered_drawings_are_named():

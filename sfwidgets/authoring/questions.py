@@ -8,6 +8,14 @@ thing when loaded again.
 Strategy "paper" (Kovar & Gleicher, Eq. 1): every point of level L is asked before any
 point of level L+1; within a level the unknown point with the smallest |v| after a few
 diffusion iterations comes first, ties broken by a seeded random order.
+
+Strategy "adaptive" (this project's default): the same order, but from level 2 on a new
+point is only asked when the coarse leaves around its parent edge disagree; where all
+their vertices carry one label (answered or inferred) the point takes that label without
+a question. Questions go to the boundary of the legal region and the levels go deeper
+there, while the mesh stays the uniform, conforming Freudenthal level.
+
+Strategy "random": level by level, in a seeded random order (a baseline).
 """
 
 from __future__ import annotations
@@ -20,7 +28,8 @@ from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
 from .subdivision import KEY_BITS, subdivision_level
 
-STRATEGIES = ("paper", "random")
+STRATEGIES = ("adaptive", "paper", "random")
+DEFAULT_STRATEGY = "adaptive"
 
 
 @dataclass(frozen=True)
@@ -88,9 +97,12 @@ class SamplePointIndex:
         return self._all_weights[pid]
 
 
-def default_max_level(n_d: int) -> int:
-    """The deepest level offered: about 2,000-5,000 sample points whatever the dimension."""
-    return {1: 1, 2: 8, 3: 6, 4: 4, 5: 3, 6: 3}.get(n_d, 2)
+def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
+    """The deepest level offered: a few thousand sample points (more for "adaptive", which
+    asks about few of them)."""
+    if strategy == "adaptive":
+        return {2: 10, 3: 8, 4: 5, 5: 4, 6: 3}[n_d]
+    return {2: 8, 3: 6, 4: 4, 5: 3, 6: 3}[n_d]
 
 
 class AuthoringState:
@@ -100,7 +112,7 @@ class AuthoringState:
     taken as legal: the artist drew them.
     """
 
-    def __init__(self, n_d: int, strategy: str = "paper", seed: int = 0, max_level: int | None = None,
+    def __init__(self, n_d: int, strategy: str = DEFAULT_STRATEGY, seed: int = 0, max_level: int | None = None,
                  iterations: int = DEFAULT_ITERATIONS):
         if n_d < 2:
             raise ValueError(f"a family needs at least 2 drawings, got {n_d}")
@@ -114,7 +126,7 @@ class AuthoringState:
         self.strategy = strategy
         self.seed = int(seed)
         self.iterations = iterations
-        self.max_level = default_max_level(n_d) if max_level is None else int(max_level)
+        self.max_level = default_max_level(n_d, strategy) if max_level is None else int(max_level)
         if not 1 <= self.max_level <= 12:
             raise ValueError(f"max_level must be between 1 and 12, got {self.max_level}")
         self.index = SamplePointIndex(n_d, self.max_level)
@@ -122,6 +134,9 @@ class AuthoringState:
         self.status[self.index.new_ids(0)] = 1
         self.events: list[tuple[int, bool, int]] = []  # (id, legal, previous status)
         self._order_cache: tuple[int, np.ndarray] | None = None
+        self._known_cache: np.ndarray | None = None
+        self._diamonds = {}
+        self.lookahead = 1  # adaptive: build this many levels below the one being asked
         self._tiebreak = [np.random.default_rng([self.seed, level]).random(len(self.index.ids_of_level(level)))
                           for level in range(self.max_level + 1)]
 
@@ -135,6 +150,7 @@ class AuthoringState:
         self.events.append((pid, bool(legal), int(self.status[pid])))
         self.status[pid] = 1 if legal else -1
         self._order_cache = None
+        self._known_cache = None
 
     def undo(self) -> tuple[int, bool] | None:
         if not self.events:
@@ -142,6 +158,7 @@ class AuthoringState:
         pid, legal, previous = self.events.pop()
         self.status[pid] = previous
         self._order_cache = None
+        self._known_cache = None
         return pid, legal
 
     @property
@@ -155,15 +172,52 @@ class AuthoringState:
         return list(latest.items())
 
     # ------------------------------------------------------------------ levels and order
+    def _diamond(self, level: int) -> tuple[np.ndarray, np.ndarray]:
+        """Global ids of the points born at `level` and of their coarse diamonds (-1 padded)."""
+        if level not in self._diamonds:
+            from .subdivision import midpoint_diamonds
+
+            new_local, dia_local = midpoint_diamonds(self.d, level)
+            ids = self.index.ids_of_level(level)[new_local]
+            coarse_ids = self.index.ids_of_level(level - 1)
+            dia = np.where(dia_local >= 0, coarse_ids[np.maximum(dia_local, 0)], -1)
+            self._diamonds[level] = (ids, dia)
+        return self._diamonds[level]
+
+    @property
+    def known(self) -> np.ndarray:
+        """+1 / -1 / 0 for every id: the answers, plus (adaptive) the labels inferred from
+        uniform coarse diamonds."""
+        if self._known_cache is not None:
+            return self._known_cache
+        known = self.status.copy()
+        if self.strategy == "adaptive":
+            for level in range(2, self.max_level + 1):
+                ids, dia = self._diamond(level)
+                open_ = known[ids] == 0
+                vals = np.where(dia >= 0, known[np.maximum(dia, 0)], known[dia[:, :1]])
+                uniform = np.all(vals == vals[:, :1], axis=1) & (vals[:, 0] != 0)
+                infer = open_ & uniform
+                known[ids[infer]] = vals[infer, 0]
+        known.setflags(write=False)
+        self._known_cache = known
+        return known
+
+    @property
+    def inferred(self) -> np.ndarray:
+        """Ids labelled by inference, not by an answer."""
+        return np.flatnonzero((self.status == 0) & (self.known != 0))
+
     def current_level(self) -> int:
-        """The coarsest level with a point still unknown (max_level when all are known)."""
+        """The coarsest level with a point still open (max_level when all are known)."""
+        known = self.known
         for level in range(1, self.max_level + 1):
-            if np.any(self.status[self.index.new_ids(level)] == 0):
+            if np.any(known[self.index.new_ids(level)] == 0):
                 return level
         return self.max_level
 
     def level_status(self, level: int) -> np.ndarray:
-        return self.status[self.index.ids_of_level(level)].astype(np.float64)
+        return self.known[self.index.ids_of_level(level)].astype(np.float64)
 
     def values(self, level: int | None = None) -> np.ndarray:
         """Diffusion values of the points of a level's grid (default: the current level)."""
@@ -176,10 +230,10 @@ class AuthoringState:
         if self._order_cache is not None and self._order_cache[0] == level:
             return self._order_cache[1]
         ids = self.index.ids_of_level(level)
-        status = self.status[ids]
+        status = self.known[ids]
         unknown = np.flatnonzero(status == 0)
         tiebreak = self._tiebreak[level][unknown]
-        if self.strategy == "paper":
+        if self.strategy in ("paper", "adaptive"):
             v = np.abs(self.values(level)[unknown])
             order = unknown[np.lexsort((tiebreak, v))]
         else:  # random order over the level's points, level by level
@@ -194,12 +248,14 @@ class AuthoringState:
     def progress(self) -> dict:
         level = self.current_level()
         ids = self.index.ids_of_level(level)
-        status = self.status[ids]
+        status = self.known[ids]
         unknown = status == 0
         v = self.values(level)
         settled = float(np.mean(np.abs(v[unknown]) > 0.5)) if unknown.any() else 1.0
         return {
             "answered": len(self.answers),
+            "inferred": int(len(self.inferred)),
+            "strategy": self.strategy,
             "level": level,
             "max_level": self.max_level,
             "unknown_in_level": int(unknown.sum()),
@@ -210,7 +266,10 @@ class AuthoringState:
 
     # ------------------------------------------------------------------ reconstruction
     def build_level(self) -> int:
-        """The level a complex is built on: the deepest level with an answered point."""
+        """The level a complex is built on: the deepest level with an answered point
+        ("adaptive": the level being asked, whose open points take the diffusion sign)."""
+        if self.strategy == "adaptive":
+            return min(self.current_level() + self.lookahead, self.max_level)
         answered = [pid for pid, _ in self.answers]
         if not answered:
             return 1
@@ -222,8 +281,29 @@ class AuthoringState:
         v = diffuse(status, self.d, level, self.iterations)
         return np.where(status != 0, status > 0, v > 0)
 
+    def extended_labels(self, target: int) -> np.ndarray:
+        """Labels of every point of level `target`, filled level by level: open points take
+        the sign of their diffusion value, then the next level's points whose diamond is
+        uniform take its label (answers always win)."""
+        known = self.known.astype(np.float64)
+        for level in range(1, target + 1):
+            ids = self.index.ids_of_level(level)
+            vals = known[ids]
+            if np.any(vals == 0):
+                v = diffuse(vals, self.d, level, self.iterations)
+                known[ids] = np.where(vals != 0, vals, np.where(v > 0, 1.0, -1.0))
+            if level < target:
+                new, dia = self._diamond(level + 1)
+                open_ = known[new] == 0
+                dv = np.where(dia >= 0, known[np.maximum(dia, 0)], known[dia[:, :1]])
+                uniform = np.all(dv == dv[:, :1], axis=1)
+                known[new[open_ & uniform]] = dv[open_ & uniform, 0]
+        return known[self.index.ids_of_level(target)] > 0
+
     def build(self):
         level = self.build_level()
+        if self.strategy == "adaptive":
+            return reconstruct(self.extended_labels(level), self.d, level)
         return reconstruct(self.labels(level), self.d, level)
 
 

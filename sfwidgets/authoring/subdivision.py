@@ -243,3 +243,43 @@ def expected_counts(d: int, level: int) -> tuple[int, int]:
     """(points, leaves) at a level: C(2^L + d, d) and 2^(L d)."""
     s = 1 << level
     return math.comb(s + d, d), s ** d
+
+
+def _codes(numerators: np.ndarray, base: int) -> np.ndarray:
+    code = np.zeros(len(numerators), dtype=np.int64)
+    for i in range(numerators.shape[1]):
+        code = code * base + numerators[:, i]
+    return code
+
+
+@lru_cache(maxsize=32)
+def midpoint_diamonds(d: int, level: int) -> tuple[np.ndarray, np.ndarray]:
+    """For the points born at `level`: their indices in the level, and the vertices of every
+    leaf of level-1 that contains their parent edge (indices into level-1, padded with -1).
+
+    A new point whose 'diamond' of coarse vertices all carry one label can take that label
+    without a question (the adaptive strategy).
+    """
+    if level < 1:
+        raise ValueError("points are born at level 1 or deeper")
+    fine = subdivision_level(d, level)
+    coarse = subdivision_level(d, level - 1)
+    n = d + 1
+    pairs = np.array(list(itertools.combinations(range(n), 2)), dtype=np.int64)
+    leaves = coarse.simplices  # (L, n)
+    a = leaves[:, pairs[:, 0]]  # (L, E)
+    b = leaves[:, pairs[:, 1]]
+    mid_num = coarse.numerators[a] + coarse.numerators[b]  # (L, E, n) over 2^level
+    base = (1 << level) + 1
+    fine_codes = _codes(fine.numerators, base)
+    order = np.argsort(fine_codes)
+    mid = order[np.searchsorted(fine_codes[order], _codes(mid_num.reshape(-1, n), base))]  # (L*E,)
+    verts = np.repeat(leaves, len(pairs), axis=0)  # (L*E, n)
+    code = np.unique(mid[:, None] * len(coarse.numerators) + verts)
+    mids, vs = np.divmod(code, len(coarse.numerators))
+    new_points, starts, counts = np.unique(mids, return_index=True, return_counts=True)
+    k = int(counts.max())
+    out = np.full((len(new_points), k), -1, dtype=np.int64)
+    col = np.arange(len(mids)) - np.repeat(starts, counts)
+    out[np.repeat(np.arange(len(new_points)), counts), col] = vs
+    return new_points, out
