@@ -236,13 +236,19 @@ class Family(traitlets.HasTraits):
         return asked
 
     def sample_points(self, level: int | None = None):
-        """(ids, weights, status) of every sample point of a level (default: the current one).
+        """(ids, weights, status) of sample points: status +1 answered legal (and the example
+        drawings), -1 answered illegal, 0 unknown.
 
-        status: +1 answered legal, -1 answered illegal (or example drawings: +1), 0 unknown.
+        With a level: every point of that level's grid. Without: the points of the current
+        level plus every answered point of any level (what a view of the authoring shows).
         """
-        level = self._state.current_level() if level is None else int(level)
-        ids = self._state.index.ids_of_level(level)
-        return ids, self._state.index.weights(ids), self._state.status[ids].astype(np.int8)
+        st = self._state
+        if level is not None:
+            ids = st.index.ids_of_level(int(level))
+        else:
+            answered = np.flatnonzero(st.status != 0)
+            ids = np.union1d(st.index.ids_of_level(st.current_level()), answered)
+        return ids, st.index.weights(ids), st.status[ids].astype(np.int8)
 
     def diffusion_values(self, level: int | None = None) -> np.ndarray:
         """Eq. 1 values of the points of a level (aligned with `sample_points(level)`)."""
@@ -291,11 +297,24 @@ class Family(traitlets.HasTraits):
         return float(np.mean(inside == legal))
 
     # ------------------------------------------------------------------ operations
-    def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
-        """(k, n_d) random weights inside the complex (volume x density^(vertices-1) per simplex)."""
+    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
+               spread: float = 0.1) -> np.ndarray:
+        """(k, n_d) random weights inside the complex.
+
+        A simplex is chosen with probability volume x density^(vertices - 1) (the paper's
+        sampling density rho, so lower-dimensional simplices get a say), then a uniform point
+        in it. Volumes are in weight space, where a leaf of the subdivision has edges of
+        length about h = 2^-level; the default density (None) is rho = 1000 / h, so a
+        top-dimensional leaf outweighs an edge or an isolated point of the reconstruction
+        by about a thousand to one. Pass density=1.0 for the paper's unscaled formula.
+        ``near`` (weights) with ``spread`` biases the samples toward one drawing.
+        """
         from .ops.sampling import sample
 
         cx = self._require_complex()
+        if density is None:
+            level = cx.hierarchy.level if cx.hierarchy is not None else self._state.current_level()
+            density = 1000.0 * 2.0 ** level
         return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:

@@ -162,3 +162,18 @@ def test_kill_during_session_loses_no_answer(tmp_path):
         for pid, legal in loaded.answers:
             reference.answer(pid, legal)
         assert loaded.next_question().id == reference.next_question().id
+
+
+def test_default_sampling_prefers_full_dimensional_simplices():
+    ex = sf.examples.load("hands")
+    fam = sf.Family(ex.drawings)
+    fam.classify_with(ex.oracle, budget=200)
+    cx = fam.build()
+    w = fam.sample(400, seed=3)
+    assert cx.contains(w).all()
+    simplex, _ = cx.locate(w)
+    top = cx.sizes[simplex] == cx.sizes.max()
+    assert top.mean() > 0.95
+    # the paper's unscaled formula (density=1) lets isolated points win in weight space
+    w1 = fam.sample(400, seed=3, density=1.0)
+    assert cx.contains(w1).all()

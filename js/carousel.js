@@ -1,0 +1,213 @@
+// ClassifyCarousel: the pending question large, the next ones as small cards, the examples
+// for reference; Legal / Illegal / Undo / Build buttons and y n u keys. Answers go to Python as
+// custom messages; Python replies with the next cards (trait "cards") at once.
+import { decodeData } from "./codec.js";
+import { fitViewBox, svgMarkup } from "./svg_render.js";
+
+function el(tag, attrs = {}, text = "") {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+}
+
+function pct(x) {
+  return `${Math.round(100 * x)}%`;
+}
+
+/** Progress text from Python's family.progress() (plus agreement after a build). */
+export function progressText(p) {
+  if (!p || p.answered === undefined) return "";
+  const parts = [`${p.answered} answered`];
+  if (p.level !== undefined && p.level !== null) parts.push(p.max_level ? `level ${p.level}/${p.max_level}` : `level ${p.level}`);
+  if (typeof p.settled === "number" && p.settled >= 0 && p.settled <= 1) parts.push(`${pct(p.settled)} settled`);
+  if (p.done) parts.push("done");
+  if (typeof p.agreement === "number") parts.push(`agreement ${pct(p.agreement)}`);
+  else if (p.built) parts.push("built");
+  return parts.join(" \u00b7 ");
+}
+
+function render({ model, el: host }) {
+  const root = el("div", {
+    class: "sfw-widget sfw-carousel", "data-testid": "sfw-carousel", tabindex: "0",
+    "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Classify drawings",
+  });
+  const main = el("div", { class: "sfw-carousel-main" });
+  const big = el("div", { class: "sfw-card sfw-card-big", "data-testid": "sfw-big-card" });
+  const actions = el("div", { class: "sfw-actions" });
+  const bLegal = el("button", { type: "button", class: "sfw-btn sfw-legal" }, "Legal");
+  const bIllegal = el("button", { type: "button", class: "sfw-btn sfw-illegal" }, "Illegal");
+  const bUndo = el("button", { type: "button", class: "sfw-btn" }, "Undo");
+  const bBuild = el("button", { type: "button", class: "sfw-btn sfw-build" }, "Build");
+  actions.append(bLegal, bIllegal, bUndo, bBuild);
+  const keysHelp = el("div", { class: "sfw-hint" }, "keys: y / \u2192 legal \u00b7 n / \u2190 illegal \u00b7 u / \u232b undo");
+  main.append(big, actions, keysHelp);
+  const strip = el("div", { class: "sfw-strip", "data-testid": "sfw-strip" });
+  const exWrap = el("div", { class: "sfw-examples" });
+  const exLabel = el("div", { class: "sfw-hint" }, "examples");
+  const exRow = el("div", { class: "sfw-example-row" });
+  exWrap.append(exLabel, exRow);
+  const progress = el("div", { class: "sfw-progress", "data-testid": "sfw-progress", "aria-live": "polite" });
+  const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
+  const side = el("div", { class: "sfw-carousel-side" });
+  side.append(el("div", { class: "sfw-hint" }, "next questions (click one to answer it)"), strip, exWrap, progress, status);
+  root.append(main, side);
+  host.appendChild(root);
+
+  const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
+  let activeId = null; // a card picked in the strip; otherwise the first open card (the pending one)
+  let viewBox = null;
+  let topo = model.get("topology");
+
+  const cardPoints = (c) => decodeData(c.points);
+  const cards = () => model.get("cards") || [];
+  const open = () => cards().filter((c) => !sent.has(c.id));
+
+  function computeViewBox() {
+    const arrays = (model.get("examples") || []).map((e) => decodeData(e));
+    for (const c of cards()) arrays.push(cardPoints(c));
+    viewBox = fitViewBox(arrays, 0.06);
+  }
+
+  function activeCard() {
+    const list = open();
+    return list.find((c) => c.id === activeId) || list[0] || null;
+  }
+
+  function drawExamples() {
+    exRow.textContent = "";
+    (model.get("examples") || []).forEach((e, i) => {
+      const box = el("div", { class: "sfw-card sfw-card-example", title: `example ${i}` });
+      box.innerHTML = svgMarkup(decodeData(e), topo, { viewBox, strokeScale: 0.5, title: `example ${i}` });
+      exRow.appendChild(box);
+    });
+  }
+
+  function drawCards() {
+    const act = activeCard();
+    if (act) {
+      big.innerHTML = svgMarkup(cardPoints(act), topo, { viewBox, title: `question ${act.id}` });
+      big.dataset.qid = String(act.id);
+    } else {
+      big.innerHTML = "";
+      delete big.dataset.qid;
+    }
+    strip.textContent = "";
+    for (const c of cards()) {
+      const b = el("button", {
+        type: "button", class: "sfw-card sfw-card-small", "data-qid": String(c.id),
+        "aria-label": `Question ${c.id}`, "aria-pressed": String(!!act && c.id === act.id),
+      });
+      if (sent.has(c.id)) { b.disabled = true; b.classList.add("sfw-sent"); }
+      b.innerHTML = svgMarkup(cardPoints(c), topo, { viewBox, strokeScale: 0.6 });
+      strip.appendChild(b);
+    }
+    const none = !act;
+    bLegal.disabled = none;
+    bIllegal.disabled = none;
+    root.dataset.active = act ? String(act.id) : "";
+    root.dataset.cards = cards().map((c) => c.id).join(",");
+  }
+
+  function drawProgress() {
+    const p = model.get("progress") || {};
+    progress.textContent = progressText(p);
+    root.dataset.answered = String(p.answered ?? "");
+    root.dataset.complexVersion = String(p.complex_version ?? "");
+    if (typeof p.agreement === "number") root.dataset.agreement = String(p.agreement);
+    bUndo.disabled = !(p.answered > 0);
+  }
+
+  function drawStatus() {
+    const s = model.get("status") || "";
+    status.textContent = s;
+    if (s.startsWith("Error")) sent.clear();
+  }
+
+  function onCards() {
+    const ids = new Set(cards().map((c) => c.id));
+    for (const id of [...sent]) if (!ids.has(id)) sent.delete(id);
+    computeViewBox();
+    drawCards();
+  }
+
+  function answer(legal) {
+    const c = activeCard();
+    if (!c) return;
+    sent.add(c.id);
+    model.send({ type: "answer", id: c.id, legal });
+    activeId = null; // the next open card shows at once; Python's next cards follow
+    drawCards();
+  }
+
+  function undo() {
+    const p = model.get("progress") || {};
+    model.send({ type: "undo", answered: (p.answered || 0) + sent.size });
+  }
+
+  function build() {
+    status.textContent = "Building...";
+    model.send({ type: "build" });
+  }
+
+  const onLegal = () => answer(true);
+  const onIllegal = () => answer(false);
+  function onStrip(e) {
+    const b = e.target.closest("button[data-qid]");
+    if (!b || b.disabled) return;
+    activeId = Number(b.dataset.qid);
+    drawCards();
+  }
+  function onKey(e) {
+    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    const k = e.key;
+    let handled = true;
+    if (k === "y" || k === "Y" || k === "ArrowRight") answer(true);
+    else if (k === "n" || k === "N" || k === "ArrowLeft") answer(false);
+    else if (k === "u" || k === "U" || k === "Backspace") undo();
+    else handled = false;
+    if (handled) {
+      // keep JupyterLab's command-mode shortcuts (y = code cell, ...) out of it
+      e.preventDefault();
+      e.stopPropagation();
+    }
+  }
+
+  bLegal.addEventListener("click", onLegal);
+  bIllegal.addEventListener("click", onIllegal);
+  bUndo.addEventListener("click", undo);
+  bBuild.addEventListener("click", build);
+  strip.addEventListener("click", onStrip);
+  root.addEventListener("keydown", onKey);
+  const onTopo = () => { topo = model.get("topology"); computeViewBox(); drawExamples(); drawCards(); };
+  const onExamples = () => { computeViewBox(); drawExamples(); drawCards(); };
+  model.on("change:cards", onCards);
+  model.on("change:progress", drawProgress);
+  model.on("change:status", drawStatus);
+  model.on("change:topology", onTopo);
+  model.on("change:examples", onExamples);
+
+  computeViewBox();
+  drawExamples();
+  drawCards();
+  drawProgress();
+  drawStatus();
+  root.dataset.ready = "1";
+
+  return () => {
+    bLegal.removeEventListener("click", onLegal);
+    bIllegal.removeEventListener("click", onIllegal);
+    bUndo.removeEventListener("click", undo);
+    bBuild.removeEventListener("click", build);
+    strip.removeEventListener("click", onStrip);
+    root.removeEventListener("keydown", onKey);
+    model.off("change:cards", onCards);
+    model.off("change:progress", drawProgress);
+    model.off("change:status", drawStatus);
+    model.off("change:topology", onTopo);
+    model.off("change:examples", onExamples);
+    root.remove();
+  };
+}
+
+export default { render };

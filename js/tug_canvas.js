@@ -1,0 +1,452 @@
+// TugCanvas: the family's current drawing; press near any point of any curve and drag it.
+// The tug step runs here (tug_math.js) once per animation frame, so the drawing follows the
+// pointer within a frame; the weights go to Python at most once per frame and once more on
+// pointer-up (trait "weights", with a sequence number). Python answers with trait "current"
+// carrying the sequence number it has seen: data-sent-seq / data-echo-seq expose both.
+import { decode, decodeData, encode } from "./codec.js";
+import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup } from "./svg_render.js";
+import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
+
+const SVGNS = "http://www.w3.org/2000/svg";
+const HIT_PX = 16; // press within this many screen pixels of a point to grab it
+const MORPH_FPS = 30;
+
+function el(tag, attrs = {}, text = "") {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+}
+
+function svgEl(tag, attrs = {}) {
+  const e = document.createElementNS(SVGNS, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  return e;
+}
+
+function render({ model, el: host }) {
+  const root = el("div", { class: "sfw-widget sfw-tug", "data-testid": "sfw-tug", "data-sent-seq": "0", "data-echo-seq": "0" });
+  const stage = el("div", { class: "sfw-tug-stage", "data-testid": "sfw-tug-stage" });
+  const size = model.get("size") || 480;
+  stage.style.width = `${size}px`;
+  stage.style.height = `${size}px`;
+  const svg = svgEl("svg", { preserveAspectRatio: "xMidYMid meet", role: "img", "aria-label": "current drawing" });
+  const ghostG = svgEl("g", { class: "sfw-ghost" });
+  const curG = svgEl("g", { class: "sfw-current", "data-testid": "sfw-current" });
+  const target = svgEl("circle", { class: "sfw-target", r: "0", visibility: "hidden" });
+  const handle = svgEl("circle", { class: "sfw-handle", r: "0", visibility: "hidden", "data-testid": "sfw-handle" });
+  svg.append(ghostG, curG, target, handle);
+  stage.appendChild(svg);
+
+  const toolbar = el("div", { class: "sfw-toolbar" });
+  const bSample = el("button", { type: "button", class: "sfw-btn" }, "Sample");
+  const morphTo = el("select", { "aria-label": "Morph to" });
+  const bMorph = el("button", { type: "button", class: "sfw-btn" }, "Morph");
+  const bPlay = el("button", { type: "button", class: "sfw-btn", "aria-label": "Play", disabled: "" }, "\u25b6");
+  const scrub = el("input", { type: "range", min: "0", max: "0", value: "0", step: "1", "aria-label": "Morph position", disabled: "" });
+  const resetTo = el("select", { "aria-label": "Reset to" });
+  const bReset = el("button", { type: "button", class: "sfw-btn" }, "Reset");
+  const blockedNote = el("span", { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" }, "held back by the family's boundary");
+  toolbar.append(bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote);
+  const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
+  root.append(stage, toolbar, status);
+  host.appendChild(root);
+
+  // ---------------------------------------------------------------- state
+  let topo = model.get("topology");
+  let paths = [];
+  let viewBox = [0, 0, 1, 1];
+  let decimals = 3;
+  let tug = null; // tug_math state of the current geometry
+  let cur = { weights: null, points: null, simplex: -1, local: null };
+  let drag = null; // {pointerId, point, tx, ty, lastEvent}
+  let raf = 0;
+  let sentSeq = 0;
+  let echoSeq = 0;
+  let lastSent = null;
+  let morph = null; // {weights: Float64Array (steps*nD), points: Float32Array, steps, nD, index}
+  let playing = false;
+  let playRaf = 0;
+  let playStart = 0;
+  let blocked = false;
+  // Timings for benchmarks/bench_browser.py (ms): pointer event -> SVG updated (in the frame's
+  // callback), -> the next frame (after the paint), the tug step alone, pointer-up -> Python's echo.
+  const stats = { frames: 0, sends: 0, latencies: [], painted: [], step: [], upToEcho: [], trackPaint: false };
+  let upTime = 0;
+  let upSeq = 0;
+  const keep = (arr, v) => { arr.push(v); if (arr.length > 5000) arr.shift(); };
+
+  function setBlocked(b) {
+    blocked = b;
+    stage.classList.toggle("sfw-blocked", b);
+    blockedNote.classList.toggle("sfw-on", b);
+    root.dataset.blocked = b ? "1" : "0";
+  }
+
+  function fitView() {
+    const arrays = (model.get("examples") || []).map((e) => decodeData(e));
+    if (cur.points) arrays.push(cur.points);
+    viewBox = fitViewBox(arrays, 0.12);
+    decimals = decimalsFor(Math.max(viewBox[2], viewBox[3]));
+    svg.setAttribute("viewBox", viewBox.join(" "));
+  }
+
+  function buildPaths() {
+    curG.textContent = "";
+    paths = topo.counts.map((_, c) => {
+      const p = svgEl("path", { "data-curve": String(c) });
+      for (const [k, v] of styleAttributes((topo.styles || [])[c])) p.setAttribute(k, v);
+      curG.appendChild(p);
+      return p;
+    });
+  }
+
+  function drawGhosts() {
+    ghostG.innerHTML = model.get("ghosts")
+      ? (model.get("examples") || []).map((e) => drawingMarkup(decodeData(e), topo, { decimals, strokeScale: 0.6 })).join("")
+      : "";
+  }
+
+  function unitsPerPx() {
+    const w = svg.clientWidth || size;
+    const h = svg.clientHeight || size;
+    return Math.max(viewBox[2] / w, viewBox[3] / h);
+  }
+
+  function drawCurrent() {
+    if (!cur.points) return;
+    const ds = drawingPaths(cur.points, topo.counts, topo.closed, decimals);
+    for (let c = 0; c < paths.length; c++) paths[c].setAttribute("d", ds[c]);
+    if (drag) {
+      const u = unitsPerPx();
+      handle.setAttribute("cx", String(cur.points[2 * drag.point]));
+      handle.setAttribute("cy", String(cur.points[2 * drag.point + 1]));
+      handle.setAttribute("r", String(5 * u));
+      target.setAttribute("cx", String(drag.tx));
+      target.setAttribute("cy", String(drag.ty));
+      target.setAttribute("r", String(7 * u));
+    }
+  }
+
+  function syncMarkers() {
+    root.dataset.sentSeq = String(sentSeq);
+    root.dataset.echoSeq = String(echoSeq);
+  }
+
+  function sendWeights(final) {
+    const w = cur.weights;
+    if (!w) return;
+    if (!final && lastSent && lastSent.every((v, i) => v === w[i])) return;
+    lastSent = Float64Array.from(w);
+    sentSeq += 1;
+    stats.sends += 1;
+    model.set("weights", { weights: encode(Float64Array.from(w)), seq: sentSeq, blocked, final: !!final });
+    model.save_changes();
+    syncMarkers();
+  }
+
+  // ---------------------------------------------------------------- from Python
+  function onGeometry() {
+    const g = model.get("geometry");
+    if (!g) {
+      tug = null;
+      stage.classList.add("sfw-disabled");
+      return;
+    }
+    tug = createTugState({
+      points: decodeData(g.points), nD: g.nD, simplices: decodeData(g.simplices), nMax: g.nMax,
+      basis: decodeData(g.basis), coords: g.coords ? decodeData(g.coords) : null, nPoints: g.nPoints,
+    });
+    root.dataset.geometryVersion = String(g.version);
+    stage.classList.remove("sfw-disabled");
+    relocate();
+  }
+
+  function relocate() {
+    if (!tug || !cur.weights) return;
+    const found = locate(tug, cur.weights, 1e-7);
+    cur.simplex = found ? found.simplex : -1;
+    cur.local = found ? found.local : null;
+  }
+
+  function onCurrent() {
+    const c = model.get("current");
+    if (!c || !c.weights) return;
+    echoSeq = Math.max(echoSeq, c.seq || 0);
+    if (upSeq && echoSeq >= upSeq) {
+      keep(stats.upToEcho, performance.now() - upTime);
+      upSeq = 0;
+    }
+    syncMarkers();
+    // While a drag or a morph runs here, the local state leads; stale echoes are not drawn.
+    if (drag || playing || (c.seq || 0) < sentSeq) return;
+    cur.weights = Float64Array.from(decodeData(c.weights));
+    cur.points = Float64Array.from(decodeData(c.points));
+    relocate();
+    setBlocked(!!c.blocked);
+    drawCurrent();
+    root.dataset.weights = Array.from(cur.weights).join(",");
+  }
+
+  function onMorphPath() {
+    const m = model.get("morph_path");
+    stopPlay();
+    if (!m) {
+      morph = null;
+      scrub.disabled = true;
+      bPlay.disabled = true;
+      scrub.max = "0";
+      return;
+    }
+    const W = decode(m.weights);
+    morph = { weights: W.data, nD: W.shape[1], points: decodeData(m.points), steps: m.steps };
+    scrub.max = String(m.steps - 1);
+    scrub.value = "0";
+    scrub.disabled = false;
+    bPlay.disabled = false;
+    root.dataset.morphSteps = String(m.steps);
+    startPlay();
+  }
+
+  function fillSelects() {
+    const names = model.get("names") || [];
+    morphTo.textContent = "";
+    morphTo.appendChild(el("option", { value: "sample" }, "to a sample"));
+    names.forEach((n, i) => morphTo.appendChild(el("option", { value: String(i) }, `to ${n}`)));
+    resetTo.textContent = "";
+    names.forEach((n, i) => resetTo.appendChild(el("option", { value: String(i) }, n)));
+  }
+
+  function onStatus() {
+    status.textContent = model.get("status") || "";
+  }
+
+  // ---------------------------------------------------------------- dragging
+  function toDrawing(ev) {
+    const m = svg.getScreenCTM();
+    if (!m) return null;
+    const p = new DOMPoint(ev.clientX, ev.clientY).matrixTransform(m.inverse());
+    return [p.x, p.y];
+  }
+
+  function tugFrame() {
+    raf = 0;
+    if (!drag || !tug || cur.simplex < 0) return;
+    const t0 = performance.now();
+    const r = tugStep(tug, { simplex: cur.simplex, local: cur.local }, drag.point, [drag.tx, drag.ty]);
+    keep(stats.step, performance.now() - t0);
+    cur.simplex = r.simplex;
+    cur.local = r.local;
+    cur.weights = r.weights;
+    cur.points = renderPoints(tug, r.simplex, r.local);
+    setBlocked(r.blocked);
+    drawCurrent();
+    stats.frames += 1;
+    if (drag.eventTime !== null) {
+      const te = drag.eventTime;
+      keep(stats.latencies, performance.now() - te);
+      if (stats.trackPaint) requestAnimationFrame(() => keep(stats.painted, performance.now() - te));
+      drag.eventTime = null;
+    }
+    sendWeights(false);
+  }
+
+  function onPointerDown(ev) {
+    if (ev.button !== 0 || !cur.points) return;
+    if (!tug || cur.simplex < 0) {
+      status.textContent = model.get("status") || "Build the family first to tug.";
+      return;
+    }
+    const p = toDrawing(ev);
+    if (!p) return;
+    const i = nearestPoint(tug, cur.points, p[0], p[1]);
+    const dx = cur.points[2 * i] - p[0];
+    const dy = cur.points[2 * i + 1] - p[1];
+    if (i < 0 || Math.hypot(dx, dy) > HIT_PX * unitsPerPx()) return;
+    stopPlay();
+    ev.preventDefault();
+    stage.setPointerCapture(ev.pointerId);
+    drag = { pointerId: ev.pointerId, point: i, tx: p[0], ty: p[1], eventTime: null };
+    root.dataset.dragPoint = String(i);
+    stage.classList.add("sfw-dragging");
+    handle.setAttribute("visibility", "visible");
+    target.setAttribute("visibility", "visible");
+    drawCurrent();
+  }
+
+  function onPointerMove(ev) {
+    if (!drag || ev.pointerId !== drag.pointerId) return;
+    const p = toDrawing(ev);
+    if (!p) return;
+    drag.tx = p[0];
+    drag.ty = p[1];
+    if (drag.eventTime === null) drag.eventTime = ev.timeStamp; // the oldest event this frame answers
+    if (!raf) raf = requestAnimationFrame(tugFrame);
+  }
+
+  function endDrag(ev) {
+    if (!drag || ev.pointerId !== drag.pointerId) return;
+    if (raf) cancelAnimationFrame(raf);
+    raf = 0;
+    const p = toDrawing(ev);
+    if (p && ev.type === "pointerup") {
+      drag.tx = p[0];
+      drag.ty = p[1];
+    }
+    tugFrame(); // the last position, at once
+    if (stage.hasPointerCapture(ev.pointerId)) stage.releasePointerCapture(ev.pointerId);
+    drag = null;
+    stage.classList.remove("sfw-dragging");
+    handle.setAttribute("visibility", "hidden");
+    target.setAttribute("visibility", "hidden");
+    sendWeights(true);
+    upTime = performance.now();
+    upSeq = sentSeq;
+    root.dataset.drags = String(Number(root.dataset.drags || 0) + 1);
+  }
+
+  // ---------------------------------------------------------------- morph playback
+  function showMorphFrame(i) {
+    if (!morph) return;
+    const k = Math.max(0, Math.min(morph.steps - 1, i | 0));
+    morph.index = k;
+    const n = morph.points.length / morph.steps;
+    cur.points = Float64Array.from(morph.points.subarray(k * n, (k + 1) * n));
+    cur.weights = Float64Array.from(morph.weights.subarray(k * morph.nD, (k + 1) * morph.nD));
+    relocate();
+    drawCurrent();
+    scrub.value = String(k);
+    root.dataset.morphIndex = String(k);
+  }
+
+  function playTick(t) {
+    playRaf = 0;
+    if (!playing || !morph) return;
+    const i = Math.floor(((t - playStart) / 1000) * MORPH_FPS);
+    showMorphFrame(i);
+    sendWeights(false);
+    if (i >= morph.steps - 1) {
+      stopPlay();
+      sendWeights(true);
+      return;
+    }
+    playRaf = requestAnimationFrame(playTick);
+  }
+
+  function startPlay() {
+    if (!morph) return;
+    const from = morph.index && morph.index < morph.steps - 1 ? morph.index : 0;
+    playing = true;
+    playStart = performance.now() - (from / MORPH_FPS) * 1000;
+    bPlay.textContent = "\u23f8";
+    bPlay.setAttribute("aria-label", "Pause");
+    root.dataset.playing = "1";
+    if (!playRaf) playRaf = requestAnimationFrame(playTick);
+  }
+
+  function stopPlay() {
+    if (playRaf) cancelAnimationFrame(playRaf);
+    playRaf = 0;
+    if (playing) {
+      playing = false;
+      bPlay.textContent = "\u25b6";
+      bPlay.setAttribute("aria-label", "Play");
+      root.dataset.playing = "0";
+    }
+  }
+
+  const onPlay = () => (playing ? (stopPlay(), sendWeights(true)) : startPlay());
+  let scrubRaf = 0;
+  const onScrub = () => {
+    stopPlay();
+    showMorphFrame(Number(scrub.value));
+    if (!scrubRaf) scrubRaf = requestAnimationFrame(() => { scrubRaf = 0; sendWeights(false); });
+  };
+  const onScrubEnd = () => sendWeights(true);
+  const onSample = () => { stopPlay(); model.send({ type: "sample" }); };
+  const onMorph = () => {
+    const v = morphTo.value;
+    model.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
+  };
+  const onReset = () => { stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
+  const onTopology = () => { topo = model.get("topology"); buildPaths(); drawGhosts(); drawCurrent(); };
+  const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
+
+  stage.addEventListener("pointerdown", onPointerDown);
+  stage.addEventListener("pointermove", onPointerMove);
+  stage.addEventListener("pointerup", endDrag);
+  stage.addEventListener("pointercancel", endDrag);
+  bSample.addEventListener("click", onSample);
+  bMorph.addEventListener("click", onMorph);
+  bPlay.addEventListener("click", onPlay);
+  scrub.addEventListener("input", onScrub);
+  scrub.addEventListener("change", onScrubEnd);
+  bReset.addEventListener("click", onReset);
+  model.on("change:geometry", onGeometry);
+  model.on("change:current", onCurrent);
+  model.on("change:morph_path", onMorphPath);
+  model.on("change:status", onStatus);
+  model.on("change:topology", onTopology);
+  model.on("change:examples", onExamples);
+  model.on("change:ghosts", drawGhosts);
+  model.on("change:names", fillSelects);
+
+  // ---------------------------------------------------------------- first render
+  const c0 = model.get("current");
+  if (c0 && c0.weights) {
+    cur.weights = Float64Array.from(decodeData(c0.weights));
+    cur.points = Float64Array.from(decodeData(c0.points));
+    echoSeq = c0.seq || 0;
+    sentSeq = echoSeq;
+  }
+  fitView();
+  buildPaths();
+  drawGhosts();
+  fillSelects();
+  onGeometry();
+  drawCurrent();
+  onStatus();
+  syncMarkers();
+  setBlocked(false);
+  // For tests and benchmarks: the tug math and this view's state, read from the page.
+  root.sfw = {
+    tugMath: { createTugState, locate, tugStep, renderPoints, nearestPoint },
+    get state() { return tug; },
+    get current() { return cur; },
+    stats,
+    toScreen(x, y) {
+      const m = svg.getScreenCTM();
+      const p = new DOMPoint(x, y).matrixTransform(m);
+      return [p.x, p.y];
+    },
+  };
+  root.dataset.ready = "1";
+
+  return () => {
+    if (raf) cancelAnimationFrame(raf);
+    if (scrubRaf) cancelAnimationFrame(scrubRaf);
+    stopPlay();
+    stage.removeEventListener("pointerdown", onPointerDown);
+    stage.removeEventListener("pointermove", onPointerMove);
+    stage.removeEventListener("pointerup", endDrag);
+    stage.removeEventListener("pointercancel", endDrag);
+    bSample.removeEventListener("click", onSample);
+    bMorph.removeEventListener("click", onMorph);
+    bPlay.removeEventListener("click", onPlay);
+    scrub.removeEventListener("input", onScrub);
+    scrub.removeEventListener("change", onScrubEnd);
+    bReset.removeEventListener("click", onReset);
+    model.off("change:geometry", onGeometry);
+    model.off("change:current", onCurrent);
+    model.off("change:morph_path", onMorphPath);
+    model.off("change:status", onStatus);
+    model.off("change:topology", onTopology);
+    model.off("change:examples", onExamples);
+    model.off("change:ghosts", drawGhosts);
+    model.off("change:names", fillSelects);
+    delete root.sfw;
+    root.remove();
+  };
+}
+
+export default { render };

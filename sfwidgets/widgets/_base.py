@@ -1,0 +1,70 @@
+"""What every sfwidgets widget shares: the Family link, strict keyword arguments, topology traits."""
+
+from __future__ import annotations
+
+import difflib
+import logging
+
+import numpy as np
+
+log = logging.getLogger("sfwidgets.widgets")
+
+# Family traits the widgets observe (see DESIGN.md / Family).
+FAMILY_TRAITS = ("version", "answers_version", "complex_version", "current", "pending")
+
+
+def check_kwargs(cls_name: str, kwargs: dict, params: tuple[str, ...], passthrough: tuple[str, ...] = ("layout",)):
+    """Reject unknown keyword arguments, naming the valid ones (and the closest match)."""
+    valid = tuple(params) + tuple(passthrough)
+    unknown = [k for k in kwargs if k not in passthrough]
+    if unknown:
+        hints = []
+        for k in unknown:
+            close = difflib.get_close_matches(k, valid, n=1)
+            hints.append(f"{k!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+        raise TypeError(f"{cls_name}() got unexpected keyword argument(s) {', '.join(hints)}; "
+                        f"valid arguments: {', '.join(valid)}")
+    return kwargs
+
+
+def check_family(cls_name: str, family):
+    """The widgets need the shared model: a sfwidgets.Family (duck-typed on its traits)."""
+    missing = [t for t in FAMILY_TRAITS if not (hasattr(family, "has_trait") and family.has_trait(t))]
+    if missing:
+        raise TypeError(f"{cls_name}(family) needs a sfwidgets.Family, got {type(family).__name__} "
+                        f"(it has no trait(s) {', '.join(missing)})")
+    return family
+
+
+class FamilyLink:
+    """Observe some of a Family's traits for one widget; `unlink` drops the observers again."""
+
+    def __init__(self, family, handler, names):
+        self.family = family
+        self.handler = handler
+        self.names = list(names)
+        family.observe(handler, names=self.names)
+
+    def unlink(self) -> None:
+        if self.family is not None:
+            try:
+                self.family.unobserve(self.handler, names=self.names)
+            except ValueError:
+                pass
+            self.family = None
+
+
+def topology(drawing) -> dict:
+    """The JSON topology JS renders with: point counts, closed flags and styles of the curves."""
+    return {"counts": [int(c) for c in drawing.counts], "closed": [bool(c) for c in drawing.closed],
+            "styles": [{k: v for k, v in s.items() if isinstance(v, (str, int, float))} for s in drawing.style]}
+
+
+def as_weights(value, n_d: int, what: str = "weights") -> np.ndarray:
+    """A finite (n_d,) float64 weight vector, or ValueError saying what is wrong."""
+    w = np.asarray(value, dtype=np.float64).reshape(-1)
+    if w.shape != (n_d,):
+        raise ValueError(f"{what} must have {n_d} entries (one per drawing), got {w.size}")
+    if not np.all(np.isfinite(w)):
+        raise ValueError(f"{what} contain NaN or infinity: {w.tolist()}")
+    return w

@@ -1,0 +1,351 @@
+"""ComplexView: the interpolation simplex in 3-D with the complex, the sample points and the current point.
+
+3 drawings give a regular triangle (drawn at z = 0), 4 a regular tetrahedron
+(``regular_simplex_embedding``); with 5 or 6 drawings four chosen drawings span a
+tetrahedron and the weight of the others goes to its centroid. Simplices are coloured by
+dimension as in the paper's Fig. 4 (tetrahedra blue, drawn by their outer surface; triangles green; edges red). Every
+trace has a fixed place, and updates change only the traces that changed, in place.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import itertools
+import time
+
+import ipywidgets as widgets
+import numpy as np
+import plotly.graph_objects as go
+
+from ..geometry.simplex import regular_simplex_embedding
+from ._base import FamilyLink, as_weights, check_family, check_kwargs, log
+
+# Trace order (indices into figure.data); names are the legend entries.
+TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
+          "unclassified", "current", "examples", "outline")
+T = {name: i for i, name in enumerate(TRACES)}
+COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
+          "vertices": "#555555", "legal": "#2ca02c", "illegal": "#d62728", "unclassified": "#9a9a9a",
+          "current": "#ff9f1a", "outline": "#9a9a9a"}
+# What to redraw after a change of each Family trait.
+_DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"},
+          "current": {"current"}}
+_TET_FACES = np.array([(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)])
+
+
+def embedding(n_d: int, corners=None) -> np.ndarray:
+    """(n_d, 3) positions of the drawings' corners: a regular simplex padded to 3-D.
+
+    For n_d > 4, the four ``corners`` span a regular tetrahedron and every other drawing sits
+    at its centroid (the origin), so a weight vector maps to a point by its corner weights.
+    """
+    if n_d < 1:
+        raise ValueError("a family needs at least one drawing")
+    out = np.zeros((n_d, 3))
+    if n_d <= 4:
+        e = regular_simplex_embedding(n_d)
+        out[:, : e.shape[1]] = e
+        return out
+    corners = list(range(4)) if corners is None else [int(c) for c in corners]
+    if len(corners) != 4 or len(set(corners)) != 4 or min(corners) < 0 or max(corners) >= n_d:
+        raise ValueError(f"choose 4 different drawings out of 0..{n_d - 1} to span the view, got {corners}")
+    out[corners] = regular_simplex_embedding(4)
+    return out
+
+
+def boundary_faces(tets: np.ndarray) -> np.ndarray:
+    """(F, 3) triangles on the boundary of a union of tetrahedra (faces of exactly one of them).
+
+    Inner faces are hidden inside the translucent solid and would multiply the mesh size by up
+    to four, so only the outer surface (including the walls of holes) is drawn.
+    """
+    tets = np.asarray(tets, dtype=np.int64).reshape(-1, 4)
+    if not len(tets):
+        return np.zeros((0, 3), dtype=np.int64)
+    faces = np.sort(tets[:, _TET_FACES].reshape(-1, 3), axis=1)
+    uniq, counts = np.unique(faces, axis=0, return_counts=True)
+    return uniq[counts == 1]
+
+
+def _kernel_loop():
+    """The running event loop when this runs inside an IPython kernel (which will run our callback
+    right after the current message or cell), else None."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    ip = get_ipython()
+    if ip is None or getattr(ip, "kernel", None) is None:
+        return None
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
+
+
+def _columns(P: np.ndarray) -> tuple[list, list, list]:
+    """x, y, z lists of (k, 3) points with NaN as None (JSON has no NaN; plotly reads None as a gap)."""
+    cols = []
+    for c in range(3):
+        col = P[:, c].tolist()
+        if np.isnan(P[:, c]).any():
+            col = [None if v != v else v for v in col]
+        cols.append(col)
+    return cols[0], cols[1], cols[2]
+
+
+class ComplexView(widgets.VBox):
+    """The complex and the sample points of a Family in a plotly 3-D scene (``.figure``).
+
+    Click a sample point or a complex vertex to make it the family's current point.
+    """
+
+    #: seconds between two figure updates while changes keep coming (in a kernel)
+    min_interval = 0.1
+
+    def __init__(self, family, height: int = 520, **kwargs):
+        check_kwargs("ComplexView", kwargs, ("family", "height"))
+        check_family("ComplexView", family)
+        self._family = family
+        n_d = family.n_d
+        self._corners = list(range(min(4, n_d)))
+        self._E = embedding(n_d, self._corners if n_d > 4 else None)
+        self._vertex_w = np.zeros((0, n_d))
+        self._sample_w = {s: np.zeros((0, n_d)) for s in ("legal", "illegal", "unclassified")}
+        self._dirty: set[str] = set()
+        self._pending = None
+        self._last_flush = 0.0
+        self.figure = go.FigureWidget(data=self._initial_traces(), layout=self._layout(height))
+        self.status = widgets.HTML("")
+        children = [self.figure, self.status]
+        self.corner_select = None
+        if n_d > 4:
+            labels = [(self._label(i), i) for i in range(n_d)]
+            self.corner_select = widgets.SelectMultiple(
+                options=labels, value=tuple(self._corners), rows=min(n_d, 6),
+                description="Corners", layout=widgets.Layout(width="260px"))
+            self.corner_select.observe(self._on_corners, names="value")
+            children.insert(0, widgets.HBox([self.corner_select, widgets.HTML(
+                "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>")]))
+        super().__init__(children=children, **kwargs)
+        for name in ("vertices", "legal", "illegal", "unclassified", "points"):
+            self.figure.data[T[name]].on_click(self._on_click)
+        self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
+        with self.figure.batch_update():
+            self._update_outline()
+            self._update_samples()
+            self._update_complex()
+            self._update_current()
+
+    @property
+    def family(self):
+        return self._family
+
+    # ------------------------------------------------------------------ figure set-up
+    def _label(self, i: int) -> str:
+        names = getattr(self._family, "names", None)
+        return str(names[i]) if names is not None and i < len(names) else f"drawing {i}"
+
+    def _layout(self, height: int) -> go.Layout:
+        axis = dict(visible=False, showbackground=False)
+        return go.Layout(
+            height=height, margin=dict(l=0, r=0, t=28, b=0), paper_bgcolor="rgba(0,0,0,0)",
+            plot_bgcolor="rgba(0,0,0,0)", font=dict(color="#888"), uirevision="keep",
+            title=dict(text="interpolation space", x=0.02, font=dict(size=13)),
+            legend=dict(itemclick="toggle", bgcolor="rgba(0,0,0,0)"),
+            scene=dict(xaxis=axis, yaxis=axis, zaxis=axis, aspectmode="data",
+                       camera=dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0, y=1, z=0))
+                       if self._family.n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9))),
+        )
+
+    def _initial_traces(self) -> list:
+        empty = dict(x=[], y=[], z=[])
+        mk = lambda name, size, **kw: go.Scatter3d(name=name, mode="markers", **empty, **kw,  # noqa: E731
+                                                   marker=dict(size=size, color=COLORS[name]))
+        return [
+            go.Mesh3d(name="tetrahedra", **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
+                      flatshading=True, showlegend=True, hoverinfo="skip"),
+            go.Mesh3d(name="triangles", **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=0.55,
+                      flatshading=True, showlegend=True, hoverinfo="skip"),
+            go.Scatter3d(name="edges", mode="lines", **empty, line=dict(color=COLORS["edges"], width=5),
+                         hoverinfo="skip"),
+            mk("points", 5),
+            mk("vertices", 2.5, hovertemplate="vertex %{customdata}<extra></extra>", customdata=[]),
+            mk("legal", 3.5, customdata=[], hovertemplate="legal sample %{customdata}<extra></extra>"),
+            mk("illegal", 3.5, customdata=[], hovertemplate="illegal sample %{customdata}<extra></extra>"),
+            go.Scatter3d(name="unclassified", mode="markers", **empty, customdata=[],
+                         marker=dict(size=2, color=COLORS["unclassified"], opacity=0.35),
+                         hovertemplate="sample %{customdata}<extra></extra>"),
+            go.Scatter3d(name="current", mode="markers", **empty,
+                         marker=dict(size=9, color=COLORS["current"], symbol="diamond",
+                                     line=dict(color="#000", width=1)), hoverinfo="skip"),
+            go.Scatter3d(name="examples", mode="markers+text", **empty, text=[], textposition="top center",
+                         marker=dict(size=3, color="#888"), hoverinfo="text", showlegend=False),
+            go.Scatter3d(name="outline", mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
+                         hoverinfo="skip", showlegend=False),
+        ]
+
+    def _xyz(self, W) -> tuple[list, list, list]:
+        """Scene coordinates of weight rows; NaN rows become None (a gap in a line trace)."""
+        return _columns(np.asarray(W, dtype=np.float64).reshape(-1, self._family.n_d) @ self._E)
+
+    # ------------------------------------------------------------------ updates (in place)
+    def _update_outline(self) -> None:
+        n_d = self._family.n_d
+        shown = self._corners if n_d > 4 else list(range(n_d))
+        eye = np.eye(n_d)
+        segs = []
+        for a, b in itertools.combinations(shown, 2):
+            segs += [eye[a], eye[b], np.full(n_d, np.nan)]
+        x, y, z = self._xyz(np.array(segs)) if segs else ([], [], [])
+        tr = self.figure.data[T["outline"]]
+        tr.x, tr.y, tr.z = x, y, z
+        ex = self.figure.data[T["examples"]]
+        ex.x, ex.y, ex.z = self._xyz(eye[shown])
+        ex.text = [self._label(i) for i in shown]
+
+    def _update_samples(self) -> None:
+        fam = self._family
+        ids, W, status = fam.sample_points()
+        ids, W, status = np.asarray(ids), np.asarray(W, dtype=np.float64).reshape(-1, fam.n_d), np.asarray(status)
+        for name, code in (("legal", 1), ("illegal", -1), ("unclassified", 0)):
+            sel = status == code
+            self._sample_w[name] = W[sel]
+            tr = self.figure.data[T[name]]
+            tr.x, tr.y, tr.z = self._xyz(W[sel])
+            tr.customdata = ids[sel].tolist()
+
+    def _update_complex(self) -> None:
+        cx = self._family.complex
+        data = self.figure.data
+        if cx is None or len(cx) == 0:
+            self._vertex_w = np.zeros((0, self._family.n_d))
+            for name in ("tetrahedra", "triangles"):
+                data[T[name]].update(x=[], y=[], z=[], i=[], j=[], k=[])
+            for name in ("edges", "points", "vertices"):
+                data[T[name]].update(x=[], y=[], z=[])
+            return
+        x, y, z = self._xyz(cx.points)
+        sa, sizes = cx.simplex_array, cx.sizes
+        tets = sa[sizes == 4, :4]
+        faces = boundary_faces(tets)
+        tris = sa[sizes == 3, :3] if sa.shape[1] >= 3 else np.zeros((0, 3), dtype=np.int64)
+        for name, f in (("tetrahedra", faces), ("triangles", tris)):
+            if len(f):
+                data[T[name]].update(x=x, y=y, z=z, i=f[:, 0].tolist(), j=f[:, 1].tolist(), k=f[:, 2].tolist())
+            else:
+                data[T[name]].update(x=[], y=[], z=[], i=[], j=[], k=[])
+        edges = sa[sizes == 2, :2] if sa.shape[1] >= 2 else np.zeros((0, 2), dtype=np.int64)
+        P = cx.points @ self._E
+        if len(edges):
+            seg = np.concatenate([P[edges], np.full((len(edges), 1, 3), np.nan)], axis=1).reshape(-1, 3)
+        else:
+            seg = np.zeros((0, 3))
+        ex, ey, ez = _columns(seg)
+        data[T["edges"]].update(x=ex, y=ey, z=ez)
+        pts = P[sa[sizes == 1, 0]]
+        data[T["points"]].update(x=pts[:, 0].tolist(), y=pts[:, 1].tolist(), z=pts[:, 2].tolist())
+        used = np.unique(sa[sa >= 0])
+        self._vertex_w = cx.points[used]
+        data[T["vertices"]].update(x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(),
+                                   customdata=used.tolist())
+
+    def _update_current(self) -> None:
+        cur = self._family.current
+        tr = self.figure.data[T["current"]]
+        if cur is None:
+            tr.x, tr.y, tr.z = [], [], []
+        else:
+            tr.x, tr.y, tr.z = self._xyz(cur)
+
+    def _on_family(self, change) -> None:
+        self._dirty |= _DIRTY[change["name"]]
+        self._schedule()
+
+    def _schedule(self) -> None:
+        """Redraw now outside an event loop; in a kernel, once after the current message or cell.
+
+        A cell that answers 100 questions, or a drag that moves the current point 60 times a
+        second, then sends one figure update per `min_interval` instead of one per change (the
+        browser's WebGL redraw is the slow part).
+        """
+        loop = _kernel_loop()
+        if loop is None:
+            self.flush()
+            return
+        if self._pending is None:
+            delay = max(0.0, self._last_flush + self.min_interval - time.monotonic())
+            self._pending = loop.call_later(delay, self.flush)
+
+    def flush(self) -> None:
+        """Apply the pending updates to the figure (only the traces that changed)."""
+        if self._pending is not None:
+            self._pending.cancel()
+            self._pending = None
+        dirty, self._dirty = self._dirty, set()
+        if not dirty:
+            return
+        try:
+            with self.figure.batch_update():
+                if "samples" in dirty:
+                    self._update_samples()
+                if "complex" in dirty:
+                    self._update_complex()
+                if "current" in dirty:
+                    self._update_current()
+        except Exception as e:  # noqa: BLE001 - a redraw error must not break the other widgets
+            log.warning("ComplexView: update of %s failed: %s", sorted(dirty), e)
+            self.status.value = f"<small>view not updated: {e}</small>"
+        self._last_flush = time.monotonic()
+
+    def _on_corners(self, change) -> None:
+        chosen = list(change["new"])
+        if len(chosen) != 4:
+            self.status.value = f"<small>choose exactly 4 drawings to span the view ({len(chosen)} chosen)</small>"
+            return
+        self.status.value = ""
+        self._corners = chosen
+        self._E = embedding(self._family.n_d, chosen)
+        with self.figure.batch_update():
+            self._update_outline()
+            self._update_samples()
+            self._update_complex()
+            self._update_current()
+
+    # ------------------------------------------------------------------ clicks
+    def _on_click(self, trace, points, _selector) -> None:
+        if not points.point_inds:
+            return
+        i = points.point_inds[0]
+        name = trace.name
+        W = self._vertex_w if name in ("vertices", "points") else self._sample_w.get(name)
+        if name == "points":  # isolated vertices: map back through their weights
+            cx = self._family.complex
+            W = cx.points[cx.simplex_array[cx.sizes == 1, 0]] if cx is not None else None
+        if W is None or i >= len(W):
+            return
+        self.select(W[i])
+
+    def select(self, weights) -> None:
+        """Make ``weights`` the family's current point (what a click does)."""
+        w = as_weights(weights, self._family.n_d)
+        cx = self._family.complex
+        if cx is not None and len(cx) and not bool(cx.contains(w[None], tol=1e-7)[0]):
+            log.warning("ComplexView: %s is outside the complex; not made current", np.round(w, 4).tolist())
+            self.status.value = "<small>that point is outside the family (illegal): not selected</small>"
+            return
+        try:
+            self._family.current = w
+            self.status.value = ""
+        except Exception as e:  # noqa: BLE001 - e.g. an illegal sample point outside the complex
+            log.warning("ComplexView: cannot make %s current: %s", np.round(w, 4).tolist(), e)
+            self.status.value = f"<small>not selectable: {e}</small>"
+
+    def close(self) -> None:
+        if getattr(self, "_pending", None) is not None:
+            self._pending.cancel()
+        if getattr(self, "_link", None) is not None:
+            self._link.unlink()
+        if getattr(self, "figure", None) is not None:
+            self.figure.close()
+        super().close()
