@@ -212,10 +212,12 @@ class LabPage:
         self.kernel_id: str | None = None
         self._probe: KernelProbe | None = None
 
-    def open(self, name: str, timeout: float = 90_000) -> str:
-        """Open a notebook, wait until its kernel is idle; return the kernel id."""
+    def open(self, name: str, timeout: float = 90_000, app: str = "lab") -> str:
+        """Open a notebook in JupyterLab (app="lab") or Notebook 7 (app="notebook"), wait
+        until its kernel is idle; return the kernel id."""
         page = self.page
-        page.goto(f"{self.server.url}/lab/tree/{name}?reset")
+        page.goto(f"{self.server.url}/lab/tree/{name}?reset" if app == "lab" else
+                  f"{self.server.url}/notebooks/{name}")
         page.wait_for_function(
             "() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
             " && window.jupyterapp.shell.currentWidget.sessionContext"

@@ -11,20 +11,7 @@ def test_carousel_and_canvas_in_notebook7(lab, setup_code):
         "t = TugCanvas(fam)\nt",
     ])
     page = lab.page
-    page.goto(f"{lab.server.url}/notebooks/nb7.ipynb")
-    page.wait_for_function(
-        "() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
-        " && window.jupyterapp.shell.currentWidget.sessionContext", timeout=90_000)
-    lab.kernel_id = page.evaluate(
-        """async () => {
-            const panel = window.jupyterapp.shell.currentWidget;
-            await panel.context.ready; await panel.sessionContext.ready;
-            for (;;) {
-                const k = panel.sessionContext.session && panel.sessionContext.session.kernel;
-                if (k && k.status === 'idle') return k.id;
-                await new Promise(r => setTimeout(r, 50));
-            }
-        }""")
+    lab.open("nb7.ipynb", app="notebook")
     # run all through the menu, as a user would in Notebook 7 (recipe, section 5)
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.locator("li.lm-Menu-item[data-command='runmenu:run-all']").click()
