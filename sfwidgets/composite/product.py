@@ -1,0 +1,440 @@
+"""ProductFamily: a drawing of several parts, each with its own family (Ngo et al.'s Cartesian
+product of simplicial complexes, as cited in the paper's "Tugging").
+
+A face's eyes and mouth can be authored separately: each part is a `Family` over that
+part's curves, and a configuration of the whole drawing is one weight vector per part,
+stored concatenated (`split` / `join`). The whole drawing's points come from the parts'
+points: by default the parts' points concatenated, or through an explicit point map from
+every whole-drawing point to the (part, point) pairs that own it. A point owned by several
+parts (a shared point) is drawn at the mean of its owners' positions.
+
+Every operation works factor by factor: sampling draws independent samples, morphing runs
+one morph per factor with the same number of steps, projection projects each part's points
+into its own family (exact for the whole drawing when no point is shared, since the squared
+L2 distance is then a sum over the parts), and tugging a point moves only the factors that
+own it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import traitlets
+
+from ..family import Family
+from ..geometry.drawing import Drawing
+from .union import CompositeAuthoring, _target_points, check_weights
+
+__all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
+           "SHARED_MODES"]
+
+SHARED_MODES = ("all", "first")
+
+
+@dataclass(frozen=True)
+class PartQuestion:
+    """A part's question: a union-wide id, the part's weights and drawing, and which part."""
+
+    id: int
+    weights: np.ndarray
+    drawing: Drawing
+    level: int
+    part: int
+    part_id: int
+
+    def _repr_svg_(self) -> str:
+        return self.drawing._repr_svg_()
+
+
+@dataclass(frozen=True)
+class ProductProjection:
+    """weights (concatenated), the whole drawing, its L2 distance to the target, and each part's Projection."""
+
+    weights: np.ndarray
+    drawing: Drawing
+    distance: float
+    parts: tuple
+
+
+@dataclass(frozen=True)
+class ProductTug:
+    """weights (concatenated) after the tug; moved: the parts that moved; parts: {part: TugResult}."""
+
+    weights: np.ndarray
+    moved: tuple
+    parts: dict
+
+
+def _check_groups(drawing: Drawing, curve_groups, cover: bool) -> list[list[int]]:
+    groups = []
+    n = len(drawing.curves)
+    for g, group in enumerate(curve_groups):
+        idx = [int(c) for c in (group if np.ndim(group) else [group])]
+        if not idx:
+            raise ValueError(f"curve group {g} is empty")
+        bad = [c for c in idx if not 0 <= c < n]
+        if bad:
+            raise ValueError(f"curve group {g} names curve(s) {bad}, but the drawing has {n} curves")
+        if len(set(idx)) != len(idx):
+            raise ValueError(f"curve group {g} names a curve twice: {idx}")
+        groups.append(idx)
+    if not groups:
+        raise ValueError("need at least one curve group")
+    missing = sorted(set(range(n)) - {c for g in groups for c in g})
+    if cover and missing:
+        raise ValueError(f"curves {missing} are in no group; every curve of the drawing must be in a part")
+    return groups
+
+
+def split_drawing(drawing: Drawing, curve_groups) -> list[Drawing]:
+    """The parts of a drawing: one Drawing per group of curve indices (styles kept).
+
+    A curve may be in several groups; its points are then shared by those parts. Curves in no
+    group are left out (`curve_point_map`, for a product, needs every curve in a group).
+    """
+    if not isinstance(drawing, Drawing):
+        raise TypeError(f"split_drawing needs a Drawing, got {type(drawing).__name__}")
+    groups = _check_groups(drawing, curve_groups, cover=False)
+    return [Drawing([drawing.curves[c] for c in g], closed=[drawing.closed[c] for c in g],
+                    style=[drawing.style[c] for c in g]) for g in groups]
+
+
+def curve_point_map(drawing: Drawing, curve_groups) -> list[list[tuple[int, int]]]:
+    """For every point of `drawing`, the (part, point) pairs of `split_drawing(drawing, curve_groups)` owning it."""
+    groups = _check_groups(drawing, curve_groups, cover=True)
+    off = drawing.offsets
+    owners: list[list[tuple[int, int]]] = [[] for _ in range(drawing.n_points)]
+    for p, g in enumerate(groups):
+        start = 0
+        for c in g:
+            for j in range(drawing.counts[c]):
+                owners[off[c] + j].append((p, start + j))
+            start += drawing.counts[c]
+    return owners
+
+
+class ProductFamily(CompositeAuthoring):
+    """The product of part families: a drawing made of parts that vary independently.
+
+    Parameters
+    ----------
+    parts : the part families (`Family`, or anything with the same methods, e.g. a UnionFamily).
+    point_map : None (the whole drawing's points are the parts' points concatenated), or one
+        entry per whole-drawing point: a (part, point) pair, or a list of them for a point
+        shared by several parts. Every part point must be used exactly once.
+    template : the whole drawing's topology and styles (required with a point map; default:
+        the parts' first drawings' curves one after another).
+    names : names of the parts.
+    order : which part asks next ("least_settled" or "round_robin").
+    """
+
+    _member_word = "part"
+
+    def __init__(self, parts: Sequence, point_map=None, template: Drawing | None = None,
+                 names: Sequence[str] | None = None, order: str = "least_settled", **kwargs):
+        if kwargs:
+            raise TypeError(f"ProductFamily() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
+                            "accepted: parts, point_map, template, names, order")
+        super().__init__()
+        parts = list(parts)
+        if not parts:
+            raise ValueError("a product needs at least one part family")
+        for i, f in enumerate(parts):
+            for attr in ("render_batch", "sample", "project", "morph", "tug", "build", "template", "n_d"):
+                if not hasattr(f, attr):
+                    raise TypeError(f"part {i} is a {type(f).__name__}, not a family (it has no {attr!r})")
+        self.names = list(names) if names is not None else [f"part {i + 1}" for i in range(len(parts))]
+        if len(self.names) != len(parts):
+            raise ValueError(f"names has {len(self.names)} entries for {len(parts)} parts")
+        self.sizes = [int(f.n_d) for f in parts]
+        self._slices = []
+        start = 0
+        for k in self.sizes:
+            self._slices.append(slice(start, start + k))
+            start += k
+        counts = [int(f.template.n_points) for f in parts]
+        if point_map is None:
+            if template is None:
+                template = Drawing([c for f in parts for c in f.template.curves],
+                                   closed=[c for f in parts for c in f.template.closed],
+                                   style=[s for f in parts for s in f.template.style])
+            point_map = [[(p, j)] for p in range(len(parts)) for j in range(counts[p])]
+        elif template is None:
+            raise ValueError("a point_map needs the whole drawing's template (its curves, closed flags and styles)")
+        if not isinstance(template, Drawing):
+            raise TypeError(f"template must be a Drawing, got {type(template).__name__}")
+        self.template = template
+        self._owners = self._check_point_map(point_map, counts, template.n_points)
+        self._whole_of = [np.full(c, -1, dtype=np.int64) for c in counts]
+        for p_whole, owners in enumerate(self._owners):
+            for part, j in owners:
+                self._whole_of[part][j] = p_whole
+        self._n_owners = np.array([len(o) for o in self._owners], dtype=np.float64)
+        self.has_shared_points = bool(np.any(self._n_owners > 1))
+        self.oracle = None
+        self._init_authoring(parts, order)
+        self.current = np.concatenate([np.eye(k)[0] for k in self.sizes])
+        self._refresh_pending()
+
+    @staticmethod
+    def _check_point_map(point_map, counts, n_whole) -> list[list[tuple[int, int]]]:
+        entries = list(point_map)
+        if len(entries) != n_whole:
+            raise ValueError(f"point_map has {len(entries)} entries but the whole drawing has {n_whole} points")
+        used: dict[tuple[int, int], int] = {}
+        out = []
+        for i, e in enumerate(entries):
+            a = np.asarray(e)
+            if a.shape == (2,):
+                a = a[None]
+            if a.ndim != 2 or a.shape[1] != 2 or len(a) == 0 or not np.issubdtype(a.dtype, np.integer):
+                raise ValueError(f"point_map entry {i} must be a (part, point) pair of ints or a list of them, "
+                                 f"got {e!r}")
+            owners = []
+            for part, j in a.tolist():
+                if not 0 <= part < len(counts):
+                    raise ValueError(f"point_map entry {i} names part {part}; there are {len(counts)} parts")
+                if not 0 <= j < counts[part]:
+                    raise ValueError(f"point_map entry {i} names point {j} of part {part}, which has "
+                                     f"{counts[part]} points")
+                if (part, j) in used:
+                    raise ValueError(f"point {j} of part {part} is used by whole points {used[(part, j)]} and {i}; "
+                                     "each part point belongs to one whole point")
+                used[(part, j)] = i
+                owners.append((int(part), int(j)))
+            if len({p for p, _ in owners}) != len(owners):
+                raise ValueError(f"point_map entry {i} names one part twice: {owners}")
+            out.append(owners)
+        for part, c in enumerate(counts):
+            unused = [j for j in range(c) if (part, j) not in used]
+            if unused:
+                raise ValueError(f"points {unused[:10]} of part {part} are used by no whole-drawing point")
+        return out
+
+    @classmethod
+    def from_drawings(cls, drawings: Sequence[Drawing], curve_groups, oracles=None, names=None,
+                      order: str = "least_settled", **family_kwargs) -> "ProductFamily":
+        """Split registered whole drawings into parts by curve groups; one Family per part.
+
+        oracles: None or one function (part Drawing -> bool) per part. family_kwargs go to
+        every part's Family (rendering, strategy, seed, max_level).
+        """
+        drawings = list(drawings)
+        if not drawings:
+            raise ValueError("no drawings given")
+        split = [split_drawing(d, curve_groups) for d in drawings]
+        n_parts = len(split[0])
+        if oracles is not None and len(oracles) != n_parts:
+            raise ValueError(f"{len(oracles)} oracles for {n_parts} parts")
+        parts = [Family([s[p] for s in split], oracle=None if oracles is None else oracles[p], **family_kwargs)
+                 for p in range(n_parts)]
+        return cls(parts, point_map=curve_point_map(drawings[0], curve_groups), template=drawings[0], names=names,
+                   order=order)
+
+    # ------------------------------------------------------------------ configuration
+    @property
+    def parts(self) -> list:
+        return self._families
+
+    families = parts
+
+    @property
+    def n_weights(self) -> int:
+        return int(sum(self.sizes))
+
+    def __repr__(self) -> str:
+        return (f"ProductFamily({len(self.sizes)} parts {self.names} with {self.sizes} drawings; "
+                f"{self.template.n_points} points{', some shared' if self.has_shared_points else ''})")
+
+    def split(self, w) -> list[np.ndarray]:
+        """The per-part weights of a concatenated configuration ((n_weights,) or (k, n_weights))."""
+        w = np.asarray(w, dtype=np.float64)
+        if w.shape[-1] != self.n_weights:
+            raise ValueError(f"a configuration has {self.n_weights} weights ({' + '.join(map(str, self.sizes))} "
+                             f"for the parts), got shape {w.shape}")
+        return [w[..., sl] for sl in self._slices]
+
+    def join(self, pieces) -> np.ndarray:
+        """Concatenate per-part weights into one configuration."""
+        pieces = [np.asarray(p, dtype=np.float64) for p in pieces]
+        if len(pieces) != len(self.sizes):
+            raise ValueError(f"need {len(self.sizes)} weight vectors (one per part), got {len(pieces)}")
+        for i, (p, k) in enumerate(zip(pieces, self.sizes)):
+            if p.shape[-1] != k:
+                raise ValueError(f"part {i} has {k} drawings, got weights of shape {p.shape}")
+        return np.concatenate(pieces, axis=-1)
+
+    def _check_config(self, w, name: str) -> np.ndarray:
+        w = np.asarray(w, dtype=np.float64).reshape(-1)
+        pieces = self.split(w)
+        return self.join([check_weights(p, k, f"{name} (part {i})")
+                          for i, (p, k) in enumerate(zip(pieces, self.sizes))])
+
+    @traitlets.validate("current")
+    def _validate_current(self, proposal):
+        try:
+            w = self._check_config(proposal["value"], "current")
+        except ValueError as exc:
+            raise traitlets.TraitError(str(exc)) from None
+        pieces = [np.clip(p, 0.0, None) for p in self.split(w)]
+        w = self.join([p / p.sum() for p in pieces])
+        w.setflags(write=False)
+        return w
+
+    @traitlets.observe("current")
+    def _on_current(self, change):
+        self.version += 1
+
+    # ------------------------------------------------------------------ questions
+    def _wrap(self, p: int, q) -> PartQuestion:
+        return PartQuestion(id=int(self._offsets[p]) + int(q.id), weights=q.weights, drawing=q.drawing,
+                            level=int(q.level), part=p, part_id=int(q.id))
+
+    # ------------------------------------------------------------------ rendering
+    def render_batch(self, W) -> np.ndarray:
+        """(k, N, 2) whole-drawing points of k configurations (k, n_weights)."""
+        W = np.atleast_2d(np.asarray(W, dtype=np.float64))
+        if W.ndim != 2 or W.shape[1] != self.n_weights:
+            raise ValueError(f"render_batch() needs configurations of shape (k, {self.n_weights}), got {W.shape}")
+        out = np.zeros((len(W), self.template.n_points, 2))
+        for fam, sl, idx in zip(self._families, self._slices, self._whole_of):
+            out[:, idx] += fam.render_batch(W[:, sl])
+        if self.has_shared_points:
+            out /= self._n_owners[None, :, None]
+        return out
+
+    def render(self, w) -> Drawing:
+        w = np.asarray(w, dtype=np.float64)
+        if w.shape != (self.n_weights,):
+            raise ValueError(f"render() needs {self.n_weights} weights, got shape {w.shape}")
+        return self.template.with_points(self.render_batch(w[None])[0])
+
+    def render_drawings(self, W) -> list[Drawing]:
+        return [self.template.with_points(p) for p in self.render_batch(W)]
+
+    def part_points(self, drawing) -> list[np.ndarray]:
+        """Each part's points taken from a whole drawing ((N, 2) arrays, shared points copied to every owner)."""
+        K = _target_points(drawing, self.template, "part_points()")
+        return [K[idx] for idx in self._whole_of]
+
+    # ------------------------------------------------------------------ the complexes
+    def build(self) -> list:
+        """Build every part's complex; returns them."""
+        complexes = [fam.build() for fam in self._families]
+        pieces = list(self.split(self.current))
+        for i, (cx, piece) in enumerate(zip(complexes, pieces)):
+            if len(cx) and not bool(cx.contains(piece[None])[0]):
+                pieces[i] = cx.points[int(np.argmin(np.linalg.norm(cx.points - piece, axis=1)))]
+        self.current = self.join(pieces)
+        with self.hold_trait_notifications():
+            self.complex_version += 1
+            self.version += 1
+        return complexes
+
+    @property
+    def complexes(self) -> list:
+        return [fam.complex for fam in self._families]
+
+    def _require_complexes(self) -> None:
+        if any(fam.complex is None for fam in self._families):
+            self.build()
+        for i, fam in enumerate(self._families):
+            if len(fam.complex) == 0:
+                raise ValueError(f"part {i} ({self.names[i]}) has an empty complex")
+
+    def contains(self, W) -> np.ndarray:
+        """(k,) bool: is every part's weight vector inside that part's complex."""
+        self._require_complexes()
+        W = np.atleast_2d(np.asarray(W, dtype=np.float64))
+        inside = np.ones(len(W), dtype=bool)
+        for fam, piece in zip(self._families, self.split(W)):
+            inside &= fam.complex.contains(piece)
+        return inside
+
+    # ------------------------------------------------------------------ operations
+    def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
+        """(k, n_weights) configurations: independent samples of every factor."""
+        self._require_complexes()
+        seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
+        nears = [None] * len(self._families) if near is None else self.split(self._check_config(near, "near"))
+        return self.join([fam.sample(k, seed=s, density=density, near=n, spread=spread)
+                          for fam, s, n in zip(self._families, seeds, nears)])
+
+    def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        return self.render_drawings(self.sample(k, **kwargs))
+
+    def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
+        """(steps, n_weights): one morph per factor, all with `steps` rows."""
+        self._require_complexes()
+        a = self.split(self._check_config(w_from, "w_from"))
+        b = self.split(self._check_config(w_to, "w_to"))
+        return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
+
+    def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
+
+    def project(self, drawing) -> ProductProjection:
+        """Each part's points projected into its family; exact for the whole when no point is shared."""
+        self._require_complexes()
+        K = _target_points(drawing, self.template, "project()")
+        parts = tuple(fam.project(K[idx]) for fam, idx in zip(self._families, self._whole_of))
+        w = self.join([p.weights for p in parts])
+        pts = self.render_batch(w[None])[0]
+        return ProductProjection(weights=w, drawing=self.template.with_points(pts),
+                                 distance=float(np.linalg.norm(pts - K)), parts=parts)
+
+    def tug(self, w, point_index, target_xy, shared: str = "all", **kwargs) -> np.ndarray:
+        """Configuration after dragging whole-drawing point(s) toward target(s); only owning factors move."""
+        return self.tug_result(w, point_index, target_xy, shared=shared, **kwargs).weights
+
+    def tug_result(self, w, point_index, target_xy, shared: str = "all", pinned=None, **kwargs) -> ProductTug:
+        """Like `tug`, with every moved part's TugResult.
+
+        shared: for a point owned by several parts, "all" moves every owner's factor so that its
+        copy goes to the target, "first" only the first owner's. pinned: whole-drawing points to
+        hold (within the parts that move). Other keywords go to each part's tug.
+        """
+        if shared not in SHARED_MODES:
+            raise ValueError(f"shared must be one of {', '.join(SHARED_MODES)}, got {shared!r}")
+        self._require_complexes()
+        w = self._check_config(w, "w")
+        n = self.template.n_points
+        handles = [point_index] if np.ndim(point_index) == 0 else list(point_index)
+        handles = [int(h) for h in handles]
+        T = np.asarray(target_xy, dtype=np.float64)
+        if T.shape == (2,) and len(handles) == 1:
+            T = T[None]
+        if T.shape != (len(handles), 2):
+            raise ValueError(f"target_xy must be one (x, y) per handle point: shape ({len(handles)}, 2), got {T.shape}")
+        bad = [h for h in handles if not 0 <= h < n]
+        if bad:
+            raise IndexError(f"tug(): point index {bad[0]} outside 0..{n - 1}")
+        per_part: dict[int, list[tuple[int, np.ndarray]]] = {}
+        for h, t in zip(handles, T):
+            owners = self._owners[h] if shared == "all" else self._owners[h][:1]
+            for part, j in owners:
+                per_part.setdefault(part, []).append((j, t))
+        pins: dict[int, list[int]] = {}
+        for q in ([] if pinned is None else np.atleast_1d(pinned).tolist()):
+            if not 0 <= int(q) < n:
+                raise IndexError(f"tug(): pinned point {q} outside 0..{n - 1}")
+            for part, j in self._owners[int(q)]:
+                pins.setdefault(part, []).append(j)
+        pieces = list(self.split(w))
+        results = {}
+        for part in sorted(per_part):
+            js = [j for j, _ in per_part[part]]
+            targets = np.array([t for _, t in per_part[part]])
+            kw = dict(kwargs)
+            if part in pins:
+                kw["pinned"] = pins[part]
+            fam = self._families[part]
+            if len(js) == 1:
+                res = fam.tug_result(pieces[part], js[0], targets[0], **kw)
+            else:
+                res = fam.tug_result(pieces[part], js, targets, **kw)
+            results[part] = res
+            pieces[part] = np.asarray(res.weights)
+        return ProductTug(weights=self.join(pieces), moved=tuple(sorted(per_part)), parts=results)
