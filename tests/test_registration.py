@@ -191,7 +191,10 @@ def test_rotated_and_reversed_closed_curve_is_aligned_back():
     blob = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)),
                             np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))]) * rng.uniform(1, 2, (40, 1))
     turned = np.roll(blob[::-1], 13, axis=0)
-    out = register([Drawing([blob], closed=True), Drawing([turned], closed=True, style=[{"stroke": "#ff0000"}])])
+    out = register([Drawing([blob], closed=True), Drawing([turned], closed=True, style=[{"stroke": "#ff0000"}])],
+                   align_closed=True)
+    kept = register([Drawing([blob], closed=True), Drawing([turned], closed=True)])  # default: artist's order
+    assert np.array_equal(kept[1].curves[0], turned)
     np.testing.assert_array_equal(out[1].curves[0], blob)
     assert out[1].style == [{"stroke": "#ff0000"}]
     unaligned = register([Drawing([blob], closed=True), Drawing([turned], closed=True)], align_closed=False)
@@ -202,7 +205,7 @@ def test_alignment_matches_brute_force_over_all_shifts():
     rng = np.random.default_rng(7)
     for n in (5, 16, 33):
         a, b = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
-        out = register([Drawing([a], closed=True), Drawing([b], closed=True)])[1].curves[0]
+        out = register([Drawing([a], closed=True), Drawing([b], closed=True)], align_closed=True)[1].curves[0]
         candidates = [np.roll(c, -r, axis=0) for c in (b, np.roll(b[::-1], 1, axis=0)) for r in range(n)]
         best = min(candidates, key=lambda c: np.sum((c - a) ** 2))
         np.testing.assert_allclose(out, best)

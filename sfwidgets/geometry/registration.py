@@ -35,7 +35,7 @@ def check_registered(drawings: Sequence[Drawing]) -> None:
 
 
 def register(drawings: Sequence[Drawing], points_per_curve=None, anchors=None,
-             align_closed: bool = True) -> list[Drawing]:
+             align_closed: bool | None = None) -> list[Drawing]:
     """Registered copies of ``drawings`` (same point count per curve, corresponding points).
 
     Parameters
@@ -53,10 +53,11 @@ def register(drawings: Sequence[Drawing], points_per_curve=None, anchors=None,
         drawing k is the one closer to drawing 0 when ``align_closed``; with three or more
         the anchors fix it); on an open curve the end points are implicit anchors.
     align_closed : turn (reverse) and cyclically shift each closed curve without anchors
-        so that its L2 distance to drawing 0's curve is smallest.
+        so that its L2 distance to drawing 0's curve is smallest. None (default): only the
+        closed curves that had to be resampled; True: every closed curve; False: none.
 
     A curve whose point counts already agree is kept unchanged when ``points_per_curve``
-    is None and it has no anchors (apart from the closed-curve alignment), so registered
+    is None and it has no anchors (its correspondence is the artist's), so registered
     input comes back as it was. Every output keeps its own styles.
     """
     drawings = _as_drawings(drawings)
@@ -70,15 +71,16 @@ def register(drawings: Sequence[Drawing], points_per_curve=None, anchors=None,
         curves = [d.curves[c] for d in drawings]
         closed = drawings[0].closed[c]
         if c in by_curve:
-            new = _register_anchored(curves, closed, by_curve[c], counts[c], c, align_closed)
+            new = _register_anchored(curves, closed, by_curve[c], counts[c], c, align_closed is not False)
         else:
             same = all(len(cv) == len(curves[0]) for cv in curves)
-            if counts[c] is None and same:
+            kept = counts[c] is None and same
+            if kept:
                 new = [cv.copy() for cv in curves]
             else:
                 n = counts[c] if counts[c] is not None else max(len(cv) for cv in curves)
                 new = [_resample(*_arc_table(cv, closed), _even(cv, closed, n)) for cv in curves]
-            if closed and align_closed:
+            if closed and (align_closed or (align_closed is None and not kept)):
                 new = [new[0]] + [_align_cyclic(new[0], b) for b in new[1:]]
         for k in range(len(drawings)):
             out[k][c] = new[k]
