@@ -28,7 +28,8 @@ CHROMIUM = os.environ.get("SFW_CHROMIUM", "/usr/bin/chromium")
 ALLOWED_PREFIXES = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
 # Harmless console noise (WebGL readbacks in SwiftShader; Notebook 7's known 'schema' error).
 CONSOLE_ALLOW = ("GPU stall due to ReadPixels", "Automatic fallback to software WebGL",
-                 "reading 'schema'")
+                 # Notebook 7's own start-up noise (recipe, section 10; the second shows under load)
+                 "reading 'schema'", "Command 'filebrowser:open-path' not registered")
 
 def pytest_collection_modifyitems(items):
     for item in items:
