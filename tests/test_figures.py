@@ -250,13 +250,15 @@ def test_legends_wrap_inside_narrow_figures(hands):
         assert len({t.get("y") for t in texts}) >= rows  # it needed a second row
 
 
-def test_simplex_figure_deep_adaptive_level_shows_answered_points_only():
+def test_simplex_figure_of_an_adaptive_family_shows_answers_and_open_points():
     ex = sf.examples.load("hands")
     fam = sf.Family(ex.drawings, oracle=ex.oracle)  # adaptive: few questions, deep levels
     fam.classify_with(budget=60)
     fam.build()
     root = parse(F.simplex_figure(fam, examples=False))
     dots = by_class(root, "circle", "sample")
-    assert not by_class(root, "circle", "sample unknown")
-    assert len(dots) == len(fam.answers) + 3  # the answers and the three examples
+    ids, _, status = fam.sample_points()
+    assert len(by_class(root, "circle", "sample unknown")) == int((status == 0).sum())
+    assert len(dots) == len(ids)
+    assert set(int(i) for i, _ in fam.answers) <= set(ids.tolist())  # every answer is drawn
     assert len(F.simplex_figure(fam).svg) < 100_000
