@@ -1,0 +1,312 @@
+"""Labelling efficiency: agreement against questions asked, per set, strategy and seed.
+
+Strategies (every bundled set of `sfwidgets.examples.names()`, the glyph sets being the
+shared font sets):
+  paper     the paper's order: Eq. 1 diffusion, level by level, every point of a level first;
+  random    random order over the same sample points, level by level (`strategy="random"`);
+  svm       what a machine-learning user would do: uncertainty sampling of uniform random
+            weights with an RBF support vector machine (scikit-learn SVC(C=10, gamma="scale")):
+            10 random labels, then each question is the candidate with the smallest |margin|
+            among 2,000 fresh random weights; judged by its own predictions (no complex);
+  adaptive  this project's default (`strategy="adaptive"`).
+One session per (set, seed, strategy) answers with the set's oracle and, at every budget
+of the grid, builds its complex (continuing the same session) and is scored by agreement
+on the same 4,000 held-out uniform weights per set and seed:
+share of weights where `complex.contains(w) == oracle(w)`.
+
+    .venv/bin/python benchmarks/bench_labelling.py            # full run: 5 seeds, budgets 10..400
+    .venv/bin/python benchmarks/bench_labelling.py --quick    # 1 seed, 3 sets, a short grid
+
+Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import time
+from concurrent.futures import ProcessPoolExecutor
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+import sfwidgets as sf
+
+STRATEGIES = ("paper", "random", "svm", "adaptive")
+BUDGETS = (10, 20, 30, 50, 75, 100, 150, 200, 300, 400)
+TARGETS = (0.90, 0.95)
+N_TEST = 4000
+COLOURS = {"paper": "#1f77b4", "random": "#7f7f7f", "svm": "#ff7f0e", "adaptive": "#2ca02c"}
+
+
+@lru_cache(maxsize=None)
+def held_out(name: str, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """The 4,000 uniform test weights of a set and seed, and the oracle's verdict on each."""
+    ex = sf.examples.load(name)
+    n = len(ex.drawings)
+    w = np.random.default_rng([1000, seed]).dirichlet(np.ones(n), size=N_TEST)
+    return w, np.asarray(ex.oracle_batch(ex.blend(w)), dtype=bool)
+
+
+def complex_session(name: str, strategy: str, seed: int, budgets) -> list[dict]:
+    """One Family session, built and scored at every budget."""
+    ex = sf.examples.load(name)
+    w, truth = held_out(name, seed)
+    fam = sf.Family(ex.drawings, rendering=ex.rendering, strategy=strategy, seed=seed)
+    rows, asked, t_ask = [], 0, 0.0
+    for budget in budgets:
+        t0 = time.perf_counter()
+        asked += fam.classify_with(ex.oracle, budget=budget - asked)
+        t1 = time.perf_counter()
+        t_ask += t1 - t0
+        cx = fam.build()
+        inside = cx.contains(w)
+        t2 = time.perf_counter()
+        rows.append(_row(name, strategy, seed, budget, asked, inside, truth, t_ask, t2 - t1,
+                         level=cx.hierarchy.level if cx.hierarchy else None, simplices=len(cx),
+                         valid=_valid(cx)))
+    return rows
+
+
+def _valid(cx) -> bool:
+    """A valid complex: maximal simplices only, each once, vertices in the simplex."""
+    sets = [frozenset(s) for s in cx.simplices]
+    if len(set(sets)) != len(sets) or any(len(s) != len(t) for s, t in zip(sets, cx.simplices)):
+        return False
+    by_size = sorted(sets, key=len)
+    # spot-check maximality on the smaller simplices (the full check is quadratic)
+    small = [s for s in by_size if len(s) < cx.n_d][:200]
+    big = by_size[len(by_size) - 2000:]
+    if any(s < t for s in small for t in big):
+        return False
+    return bool(np.all(cx.points >= -1e-12) and np.allclose(cx.points.sum(axis=1), 1.0))
+
+
+def svm_session(name: str, seed: int, budgets, n_seed: int = 10, pool: int = 2000) -> list[dict]:
+    """Baseline (c): active uncertainty sampling with an RBF SVM, judged by its own predictions."""
+    from sklearn.svm import SVC
+
+    ex = sf.examples.load(name)
+    n = len(ex.drawings)
+    w, truth = held_out(name, seed)
+    rng = np.random.default_rng([2000, seed])
+    x = rng.dirichlet(np.ones(n), size=n_seed)
+    y = np.asarray(ex.oracle_batch(ex.blend(x)), dtype=bool)
+    fit = lambda: SVC(C=10.0, kernel="rbf", gamma="scale").fit(x, y) if 0 < y.sum() < len(y) else None  # noqa: E731
+    rows, t_ask = [], 0.0
+    for budget in budgets:
+        t0 = time.perf_counter()
+        while len(x) < budget:
+            model = fit()
+            cand = rng.dirichlet(np.ones(n), size=pool)
+            pick = cand[np.argmin(np.abs(model.decision_function(cand)))] if model is not None else cand[0]
+            x = np.vstack([x, pick])
+            y = np.append(y, bool(ex.oracle_batch(ex.blend(pick))[0]))
+        model = fit()
+        t1 = time.perf_counter()
+        t_ask += t1 - t0
+        predicted = model.predict(w) if model is not None else np.full(len(w), bool(y[0]))
+        rows.append(_row(name, "svm", seed, budget, len(x), predicted, truth, t_ask, time.perf_counter() - t1))
+    return rows
+
+
+def _row(name, strategy, seed, budget, asked, inside, truth, t_ask, t_build, **extra) -> dict:
+    inside = np.asarray(inside, dtype=bool)
+    return {"set": name, "strategy": strategy, "seed": seed, "budget": budget, "asked": int(asked),
+            "agreement": float(np.mean(inside == truth)),
+            # share of the held-out weights the model calls legal that are illegal (and legal ones it misses)
+            "false_legal": float(np.mean(inside & ~truth)), "missed_legal": float(np.mean(~inside & truth)),
+            "ask_seconds": round(t_ask, 3), "build_seconds": round(t_build, 3), **extra}
+
+
+def run_task(task) -> list[dict]:
+    name, strategy, seed, budgets = task
+    if strategy == "svm":
+        return svm_session(name, seed, budgets)
+    return complex_session(name, strategy, seed, budgets)
+
+
+# ---------------------------------------------------------------------- summaries
+def questions_to(rows: list[dict], target: float) -> float:
+    """The first budget of the grid whose agreement reaches `target` (inf if none does)."""
+    for r in sorted(rows, key=lambda r: r["budget"]):
+        if r["agreement"] >= target:
+            return float(r["asked"])
+    return math.inf
+
+
+def median(values) -> float:
+    """Median where inf (never reached) sorts last: the median is inf when half or more never reach."""
+    v = sorted(values)
+    if not v:
+        return math.nan
+    mid = len(v) // 2
+    return v[mid] if len(v) % 2 else (v[mid - 1] + v[mid]) / 2 if math.isfinite(v[mid]) else math.inf
+
+
+def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
+    need = {}
+    for name in sets:
+        for strategy in strategies:
+            for seed in seeds:
+                sel = [r for r in rows if r["set"] == name and r["strategy"] == strategy and r["seed"] == seed]
+                need[(name, strategy, seed)] = {t: questions_to(sel, t) for t in TARGETS}
+    per_set = {name: {s: {str(t): median([need[(name, s, seed)][t] for seed in seeds]) for t in TARGETS}
+                      for s in strategies} for name in sets}
+    overall = {s: {str(t): median([need[(name, s, seed)][t] for name in sets for seed in seeds]) for t in TARGETS}
+               for s in strategies}
+    curves = {name: {s: [float(np.median([r["agreement"] for r in rows if r["set"] == name and r["strategy"] == s
+                                          and r["budget"] == b])) for b in budgets] for s in strategies}
+              for name in sets}
+    verdict = {}
+    if {"adaptive", "paper"} <= set(strategies):
+        a, p = overall["adaptive"]["0.95"], overall["paper"]["0.95"]
+        verdict["half_of_paper_at_0.95"] = bool(math.isfinite(a) and a <= p / 2)
+        verdict["paper_censored"] = not math.isfinite(p)
+    for rival in ("random", "svm"):
+        if {"adaptive", rival} <= set(strategies):
+            verdict[f"fewer_than_{rival}_every_set"] = all(
+                math.isfinite(per_set[n]["adaptive"]["0.95"]) and per_set[n]["adaptive"]["0.95"] < per_set[n][rival]["0.95"]
+                for n in sets)
+    verdict["adaptive_complex_always_valid"] = all(r.get("valid", True) for r in rows if r["strategy"] == "adaptive")
+    return {"questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
+            "median_per_set": per_set, "median_overall": overall, "median_curves": curves, "verdict": verdict}
+
+
+def fmt(q: float, cap: int) -> str:
+    return f">{cap}" if not math.isfinite(q) else f"{q:.0f}"
+
+
+def print_tables(summary: dict, sets, strategies, budgets) -> None:
+    cap = max(budgets)
+    print("\nMedian agreement over seeds (rows: set / strategy, columns: questions asked)")
+    print(f"{'set':<22} {'strategy':<9}" + "".join(f"{b:>7}" for b in budgets))
+    for name in sets:
+        for s in strategies:
+            print(f"{name:<22} {s:<9}" + "".join(f"{a:>7.3f}" for a in summary["median_curves"][name][s]))
+    for t in TARGETS:
+        print(f"\nQuestions to reach {t:.2f} agreement (median over seeds; >{cap}: not within {cap})")
+        print(f"{'set':<22}" + "".join(f"{s:>10}" for s in strategies))
+        for name in sets:
+            print(f"{name:<22}" + "".join(f"{fmt(summary['median_per_set'][name][s][str(t)], cap):>10}"
+                                          for s in strategies))
+        print(f"{'median (sets x seeds)':<22}" + "".join(f"{fmt(summary['median_overall'][s][str(t)], cap):>10}"
+                                                     for s in strategies))
+    print("\nTarget:", json.dumps(summary["verdict"]))
+
+
+# ---------------------------------------------------------------------- plot
+def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
+    """Small multiples: median agreement against questions, one panel per set, 0.90 / 0.95 dashed."""
+    cols, pw, ph, m = 4, 260, 190, 38
+    rows_ = math.ceil(len(sets) / cols)
+    width, height = cols * pw, rows_ * ph + 40
+    lo, hi, xmax = 0.5, 1.0, max(budgets)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+           f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="10">',
+           f'<rect width="{width}" height="{height}" fill="white"/>']
+    for i, name in enumerate(sets):
+        ox, oy = (i % cols) * pw, (i // cols) * ph
+
+        def xy(b, a):
+            x = ox + m + (pw - m - 10) * b / xmax
+            y = oy + 20 + (ph - m - 20) * (hi - min(max(a, lo), hi)) / (hi - lo)
+            return x, y
+
+        x0, y0 = xy(0, lo)
+        x1, y1 = xy(xmax, hi)
+        out.append(f'<rect x="{x0:.1f}" y="{y1:.1f}" width="{x1 - x0:.1f}" height="{y0 - y1:.1f}" '
+                   'fill="none" stroke="#999"/>')
+        out.append(f'<text x="{ox + m}" y="{oy + 14}" font-size="12">{name}</text>')
+        for t in TARGETS:
+            _, yt = xy(0, t)
+            out.append(f'<line x1="{x0:.1f}" y1="{yt:.1f}" x2="{x1:.1f}" y2="{yt:.1f}" stroke="#bbb" '
+                       'stroke-dasharray="3 3"/>')
+            out.append(f'<text x="{x0 - 3:.1f}" y="{yt + 3:.1f}" text-anchor="end">{t:.2f}</text>')
+        _, yl = xy(0, lo)
+        out.append(f'<text x="{x0 - 3:.1f}" y="{yl:.1f}" text-anchor="end">{lo:.2f}</text>')
+        for b in (0, 100, 200, 300, 400):
+            if b <= xmax:
+                xb, _ = xy(b, lo)
+                out.append(f'<text x="{xb:.1f}" y="{y0 + 12:.1f}" text-anchor="middle">{b}</text>')
+        for s in strategies:
+            pts = " ".join("%.1f,%.1f" % xy(b, a) for b, a in zip(budgets, summary["median_curves"][name][s]))
+            out.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" stroke-width="1.6"/>')
+    lx = 10
+    for s in strategies:
+        out.append(f'<line x1="{lx}" y1="{height - 15}" x2="{lx + 20}" y2="{height - 15}" '
+                   f'stroke="{COLOURS.get(s, "#000")}" stroke-width="2"/>')
+        out.append(f'<text x="{lx + 24}" y="{height - 11}">{s}</text>')
+        lx += 90
+    out.append(f'<text x="{lx + 10}" y="{height - 11}">median agreement over seeds against questions asked '
+               '(4,000 held-out uniform weights)</text>')
+    out.append("</svg>")
+    path.write_text("\n".join(out) + "\n")
+
+
+def _finite(v):
+    """JSON has no infinity: "never reached" becomes null."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {str(k): _finite(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_finite(x) for x in v]
+    return v
+
+
+def machine() -> dict:
+    cpu = ""
+    try:
+        cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "")
+    except OSError:
+        pass
+    import sklearn
+
+    return {"nproc": os.cpu_count(), "cpu": cpu, "python": platform.python_version(), "numpy": np.__version__,
+            "sklearn": sklearn.__version__}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="1 seed, 3 sets, budgets 10..100")
+    ap.add_argument("--seeds", type=int, default=5, help="number of seeds (0..n-1)")
+    ap.add_argument("--sets", nargs="+", default=None)
+    ap.add_argument("--strategies", nargs="+", default=list(STRATEGIES), choices=STRATEGIES)
+    ap.add_argument("--budgets", type=int, nargs="+", default=None)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--out", default="benchmarks/results/labelling.json")
+    args = ap.parse_args()
+    sets = args.sets or (["hands", "figure", "glyph_y"] if args.quick else sf.examples.names())
+    seeds = list(range(1 if args.quick and args.seeds == 5 else args.seeds))
+    budgets = sorted(args.budgets or ((10, 20, 30, 50, 75, 100) if args.quick else BUDGETS))
+    # the costly sessions (4 drawings, complexes on fine levels) first, so the pool ends evenly
+    tasks = [(n, s, seed, budgets) for n in sets for s in args.strategies for seed in seeds]
+    tasks.sort(key=lambda t: (-len(sf.examples.load(t[0]).drawings), t[1] != "adaptive"))
+    t0 = time.perf_counter()
+    rows = []
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        for got in pool.map(run_task, tasks):
+            rows += got
+    wall = time.perf_counter() - t0
+    summary = summarise(rows, sets, args.strategies, seeds, budgets)
+    print_tables(summary, sets, args.strategies, budgets)
+    print(f"\n{len(tasks)} sessions in {wall:.0f} s wall on {args.jobs} processes")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    payload = {"machine": machine(), "wall_seconds": round(wall, 1), "jobs": args.jobs,
+               "config": {"sets": sets, "strategies": args.strategies, "seeds": seeds, "budgets": budgets,
+                          "n_test": N_TEST, "targets": TARGETS, "quick": args.quick},
+               "summary": summary, "rows": rows}
+    out.write_text(json.dumps(_finite(payload), indent=1))
+    svg = out.with_suffix(".svg")
+    write_svg(svg, summary, sets, args.strategies, budgets)
+    print(f"wrote {out} and {svg}")
+
+
+if __name__ == "__main__":
+    main()
