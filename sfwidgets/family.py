@@ -329,7 +329,22 @@ class Family(traitlets.HasTraits):
                      steps=int(steps), shorten=shorten).weights
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        """The drawings of a morph (see `morph`)."""
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
+
+    def morph_svg(self, w_from, w_to, steps: int = 50, duration: float = 2.0, bounce: bool = True,
+                  **kwargs) -> str:
+        """A morph as one animated SVG (SMIL; plays on GitHub and in any browser)."""
+        from .geometry.svg_write import animated_svg
+
+        return animated_svg(self.morph_drawings(w_from, w_to, steps=steps, **kwargs), duration=duration,
+                            bounce=bounce)
+
+    def morph_strip(self, w_from, w_to, frames: int = 6, cell: float = 140.0, **kwargs) -> str:
+        """A morph as a strip of `frames` drawings side by side (SVG)."""
+        from .geometry.svg_write import strip_svg
+
+        return strip_svg(self.morph_drawings(w_from, w_to, steps=frames, **kwargs), cell=cell)
 
     def project(self, drawing, register: bool = False) -> Projection:
         """The closest legal drawing to `drawing` (L2 distance of the points)."""

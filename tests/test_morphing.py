@@ -129,3 +129,28 @@ def test_glyph_morph_intrinsic():
     a, b = W[pair[0]], W[pair[1]]
     res = morph(space, a, b, steps=30)
     check_rows(space, res, a, b, 30)
+
+
+def test_morph_exports_as_animated_svg_and_strip():
+    import defusedxml.ElementTree as ET
+
+    import sfwidgets as sf
+
+    ex = sf.examples.load("glyph_y")
+    fam = sf.Family(ex.drawings)
+    fam.classify_with(ex.oracle, budget=80)
+    fam.build()
+    eye = np.eye(3)
+    svg = fam.morph_svg(eye[0], eye[1], steps=12, duration=3.0, bounce=False)
+    root = ET.fromstring(svg)
+    ns = "{http://www.w3.org/2000/svg}"
+    anims = list(root.iter(ns + "animate"))
+    assert len(anims) == len(fam.template.curves)
+    frames = anims[0].get("values").split(";")
+    assert len(frames) == 12 and anims[0].get("dur") == "3s"
+    drawings = fam.morph_drawings(eye[0], eye[1], steps=12)
+    first = np.array([[float(v) for v in xy.split(",")] for xy in frames[0].split()])
+    last = np.array([[float(v) for v in xy.split(",")] for xy in frames[-1].split()])
+    assert np.allclose(first, drawings[0].curves[0]) and np.allclose(last, drawings[-1].curves[0])
+    strip = ET.fromstring(fam.morph_strip(eye[0], eye[1], frames=5))
+    assert len(list(strip.iter(ns + "g"))) == 5

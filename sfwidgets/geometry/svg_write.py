@@ -108,3 +108,35 @@ def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | N
 
 def _escape(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def animated_svg(drawings: Sequence[Drawing], duration: float = 2.0, loop: bool = True, width: float | None = 320,
+                 bounce: bool = False) -> str:
+    """One SVG that plays the drawings in order (a morph): SMIL ``<animate>`` of every curve's
+    ``points``, so it plays in any browser and on GitHub without script.
+
+    All drawings must share one topology; the first one's styles are used. ``bounce`` plays
+    forward then back.
+    """
+    drawings = list(drawings)
+    if len(drawings) < 2:
+        raise ValueError("animated_svg needs at least two drawings")
+    first = drawings[0]
+    for i, d in enumerate(drawings[1:], start=1):
+        if not first.same_topology(d):
+            raise ValueError(f"drawing {i} has point counts {d.counts}, drawing 0 has {first.counts}")
+    if not duration > 0:
+        raise ValueError(f"duration must be positive, got {duration!r}")
+    frames = drawings + drawings[-2:0:-1] if bounce else drawings
+    vx, vy, vw, vh = fitted_viewbox(drawings)
+    size = f' width="{_fmt(round(width, 2))}" height="{_fmt(round(width * vh / vw, 2))}"' if width else ""
+    repeat = "indefinite" if loop else "1"
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{_fmt(vx)} {_fmt(vy)} {_fmt(vw)} {_fmt(vh)}"{size}>']
+    for c, (closed, style) in enumerate(zip(first.closed, first.style)):
+        tag = "polygon" if closed else "polyline"
+        values = ";".join(_points_attr(f.curves[c]) for f in frames)
+        parts.append(f'<{tag} data-curve="{c}" points="{_points_attr(first.curves[c])}" {_style_attrs(style)}>'
+                     f'<animate attributeName="points" dur="{_fmt(duration)}s" repeatCount="{repeat}" '
+                     f'fill="freeze" values="{values}"/></{tag}>')
+    parts.append("</svg>\n")
+    return "\n".join(parts)
