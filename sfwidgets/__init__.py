@@ -20,6 +20,7 @@ _LAZY = {
     "Family": ("sfwidgets.family", "Family"),
     "Question": ("sfwidgets.family", "Question"),
     "Projection": ("sfwidgets.family", "Projection"),
+    "DegenerateSimplexWarning": ("sfwidgets.family", "DegenerateSimplexWarning"),
     "SimplicialComplex": ("sfwidgets.complex", "SimplicialComplex"),
     "register": ("sfwidgets.geometry.registration", "register"),
     "RegistrationError": ("sfwidgets.geometry.registration", "RegistrationError"),
@@ -35,6 +36,11 @@ _LAZY = {
     "ComplexView": ("sfwidgets.widgets", "ComplexView"),
     "TugCanvas": ("sfwidgets.widgets", "TugCanvas"),
     "Studio": ("sfwidgets.widgets", "Studio"),
+    "ImportPanel": ("sfwidgets.widgets", "ImportPanel"),
+    "CorrespondenceEditor": ("sfwidgets.widgets", "CorrespondenceEditor"),
+    "ImportSession": ("sfwidgets.importing", "ImportSession"),
+    "UnionFamily": ("sfwidgets.composite", "UnionFamily"),
+    "ProductFamily": ("sfwidgets.composite", "ProductFamily"),
 }
 
 __all__ = ["Drawing", *_LAZY]

@@ -8,6 +8,7 @@ A Family holds the registered example drawings, the rendering map, the authoring
 from __future__ import annotations
 
 import logging
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
@@ -44,6 +45,25 @@ class Projection:
     weights: np.ndarray
     drawing: Drawing
     distance: float
+
+
+class DegenerateSimplexWarning(UserWarning):
+    """The example drawings do not span an (n_d - 1)-simplex: some are equal or blends of others."""
+
+
+def _warn_if_degenerate(points: np.ndarray) -> None:
+    flat = points.reshape(len(points), -1)
+    centred = flat - flat.mean(axis=0)
+    sv = np.linalg.svd(centred, compute_uv=False)
+    rank = int(np.sum(sv > 1e-10 * max(sv.max(initial=0.0), 1e-300)))
+    if rank >= len(points) - 1:
+        return
+    same = [(i, j) for i in range(len(flat)) for j in range(i + 1, len(flat)) if np.allclose(flat[i], flat[j])]
+    why = (f"drawings {', '.join(f'{i} and {j}' for i, j in same)} are identical" if same
+           else "a drawing is a blend of the others")
+    warnings.warn(f"degenerate simplex: the example drawings span only {rank} dimensions, not {len(points) - 1}: {why}; "
+                  "different weights can give the same drawing (projection and tugging still work)",
+                  DegenerateSimplexWarning, stacklevel=3)
 
 
 class Family(traitlets.HasTraits):
@@ -88,6 +108,7 @@ class Family(traitlets.HasTraits):
             raise ValueError(f"names has {len(self.names)} entries for {len(drawings)} drawings")
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
+        _warn_if_degenerate(self._points)
         self.oracle = oracle
         self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
         self.complex: SimplicialComplex | None = None
@@ -194,7 +215,11 @@ class Family(traitlets.HasTraits):
             raise TypeError(f"legal must be True or False, got {legal!r}")
         self._state.answer(int(qid), bool(legal))
         if self._journal is not None:
-            self._journal.append({"op": "answer", "id": int(qid), "legal": bool(legal)})
+            try:
+                self._journal.append({"op": "answer", "id": int(qid), "legal": bool(legal)})
+            except OSError:
+                self._state.undo()  # not on disk: not counted either
+                raise
         self._refresh_pending()
         self._changed(answers=True)
 
@@ -204,7 +229,11 @@ class Family(traitlets.HasTraits):
         if undone is None:
             return None
         if self._journal is not None:
-            self._journal.append({"op": "undo", "id": undone[0]})
+            try:
+                self._journal.append({"op": "undo", "id": undone[0]})
+            except OSError:
+                self._state.answer(*undone)  # the undo did not reach the disk: keep the answer
+                raise
         self._refresh_pending()
         self._changed(answers=True)
         return undone
@@ -427,10 +456,14 @@ class Family(traitlets.HasTraits):
         """Read a family saved with `save` and replay its journal: same answers, same next question."""
         path = Path(path)
         data, journal_events = read_family_file(path)
-        drawings = [Drawing.from_dict(d) for d in data.drawings]
-        fam = cls(drawings, rendering=data.rendering["name"], strategy=data.strategy, seed=data.seed,
-                  max_level=data.max_level, oracle=oracle, names=data.names)
         from .persistence import FamilyFileError
+
+        try:
+            drawings = [Drawing.from_dict(d) for d in data.drawings]
+            fam = cls(drawings, rendering=data.rendering, strategy=data.strategy, seed=data.seed,
+                      max_level=data.max_level, oracle=oracle, names=data.names)
+        except (ValueError, TypeError) as exc:
+            raise FamilyFileError(f"{path}: {exc}") from None
 
         try:
             for pid, legal in data.events:
@@ -442,7 +475,10 @@ class Family(traitlets.HasTraits):
                 if ev["op"] == "answer":
                     fam._state.answer(ev["id"], ev["legal"])
                 elif ev["op"] == "undo":
-                    fam._state.undo()
+                    undone = fam._state.undo()
+                    if undone is None or undone[0] != ev["id"]:
+                        raise FamilyFileError(f"{path}.journal: an undo of question {ev['id']} does not match "
+                                              f"the last answer ({undone})")
         except (KeyError, ValueError) as exc:
             raise FamilyFileError(f"{path}.journal: an event names a question that does not exist ({exc})") from None
         fam._refresh_pending()

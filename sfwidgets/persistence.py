@@ -13,16 +13,32 @@ File layout (format "sfwidgets.family", version 1)::
 answer replaces an earlier one; undone answers are not stored). Beside the file,
 ``<file>.journal`` holds one JSON object per line for every answer ({"op": "answer",
 "id", "legal"}) or undo ({"op": "undo", "id"}) given after the last save, each flushed
-and fsync'd as it is written. Nothing is ever pickled or evaluated.
+and fsync'd as it is written. Its first line, {"op": "base", "events_sha256": ...}, is the
+hash of the answer history (``events``) of the file it continues: a save that was killed
+after renaming the new file into place but before starting a new journal leaves a journal
+whose events are already in the file; the file's history hash then differs, so they are
+not replayed twice. (Editing other fields, such as names, keeps the journal valid.) Only
+plain JSON is read: no Python objects are rebuilt and no code is run.
+
+Validation on load refuses, with the file and the field named: another format or version,
+a missing or mistyped field, drawings that are not registered (curve counts, point counts,
+closed flags), non-finite or non-numeric coordinates, styles that are not flat dicts, an
+unknown rendering map or strategy, a max_level out of range or with more than
+MAX_SAMPLE_POINTS sample points, a negative seed, malformed events, an n_events that does
+not match (a tampered count) and current weights outside the interpolation simplex.
 """
 
 from __future__ import annotations
 
+import hashlib
+import itertools
 import json
+import math
 import os
+import stat
 import tempfile
 import warnings
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +46,9 @@ import numpy as np
 FORMAT = "sfwidgets.family"
 VERSION = 1
 MAX_FILE_BYTES = 512 * 1024 * 1024
+MAX_DRAWINGS = 6  # one complex covers at most 6 drawings (authoring.questions)
+MAX_LEVEL = 12
+MAX_SAMPLE_POINTS = 1_000_000  # sample points up to max_level: a bound on the work a file can ask for
 
 
 class FamilyFileError(ValueError):
@@ -52,35 +71,120 @@ def journal_path(path: Path) -> Path:
     return path.with_name(path.name + ".journal")
 
 
+def _fsync_dir(folder: Path) -> None:
+    """Make a rename or a new file in `folder` durable (POSIX); a no-op where folders cannot be opened."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
 def write_family_file(path: Path, data: FamilyFile) -> None:
-    """Atomic write: a temporary file in the same folder, fsync, then rename over the target."""
-    payload = {"format": FORMAT, "version": VERSION, **asdict(data), "n_events": len(data.events)}
+    """Atomic write: a temporary file in the same folder, fsync, rename over the target, fsync the folder.
+
+    A kill at any moment leaves either the old file or the new one (and maybe a stray
+    ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions are kept.
+    """
+    # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
+    fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
+    payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
     text = json.dumps(payload, separators=(",", ":"), allow_nan=False)
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    folder = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
+        if path.exists():
+            os.chmod(tmp, stat.S_IMODE(path.stat().st_mode))
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    _fsync_dir(folder)
+    _remember_digest(path, events_digest(data.events))
 
 
 def _fail(path: Path, msg: str):
     raise FamilyFileError(f"{path}: {msg}")
 
 
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _sample_points(n_d: int, max_level: int) -> int:
+    """Sample points of every level up to max_level: the grid of the finest level, C(2^L + d, d)."""
+    return math.comb(2 ** max_level + n_d - 1, n_d - 1)
+
+
+def _curve_array(path: Path, where: str, curve) -> np.ndarray:
+    if not isinstance(curve, list) or not curve:
+        _fail(path, f"{where}: expected a non-empty list of [x, y] points, got {type(curve).__name__}")
+    shaped = all(type(pt) is list and len(pt) == 2 for pt in curve)
+    # map(type, ...) runs in C; bools and numeric strings must not slip through np.asarray
+    if not shaped or not set(map(type, itertools.chain.from_iterable(curve))) <= {int, float}:
+        for j, pt in enumerate(curve):
+            if not isinstance(pt, list) or len(pt) != 2 or not (_is_number(pt[0]) and _is_number(pt[1])):
+                _fail(path, f"{where}: point {j} should be [x, y] with two numbers, got {str(pt)[:60]}")
+    arr = np.asarray(curve, dtype=np.float64)
+    if not np.all(np.isfinite(arr)):
+        _fail(path, f"{where}: point {int(np.argwhere(~np.isfinite(arr))[0][0])} has a non-finite coordinate")
+    return arr
+
+
+def _validate_drawings(path: Path, drawings: list) -> None:
+    if not 2 <= len(drawings) <= MAX_DRAWINGS:
+        _fail(path, f"a family needs 2 to {MAX_DRAWINGS} drawings, the file has {len(drawings)}")
+    counts0 = closed0 = None
+    for i, d in enumerate(drawings):
+        if not isinstance(d, dict) or not isinstance(d.get("curves"), list) or not d["curves"]:
+            _fail(path, f"drawing {i} has no list of curves")
+        counts = [len(_curve_array(path, f"drawing {i} curve {c}", curve)) for c, curve in enumerate(d["curves"])]
+        closed = d.get("closed", [False] * len(counts))
+        if not isinstance(closed, list) or len(closed) != len(counts) or not all(isinstance(v, bool) for v in closed):
+            _fail(path, f"drawing {i}: 'closed' must be a list of {len(counts)} true/false values, one per curve")
+        style = d.get("style", [{}] * len(counts))
+        if not isinstance(style, list) or len(style) != len(counts):
+            _fail(path, f"drawing {i}: 'style' must be a list with one dict per curve ({len(counts)})")
+        for c, st in enumerate(style):
+            if not isinstance(st, dict) or not all(isinstance(k, str) and (isinstance(v, str) or _is_number(v))
+                                                   for k, v in st.items()):
+                _fail(path, f"drawing {i} curve {c}: style should map names to strings or numbers, got {str(st)[:80]}")
+        if counts0 is None:
+            counts0, closed0 = counts, closed
+        elif counts != counts0:
+            _fail(path, f"drawing {i} has point counts {counts}, drawing 0 has {counts0} (not registered)")
+        elif closed != closed0:
+            c = next(c for c, (a, b) in enumerate(zip(closed, closed0)) if a != b)
+            _fail(path, f"drawing {i} curve {c} is {'closed' if closed[c] else 'open'}, in drawing 0 it is "
+                        f"{'closed' if closed0[c] else 'open'} (not registered)")
+
+
 def _validate(path: Path, raw) -> FamilyFile:
+    from .authoring.questions import STRATEGIES
+    from .geometry.rendering import _MAPS as RENDERINGS
+
     if not isinstance(raw, dict):
         _fail(path, "not a family file (the top level is not a JSON object)")
     if raw.get("format") != FORMAT:
-        _fail(path, f"not a family file (format is {raw.get('format')!r}, expected {FORMAT!r})")
-    if raw.get("version") != VERSION:
-        _fail(path, f"unsupported family file version {raw.get('version')!r}; this sfwidgets reads version {VERSION}")
+        _fail(path, f"not a family file (format is {str(raw.get('format'))[:60]!r}, expected {FORMAT!r})")
+    if raw.get("version") != VERSION or not _is_int(raw.get("version")):
+        _fail(path, f"unsupported family file version {str(raw.get('version'))[:20]}; this sfwidgets reads "
+                    f"version {VERSION}")
     required = {"drawings": list, "names": list, "rendering": dict, "strategy": str, "seed": int,
                 "max_level": int, "events": list, "n_events": int}
     for key, typ in required.items():
@@ -91,45 +195,32 @@ def _validate(path: Path, raw) -> FamilyFile:
     if raw["n_events"] != len(raw["events"]):
         _fail(path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)")
     drawings = raw["drawings"]
-    if len(drawings) < 2:
-        _fail(path, f"a family needs at least 2 drawings, the file has {len(drawings)}")
-    counts0 = None
-    for i, d in enumerate(drawings):
-        if not isinstance(d, dict) or not isinstance(d.get("curves"), list):
-            _fail(path, f"drawing {i} has no list of curves")
-        counts = []
-        for c, curve in enumerate(d["curves"]):
-            arr = np.asarray(curve, dtype=object)
-            try:
-                arr = np.asarray(curve, dtype=np.float64)
-            except (TypeError, ValueError):
-                _fail(path, f"drawing {i} curve {c}: points are not numbers")
-            if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) == 0:
-                _fail(path, f"drawing {i} curve {c}: expected a non-empty list of [x, y] points, got shape {arr.shape}")
-            if not np.all(np.isfinite(arr)):
-                _fail(path, f"drawing {i} curve {c}: has a non-finite coordinate")
-            counts.append(len(arr))
-        for key in ("closed", "style"):
-            if key in d and (not isinstance(d[key], list) or len(d[key]) != len(counts)):
-                _fail(path, f"drawing {i}: {key!r} must be a list with one entry per curve ({len(counts)})")
-        if counts0 is None:
-            counts0 = counts
-        elif counts != counts0:
-            _fail(path, f"drawing {i} has point counts {counts}, drawing 0 has {counts0} (not registered)")
-    if len(raw["names"]) != len(drawings):
-        _fail(path, f"names has {len(raw['names'])} entries for {len(drawings)} drawings")
-    if not isinstance(raw["rendering"].get("name"), str):
-        _fail(path, "rendering has no name")
+    _validate_drawings(path, drawings)
+    n_d = len(drawings)
+    if len(raw["names"]) != n_d or not all(isinstance(n, str) for n in raw["names"]):
+        _fail(path, f"names should be {n_d} strings, one per drawing, got {str(raw['names'])[:80]}")
+    if not isinstance(raw["rendering"].get("name"), str) or raw["rendering"]["name"] not in RENDERINGS:
+        _fail(path, f"unknown rendering map {str(raw['rendering'].get('name'))[:40]!r}; "
+                    f"expected one of {sorted(RENDERINGS)}")
+    if raw["strategy"] not in STRATEGIES:
+        _fail(path, f"unknown strategy {raw['strategy'][:40]!r}; expected one of {', '.join(STRATEGIES)}")
+    if raw["seed"] < 0:
+        _fail(path, f"seed must be >= 0, got {raw['seed']}")
+    level = raw["max_level"]
+    if not 1 <= level <= MAX_LEVEL:
+        _fail(path, f"max_level must be between 1 and {MAX_LEVEL}, got {level}")
+    if _sample_points(n_d, level) > MAX_SAMPLE_POINTS:
+        _fail(path, f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
+                    f"more than the {MAX_SAMPLE_POINTS} allowed")
     for j, ev in enumerate(raw["events"]):
-        if (not isinstance(ev, list) or len(ev) != 2 or not isinstance(ev[0], int) or isinstance(ev[0], bool)
-                or not isinstance(ev[1], bool)):
-            _fail(path, f"event {j} should be [question id, true/false], got {ev!r}")
+        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
+            _fail(path, f"event {j} should be [question id, true/false], got {str(ev)[:60]}")
     current = raw.get("current")
     if current is not None:
-        w = np.asarray(current, dtype=np.float64) if isinstance(current, list) else None
-        if w is None or w.shape != (len(drawings),):
-            _fail(path, f"current should be {len(drawings)} weights, got {current!r}")
-        if np.any(~np.isfinite(w)) or np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-6:
+        if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
+            _fail(path, f"current should be {n_d} weights, got {str(current)[:80]}")
+        w = np.asarray(current, dtype=np.float64)
+        if np.any(~np.isfinite(w)) or np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-9:
             _fail(path, f"current weights {w.tolist()} are outside the interpolation simplex")
     return FamilyFile(drawings=drawings, names=raw["names"], rendering=raw["rendering"], strategy=raw["strategy"],
                       seed=raw["seed"], max_level=raw["max_level"], events=[(e[0], e[1]) for e in raw["events"]],
@@ -148,33 +239,98 @@ def read_family_file(path) -> tuple[FamilyFile, list[dict]]:
     size = path.stat().st_size
     if size > MAX_FILE_BYTES:
         _fail(path, f"file is {size} bytes, larger than the {MAX_FILE_BYTES} bytes allowed")
+    raw = _load_json(path)
+    family = _validate(path, raw)
+    digest = events_digest(raw["events"])
+    _remember_digest(path, digest)
+    return family, read_journal(path, digest)
+
+
+def _load_json(path: Path):
     try:
-        raw = json.loads(path.read_text(encoding="utf-8"), parse_constant=_reject_constant)
+        return json.loads(path.read_bytes().decode("utf-8"), parse_constant=_reject_constant)
     except (UnicodeDecodeError, ValueError, RecursionError) as exc:
-        raise FamilyFileError(f"{path}: not valid JSON ({exc})") from None
-    data = _validate(path, raw)
-    return data, read_journal(path)
+        raise FamilyFileError(f"{path}: not valid JSON ({str(exc)[:200]})") from None
 
 
-def read_journal(path: Path) -> list[dict]:
-    """Events of `<path>.journal`; a torn last line (a kill during a write) is dropped with a warning."""
+def events_digest(events) -> str:
+    """Hash of an answer history [[id, legal], ...]: names the state a journal continues."""
+    text = json.dumps([[int(pid), bool(legal)] for pid, legal in events], separators=(",", ":"))
+    return hashlib.sha256(text.encode("ascii")).hexdigest()
+
+
+_DIGESTS: dict[str, tuple[tuple, str]] = {}  # resolved path -> (file identity, history hash)
+
+
+def _identity(path: Path) -> tuple:
+    st = path.stat()
+    return st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
+
+
+def _remember_digest(path: Path, digest: str) -> None:
+    _DIGESTS[str(Path(path).resolve())] = (_identity(Path(path)), digest)
+
+
+def _file_digest(path: Path) -> str:
+    """History hash of a family file: remembered from its last read or write, else parsed again."""
+    known = _DIGESTS.get(str(path.resolve()))
+    if known is not None and known[0] == _identity(path):
+        return known[1]
+    raw = _load_json(path)
+    return events_digest(raw["events"]) if isinstance(raw, dict) and isinstance(raw.get("events"), list) else ""
+
+
+def _base_digest(line: bytes) -> str | None:
+    """The history hash of a journal's base line, or None when the line is not one."""
+    try:
+        ev = json.loads(line.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError, RecursionError):
+        return None
+    if isinstance(ev, dict) and ev.get("op") == "base" and isinstance(ev.get("events_sha256"), str):
+        return ev["events_sha256"]
+    return None
+
+
+def _journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
+    """(complete lines, the bytes they span, the file's size): a torn last line is left out."""
+    blob = jp.read_bytes()
+    end = blob.rfind(b"\n") + 1
+    return blob[:end].split(b"\n")[:-1], end, len(blob)
+
+
+def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
+    """Events of `<path>.journal` that continue the family file whose history hash is `file_digest`.
+
+    A torn last line (a write cut short by a crash; it has no newline) is dropped with a
+    warning. A journal whose base hash is not the file's holds events the file already has
+    (a save killed between its rename and the new journal), so it is skipped with a warning.
+    """
     jp = journal_path(Path(path))
     if not jp.exists():
         return []
+    lines, end, size = _journal_lines(jp)
+    if end < size:
+        warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=4)
     events = []
-    lines = jp.read_bytes().split(b"\n")
     for n, line in enumerate(lines):
         if not line.strip():
             continue
         try:
             ev = json.loads(line.decode("utf-8"), parse_constant=_reject_constant)
-        except (UnicodeDecodeError, ValueError):
-            if n >= len(lines) - 2:
-                warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=2)
-                continue
-            raise FamilyFileError(f"{jp}: line {n + 1} is not valid JSON") from None
-        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and isinstance(ev.get("id"), int) \
-            and not isinstance(ev.get("id"), bool) and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
+        except (UnicodeDecodeError, ValueError, RecursionError):
+            raise FamilyFileError(f"{jp}: line {n + 1} is not valid JSON; the journal is damaged (move it away "
+                                  "to load the family as last saved)") from None
+        if n == 0 and isinstance(ev, dict) and ev.get("op") == "base":
+            base = _base_digest(line)
+            if base is None:
+                raise FamilyFileError(f"{jp}: line 1 is a base line without an events_sha256 hash")
+            if file_digest is not None and base != file_digest:
+                warnings.warn(f"{jp}: continues an earlier version of {Path(path).name} (a save was interrupted); "
+                              "its answers are already in the file, so it is not replayed", stacklevel=4)
+                return []
+            continue
+        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
+            and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
         if not ok:
             raise FamilyFileError(f"{jp}: line {n + 1} is not an answer or undo event: {line[:80]!r}")
         events.append(ev)
@@ -182,14 +338,29 @@ def read_journal(path: Path) -> list[dict]:
 
 
 class Journal:
-    """Append-only answer journal beside a family file; every line is fsync'd as written."""
+    """Append-only answer journal beside a family file; every line is fsync'd as written.
+
+    ``reset=True`` (after a save) starts a new journal whose base line is the history hash
+    of the file just written. ``reset=False`` (after a load) continues the journal: a torn
+    last line is cut off first (so the next line does not join it), and a journal that is
+    empty or belongs to an earlier history of the file is started afresh.
+    """
 
     def __init__(self, path: Path, reset: bool):
-        self.path = journal_path(Path(path))
-        mode = "wb" if reset else "ab"
-        self._fh = open(self.path, mode)
-        if reset:
-            os.fsync(self._fh.fileno())
+        path = Path(path)
+        self.path = journal_path(path)
+        digest = _file_digest(path)
+        if not reset and self.path.exists():
+            lines, end, size = _journal_lines(self.path)
+            base = _base_digest(lines[0]) if lines else None
+            if lines and (base is None or base == digest):  # a journal without a base line predates them
+                if end < size:
+                    os.truncate(self.path, end)
+                self._fh = open(self.path, "ab")
+                return
+        self._fh = open(self.path, "wb")
+        self.append({"op": "base", "events_sha256": digest})
+        _fsync_dir(self.path.parent)
 
     def append(self, event: dict) -> None:
         self._fh.write(json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n")

@@ -30,6 +30,7 @@ from .subdivision import KEY_BITS, subdivision_level
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
+MAX_SAMPLE_POINTS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -129,6 +130,12 @@ class AuthoringState:
         self.max_level = default_max_level(n_d, strategy) if max_level is None else int(max_level)
         if not 1 <= self.max_level <= 12:
             raise ValueError(f"max_level must be between 1 and 12, got {self.max_level}")
+        from .subdivision import expected_counts
+
+        n_points = expected_counts(self.d, self.max_level)[0]
+        if n_points > MAX_SAMPLE_POINTS:
+            raise ValueError(f"max_level {self.max_level} with {n_d} drawings means {n_points:,} sample points; "
+                             f"at most {MAX_SAMPLE_POINTS:,} are supported")
         self.index = SamplePointIndex(n_d, self.max_level)
         self.status = np.zeros(self.index.n_points, dtype=np.int8)
         self.status[self.index.new_ids(0)] = 1

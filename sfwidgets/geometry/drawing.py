@@ -160,7 +160,13 @@ def stack_points(drawings: Iterable[Drawing]) -> np.ndarray:
     first = drawings[0]
     for i, d in enumerate(drawings[1:], start=1):
         if d.counts != first.counts or d.closed != first.closed:
-            raise ValueError(
+            where = ""
+            if len(d.curves) == len(first.curves):
+                c = next(c for c in range(len(d.curves))
+                         if d.counts[c] != first.counts[c] or d.closed[c] != first.closed[c])
+                where = (f"curve {c} has {d.counts[c]} points (closed {d.closed[c]}) against "
+                         f"{first.counts[c]} (closed {first.closed[c]}) in drawing 0; ")
+            raise ValueError(where + 
                 f"drawing {i} is not registered to drawing 0: "
                 f"{len(d.curves)} curves with point counts {d.counts} (closed {d.closed}) against "
                 f"{len(first.curves)} curves with point counts {first.counts} (closed {first.closed}); "

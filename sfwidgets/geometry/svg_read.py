@@ -66,6 +66,18 @@ _IGNORED = {
     "mpath", "font", "font-face", "glyph", "missing-glyph", "hkern", "vkern", "color-profile",
 }
 _NUMBER = re.compile(se.PATTERN_FLOAT)
+MAX_DEPTH = 500  # element nesting; svgelements and ElementTree recurse per level
+# Geometry attributes read by svgelements as numbers: NaN, infinity or text there would
+# silently become 0, so they are checked first (a length: a number and an optional unit).
+_GEOMETRY_ATTRS = {
+    "rect": ("x", "y", "width", "height", "rx", "ry"), "circle": ("cx", "cy", "r"),
+    "ellipse": ("cx", "cy", "rx", "ry"), "line": ("x1", "y1", "x2", "y2"),
+    "use": ("x", "y"),
+}
+_LENGTH = re.compile(r"\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*(?:px|pt|pc|mm|cm|in|em|ex|%)?\s*")
+_NON_FINITE = re.compile(r"nan|inf", re.IGNORECASE)
+_COMMAND = re.compile(r"[MmLlHhVvCcSsQqTtAaZz]")
+_ARITY = {"m": 2, "l": 2, "t": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "a": 7, "z": 0}
 _EXTRA_STYLE = ("stroke-linejoin", "stroke-linecap", "fill-rule")
 
 
@@ -87,6 +99,9 @@ class _Element:
 def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Drawing:
     """Read SVG text, bytes or a file path into a :class:`Drawing`.
 
+    A str is SVG text when it starts with '<' (after whitespace), or when it holds a '<',
+    a newline or a NUL and names no existing file; otherwise it is a file path.
+
     Supported elements: path, polyline, polygon, line, rect (also rounded), circle and
     ellipse, with all nested transforms and ``<use>`` instances, in document order. Each
     subpath becomes one curve, closed if it ends with Z or the element is a polygon, rect,
@@ -103,9 +118,14 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
 
     Raises :class:`SVGError` (naming the file, "<svg text>" for text input, and the
     element as ``<tag id="...">`` or ``<tag> #k``, the k-th element with that tag counted
-    from 1 in document order) for XML entities or entity-declaring DTDs, malformed XML,
-    path or points data, NaN or infinite coordinates, an element without points, a file
-    without usable curves, or more than ``max_points`` points in total.
+    from 1 in document order) for XML entities or entity-declaring DTDs, malformed XML or
+    an unknown encoding, malformed path or points data (including data svgelements would
+    silently cut short), NaN, infinite or unreadable geometry attributes and transforms,
+    elements nested more than ``MAX_DEPTH`` deep, an element without points, a file without
+    usable curves, or more than ``max_points`` points in total. The path and points data
+    are counted (a lower bound: one point per command argument set) while the XML is
+    checked, drawn or not, so a file with too many points is refused before svgelements
+    spends time on it.
     """
     if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
             math.isfinite(tolerance) and tolerance > 0):
@@ -125,10 +145,17 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
                 unusable.append(elem_info)
             continue
         seen.add(_index(element))
-        pieces = _flatten(element, elem_info, float(tolerance), int(max_points), total, name)
+        try:
+            pieces = _flatten(element, elem_info, float(tolerance), int(max_points), total, name)
+            style = _style(element)
+        except (ValueError, TypeError, ArithmeticError, IndexError, AttributeError) as e:
+            if isinstance(e, SVGError):
+                raise
+            # svgelements raises these for values it parsed but cannot use (e.g. em lengths it cannot resolve)
+            raise SVGError(f"{name}: {elem_info}: svgelements could not compute the geometry or style: "
+                           f"{type(e).__name__}: {e}") from None
         if not pieces:
             raise SVGError(f"{name}: {elem_info}: the element has no points")
-        style = _style(element)
         for pts, is_closed in pieces:
             curves.append(pts)
             closed.append(is_closed or elem_info.tag in _CLOSED_SHAPES)
@@ -149,8 +176,13 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
 def _load(source) -> tuple[bytes | str, str]:
     if isinstance(source, (bytes, bytearray, memoryview)):
         return bytes(source).lstrip(b" \t\r\n"), "<svg text>"
-    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
-        return source.lstrip("\ufeff \t\r\n"), "<svg text>"
+    if isinstance(source, str):
+        text = source.lstrip("\ufeff \t\r\n")
+        if not text:
+            raise SVGError("<svg text>: the SVG text is empty")
+        # Text, not a file name: it starts with '<', or holds characters no sane file name has.
+        if text.startswith("<") or (any(ch in text for ch in "<\n\x00") and not os.path.exists(source)):
+            return text, "<svg text>"
     if isinstance(source, (str, os.PathLike)):
         path = Path(source)
         return path.read_bytes(), str(path)
@@ -166,6 +198,8 @@ def _parse_xml(data, name: str) -> ET.Element:
                        "these are refused for safety") from None
     except ET.ParseError as e:
         raise SVGError(f"{name}: not well-formed XML: {e}") from None
+    except (LookupError, ValueError) as e:  # an unknown or unsupported declared encoding
+        raise SVGError(f"{name}: cannot decode the XML: {e}") from None
     tag = _local(root.tag)
     if tag != "svg":
         raise SVGError(f"{name}: the root element is <{tag}>, not <svg>")
@@ -182,26 +216,81 @@ def _annotate(root: ET.Element, name: str, max_points: int) -> list[_Element]:
     """Number every element (for naming), check points data and <use> expansion, fix the root viewport."""
     info: list[_Element] = []
     ordinals: dict[str, int] = {}
-    stack = [(root, False)]
+    written = 0  # points the path and points data give at least, drawn or not
+    stack = [(root, False, 1)]
     while stack:
-        elem, hidden = stack.pop()
+        elem, hidden, depth = stack.pop()
         if not isinstance(elem.tag, str):
             continue
         tag = _local(elem.tag)
         ordinals[tag] = ordinals.get(tag, 0) + 1
         e = _Element(tag, elem.tag.startswith(_SVG_NS) or not elem.tag.startswith("{"),
                      elem.get("id"), ordinals[tag], hidden)
+        if depth > MAX_DEPTH:
+            raise SVGError(f"{name}: {e}: elements are nested more than {MAX_DEPTH} deep")
         elem.set(_MARK, str(len(info)))
         info.append(e)
+        if e.svg_ns:
+            _check_numbers(elem, tag, name, e)
         if e.svg_ns and tag in ("polyline", "polygon"):
             e.points = _points_attr(elem.get("points", ""), name, e)
-        if e.svg_ns and tag == "path" and elem.get("d") is None:
-            elem.set("d", "")  # svgelements cannot take a missing d
+            written += len(e.points)
+        if e.svg_ns and tag == "path":
+            if elem.get("d") is None:
+                elem.set("d", "")  # svgelements cannot take a missing d
+            written += _path_points_at_least(_path_data(elem.get("d"), name, e))
+        if written > max_points:  # refused before svgelements spends time on every segment
+            raise SVGError(f"{name}: {e}: the file has more than max_points={max_points} points in total; "
+                           "raise max_points or tolerance")
         child_hidden = hidden or (e.svg_ns and tag in _HIDDEN)
-        stack.extend((child, child_hidden) for child in reversed(list(elem)))
+        stack.extend((child, child_hidden, depth + 1) for child in reversed(list(elem)))
     _check_use_expansion(root, name, info, limit=len(info) + max_points)
     _drop_root_viewport(root, name)
     return info
+
+
+def _check_numbers(elem: ET.Element, tag: str, name: str, e: _Element) -> None:
+    """Refuse NaN, infinite or unreadable geometry attributes and transforms (svgelements would read 0)."""
+    for attr in _GEOMETRY_ATTRS.get(tag, ()):
+        value = elem.get(attr)
+        if value is None or _LENGTH.fullmatch(value) or (attr in ("rx", "ry") and value.strip() == "auto"):
+            continue
+        if _NON_FINITE.search(value):
+            raise SVGError(f"{name}: {e}: NaN or infinite coordinate in {attr}={value[:60]!r}")
+        raise SVGError(f"{name}: {e}: malformed {attr} value {value[:60]!r} (expected a number and an optional unit)")
+    transform = elem.get("transform")
+    if transform is not None and _NON_FINITE.search(transform):
+        raise SVGError(f"{name}: {e}: NaN or infinite number in transform={transform[:60]!r}")
+
+
+_PATH_SEPARATORS = re.compile(r"[MmLlHhVvCcSsQqTtAaZz\s,]+")
+
+
+def _path_data(d: str, name: str, e: _Element) -> str:
+    """Refuse path data that svgelements would silently cut short (unknown characters, NaN, no moveto)."""
+    rest = _PATH_SEPARATORS.sub("", _NUMBER.sub("", d))
+    if rest:
+        where = _PATH_SEPARATORS.sub(" ", _NUMBER.sub(" ", d)).strip()
+        raise SVGError(f"{name}: {e}: malformed path data {d[:60]!r} (unexpected {where[:20]!r})")
+    start = d.lstrip(" \t\r\n")
+    if start and start[0] not in "Mm":
+        raise SVGError(f"{name}: {e}: malformed path data {d[:60]!r} (it must start with a moveto, M or m)")
+    return d
+
+
+def _path_points_at_least(d: str) -> int:
+    """A lower bound of a path's points: every complete argument set of a command gives one or more."""
+    starts, arity = [], []
+    for m in _COMMAND.finditer(d):
+        starts.append(m.start())
+        arity.append(_ARITY[m.group().lower()])
+    if not starts:
+        return 0
+    numbers_at = np.fromiter((m.start() for m in _NUMBER.finditer(d)), dtype=np.int64)
+    group = np.searchsorted(np.array(starts), numbers_at, side="right") - 1
+    counts = np.bincount(group[group >= 0], minlength=len(starts))
+    arity = np.array(arity)
+    return int(np.sum(np.where(arity > 0, counts // np.maximum(arity, 1), 0)))
 
 
 def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
@@ -273,10 +362,30 @@ def _drop_root_viewport(root: ET.Element, name: str) -> None:
 
 
 # ---------------------------------------------------------------------- geometry
+class _WholeRead(io.RawIOBase):
+    """A byte source whose first read returns everything.
+
+    ElementTree.iterparse (used by svgelements) feeds 16 KiB chunks, and expat before 2.6
+    re-scans a token that spans chunks from its start, so a long attribute (path data) costs
+    time quadratic in its length; one feed keeps it linear.
+    """
+
+    def __init__(self, data: bytes):
+        super().__init__()
+        self._data = data
+
+    def readable(self) -> bool:
+        return True
+
+    def read(self, size=-1) -> bytes:
+        data, self._data = self._data, b""
+        return data
+
+
 def _parse_geometry(root: ET.Element, name: str, info, parse_display_none: bool) -> se.SVG:
-    data = ET.tostring(root, encoding="utf-8")
     try:
-        svg = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=parse_display_none,
+        data = ET.tostring(root, encoding="utf-8")
+        svg = se.SVG.parse(_WholeRead(data), reify=False, parse_display_none=parse_display_none,
                            on_error="raise")
     except RecursionError:
         raise SVGError(f"{name}: the elements are nested too deeply to read") from None
@@ -381,6 +490,8 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
             pending.clear()
 
     if elem_info.points is not None:  # polyline / polygon: the parsed points attribute, no segments
+        if len(elem_info.points) == 0:
+            return []
         reserve(len(elem_info.points))
         raw += len(elem_info.points)
         segments = []
@@ -475,7 +586,7 @@ def _paint(raw) -> tuple[str, float]:
     """('#rrggbb' or 'none', the colour's own alpha) of a computed paint value."""
     text = "none" if raw is None else str(raw).strip()
     if text.startswith("url("):  # a paint server: use its fallback colour
-        text = text.split(")", 1)[1].strip() or "none"
+        text = text.partition(")")[2].strip() or "none"
     color = se.Color(text) if text != "none" else None
     if color is None or color.value is None:
         return "none", 1.0

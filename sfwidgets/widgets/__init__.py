@@ -2,7 +2,9 @@
 
 from .carousel import ClassifyCarousel
 from .complex_view import ComplexView
+from .correspondence import CorrespondenceEditor
+from .importer import ImportPanel
 from .studio import Studio
 from .tug_canvas import TugCanvas
 
-__all__ = ["ClassifyCarousel", "ComplexView", "TugCanvas", "Studio"]
+__all__ = ["ClassifyCarousel", "ComplexView", "TugCanvas", "Studio", "ImportPanel", "CorrespondenceEditor"]

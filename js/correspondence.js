@@ -1,0 +1,566 @@
+// CorrespondenceEditor: click a point on a curve in one drawing, then the same point in each
+// of the others, to make an anchor (a numbered marker in every drawing). Drag a marker along
+// its curve; select it and press Delete (or its x in the list) to remove it. Below: the
+// registered drawings from Python and a 50 % blend of two of them. A click within SNAP_PX of a
+// vertex takes the vertex (an int point index), elsewhere the point of the curve under the
+// pointer (an arc-length fraction in [0, 1)). Messages carry `seq` (Python echoes it) and the
+// `arrangement` they were made against (Python drops them if the curves changed meanwhile).
+import { decodeData } from "./codec.js";
+import { decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
+
+const SNAP_PX = 7;
+const HIT_PX = 14;
+const DRAG_PX = 3;
+const PREVIEW_PX = 150;
+const BLEND_PX = 220;
+
+function el(tag, attrs = {}, text = "") {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+}
+
+function fmt(v) {
+  return Number.isFinite(v) ? String(Math.round(v * 1e6) / 1e6) : "0";
+}
+
+/** Nearest point of one curve (points[2*off ...], n points) to (x, y): segment i, parameter t, point, distance. */
+export function nearestOnCurve(points, off, n, closed, x, y) {
+  const px = (i) => points[2 * (off + i)], py = (i) => points[2 * (off + i) + 1];
+  let best = { i: 0, t: 0, x: px(0), y: py(0), d: Math.hypot(px(0) - x, py(0) - y) };
+  const segs = closed && n > 2 ? n : n - 1;
+  for (let s = 0; s < segs; s++) {
+    const a = s, b = (s + 1) % n;
+    const ax = px(a), ay = py(a), dx = px(b) - ax, dy = py(b) - ay;
+    const len2 = dx * dx + dy * dy;
+    const t = len2 > 0 ? Math.max(0, Math.min(1, ((x - ax) * dx + (y - ay) * dy) / len2)) : 0;
+    const qx = ax + t * dx, qy = ay + t * dy;
+    const d = Math.hypot(qx - x, qy - y);
+    if (d < best.d) best = { i: s, t, x: qx, y: qy, d };
+  }
+  return best;
+}
+
+/** Arc length at every vertex of a curve (closed: plus the way back to vertex 0). */
+export function arcTable(points, off, n, closed) {
+  const m = closed && n > 1 ? n + 1 : n;
+  const cum = new Float64Array(m);
+  for (let i = 1; i < m; i++) {
+    const a = off + i - 1, b = off + (i % n);
+    cum[i] = cum[i - 1] + Math.hypot(points[2 * b] - points[2 * a], points[2 * b + 1] - points[2 * a + 1]);
+  }
+  return cum;
+}
+
+/**
+ * The anchor entry for the pointer at (x, y) on one curve: the nearest vertex if it is within
+ * `snap` drawing units of the pointer (an int), else the arc-length fraction of the nearest
+ * point of the curve (a float in (0, 1)). Returns {point, x, y, d}.
+ */
+export function entryAt(points, off, n, closed, x, y, snap) {
+  let vi = 0, vd = Infinity;
+  for (let i = 0; i < n; i++) {
+    const d = Math.hypot(points[2 * (off + i)] - x, points[2 * (off + i) + 1] - y);
+    if (d < vd) { vd = d; vi = i; }
+  }
+  const hit = nearestOnCurve(points, off, n, closed, x, y);
+  const vx = points[2 * (off + vi)], vy = points[2 * (off + vi) + 1];
+  if (vd <= snap || n === 1) return { point: vi, x: vx, y: vy, d: hit.d };
+  const cum = arcTable(points, off, n, closed);
+  const total = cum[cum.length - 1];
+  const seg = cum[hit.i + 1] - cum[hit.i];
+  const f = total > 0 ? (cum[hit.i] + hit.t * seg) / total : 0;
+  if (!(f > 0)) return { point: 0, x: points[2 * off], y: points[2 * off + 1], d: hit.d };
+  if (f >= 1) {
+    const last = closed ? 0 : n - 1;
+    return { point: last, x: points[2 * (off + last)], y: points[2 * (off + last) + 1], d: hit.d };
+  }
+  return { point: f, x: hit.x, y: hit.y, d: hit.d };
+}
+
+function curveOffsets(counts) {
+  const off = [0];
+  for (const c of counts) off.push(off[off.length - 1] + c);
+  return off;
+}
+
+function curvesMarkup(points, counts, closed, palette, dec, width = 2) {
+  const off = curveOffsets(counts);
+  let out = "";
+  for (let c = 0; c < counts.length; c++) {
+    out += `<path data-curve="${c}" d="${pathData(points, off[c], counts[c], !!closed[c], dec)}" fill="none" ` +
+      `stroke="${escapeAttr(palette[c % palette.length])}" stroke-width="${width}" stroke-linejoin="round" ` +
+      `stroke-linecap="round" vector-effect="non-scaling-stroke"/>`;
+  }
+  return out;
+}
+
+function render({ model, el: host }) {
+  const root = el("div", {
+    class: "sfw-widget sfw-correspond", "data-testid": "sfw-correspond", "data-sent-seq": "0", "data-echo-seq": "0",
+    tabindex: "0", "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Point correspondences",
+  });
+  const hint = el("div", { class: "sfw-hint", "data-testid": "sfw-pending", "aria-live": "polite" });
+  const bCancel = el("button", { type: "button", class: "sfw-btn", "data-testid": "sfw-cancel-anchor" }, "Cancel anchor");
+  const hintRow = el("div", { class: "sfw-toolbar" });
+  hintRow.append(hint, bCancel);
+  const stagesBox = el("div", { class: "sfw-correspond-stages", "data-testid": "sfw-correspond-stages" });
+  const anchorList = el("ul", { class: "sfw-anchor-list", "data-testid": "sfw-anchor-list" });
+  const controls = el("div", { class: "sfw-correspond-controls" });
+  const ppcLabel = el("label", {}, "points per curve ");
+  const ppc = el("input", { type: "number", min: "2", step: "1", placeholder: "auto", "data-testid": "sfw-ppc",
+    "aria-label": "Points per curve (empty: automatic)" });
+  ppcLabel.appendChild(ppc);
+  const blendLabel = el("label", {}, "blend ");
+  const blendA = el("select", { "data-testid": "sfw-blend-a", "aria-label": "First drawing of the blend" });
+  const blendB = el("select", { "data-testid": "sfw-blend-b", "aria-label": "Second drawing of the blend" });
+  blendLabel.append(blendA, document.createTextNode(" + "), blendB);
+  const bDelete = el("button", { type: "button", class: "sfw-btn", "data-testid": "sfw-delete-anchor" }, "Delete anchor");
+  const bFamily = el("button", { type: "button", class: "sfw-btn sfw-build", "data-testid": "sfw-correspond-make-family" },
+    "Make family");
+  controls.append(ppcLabel, blendLabel, bDelete, bFamily);
+  const previewBox = el("div", { class: "sfw-correspond-preview", "data-testid": "sfw-preview" });
+  const issuesBox = el("ul", { class: "sfw-issues", "data-testid": "sfw-correspond-report" });
+  const status = el("div", { class: "sfw-status", "data-testid": "sfw-status", role: "status" });
+  root.append(hintRow, stagesBox, anchorList, controls, el("div", { class: "sfw-hint" }, "registered drawings and the 50 % blend"),
+    previewBox, issuesBox, status);
+  host.appendChild(root);
+
+  let sentSeq = 0;
+  let selected = null; // anchor id
+  let pending = null; // {curve, picks: Map uid -> {point, x, y}}
+  let drag = null; // {pointerId, id, uid, k, curve, x0, y0, moved, point, x, y}
+  let press = null; // {pointerId, uid, k, x0, y0}
+  let stages = []; // per drawing: {uid, name, k, svg, marks, points, counts, closed, off, vb, upp}
+  let blend = [0, 1];
+  let blendChosen = false; // the author picked the pair: keep it while the drawings allow
+
+  const palette = () => model.get("palette") || ["currentColor"];
+  const size = () => model.get("size") || 286;
+
+  function syncSeq() {
+    root.dataset.sentSeq = String(sentSeq);
+    root.dataset.echoSeq = String(model.get("seq") || 0);
+  }
+
+  function send(msg) {
+    sentSeq = Math.max(sentSeq, model.get("seq") || 0) + 1;
+    model.send({ ...msg, seq: sentSeq });
+    syncSeq();
+  }
+
+  // ---------------------------------------------------------------- drawings
+  function drawStages() {
+    const ds = model.get("drawings") || [];
+    stagesBox.textContent = "";
+    stages = [];
+    const px = size();
+    ds.forEach((d, k) => {
+      const fig = el("div", { class: "sfw-correspond-figure" });
+      fig.appendChild(el("div", { class: "sfw-caption" }, d.name));
+      const stage = el("div", { class: "sfw-correspond-stage", "data-testid": "sfw-correspond-stage",
+        "data-uid": String(d.uid), "data-index": String(k) });
+      stage.style.width = `${px}px`;
+      stage.style.height = `${px}px`;
+      fig.appendChild(stage);
+      stagesBox.appendChild(fig);
+      if (!d.readable) {
+        stage.appendChild(el("div", { class: "sfw-issue sfw-issue-error" }, "This file could not be read."));
+        return;
+      }
+      const points = decodeData(d.points);
+      const vb = fitViewBox([points], 0.08);
+      const dec = decimalsFor(Math.max(vb[2], vb[3]));
+      stage.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
+        `preserveAspectRatio="xMidYMid meet" role="img" aria-label="${escapeAttr(d.name)}">` +
+        `<g>${curvesMarkup(points, d.counts, d.closed, palette(), dec)}</g><g class="sfw-marks"></g></svg>`;
+      const svg = stage.firstChild;
+      stages.push({ uid: d.uid, name: d.name, k, stage, svg, marks: svg.lastChild, points, counts: d.counts,
+        closed: d.closed, off: curveOffsets(d.counts), vb, upp: Math.max(vb[2], vb[3]) / px });
+    });
+    root.dataset.drawings = String(ds.length);
+  }
+
+  function stageOf(uid) {
+    return stages.find((s) => s.uid === uid) || null;
+  }
+
+  function marker(s, { id = null, label, curve, x, y, cls = "" }) {
+    const r = 7 * s.upp;
+    const color = palette()[(curve ?? 0) % palette().length];
+    const idAttr = id === null ? "" : ` data-anchor="${id}"`;
+    return `<g class="sfw-anchor${cls}"${idAttr} data-drawing="${s.k}" transform="translate(${fmt(x)} ${fmt(y)})">` +
+      `<circle r="${fmt(r)}" stroke="${escapeAttr(color)}"/>` +
+      `<text y="${fmt(3.6 * s.upp)}" font-size="${fmt(10 * s.upp)}" text-anchor="middle">${escapeAttr(label)}</text></g>`;
+  }
+
+  function drawMarks() {
+    const anchors = model.get("anchors") || [];
+    for (const s of stages) {
+      let out = "";
+      for (const a of anchors) {
+        let xy = a.xy[s.k];
+        if (drag && drag.id === a.id && drag.k === s.k && drag.moved) xy = [drag.x, drag.y];
+        if (!xy) continue;
+        const curve = a.curve ?? a.positions[s.k];
+        out += marker(s, { id: a.id, label: String(a.label), curve, x: xy[0], y: xy[1],
+          cls: (a.id === selected ? " sfw-selected" : "") + (a.used ? "" : " sfw-unused") });
+      }
+      const p = pending && pending.picks.get(s.uid);
+      if (p) out += marker(s, { label: "+", curve: pending.curve, x: p.x, y: p.y, cls: " sfw-pending" });
+      s.marks.innerHTML = out;
+    }
+  }
+
+  function drawList() {
+    const anchors = model.get("anchors") || [];
+    anchorList.textContent = "";
+    if (selected !== null && !anchors.some((a) => a.id === selected)) selected = null;
+    for (const a of anchors) {
+      const li = el("li", { class: "sfw-anchor-item" + (a.used ? "" : " sfw-unused"), "data-anchor": String(a.id),
+        "aria-selected": String(a.id === selected) });
+      const sw = el("span", { class: "sfw-swatch" }, String(a.label));
+      sw.style.background = palette()[(a.curve ?? 0) % palette().length];
+      li.append(sw, el("span", {}, a.curve === null ? "not used" : `curve ${a.curve + 1}`),
+        el("button", { type: "button", class: "sfw-btn", "data-action": "delete", "aria-label": `Delete anchor ${a.label}` }, "\u00d7"));
+      anchorList.appendChild(li);
+    }
+    bDelete.disabled = selected === null;
+    root.dataset.anchors = String(anchors.length);
+    root.dataset.selected = selected === null ? "" : String(selected);
+  }
+
+  function drawHint() {
+    const ds = model.get("drawings") || [];
+    bCancel.disabled = !pending;
+    if (!pending) {
+      hint.textContent = ds.length < 2
+        ? "Add at least two drawings to place anchors."
+        : "Click a point on a curve in one drawing, then the same point in each of the others. Drag a marker " +
+          "along its curve; select it and press Delete to remove it.";
+      root.dataset.pending = "0";
+      return;
+    }
+    const done = ds.filter((d) => pending.picks.has(d.uid)).map((d) => d.name);
+    const todo = ds.filter((d) => !pending.picks.has(d.uid)).map((d) => d.name);
+    hint.textContent = `New anchor on curve ${pending.curve + 1}: picked in ${done.join(", ")}; now click it in ` +
+      `${todo.join(", ")} (Esc: cancel).`;
+    root.dataset.pending = String(pending.picks.size);
+  }
+
+  // ---------------------------------------------------------------- preview
+  function fillBlendSelects() {
+    const ds = model.get("drawings") || [];
+    if (!blendChosen || blend.some((k) => k >= ds.length)) blend = [0, Math.min(1, Math.max(0, ds.length - 1))];
+    for (const [i, sel] of [[0, blendA], [1, blendB]]) {
+      sel.textContent = "";
+      ds.forEach((d, k) => sel.appendChild(el("option", { value: String(k) }, d.name)));
+      sel.value = String(blend[i]);
+    }
+  }
+
+  function drawPreview() {
+    const p = model.get("preview") || {};
+    previewBox.textContent = "";
+    bFamily.disabled = !!(p.error || !p.points) || (model.get("drawings") || []).length < 2;
+    if (p.error || !p.points) {
+      // the problems themselves are listed below (the session's report)
+      previewBox.appendChild(el("div", { class: "sfw-hint", "data-testid": "sfw-preview-error", title: p.error || "" },
+        p.error ? "No preview until the problems below are fixed." : "Nothing to register yet."));
+      root.dataset.previewPoints = "";
+      return;
+    }
+    const arrays = p.points.map((a) => decodeData(a));
+    const vb = fitViewBox(arrays, 0.06);
+    const dec = decimalsFor(Math.max(vb[2], vb[3]));
+    const anchors = model.get("anchors") || [];
+    const curveOf = new Map(anchors.map((a) => [a.id, a.curve]));
+    const names = (model.get("drawings") || []).map((d) => d.name);
+    const dots = (pts, px) => (p.anchors || []).map(([id, j]) =>
+      `<circle class="sfw-preview-dot" data-anchor-point="${j}" cx="${fmt(pts[2 * j])}" cy="${fmt(pts[2 * j + 1])}" ` +
+      `r="${fmt(3.5 * Math.max(vb[2], vb[3]) / px)}" fill="${escapeAttr(palette()[(curveOf.get(id) ?? 0) % palette().length])}"/>`).join("");
+    const figure = (pts, px, label, cls, testid) => {
+      const box = el("div", { class: "sfw-correspond-figure" });
+      const card = el("div", { class: `sfw-card ${cls}`, "data-testid": testid });
+      card.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
+        `preserveAspectRatio="xMidYMid meet">${curvesMarkup(pts, p.counts, p.closed, palette(), dec, 1.5)}${dots(pts, px)}</svg>`;
+      box.append(card, el("div", { class: "sfw-caption" }, label));
+      previewBox.appendChild(box);
+    };
+    arrays.forEach((pts, k) => figure(pts, PREVIEW_PX, names[k] || `drawing ${k + 1}`, "sfw-preview-card", "sfw-preview-drawing"));
+    if (arrays.length >= 2) {
+      const [a, b] = [Math.min(blend[0], arrays.length - 1), Math.min(blend[1], arrays.length - 1)];
+      const mid = new Float64Array(arrays[a].length);
+      for (let i = 0; i < mid.length; i++) mid[i] = 0.5 * (arrays[a][i] + arrays[b][i]);
+      figure(mid, BLEND_PX, `50 % ${names[a]} + 50 % ${names[b]}`, "sfw-preview-blend", "sfw-preview-blend");
+    }
+    root.dataset.previewPoints = String(p.n_points);
+  }
+
+  function drawIssues() {
+    issuesBox.textContent = "";
+    for (const i of model.get("issues") || []) {
+      issuesBox.appendChild(el("li", { class: `sfw-issue sfw-issue-${i.level}`, "data-level": i.level }, i.text));
+    }
+  }
+
+  function drawPpc() {
+    const v = model.get("points_per_curve");
+    if (Array.isArray(v)) {
+      ppc.value = "";
+      ppc.placeholder = "per curve";
+    } else {
+      ppc.placeholder = "auto";
+      if (document.activeElement !== ppc) ppc.value = v === null || v === undefined ? "" : String(v);
+    }
+  }
+
+  // ---------------------------------------------------------------- pointer
+  function toUser(s, e) {
+    const m = s.svg.getScreenCTM();
+    if (!m) return null;
+    return new DOMPoint(e.clientX, e.clientY).matrixTransform(m.inverse());
+  }
+
+  function stageAt(target) {
+    const st = target.closest("[data-testid='sfw-correspond-stage']");
+    return st ? stages.find((s) => s.stage === st) || null : null;
+  }
+
+  function onPointerDown(e) {
+    if (e.button !== 0) return;
+    const s = stageAt(e.target);
+    if (!s) return;
+    const q = toUser(s, e);
+    if (!q) return;
+    root.focus({ preventScroll: true });
+    const mark = e.target.closest("[data-anchor]");
+    if (mark) {
+      const id = Number(mark.dataset.anchor);
+      const a = (model.get("anchors") || []).find((x) => x.id === id);
+      if (!a) return;
+      drag = { pointerId: e.pointerId, id, uid: s.uid, k: s.k, curve: a.positions[s.k], s, x0: e.clientX, y0: e.clientY,
+        moved: false, point: a.points[s.k], x: q.x, y: q.y };
+    } else {
+      press = { pointerId: e.pointerId, s, x0: e.clientX, y0: e.clientY };
+    }
+    s.stage.setPointerCapture(e.pointerId);
+    e.preventDefault();
+  }
+
+  function onPointerMove(e) {
+    if (!drag || e.pointerId !== drag.pointerId) return;
+    if (!drag.moved && Math.hypot(e.clientX - drag.x0, e.clientY - drag.y0) < DRAG_PX) return;
+    drag.moved = true;
+    const q = toUser(drag.s, e);
+    if (!q || drag.curve === null || drag.curve === undefined) return;
+    const s = drag.s;
+    const c = drag.curve;
+    const hit = entryAt(s.points, s.off[c], s.counts[c], !!s.closed[c], q.x, q.y, SNAP_PX * s.upp);
+    drag.point = hit.point;
+    drag.x = hit.x;
+    drag.y = hit.y;
+    drawMarks();
+  }
+
+  function onPointerUp(e) {
+    if (drag && e.pointerId === drag.pointerId) {
+      const d = drag;
+      drag = null;
+      if (d.moved) {
+        send({ type: "move", id: d.id, uid: d.uid, point: d.point, arrangement: model.get("arrangement") });
+      } else {
+        selected = selected === d.id ? null : d.id;
+        drawList();
+      }
+      drawMarks();
+      return;
+    }
+    if (!press || e.pointerId !== press.pointerId) return;
+    const s = press.s;
+    press = null;
+    if (selected !== null) { selected = null; drawList(); }
+    const q = toUser(s, e);
+    if (!q) return;
+    pick(s, q.x, q.y);
+  }
+
+  function onPointerCancel() {
+    drag = null;
+    press = null;
+    drawMarks();
+  }
+
+  function pick(s, x, y) {
+    let curve = pending ? pending.curve : null;
+    let hit = null;
+    if (curve === null) {
+      // the first pick: the nearest curve, if the pointer is on (near) one
+      for (let c = 0; c < s.counts.length; c++) {
+        const h = entryAt(s.points, s.off[c], s.counts[c], !!s.closed[c], x, y, SNAP_PX * s.upp);
+        if (!hit || h.d < hit.d) { hit = h; curve = c; }
+      }
+      if (!hit || hit.d > HIT_PX * s.upp) {
+        status.textContent = "Click on a curve to start an anchor.";
+        curve = null;
+        return;
+      }
+      pending = { curve, picks: new Map() };
+    } else {
+      if (curve >= s.counts.length) { status.textContent = `${s.name} has no curve ${curve + 1}.`; return; }
+      hit = entryAt(s.points, s.off[curve], s.counts[curve], !!s.closed[curve], x, y, SNAP_PX * s.upp);
+    }
+    status.textContent = "";
+    pending.picks.set(s.uid, { point: hit.point, x: hit.x, y: hit.y });
+    const ds = (model.get("drawings") || []).filter((d) => d.readable);
+    if (ds.every((d) => pending.picks.has(d.uid))) {
+      const picks = ds.map((d) => ({ uid: d.uid, curve, point: pending.picks.get(d.uid).point }));
+      pending = null;
+      send({ type: "add", picks, arrangement: model.get("arrangement") });
+    }
+    drawHint();
+    drawMarks();
+  }
+
+  // ---------------------------------------------------------------- buttons and keys
+  function deleteAnchor(id) {
+    if (id === null || id === undefined) return;
+    send({ type: "delete", id });
+    if (selected === id) selected = null;
+    drawList();
+  }
+
+  function cancelPending() {
+    pending = null;
+    drawHint();
+    drawMarks();
+  }
+
+  function onListClick(e) {
+    const b = e.target.closest("button[data-action='delete']");
+    const li = e.target.closest("li[data-anchor]");
+    if (!li) return;
+    const id = Number(li.dataset.anchor);
+    if (b) deleteAnchor(id);
+    else { selected = selected === id ? null : id; drawList(); drawMarks(); }
+  }
+
+  function onKey(e) {
+    if (e.target === ppc) return;
+    if ((e.key === "Delete" || e.key === "Backspace") && selected !== null) deleteAnchor(selected);
+    else if (e.key === "Escape") { cancelPending(); selected = null; drawList(); drawMarks(); }
+    else return;
+    e.preventDefault();
+    e.stopPropagation();
+  }
+
+  function onPpc() {
+    const raw = ppc.value.trim();
+    const v = raw === "" ? null : Number(raw);
+    if (v !== null && !(Number.isInteger(v) && v >= 1)) {
+      status.textContent = "Points per curve must be a whole number (or empty for automatic).";
+      return;
+    }
+    const now = model.get("points_per_curve");
+    if (v === (now === undefined ? null : now)) return; // Enter and then change: send once
+    send({ type: "points_per_curve", value: v });
+  }
+
+  function onPpcKey(e) {
+    // Enter commits the number here (JupyterLab's notebook keys would otherwise take it)
+    if (e.key !== "Enter") return;
+    e.preventDefault();
+    e.stopPropagation();
+    onPpc();
+  }
+
+  function onBlend() {
+    blend = [Number(blendA.value), Number(blendB.value)];
+    blendChosen = true;
+    drawPreview();
+  }
+
+  const onDeleteButton = () => deleteAnchor(selected);
+  const onFamily = () => { status.textContent = "Making the family..."; send({ type: "family" }); };
+  const onStatus = () => { status.textContent = model.get("status") || ""; };
+  const onDrawings = () => {
+    // picks made against the old curves would mean other points now
+    pending = null;
+    drawStages(); fillBlendSelects(); drawMarks(); drawHint(); drawPreview();
+  };
+  const onAnchors = () => { drawList(); drawMarks(); drawPreview(); };
+
+  stagesBox.addEventListener("pointerdown", onPointerDown);
+  stagesBox.addEventListener("pointermove", onPointerMove);
+  stagesBox.addEventListener("pointerup", onPointerUp);
+  stagesBox.addEventListener("pointercancel", onPointerCancel);
+  anchorList.addEventListener("click", onListClick);
+  root.addEventListener("keydown", onKey);
+  ppc.addEventListener("change", onPpc);
+  ppc.addEventListener("keydown", onPpcKey);
+  blendA.addEventListener("change", onBlend);
+  blendB.addEventListener("change", onBlend);
+  bCancel.addEventListener("click", cancelPending);
+  bDelete.addEventListener("click", onDeleteButton);
+  bFamily.addEventListener("click", onFamily);
+  model.on("change:drawings", onDrawings);
+  model.on("change:anchors", onAnchors);
+  model.on("change:preview", drawPreview);
+  model.on("change:issues", drawIssues);
+  model.on("change:points_per_curve", drawPpc);
+  model.on("change:status", onStatus);
+  model.on("change:seq", syncSeq);
+  model.on("change:size", onDrawings);
+
+  drawStages();
+  fillBlendSelects();
+  drawMarks();
+  drawList();
+  drawHint();
+  drawPreview();
+  drawIssues();
+  drawPpc();
+  onStatus();
+  syncSeq();
+  // For tests: drawing coordinates of a stage (by drawing uid) -> client (screen) pixels.
+  root.sfw = {
+    toScreen(uid, x, y) {
+      const s = stageOf(uid);
+      const m = s && s.svg.getScreenCTM();
+      if (!m) return null;
+      const p = new DOMPoint(x, y).matrixTransform(m);
+      return [p.x, p.y];
+    },
+    get pending() { return pending && { curve: pending.curve, picks: [...pending.picks.entries()] }; },
+  };
+  root.dataset.ready = "1";
+
+  return () => {
+    stagesBox.removeEventListener("pointerdown", onPointerDown);
+    stagesBox.removeEventListener("pointermove", onPointerMove);
+    stagesBox.removeEventListener("pointerup", onPointerUp);
+    stagesBox.removeEventListener("pointercancel", onPointerCancel);
+    anchorList.removeEventListener("click", onListClick);
+    root.removeEventListener("keydown", onKey);
+    ppc.removeEventListener("change", onPpc);
+    ppc.removeEventListener("keydown", onPpcKey);
+    blendA.removeEventListener("change", onBlend);
+    blendB.removeEventListener("change", onBlend);
+    bCancel.removeEventListener("click", cancelPending);
+    bDelete.removeEventListener("click", onDeleteButton);
+    bFamily.removeEventListener("click", onFamily);
+    model.off("change:drawings", onDrawings);
+    model.off("change:anchors", onAnchors);
+    model.off("change:preview", drawPreview);
+    model.off("change:issues", drawIssues);
+    model.off("change:points_per_curve", drawPpc);
+    model.off("change:status", onStatus);
+    model.off("change:seq", syncSeq);
+    model.off("change:size", onDrawings);
+    delete root.sfw;
+    root.remove();
+  };
+}
+
+export default { render };

@@ -1,0 +1,472 @@
+"""Hostile SVG input: entity bombs, external references, bad numbers, huge and deep files, and a
+grammar fuzzer whose only allowed outcomes are a Drawing or SVGError (with SVGWarning)."""
+
+from __future__ import annotations
+
+import inspect
+import json
+import subprocess
+import sys
+import textwrap
+import time
+import tracemalloc
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, note, settings
+from hypothesis import strategies as st
+
+from sfwidgets import Drawing
+from sfwidgets.geometry import svg_read
+from sfwidgets.geometry.svg_read import SVGError, SVGWarning, read_svg
+
+DATA = Path(__file__).parent / "data" / "svg"
+NS = 'xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"'
+
+
+def svg(body: str, attrs: str = "") -> str:
+    return f"<svg {NS} {attrs}>{body}</svg>"
+
+
+# Quadratic blowup: one 100 kB entity referenced 10,000 times would expand to 1 GB.
+QUADRATIC = ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY a "' + "x" * 100_000 + '">]>'
+             + svg('<path d="M0 0 L1 1"/><text>' + "&a;" * 10_000 + "</text>"))
+PARAMETER_ENTITY = ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY % ext SYSTEM "file:///etc/passwd"> %ext;]>'
+                    + svg('<path d="M0 0 L1 1"/>'))
+BOMBS = {
+    "billion laughs": (DATA / "billion_laughs.svg").read_bytes(),
+    "external entity (file:///etc/passwd)": (DATA / "external_entity.svg").read_bytes(),
+    "quadratic blowup": QUADRATIC.encode(),
+    "external parameter entity": PARAMETER_ENTITY.encode(),
+}
+
+
+def _refuse_all():
+    """(name, seconds) for every bomb; each must raise SVGError saying it was refused."""
+    times = []
+    for name, data in BOMBS.items():
+        t0 = time.perf_counter()
+        with pytest.raises(SVGError, match="refused for safety"):
+            read_svg(data)
+        times.append((name, time.perf_counter() - t0))
+    return times
+
+
+@pytest.mark.timeout(60)  # a hang guard only; the measured times are printed (pytest -s) and in the docs
+def test_entity_bombs_are_refused_in_bounded_memory():
+    tracemalloc.start()
+    try:
+        tracemalloc.reset_peak()
+        times = _refuse_all()
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    # The biggest input is the 0.1 MB quadratic file; expanding any bomb would need >= 1 GB.
+    assert peak < 20 * 2**20, f"peak Python allocation {peak / 2**20:.1f} MiB"
+    print("\nentity bombs refused:", ", ".join(f"{n} {t * 1000:.1f} ms" for n, t in times),
+          f"; tracemalloc peak {peak / 2**20:.2f} MiB")
+
+
+@pytest.mark.timeout(120)
+def test_entity_bombs_peak_rss_in_a_fresh_process():
+    """Peak RSS of a process that refuses every bomb, against the same process before (C allocations too)."""
+    script = textwrap.dedent(f"""
+        import json, resource, sys, time
+        sys.path.insert(0, {str(Path(__file__).parent)!r})
+        import sfwidgets.geometry.svg_read as r
+        from test_reliability_svg import BOMBS
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        out = {{}}
+        for name, data in BOMBS.items():
+            t0 = time.perf_counter()
+            try:
+                r.read_svg(data)
+                out[name] = "accepted"
+            except r.SVGError as e:
+                out[name] = [time.perf_counter() - t0, str(e)]
+        after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        print(json.dumps({{"before_kib": before, "after_kib": after, "results": out}}))
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=110)
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads(proc.stdout.strip().splitlines()[-1])
+    for name, result in report["results"].items():
+        assert result != "accepted", name
+        assert "refused for safety" in result[1], (name, result)
+        assert "root:" not in result[1]  # no content of /etc/passwd leaks into the message
+    grown = (report["after_kib"] - report["before_kib"]) / 1024
+    assert grown < 100, f"peak RSS grew by {grown:.1f} MiB"
+    print(f"\npeak RSS growth {grown:.1f} MiB; times (s):",
+          {n: round(r[0], 4) for n, r in report["results"].items()})
+
+
+def test_external_dtd_and_xinclude_are_never_fetched(tmp_path):
+    """A DOCTYPE naming an external DTD is allowed but not loaded: its entities stay undefined."""
+    dtd = tmp_path / "evil.dtd"
+    dtd.write_text('<!ENTITY stolen "from the external dtd">')
+    text = (f'<?xml version="1.0"?><!DOCTYPE svg SYSTEM "{dtd.as_uri()}">'
+            + svg('<path d="M0 0 L1 1"/><text>&stolen;</text>'))
+    with pytest.raises(SVGError, match="not well-formed XML: undefined entity"):
+        read_svg(text)
+    # XInclude is not processed (ElementTree does not do it): the include is an ignored foreign element.
+    d = read_svg(svg('<xi:include xmlns:xi="http://www.w3.org/2001/XInclude" href="file:///etc/passwd" '
+                     'parse="text"/><path d="M0 0 L1 1"/>'))
+    assert d.counts == [2]
+    # Stylesheet processing instructions and CSS @import are not followed either.
+    d = read_svg('<?xml-stylesheet href="http://127.0.0.1:9/x.css"?>'
+                 + svg('<style>@import url(http://127.0.0.1:9/y.css); path {stroke: #ff0000}</style>'
+                       '<path d="M0 0 L1 1"/>'))
+    assert d.counts == [2]
+
+
+# ---------------------------------------------------------------------------- numbers and geometry
+@pytest.mark.parametrize("body, expected", [
+    ('<rect id="r" x="nan" width="1" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in x='nan'"),
+    ('<rect id="r" width="inf" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in width='inf'"),
+    ('<circle id="c" cx="NaN" r="1"/>', "<circle id=\"c\">: NaN or infinite coordinate in cx='NaN'"),
+    ('<ellipse id="e" rx="-Infinity" ry="1"/>', "<ellipse id=\"e\">: NaN or infinite coordinate in rx"),
+    ('<line id="l" x1="0" y1="0" x2="nan" y2="1"/>', "<line id=\"l\">: NaN or infinite coordinate in x2"),
+    ('<circle id="c" r="1e999"/>', '<circle id="c">: NaN or infinite coordinate'),
+    ('<rect id="r" width="12 px wide" height="1"/>', "<rect id=\"r\">: malformed width value '12 px wide'"),
+    ('<path id="p" transform="translate(nan, 0)" d="M0 0 L1 1"/>', '<path id="p">: NaN or infinite number in '
+                                                                  "transform"),
+    ('<g id="g" transform="rotate(inf)"><path d="M0 0 L1 1"/></g>', '<g id="g">: NaN or infinite number in '
+                                                                   "transform"),
+    ('<path id="p" transform="scale(1e300) scale(1e300)" d="M0 0 L1 1"/>', '<path id="p">: the transform has a '
+                                                                          "NaN or infinite entry"),
+    ('<path id="p" d="M 0 0 L 1e400 0"/>', '<path id="p">: NaN or infinite coordinate'),
+    ('<path id="p" d="M 0 0 C 1e308 0 -1e308 0 1 1"/>', '<path id="p">: '),
+    ('<path id="p" d="M 0 0 A 1e300 1e300 0 0 1 1e300 1"/>', '<path id="p">: NaN or infinite coordinate'),
+    ('<polygon id="q" points="0,0 nan,1 2,2"/>', '<polygon id="q">: malformed points data'),
+    ('<polyline id="q" points="0,0 Infinity,1"/>', '<polyline id="q">: malformed points data'),
+    ('<path id="p" d="M 0 0 L 1 1 Q"/>', '<path id="p">: malformed path data'),
+    ('<path id="p" d="M 0 0 L 1 1 X 3 3"/>', '<path id="p">: malformed path data'),
+    ('<path id="p" d="0 0 L 1 1"/>', '<path id="p">: malformed path data'),
+])
+def test_bad_numbers_and_path_data_name_the_element(body, expected):
+    with pytest.raises(SVGError) as info:
+        read_svg(svg('<path d="M5 5 L6 6"/>' + body))
+    assert expected in str(info.value)
+
+
+def test_percentages_units_and_auto_are_still_read():
+    d = read_svg(svg('<rect x="1px" y=" 2 " width="10%" height="4" rx="auto"/><circle cx="+.5" cy="1e1" r="2."/>',
+                     'width="100" height="100"'))
+    np.testing.assert_allclose(d.curves[0][0], [1, 2])
+    np.testing.assert_allclose(d.curves[0][1], [11, 2])  # 10% of the 100 wide viewport
+    np.testing.assert_allclose(np.linalg.norm(d.curves[1] - [0.5, 10], axis=1), 2.0)
+
+
+@pytest.mark.parametrize("body, expected", [
+    ('<path id="p" d=""/>', '<path id="p">: the element has no points'),
+    ('<path id="p" d="   "/>', '<path id="p">: the element has no points'),
+    ('<polyline id="p" points=""/>', '<polyline id="p">: the element has no points'),
+    ('<rect id="r" width="0" height="5"/>', '<rect id="r">: the element has no points'),
+    ('<ellipse id="e" rx="3" ry="0"/>', '<ellipse id="e">: the element has no points'),
+])
+def test_empty_curves_name_the_element(body, expected):
+    with pytest.raises(SVGError) as info:
+        read_svg(svg('<path d="M5 5 L6 6"/>' + body))
+    assert expected in str(info.value)
+
+
+def test_files_without_curves_and_empty_sources():
+    for text in (svg(""), svg("<g><g/></g>"), svg("<defs><path d='M0 0 L1 1'/></defs>")):
+        with pytest.raises(SVGError, match="no usable curves"):
+            read_svg(text)
+    for source in ("", "   \n", b"", "\ufeff"):
+        with pytest.raises(SVGError, match="empty|not well-formed"):
+            read_svg(source)
+    with pytest.raises(SVGError, match="not well-formed XML"):
+        read_svg("garbage before <svg/>")  # text, not a file name (it holds a '<')
+    with pytest.raises(SVGError, match="not well-formed XML"):
+        read_svg(b"<svg \x00/>")
+
+
+def test_unsupported_elements_are_named_in_one_warning():
+    with pytest.warns(SVGWarning) as record:
+        d = read_svg(svg('<text id="t">hi</text><image id="im" href="x.png"/><video/><foo id="bar"/>'
+                         '<mesh/><path d="M0 0 L1 1"/><text>again</text>'
+                         '<x:thing xmlns:x="urn:other"/>'))  # other namespaces are silently ignored
+    assert len(record) == 1
+    msg = str(record[0].message)
+    for part in ('<text id="t">', '<image id="im">', "<video> #1", '<foo id="bar">', "<mesh> #1", "<text> #2"):
+        assert part in msg
+    assert "thing" not in msg
+    assert d.counts == [2]
+
+
+def test_nesting_depth_is_limited_with_a_clear_error():
+    deep = svg("<g>" * 3000 + '<path d="M0 0 L1 1"/>' + "</g>" * 3000)
+    with pytest.raises(SVGError, match=rf"<g> #{svg_read.MAX_DEPTH}: elements are nested more than"):
+        read_svg(deep)
+    ok = svg("<g>" * 400 + '<path d="M0 0 L1 1"/>' + "</g>" * 400)
+    assert read_svg(ok).counts == [2]
+
+
+def test_use_chains_that_nest_too_deeply_are_refused():
+    """Each nest is under MAX_DEPTH, but <use> stacks them: the expanded tree is ~2000 deep."""
+    def nest(k, inner):
+        return f'<g id="n{k}">' + "<g>" * 450 + inner + "</g>" * 451
+
+    levels = [nest(0, '<path d="M 0 0 L 1 1"/>')] + [nest(k, f'<use href="#n{k - 1}"/>') for k in range(1, 5)]
+    with pytest.raises(SVGError, match="nested too deeply"):
+        read_svg(svg("<defs>" + "".join(levels) + '</defs><use href="#n4"/>'))
+
+
+def test_max_points_default_is_a_million_and_counts_written_points():
+    assert inspect.signature(read_svg).parameters["max_points"].default == 1_000_000
+    pts = " ".join(f"{i},{i % 3}" for i in range(1001))
+    with pytest.raises(SVGError, match=r'<polyline id="big">: the file has more than max_points=1000 points'):
+        read_svg(svg(f'<polyline id="big" points="{pts}"/>'), max_points=1000)
+    # path data is counted from its commands before svgelements parses it (implicit linetos too)
+    implicit = "M0 0 " + " ".join(f"{i} {i % 3}" for i in range(1, 1001))
+    with pytest.raises(SVGError, match=r'<path id="p">: the file has more than max_points=1000 points'):
+        read_svg(svg(f'<path id="p" d="{implicit}"/>'), max_points=1000)
+    assert read_svg(svg(f'<path d="{implicit}"/>'), max_points=1001).n_points == 1001
+    assert svg_read._path_points_at_least("M0 0 L1 1 2 2 Z h 5 v 6 C 1 2 3 4 5 6 7 8 9 10 11 12 "
+                                          "A 1 1 0 0 1 5 5") == 8
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_a_million_points_read_and_one_more_refused():
+    pts = " ".join(f"{i},{i % 7}" for i in range(1_000_000))
+    assert read_svg(svg(f'<polyline points="{pts}"/>')).n_points == 1_000_000
+    for body in (f'<polyline id="big" points="{pts} 5,5"/>',
+                 '<path id="big" d="M0 0 ' + " ".join(f"L{i} {i % 7}" for i in range(1_000_000)) + '"/>'):
+        with pytest.raises(SVGError, match=r'<(polyline|path) id="big">: the file has more than '
+                                           r'max_points=1000000 points'):
+            read_svg(svg(body))
+
+
+@pytest.mark.timeout(60)
+def test_a_long_attribute_is_read():
+    """10 MB of class names (ElementTree's 16 KiB chunks made this quadratic in expat 2.5; now one feed)."""
+    d = read_svg(svg('<path d="M0 0 L1 1" class="' + "a" * 10_000_000 + '"/>'))
+    assert d.counts == [2]
+
+
+# ---------------------------------------------------------------------------- the fuzzer
+# Hypothesis draws a list of integers (the "genome"); `Genome` reads it as a sequence of grammar
+# choices. Option 0 of every choice is the plain, valid one and a used-up genome reads as zeros,
+# so shrinking the list shrinks the document towards a minimal valid SVG. (Drawing the grammar
+# with composite strategies directly was ~50 ms per example, this is ~1 ms.)
+class Genome:
+    def __init__(self, ints):
+        self.ints, self.i = ints, 0
+
+    def pick(self, n: int) -> int:
+        if self.i >= len(self.ints):
+            return 0
+        self.i += 1
+        return self.ints[self.i - 1] % n
+
+    def choice(self, options):
+        return options[self.pick(len(options))]
+
+    def chance(self, one_in: int) -> bool:
+        """True with probability about 1/one_in (False once used up)."""
+        return self.pick(one_in) == one_in - 1
+
+
+ODD_NUMBERS = ["nan", "inf", "-inf", "1e999", "-1e-320", ".5", "1.", "+3", "1e", "0x10", "", "--1", "1.2.3", "1e308",
+               "-0", "1E+2", "١"]
+GARBAGE = ["", " ", "<", ">", '"', "'", "&", "&amp;", "&#0;", "&#xD800;", "]]>", "<!--", "/>", "\x00", "\x7f", "\ufffd",
+           "é", "😀", "\u202e", "%", ";", "url(", ")", "#", "\\", "\n", "\t", "{", "}", "*", "@import", "%s%n"]
+ARITY = {"M": 2, "L": 2, "T": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "A": 7, "Z": 0}
+TAGS = ["path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "g", "use", "defs", "symbol", "svg", "text",
+        "image", "style", "title", "foreignObject", "clipPath", "mask", "marker", "a", "switch", "linearGradient",
+        "stop", "video", "x:foo", "tspan", "pattern", "desc"]
+COLOURS = ["red", "none", "#123", "#12345", "currentColor", "url(#g)", "url(#g", "rgb(1,2,", "rgba(300,0,0,2)",
+           "inherit", "transparent", "hsl(1,2%,3%)", "#gggggg", "url(#a) blue"]
+IDS = ["a", "b", "c", "g"]
+
+
+def g_number(g: Genome) -> str:
+    kind = g.pick(8)
+    if kind < 4:
+        return str(g.pick(200) - 100)
+    if kind < 7:
+        return f"{(g.pick(2**16) - 2**15) / (1 + g.pick(1000)):g}"
+    return g.choice(ODD_NUMBERS)
+
+
+def g_path(g: Genome) -> str:
+    parts = [] if g.chance(4) else ["M 0 0"]
+    for _ in range(g.pick(9)):
+        c = g.choice(list(ARITY) + ["X", "e", ""])
+        n = g.pick(9) if g.chance(5) else ARITY.get(c, 2)
+        args = [g_number(g) for _ in range(n)]
+        if c == "A" and n == 7:
+            args[3:5] = [str(g.pick(2)), str(g.pick(2))]
+        parts.append((c.lower() if g.pick(2) else c) + " " + g.choice([" ", ","]).join(args))
+    return " ".join(parts)
+
+
+def g_transform(g: Genome) -> str:
+    names = ["translate", "scale", "rotate", "skewX", "skewY", "matrix", "bogus"]
+    return " ".join(f"{g.choice(names)}({','.join(g_number(g) for _ in range(g.pick(8)))})" for _ in range(g.pick(4)))
+
+
+def g_attribute(g: Genome) -> tuple[str, str]:
+    kind = g.pick(13)
+    if kind == 0:
+        return "d", g_path(g)
+    if kind == 1:
+        return "points", " ".join(g_number(g) for _ in range(g.pick(13)))
+    if kind in (2, 3):
+        name = g.choice(["width", "height", "x", "y", "cx", "cy", "r", "rx", "ry", "x1", "y1", "x2", "y2"])
+        return name, g_number(g) + g.choice(["", "", "", "%", "mm", "px", "em", " px wide"])
+    if kind == 4:
+        return "transform", g_transform(g)
+    if kind == 5:
+        return g.choice(["fill", "stroke", "color"]), g.choice(COLOURS)
+    if kind == 6:
+        return g.choice(["stroke-width", "opacity", "fill-opacity", "stroke-opacity"]), g_number(g)
+    if kind == 7:
+        key = g.choice(["fill", "stroke", "display", "opacity", "stroke-width"])
+        return "style", f"{key}:{g.choice(COLOURS + ['none', g_number(g)])}"
+    if kind == 8:
+        return "id", g.choice(IDS)
+    if kind == 9:
+        return g.choice(["href", "xlink:href"]), "#" + g.choice(IDS)
+    if kind == 10:
+        return g.choice(["display", "visibility"]), g.choice(["none", "inline", "hidden"])
+    if kind == 11:
+        return "viewBox", " ".join(g_number(g) for _ in range(g.pick(6)))
+    return g.choice(["class", "data-x", "preserveAspectRatio", "style"]), g.choice(GARBAGE)
+
+
+def _points(g: Genome) -> str:
+    return " ".join(f"{g.pick(50)},{g.pick(50)}" for _ in range(1 + g.pick(6)))
+
+
+SHAPE_BASICS = {
+    "path": lambda g: {"d": g_path(g) if g.pick(2) else f"M 0 0 L {1 + g.pick(9)} {g.pick(9)}"},
+    "rect": lambda g: {"width": str(1 + g.pick(20)), "height": str(1 + g.pick(20))},
+    "circle": lambda g: {"r": str(1 + g.pick(20))},
+    "ellipse": lambda g: {"rx": str(1 + g.pick(20)), "ry": str(1 + g.pick(20))},
+    "line": lambda g: {"x2": str(1 + g.pick(20)), "y2": str(g.pick(20))},
+    "polyline": lambda g: {"points": _points(g)},
+    "polygon": lambda g: {"points": _points(g)},
+}
+
+
+def _escape(value: str) -> str:
+    return value.replace("&", "&amp;").replace("<", "&lt;").replace('"', "&quot;")
+
+
+def g_element(g: Genome, depth: int) -> str:
+    tag = g.choice(TAGS)
+    attrs = {}
+    if tag in SHAPE_BASICS and not g.chance(5):  # usually give a shape what it needs to have points
+        attrs.update(SHAPE_BASICS[tag](g))
+    attrs.update(g_attribute(g) for _ in range(g.pick(6)))  # XML forbids duplicate attributes: last wins
+    text = " ".join(f'{k}="{_escape(v)}"' for k, v in attrs.items())
+    kids = [g_element(g, depth + 1) for _ in range(g.pick(4) if depth < 4 else 0)]
+    if g.chance(6):
+        kids.append(_escape(g.choice(GARBAGE)))
+    return f"<{tag} {text}>{''.join(kids)}</{tag}>" if kids else f"<{tag} {text}/>"
+
+
+PROLOGS = ["", '<?xml version="1.0"?>', '<?xml version="1.0" encoding="ISO-8859-1"?>', "<!-- c -->",
+           '<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">',
+           '<!DOCTYPE svg [<!ENTITY e "M 0 0 L 1 1">]>', '<!DOCTYPE svg [<!ENTITY x SYSTEM "file:///etc/passwd">]>',
+           '<!DOCTYPE svg [<!ELEMENT svg ANY>]>', "\ufeff", "<?pi data?>", '<?xml version="1.0" encoding="SO-8859"?>',
+           '<?xml version="1.0" encoding="UTF-16"?>']
+ROOT_ATTRS = ['width="10"', 'height="1e400"', 'viewBox="0 0 10 10"', 'viewBox="0 0 0 1"', 'viewBox="a b"',
+              'width="50%"', 'x:y="z"', 'xmlns:x="urn:x"']
+EXTRAS = ["&e;", "&x;", "&amp;", "<![CDATA[<path d='M0 0 L1 1'/>]]>", "&#0;", "&#x41;", "<!-- -- -->", "<?pi?>"]
+REAL_FILES = sorted(p.read_text(encoding="utf-8") for p in DATA.glob("*.svg"))
+
+
+def g_document(g: Genome) -> str:
+    """Grammar-built SVG text or one of the test files, then possibly mutated at the character
+    level (insert, delete, replace, cut)."""
+    if g.chance(5):
+        text = g.choice(REAL_FILES)
+    else:
+        body = "".join(g_element(g, 1) for _ in range(1 + g.pick(4)))
+        if g.chance(4):
+            body += g.choice(EXTRAS)
+        roots = " ".join(dict.fromkeys(g.choice(ROOT_ATTRS) for _ in range(g.pick(3))))
+        text = g.choice(PROLOGS) + f"<svg {NS} {roots}>{body}</svg>"
+    for _ in range(max(0, g.pick(7) - 3)):  # no mutation about half of the time
+        at = g.pick(len(text) + 1)
+        kind = g.pick(4)
+        if kind == 0:
+            text = text[:at] + g.choice(GARBAGE + ["<path d='M0 0 L1 1'>", "<svg>", "</svg>"]) + text[at:]
+        elif kind == 1:
+            text = text[:at] + text[at + 1 + g.pick(20):]
+        elif kind == 2:
+            text = text[:at] + g.choice(GARBAGE) + text[at + 1:]
+        else:
+            text = text[:at]
+    return text
+
+
+genomes = st.lists(st.integers(0, 2**16 - 1), min_size=8, max_size=400)
+
+
+def read_or_svgerror(text: str, **kwargs):
+    """The fuzz contract: a Drawing or SVGError; the only warnings are SVGWarnings."""
+    source = text.encode("utf-8") if kwargs.pop("as_bytes") else text
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            result = read_svg(source, **kwargs)
+        except SVGError as exc:
+            assert str(exc).startswith(("<svg text>: ", "<svg text>")), exc
+            result = exc
+        except OSError:  # str input that names no file: only text without '<' is treated as a path
+            assert "<" not in text and "\n" not in text
+            result = None
+    others = [w for w in caught if not issubclass(w.category, SVGWarning)]
+    assert not others, [str(w.message) for w in others]
+    if isinstance(result, Drawing):
+        assert result.curves and all(np.all(np.isfinite(c)) for c in result.curves)
+        assert result.n_points <= kwargs.get("max_points", 1_000_000)
+    return result, caught
+
+
+FUZZ_ARGS = dict(genome=genomes, as_bytes=st.booleans(), max_points=st.integers(1, 5000),
+                 tolerance=st.sampled_from([1e-3, 0.1, 10.0]))
+
+
+@pytest.mark.timeout(900)  # hang guard only
+@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(**FUZZ_ARGS)
+def test_fuzz_read_svg_gives_a_drawing_or_svgerror(genome, as_bytes, max_points, tolerance):
+    text = g_document(Genome(genome))
+    note(f"document: {text!r}")
+    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, tolerance=tolerance)
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(3600)
+@settings(max_examples=10_000, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(**FUZZ_ARGS)
+def test_fuzz_read_svg_long_run(genome, as_bytes, max_points, tolerance):
+    text = g_document(Genome(genome))
+    note(f"document: {text!r}")
+    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, tolerance=tolerance)
+
+
+def test_fuzz_grammar_reaches_both_outcomes():
+    """The generator is not vacuous: its documents give drawings, errors and warnings."""
+    outcomes: dict[str, int] = {}
+
+    @settings(max_examples=300, deadline=None, database=None, derandomize=True,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @given(genomes)
+    def collect(genome):
+        result, caught = read_or_svgerror(g_document(Genome(genome)), as_bytes=True)
+        for kind in [type(result).__name__] + (["warning"] if caught else []):
+            outcomes[kind] = outcomes.get(kind, 0) + 1
+
+    collect()
+    assert {"Drawing", "SVGError", "warning"} <= set(outcomes), outcomes
+    print("\nfuzz outcomes of 300 documents:", outcomes)
