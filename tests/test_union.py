@@ -292,6 +292,10 @@ def test_merge_of_random_subset_complexes_is_a_valid_complex_equal_to_their_unio
     # point location through the subsets' grids agrees with a search over every simplex
     plain = sf.SimplicialComplex(cx.points, cx.simplices)
     W = np.concatenate([_embed(rng.dirichlet(np.ones(len(s)) * 0.5, size=40), s, n) for s in subsets])
+    # weights within 1e-7 of a face are put on it: there the two methods' boundary tolerances
+    # (local leaf coordinates against weight-space distance) legitimately differ
+    W = np.where(W < 1e-7, 0.0, W)
+    W /= W.sum(axis=1, keepdims=True)
     W = np.concatenate([W, cx.points, np.stack([rng.dirichlet(np.ones(k)) @ cx.simplex_points(j)
                                                 for j, k in enumerate(cx.sizes)])])
     found, local = cx.locate(W)
