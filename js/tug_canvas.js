@@ -61,6 +61,7 @@ function render({ model, el: host }) {
   let cur = { weights: null, points: null, simplex: -1, local: null };
   let drag = null; // {pointerId, point, tx, ty, lastEvent}
   let raf = 0;
+  let frameUsed = 0; // rAF id that ends the frame in which a tug step already ran
   let sentSeq = 0;
   let echoSeq = 0;
   let lastSent = null;
@@ -281,7 +282,15 @@ function render({ model, el: host }) {
     drag.tx = p[0];
     drag.ty = p[1];
     if (drag.eventTime === null) drag.eventTime = ev.timeStamp; // the oldest event this frame answers
-    if (!raf) raf = requestAnimationFrame(tugFrame);
+    if (raf) return; // a step is already queued for the next frame
+    if (!frameUsed) {
+      // the first move of a frame is answered at once; later ones in the same frame wait for
+      // the next one, so there is still at most one tug step (and one sync) per frame
+      frameUsed = requestAnimationFrame(() => { frameUsed = 0; });
+      tugFrame();
+    } else {
+      raf = requestAnimationFrame(tugFrame);
+    }
   }
 
   function endDrag(ev) {
@@ -428,6 +437,7 @@ function render({ model, el: host }) {
     stopPlay();
     stage.removeEventListener("pointerdown", onPointerDown);
     stage.removeEventListener("pointermove", onPointerMove);
+    if (frameUsed) cancelAnimationFrame(frameUsed);
     stage.removeEventListener("pointerup", endDrag);
     stage.removeEventListener("pointercancel", endDrag);
     bSample.removeEventListener("click", onSample);
