@@ -1,15 +1,10 @@
 // ClassifyCarousel: the pending question large, the next ones as small cards, the examples
 // for reference; Legal / Illegal / Undo / Build buttons and y n u keys. Answers go to Python as
 // custom messages; Python replies with the next cards (trait "cards") at once.
+import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fitViewBox, svgMarkup } from "./svg_render.js";
 
-function el(tag, attrs = {}, text = "") {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 function pct(x) {
   return `${Math.round(100 * x)}%`;

@@ -5,6 +5,7 @@
 // vertex takes the vertex (an int point index), elsewhere the point of the curve under the
 // pointer (an arc-length fraction in [0, 1)). Messages carry `seq` (Python echoes it) and the
 // `arrangement` they were made against (Python drops them if the curves changed meanwhile).
+import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
 
@@ -14,12 +15,6 @@ const DRAG_PX = 3;
 const PREVIEW_PX = 150;
 const BLEND_PX = 220;
 
-function el(tag, attrs = {}, text = "") {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 function fmt(v) {
   return Number.isFinite(v) ? String(Math.round(v * 1e6) / 1e6) : "0";

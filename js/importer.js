@@ -4,17 +4,12 @@
 // curves; then click the curve where it should start) and Leave out. The session's report is
 // shown next to the drawing it concerns. Messages carry the drawing's id (uid) and the curve's
 // index in its file, which do not change when other curves move; Python echoes `seq`.
+import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
 
 const STAGE_PX = 296;
 
-function el(tag, attrs = {}, text = "") {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 function fmt(v) {
   return Number.isFinite(v) ? String(Math.round(v * 1e4) / 1e4) : "0";

@@ -3,6 +3,7 @@
 // pointer within a frame; the weights go to Python at most once per frame and once more on
 // pointer-up (trait "weights", with a sequence number). Python answers with trait "current"
 // carrying the sequence number it has seen: data-sent-seq / data-echo-seq expose both.
+import { el } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
@@ -11,12 +12,6 @@ const SVGNS = "http://www.w3.org/2000/svg";
 const HIT_PX = 16; // press within this many screen pixels of a point to grab it
 const MORPH_FPS = 30;
 
-function el(tag, attrs = {}, text = "") {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 function svgEl(tag, attrs = {}) {
   const e = document.createElementNS(SVGNS, tag);
