@@ -141,3 +141,49 @@ def test_bad_input_is_refused():
         tug(space, [0.5, 0.5, 0.0], 3, [0, 0])
     with pytest.raises(ValueError, match="both dragged and pinned"):
         tug(space, [0.5, 0.5, 0.0], 0, [0, 0], pinned=[0])
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(), seeds, st.sampled_from([0.05, 0.5, 3.0]))
+def test_scalar_and_numpy_engines_agree(space_rng, seed, reach):
+    """The one-handle fast path (tug_scalar) and the vectorised loop take the same steps."""
+    space, _ = space_rng
+    rng = np.random.default_rng(seed)
+    w = sample(space.complex, 1, rng)[0]
+    p = int(rng.integers(space.n_points))
+    H = space.handle_positions(p)
+    target = H.mean(axis=0) + rng.normal(size=2) * reach * (np.ptp(H, axis=0).max() + 1e-3)
+    a = tug(space, w, p, target, max_iter=40, engine="scalar")
+    b = tug(space, w, p, target, max_iter=40, engine="numpy")
+    assert (a.simplex, a.iterations, a.blocked) == (b.simplex, b.iterations, b.blocked)
+    np.testing.assert_allclose(a.local, b.local, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.distances, b.distances, rtol=1e-12, atol=1e-12 * (np.abs(H).max() + 1))
+
+
+def test_engine_choice_is_checked():
+    two = [Drawing([np.vstack([TRI[i], TRI[(i + 1) % 3]])]) for i in range(3)]
+    space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), two)
+    w = np.array([0.8, 0.1, 0.1])
+    with pytest.raises(ValueError, match="engine must be one of"):
+        tug(space, w, 0, [0.5, 0.3], engine="fast")
+    with pytest.raises(ValueError, match="one point with nothing pinned"):
+        tug(space, w, 0, [0.5, 0.3], pinned=[1], engine="scalar")
+    assert tug(space, w, [0], [[0.5, 0.3]], pinned=[], engine="scalar").distance < 1e-9
+
+
+def test_ordered_reduce_is_sequential():
+    """tugging._seq_sum trusts numpy to add a short contiguous axis in index order (as the JS does)."""
+    from sfwidgets.ops.tugging import ORDERED_REDUCE_MAX, _seq_sum
+
+    rng = np.random.default_rng(3)
+    for n in range(1, ORDERED_REDUCE_MAX + 3):
+        x = rng.standard_normal((50, n)) * 10.0 ** rng.integers(-8, 9, size=(50, n))
+        acc = np.zeros(50)
+        for i in range(n):
+            acc = acc + x[:, i]
+        assert np.array_equal(_seq_sum(x), acc), n
+        y = rng.standard_normal((50, n, 2))
+        acc = np.zeros((50, 2))
+        for i in range(n):
+            acc = acc + y[:, i]
+        assert np.array_equal(_seq_sum(y, axis=1), acc), n

@@ -31,11 +31,13 @@ quantity that never increases is then the sum of squares over handle and pin row
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from ..geometry.simplex import barycentric_in
 from .imagespace import ImageSpace
+from .tug_scalar import tug_single
 
 __all__ = ["TugResult", "tug", "tug_state"]
 
@@ -44,6 +46,7 @@ PINV_RCOND = 1e-10  # relative eigenvalue cutoff of pinv(A A^T)
 IMPROVE_RTOL = 1e-9  # x scale: smaller improvements count as no progress (blocked)
 TIE_RTOL = 1e-12  # x scale: candidates this close to the best count as tied
 TOL_RTOL = 1e-9  # x scale: default distance at which the target counts as reached
+ENGINES = ("auto", "scalar", "numpy")
 
 
 @dataclass(frozen=True)
@@ -84,12 +87,29 @@ def tug_state(space: ImageSpace, w, simplex: int | None = None) -> tuple[int, np
     return int(s[0]), np.nan_to_num(loc[0])
 
 
-def _seq_sum(x: np.ndarray) -> np.ndarray:
-    """Sum over the last axis in index order (no pairwise/BLAS reordering)."""
+#: numpy reduces a contiguous last axis of at most this many entries strictly in index order
+#: (tests/test_tugging.py checks it); longer sums take the explicit loop
+ORDERED_REDUCE_MAX = 7
+
+
+def _seq_sum(x: np.ndarray, axis: int = -1) -> np.ndarray:
+    """Sum over one axis in index order (no pairwise/BLAS reordering), as js/tug_math.js does."""
+    if axis not in (-1, x.ndim - 1):
+        x = np.ascontiguousarray(np.moveaxis(x, axis, -1))
+    n = x.shape[-1]
+    if 0 < n <= ORDERED_REDUCE_MAX:
+        return np.add.reduce(np.ascontiguousarray(x), axis=-1)
     acc = np.zeros(x.shape[:-1])
-    for i in range(x.shape[-1]):
+    for i in range(n):
         acc = acc + x[..., i]
     return acc
+
+
+@lru_cache(maxsize=None)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Index pairs (i, j), i < j, in the order i = 0, 1, ...; j = i + 1, ..."""
+    i, j = np.triu_indices(n, k=1)
+    return i, j
 
 
 def _solve(A: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -100,11 +120,9 @@ def _solve(A: np.ndarray, c: np.ndarray) -> np.ndarray:
         return np.einsum("cab,b->ca", np.linalg.pinv(M, rcond=PINV_RCOND, hermitian=True), c)
     ax, ay = A[..., 0], A[..., 1]
     a, b, d = _seq_sum(ax * ax), _seq_sum(ax * ay), _seq_sum(ay * ay)
-    det = np.zeros(C)
-    for i in range(n):
-        for j in range(i + 1, n):
-            cross = ax[:, i] * ay[:, j] - ax[:, j] * ay[:, i]
-            det = det + cross * cross
+    pi, pj = _pairs(n)
+    cross = ax[:, pi] * ay[:, pj] - ax[:, pj] * ay[:, pi]
+    det = _seq_sum(cross * cross) if len(pi) else np.zeros(C)
     half = (a - d) * 0.5
     disc = np.sqrt(half * half + b * b)
     l1 = (a + d) * 0.5 + disc
@@ -135,15 +153,10 @@ def _directions(Hc: np.ndarray, lam: np.ndarray, c: np.ndarray, valid: np.ndarra
     for _ in range(n + 1):
         free = ~fixed
         nf = free.sum(axis=1)
-        mean = np.zeros((C, r))
-        for i in range(n):
-            mean = mean + np.where(free[:, i, None], Hc[:, i], 0.0)
-        mean = mean / np.maximum(nf, 1)[:, None]
+        mean = _seq_sum(np.where(free[..., None], Hc, 0.0), axis=1) / np.maximum(nf, 1)[:, None]
         A = np.where(free[..., None], Hc - mean[:, None, :], 0.0)
         wv = _solve(A, c)
-        dlam = np.zeros((C, n))
-        for a in range(r):
-            dlam = dlam + A[:, :, a] * wv[:, a, None]
+        dlam = _seq_sum(A * wv[:, None, :])
         dlam = np.where(free & (nf >= 2)[:, None], dlam, 0.0)
         new_fix = free & (lam <= ZERO) & (dlam < 0.0)
         if not new_fix.any():
@@ -154,10 +167,7 @@ def _directions(Hc: np.ndarray, lam: np.ndarray, c: np.ndarray, valid: np.ndarra
 
 def _position(Hs: np.ndarray, lam: np.ndarray) -> np.ndarray:
     """lam @ Hs in index order: Hs (..., n, r), lam (..., n) -> (..., r)."""
-    acc = np.zeros(Hs.shape[:-2] + Hs.shape[-1:])
-    for i in range(Hs.shape[-2]):
-        acc = acc + lam[..., i, None] * Hs[..., i, :]
-    return acc
+    return _seq_sum(lam[..., None] * Hs, axis=-2)
 
 
 def _norm(v: np.ndarray) -> np.ndarray:
@@ -165,13 +175,17 @@ def _norm(v: np.ndarray) -> np.ndarray:
 
 
 def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int = 64, simplex: int | None = None,
-        tol: float | None = None, pin_weight: float = 1.0) -> TugResult:
+        tol: float | None = None, pin_weight: float = 1.0, engine: str = "auto") -> TugResult:
     """Move weights w so that drawing point(s) ``point_index`` go toward ``target_xy``.
 
     point_index: an int (target_xy (2,)) or a list of h ints (target_xy (h, 2)). pinned: point
     indices to hold where they are. simplex: a mesh simplex containing w (skips point location).
     tol: stop when the handles are this close (default 1e-9 x the handles' extent over the mesh).
+    engine: "scalar" (one handle, no pins: plain-float loop of `tug_scalar`, the fast path),
+    "numpy" (the vectorised loop, any handles and pins) or "auto" (scalar where it applies).
     """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
     mesh = space.mesh
     handles = [int(point_index)] if np.ndim(point_index) == 0 else [int(p) for p in point_index]
     T = np.asarray(target_xy, dtype=np.float64)
@@ -201,6 +215,12 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
     n_h = Hh.shape[1]
     tol = TOL_RTOL * scale if tol is None else float(tol)
     incidence = mesh.vertex_simplices
+    if engine == "scalar" and (pins or len(handles) != 1):
+        raise ValueError("engine='scalar' drags one point with nothing pinned; use engine='numpy' or 'auto'")
+    if engine != "numpy" and not pins and len(handles) == 1:
+        rows = space.cached("simplex_rows", lambda sp: [list(t) for t in sp.mesh.simplices])
+        s, lam, blocked, it, history = tug_single(rows, incidence, Hh, s, lam, T[0], scale, tol, int(max_iter))
+        return _result(mesh, s, lam, blocked, it, history)
 
     def state(s, lam):
         verts = sa[s]
@@ -242,7 +262,11 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
         c, obj, dist = state(s, lam)
         history.append(dist)
         it += 1
-    verts = sa[s]
+    return _result(mesh, s, lam, blocked, it, history)
+
+
+def _result(mesh, s: int, lam: np.ndarray, blocked: bool, it: int, history) -> TugResult:
+    verts = mesh.simplex_array[s]
     weights = _position(np.where((verts >= 0)[:, None], mesh.points[verts], 0.0), lam)
-    return TugResult(weights=weights, simplex=s, local=lam, blocked=blocked, iterations=it, distance=dist,
+    return TugResult(weights=weights, simplex=s, local=lam, blocked=blocked, iterations=it, distance=history[-1],
                      distances=tuple(history))
