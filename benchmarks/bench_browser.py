@@ -106,7 +106,8 @@ def main() -> int:
                 timeout=30_000)
         wall = time.perf_counter() - t_start
         st = page.evaluate(f"() => {{ const s = {TUG}.sfw.stats; return {{frames: s.frames, sends: s.sends,"
-                           f" latencies: s.latencies, painted: s.painted, step: s.step, upToEcho: s.upToEcho}}; }}")
+                           f" latencies: s.latencies, painted: s.painted, dispatch: s.dispatch, handled: s.handled,"
+                           f" step: s.step, upToEcho: s.upToEcho}}; }}")
         inside = k.value("bool(fam.complex.contains(fam.current[None])[0])")
         server.shutdown_sessions()
     if errors:
@@ -116,6 +117,7 @@ def main() -> int:
     print(f"drawing: {n_points} points; complex: {n_simplices} simplices; {args.drags} drags, {moves} pointer moves, "
           f"{st['frames']} tug frames, {st['sends']} weight updates sent ({wall:.1f} s wall)")
     rows = [("event -> SVG updated", st["latencies"]), ("event -> next frame", st["painted"]),
+            ("event -> handler (browser)", st["dispatch"]), ("handler -> SVG updated", st["handled"]),
             ("tug step (tugStep)", st["step"]), ("pointer-up -> Python echo", st["upToEcho"])]
     print(f"{'ms':28s} {'n':>5s} {'median':>8s} {'p95':>8s} {'max':>8s}")
     for name, v in rows:

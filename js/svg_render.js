@@ -22,23 +22,26 @@ export function decimalsFor(size) {
   return Math.max(0, Math.min(8, 4 - Math.floor(Math.log10(size))));
 }
 
+const SCALES = Array.from({ length: 9 }, (_, k) => 10 ** k);
+
 function fmt(v, decimals) {
-  // toFixed then drop trailing zeros keeps strings short; -0 prints as 0.
-  let s = v.toFixed(decimals);
-  if (decimals > 0) s = s.replace(/\.?0+$/, "");
-  return s === "-0" ? "0" : s;
+  // Rounding to a multiple of 10^-decimals and printing the shortest form of that double gives
+  // the same short text as toFixed without trailing zeros, at a fraction of the cost (the path
+  // of a 2,000-point drawing is rebuilt every frame of a drag). -0 prints as 0.
+  const m = SCALES[decimals];
+  const r = Math.round(v * m) / m;
+  return r === 0 ? "0" : String(r);
 }
 
 /** The path data of one curve: points[2*start ...] for `count` points, closed with Z. */
 export function pathData(points, start, count, closed, decimals = 3) {
   if (count <= 0) return "";
-  const parts = new Array(count);
-  for (let i = 0; i < count; i++) {
+  let d = "M" + fmt(points[2 * start], decimals) + " " + fmt(points[2 * start + 1], decimals);
+  for (let i = 1; i < count; i++) {
     const j = 2 * (start + i);
-    parts[i] = (i === 0 ? "M" : "L") + fmt(points[j], decimals) + " " + fmt(points[j + 1], decimals);
+    d += "L" + fmt(points[j], decimals) + " " + fmt(points[j + 1], decimals);
   }
-  if (count === 1) parts.push("l0 0"); // a lone point still draws with round caps
-  let d = parts.join("");
+  if (count === 1) d += "l0 0"; // a lone point still draws with round caps
   if (closed && count > 2) d += "Z";
   return d;
 }

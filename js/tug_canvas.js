@@ -67,7 +67,8 @@ function render({ model, el: host }) {
   let blocked = false;
   // Timings for benchmarks/bench_browser.py (ms): pointer event -> SVG updated (in the frame's
   // callback), -> the next frame (after the paint), the tug step alone, pointer-up -> Python's echo.
-  const stats = { frames: 0, sends: 0, latencies: [], painted: [], step: [], upToEcho: [], trackPaint: false };
+  const stats = { frames: 0, sends: 0, latencies: [], painted: [], dispatch: [], handled: [], step: [], upToEcho: [],
+    trackPaint: false };
   let upTime = 0;
   let upSeq = 0;
   const keep = (arr, v) => { arr.push(v); if (arr.length > 5000) arr.shift(); };
@@ -240,7 +241,9 @@ function render({ model, el: host }) {
     stats.frames += 1;
     if (drag.eventTime !== null) {
       const te = drag.eventTime;
-      keep(stats.latencies, performance.now() - te);
+      const now = performance.now();
+      keep(stats.latencies, now - te);
+      keep(stats.handled, now - drag.handledAt);
       if (stats.trackPaint) requestAnimationFrame(() => keep(stats.painted, performance.now() - te));
       drag.eventTime = null;
     }
@@ -276,7 +279,11 @@ function render({ model, el: host }) {
     if (!p) return;
     drag.tx = p[0];
     drag.ty = p[1];
-    if (drag.eventTime === null) drag.eventTime = ev.timeStamp; // the oldest event this frame answers
+    if (drag.eventTime === null) {
+      drag.eventTime = ev.timeStamp; // the oldest event this frame answers
+      drag.handledAt = performance.now();
+      keep(stats.dispatch, drag.handledAt - ev.timeStamp); // the browser's own input queueing
+    }
     if (raf) return; // a step is already queued for the next frame
     if (!frameUsed) {
       // the first move of a frame is answered at once; later ones in the same frame wait for
