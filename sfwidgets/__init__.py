@@ -36,6 +36,7 @@ _LAZY = {
     "ComplexView": ("sfwidgets.widgets", "ComplexView"),
     "TugCanvas": ("sfwidgets.widgets", "TugCanvas"),
     "Studio": ("sfwidgets.widgets", "Studio"),
+    "to_html": ("sfwidgets.widgets", "to_html"),
     "ImportPanel": ("sfwidgets.widgets", "ImportPanel"),
     "CorrespondenceEditor": ("sfwidgets.widgets", "CorrespondenceEditor"),
     "ImportSession": ("sfwidgets.importing", "ImportSession"),

@@ -3,8 +3,9 @@
 from .carousel import ClassifyCarousel
 from .complex_view import ComplexView
 from .correspondence import CorrespondenceEditor
+from .html_export import to_html
 from .importer import ImportPanel
 from .studio import Studio
 from .tug_canvas import TugCanvas
 
-__all__ = ["ClassifyCarousel", "ComplexView", "TugCanvas", "Studio", "ImportPanel", "CorrespondenceEditor"]
+__all__ = ["ClassifyCarousel", "ComplexView", "TugCanvas", "Studio", "ImportPanel", "CorrespondenceEditor", "to_html"]

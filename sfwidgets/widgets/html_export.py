@@ -1,0 +1,140 @@
+"""Export a widget and everything it shows to one standalone HTML file (no kernel, no CDN).
+
+The file holds the standard embedding script tags (``application/vnd.jupyter.widget-state+json``
+with every model's state, binary buffers base64-encoded as ``ipywidgets.embed`` writes them,
+and one ``application/vnd.jupyter.widget-view+json``), so other tools can read the state, plus
+the small offline renderer ``js/standalone.js``: anywidget models run their own ``_esm`` (the
+sfwidgets widgets and plotly's FigureWidget carry their whole front end in it), and the few
+ipywidgets controls a Studio uses are drawn as plain, disabled elements. In the page the tug
+canvas drags and the 3-D view rotates as in the notebook; what needs Python (answering,
+building, sampling) does nothing. Nothing is fetched: the file works offline.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+
+import ipywidgets
+from ipywidgets.embed import dependency_state
+
+from . import _assets
+
+__all__ = ["to_html", "widget_state", "STATE_MIME", "VIEW_MIME"]
+
+STATE_MIME = "application/vnd.jupyter.widget-state+json"
+VIEW_MIME = "application/vnd.jupyter.widget-view+json"
+
+PAGE_CSS = """
+:root { color-scheme: light dark;
+  --jp-layout-color0: #ffffff; --jp-layout-color1: #ffffff; --jp-layout-color2: #eeeeee;
+  --jp-layout-color3: #bdbdbd; --jp-ui-font-color1: rgba(0, 0, 0, 0.87); --jp-ui-font-color2: rgba(0, 0, 0, 0.54);
+  --jp-ui-font-color3: rgba(0, 0, 0, 0.38); --jp-border-color1: #bdbdbd; --jp-border-color2: #e0e0e0;
+  --jp-border-color3: #eeeeee; --jp-brand-color1: #1976d2; --jp-warn-color1: #f57c00; --jp-error-color1: #d32f2f;
+  --jp-success-color1: #388e3c; --jp-ui-font-size0: 11px; --jp-ui-font-size1: 13px;
+  --jp-ui-font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; }
+@media (prefers-color-scheme: dark) { :root {
+  --jp-layout-color0: #111111; --jp-layout-color1: #212121; --jp-layout-color2: #424242;
+  --jp-layout-color3: #616161; --jp-ui-font-color1: rgba(255, 255, 255, 0.87);
+  --jp-ui-font-color2: rgba(255, 255, 255, 0.54); --jp-ui-font-color3: rgba(255, 255, 255, 0.38);
+  --jp-border-color1: #616161; --jp-border-color2: #424242; --jp-border-color3: #333333;
+  --jp-brand-color1: #64b5f6; } }
+body { margin: 16px; background: var(--jp-layout-color0); color: var(--jp-ui-font-color1);
+  font-family: var(--jp-ui-font-family); font-size: var(--jp-ui-font-size1); }
+.sfw-static-banner { font-size: var(--jp-ui-font-size0); color: var(--jp-ui-font-color2); margin: 0 0 10px; }
+.sfw-static-box { gap: 4px; }
+.sfw-static-widget { box-sizing: border-box; min-width: 0; }
+.sfw-static-note { color: var(--jp-ui-font-color3); font-size: var(--jp-ui-font-size0); }
+.sfw-static-error { color: var(--jp-error-color1); }
+.sfw-static-toggles { display: flex; gap: 2px; }
+"""
+
+
+def _widget_tree(widget) -> list:
+    """The widget and every widget it refers to through its traits (depth first, each once)."""
+    seen, order, stack = set(), [], [widget]
+    while stack:
+        w = stack.pop()
+        if id(w) in seen:
+            continue
+        seen.add(id(w))
+        order.append(w)
+        for name in w.keys:
+            value = getattr(w, name, None)
+            items = value if isinstance(value, (list, tuple)) else value.values() if isinstance(value, dict) else [value]
+            stack.extend(v for v in items if isinstance(v, ipywidgets.Widget))
+    return order
+
+
+def widget_state(widget) -> dict:
+    """Every model ``widget`` needs, as ``ipywidgets.embed.dependency_state`` gives it, with
+    plotly FigureWidgets' current figures (their synced traits keep only the first one)."""
+    if not isinstance(widget, ipywidgets.Widget):
+        raise TypeError(f"to_html() exports an ipywidgets widget (a Studio, a TugCanvas, ...), "
+                        f"got {type(widget).__name__}")
+    tree = _widget_tree(widget)
+    for w in tree:
+        flush = getattr(w, "flush", None)  # ComplexView batches figure updates; send them now
+        if callable(flush):
+            flush()
+    state = dependency_state([widget], drop_defaults=False)
+    try:
+        from plotly.basewidget import BaseFigureWidget
+        import plotly.io as pio
+    except ImportError:  # pragma: no cover - plotly is a dependency
+        BaseFigureWidget = ()
+    for w in tree:
+        if isinstance(w, BaseFigureWidget) and w.model_id in state:
+            figure = json.loads(pio.to_json(w, validate=False))
+            entry = state[w.model_id]["state"]
+            entry["_widget_data"] = figure.get("data", [])
+            entry["_widget_layout"] = figure.get("layout", {})
+    return state
+
+
+def _script_json(value) -> str:
+    # "<" only occurs inside JSON strings, where \u003c means the same: no "</script>" can end the tag
+    return json.dumps(value, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
+
+
+def to_html(widget, path=None, title: str = "sfwidgets") -> str:
+    """One self-contained HTML page showing ``widget`` as it is now; written to ``path`` if given.
+
+    Returns the HTML text. The page needs no kernel and no network: open it in any browser.
+    """
+    state = widget_state(widget)
+    payload = {"version_major": 2, "version_minor": 0, "state": state}
+    view = {"version_major": 2, "version_minor": 0, "model_id": widget.model_id}
+    loader = _assets.asset_path("standalone.js").read_text(encoding="utf-8")
+    page = "\n".join([
+        "<!DOCTYPE html>",
+        '<html lang="en">',
+        "<head>",
+        '<meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        '<meta name="generator" content="sfwidgets">',
+        f"<title>{html.escape(title)}</title>",
+        f"<style>{PAGE_CSS}</style>",
+        "</head>",
+        "<body>",
+        f'<p class="sfw-static-banner">{html.escape(title)}: a static export of sfwidgets widgets. Dragging a '
+        "point and rotating the 3-D view work here; answering, building and sampling need a Jupyter kernel.</p>",
+        f'<script type="{STATE_MIME}">{_script_json(payload)}</script>',
+        f'<script type="{VIEW_MIME}">{_script_json(view)}</script>',
+        '<script type="module">',
+        loader.replace("export async function renderPage", "async function renderPage"),
+        "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
+        "console.error(err); });",
+        "</script>",
+        "</body>",
+        "</html>",
+        "",
+    ])
+    if path is not None:
+        path = Path(path)
+        try:
+            path.write_text(page, encoding="utf-8")
+        except OSError as exc:
+            raise OSError(f"could not write the HTML export to {path}: {exc.strerror or exc}") from exc
+    return page
