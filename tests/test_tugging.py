@@ -23,15 +23,21 @@ def handle_position(space, res, p):
     return res.local[:k] @ space.handle_positions(p)[sa[:k]]
 
 
-@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(spaces(), seeds, st.sampled_from([0.05, 0.5, 3.0]))
-def test_tug_stays_inside_and_never_moves_away(space_rng, seed, reach):
+def random_drag(space_rng, seed, reach):
+    """A legal start, a drawing point, its positions at the mesh vertices and a target near them."""
     space, _ = space_rng
     rng = np.random.default_rng(seed)
     w = sample(space.complex, 1, rng)[0]
     p = int(rng.integers(space.n_points))
     H = space.handle_positions(p)
     target = H.mean(axis=0) + rng.normal(size=2) * reach * (np.ptp(H, axis=0).max() + 1e-3)
+    return space, w, p, H, target
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(), seeds, st.sampled_from([0.05, 0.5, 3.0]))
+def test_tug_stays_inside_and_never_moves_away(space_rng, seed, reach):
+    space, w, p, H, target = random_drag(space_rng, seed, reach)
     res = tug(space, w, p, target, max_iter=40)
     assert space.complex.contains(res.weights[None])[0]
     assert res.local.min() >= 0 and res.local.sum() == pytest.approx(1.0, abs=1e-12)
@@ -147,12 +153,7 @@ def test_bad_input_is_refused():
 @given(spaces(), seeds, st.sampled_from([0.05, 0.5, 3.0]))
 def test_scalar_and_numpy_engines_agree(space_rng, seed, reach):
     """The one-handle fast path (tug_scalar) and the vectorised loop take the same steps."""
-    space, _ = space_rng
-    rng = np.random.default_rng(seed)
-    w = sample(space.complex, 1, rng)[0]
-    p = int(rng.integers(space.n_points))
-    H = space.handle_positions(p)
-    target = H.mean(axis=0) + rng.normal(size=2) * reach * (np.ptp(H, axis=0).max() + 1e-3)
+    space, w, p, H, target = random_drag(space_rng, seed, reach)
     a = tug(space, w, p, target, max_iter=40, engine="scalar")
     b = tug(space, w, p, target, max_iter=40, engine="numpy")
     assert (a.simplex, a.iterations, a.blocked) == (b.simplex, b.iterations, b.blocked)
