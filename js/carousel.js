@@ -27,6 +27,10 @@ function render({ model, el: host }) {
     class: "sfw-widget sfw-carousel", "data-testid": "sfw-carousel", tabindex: "0",
     "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Classify drawings",
   });
+  // composites (UnionFamily / ProductFamily): which subset or part this view authors
+  const memberBox = el("div", { class: "sfw-member", style: "grid-column: 1 / -1; margin-bottom: 6px;" });
+  const memberSelect = el("select", { "data-testid": "sfw-member" });
+  memberBox.append(memberSelect);
   const main = el("div", { class: "sfw-carousel-main" });
   const big = el("div", { class: "sfw-card sfw-card-big", "data-testid": "sfw-big-card" });
   const actions = el("div", { class: "sfw-actions" });
@@ -46,7 +50,7 @@ function render({ model, el: host }) {
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
   const side = el("div", { class: "sfw-carousel-side" });
   side.append(el("div", { class: "sfw-hint" }, "next questions (click one to answer it)"), strip, exWrap, progress, status);
-  root.append(main, side);
+  root.append(memberBox, main, side);
   host.appendChild(root);
 
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
@@ -113,6 +117,27 @@ function render({ model, el: host }) {
     bUndo.disabled = !(p.answered > 0);
   }
 
+  function drawMembers() {
+    const labels = model.get("member_labels") || [];
+    const word = model.get("member_word") || "Member";
+    memberBox.hidden = labels.length === 0;
+    memberSelect.setAttribute("aria-label", word);
+    memberSelect.textContent = "";
+    labels.forEach((label, i) => memberSelect.appendChild(el("option", { value: String(i) }, label)));
+    const m = model.get("member") || 0;
+    memberSelect.value = String(m);
+    root.dataset.member = labels.length ? String(m) : "";
+  }
+
+  function onMemberSelect() {
+    const m = Number(memberSelect.value);
+    if (m === model.get("member")) return;
+    sent.clear();
+    activeId = null;
+    model.set("member", m);
+    model.save_changes();
+  }
+
   function drawStatus() {
     const s = model.get("status") || "";
     status.textContent = s;
@@ -137,7 +162,9 @@ function render({ model, el: host }) {
 
   function undo() {
     const p = model.get("progress") || {};
-    model.send({ type: "undo", answered: (p.answered || 0) + sent.size });
+    // a composite's undo is its own (any member's last answer): name the answers_version seen
+    if (typeof p.answers_version === "number") model.send({ type: "undo", version: p.answers_version + sent.size });
+    else model.send({ type: "undo", answered: (p.answered || 0) + sent.size });
   }
 
   function build() {
@@ -154,7 +181,7 @@ function render({ model, el: host }) {
     drawCards();
   }
   function onKey(e) {
-    if (e.ctrlKey || e.metaKey || e.altKey) return;
+    if (e.ctrlKey || e.metaKey || e.altKey || e.target === memberSelect) return;
     const k = e.key;
     let handled = true;
     if (k === "y" || k === "Y" || k === "ArrowRight") answer(true);
@@ -174,6 +201,7 @@ function render({ model, el: host }) {
   bBuild.addEventListener("click", build);
   strip.addEventListener("click", onStrip);
   root.addEventListener("keydown", onKey);
+  memberSelect.addEventListener("change", onMemberSelect);
   const onTopo = () => { topo = model.get("topology"); computeViewBox(); drawExamples(); drawCards(); };
   const onExamples = () => { computeViewBox(); drawExamples(); drawCards(); };
   model.on("change:cards", onCards);
@@ -181,7 +209,10 @@ function render({ model, el: host }) {
   model.on("change:status", drawStatus);
   model.on("change:topology", onTopo);
   model.on("change:examples", onExamples);
+  model.on("change:member", drawMembers);
+  model.on("change:member_labels", drawMembers);
 
+  drawMembers();
   computeViewBox();
   drawExamples();
   drawCards();
@@ -196,6 +227,9 @@ function render({ model, el: host }) {
     bBuild.removeEventListener("click", build);
     strip.removeEventListener("click", onStrip);
     root.removeEventListener("keydown", onKey);
+    memberSelect.removeEventListener("change", onMemberSelect);
+    model.off("change:member", drawMembers);
+    model.off("change:member_labels", drawMembers);
     model.off("change:cards", onCards);
     model.off("change:progress", drawProgress);
     model.off("change:status", drawStatus);

@@ -3,6 +3,10 @@
 // pointer within a frame; the weights go to Python at most once per frame and once more on
 // pointer-up (trait "weights", with a sequence number). Python answers with trait "current"
 // carrying the sequence number it has seen: data-sent-seq / data-echo-seq expose both.
+// A ProductFamily sends one geometry per factor (geometry.factors, each with the whole-drawing
+// point of every part point) and every whole point's owner count: dragging a point tugs every
+// factor owning it, shared points are drawn at their owners' mean, and the weights sent are
+// the factors' concatenated.
 import { el } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup } from "./svg_render.js";
@@ -52,7 +56,10 @@ function render({ model, el: host }) {
   let paths = [];
   let viewBox = [0, 0, 1, 1];
   let decimals = 3;
-  let tug = null; // tug_math state of the current geometry
+  let tug = null; // tug_math state of the current geometry (the first factor's, for a product)
+  let factors = []; // [{tug, off, nD, wholeOf: Int32Array | null, simplex, local, points}]
+  let nOwners = null; // product: owner count of every whole point (null: one factor, no map)
+  let owners = null; // product: for every whole point, its [factor, part point] pairs
   let cur = { weights: null, points: null, simplex: -1, local: null };
   let drag = null; // {pointerId, point, tx, ty, lastEvent}
   let raf = 0;
@@ -147,23 +154,92 @@ function render({ model, el: host }) {
     const g = model.get("geometry");
     if (!g) {
       tug = null;
+      factors = [];
+      nOwners = null;
+      owners = null;
       stage.classList.add("sfw-disabled");
       return;
     }
-    tug = createTugState({
-      points: decodeData(g.points), nD: g.nD, simplices: decodeData(g.simplices), nMax: g.nMax,
-      basis: decodeData(g.basis), coords: g.coords ? decodeData(g.coords) : null, nPoints: g.nPoints,
-    });
+    const specs = g.factors || [g];
+    factors = specs.map((f) => ({
+      tug: createTugState({
+        points: decodeData(f.points), nD: f.nD, simplices: decodeData(f.simplices), nMax: f.nMax,
+        basis: decodeData(f.basis), coords: f.coords ? decodeData(f.coords) : null, nPoints: f.nPoints,
+      }),
+      off: f.offset || 0, nD: f.nD, wholeOf: f.wholeOf ? decodeData(f.wholeOf) : null,
+      simplex: -1, local: null, points: null,
+    }));
+    tug = factors[0].tug;
+    if (g.factors) {
+      nOwners = decodeData(g.nOwners);
+      owners = Array.from({ length: g.nPoints }, () => []);
+      factors.forEach((f, fi) => f.wholeOf.forEach((wp, j) => owners[wp].push([fi, j])));
+    } else {
+      nOwners = null;
+      owners = null;
+    }
+    root.dataset.factors = String(factors.length);
     root.dataset.geometryVersion = String(g.version);
     stage.classList.remove("sfw-disabled");
     relocate();
   }
 
+  // Each factor's simplex and local coordinates of the weights w (and its part's points).
+  function locateFactors(w) {
+    return factors.map((f) => {
+      const found = locate(f.tug, owners ? w.subarray(f.off, f.off + f.nD) : w, 1e-7);
+      if (!found) return null;
+      return { simplex: found.simplex, local: found.local, points: owners ? renderPoints(f.tug, found.simplex, found.local) : null };
+    });
+  }
+
   function relocate() {
-    if (!tug || !cur.weights) return;
-    const found = locate(tug, cur.weights, 1e-7);
-    cur.simplex = found ? found.simplex : -1;
-    cur.local = found ? found.local : null;
+    if (!factors.length || !cur.weights) return;
+    const found = locateFactors(cur.weights);
+    found.forEach((r, fi) => {
+      const f = factors[fi];
+      f.simplex = r ? r.simplex : -1;
+      f.local = r ? r.local : null;
+      f.points = r ? r.points : null;
+    });
+    cur.simplex = found.every((r) => r) ? factors[0].simplex : -1;
+    cur.local = factors[0].local;
+  }
+
+  // The whole drawing's points from every factor's part points (a shared point at its owners' mean).
+  function composePoints(parts) {
+    const n = nOwners.length;
+    const out = new Float64Array(2 * n);
+    factors.forEach((f, fi) => {
+      const P = parts[fi];
+      const W = f.wholeOf;
+      for (let j = 0; j < W.length; j++) {
+        out[2 * W[j]] += P[2 * j];
+        out[2 * W[j] + 1] += P[2 * j + 1];
+      }
+    });
+    for (let i = 0; i < n; i++) {
+      out[2 * i] /= nOwners[i];
+      out[2 * i + 1] /= nOwners[i];
+    }
+    return out;
+  }
+
+  // Product: one tug step of every factor owning whole point `point` toward `target`, from
+  // the factor states `states` ([{simplex, local, points}]). Returns the new states, the
+  // concatenated weights, the whole drawing and whether any owner was held back.
+  function tugOwners(states, weights, point, target) {
+    const next = states.slice();
+    const w = Float64Array.from(weights);
+    let anyBlocked = false;
+    for (const [fi, j] of owners[point]) {
+      const f = factors[fi];
+      const r = tugStep(f.tug, { simplex: states[fi].simplex, local: states[fi].local }, j, target);
+      next[fi] = { simplex: r.simplex, local: r.local, points: renderPoints(f.tug, r.simplex, r.local) };
+      w.set(r.weights, f.off);
+      anyBlocked = anyBlocked || r.blocked;
+    }
+    return { states: next, weights: w, points: composePoints(next.map((st) => st.points)), blocked: anyBlocked };
   }
 
   function onCurrent() {
@@ -230,13 +306,24 @@ function render({ model, el: host }) {
     raf = 0;
     if (!drag || !tug || cur.simplex < 0) return;
     const t0 = performance.now();
-    const r = tugStep(tug, { simplex: cur.simplex, local: cur.local }, drag.point, [drag.tx, drag.ty]);
-    keep(stats.step, performance.now() - t0);
-    cur.simplex = r.simplex;
-    cur.local = r.local;
-    cur.weights = r.weights;
-    cur.points = renderPoints(tug, r.simplex, r.local);
-    setBlocked(r.blocked);
+    if (owners) {
+      const r = tugOwners(factors, cur.weights, drag.point, [drag.tx, drag.ty]);
+      keep(stats.step, performance.now() - t0);
+      r.states.forEach((st, fi) => Object.assign(factors[fi], st));
+      cur.simplex = factors[0].simplex;
+      cur.local = factors[0].local;
+      cur.weights = r.weights;
+      cur.points = r.points;
+      setBlocked(r.blocked);
+    } else {
+      const r = tugStep(tug, { simplex: cur.simplex, local: cur.local }, drag.point, [drag.tx, drag.ty]);
+      keep(stats.step, performance.now() - t0);
+      cur.simplex = r.simplex;
+      cur.local = r.local;
+      cur.weights = r.weights;
+      cur.points = renderPoints(tug, r.simplex, r.local);
+      setBlocked(r.blocked);
+    }
     drawCurrent();
     stats.frames += 1;
     if (drag.eventTime !== null) {
@@ -423,7 +510,21 @@ function render({ model, el: host }) {
   root.sfw = {
     tugMath: { createTugState, locate, tugStep, renderPoints, nearestPoint },
     get state() { return tug; },
+    get states() { return factors.map((f) => f.tug); },
     get current() { return cur; },
+    // One tug step of the whole drawing from weights w (what a drag frame does), without
+    // changing the view: {weights, points, blocked}; null where w is outside a factor.
+    tugWhole(w, point, target) {
+      const W = Float64Array.from(w);
+      const found = locateFactors(W);
+      if (!found.every((r) => r)) return null;
+      if (!owners) {
+        const r = tugStep(tug, found[0], point, target);
+        return { weights: Array.from(r.weights), points: Array.from(renderPoints(tug, r.simplex, r.local)), blocked: r.blocked };
+      }
+      const r = tugOwners(found, W, point, target);
+      return { weights: Array.from(r.weights), points: Array.from(r.points), blocked: r.blocked };
+    },
     stats,
     toScreen(x, y) {
       const m = svg.getScreenCTM();

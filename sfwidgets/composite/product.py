@@ -23,6 +23,7 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
+from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
 from .union import CompositeAuthoring, _target_points, check_weights
@@ -266,6 +267,43 @@ class ProductFamily(CompositeAuthoring):
                 raise ValueError(f"part {i} has {k} drawings, got weights of shape {p.shape}")
         return np.concatenate(pieces, axis=-1)
 
+    def member_labels(self) -> list[str]:
+        return [f"Part: {n}" for n in self.names]
+
+    def member_weights(self, s: int, w=None) -> np.ndarray:
+        """Part s's weights of configuration w (default `current`)."""
+        s = self.check_member(s)
+        w = self.current if w is None else self._check_config(w, "w")
+        return np.array(self.split(w)[s])
+
+    def with_member(self, s: int, local, w=None) -> np.ndarray:
+        """Configuration w (default `current`) with part s's weights replaced by `local`."""
+        s = self.check_member(s)
+        pieces = list(self.split(self.current if w is None else self._check_config(w, "w")))
+        pieces[s] = check_weights(local, self.sizes[s], f"weights of part {s} ({self.names[s]})")
+        return self.join(pieces)
+
+    def example_configurations(self) -> np.ndarray:
+        """(k, n_weights), k = the most drawings of any part: row i puts every part at its example
+        i (or its last one), so for `from_drawings` the rows are the whole example drawings."""
+        k = max(self.sizes)
+        return np.stack([self.join([np.eye(n)[min(i, n - 1)] for n in self.sizes]) for i in range(k)])
+
+    def part_point_indices(self, s: int) -> np.ndarray:
+        """(n_s,) the whole-drawing point of each of part s's points."""
+        return self._whole_of[self.check_member(s)].copy()
+
+    @property
+    def owner_counts(self) -> np.ndarray:
+        """(N,) how many parts own each whole-drawing point (a shared point is drawn at their mean)."""
+        return self._n_owners.astype(np.int64)
+
+    def owners(self, point: int) -> list[tuple[int, int]]:
+        """The (part, part point) pairs that own whole-drawing point `point`."""
+        if not 0 <= int(point) < self.template.n_points:
+            raise IndexError(f"point {point} outside 0..{self.template.n_points - 1}")
+        return list(self._owners[int(point)])
+
     def _check_config(self, w, name: str) -> np.ndarray:
         w = np.asarray(w, dtype=np.float64).reshape(-1)
         pieces = self.split(w)
@@ -344,14 +382,16 @@ class ProductFamily(CompositeAuthoring):
             if len(fam.complex) == 0:
                 raise ValueError(f"part {i} ({self.names[i]}) has an empty complex")
 
-    def contains(self, W) -> np.ndarray:
-        """(k,) bool: is every part's weight vector inside that part's complex."""
+    def contains(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
+        """(k,) bool: is every part's weight vector inside that part's complex (up to tol)."""
+        return np.all(self.contains_parts(W, tol), axis=1)
+
+    def contains_parts(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
+        """(k, n_parts) bool: is part p's weight vector of each row inside part p's complex."""
         self._require_complexes()
         W = np.atleast_2d(np.asarray(W, dtype=np.float64))
-        inside = np.ones(len(W), dtype=bool)
-        for fam, piece in zip(self._families, self.split(W)):
-            inside &= fam.complex.contains(piece)
-        return inside
+        return np.stack([fam.complex.contains(piece, tol) for fam, piece in zip(self._families, self.split(W))],
+                        axis=1)
 
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:

@@ -293,6 +293,54 @@ class CompositeAuthoring(traitlets.HasTraits):
         """Sample points over all members (ids run from 0 to this - 1)."""
         return int(self._offsets[-1])
 
+    # ------------------------------------------------------------------ members (what the widgets select)
+    @property
+    def member_word(self) -> str:
+        """What a member is called here: "subset" or "part"."""
+        return self._member_word
+
+    def member_labels(self) -> list[str]:
+        """One accessible label per member, e.g. "Subset 2: drawings 2, 3, 4, 5" or "Part: mouth"."""
+        raise NotImplementedError
+
+    def check_member(self, s) -> int:
+        """s as a member index, or a clear error."""
+        if isinstance(s, bool) or not isinstance(s, (int, np.integer)):
+            raise TypeError(f"a {self._member_word} index must be an int, got {s!r}")
+        if not 0 <= int(s) < len(self._families):
+            raise IndexError(f"{self._member_word} {s} does not exist: there are {len(self._families)} "
+                             f"({self._member_word}s 0..{len(self._families) - 1})")
+        return int(s)
+
+    def question_id(self, s: int, local: int) -> int:
+        """The composite-wide id of member s's question `local`."""
+        s = self.check_member(s)
+        if not 0 <= int(local) < int(self._offsets[s + 1] - self._offsets[s]):
+            raise KeyError(f"{self._member_word} {s} has no question {local}")
+        return int(self._offsets[s]) + int(local)
+
+    def member_question(self, qid) -> tuple[int, int]:
+        """(member, the member's own question id) of a composite-wide question id."""
+        return self._split_id(qid)
+
+    def member_weights(self, s: int, w=None) -> np.ndarray | None:
+        """Member s's weights of configuration w (default: `current`), or None if w is not in member s."""
+        raise NotImplementedError
+
+    def with_member(self, s: int, local, w=None) -> np.ndarray:
+        """The configuration with member s at its weights `local` (the rest from w, default `current`)."""
+        raise NotImplementedError
+
+    @traitlets.observe("current")
+    def _sync_member_current(self, change) -> None:
+        """Every member's `current` follows this one (where the member has it), so a widget on
+        a member shows the composite's current point. One way: set the composite's current to
+        move the members."""
+        for s, fam in enumerate(getattr(self, "_families", ())):
+            local = self.member_weights(s, change["new"])
+            if local is not None and not np.array_equal(fam.current, local):
+                fam.current = local
+
     def _split_id(self, qid) -> tuple[int, int]:
         if isinstance(qid, bool) or not isinstance(qid, (int, np.integer)):
             raise TypeError(f"question id must be an int, got {qid!r}")
@@ -595,6 +643,26 @@ class UnionFamily(CompositeAuthoring):
         out[..., list(self.subsets[s])] = local
         return out
 
+    def member_labels(self) -> list[str]:
+        return [f"Subset {s + 1}: drawings {', '.join(str(d) for d in sub)}" for s, sub in enumerate(self.subsets)]
+
+    def member_weights(self, s: int, w=None) -> np.ndarray | None:
+        """Subset s's own weights of w (default `current`): w restricted to the subset's drawings
+        when they carry all of w's weight, else None (w is not a drawing of that subset)."""
+        s = self.check_member(s)
+        w = self.current if w is None else check_weights(w, self.n_d, "w")
+        sub = list(self.subsets[s])
+        local = np.asarray(w, dtype=np.float64)[sub]
+        if local.sum() < 1.0 - 1e-9:
+            return None
+        return local / local.sum()
+
+    def with_member(self, s: int, local, w=None) -> np.ndarray:
+        """Subset s's weights `local` as weights over all n drawings (w is not needed: the
+        drawing is the subset's)."""
+        s = self.check_member(s)
+        return self.embed(s, check_weights(local, len(self.subsets[s]), f"weights of subset {s}"))
+
     def subsets_of(self, w) -> list[int]:
         """The subsets whose drawings carry all of w's weight."""
         w = check_weights(w, self.n_d, "w")
@@ -702,9 +770,9 @@ class UnionFamily(CompositeAuthoring):
             raise ValueError("the union complex is empty")
         return self.complex
 
-    def contains(self, W) -> np.ndarray:
-        """(k,) bool: are the weight rows (k, n) inside the union complex."""
-        return self._require_complex().contains(np.atleast_2d(np.asarray(W, dtype=np.float64)))
+    def contains(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
+        """(k,) bool: are the weight rows (k, n) inside the union complex (up to tol)."""
+        return self._require_complex().contains(np.atleast_2d(np.asarray(W, dtype=np.float64)), tol)
 
     def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
         """Share of random weights where the complex and the oracle agree; the weights are

@@ -68,3 +68,16 @@ def as_weights(value, n_d: int, what: str = "weights") -> np.ndarray:
     if not np.all(np.isfinite(w)):
         raise ValueError(f"{what} contain NaN or infinity: {w.tolist()}")
     return w
+
+
+def is_composite(family) -> bool:
+    """True for a UnionFamily or ProductFamily: a model whose widgets show one member at a time."""
+    return callable(getattr(family, "member_labels", None)) and hasattr(family, "families")
+
+
+def default_member(family) -> int:
+    """The member a composite asks its next question from (0 when it has none left)."""
+    pending = getattr(family, "pending", None)
+    if pending is None:
+        return 0
+    return int(family.member_question(pending.id)[0])

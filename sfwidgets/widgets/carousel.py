@@ -1,5 +1,11 @@
 """ClassifyCarousel: answer the family's yes/no questions on drawings, one card at a time.
 
+On a UnionFamily or ProductFamily the carousel authors one member (a subset or a part) at a
+time: a selector in the view (trait ``member``) chooses it, the cards are that member's next
+questions (ids are the composite's, so answers go through the composite: a shared answer
+reaches every subset that has the point, and undo is the composite's), and the examples are
+the member's drawings.
+
 Python sends the next few questions as cards (their drawings' points as binary buffers);
 the browser sends back ``{"type": "answer", "id": qid, "legal": bool}``, ``{"type": "undo"}``
 and ``{"type": "build"}`` messages. Answers are checked against the cards last sent and the
@@ -13,7 +19,7 @@ import numpy as np
 import traitlets
 
 from . import _assets
-from ._base import FamilyLink, check_family, check_kwargs, log, topology
+from ._base import FamilyLink, check_family, check_kwargs, default_member, is_composite, log, topology
 from .serialize import array_to_json
 
 
@@ -22,10 +28,13 @@ class ClassifyCarousel(anywidget.AnyWidget):
 
     Parameters
     ----------
-    family : sfwidgets.Family
+    family : sfwidgets.Family, UnionFamily or ProductFamily
         The shared model; answers go to ``family.answer`` and show in every other widget.
     cards : int
         How many upcoming questions to show (the pending one first).
+    member : int or None
+        Composites only: the subset or part to author first (default: the one the composite
+        would ask next). Change it later through ``.member`` or the selector in the view.
     """
 
     _esm = _assets.esm("carousel.js")
@@ -37,29 +46,89 @@ class ClassifyCarousel(anywidget.AnyWidget):
     progress = traitlets.Dict().tag(sync=True)
     n_cards = traitlets.Int(4).tag(sync=True)
     status = traitlets.Unicode("").tag(sync=True)
+    #: composites: the member (subset or part) authored, its word and every member's label
+    member = traitlets.Int(0).tag(sync=True)
+    member_word = traitlets.Unicode("").tag(sync=True)
+    member_labels = traitlets.List().tag(sync=True)
     #: uniform random weights used to measure agreement with the oracle after each build
     agreement_samples = 1000
 
-    def __init__(self, family, cards: int = 4, **kwargs):
-        check_kwargs("ClassifyCarousel", kwargs, ("family", "cards"))
+    def __init__(self, family, cards: int = 4, member: int | None = None, **kwargs):
+        check_kwargs("ClassifyCarousel", kwargs, ("family", "cards", "member"))
         check_family("ClassifyCarousel", family)
         if not isinstance(cards, (int, np.integer)) or isinstance(cards, bool) or cards < 1:
             raise ValueError(f"cards must be a positive integer, got {cards!r}")
+        composite = is_composite(family)
+        if member is not None and not composite:
+            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
+                             f"a {type(family).__name__} has no members")
+        m = (default_member(family) if member is None else family.check_member(member)) if composite else 0
         super().__init__(**kwargs)
         self._family = family
+        self._composite = composite
+        self._ready = False
         self._card_ids: set[int] = set()
         self._last_key = None
-        self.n_cards = int(cards)
-        self.topology = topology(family.drawings[0])
-        self.examples = [array_to_json(d.points) for d in family.drawings]
         self._agreement: float | None = None
+        self._target_link = None
+        self.n_cards = int(cards)
+        if composite:
+            self.member_word = family.member_word.capitalize()
+            self.member_labels = list(family.member_labels())
+        self._member_ok = m
+        self.member = m
+        self._retarget(m)
         self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "pending"))
         self.on_msg(self._on_msg)
+        self._ready = True
         self._refresh()
 
     @property
     def family(self):
         return self._family
+
+    @property
+    def target(self):
+        """The Family the cards come from: the selected member of a composite, else the family."""
+        return self._target
+
+    # ------------------------------------------------------------------ the member
+    def _retarget(self, m: int) -> None:
+        fam = self._family
+        self._target = fam.families[m] if self._composite else fam
+        if self._target_link is not None:
+            self._target_link.unlink()
+        self._target_link = None
+        if self._composite:  # a member built on its own (not through the composite) shows too
+            self._target_link = FamilyLink(self._target, self._on_family, ("complex_version",))
+        self._agreement = None
+        self._last_key = None
+        self.topology = topology(self._target.drawings[0])
+        self.examples = [array_to_json(d.points) for d in self._target.drawings]
+
+    @traitlets.validate("member")
+    def _validate_member(self, proposal):
+        m = proposal["value"]
+        if not self._composite:
+            if m != 0:
+                raise traitlets.TraitError(f"a {type(self._family).__name__} has no members: member must stay 0")
+            return m
+        try:
+            return self._family.check_member(m)
+        except (TypeError, IndexError) as e:
+            if "member" in getattr(self, "_property_lock", {}):  # from the browser: keep ours, resend it
+                log.warning("ClassifyCarousel: ignoring member %r from the view: %s", m, e)
+                return self._member_ok
+            raise traitlets.TraitError(str(e)) from None
+
+    @traitlets.observe("member")
+    def _on_member(self, change) -> None:
+        self._member_ok = change["new"]
+        if not getattr(self, "_ready", False):
+            return
+        with self.hold_sync():  # topology, examples and cards reach the view in one message
+            self._retarget(change["new"])
+            self._refresh(force=True)
 
     # ------------------------------------------------------------------ kernel -> browser
     def _on_family(self, change) -> None:
@@ -68,33 +137,52 @@ class ClassifyCarousel(anywidget.AnyWidget):
         self._refresh()
 
     def _refresh(self, force: bool = False) -> None:
-        fam = self._family
+        if not getattr(self, "_ready", False):
+            return
+        fam, tgt = self._family, self._target
         pending = fam.pending
-        key = (fam.answers_version, fam.complex_version, getattr(pending, "id", None), self.n_cards)
+        key = (fam.answers_version, fam.complex_version, tgt.complex_version, getattr(pending, "id", None),
+               self.n_cards, self.member)
         if key == self._last_key and not force:
             return
         self._last_key = key
-        qs = list(fam.upcoming(self.n_cards))
-        self._card_ids = {int(q.id) for q in qs}
-        self.cards = [{"id": int(q.id), "weights": [float(x) for x in q.weights],
-                       "points": array_to_json(q.drawing.points)} for q in qs]
+        qs = list(tgt.upcoming(self.n_cards))
+        ids = [fam.question_id(self.member, q.id) if self._composite else int(q.id) for q in qs]
+        self._card_ids = set(ids)
+        self.cards = [{"id": qid, "weights": [float(x) for x in q.weights],
+                       "points": array_to_json(q.drawing.points)} for qid, q in zip(ids, qs)]
         self.progress = self._progress()
-        self.status = "" if qs else "No more questions: every sample point is settled."
+        self.status = "" if qs else self._done_text()
+
+    def _done_text(self) -> str:
+        if not self._composite:
+            return "No more questions: every sample point is settled."
+        fam = self._family
+        word = fam.member_word
+        left = [lab for f, lab in zip(fam.families, fam.member_labels()) if f.next_question() is not None]
+        if not left:
+            return f"No more questions in any {word}: every sample point is settled."
+        return f"No more questions in this {word}. Still open: {'; '.join(left)}."
 
     def _progress(self) -> dict:
-        fam = self._family
-        p = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(fam.progress()).items()}
-        p["built"] = fam.complex is not None
+        fam, tgt = self._family, self._target
+        p = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(tgt.progress()).items()
+             if isinstance(v, (bool, int, float, str, np.generic)) or v is None}
+        p["built"] = tgt.complex is not None
         p["complex_version"] = int(fam.complex_version)
-        if getattr(fam, "oracle", None) is not None and fam.complex is not None:
-            if self._agreement is None and len(fam.complex):
+        if self._composite:
+            # undo is the composite's: the view names the answers_version it saw (see _dispatch)
+            p["answers_version"] = int(fam.answers_version)
+            p["member"] = int(self.member)
+        if getattr(tgt, "oracle", None) is not None and tgt.complex is not None:
+            if self._agreement is None and len(tgt.complex):
                 self._agreement = self._measure_agreement()
             p["agreement"] = self._agreement
         return p
 
     def _measure_agreement(self) -> float | None:
         """Agreement of the complex with the family's oracle (batched when the oracle can)."""
-        fam = self._family
+        fam = self._target
         # A vectorised oracle when there is one: the family's, or the example set's that the
         # oracle is a method of (sf.examples ExampleSet.oracle / oracle_batch).
         batch = getattr(fam, "oracle_batch", None) or getattr(getattr(fam.oracle, "__self__", None),
@@ -126,10 +214,12 @@ class ClassifyCarousel(anywidget.AnyWidget):
                 return
             self.apply_answer(qid, legal)
         elif kind == "undo":
-            seen = content.get("answered")
-            if seen is not None and (not isinstance(seen, int) or seen != len(self._family.answers)):
-                log.info("ClassifyCarousel: ignoring a stale undo (view saw %r answers, family has %d)",
-                         seen, len(self._family.answers))
+            if "version" in content:  # composites: one answer or undo bumps answers_version once
+                seen, now, what = content.get("version"), int(self._family.answers_version), "answers_version"
+            else:
+                seen, now, what = content.get("answered"), len(self._family.answers), "answers"
+            if seen is not None and (isinstance(seen, bool) or not isinstance(seen, int) or seen != now):
+                log.info("ClassifyCarousel: ignoring a stale undo (view saw %s %r, family has %d)", what, seen, now)
                 return
             if self._family.answers:
                 self._family.undo()
@@ -156,6 +246,7 @@ class ClassifyCarousel(anywidget.AnyWidget):
         return True
 
     def close(self) -> None:
-        if getattr(self, "_link", None) is not None:
-            self._link.unlink()
+        for name in ("_link", "_target_link"):
+            if getattr(self, name, None) is not None:
+                getattr(self, name).unlink()
         super().close()

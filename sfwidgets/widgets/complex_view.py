@@ -5,6 +5,11 @@
 tetrahedron and the weight of the others goes to its centroid. Simplices are coloured by
 dimension as in the paper's Fig. 4 (tetrahedra blue, drawn by their outer surface; triangles green; edges red). Every
 trace has a fixed place, and updates change only the traces that changed, in place.
+
+On a UnionFamily or ProductFamily the view shows one member (a subset or a part) at a time,
+chosen with a dropdown (``member``): its complex, its sample points, and the composite's
+current point as that member's weights (hidden when a union's current drawing is in another
+subset). A click makes the clicked point the member's part of the composite's current point.
 """
 
 from __future__ import annotations
@@ -18,7 +23,9 @@ import numpy as np
 import plotly.graph_objects as go
 
 from ..geometry.simplex import regular_simplex_embedding
-from ._base import FamilyLink, as_weights, check_family, check_kwargs, log
+import traitlets
+
+from ._base import FamilyLink, as_weights, check_family, check_kwargs, default_member, is_composite, log
 
 # Trace order (indices into figure.data); names are the legend entries.
 TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
@@ -97,53 +104,135 @@ def _columns(P: np.ndarray) -> tuple[list, list, list]:
 class ComplexView(widgets.VBox):
     """The complex and the sample points of a Family in a plotly 3-D scene (``.figure``).
 
-    Click a sample point or a complex vertex to make it the family's current point.
+    Click a sample point or a complex vertex to make it the family's current point. On a
+    composite, ``member`` (and the dropdown ``.member_select``) chooses the subset or part shown.
     """
 
     #: seconds between two figure updates while changes keep coming (in a kernel)
     min_interval = 0.1
+    #: composites: the member (subset or part) shown
+    member = traitlets.Int(0)
 
-    def __init__(self, family, height: int = 520, **kwargs):
-        check_kwargs("ComplexView", kwargs, ("family", "height"))
+    def __init__(self, family, height: int = 520, member: int | None = None, **kwargs):
+        check_kwargs("ComplexView", kwargs, ("family", "height", "member"))
         check_family("ComplexView", family)
+        composite = is_composite(family)
+        if member is not None and not composite:
+            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
+                             f"a {type(family).__name__} has no members")
+        m = (default_member(family) if member is None else family.check_member(member)) if composite else 0
         self._family = family
-        n_d = family.n_d
-        self._corners = list(range(min(4, n_d)))
-        self._E = embedding(n_d, self._corners if n_d > 4 else None)
-        self._vertex_w = np.zeros((0, n_d))
-        self._sample_w = {s: np.zeros((0, n_d)) for s in ("legal", "illegal", "unclassified")}
+        self._composite = composite
+        self._ready = False
+        self._target = family.families[m] if composite else family
+        self._target_link = None
         self._dirty: set[str] = set()
         self._pending = None
         self._last_flush = 0.0
         self.figure = go.FigureWidget(data=self._initial_traces(), layout=self._layout(height))
         self.status = widgets.HTML("")
-        children = [self.figure, self.status]
+        self.member_select = None
         self.corner_select = None
+        self._corner_box = widgets.HBox([])
+        super().__init__(**kwargs)
+        self.member = m
+        if composite:
+            self.member_select = widgets.Dropdown(
+                options=[(label, i) for i, label in enumerate(family.member_labels())], value=m,
+                description=family.member_word.capitalize(), layout=widgets.Layout(width="max-content"),
+                style={"description_width": "initial"})
+            traitlets.link((self.member_select, "value"), (self, "member"))
+        for name in ("vertices", "legal", "illegal", "unclassified", "points"):
+            self.figure.data[T[name]].on_click(self._on_click)
+        self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
+        self._set_target(m)
+        self._ready = True
+
+    @property
+    def family(self):
+        return self._family
+
+    @property
+    def target(self):
+        """The Family drawn: the selected member of a composite, else the family."""
+        return self._target
+
+    # ------------------------------------------------------------------ the member
+    def _set_target(self, m: int) -> None:
+        """Point the view at member m (or the family) and redraw everything for it."""
+        fam = self._family
+        self._target = fam.families[m] if self._composite else fam
+        if self._target_link is not None:
+            self._target_link.unlink()
+        self._target_link = None
+        if self._composite:  # the member answered or built directly (not through the composite)
+            self._target_link = FamilyLink(self._target, self._on_family, ("answers_version", "complex_version"))
+        n_d = self._target.n_d
+        self._corners = list(range(min(4, n_d)))
+        self._E = embedding(n_d, self._corners if n_d > 4 else None)
+        self._vertex_w = np.zeros((0, n_d))
+        self._sample_w = {s: np.zeros((0, n_d)) for s in ("legal", "illegal", "unclassified")}
+        if self.corner_select is not None:
+            self.corner_select.unobserve(self._on_corners, names="value")
+            self.corner_select.close()
+            self.corner_select = None
+        self._corner_box.children = []
         if n_d > 4:
             labels = [(self._label(i), i) for i in range(n_d)]
             self.corner_select = widgets.SelectMultiple(
                 options=labels, value=tuple(self._corners), rows=min(n_d, 6),
                 description="Corners", layout=widgets.Layout(width="260px"))
             self.corner_select.observe(self._on_corners, names="value")
-            children.insert(0, widgets.HBox([self.corner_select, widgets.HTML(
-                "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>")]))
-        super().__init__(children=children, **kwargs)
-        for name in ("vertices", "legal", "illegal", "unclassified", "points"):
-            self.figure.data[T[name]].on_click(self._on_click)
-        self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
+            self._corner_box.children = [self.corner_select, widgets.HTML(
+                "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>")]
+        children = [self.figure, self.status]
+        if n_d > 4:
+            children.insert(0, self._corner_box)
+        if self.member_select is not None:
+            children.insert(0, self.member_select)
+        self.children = children
+        self.status.value = ""
+        title = "interpolation space"
+        if self._composite:
+            title += f" \u00b7 {fam.member_labels()[m]}"
+        self._dirty = set()
         with self.figure.batch_update():
+            self.figure.layout.title.text = title
+            if self._ready:  # another member: a triangle is seen from above, a tetrahedron from aside
+                self.figure.layout.scene.camera = (dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0, y=1, z=0))
+                                                   if n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9),
+                                                                         up=dict(x=0, y=0, z=1)))
             self._update_outline()
             self._update_samples()
             self._update_complex()
             self._update_current()
 
-    @property
-    def family(self):
-        return self._family
+    @traitlets.validate("member")
+    def _validate_member(self, proposal):
+        m = proposal["value"]
+        if not getattr(self, "_composite", False):
+            if m != 0:
+                raise traitlets.TraitError(f"a {type(self._family).__name__} has no members: member must stay 0")
+            return m
+        try:
+            return self._family.check_member(m)
+        except (TypeError, IndexError) as e:
+            raise traitlets.TraitError(str(e)) from None
+
+    @traitlets.observe("member")
+    def _on_member(self, change) -> None:
+        if getattr(self, "_ready", False):
+            self._set_target(change["new"])
+
+    def _current_weights(self):
+        """The current point in the target's weights (None: not a drawing of this member)."""
+        if self._composite:
+            return self._family.member_weights(self.member)
+        return self._family.current
 
     # ------------------------------------------------------------------ figure set-up
     def _label(self, i: int) -> str:
-        names = getattr(self._family, "names", None)
+        names = getattr(self._target, "names", None)
         return str(names[i]) if names is not None and i < len(names) else f"drawing {i}"
 
     def _layout(self, height: int) -> go.Layout:
@@ -155,7 +244,7 @@ class ComplexView(widgets.VBox):
             legend=dict(itemclick="toggle", bgcolor="rgba(0,0,0,0)"),
             scene=dict(xaxis=axis, yaxis=axis, zaxis=axis, aspectmode="data",
                        camera=dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0, y=1, z=0))
-                       if self._family.n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9))),
+                       if self._target.n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9))),
         )
 
     def _initial_traces(self) -> list:
@@ -187,11 +276,11 @@ class ComplexView(widgets.VBox):
 
     def _xyz(self, W) -> tuple[list, list, list]:
         """Scene coordinates of weight rows; NaN rows become None (a gap in a line trace)."""
-        return _columns(np.asarray(W, dtype=np.float64).reshape(-1, self._family.n_d) @ self._E)
+        return _columns(np.asarray(W, dtype=np.float64).reshape(-1, self._target.n_d) @ self._E)
 
     # ------------------------------------------------------------------ updates (in place)
     def _update_outline(self) -> None:
-        n_d = self._family.n_d
+        n_d = self._target.n_d
         shown = self._corners if n_d > 4 else list(range(n_d))
         eye = np.eye(n_d)
         segs = []
@@ -205,7 +294,7 @@ class ComplexView(widgets.VBox):
         ex.text = [self._label(i) for i in shown]
 
     def _update_samples(self) -> None:
-        fam = self._family
+        fam = self._target
         ids, W, status = fam.sample_points()
         ids, W, status = np.asarray(ids), np.asarray(W, dtype=np.float64).reshape(-1, fam.n_d), np.asarray(status)
         for name, code in (("legal", 1), ("illegal", -1), ("unclassified", 0)):
@@ -216,10 +305,10 @@ class ComplexView(widgets.VBox):
             tr.customdata = ids[sel].tolist()
 
     def _update_complex(self) -> None:
-        cx = self._family.complex
+        cx = self._target.complex
         data = self.figure.data
         if cx is None or len(cx) == 0:
-            self._vertex_w = np.zeros((0, self._family.n_d))
+            self._vertex_w = np.zeros((0, self._target.n_d))
             for name in ("tetrahedra", "triangles"):
                 data[T[name]].update(x=[], y=[], z=[], i=[], j=[], k=[])
             for name in ("edges", "points", "vertices"):
@@ -251,12 +340,17 @@ class ComplexView(widgets.VBox):
                                    customdata=used.tolist())
 
     def _update_current(self) -> None:
-        cur = self._family.current
+        cur = self._current_weights()
         tr = self.figure.data[T["current"]]
         if cur is None:
             tr.x, tr.y, tr.z = [], [], []
+            if self._composite and self._family.current is not None:
+                self.status.value = (f"<small>the current drawing is not in this {self._family.member_word}: "
+                                     "choose another one or click a point here</small>")
         else:
             tr.x, tr.y, tr.z = self._xyz(cur)
+            if self.status.value.startswith("<small>the current drawing is not in"):
+                self.status.value = ""
 
     def _on_family(self, change) -> None:
         self._dirty |= _DIRTY[change["name"]]
@@ -305,7 +399,7 @@ class ComplexView(widgets.VBox):
             return
         self.status.value = ""
         self._corners = chosen
-        self._E = embedding(self._family.n_d, chosen)
+        self._E = embedding(self._target.n_d, chosen)
         with self.figure.batch_update():
             self._update_outline()
             self._update_samples()
@@ -320,22 +414,24 @@ class ComplexView(widgets.VBox):
         name = trace.name
         W = self._vertex_w if name in ("vertices", "points") else self._sample_w.get(name)
         if name == "points":  # isolated vertices: map back through their weights
-            cx = self._family.complex
+            cx = self._target.complex
             W = cx.points[cx.simplex_array[cx.sizes == 1, 0]] if cx is not None else None
         if W is None or i >= len(W):
             return
         self.select(W[i])
 
     def select(self, weights) -> None:
-        """Make ``weights`` the family's current point (what a click does)."""
-        w = as_weights(weights, self._family.n_d)
-        cx = self._family.complex
+        """Make ``weights`` the family's current point (what a click does). On a composite,
+        ``weights`` are the shown member's: the composite's current point becomes that member
+        drawing (a union) or gets that part (a product; the other parts keep theirs)."""
+        w = as_weights(weights, self._target.n_d)
+        cx = self._target.complex
         if cx is not None and len(cx) and not bool(cx.contains(w[None], tol=1e-7)[0]):
             log.warning("ComplexView: %s is outside the complex; not made current", np.round(w, 4).tolist())
             self.status.value = "<small>that point is outside the family (illegal): not selected</small>"
             return
         try:
-            self._family.current = w
+            self._family.current = self._family.with_member(self.member, w) if self._composite else w
             self.status.value = ""
         except Exception as e:  # noqa: BLE001 - e.g. an illegal sample point outside the complex
             log.warning("ComplexView: cannot make %s current: %s", np.round(w, 4).tolist(), e)
@@ -344,8 +440,9 @@ class ComplexView(widgets.VBox):
     def close(self) -> None:
         if getattr(self, "_pending", None) is not None:
             self._pending.cancel()
-        if getattr(self, "_link", None) is not None:
-            self._link.unlink()
+        for name in ("_link", "_target_link"):
+            if getattr(self, name, None) is not None:
+                getattr(self, name).unlink()
         if getattr(self, "figure", None) is not None:
             self.figure.close()
         super().close()

@@ -1,10 +1,16 @@
-"""Studio: the carousel, the tug canvas and the complex view together, on one Family."""
+"""Studio: the carousel, the tug canvas and the complex view together, on one Family.
+
+On a UnionFamily or ProductFamily the carousel and the 3-D view show one member (subset or
+part) at a time and share one choice: switching either selector switches both, so the view
+shows the complex of the member being authored. The tug canvas works on the whole drawing.
+"""
 
 from __future__ import annotations
 
 import ipywidgets as widgets
+import traitlets
 
-from ._base import check_family, check_kwargs
+from ._base import check_family, check_kwargs, is_composite
 from .carousel import ClassifyCarousel
 from .complex_view import ComplexView
 from .tug_canvas import TugCanvas
@@ -17,13 +23,17 @@ class Studio(widgets.GridBox):
     others at once because they all observe the same Family.
     """
 
-    def __init__(self, family, cards: int = 4, canvas_size: int = 420, view_height: int = 480, **kwargs):
-        check_kwargs("Studio", kwargs, ("family", "cards", "canvas_size", "view_height"))
+    def __init__(self, family, cards: int = 4, canvas_size: int = 420, view_height: int = 480,
+                 member: int | None = None, **kwargs):
+        check_kwargs("Studio", kwargs, ("family", "cards", "canvas_size", "view_height", "member"))
         check_family("Studio", family)
         self._family = family
-        self.carousel = ClassifyCarousel(family, cards=cards)
+        self.carousel = ClassifyCarousel(family, cards=cards, member=member)
         self.canvas = TugCanvas(family, size=canvas_size)
-        self.view = ComplexView(family, height=view_height)
+        self.view = ComplexView(family, height=view_height, member=self.carousel.member if is_composite(family) else None)
+        # composites: one member choice for the carousel and the view
+        self._member_link = traitlets.link((self.carousel, "member"), (self.view, "member")) \
+            if is_composite(family) else None
         self.carousel.layout.grid_area = "carousel"
         self.canvas.layout.grid_area = "canvas"
         self.view.layout.grid_area = "view"
@@ -36,7 +46,21 @@ class Studio(widgets.GridBox):
     def family(self):
         return self._family
 
+    @property
+    def member(self) -> int | None:
+        """Composites: the subset or part the carousel and the view show (None for a Family)."""
+        return self.carousel.member if self._member_link is not None else None
+
+    @member.setter
+    def member(self, m: int) -> None:
+        if self._member_link is None:
+            raise ValueError(f"a {type(self._family).__name__} has no members to choose from")
+        self.carousel.member = m
+
     def close(self) -> None:
+        if getattr(self, "_member_link", None) is not None:
+            self._member_link.unlink()
+            self._member_link = None
         for name in ("carousel", "canvas", "view"):
             part = getattr(self, name, None)
             if part is not None:

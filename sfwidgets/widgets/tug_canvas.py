@@ -7,6 +7,14 @@ within a display frame. Python sends the geometry once per build as binary buffe
 checks them (inside the complex, else projected with a warning) and makes them the family's
 current point, which every other widget follows. The echo (``current`` trait) carries the
 sequence number of the update it answers, so tests and the JS know when Python has caught up.
+
+Composites work on the whole drawing. A UnionFamily has one complex over all its drawings
+(and one ImageSpace), so it is tugged like a Family. A ProductFamily sends one geometry per
+factor (``geometry["factors"]``, each with the whole-drawing point of every part point) and
+the owner count of every whole point: the browser tugs the factor(s) owning the dragged
+point (a shared point: every owner, as ``ProductFamily.tug(shared="all")``), draws shared
+points at their owners' mean, and sends the concatenated weights; Python checks every
+part's weights inside that part's complex.
 """
 
 from __future__ import annotations
@@ -21,6 +29,11 @@ from .serialize import array_from_json, array_to_json
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
 INSIDE_TOL = 1e-7
+
+
+def _is_product(family) -> bool:
+    """A ProductFamily (one complex per part) rather than a model with one complex."""
+    return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
 
 
 class TugCanvas(anywidget.AnyWidget):
@@ -54,16 +67,29 @@ class TugCanvas(anywidget.AnyWidget):
             raise ValueError(f"morph_steps must be an integer >= 2, got {morph_steps!r}")
         super().__init__(**kwargs)
         self._family = family
+        self._product = _is_product(family)
         self._echo_seq = 0
         self._in_seq: int | None = None
         self._sample_seed = 0
         self.morph_steps = int(morph_steps)
         self.ghosts = bool(ghosts)
         self.size = int(size)
-        self.topology = topology(family.drawings[0])
-        self.examples = [array_to_json(d.points) for d in family.drawings]
-        self.names = [str(n) for n in getattr(family, "names", [f"drawing {i + 1}" for i in range(family.n_d)])]
+        if self._product:
+            self._n = int(family.n_weights)
+            self._example_configs = np.asarray(family.example_configurations(), dtype=np.float64)
+            drawings = family.render_drawings(self._example_configs)
+            self.names = [f"example {i + 1}" for i in range(len(drawings))]
+        else:
+            self._n = int(family.n_d)
+            self._example_configs = np.eye(self._n)
+            drawings = family.drawings
+            self.names = [str(n) for n in getattr(family, "names", [f"drawing {i + 1}" for i in range(family.n_d)])]
+        self.topology = topology(family.template if self._product else family.drawings[0])
+        self.examples = [array_to_json(d.points) for d in drawings]
         self._link = FamilyLink(family, self._on_family, ("complex_version", "current"))
+        # a part built on its own (not through the product) sends its new geometry too
+        self._part_links = [FamilyLink(part, self._on_family, ("complex_version",))
+                            for part in (family.parts if self._product else [])]
         self.on_msg(self._on_msg)
         self._send_geometry()
         self._send_current()
@@ -72,25 +98,70 @@ class TugCanvas(anywidget.AnyWidget):
     def family(self):
         return self._family
 
-    # ------------------------------------------------------------------ kernel -> browser
-    def _send_geometry(self) -> None:
+    # ------------------------------------------------------------------ the model's shape
+    def _built(self) -> bool:
+        """Is there a nonempty complex (every part's, for a product) to tug in."""
         fam = self._family
-        space = getattr(fam, "space", None)
-        if fam.complex is None or space is None or len(fam.complex) == 0:
-            self.geometry = None
-            self.status = "Build the family (Build in the carousel) to tug, sample and morph."
-            return
+        if self._product:
+            return all(p.complex is not None and getattr(p, "space", None) is not None and len(p.complex)
+                       for p in fam.parts)
+        return fam.complex is not None and getattr(fam, "space", None) is not None and len(fam.complex) > 0
+
+    def _outside(self, w: np.ndarray, tol: float = INSIDE_TOL) -> list[int]:
+        """The parts (product) or [0] (family) whose complex does not hold w; [] when inside."""
+        fam = self._family
+        if not self._built():
+            return []
+        if self._product:
+            return np.flatnonzero(~fam.contains_parts(w[None], tol)[0]).tolist()
+        return [] if bool(fam.complex.contains(w[None], tol=tol)[0]) else [0]
+
+    def _nearest_inside(self, w: np.ndarray, outside: list[int]) -> np.ndarray:
+        """w with the parts outside their complexes replaced by their closest legal drawings."""
+        fam = self._family
+        if not self._product:
+            return np.asarray(fam.project(fam.render(w)).weights, dtype=np.float64)
+        pieces = list(fam.split(w))
+        for p in outside:
+            part = fam.parts[p]
+            pieces[p] = np.asarray(part.project(part.render(pieces[p])).weights, dtype=np.float64)
+        return fam.join(pieces)
+
+    @staticmethod
+    def _space_geometry(space) -> dict:
         arr = space.tug_arrays()
-        m, S = len(space.mesh.points), len(space.mesh.simplex_array)
-        self.geometry = {
-            "version": int(fam.complex_version),
+        return {
             "nD": int(arr["nD"]), "nMax": int(arr["nMax"]), "nPoints": int(arr["nPoints"]),
-            "nVertices": m, "nSimplices": S, "linear": bool(space.linear),
+            "nVertices": len(space.mesh.points), "nSimplices": len(space.mesh.simplex_array),
+            "linear": bool(space.linear),
             "points": array_to_json(np.asarray(arr["points"], dtype=np.float64)),
             "simplices": array_to_json(np.asarray(arr["simplices"], dtype=np.int32)),
             "basis": array_to_json(np.asarray(arr["basis"], dtype=np.float64)),
             "coords": None if arr["coords"] is None else array_to_json(np.asarray(arr["coords"], dtype=np.float64)),
         }
+
+    # ------------------------------------------------------------------ kernel -> browser
+    def _send_geometry(self) -> None:
+        fam = self._family
+        if not self._built():
+            self.geometry = None
+            self.status = "Build the family (Build in the carousel) to tug, sample and morph."
+            return
+        if self._product:
+            factors, offset = [], 0
+            for p, part in enumerate(fam.parts):
+                g = self._space_geometry(part.space)
+                g["offset"] = offset
+                g["wholeOf"] = array_to_json(np.asarray(fam.part_point_indices(p), dtype=np.int32))
+                factors.append(g)
+                offset += g["nD"]
+            self.geometry = {
+                "version": int(fam.complex_version), "nD": int(fam.n_weights),
+                "nPoints": int(fam.template.n_points), "linear": all(f["linear"] for f in factors),
+                "factors": factors, "nOwners": array_to_json(np.asarray(fam.owner_counts, dtype=np.int32)),
+            }
+        else:
+            self.geometry = {"version": int(fam.complex_version), **self._space_geometry(fam.space)}
         self.status = ""
 
     def _send_current(self, blocked: bool = False) -> None:
@@ -118,7 +189,7 @@ class TugCanvas(anywidget.AnyWidget):
         try:
             if not isinstance(seq, int) or isinstance(seq, bool):
                 raise ValueError(f"weights update without an int seq: {sorted(value)}")
-            w = as_weights(array_from_json(value.get("weights")), self._family.n_d, "weights from the browser")
+            w = as_weights(array_from_json(value.get("weights")), self._n, "weights from the browser")
             self.apply_weights(w, seq, blocked=bool(value.get("blocked", False)))
         except Exception as e:  # noqa: BLE001 - a bad update is dropped, never a crash
             log.warning("TugCanvas: ignoring a weights update: %s", e)
@@ -127,18 +198,24 @@ class TugCanvas(anywidget.AnyWidget):
                 self._send_current()
 
     def apply_weights(self, w, seq: int, blocked: bool = False) -> np.ndarray:
-        """Check browser weights and make them current; always echoes ``seq`` back."""
+        """Check browser weights and make them current; always echoes ``seq`` back.
+
+        A product's weights are the parts' concatenated; each part is checked on its own."""
         fam = self._family
-        w = as_weights(w, fam.n_d)
-        if np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-6:
-            raise ValueError(f"weights are not convex (>= 0, sum 1): {w.tolist()}")
-        w = np.clip(w, 0.0, None)
-        w = w / w.sum()
-        cx = fam.complex
-        if cx is not None and len(cx) and not bool(cx.contains(w[None], tol=INSIDE_TOL)[0]):
-            log.warning("TugCanvas: browser weights %s are outside the complex; projecting them",
-                        np.round(w, 6).tolist())
-            w = np.asarray(fam.project(fam.render(w)).weights, dtype=np.float64)
+        w = as_weights(w, self._n, "weights (the parts' concatenated)" if self._product else "weights")
+        pieces = fam.split(w) if self._product else [w]
+        for p, piece in enumerate(pieces):
+            if np.any(piece < -1e-9) or abs(piece.sum() - 1.0) > 1e-6:
+                where = f" of part {p} ({fam.names[p]})" if self._product else ""
+                raise ValueError(f"weights{where} are not convex (>= 0, sum 1): {piece.tolist()}")
+        pieces = [np.clip(piece, 0.0, None) for piece in pieces]
+        pieces = [piece / piece.sum() for piece in pieces]
+        w = fam.join(pieces) if self._product else pieces[0]
+        outside = self._outside(w)
+        if outside:
+            what = f"part(s) {[fam.names[p] for p in outside]}" if self._product else "the complex"
+            log.warning("TugCanvas: browser weights %s are outside %s; projecting them", np.round(w, 6).tolist(), what)
+            w = self._nearest_inside(w, outside)
         self._in_seq = int(seq)
         try:
             fam.current = w
@@ -166,13 +243,15 @@ class TugCanvas(anywidget.AnyWidget):
             self.sample()
         elif kind == "reset":
             i = content.get("index")
-            if isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < fam.n_d:
-                log.warning("TugCanvas: ignoring reset to example %r (the family has %d)", i, fam.n_d)
+            n_ex = len(self._example_configs)
+            if isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < n_ex:
+                log.warning("TugCanvas: ignoring reset to example %r (the family has %d)", i, n_ex)
                 return
             self.reset(i)
         elif kind == "morph":
             to = content.get("to", "sample")
-            if to != "sample" and (isinstance(to, bool) or not isinstance(to, int) or not 0 <= to < fam.n_d):
+            if to != "sample" and (isinstance(to, bool) or not isinstance(to, int)
+                                   or not 0 <= to < len(self._example_configs)):
                 log.warning("TugCanvas: ignoring morph to %r", to)
                 return
             self.morph(to)
@@ -181,7 +260,7 @@ class TugCanvas(anywidget.AnyWidget):
 
     # ------------------------------------------------------------------ the buttons
     def _need_complex(self) -> bool:
-        if self._family.complex is None or len(self._family.complex) == 0:
+        if not self._built():
             self.status = "Build the family first: there is no legal region yet."
             return False
         return True
@@ -197,11 +276,10 @@ class TugCanvas(anywidget.AnyWidget):
         return w
 
     def _example_weights(self, i: int) -> np.ndarray:
-        fam = self._family
-        w = np.eye(fam.n_d)[i]
-        if fam.complex is not None and len(fam.complex) and not bool(fam.complex.contains(w[None])[0]):
-            w = np.asarray(fam.project(fam.drawings[i]).weights, dtype=np.float64)
-        return w
+        """Example i's weights (a product: every part at its example i), or its closest legal drawing."""
+        w = self._example_configs[i].copy()
+        outside = self._outside(w, tol=1e-9)
+        return self._nearest_inside(w, outside) if outside else w
 
     def reset(self, i: int) -> np.ndarray:
         """Make example ``i`` current (its closest legal drawing if it is outside the family)."""
@@ -237,6 +315,7 @@ class TugCanvas(anywidget.AnyWidget):
         return W
 
     def close(self) -> None:
-        if getattr(self, "_link", None) is not None:
-            self._link.unlink()
+        for link in [getattr(self, "_link", None)] + list(getattr(self, "_part_links", [])):
+            if link is not None:
+                link.unlink()
         super().close()
