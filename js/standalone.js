@@ -14,6 +14,23 @@ const VIEW_MIME = "application/vnd.jupyter.widget-view+json";
 const REF = "IPY_MODEL_";
 const NO_KERNEL = "needs a running Jupyter kernel";
 
+let notice = null;
+let noticeTimer = 0;
+
+/** A short message at the top of the page (what a click would have asked Python to do). */
+function notify(text) {
+  if (!notice) {
+    notice = document.createElement("div");
+    notice.className = "sfw-static-notice";
+    notice.setAttribute("role", "status");
+    document.body.prepend(notice);
+  }
+  notice.textContent = text;
+  notice.hidden = false;
+  clearTimeout(noticeTimer);
+  noticeTimer = setTimeout(() => { notice.hidden = true; }, 4000);
+}
+
 function base64ToDataView(text) {
   const bin = atob(text);
   const bytes = new Uint8Array(bin.length);
@@ -44,7 +61,10 @@ class StaticModel {
     if (old !== value) this.emit(`change:${name}`, value);
   }
   save_changes() {}
-  send() {}
+  send(content) {
+    const what = content && typeof content.type === "string" ? `"${content.type}"` : "this action";
+    notify(`${what} ${NO_KERNEL}: this page is a static export.`);
+  }
   on(event, cb) {
     for (const name of event.split(/\s+/)) {
       if (!this.handlers.has(name)) this.handlers.set(name, new Set());

@@ -48,6 +48,8 @@ body { margin: 16px; background: var(--jp-layout-color0); color: var(--jp-ui-fon
 .sfw-static-note { color: var(--jp-ui-font-color3); font-size: var(--jp-ui-font-size0); }
 .sfw-static-error { color: var(--jp-error-color1); }
 .sfw-static-toggles { display: flex; gap: 2px; }
+.sfw-static-notice { position: sticky; top: 0; z-index: 10; padding: 6px 10px; margin-bottom: 8px;
+  background: var(--jp-layout-color2); border-left: 3px solid var(--jp-warn-color1); }
 """
 
 

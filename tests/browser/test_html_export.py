@@ -97,6 +97,9 @@ def test_the_page_renders_offline_and_tugging_works(browser, exported):
         assert not np.allclose(after, before)
         assert fam.complex.contains(after[None], tol=1e-9)[0]  # the browser's tug stayed legal
         assert np.linalg.norm(moved[p] - goal) < np.linalg.norm(pts[p] - goal)
+        # what needs Python says so instead of failing silently
+        page.get_by_role("button", name="Legal", exact=True).click()
+        page.get_by_role("status").filter(has_text="needs a running Jupyter kernel").wait_for(timeout=10_000)
     finally:
         page.close()
     assert not errors, errors[:5]

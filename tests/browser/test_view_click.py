@@ -10,7 +10,7 @@ from sfwidgets.widgets.complex_view import T
 
 PLOT = "document.querySelector('.jp-OutputArea-output .js-plotly-plot')"
 TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
-CLICKABLE = ("legal", "illegal", "unclassified", "vertices")
+CLICKABLE = ("legal", "unclassified", "vertices")  # (a click on an illegal point is refused)
 
 
 def _hover_at(page, x, y):
@@ -40,38 +40,37 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     plot.scroll_into_view_if_needed()
     box = plot.bounding_box()
     wanted = {T[name] for name in CLICKABLE}
+
+    def weights_of(h):
+        name = next(n for n in CLICKABLE if T[n] == h["curve"])
+        expr = f"v._vertex_w[{h['point']}]" if name == "vertices" else f"v._sample_w[{name!r}][{h['point']}]"
+        return k.value(f"[{expr}.tolist(), bool(fam.complex.contains({expr}[None])[0])]")
+
     hit = None
     for fy in np.linspace(0.15, 0.85, 12):
         for fx in np.linspace(0.15, 0.85, 16):
             x, y = box["x"] + fx * box["width"], box["y"] + fy * box["height"]
             h = _hover_at(page, x, y)
             if h and h["curve"] in wanted:
-                hit = (x, y, h)
-                break
+                want, inside = weights_of(h)
+                if inside and not np.allclose(want, k.value("fam.current.tolist()")):
+                    hit = (x, y, want)
+                    break
         if hit:
             break
-    assert hit, "no sample point found under the pointer in a 16 x 12 scan of the scene"
-    x, y, h = hit
-    name = next(n for n in CLICKABLE if T[n] == h["curve"])
-    before = k.value("fam.current.tolist()")
+    assert hit, "no legal point (inside the complex) found under the pointer in a 16 x 12 scan of the scene"
+    x, y, want = hit
     # a press that lasts a few frames, as a hand's click does (plotly's scene ignores a
     # down/up within one frame)
     page.mouse.down()
     page.evaluate("() => new Promise((r) => { let n = 0; const f = () => (++n > 3 ? r() : requestAnimationFrame(f)); f(); })")
     page.mouse.up()
-    want = k.value(f"v._sample_w[{name!r}][{h['point']}].tolist()" if name != "vertices"
-                   else f"v._vertex_w[{h['point']}].tolist()")
     for _ in range(100):
-        now = k.value("fam.current.tolist()")
-        if np.allclose(now, want, atol=1e-12) or not np.allclose(now, before):
+        if np.allclose(k.value("fam.current.tolist()"), want, atol=1e-12):
             break
         page.wait_for_timeout(50)
-    inside = k.value(f"bool(fam.complex.contains(np.array([{want!r}]))[0])")
     now = np.array(k.value("fam.current.tolist()"))
-    if inside:
-        np.testing.assert_allclose(now, want, atol=1e-12)  # a legal point becomes the current drawing
-    else:
-        assert not np.allclose(now, before) and k.value("bool(fam.complex.contains(fam.current[None])[0])")
+    np.testing.assert_allclose(now, want, atol=1e-12)  # the clicked point is the current drawing
     # the canvas (browser side) shows that drawing
     page.wait_for_function(
         f"(w) => {{ const c = {TUG}.sfw.current.weights; return c && w.every((v, i) => Math.abs(c[i] - v) < 1e-9); }}",
