@@ -19,11 +19,12 @@ import numpy as np
 import traitlets
 
 from . import _assets
+from .snapshot import StaticSnapshot, drawing_figure, family_summary
 from ._base import FamilyLink, check_family, check_kwargs, default_member, is_composite, log, topology
 from .serialize import array_to_json
 
 
-class ClassifyCarousel(anywidget.AnyWidget):
+class ClassifyCarousel(StaticSnapshot, anywidget.AnyWidget):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -82,6 +83,14 @@ class ClassifyCarousel(anywidget.AnyWidget):
         self.on_msg(self._on_msg)
         self._ready = True
         self._refresh()
+
+    def _summary(self) -> str:
+        target = "" if self._target is self._family else f"; showing {self.member_labels[self.member]}"
+        return family_summary(self._family) + target
+
+    def _snapshot(self):
+        q = self._target.pending
+        return None if q is None else drawing_figure(q.drawing, f"question {q.id}: legal or illegal?")
 
     @property
     def family(self):

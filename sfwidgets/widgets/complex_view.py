@@ -25,6 +25,7 @@ import plotly.graph_objects as go
 from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
+from .snapshot import StaticSnapshot, complex_snapshot, family_summary
 from ._base import FamilyLink, as_weights, check_family, check_kwargs, default_member, is_composite, log
 
 # Trace order (indices into figure.data); names are the legend entries.
@@ -101,7 +102,7 @@ def _columns(P: np.ndarray) -> tuple[list, list, list]:
     return cols[0], cols[1], cols[2]
 
 
-class ComplexView(widgets.VBox):
+class ComplexView(StaticSnapshot, widgets.VBox):
     """The complex and the sample points of a Family in a plotly 3-D scene (``.figure``).
 
     Click a sample point or a complex vertex to make it the family's current point. On a
@@ -147,6 +148,12 @@ class ComplexView(widgets.VBox):
         self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
         self._set_target(m)
         self._ready = True
+
+    def _summary(self) -> str:
+        return family_summary(self._target)
+
+    def _snapshot(self):
+        return complex_snapshot(self._target)
 
     @property
     def family(self):

@@ -27,7 +27,7 @@ from .importer import IMPORT_CSS, FamilyMaker, issue_json, session_of
 from .serialize import array_to_json
 
 
-class CorrespondenceEditor(anywidget.AnyWidget, FamilyMaker):
+class CorrespondenceEditor(FamilyMaker, anywidget.AnyWidget):
     """Anchors between drawings, a live registered preview and a 50 % blend.
 
     Parameters

@@ -26,6 +26,7 @@ from ..importing import CURVE_COLORS, ImportSession, ImportSessionError, import_
 from . import _assets
 from ._base import check_kwargs, log
 from .serialize import array_to_json
+from .snapshot import StaticSnapshot
 
 # Layout of the import and correspondence views (theme variables only, as in widgets.css).
 IMPORT_CSS = """
@@ -95,13 +96,18 @@ def session_of(value, cls_name: str) -> ImportSession:
     raise TypeError(f"{cls_name}: expected an ImportSession (or a widget holding one), got {type(value).__name__}")
 
 
-class FamilyMaker:
-    """What both import widgets share: one call / one button to a Family, and the saved state.
+class FamilyMaker(StaticSnapshot):
+    """What both import widgets share: one call / one button to a Family, the saved state, and
+    a stable text for their notebook output. Put it first among a widget's bases.
 
     The family made last is ``.family`` (a trait, so it can be observed).
     """
 
     session: ImportSession
+
+    def _summary(self) -> str:
+        made = "no family made yet" if getattr(self, "family", None) is None else "family made"
+        return f"{len(self.session)} drawings, {made}"
 
     def to_family(self, **kwargs):
         """A new Family of the registered drawings (kwargs go to ``Family``); also kept as ``.family``."""
@@ -258,7 +264,7 @@ class _ImportView(anywidget.AnyWidget):
         self.status = ""
 
 
-class ImportPanel(widgets.VBox, FamilyMaker):
+class ImportPanel(FamilyMaker, widgets.VBox):
     """Upload several SVG files (or pass their paths), match their curves, make a Family.
 
     Parameters

@@ -10,13 +10,15 @@ from __future__ import annotations
 import ipywidgets as widgets
 import traitlets
 
+from .html_export import to_html
+from .snapshot import StaticSnapshot
 from ._base import check_family, check_kwargs, is_composite
 from .carousel import ClassifyCarousel
 from .complex_view import ComplexView
 from .tug_canvas import TugCanvas
 
 
-class Studio(widgets.GridBox):
+class Studio(StaticSnapshot, widgets.GridBox):
     """Classify (top left), tug (top right) and the 3-D view of the complex (below), sharing ``family``.
 
     The parts are ``.carousel``, ``.canvas`` and ``.view``; a change made in one shows in the
@@ -41,6 +43,17 @@ class Studio(widgets.GridBox):
             grid_template_columns="auto auto", grid_template_areas='"carousel canvas" "view view"',
             grid_gap="10px", align_items="flex-start")
         super().__init__(children=[self.carousel, self.canvas, self.view], layout=layout, **kwargs)
+
+    def _snapshot(self):
+        from ..figures import side_by_side
+
+        parts = [f for f in (self.carousel._snapshot(), self.canvas._snapshot(), self.view._snapshot()) if f is not None]
+        return side_by_side(parts) if parts else None
+
+    def to_html(self, path=None, title: str = "sfwidgets studio") -> str:
+        """The studio as one standalone HTML page (widget state embedded, no kernel or CDN needed);
+        written to ``path`` if given. See :func:`sfwidgets.widgets.html_export.to_html`."""
+        return to_html(self, path, title=title)
 
     @property
     def family(self):

@@ -44,7 +44,7 @@ def exported(tmp_path_factory):
     fam.build()
     studio = sf.Studio(fam)
     path = tmp_path_factory.mktemp("export") / "studio.html"
-    text = to_html(studio, path, title="hands studio")
+    text = studio.to_html(path, title="hands studio")
     return fam, studio, path, text
 
 
@@ -113,4 +113,4 @@ def test_bad_targets_are_refused(tmp_path):
     ex = sf.examples.load("hands")
     studio = sf.Studio(sf.Family(ex.drawings))
     with pytest.raises(OSError, match="could not write the HTML export"):
-        to_html(studio, tmp_path / "missing" / "x.html")
+        studio.to_html(tmp_path / "missing" / "x.html")
