@@ -8,6 +8,11 @@ drags a point with Playwright's mouse. The widget times itself (js/tug_canvas.js
 - event -> SVG: from the oldest pointer event a frame answers to the end of that frame's
   callback, when the tug step has run and the <path> data are set (the paint follows at once);
 - event -> next frame: to the start of the following frame (an upper bound on the paint);
+- event -> handler: from the event's timestamp to our pointermove handler: the browser's own
+  input queueing (Chromium delivers pointer moves aligned to its frames), which no page code
+  can shorten;
+- handler -> SVG updated / next frame: the same two ends measured from the handler, i.e. the
+  part the widget controls;
 - tug step: tug_math's tugStep alone;
 - pointer-up -> echo: from pointer-up until Python's answer to the final weights update is back
   in the browser (Python held the weights before that: it is an upper bound).
@@ -107,6 +112,7 @@ def main() -> int:
         wall = time.perf_counter() - t_start
         st = page.evaluate(f"() => {{ const s = {TUG}.sfw.stats; return {{frames: s.frames, sends: s.sends,"
                            f" latencies: s.latencies, painted: s.painted, dispatch: s.dispatch, handled: s.handled,"
+                           f" handledPainted: s.handledPainted,"
                            f" step: s.step, upToEcho: s.upToEcho}}; }}")
         inside = k.value("bool(fam.complex.contains(fam.current[None])[0])")
         server.shutdown_sessions()
@@ -118,6 +124,7 @@ def main() -> int:
           f"{st['frames']} tug frames, {st['sends']} weight updates sent ({wall:.1f} s wall)")
     rows = [("event -> SVG updated", st["latencies"]), ("event -> next frame", st["painted"]),
             ("event -> handler (browser)", st["dispatch"]), ("handler -> SVG updated", st["handled"]),
+            ("handler -> next frame", st["handledPainted"]),
             ("tug step (tugStep)", st["step"]), ("pointer-up -> Python echo", st["upToEcho"])]
     print(f"{'ms':28s} {'n':>5s} {'median':>8s} {'p95':>8s} {'max':>8s}")
     for name, v in rows:

@@ -74,8 +74,8 @@ function render({ model, el: host }) {
   let blocked = false;
   // Timings for benchmarks/bench_browser.py (ms): pointer event -> SVG updated (in the frame's
   // callback), -> the next frame (after the paint), the tug step alone, pointer-up -> Python's echo.
-  const stats = { frames: 0, sends: 0, latencies: [], painted: [], dispatch: [], handled: [], step: [], upToEcho: [],
-    trackPaint: false };
+  const stats = { frames: 0, sends: 0, latencies: [], painted: [], dispatch: [], handled: [], handledPainted: [],
+    step: [], upToEcho: [], trackPaint: false };
   let upTime = 0;
   let upSeq = 0;
   const keep = (arr, v) => { arr.push(v); if (arr.length > 5000) arr.shift(); };
@@ -331,7 +331,14 @@ function render({ model, el: host }) {
       const now = performance.now();
       keep(stats.latencies, now - te);
       keep(stats.handled, now - drag.handledAt);
-      if (stats.trackPaint) requestAnimationFrame(() => keep(stats.painted, performance.now() - te));
+      if (stats.trackPaint) {
+        const th = drag.handledAt;
+        requestAnimationFrame(() => {
+          const t = performance.now();
+          keep(stats.painted, t - te);
+          keep(stats.handledPainted, t - th);
+        });
+      }
       drag.eventTime = null;
     }
     sendWeights(false);
