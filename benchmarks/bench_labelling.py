@@ -8,7 +8,8 @@ shared font sets):
             weights with an RBF support vector machine (scikit-learn SVC(C=10, gamma="scale")):
             10 random labels, then each question is the candidate with the smallest |margin|
             among 2,000 fresh random weights; judged by its own predictions (no complex);
-  adaptive  this project's default (`strategy="adaptive"`).
+  adaptive  this project's default (`strategy="adaptive"`: a kernel surrogate picks the
+            question most likely mislabelled; the complex is built on max_level from it).
 One session per (set, seed, strategy) answers with the set's oracle and, at every budget
 of the grid, builds its complex (continuing the same session) and is scored by agreement
 on the same 4,000 held-out uniform weights per set and seed:
@@ -22,19 +23,24 @@ Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg.
 
 from __future__ import annotations
 
-import argparse
-import json
-import math
 import os
-import platform
-import time
-from concurrent.futures import ProcessPoolExecutor
-from functools import lru_cache
-from pathlib import Path
 
-import numpy as np
+# small dense solves (the surrogate's, the SVM's): threads only contend on a shared machine
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-import sfwidgets as sf
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import platform  # noqa: E402
+import time  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+from functools import lru_cache  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import sfwidgets as sf  # noqa: E402
 
 STRATEGIES = ("paper", "random", "svm", "adaptive")
 BUDGETS = (10, 20, 30, 50, 75, 100, 150, 200, 300, 400)
@@ -169,9 +175,10 @@ def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
         verdict["paper_censored"] = not math.isfinite(p)
     for rival in ("random", "svm"):
         if {"adaptive", rival} <= set(strategies):
-            verdict[f"fewer_than_{rival}_every_set"] = all(
-                math.isfinite(per_set[n]["adaptive"]["0.95"]) and per_set[n]["adaptive"]["0.95"] < per_set[n][rival]["0.95"]
-                for n in sets)
+            for t, suffix in (("0.95", ""), ("0.9", "_at_0.90")):
+                verdict[f"fewer_than_{rival}_every_set{suffix}"] = all(
+                    math.isfinite(per_set[n]["adaptive"][t]) and per_set[n]["adaptive"][t] < per_set[n][rival][t]
+                    for n in sets)
     verdict["adaptive_complex_always_valid"] = all(r.get("valid", True) for r in rows if r["strategy"] == "adaptive")
     return {"questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
             "median_per_set": per_set, "median_overall": overall, "median_curves": curves, "verdict": verdict}
@@ -271,6 +278,20 @@ def machine() -> dict:
             "sklearn": sklearn.__version__}
 
 
+def tables_of(path: Path, budgets=None) -> None:
+    """Re-summarise a results file, e.g. a fine-grid run on the coarser default grid (sessions
+    continue across budgets, so a subset of a run's budgets is what a run on that subset gives)."""
+    payload = json.loads(path.read_text())
+    cfg = payload["config"]
+    budgets = sorted(budgets or cfg["budgets"])
+    missing = sorted(set(budgets) - set(cfg["budgets"]))
+    if missing:
+        raise SystemExit(f"{path}: budgets {missing} were not run (it has {cfg['budgets']})")
+    rows = [r for r in payload["rows"] if r["budget"] in budgets]
+    summary = summarise(rows, cfg["sets"], cfg["strategies"], cfg["seeds"], budgets)
+    print_tables(summary, cfg["sets"], cfg["strategies"], budgets)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1 seed, 3 sets, budgets 10..100")
@@ -280,7 +301,12 @@ def main() -> None:
     ap.add_argument("--budgets", type=int, nargs="+", default=None)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default="benchmarks/results/labelling.json")
+    ap.add_argument("--tables-of", metavar="JSON", default=None,
+                    help="print the tables of an earlier run's rows (restricted to --budgets) without running")
     args = ap.parse_args()
+    if args.tables_of:
+        tables_of(Path(args.tables_of), args.budgets)
+        return
     sets = args.sets or (["hands", "figure", "glyph_y"] if args.quick else sf.examples.names())
     seeds = list(range(1 if args.quick and args.seeds == 5 else args.seeds))
     budgets = sorted(args.budgets or ((10, 20, 30, 50, 75, 100) if args.quick else BUDGETS))

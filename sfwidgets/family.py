@@ -73,8 +73,10 @@ class Family(traitlets.HasTraits):
     ----------
     drawings : registered example drawings (same curves and point counts; see `register`).
     rendering : "linear" (blend point positions) or "intrinsic" (blend edge lengths and angles).
-    strategy : order of the questions: "adaptive" (default: Eq. 1 order, asking only where coarse
-        labels disagree), "paper" (Eq. 1 diffusion, every point level by level) or "random".
+    strategy : order of the questions: "adaptive" (default: a kernel surrogate of the legal
+        region fitted to the answers picks the point most likely mislabelled, and labels every
+        unasked point of the build level; see `authoring.surrogate`), "paper" (Eq. 1 diffusion,
+        every point level by level) or "random".
     seed : seeds the tie-breaking of the question order (and nothing else).
     oracle : optional function Drawing -> bool, used by `classify_with()` when none is
         passed and by the widgets to show agreement.
@@ -196,7 +198,7 @@ class Family(traitlets.HasTraits):
         self.pending = self._question(int(ids[0])) if len(ids) else None
 
     def next_question(self) -> Question | None:
-        """The question to ask next (the paper's order), or None when every point is classified."""
+        """The question to ask next (in the strategy's order), or None when every point is classified."""
         return self.pending
 
     def upcoming(self, k: int = 4) -> list[Question]:
@@ -285,7 +287,8 @@ class Family(traitlets.HasTraits):
 
     # ------------------------------------------------------------------ the complex
     def build(self) -> SimplicialComplex:
-        """Reconstruct the complex from the answers so far (unknown points by diffusion sign)."""
+        """Reconstruct the complex from the answers so far (unknown points take the diffusion
+        sign, or for "adaptive" the surrogate's)."""
         cx = self._state.build()
         self.complex = cx
         self._built_answers_version = self.answers_version

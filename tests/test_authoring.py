@@ -41,9 +41,9 @@ def test_paper_order_asks_smallest_uncertainty_first():
 
 
 def test_ties_are_broken_by_the_seed():
-    a = AuthoringState(4, seed=1).open_order()
-    b = AuthoringState(4, seed=1).open_order()
-    c = AuthoringState(4, seed=2).open_order()
+    a = AuthoringState(4, strategy="paper", seed=1).open_order()
+    b = AuthoringState(4, strategy="paper", seed=1).open_order()
+    c = AuthoringState(4, strategy="paper", seed=2).open_order()
     assert np.array_equal(a, b)
     assert not np.array_equal(a, c)
     assert set(a) == set(c)
@@ -104,33 +104,15 @@ def test_build_fills_unknown_points_by_diffusion_sign():
     assert not cx.contains(st.index.weights(q)[None])[0]
 
 
-def test_adaptive_infers_only_from_uniform_diamonds_and_answers_win():
-    st = AuthoringState(3, strategy="adaptive", max_level=4)
-    for pid in st.index.new_ids(1):
-        st.answer(pid, bool(st.index.weights(pid)[0] > 0.2))
-    known = st.known
-    ids, dia = st._diamond(2)
-    for pid, row in zip(ids, dia):
-        vals = {int(known[v]) for v in row if v >= 0}
-        if len(vals) == 1:
-            assert known[pid] == vals.pop()  # inferred from a uniform diamond
-        else:
-            assert known[pid] == 0  # mixed: asked
-    assert set(st.open_order()) == {int(p) for p in ids if known[p] == 0}
-    inferred = int(st.inferred[0])
-    st.answer(inferred, known[inferred] < 0)  # an answer overrides the inference
-    assert st.known[inferred] == (1 if known[inferred] < 0 else -1)
-    assert st.progress()["inferred"] == len(st.inferred)
-
-
-def test_adaptive_build_looks_one_level_ahead():
+def test_adaptive_builds_on_max_level_from_the_surrogate():
     st = AuthoringState(3, strategy="adaptive", max_level=5)
+    assert st.current_level() == st.candidate_level == 5 and st.build_level() == 5
     for pid in st.index.new_ids(1):
         st.answer(pid, True)
-    assert st.current_level() == 5 and st.progress()["done"]  # every deeper point inferred legal
-    assert len(st.next_ids(1)) == 0
-    cx = st.build()
+    cx = st.build()  # every answer legal: the surrogate calls the whole triangle legal
     assert cx.hierarchy.level == 5 and cx.counts_by_dim() == {2: 4 ** 5}
-    st.answer(int(st.index.new_ids(3)[0]), False)  # one illegal point at level 3
-    assert st.current_level() == 4
-    assert st.build().hierarchy.level == 5
+    q = int(st.next_ids(1)[0])
+    st.answer(q, False)
+    cx = st.build()
+    assert not cx.contains(st.index.weights(q)[None])[0]
+    assert cx.counts_by_dim()[2] < 4 ** 5

@@ -9,11 +9,13 @@ Strategy "paper" (Kovar & Gleicher, Eq. 1): every point of level L is asked befo
 point of level L+1; within a level the unknown point with the smallest |v| after a few
 diffusion iterations comes first, ties broken by a seeded random order.
 
-Strategy "adaptive" (this project's default): the same order, but from level 2 on a new
-point is only asked when the coarse leaves around its parent edge disagree; where all
-their vertices carry one label (answered or inferred) the point takes that label without
-a question. Questions go to the boundary of the legal region and the levels go deeper
-there, while the mesh stays the uniform, conforming Freudenthal level.
+Strategy "adaptive" (this project's default): a kernel surrogate of the legal region
+(`surrogate.py`: GP-style regression on the +-1 answers and the examples, length scale by
+leave-one-out) picks, among the points of a candidate level, the unanswered one whose
+label is most likely wrong (smallest |f| / s); the complex is built on the deepest level
+with every point labelled by its answer or else by sign(f). The surrogate is a
+deterministic function of the ordered answers (its length scale is re-tuned at fixed
+answer counts on that prefix), so saved answers give the same questions and complex.
 
 Strategy "random": level by level, in a seeded random order (a baseline).
 """
@@ -27,6 +29,7 @@ import numpy as np
 from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
 from .subdivision import KEY_BITS, subdivision_level
+from .surrogate import Surrogate, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
@@ -100,10 +103,23 @@ class SamplePointIndex:
 
 def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
     """The deepest level offered: a few thousand sample points (more for "adaptive", which
-    asks about few of them)."""
+    asks about few of them and builds its complex on this level)."""
     if strategy == "adaptive":
-        return {2: 10, 3: 8, 4: 5, 5: 4, 6: 3}[n_d]
+        return {2: 10, 3: 8, 4: 6, 5: 4, 6: 3}[n_d]
     return {2: 8, 3: 6, 4: 4, 5: 3, 6: 3}[n_d]
+
+
+#: "adaptive": the level whose points are the candidate questions (a few hundred to about a thousand;
+#: 561 for 3 drawings, under the 1,000 rings simplex_figure draws)
+CANDIDATE_LEVEL = {2: 8, 3: 5, 4: 4, 5: 3, 6: 3}
+#: "adaptive": standard deviations are computed for this many candidates of smallest |f|
+SHORTLIST = 256
+
+
+def retune_count(n_answers: int) -> int:
+    """The answer count whose prefix tunes the surrogate's length scale: every count up to
+    30, then every 10th (tuning costs a few eigendecompositions)."""
+    return n_answers if n_answers <= 30 else n_answers - n_answers % 10
 
 
 class AuthoringState:
@@ -141,11 +157,11 @@ class AuthoringState:
         self.status[self.index.new_ids(0)] = 1
         self.events: list[tuple[int, bool, int]] = []  # (id, legal, previous status)
         self._order_cache: tuple[int, np.ndarray] | None = None
-        self._known_cache: np.ndarray | None = None
-        self._diamonds = {}
-        self.lookahead = 1  # adaptive: build this many levels below the one being asked
         self._tiebreak = [np.random.default_rng([self.seed, level]).random(len(self.index.ids_of_level(level)))
                           for level in range(self.max_level + 1)]
+        self.candidate_level = min(CANDIDATE_LEVEL[n_d], self.max_level)
+        self._surrogate: Surrogate | None = None
+        self._tuned: dict[tuple, tuple[float, float]] = {}  # answer prefix -> (length scale, ridge)
 
     # ------------------------------------------------------------------ answers
     def answer(self, pid: int, legal: bool) -> None:
@@ -156,17 +172,19 @@ class AuthoringState:
             raise ValueError(f"question id {pid} is example drawing {pid}; examples are legal by definition")
         self.events.append((pid, bool(legal), int(self.status[pid])))
         self.status[pid] = 1 if legal else -1
-        self._order_cache = None
-        self._known_cache = None
+        self._changed()
 
     def undo(self) -> tuple[int, bool] | None:
         if not self.events:
             return None
         pid, legal, previous = self.events.pop()
         self.status[pid] = previous
-        self._order_cache = None
-        self._known_cache = None
+        self._changed()
         return pid, legal
+
+    def _changed(self) -> None:
+        self._order_cache = None
+        self._surrogate = None
 
     @property
     def answers(self) -> list[tuple[int, bool]]:
@@ -178,45 +196,78 @@ class AuthoringState:
         # events undone are gone already; status 0 cannot happen for a present id
         return list(latest.items())
 
+    # ------------------------------------------------------------------ the surrogate ("adaptive")
+    def surrogate(self) -> Surrogate:
+        """The kernel surrogate fitted to the examples and the current answers (cached)."""
+        if self._surrogate is None:
+            answers = self.answers
+            examples = self.index.new_ids(0)
+            ids = np.concatenate([examples, np.array([p for p, _ in answers], dtype=np.int64)])
+            legal = np.concatenate([np.ones(len(examples), dtype=bool), np.array([v for _, v in answers], dtype=bool)])
+            prefix = tuple(answers[:retune_count(len(answers))])
+            if prefix not in self._tuned:
+                if len(self._tuned) > 64:
+                    self._tuned.clear()
+                m = len(examples) + len(prefix)
+                self._tuned[prefix] = tune(embed(self.index.weights(ids[:m])), np.where(legal[:m], 1.0, -1.0))
+            h, r = self._tuned[prefix]
+            self._surrogate = Surrogate(self.index.weights(ids), legal, h, r)
+        return self._surrogate
+
+    def _surrogate_order(self) -> np.ndarray:
+        """Unanswered candidate ids, most likely mislabelled first (smallest |f| / s).
+
+        Standard deviations are computed for the SHORTLIST candidates of smallest |f| (far
+        from every answer f is small, so the exploratory points are among them); the rest
+        follow by |f|. Ties are broken by the seeded random order.
+        """
+        level = self.candidate_level
+        ids = self.index.ids_of_level(level)
+        open_ = np.flatnonzero(self.status[ids] == 0)
+        if not len(open_):
+            return np.zeros(0, dtype=np.int64)
+        sur = self.surrogate()
+        kq = sur.kernel_to(self.index.weights(ids[open_]))
+        f = np.abs(sur.mean_from_kernel(kq))
+        tiebreak = self._tiebreak[level][open_]
+        by_f = np.lexsort((tiebreak, f))
+        short = by_f[:SHORTLIST]
+        score = f[short] / sur.std_from_kernel(kq[short])
+        first = short[np.lexsort((tiebreak[short], score))]
+        return ids[open_[np.concatenate([first, by_f[SHORTLIST:]])]]
+
+    def surrogate_labels(self, level: int) -> np.ndarray:
+        """Legal flag of every point of a level: the answer where there is one, else sign(f)."""
+        ids = self.index.ids_of_level(level) if level <= self.max_level else None
+        weights = subdivision_level(self.d, level).weights
+        legal = self.surrogate().mean(weights) > 0
+        if ids is not None:
+            status = self.status[ids]
+            legal = np.where(status != 0, status > 0, legal)
+        return legal
+
     # ------------------------------------------------------------------ levels and order
-    def _diamond(self, level: int) -> tuple[np.ndarray, np.ndarray]:
-        """Global ids of the points born at `level` and of their coarse diamonds (-1 padded)."""
-        if level not in self._diamonds:
-            from .subdivision import midpoint_diamonds
-
-            new_local, dia_local = midpoint_diamonds(self.d, level)
-            ids = self.index.ids_of_level(level)[new_local]
-            coarse_ids = self.index.ids_of_level(level - 1)
-            dia = np.where(dia_local >= 0, coarse_ids[np.maximum(dia_local, 0)], -1)
-            self._diamonds[level] = (ids, dia)
-        return self._diamonds[level]
-
     @property
     def known(self) -> np.ndarray:
-        """+1 / -1 / 0 for every id: the answers, plus (adaptive) the labels inferred from
-        uniform coarse diamonds."""
-        if self._known_cache is not None:
-            return self._known_cache
+        """+1 / -1 / 0 for every id: the answers (and the examples, legal)."""
         known = self.status.copy()
-        if self.strategy == "adaptive":
-            for level in range(2, self.max_level + 1):
-                ids, dia = self._diamond(level)
-                open_ = known[ids] == 0
-                vals = np.where(dia >= 0, known[np.maximum(dia, 0)], known[dia[:, :1]])
-                uniform = np.all(vals == vals[:, :1], axis=1) & (vals[:, 0] != 0)
-                infer = open_ & uniform
-                known[ids[infer]] = vals[infer, 0]
         known.setflags(write=False)
-        self._known_cache = known
         return known
 
     @property
     def inferred(self) -> np.ndarray:
-        """Ids labelled by inference, not by an answer."""
-        return np.flatnonzero((self.status == 0) & (self.known != 0))
+        """Ids labelled without an answer: for "adaptive" the unanswered candidates (the
+        surrogate labels them); none for the other strategies."""
+        if self.strategy != "adaptive":
+            return np.zeros(0, dtype=np.int64)
+        ids = self.index.ids_of_level(self.candidate_level)
+        return np.sort(ids[self.status[ids] == 0])
 
     def current_level(self) -> int:
-        """The coarsest level with a point still open (max_level when all are known)."""
+        """The coarsest level with a point still open (max_level when all are known);
+        "adaptive": its candidate level."""
+        if self.strategy == "adaptive":
+            return self.candidate_level
         known = self.known
         for level in range(1, self.max_level + 1):
             if np.any(known[self.index.new_ids(level)] == 0):
@@ -227,25 +278,33 @@ class AuthoringState:
         return self.known[self.index.ids_of_level(level)].astype(np.float64)
 
     def values(self, level: int | None = None) -> np.ndarray:
-        """Diffusion values of the points of a level's grid (default: the current level)."""
+        """Uncertainty values in [-1, 1] of the points of a level's grid (default: the current
+        level): Eq. 1 diffusion, or for "adaptive" the surrogate's f clipped (answers +-1)."""
         level = self.current_level() if level is None else level
-        return diffuse(self.level_status(level), self.d, level, self.iterations)
+        status = self.level_status(level)
+        if self.strategy == "adaptive":
+            f = np.clip(self.surrogate().mean(self.index.weights(self.index.ids_of_level(level))), -1.0, 1.0)
+            return np.where(status != 0, status, f)
+        return diffuse(status, self.d, level, self.iterations)
 
     def open_order(self) -> np.ndarray:
         """Ids of the unknown points, in the order they should be asked (current level first)."""
         level = self.current_level()
         if self._order_cache is not None and self._order_cache[0] == level:
             return self._order_cache[1]
-        ids = self.index.ids_of_level(level)
-        status = self.known[ids]
-        unknown = np.flatnonzero(status == 0)
-        tiebreak = self._tiebreak[level][unknown]
-        if self.strategy in ("paper", "adaptive"):
-            v = np.abs(self.values(level)[unknown])
-            order = unknown[np.lexsort((tiebreak, v))]
-        else:  # random order over the level's points, level by level
-            order = unknown[np.argsort(tiebreak)]
-        result = ids[order]
+        if self.strategy == "adaptive":
+            result = self._surrogate_order()
+        else:
+            ids = self.index.ids_of_level(level)
+            status = self.known[ids]
+            unknown = np.flatnonzero(status == 0)
+            tiebreak = self._tiebreak[level][unknown]
+            if self.strategy == "paper":
+                v = np.abs(self.values(level)[unknown])
+                order = unknown[np.lexsort((tiebreak, v))]
+            else:  # random order over the level's points, level by level
+                order = unknown[np.argsort(tiebreak)]
+            result = ids[order]
         self._order_cache = (level, result)
         return result
 
@@ -268,15 +327,15 @@ class AuthoringState:
             "unknown_in_level": int(unknown.sum()),
             "points_in_level": int(len(ids)),
             "settled": settled,
-            "done": bool(not unknown.any() and level == self.max_level),
+            "done": bool(not unknown.any() and (level == self.max_level or self.strategy == "adaptive")),
         }
 
     # ------------------------------------------------------------------ reconstruction
     def build_level(self) -> int:
         """The level a complex is built on: the deepest level with an answered point
-        ("adaptive": the level being asked, whose open points take the diffusion sign)."""
+        ("adaptive": max_level, every point labelled by the surrogate)."""
         if self.strategy == "adaptive":
-            return min(self.current_level() + self.lookahead, self.max_level)
+            return self.max_level
         answered = [pid for pid, _ in self.answers]
         if not answered:
             return 1
@@ -289,29 +348,15 @@ class AuthoringState:
         return np.where(status != 0, status > 0, v > 0)
 
     def extended_labels(self, target: int) -> np.ndarray:
-        """Labels of every point of level `target`, filled level by level: open points take
-        the sign of their diffusion value, then the next level's points whose diamond is
-        uniform take its label (answers always win)."""
-        known = self.known.astype(np.float64)
-        for level in range(1, target + 1):
-            ids = self.index.ids_of_level(level)
-            vals = known[ids]
-            if np.any(vals == 0):
-                v = diffuse(vals, self.d, level, self.iterations)
-                known[ids] = np.where(vals != 0, vals, np.where(v > 0, 1.0, -1.0))
-            if level < target:
-                new, dia = self._diamond(level + 1)
-                open_ = known[new] == 0
-                dv = np.where(dia >= 0, known[np.maximum(dia, 0)], known[dia[:, :1]])
-                uniform = np.all(dv == dv[:, :1], axis=1)
-                known[new[open_ & uniform]] = dv[open_ & uniform, 0]
-        return known[self.index.ids_of_level(target)] > 0
+        """Labels of every point of level `target` for the complex ("adaptive": answers, else
+        the surrogate's sign; otherwise as `labels`)."""
+        if self.strategy == "adaptive":
+            return self.surrogate_labels(target)
+        return self.labels(target)
 
     def build(self):
         level = self.build_level()
-        if self.strategy == "adaptive":
-            return reconstruct(self.extended_labels(level), self.d, level)
-        return reconstruct(self.labels(level), self.d, level)
+        return reconstruct(self.extended_labels(level), self.d, level)
 
 
 def key_of_weights(w: np.ndarray) -> np.ndarray:
