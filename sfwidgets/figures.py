@@ -699,6 +699,17 @@ def _shade(color: str, light: np.ndarray) -> np.ndarray:
     return np.array([f"#{r:02x}{g:02x}{b:02x}" for r, g, b in rgb])
 
 
+def _union_rings(triangles: np.ndarray) -> list[list[np.ndarray]]:
+    """The union of (k, 3, 2) triangles: per polygon, its exterior ring then its holes.
+
+    The triangles of a complex meet only along shared edges (a coverage), for which shapely's
+    coverage union is some 20 times faster than a general union."""
+    union = shapely.coverage_union_all(shapely.polygons(triangles))
+    polygons = getattr(union, "geoms", [union])
+    return [[np.asarray(p.exterior.coords)[:-1]] + [np.asarray(h.coords)[:-1] for h in p.interiors]
+            for p in polygons if not p.is_empty and p.area > 0]
+
+
 def complex_figure(source, view=(24.0, 16.0), size: float = 420, outline: bool = True, legend: bool = True,
                    labels: Sequence[str] | None = None, paths=(), marks=(), title: str = "") -> SVGFigure:
     """A complex of 3 or 4 drawings, tetrahedra blue, triangles green, edges red (Fig. 4).
@@ -707,7 +718,8 @@ def complex_figure(source, view=(24.0, 16.0), size: float = 420, outline: bool =
     view, `view` = (azimuth, elevation) in degrees; tetrahedra are drawn by their boundary faces
     (faces not shared by two tetrahedra) facing the viewer, shaded by their normal, and every
     face, triangle, edge and point is painted far to near (painter's algorithm). 3 drawings: the
-    flat triangle (view ignored). source: a SimplicialComplex or a built Family.
+    flat triangle (view ignored), its triangles drawn as the region they cover (one path per
+    polygon, with its holes). source: a SimplicialComplex or a built Family.
     paths / marks: weight polylines (or (weights, colour[, dasharray])) and points (or
     (weights, label)) drawn on top.
     """
@@ -767,7 +779,15 @@ def complex_figure(source, view=(24.0, 16.0), size: float = 420, outline: bool =
                           f'<polygon class="face" points="{_pts(P[f])}" fill="{c}" stroke="{c}" stroke-width="0.5" '
                           'stroke-linejoin="round"/>'))
     tris = cx.simplex_array[sizes == 3, :3]
-    if len(tris):
+    if len(tris) and n_d == 3:
+        # flat and all one colour: the union of the triangles as region paths (a fine complex
+        # has tens of thousands of triangles, its region a handful of polygons)
+        colour = _shade(COLORS["triangles"], np.array([0.62]))[0]
+        for rings in _union_rings(P[tris]):
+            prims.append((0.0, next(order),
+                          f'<path class="region" d="{_path_d(rings)}" fill="{colour}" fill-opacity="0.9" '
+                          f'fill-rule="evenodd" stroke="{colour}" stroke-width="0.5" stroke-linejoin="round"/>'))
+    elif len(tris):
         A, B, C = X[tris[:, 0]], X[tris[:, 1]], X[tris[:, 2]]
         nrm = np.cross(B - A, C - A)
         nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-300)

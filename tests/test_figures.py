@@ -195,11 +195,24 @@ def test_complex_figure_colours_legend_and_painters_order():
         assert (tri_pos > first_face) == (depth[1] > depth[0])
 
 
+def shapely_area(rings):
+    import shapely
+
+    return shapely.Polygon(rings[0], rings[1:]).area
+
+
 def test_complex_figure_three_drawings_and_paths(hands):
     _, fam = hands
     w = fam.complex.points[:2]
     root = parse(F.complex_figure(fam, paths=[(w, "#123456", "4 2")], marks=[(w[0], "A")]))
-    assert len(by_class(root, "polygon", "triangle")) == int((fam.complex.sizes == 3).sum())
+    # the triangles are drawn as the region they cover: same area, no triangle elements
+    assert not by_class(root, "polygon", "triangle")
+    regions = by_class(root, "path", "region")
+    assert regions and all(r.get("fill-rule") == "evenodd" for r in regions)
+    tri = fam.complex.simplex_array[fam.complex.sizes == 3, :3]
+    T = fam.complex.points[tri] @ np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(0.75)]])
+    area = 0.5 * np.abs(np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])).sum()
+    assert F._union_rings(T) and sum(shapely_area(r) for r in F._union_rings(T)) == pytest.approx(area, rel=1e-9)
     (path,) = by_class(root, "polyline", "path")
     assert path.get("stroke") == "#123456" and path.get("stroke-dasharray") == "4 2"
     assert "A" in [t.text for t in root.iter(NS + "text")]
