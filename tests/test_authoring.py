@@ -116,3 +116,20 @@ def test_adaptive_builds_on_max_level_from_the_surrogate():
     cx = st.build()
     assert not cx.contains(st.index.weights(q)[None])[0]
     assert cx.counts_by_dim()[2] < 4 ** 5
+
+
+@pytest.mark.parametrize("n_d, level", [(2, 6), (3, 4), (4, 3), (6, 2)])
+def test_sample_point_ids_are_stable_first_appearance_numbers(n_d, level):
+    """Ids number the points level by level in the order each level lists them, first
+    appearance wins (so saved answers keep their meaning); a plain dict is the reference."""
+    from sfwidgets.authoring.questions import SamplePointIndex
+    from sfwidgets.authoring.subdivision import subdivision_level
+
+    index = SamplePointIndex(n_d, level)
+    reference: dict[bytes, int] = {}
+    for lv in range(level + 1):
+        keys = subdivision_level(n_d - 1, lv).keys
+        want = [reference.setdefault(row.tobytes(), len(reference)) for row in keys]
+        assert index.ids_of_level(lv).tolist() == want
+    assert index.n_points == len(reference)
+    assert [index.level_of(i) for i in index.new_ids(level)] == [level] * len(index.new_ids(level))

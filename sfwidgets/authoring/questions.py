@@ -50,8 +50,9 @@ class SamplePointIndex:
         self.n_d = n_d
         self.d = n_d - 1
         self.max_level = max_level
-        self._level_of_id: list[int] = []
-        self._key_to_id: dict[bytes, int] = {}
+        self._level_of_id = np.zeros(0, dtype=np.int8)
+        self._sorted_keys: np.ndarray | None = None  # every key so far (one void scalar per row), sorted
+        self._sorted_ids = np.zeros(0, dtype=np.int64)
         self._ids_of_level: list[np.ndarray] = []  # per level: id of every point of that level's grid
         self._level_start: list[int] = []
         self._all_weights: np.ndarray | None = None
@@ -59,18 +60,23 @@ class SamplePointIndex:
             self._add_level(level)
 
     def _add_level(self, level: int) -> None:
-        lv = subdivision_level(self.d, level)
-        keys = lv.keys
-        ids = np.empty(len(keys), dtype=np.int64)
-        self._level_start.append(len(self._level_of_id))
-        for i, row in enumerate(keys):
-            kb = row.tobytes()
-            got = self._key_to_id.get(kb)
-            if got is None:
-                got = len(self._level_of_id)
-                self._key_to_id[kb] = got
-                self._level_of_id.append(level)
-            ids[i] = got
+        keys = np.ascontiguousarray(subdivision_level(self.d, level).keys)
+        rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * keys.shape[1]))).ravel()
+        start = len(self._level_of_id)
+        self._level_start.append(start)
+        ids = np.empty(len(rows), dtype=np.int64)
+        found = np.zeros(len(rows), dtype=bool)
+        if self._sorted_keys is not None and len(self._sorted_keys):
+            pos = np.minimum(np.searchsorted(self._sorted_keys, rows), len(self._sorted_keys) - 1)
+            found = self._sorted_keys[pos] == rows
+            ids[found] = self._sorted_ids[pos[found]]
+        new = ~found  # new points take the next ids in the order the level lists them
+        ids[new] = start + np.arange(int(new.sum()))
+        self._level_of_id = np.concatenate([self._level_of_id, np.full(int(new.sum()), level, dtype=np.int8)])
+        all_rows = rows[new] if self._sorted_keys is None else np.concatenate([self._sorted_keys, rows[new]])
+        all_ids = ids[new] if self._sorted_keys is None else np.concatenate([self._sorted_ids, ids[new]])
+        order = np.argsort(all_rows, kind="stable")
+        self._sorted_keys, self._sorted_ids = all_rows[order], all_ids[order]
         self._ids_of_level.append(ids)
 
     @property
@@ -78,7 +84,7 @@ class SamplePointIndex:
         return len(self._level_of_id)
 
     def level_of(self, pid: int) -> int:
-        return self._level_of_id[pid]
+        return int(self._level_of_id[pid])
 
     def ids_of_level(self, level: int) -> np.ndarray:
         """Ids of every point of level `level`'s grid, aligned with subdivision_level(d, level)."""
