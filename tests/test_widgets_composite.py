@@ -420,3 +420,17 @@ def test_studio_on_a_product(built_face):
     s.member = 1
     assert s.view.target is built_face.parts[1] and s.carousel.topology["counts"] == [12]
     assert s.canvas.geometry is not None and len(s.canvas.geometry["factors"]) == 2
+
+
+def test_composite_widgets_have_snapshots_and_stable_text(built_union, built_face):
+    def bundle(w):
+        b = w._repr_mimebundle_()
+        return b[0] if isinstance(b, tuple) else b
+
+    assert repr(ClassifyCarousel(new_face())) == "ClassifyCarousel(2 parts, 0 answers, not built yet; showing Part: eyes)"
+    sizes = " x ".join(str(len(p.complex)) for p in built_face.parts)
+    canvas = bundle(TugCanvas(built_face))
+    assert canvas["text/plain"] == f"TugCanvas(2 parts, {len(built_face.answers)} answers, complexes of {sizes} simplices)"
+    assert "current drawing" in canvas["image/svg+xml"]
+    union_view = bundle(ComplexView(built_union, member=1))
+    assert union_view["text/plain"].startswith(f"ComplexView({built_union.families[1].n_d} drawings")

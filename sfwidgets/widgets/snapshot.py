@@ -16,8 +16,15 @@ SNAPSHOT_PX = 300
 
 
 def family_summary(family) -> str:
-    """"3 drawings, 60 answers, complex of 181 simplices": what a widget's family holds now."""
+    """"3 drawings, 60 answers, complex of 181 simplices" (a product: "2 parts, ..."): what a
+    widget's model holds now."""
     n_answers = len(getattr(family, "answers", ()) or ())
+    parts = getattr(family, "parts", None)
+    if parts is not None and not hasattr(family, "n_d"):
+        complexes = [getattr(p, "complex", None) for p in parts]
+        built = "not built yet" if any(c is None for c in complexes) else \
+            "complexes of " + " x ".join(str(len(c)) for c in complexes) + " simplices"
+        return f"{len(parts)} parts, {n_answers} answers, {built}"
     cx = getattr(family, "complex", None)
     built = "not built yet" if cx is None else f"complex of {len(cx)} simplices"
     return f"{family.n_d} drawings, {n_answers} answers, {built}"
