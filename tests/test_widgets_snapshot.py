@@ -79,3 +79,4 @@ def test_import_widgets_have_stable_text():
     assert bundle_of(editor)["text/plain"] == "CorrespondenceEditor(3 drawings, no family made yet)"
     editor.to_family()
     assert repr(editor) == "CorrespondenceEditor(3 drawings, family made)"
+
