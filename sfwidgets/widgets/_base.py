@@ -75,6 +75,33 @@ def is_composite(family) -> bool:
     return callable(getattr(family, "member_labels", None)) and hasattr(family, "families")
 
 
+def link_member(family, member: int, old_link, handler, names) -> tuple:
+    """(target, link) for a widget that shows one member of a composite: the member's Family
+    (or the family itself when it is not a composite) and a FamilyLink to the member's own traits,
+    so that a member answered or built directly (not through the composite) shows too. The
+    widget's previous member link, ``old_link``, is dropped."""
+    if old_link is not None:
+        old_link.unlink()
+    if not is_composite(family):
+        return family, None
+    target = family.families[member]
+    return target, FamilyLink(target, handler, names)
+
+
+class ShowsMember:
+    """``family`` (the shared model) and ``target`` (what the widget shows: the selected member
+    of a UnionFamily or ProductFamily, else the family); the widget keeps them in ``_family`` and
+    ``_target``."""
+
+    @property
+    def family(self):
+        return self._family
+
+    @property
+    def target(self):
+        return self._target
+
+
 def default_member(family) -> int:
     """The member a composite asks its next question from (0 when it has none left)."""
     pending = getattr(family, "pending", None)

@@ -20,11 +20,12 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import FamilyLink, check_family, check_kwargs, default_member, is_composite, log, topology
+from ._base import (FamilyLink, ShowsMember, check_family, check_kwargs, default_member, is_composite, link_member, log,
+                    topology)
 from .serialize import array_to_json
 
 
-class ClassifyCarousel(StaticSnapshot, anywidget.AnyWidget):
+class ClassifyCarousel(StaticSnapshot, ShowsMember, anywidget.AnyWidget):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -92,24 +93,10 @@ class ClassifyCarousel(StaticSnapshot, anywidget.AnyWidget):
         q = self._target.pending
         return None if q is None else drawing_figure(q.drawing, f"question {q.id}: legal or illegal?")
 
-    @property
-    def family(self):
-        return self._family
-
-    @property
-    def target(self):
-        """The Family the cards come from: the selected member of a composite, else the family."""
-        return self._target
-
     # ------------------------------------------------------------------ the member
     def _retarget(self, m: int) -> None:
-        fam = self._family
-        self._target = fam.families[m] if self._composite else fam
-        if self._target_link is not None:
-            self._target_link.unlink()
-        self._target_link = None
-        if self._composite:  # a member built on its own (not through the composite) shows too
-            self._target_link = FamilyLink(self._target, self._on_family, ("complex_version",))
+        self._target, self._target_link = link_member(self._family, m, self._target_link, self._on_family,
+                                                      ("complex_version",))
         self._agreement = None
         self._last_key = None
         self.topology = topology(self._target.drawings[0])

@@ -26,7 +26,8 @@ from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
-from ._base import FamilyLink, as_weights, check_family, check_kwargs, default_member, is_composite, log
+from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, default_member, is_composite,
+                    link_member, log)
 
 # Trace order (indices into figure.data); names are the legend entries.
 TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
@@ -102,7 +103,7 @@ def _columns(P: np.ndarray) -> tuple[list, list, list]:
     return cols[0], cols[1], cols[2]
 
 
-class ComplexView(StaticSnapshot, widgets.VBox):
+class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     """The complex and the sample points of a Family in a plotly 3-D scene (``.figure``).
 
     Click a sample point or a complex vertex to make it the family's current point. On a
@@ -155,25 +156,11 @@ class ComplexView(StaticSnapshot, widgets.VBox):
     def _snapshot(self):
         return complex_snapshot(self._target)
 
-    @property
-    def family(self):
-        return self._family
-
-    @property
-    def target(self):
-        """The Family drawn: the selected member of a composite, else the family."""
-        return self._target
-
     # ------------------------------------------------------------------ the member
     def _set_target(self, m: int) -> None:
         """Point the view at member m (or the family) and redraw everything for it."""
-        fam = self._family
-        self._target = fam.families[m] if self._composite else fam
-        if self._target_link is not None:
-            self._target_link.unlink()
-        self._target_link = None
-        if self._composite:  # the member answered or built directly (not through the composite)
-            self._target_link = FamilyLink(self._target, self._on_family, ("answers_version", "complex_version"))
+        self._target, self._target_link = link_member(self._family, m, self._target_link, self._on_family,
+                                                      ("answers_version", "complex_version"))
         n_d = self._target.n_d
         self._corners = list(range(min(4, n_d)))
         self._E = embedding(n_d, self._corners if n_d > 4 else None)
@@ -201,7 +188,7 @@ class ComplexView(StaticSnapshot, widgets.VBox):
         self.status.value = ""
         title = "interpolation space"
         if self._composite:
-            title += f" \u00b7 {fam.member_labels()[m]}"
+            title += f" \u00b7 {self._family.member_labels()[m]}"
         self._dirty = set()
         with self.figure.batch_update():
             self.figure.layout.title.text = title
