@@ -6,6 +6,7 @@ import difflib
 import logging
 
 import numpy as np
+import traitlets
 
 log = logging.getLogger("sfwidgets.widgets")
 
@@ -73,6 +74,29 @@ def as_weights(value, n_d: int, what: str = "weights") -> np.ndarray:
 def is_composite(family) -> bool:
     """True for a UnionFamily or ProductFamily: a model whose widgets show one member at a time."""
     return callable(getattr(family, "member_labels", None)) and hasattr(family, "families")
+
+
+def initial_member(family, member) -> int:
+    """The member a widget starts on: ``member`` checked, or the one the composite asks next;
+    0 for a plain Family, which refuses any ``member``."""
+    if not is_composite(family):
+        if member is not None:
+            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
+                             f"a {type(family).__name__} has no members")
+        return 0
+    return default_member(family) if member is None else family.check_member(member)
+
+
+def validated_member(family, m) -> int:
+    """m as a member index (a traitlets validator's answer), or a TraitError saying why not."""
+    if not is_composite(family):
+        if m != 0:
+            raise traitlets.TraitError(f"a {type(family).__name__} has no members: member must stay 0")
+        return m
+    try:
+        return family.check_member(m)
+    except (TypeError, IndexError) as e:
+        raise traitlets.TraitError(str(e)) from None
 
 
 def link_member(family, member: int, old_link, handler, names) -> tuple:

@@ -20,8 +20,8 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import (FamilyLink, ShowsMember, check_family, check_kwargs, default_member, is_composite, link_member, log,
-                    topology)
+from ._base import (FamilyLink, ShowsMember, check_family, check_kwargs, initial_member, is_composite, link_member, log,
+                    topology, validated_member)
 from .serialize import array_to_json
 
 
@@ -61,10 +61,7 @@ class ClassifyCarousel(StaticSnapshot, ShowsMember, anywidget.AnyWidget):
         if not isinstance(cards, (int, np.integer)) or isinstance(cards, bool) or cards < 1:
             raise ValueError(f"cards must be a positive integer, got {cards!r}")
         composite = is_composite(family)
-        if member is not None and not composite:
-            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
-                             f"a {type(family).__name__} has no members")
-        m = (default_member(family) if member is None else family.check_member(member)) if composite else 0
+        m = initial_member(family, member)
         super().__init__(**kwargs)
         self._family = family
         self._composite = composite
@@ -105,17 +102,13 @@ class ClassifyCarousel(StaticSnapshot, ShowsMember, anywidget.AnyWidget):
     @traitlets.validate("member")
     def _validate_member(self, proposal):
         m = proposal["value"]
-        if not self._composite:
-            if m != 0:
-                raise traitlets.TraitError(f"a {type(self._family).__name__} has no members: member must stay 0")
-            return m
         try:
-            return self._family.check_member(m)
-        except (TypeError, IndexError) as e:
+            return validated_member(self._family, m)
+        except traitlets.TraitError as e:
             if "member" in getattr(self, "_property_lock", {}):  # from the browser: keep ours, resend it
                 log.warning("ClassifyCarousel: ignoring member %r from the view: %s", m, e)
                 return self._member_ok
-            raise traitlets.TraitError(str(e)) from None
+            raise
 
     @traitlets.observe("member")
     def _on_member(self, change) -> None:

@@ -26,8 +26,8 @@ from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
-from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, default_member, is_composite,
-                    link_member, log)
+from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
+                    link_member, log, validated_member)
 
 # Trace order (indices into figure.data); names are the legend entries.
 TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
@@ -119,10 +119,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         check_kwargs("ComplexView", kwargs, ("family", "height", "member"))
         check_family("ComplexView", family)
         composite = is_composite(family)
-        if member is not None and not composite:
-            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
-                             f"a {type(family).__name__} has no members")
-        m = (default_member(family) if member is None else family.check_member(member)) if composite else 0
+        m = initial_member(family, member)
         self._family = family
         self._composite = composite
         self._ready = False
@@ -203,15 +200,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
 
     @traitlets.validate("member")
     def _validate_member(self, proposal):
-        m = proposal["value"]
-        if not getattr(self, "_composite", False):
-            if m != 0:
-                raise traitlets.TraitError(f"a {type(self._family).__name__} has no members: member must stay 0")
-            return m
-        try:
-            return self._family.check_member(m)
-        except (TypeError, IndexError) as e:
-            raise traitlets.TraitError(str(e)) from None
+        return validated_member(self._family, proposal["value"])
 
     @traitlets.observe("member")
     def _on_member(self, change) -> None:
