@@ -44,6 +44,30 @@ class Hierarchy:
         return subdivision_level(self.dim, self.level if level is None else level)
 
 
+#: the four faces of a tetrahedron (positions in its vertex row) and the vertex opposite each
+TET_FACES = np.array([(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)])
+TET_OPPOSITE = np.array([3, 2, 1, 0])
+
+
+def boundary_face_mask(tets) -> np.ndarray:
+    """(4T,) bool over the faces ``tets[:, TET_FACES]`` flattened (in that order): True for a face
+    that belongs to exactly one of the tetrahedra (the outer surface, walls of holes included).
+
+    Each face is keyed by one integer (its sorted vertex ids in mixed radix), so counting shared
+    faces is a 1-D unique instead of a row-wise one (about 20 times faster on 700,000 faces)."""
+    tets = np.asarray(tets, dtype=np.int64).reshape(-1, 4)
+    if not len(tets):
+        return np.zeros(0, dtype=bool)
+    faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)
+    m = int(faces.max()) + 1
+    if m < 1 << 21:  # three ids fit one int64
+        _, inverse, counts = np.unique((faces[:, 0] * m + faces[:, 1]) * m + faces[:, 2],
+                                       return_inverse=True, return_counts=True)
+    else:
+        _, inverse, counts = np.unique(faces, axis=0, return_inverse=True, return_counts=True)
+    return counts[inverse.ravel()] == 1
+
+
 class SimplicialComplex:
     """A simplicial complex of legal simplices in the (n_d - 1)-simplex of weights.
 

@@ -26,7 +26,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from .complex import SimplicialComplex
+from .complex import TET_FACES, TET_OPPOSITE, SimplicialComplex, boundary_face_mask
 from .geometry.drawing import Drawing
 from .geometry.svg_write import curve_elements, fitted_viewbox, strip_svg
 
@@ -756,13 +756,9 @@ def complex_figure(source, view=(24.0, 16.0), size: float = 420, outline: bool =
     tets = cx.simplex_array[sizes == 4, :4]
     n_faces = 0
     if len(tets):
-        combos = np.array([(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)])
-        opposite = np.array([3, 2, 1, 0])
-        F = tets[:, combos].reshape(-1, 3)
-        opp = tets[:, opposite].reshape(-1)
-        key = np.sort(F, axis=1)
-        _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        boundary = cnt[inv.ravel()] == 1
+        F = tets[:, TET_FACES].reshape(-1, 3)
+        opp = tets[:, TET_OPPOSITE].reshape(-1)
+        boundary = boundary_face_mask(tets)
         F, opp = F[boundary], opp[boundary]
         A, B, C = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
         nrm = np.cross(B - A, C - A)

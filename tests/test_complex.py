@@ -132,3 +132,17 @@ def test_weights_outside_the_interpolation_simplex_are_outside():
     w = np.array([[1.2, -0.2, 0.0], [0.5, 0.5, 0.1], [np.nan, 0.5, 0.5], [0.2, 0.3, 0.5]])
     assert cx.contains(w).tolist() == [False, False, False, True]
     assert cx._locate_generic(w[3:], 1e-9)[0][0] >= 0
+
+
+def test_boundary_face_mask_small_and_huge_vertex_ids():
+    """Two tetrahedra sharing face (1, 2, 3): that face is inner in both; large ids take the
+    row-wise path and give the same answer."""
+    from sfwidgets.complex import TET_FACES, boundary_face_mask
+
+    tets = np.array([[0, 1, 2, 3], [4, 3, 2, 1]])
+    mask = boundary_face_mask(tets)
+    faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)
+    assert sorted(map(tuple, faces[~mask].tolist())) == [(1, 2, 3), (1, 2, 3)]
+    assert mask.sum() == 6
+    np.testing.assert_array_equal(boundary_face_mask(tets + (1 << 22)), mask)
+    assert boundary_face_mask(np.zeros((0, 4), dtype=int)).shape == (0,)

@@ -22,6 +22,7 @@ import ipywidgets as widgets
 import numpy as np
 import plotly.graph_objects as go
 
+from ..complex import TET_FACES, boundary_face_mask
 from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
@@ -39,7 +40,6 @@ COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "
 # What to redraw after a change of each Family trait.
 _DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"},
           "current": {"current"}}
-_TET_FACES = np.array([(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)])
 
 
 def embedding(n_d: int, corners=None) -> np.ndarray:
@@ -69,11 +69,8 @@ def boundary_faces(tets: np.ndarray) -> np.ndarray:
     to four, so only the outer surface (including the walls of holes) is drawn.
     """
     tets = np.asarray(tets, dtype=np.int64).reshape(-1, 4)
-    if not len(tets):
-        return np.zeros((0, 3), dtype=np.int64)
-    faces = np.sort(tets[:, _TET_FACES].reshape(-1, 3), axis=1)
-    uniq, counts = np.unique(faces, axis=0, return_counts=True)
-    return uniq[counts == 1]
+    faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)[boundary_face_mask(tets)]
+    return faces[np.lexsort(faces.T[::-1])] if len(faces) else np.zeros((0, 3), dtype=np.int64)
 
 
 def _kernel_loop():
