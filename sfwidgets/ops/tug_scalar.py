@@ -14,10 +14,11 @@ import math
 
 import numpy as np
 
-ZERO = 1e-12
-PINV_RCOND = 1e-10
-IMPROVE_RTOL = 1e-9
-TIE_RTOL = 1e-12
+# the tolerances of the tug (tugging.py and js/tug_math.js use the same values)
+ZERO = 1e-12  # a local coordinate <= ZERO is 0 (the point is on the opposite face)
+PINV_RCOND = 1e-10  # relative eigenvalue cutoff of pinv(A A^T)
+IMPROVE_RTOL = 1e-9  # x scale: smaller improvements count as no progress (blocked)
+TIE_RTOL = 1e-12  # x scale: candidates this close to the best count as tied
 
 
 def _solve2(ax: list, ay: list, c0: float, c1: float) -> tuple[float, float]:

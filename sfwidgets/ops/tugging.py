@@ -37,14 +37,10 @@ import numpy as np
 
 from ..geometry.simplex import barycentric_in
 from .imagespace import ImageSpace
-from .tug_scalar import tug_single
+from .tug_scalar import IMPROVE_RTOL, PINV_RCOND, TIE_RTOL, ZERO, tug_single
 
 __all__ = ["TugResult", "tug", "tug_state"]
 
-ZERO = 1e-12  # a local coordinate <= ZERO is 0 (the point is on the opposite face)
-PINV_RCOND = 1e-10  # relative eigenvalue cutoff of pinv(A A^T)
-IMPROVE_RTOL = 1e-9  # x scale: smaller improvements count as no progress (blocked)
-TIE_RTOL = 1e-12  # x scale: candidates this close to the best count as tied
 TOL_RTOL = 1e-9  # x scale: default distance at which the target counts as reached
 ENGINES = ("auto", "scalar", "numpy")
 
