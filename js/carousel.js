@@ -3,7 +3,7 @@
 // custom messages; Python replies with the next cards (trait "cards") at once.
 import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
-import { fitViewBox, svgMarkup } from "./svg_render.js";
+import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
 
 function pct(x) {
@@ -56,7 +56,7 @@ function render({ model, el: host }) {
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
   let activeId = null; // a card picked in the strip; otherwise the first open card (the pending one)
   let viewBox = null;
-  let topo = model.get("topology");
+  let topo = topologyOf(model.get("topology"));
 
   const cardPoints = (c) => decodeData(c.points);
   const cards = () => model.get("cards") || [];
@@ -202,7 +202,7 @@ function render({ model, el: host }) {
   strip.addEventListener("click", onStrip);
   root.addEventListener("keydown", onKey);
   memberSelect.addEventListener("change", onMemberSelect);
-  const onTopo = () => { topo = model.get("topology"); computeViewBox(); drawExamples(); drawCards(); };
+  const onTopo = () => { topo = topologyOf(model.get("topology")); computeViewBox(); drawExamples(); drawCards(); };
   const onExamples = () => { computeViewBox(); drawExamples(); drawCards(); };
   model.on("change:cards", onCards);
   model.on("change:progress", drawProgress);

@@ -10,6 +10,15 @@ const STYLE_KEYS = [
 ];
 const DEFAULTS = { stroke: "currentColor", fill: "none", "stroke-width": 2 };
 
+/**
+ * A curve topology ({counts, closed, styles}) with every list present: a view can render before
+ * the model's first update arrives, when the trait is still its empty default.
+ */
+export function topologyOf(value) {
+  const t = value || {};
+  return { counts: t.counts || [], closed: t.closed || [], styles: t.styles || [] };
+}
+
 /** Text safe inside a double-quoted XML attribute. */
 export function escapeAttr(value) {
   return String(value).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;")

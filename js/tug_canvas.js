@@ -9,7 +9,7 @@
 // the factors' concatenated.
 import { el } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
-import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup } from "./svg_render.js";
+import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
 
 const SVGNS = "http://www.w3.org/2000/svg";
@@ -52,7 +52,7 @@ function render({ model, el: host }) {
   host.appendChild(root);
 
   // ---------------------------------------------------------------- state
-  let topo = model.get("topology");
+  let topo = topologyOf(model.get("topology"));
   let paths = [];
   let viewBox = [0, 0, 1, 1];
   let decimals = 3;
@@ -474,7 +474,7 @@ function render({ model, el: host }) {
     model.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
   };
   const onReset = () => { stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
-  const onTopology = () => { topo = model.get("topology"); buildPaths(); drawGhosts(); drawCurrent(); };
+  const onTopology = () => { topo = topologyOf(model.get("topology")); buildPaths(); drawGhosts(); drawCurrent(); };
   const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
 
   stage.addEventListener("pointerdown", onPointerDown);
