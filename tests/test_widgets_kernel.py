@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -518,3 +519,102 @@ def test_studio_shares_one_family(built):
     with pytest.raises(TypeError, match="valid arguments: family, cards"):
         Studio(built, card=2)
     s.close()
+
+
+# ---------------------------------------------------------------------------- first state in comm_open
+
+
+class RecordingComm:
+    """Stands in for the kernel's comm (there is no front end in a unit test): keeps the
+    comm_open data and every message sent after it."""
+
+    opened: list = []
+
+    def __init__(self, **kwargs):
+        self.comm_id = f"rec{len(RecordingComm.opened)}"
+        self.kernel = object()
+        self.open_data = kwargs["data"]
+        self.sent: list = []
+        RecordingComm.opened.append(self)
+
+    def on_msg(self, callback):
+        pass
+
+    def on_close(self, callback):
+        pass
+
+    def send(self, data=None, metadata=None, buffers=None):
+        self.sent.append(data)
+
+    def close(self, *args, **kwargs):
+        pass
+
+
+@pytest.fixture
+def recording_comms(monkeypatch):
+    import comm
+
+    RecordingComm.opened = []
+    monkeypatch.setattr(comm, "create_comm", RecordingComm)
+    return RecordingComm.opened
+
+
+def _comm_of(widget, opened):
+    return next(c for c in opened if c.comm_id == widget.comm.comm_id)
+
+
+def test_anywidgets_send_their_whole_first_state_in_comm_open(fam, recording_comms):
+    """anywidget can lose updates that arrive while its model loads, so a widget must not open
+    with trait defaults and fill them in afterwards (a TugCanvas once rendered without its geometry)."""
+    from sfwidgets.widgets import ClassifyCarousel, ImportPanel, TugCanvas
+    from sfwidgets.widgets.correspondence import CorrespondenceEditor
+
+    for _ in range(12):
+        q = fam.next_question()
+        fam.answer(q.id, wide_is_legal(q.drawing))
+    fam.build()
+    canvas, carousel = TugCanvas(fam), ClassifyCarousel(fam)
+    faces = [Path(__file__).parent / "data" / "import" / f"face-{c}.svg" for c in "ab"]
+    panel = ImportPanel(faces)
+    editor = CorrespondenceEditor(panel.session)
+    for widget, keys in [(canvas, ("geometry", "current", "topology", "examples", "names")),
+                         (carousel, ("cards", "topology", "examples", "progress")),
+                         (panel.view, ("cards", "summary", "palette")),
+                         (editor, ("drawings", "arrangement", "palette"))]:
+        c = _comm_of(widget, recording_comms)
+        updates = [m for m in c.sent if m and m.get("method") == "update"]
+        assert not updates, f"{type(widget).__name__} sent updates right after comm_open: {[sorted(m['state']) for m in updates]}"
+        state = c.open_data["state"]
+        for key in keys:
+            assert key in state, f"{type(widget).__name__}: {key} missing from comm_open"
+            assert state[key] not in (None, [], {}), f"{type(widget).__name__}: {key} opened empty ({state[key]!r})"
+    assert _comm_of(canvas, recording_comms).open_data["buffer_paths"], "the geometry's arrays travel as buffers"
+
+
+def test_complex_view_figure_opens_with_the_whole_first_figure(fam, recording_comms):
+    """The 3-D view's FigureWidget is drawn whole before it becomes a widget: plotly sends that
+    first figure as its own full state (its constructor's one update), with no restyle deltas."""
+    from sfwidgets.widgets import ComplexView
+    from sfwidgets.widgets.complex_view import T
+
+    for _ in range(12):
+        q = fam.next_question()
+        fam.answer(q.id, wide_is_legal(q.drawing))
+    fam.build()
+    view = ComplexView(fam)
+    c = _comm_of(view.figure, recording_comms)
+    # (plotly's own constructor re-sends its whole state; no delta may depend on arriving)
+    deltas = [k for m in c.sent if m and m.get("method") == "update" for k in m["state"] if k.startswith("_py2js")]
+    assert not deltas, f"the first figure was sent as deltas: {deltas}"
+    sent_data = [m["state"]["_widget_data"] for m in c.sent if m and "_widget_data" in m.get("state", {})]
+    data = sent_data[-1] if sent_data else c.open_data["state"]["_widget_data"]
+    assert len(data) == len(T)
+    assert len(data[T["current"]]["x"]) == 1
+    for name in ("legal", "illegal"):
+        assert len(data[T[name]]["x"]) == len(view._sample_w[name])
+    assert len(view._sample_w["legal"]) + len(view._sample_w["illegal"]) >= 12
+    assert len(data[T["tetrahedra" if fam.n_d == 4 else "triangles"]]["x"]) > 0
+    # later changes go out as deltas
+    n_sent = len(c.sent)
+    fam.current = fam.complex.points[fam.complex.simplex_array[0, 0]]
+    assert any(k.startswith("_py2js") for m in c.sent[n_sent:] if m for k in m.get("state", {}))

@@ -37,6 +37,26 @@ def check_family(cls_name: str, family):
     return family
 
 
+class OpensWithFullState:
+    """Open the widget's comm only when ``__init__`` has set every trait, so the front end gets
+    the whole first state in ``comm_open`` instead of a default state and updates after it.
+
+    anywidget loads a model's module asynchronously, and update messages that arrive while it
+    loads can be lost (seen here under load: a TugCanvas rendered its trait defaults and never
+    saw its geometry; cf. manzt/anywidget#803). Put it first in the bases and end ``__init__``
+    with ``self._open_comm()``."""
+
+    _may_open_comm = False
+
+    def open(self):
+        if self._may_open_comm:
+            super().open()
+
+    def _open_comm(self) -> None:
+        self._may_open_comm = True
+        self.open()
+
+
 class FamilyLink:
     """Observe some of a Family's traits for one widget; `unlink` drops the observers again."""
 

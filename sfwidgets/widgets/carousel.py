@@ -20,12 +20,12 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import (FamilyLink, ShowsMember, check_family, check_kwargs, initial_member, is_composite, link_member, log,
-                    topology, validated_member)
+from ._base import (FamilyLink, OpensWithFullState, ShowsMember, check_family, check_kwargs, initial_member,
+                    is_composite, link_member, log, topology, validated_member)
 from .serialize import array_to_json
 
 
-class ClassifyCarousel(StaticSnapshot, ShowsMember, anywidget.AnyWidget):
+class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidget.AnyWidget):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -81,6 +81,7 @@ class ClassifyCarousel(StaticSnapshot, ShowsMember, anywidget.AnyWidget):
         self.on_msg(self._on_msg)
         self._ready = True
         self._refresh()
+        self._open_comm()
 
     def _summary(self) -> str:
         target = "" if self._target is self._family else f"; showing {self.member_labels[self.member]}"

@@ -125,7 +125,9 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         self._dirty: set[str] = set()
         self._pending = None
         self._last_flush = 0.0
-        self.figure = go.FigureWidget(data=self._initial_traces(), layout=self._layout(height))
+        # drawn whole as a plain Figure first; _set_target makes it a FigureWidget, which then
+        # opens with the entire first figure (anywidget can lose updates sent while it loads)
+        self.figure = go.Figure(data=self._initial_traces(), layout=self._layout(height))
         self.status = widgets.HTML("")
         self.member_select = None
         self.corner_select = None
@@ -138,8 +140,6 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                 description=family.member_word.capitalize(), layout=widgets.Layout(width="max-content"),
                 style={"description_width": "initial"})
             traitlets.link((self.member_select, "value"), (self, "member"))
-        for name in ("vertices", "legal", "illegal", "unclassified", "points"):
-            self.figure.data[T[name]].on_click(self._on_click)
         self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
         self._set_target(m)
         self._ready = True
@@ -173,13 +173,21 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             self.corner_select.observe(self._on_corners, names="value")
             self._corner_box.children = [self.corner_select, widgets.HTML(
                 "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>")]
+        self.status.value = ""
+        self._draw_target(m)
+        if not isinstance(self.figure, go.FigureWidget):
+            self.figure = go.FigureWidget(self.figure)
+            for name in ("vertices", "legal", "illegal", "unclassified", "points"):
+                self.figure.data[T[name]].on_click(self._on_click)
         children = [self.figure, self.status]
         if n_d > 4:
             children.insert(0, self._corner_box)
         if self.member_select is not None:
             children.insert(0, self.member_select)
         self.children = children
-        self.status.value = ""
+
+    def _draw_target(self, m: int) -> None:
+        n_d = self._target.n_d
         title = "interpolation space"
         if self._composite:
             title += f" \u00b7 {self._family.member_labels()[m]}"

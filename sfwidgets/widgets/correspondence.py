@@ -22,12 +22,12 @@ import traitlets
 from ..geometry.drawing import Drawing
 from ..importing import CURVE_COLORS, ImportSession, ImportSessionError
 from . import _assets
-from ._base import check_kwargs, log
+from ._base import OpensWithFullState, check_kwargs, log
 from .importer import IMPORT_CSS, FamilyMaker, issue_json, session_of
 from .serialize import array_to_json
 
 
-class CorrespondenceEditor(FamilyMaker, anywidget.AnyWidget):
+class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget):
     """Anchors between drawings, a live registered preview and a 50 % blend.
 
     Parameters
@@ -77,6 +77,7 @@ class CorrespondenceEditor(FamilyMaker, anywidget.AnyWidget):
         self.on_msg(self._on_msg)
         self.session.observe(self._on_session, names="version")
         self.refresh()
+        self._open_comm()
 
     # ------------------------------------------------------------------ kernel -> browser
     def _on_session(self, change) -> None:

@@ -24,7 +24,7 @@ import traitlets
 
 from ..importing import CURVE_COLORS, ImportSession, ImportSessionError, import_state_path
 from . import _assets
-from ._base import check_kwargs, log
+from ._base import OpensWithFullState, check_kwargs, log
 from .serialize import array_to_json
 from .snapshot import StaticSnapshot
 
@@ -150,7 +150,7 @@ class FamilyMaker(StaticSnapshot):
         return session, family
 
 
-class _ImportView(anywidget.AnyWidget):
+class _ImportView(OpensWithFullState, anywidget.AnyWidget):
     """The drawings of an ImportSession as cards (the browser part of ImportPanel)."""
 
     _esm = _assets.esm("importer.js")
@@ -167,6 +167,8 @@ class _ImportView(anywidget.AnyWidget):
         self._panel = panel
         self.palette = list(CURVE_COLORS)
         self.on_msg(self._on_msg)
+        self.refresh()
+        self._open_comm()
 
     def refresh(self) -> None:
         session = self._panel.session

@@ -25,7 +25,7 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure
-from ._base import FamilyLink, as_weights, check_family, check_kwargs, log, topology
+from ._base import FamilyLink, OpensWithFullState, as_weights, check_family, check_kwargs, log, topology
 from .serialize import array_from_json, array_to_json
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
@@ -37,7 +37,7 @@ def _is_product(family) -> bool:
     return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
 
 
-class TugCanvas(StaticSnapshot, anywidget.AnyWidget):
+class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
     """The family's current drawing; press near a point of any curve and drag it.
 
     Buttons: Sample (a random legal drawing), Morph (to a sampled drawing or an example, with a
@@ -94,6 +94,7 @@ class TugCanvas(StaticSnapshot, anywidget.AnyWidget):
         self.on_msg(self._on_msg)
         self._send_geometry()
         self._send_current()
+        self._open_comm()
 
     def _snapshot(self):
         return drawing_figure(self._family.render(self._family.current), "current drawing")

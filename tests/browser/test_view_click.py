@@ -72,8 +72,13 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     now = np.array(k.value("fam.current.tolist()"))
     np.testing.assert_allclose(now, want, atol=1e-12)  # the clicked point is the current drawing
     # the canvas (browser side) shows that drawing
-    page.wait_for_function(
-        f"(w) => {{ const c = {TUG}.sfw.current.weights; return c && w.every((v, i) => Math.abs(c[i] - v) < 1e-9); }}",
-        arg=now.tolist(), timeout=20_000)
+    try:
+        page.wait_for_function(
+            f"(w) => {{ const c = {TUG}.sfw.current.weights; return c && w.every((v, i) => Math.abs(c[i] - v) < 1e-9); }}",
+            arg=now.tolist(), timeout=20_000)
+    except Exception as e:  # say what the canvas holds (a view that never got its state shows no geometry)
+        seen = page.evaluate(f"() => [Object.assign({{}}, {TUG}.dataset), Array.from({TUG}.sfw.current.weights || [])]")
+        raise AssertionError(f"the canvas did not show the clicked drawing {now.tolist()}: its dataset and "
+                             f"weights are {seen}") from e
     pts = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
     np.testing.assert_allclose(pts, np.array(k.value("fam.render(fam.current).points.tolist()")), atol=1e-6)
