@@ -394,6 +394,21 @@ def test_product_canvas_before_a_build_and_after_a_part_build():
     assert t.geometry is not None and len(t.geometry["factors"]) == 2
 
 
+def test_product_rebuild_sends_the_canvas_geometry_once():
+    p = new_face()
+    p.classify_with(budget=60)
+    p.build()
+    t = TugCanvas(p)
+    sent = []
+    t.observe(lambda change: sent.append(change["new"]["version"]), names="geometry")
+    p.classify_with(budget=20)
+    p.build()
+    assert sent == [p.complex_version]  # not once per part and again for the product
+    p.parts[1].classify_with(budget=15)
+    p.parts[1].build()  # a part built on its own with new answers still reaches the canvas
+    assert len(sent) == 2
+
+
 # ---------------------------------------------------------------------------- studio
 
 def test_studio_on_a_union_shares_the_member_and_the_current_point(built_union):

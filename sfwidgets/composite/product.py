@@ -358,9 +358,19 @@ class ProductFamily(CompositeAuthoring):
         return [K[idx] for idx in self._whole_of]
 
     # ------------------------------------------------------------------ the complexes
+    @property
+    def building(self) -> bool:
+        """True while `build` rebuilds the parts: a widget that follows the parts' own builds
+        can wait for the product's one complex_version change instead."""
+        return getattr(self, "_building", False)
+
     def build(self) -> list:
         """Build every part's complex; returns them."""
-        complexes = [fam.build() for fam in self._families]
+        self._building = True
+        try:
+            complexes = [fam.build() for fam in self._families]
+        finally:
+            self._building = False
         pieces = list(self.split(self.current))
         for i, (cx, piece) in enumerate(zip(complexes, pieces)):
             if len(cx) and not bool(cx.contains(piece[None])[0]):

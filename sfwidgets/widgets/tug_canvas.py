@@ -89,7 +89,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         self.examples = [array_to_json(d.points) for d in drawings]
         self._link = FamilyLink(family, self._on_family, ("complex_version", "current"))
         # a part built on its own (not through the product) sends its new geometry too
-        self._part_links = [FamilyLink(part, self._on_family, ("complex_version",))
+        self._part_links = [FamilyLink(part, self._on_part_built, ("complex_version",))
                             for part in (family.parts if self._product else [])]
         self.on_msg(self._on_msg)
         self._send_geometry()
@@ -174,6 +174,10 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         w = np.asarray(fam.current, dtype=np.float64)
         self.current = {"weights": array_to_json(w), "points": array_to_json(fam.render(w).points),
                         "seq": int(self._echo_seq), "blocked": bool(blocked)}
+
+    def _on_part_built(self, change) -> None:
+        if not getattr(self._family, "building", False):  # the product's own build sends once, after
+            self._on_family(change)
 
     def _on_family(self, change) -> None:
         try:
