@@ -139,6 +139,7 @@ class ProductFamily(CompositeAuthoring):
             raise TypeError(f"ProductFamily() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
                             "accepted: parts, point_map, template, names, order")
         super().__init__()
+        self._building = False
         parts = list(parts)
         if not parts:
             raise ValueError("a product needs at least one part family")
@@ -362,7 +363,7 @@ class ProductFamily(CompositeAuthoring):
     def building(self) -> bool:
         """True while `build` rebuilds the parts: a widget that follows the parts' own builds
         can wait for the product's one complex_version change instead."""
-        return getattr(self, "_building", False)
+        return self._building
 
     def build(self) -> list:
         """Build every part's complex; returns them."""

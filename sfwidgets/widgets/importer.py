@@ -296,7 +296,6 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         super().__init__(children=[self.upload, self.view], **kwargs)
         self.upload.observe(self._on_upload, names="value")
         self.session.observe(self._on_session, names="version")
-        self.view.refresh()
 
     def _on_session(self, change) -> None:
         try:

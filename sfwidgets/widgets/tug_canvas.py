@@ -176,7 +176,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
                         "seq": int(self._echo_seq), "blocked": bool(blocked)}
 
     def _on_part_built(self, change) -> None:
-        if not getattr(self._family, "building", False):  # the product's own build sends once, after
+        if not self._family.building:  # the product's own build sends once, after
             self._on_family(change)
 
     def _on_family(self, change) -> None:

@@ -235,6 +235,14 @@ class LabPage:
             }""")
         return self.kernel_id
 
+    def run_notebook(self, name: str, cells: list[str]):
+        """Write a notebook of these code cells, open it in JupyterLab and run every cell;
+        returns (page, kernel probe)."""
+        self.server.write_notebook(name, cells)
+        self.open(name)
+        self.run_all()
+        return self.page, self.kernel
+
     def run_all(self) -> None:
         """Run every cell; returns once all have finished (the command's promise, recipe 5)."""
         ok = self.page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")

@@ -18,21 +18,17 @@ def _big_qid(w) -> int:
 
 
 def test_answers_by_clicks_and_keys_undo_and_build(lab, setup_code):
-    lab.server.write_notebook("carousel.ipynb", [
+    page, k = lab.run_notebook("carousel.ipynb", [
         setup_code("hands"),
         "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(fam, cards=4)\nc",
         "c",  # a second view of the same widget
     ])
-    lab.open("carousel.ipynb")
-    lab.run_all()
-    page = lab.page
     w = lab.widget("sfw-carousel", 0)
     lab.widget("sfw-carousel", 1)
     assert page.locator(ROOT).count() == 2
     # exact accessible names
     for name in ("Legal", "Illegal", "Undo", "Build"):
         assert w.get_by_role("button", name=name, exact=True).count() == 1
-    k = lab.kernel
     assert k.value("[q.id for q in fam.upcoming(4)]") == [
         int(x) for x in w.get_attribute("data-cards").split(",")]
 

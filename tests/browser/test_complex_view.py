@@ -17,14 +17,11 @@ def _traces(page):
 
 
 def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_goal_code):
-    lab.server.write_notebook("view.ipynb", [
+    page, k = lab.run_notebook("view.ipynb", [
         setup_code("flowers", answers=60, build=True),
         "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam)\nv",
         "t = TugCanvas(fam, size=360)\nt",
     ])
-    lab.open("view.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     page.locator(".jp-OutputArea-output .js-plotly-plot").first.wait_for(timeout=60_000)
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === 11", timeout=60_000)
     k.run("import numpy as np\nfrom sfwidgets.widgets.complex_view import boundary_faces")

@@ -15,7 +15,7 @@ def _wait_answered(page, n: int) -> None:
 
 
 def test_union_authored_subset_by_subset_in_the_carousel(lab):
-    lab.server.write_notebook("union_carousel.ipynb", [
+    page, k = lab.run_notebook("union_carousel.ipynb", [
         f"import sys\nsys.path.insert(0, {TESTS!r})\n"
         "from test_union import DRAWINGS, RULE, SUBSETS\n"
         "from sfwidgets.composite import UnionFamily\n"
@@ -23,9 +23,6 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
         "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(u, cards=3)\nc",
         "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(u, size=300)\nt",
     ])
-    lab.open("union_carousel.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     w = lab.widget("sfw-carousel")
     select = w.get_by_label("Subset", exact=True)
     labels = [o.strip() for o in select.locator("option").all_inner_texts()]
@@ -84,7 +81,7 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
 
 
 def test_product_face_tugged_on_the_whole_drawing(lab):
-    lab.server.write_notebook("product_tug.ipynb", [
+    page, k = lab.run_notebook("product_tug.ipynb", [
         f"import sys\nsys.path.insert(0, {TESTS!r})\n"
         "import numpy as np\nimport sfwidgets as sf\n"
         "from test_product import EYES, MOUTHS, EYE_RULE, MOUTH_RULE\n"
@@ -102,9 +99,6 @@ def test_product_face_tugged_on_the_whole_drawing(lab):
         "p.current = p.join([centre(eyes, 0), centre(mouth, 0)])",
         "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(p)\nt",
     ])
-    lab.open("product_tug.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     w = lab.widget("sfw-tug")
     page.wait_for_function(f"() => {TUG}.dataset.geometryVersion !== undefined && {TUG}.dataset.factors === '2'",
                            timeout=20_000)

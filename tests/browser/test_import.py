@@ -43,13 +43,10 @@ def _screen(page, sel: str, uid: int, xy) -> tuple[float, float]:
 
 
 def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
-    lab.server.write_notebook("import.ipynb", [
+    page, k = lab.run_notebook("import.ipynb", [
         "from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel",
         "editor = panel.correspondence()\neditor",
     ])
-    lab.open("import.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     panel = lab.widget("sfw-import")
 
     # ---- 1) upload three files through the FileUpload button (its <input type=file> is detached)

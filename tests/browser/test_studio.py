@@ -11,13 +11,10 @@ TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
 
 
 def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
-    lab.server.write_notebook("studio.ipynb", [
+    page, k = lab.run_notebook("studio.ipynb", [
         setup_code("hands", answers=200),
         "from sfwidgets.widgets import Studio\ns = Studio(fam)\ns",
     ])
-    lab.open("studio.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     car = lab.widget("sfw-carousel")
     lab.widget("sfw-tug")
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)

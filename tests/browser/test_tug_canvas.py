@@ -30,13 +30,10 @@ def _drag(page, start, end, steps=12):
 
 
 def test_tug_drag_js_equals_python_and_buttons(lab, setup_code, tug_goal_code):
-    lab.server.write_notebook("tug.ipynb", [
+    page, k = lab.run_notebook("tug.ipynb", [
         setup_code("hands", answers=200, build=True),
         "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam)\nt",
     ])
-    lab.open("tug.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     w = lab.widget("sfw-tug")
     page.wait_for_function(f"() => {ROOT}.dataset.geometryVersion !== undefined", timeout=20_000)
     k.run(tug_goal_code)  # defines top_centroids() and the drag goal below

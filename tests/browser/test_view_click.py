@@ -24,14 +24,11 @@ def _hover_at(page, x, y):
 
 
 def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
-    lab.server.write_notebook("click.ipynb", [
+    page, k = lab.run_notebook("click.ipynb", [
         setup_code("hands", answers=40, build=True),
         "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam, height=460)\nv",
         "t = TugCanvas(fam, size=300)\nt",
     ])
-    lab.open("click.ipynb")
-    lab.run_all()
-    page, k = lab.page, lab.kernel
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === 11", timeout=60_000)
     lab.widget("sfw-tug")
     page.evaluate(f"""() => {{ {PLOT}.on('plotly_hover', (e) => {{
