@@ -6,6 +6,10 @@ unknown but the coarser ones answered, and reconstructing the complex from label
 the peak memory of the whole step (tracemalloc). The labels come from a smooth synthetic
 rule (a ball around the centre plus one corner) so that the complex has boundary faces.
 
+Then, for the default "adaptive" strategy with 3 and 4 drawings: the time to choose the
+next question (surrogate fit plus expected-error ranking, nothing cached) after 10 to 400
+answers of the same rule, the figure an artist waits for between two questions.
+
     .venv/bin/python benchmarks/bench_construction.py [--json benchmarks/results/construction.json]
 """
 
@@ -55,6 +59,27 @@ def measure(n_d: int, level: int) -> dict:
             "total_s": t3 - t0, "peak_MiB": peak / 2 ** 20, "order_len": int(len(order))}
 
 
+def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 3) -> list[dict]:
+    """Seconds to choose the next adaptive question after `counts` answers (best of `repeats`)."""
+    from sfwidgets.authoring.questions import AuthoringState
+
+    st = AuthoringState(n_d)
+    rows = []
+    for count in counts:
+        while len(st.answers) < count:
+            q = int(st.next_ids(1)[0])
+            st.answer(q, bool(rule(st.index.weights([q]))[0]))
+        best = np.inf
+        for _ in range(repeats):
+            st._changed()  # drop the cached surrogate and order; the length-scale tuning stays cached
+            t0 = time.perf_counter()
+            st.next_ids(1)
+            best = min(best, time.perf_counter() - t0)
+        rows.append({"n_d": n_d, "answers": count, "candidates": len(st.index.ids_of_level(st.candidate_level)),
+                     "next_question_s": best})
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default="benchmarks/results/construction.json")
@@ -69,9 +94,14 @@ def main() -> None:
         print(f"{r['n_d']:>3} {r['level']:>3} {r['points']:>7} {r['leaves']:>7} {r['simplices']:>6} "
               f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
               f"{r['peak_MiB']:>9.1f}")
+    questions = [r for n_d in (3, 4) for r in question_times(n_d)]
+    print("\n# adaptive: time to choose the next question (best of 3, surrogate refit each time)")
+    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'next question ms':>17}")
+    for r in questions:
+        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f}")
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(rows, indent=1))
+    out.write_text(json.dumps({"construction": rows, "next_question": questions}, indent=1))
 
 
 if __name__ == "__main__":

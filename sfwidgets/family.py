@@ -266,19 +266,26 @@ class Family(traitlets.HasTraits):
                 on_progress(asked, budget)
         return asked
 
+    @property
+    def view_level(self) -> int:
+        """The grid views of the authoring draw: the current level, or for "adaptive" a
+        coarser grid of its candidate questions."""
+        return self._state.view_level()
+
     def sample_points(self, level: int | None = None):
         """(ids, weights, status) of sample points: status +1 answered legal (and the example
         drawings), -1 answered illegal, 0 unknown.
 
         With a level: every point of that level's grid. Without: the points of the current
-        level plus every answered point of any level (what a view of the authoring shows).
+        level (for "adaptive" a coarser grid of its candidates) plus every answered point of
+        any level (what a view of the authoring shows).
         """
         st = self._state
         if level is not None:
             ids = st.index.ids_of_level(int(level))
         else:
             answered = np.flatnonzero(st.status != 0)
-            ids = np.union1d(st.index.ids_of_level(st.current_level()), answered)
+            ids = np.union1d(st.index.ids_of_level(self.view_level), answered)
         return ids, st.index.weights(ids), st.status[ids].astype(np.int8)
 
     def diffusion_values(self, level: int | None = None) -> np.ndarray:

@@ -316,8 +316,9 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
 
     source: a Family of 3 drawings (the complex of its last build is filled; without a build
     only the sample points show) or a SimplicialComplex (no drawings then).
-    level: whose sample points to show (default: the deepest level with an answer; when that
-    level has more than MAX_RINGS points, only its answered ones); answered points are dots
+    level: whose sample points to show (default: what the 3-D view shows for "adaptive", its
+    coarser grid of candidates and every answer; otherwise the deepest level with an answer;
+    when that is more than MAX_RINGS points, only the answered ones); answered points are dots
     (legal green, illegal red), points not asked small grey rings.
     inbetweens: weights of drawings to show around the triangle, each with an arrow to its
     point; its frame is green if legal, red if not (by `oracle`, default: inside the complex).
@@ -341,9 +342,15 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
     sample_data = None
     if samples and fam is not None:
         chosen = level is not None
-        level = int(level) if chosen else _deepest_answered_level(fam)
-        ids, W_s, status = fam.sample_points(level)
-        if not chosen and len(ids) > MAX_RINGS:  # a deep adaptive level: its answered points only
+        if chosen:
+            ids, W_s, status = fam.sample_points(int(level))
+        elif fam.strategy == "adaptive":
+            ids, W_s, status = fam.sample_points()
+            level = fam.view_level
+        else:
+            level = _deepest_answered_level(fam)
+            ids, W_s, status = fam.sample_points(level)
+        if not chosen and len(ids) > MAX_RINGS:  # too many rings: the answered points only
             keep = status != 0
             ids, W_s, status = ids[keep], W_s[keep], status[keep]
         sample_data = ids, W_s, status

@@ -49,9 +49,52 @@ def test_surrogate_interpolates_answers_and_is_unsure_far_away():
     assert np.allclose(sur.mean(w), [1, -1, 1], atol=0.05)
     far = np.array([[0, 0.5, 0.5]])
     assert abs(sur.mean(far)[0]) < 0.05
-    kq = sur.kernel_to(np.vstack([w, far]))
-    s = sur.std_from_kernel(kq)
+    s = sur.posterior(np.vstack([w, far])).std
     assert np.all(s[:3] < 0.05) and s[3] > 0.95
+
+
+def test_expected_errors_match_refitting_with_each_answer():
+    from scipy.special import ndtr
+
+    rng = np.random.default_rng(8)
+    w = rng.dirichlet(np.ones(3), size=12)
+    legal = w[:, 0] > 0.35
+    h, r = 0.2, 1e-2
+    sur = S.Surrogate(w, legal, h, r)
+    grid = rng.dirichlet(np.ones(3), size=300)
+    post = sur.posterior(grid)
+    assert np.allclose(post.mean, sur.mean(grid))
+    choices = np.array([0, 7, 150, 299])
+    expected = []
+    for c in grid[choices]:  # brute force: refit with the candidate answered legal, then illegal
+        at_c = sur.posterior(c[None])
+        f_c, s_c = at_c.mean[0], at_c.std[0]
+        total = 0.0
+        for answer, p in ((True, ndtr(f_c / s_c)), (False, ndtr(-f_c / s_c))):
+            refit = S.Surrogate(np.vstack([w, c]), np.append(legal, answer), h, r)
+            f, s = refit.mean(grid), refit.posterior(grid).std
+            total += p * ndtr(-np.abs(f) / s).sum()
+        expected.append(total)
+    assert np.allclose(post.expected_errors(choices), expected, rtol=1e-6, atol=1e-8)
+
+
+def test_the_question_asked_is_the_one_of_least_expected_error():
+    from sfwidgets.authoring.questions import CHOICES, NEAR, SHORTLIST
+
+    st = AuthoringState(3, seed=0)
+    answer_some(st, 25)
+    q = int(st.next_ids(1)[0])
+    ids = st.index.ids_of_level(st.candidate_level)
+    open_ids = ids[st.status[ids] == 0]
+    sur = st.surrogate()
+    w = st.index.weights(open_ids)
+    near = np.argsort(np.abs(sur.mean(w)), kind="stable")[:NEAR]
+    post = sur.posterior(w[near])
+    choices = np.argsort((np.abs(post.mean) / post.std)[:SHORTLIST], kind="stable")[:CHOICES]
+    errors = post.expected_errors(choices)
+    candidates = list(open_ids[near[choices]])
+    assert q in candidates
+    assert errors[candidates.index(q)] <= errors.min() + 1e-9
 
 
 def test_questions_are_new_candidates_and_the_examples_count_as_legal():
@@ -136,3 +179,17 @@ def test_agreement_floor_on_bundled_sets(name, budget, floor):
     w = np.random.default_rng(11).dirichlet(np.ones(fam.n_d), size=3000)
     truth = np.asarray(ex.oracle_batch(fam.render_batch(w)), dtype=bool)
     assert np.mean(cx.contains(w) == truth) >= floor
+
+
+def test_views_draw_a_coarser_grid_than_the_candidates_plus_every_answer():
+    ex = sf.examples.load("hands")
+    fam = sf.Family(ex.drawings, rendering=ex.rendering, seed=0)
+    st = fam._state
+    assert st.candidate_level == 7 and st.view_level() == 5
+    fam.classify_with(ex.oracle, budget=15)
+    ids, weights, status = fam.sample_points()
+    view = st.index.ids_of_level(5)
+    answered = np.array([p for p, _ in fam.answers])
+    assert np.array_equal(ids, np.union1d(view, answered))
+    assert len(view) == 561 and np.any(~np.isin(answered, view))  # some answers sit between view points
+    assert np.array_equal(status[np.isin(ids, answered)] != 0, np.ones(len(answered), dtype=bool))

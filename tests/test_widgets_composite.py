@@ -146,7 +146,7 @@ def test_carousel_authors_one_subset_at_a_time():
 
 def test_a_shared_question_answered_in_one_subset_reaches_the_other():
     u = new_union()
-    c = ClassifyCarousel(u, member=1, cards=50)
+    c = ClassifyCarousel(u, member=1, cards=170)  # every open point of its level-3 grid (165 points)
     shared = [x for x in c.cards if len(u.subsets_of(u.question(x["id"]).weights)) > 1]
     assert shared, "subset 1 asks about a point on a face another subset has"
     qid = shared[0]["id"]

@@ -11,9 +11,10 @@ diffusion iterations comes first, ties broken by a seeded random order.
 
 Strategy "adaptive" (this project's default): a kernel surrogate of the legal region
 (`surrogate.py`: GP-style regression on the +-1 answers and the examples, length scale by
-leave-one-out) picks, among the points of a candidate level, the unanswered one whose
-label is most likely wrong (smallest |f| / s); the complex is built on the deepest level
-with every point labelled by its answer or else by sign(f). The surrogate is a
+leave-one-out) picks, among the points of a fine candidate level, the unanswered one whose
+answer is expected to leave the fewest points labelled wrong (expected error reduction,
+among the candidates nearest the boundary in standard deviations); the complex is built on
+the deepest level with every point labelled by its answer or else by sign(f). The surrogate is a
 deterministic function of the ordered answers (its length scale is re-tuned at fixed
 answer counts on that prefix), so saved answers give the same questions and complex.
 
@@ -115,11 +116,19 @@ def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
     return {2: 8, 3: 6, 4: 4, 5: 3, 6: 3}[n_d]
 
 
-#: "adaptive": the level whose points are the candidate questions (a few hundred to about a thousand;
-#: 561 for 3 drawings, under the 1,000 rings simplex_figure draws)
-CANDIDATE_LEVEL = {2: 8, 3: 5, 4: 4, 5: 3, 6: 3}
-#: "adaptive": standard deviations are computed for this many candidates of smallest |f|
+#: "adaptive": the level whose points are the candidate questions: 8,385 for 3 drawings (grid
+#: steps of 1/128, so answers can pin the boundary finer than the view's grid), 969 for 4
+#: (level 5's 6,545 lost a whole illegal region of `figure` for 200 questions in trials)
+CANDIDATE_LEVEL = {2: 10, 3: 7, 4: 4, 5: 3, 6: 3}
+#: "adaptive": the coarser grid views draw of the candidates (561 points for 3 drawings, under
+#: the 1,000 rings simplex_figure draws); answered points of any level are drawn as well
+VIEW_LEVEL = {2: 8, 3: 5, 4: 4, 5: 3, 6: 3}
+#: "adaptive": expected errors are counted over this many open candidates of smallest |f|
+NEAR = 2048
+#: "adaptive": the candidates are this many of those, of smallest |f|
 SHORTLIST = 256
+#: "adaptive": expected error reduction is computed for this many candidates of smallest |f| / s
+CHOICES = 64
 
 
 def retune_count(n_answers: int) -> int:
@@ -221,11 +230,15 @@ class AuthoringState:
         return self._surrogate
 
     def _surrogate_order(self) -> np.ndarray:
-        """Unanswered candidate ids, most likely mislabelled first (smallest |f| / s).
+        """Unanswered candidate ids, the question expected to fix the most first.
 
-        Standard deviations are computed for the SHORTLIST candidates of smallest |f| (far
-        from every answer f is small, so the exploratory points are among them); the rest
-        follow by |f|. Ties are broken by the seeded random order.
+        Cuts keep it cheap on a grid of thousands. The NEAR open candidates of smallest |f|
+        are the points whose labels can still be wrong (any other has a chance of at most
+        Phi(-|f|), s <= 1); the SHORTLIST of smallest |f| among them are the candidates (far
+        from every answer f is small, so the exploratory points are among them); the CHOICES
+        of those with the smallest |f| / s get their expected error over the NEAR points
+        (`Posterior.expected_errors`). Each cut orders its rest by the previous score; ties
+        go by the seeded random order.
         """
         level = self.candidate_level
         ids = self.index.ids_of_level(level)
@@ -233,14 +246,17 @@ class AuthoringState:
         if not len(open_):
             return np.zeros(0, dtype=np.int64)
         sur = self.surrogate()
-        kq = sur.kernel_to(self.index.weights(ids[open_]))
-        f = np.abs(sur.mean_from_kernel(kq))
+        weights = self.index.weights(ids[open_])
+        f = np.abs(sur.mean(weights))
         tiebreak = self._tiebreak[level][open_]
         by_f = np.lexsort((tiebreak, f))
-        short = by_f[:SHORTLIST]
-        score = f[short] / sur.std_from_kernel(kq[short])
-        first = short[np.lexsort((tiebreak[short], score))]
-        return ids[open_[np.concatenate([first, by_f[SHORTLIST:]])]]
+        near = by_f[:NEAR]
+        post = sur.posterior(weights[near])
+        short = np.arange(min(SHORTLIST, len(near)))
+        by_score = short[np.lexsort((tiebreak[near[short]], f[near[short]] / post.std[short]))]
+        choices = by_score[:CHOICES]
+        first = choices[np.lexsort((tiebreak[near[choices]], post.expected_errors(choices)))]
+        return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short):]])]]
 
     def surrogate_labels(self, level: int) -> np.ndarray:
         """Legal flag of every point of a level: the answer where there is one, else sign(f)."""
@@ -268,6 +284,13 @@ class AuthoringState:
             return np.zeros(0, dtype=np.int64)
         ids = self.index.ids_of_level(self.candidate_level)
         return np.sort(ids[self.status[ids] == 0])
+
+    def view_level(self) -> int:
+        """The grid a view of the authoring draws: the current level, or for "adaptive" a
+        coarser grid of its candidates (VIEW_LEVEL)."""
+        if self.strategy == "adaptive":
+            return min(VIEW_LEVEL[self.n_d], self.candidate_level)
+        return self.current_level()
 
     def current_level(self) -> int:
         """The coarsest level with a point still open (max_level when all are known);

@@ -8,6 +8,14 @@ sign(f) labels a point; |f| / s is how many standard deviations it sits from the
 decision boundary, so the smallest |f| / s is the point most likely mislabelled (uncertainty
 sampling with the exploration built in: far from every answer s is large and f small).
 
+Questions are ranked by expected error reduction: adding an answer y at x changes the
+posterior in closed form (f(q) += c(q, x) (y - f(x)) / (s(x)^2 + r), s(q)^2 -= c(q, x)^2 /
+(s(x)^2 + r), c the posterior covariance), so for each candidate x the expected number of
+evaluation points labelled wrong afterwards, sum_q Phi(-|f(q)| / s(q)) averaged over y = +-1
+with probabilities Phi(+-f(x) / s(x)), costs two matrix products. Asking where that is
+smallest spends questions where they fix the most area of the complex (the agreement a user
+sees), not only where one point is most uncertain.
+
 The length scale and ridge r are chosen by closed-form leave-one-out squared error
 (one eigendecomposition of K per length scale covers every ridge). Everything is a
 deterministic function of the training points: no random restarts.
@@ -20,6 +28,7 @@ from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sl
+from scipy.special import ndtr
 
 from ..geometry.simplex import regular_simplex_embedding
 
@@ -129,11 +138,41 @@ class Surrogate:
             if len(w) else np.zeros(0)
 
     @one_blas_thread
-    def mean_from_kernel(self, kq: np.ndarray) -> np.ndarray:
-        return kq @ self.alpha
+    def posterior(self, weights: np.ndarray) -> "Posterior":
+        """Mean, standard deviation and what rank-one updates need, at (g, n) weights."""
+        x = embed(weights)
+        k = rbf(x, self.x, self.length_scale)
+        v = sl.solve_triangular(self._chol[0], k.T, lower=True, check_finite=False)  # L^-1 k(X, q), K + rI = L L^T
+        return Posterior(self, x, k @ self.alpha, np.maximum(1.0 - np.sum(v * v, axis=0), 1e-12), v)
+
+
+class Posterior:
+    """The surrogate at a fixed set of points (see `Surrogate.posterior`)."""
+
+    def __init__(self, surrogate: Surrogate, x: np.ndarray, mean: np.ndarray, variance: np.ndarray, v: np.ndarray):
+        self.surrogate, self.x, self.mean, self.variance, self._v = surrogate, x, mean, variance, v
+
+    @property
+    def std(self) -> np.ndarray:
+        return np.sqrt(self.variance)
 
     @one_blas_thread
-    def std_from_kernel(self, kq: np.ndarray) -> np.ndarray:
-        """Posterior standard deviation given k(q, X) rows (see module docstring)."""
-        v = sl.solve_triangular(self._chol[0], kq.T, lower=True, check_finite=False)
-        return np.sqrt(np.maximum(1.0 - np.sum(v * v, axis=0), 1e-12))
+    def expected_errors(self, choices: np.ndarray) -> np.ndarray:
+        """For each point `choices` indexes: the expected number of these points whose
+        sign(f) is wrong once that point's answer is added.
+
+        A point's chance of being wrong is Phi(-|f| / s); the answer is +1 with probability
+        Phi(f(x) / s(x)). Closed-form rank-one updates (module docstring), no refits.
+        """
+        sur = self.surrogate
+        choices = np.asarray(choices, dtype=np.int64)
+        fc, var_c = self.mean[choices], self.variance[choices]
+        cov = rbf(self.x, self.x[choices], sur.length_scale) - self._v.T @ self._v[:, choices]  # (g, c)
+        gain = cov / (var_c + sur.ridge)
+        s_new = np.sqrt(np.maximum(self.variance[:, None] - cov * gain, 1e-12))
+        p_legal = ndtr(fc / np.sqrt(var_c))
+        total = np.zeros(len(choices))
+        for answer, p in ((1.0, p_legal), (-1.0, 1.0 - p_legal)):
+            f_new = self.mean[:, None] + gain * (answer - fc)
+            total += p * ndtr(-np.abs(f_new) / s_new).sum(axis=0)
+        return total
