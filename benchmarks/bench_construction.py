@@ -69,14 +69,17 @@ def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 
         while len(st.answers) < count:
             q = int(st.next_ids(1)[0])
             st.answer(q, bool(rule(st.index.weights([q]))[0]))
-        best = np.inf
+        best = {True: np.inf, False: np.inf}
         for _ in range(repeats):
-            st._changed()  # drop the cached surrogate and order; the length-scale tuning stays cached
-            t0 = time.perf_counter()
-            st.next_ids(1)
-            best = min(best, time.perf_counter() - t0)
+            for retune in (False, True):
+                st._changed()  # drop the cached surrogate and order
+                if retune:
+                    st._tuned.clear()  # and the length-scale search (a session redoes it at retune counts)
+                t0 = time.perf_counter()
+                st.next_ids(1)
+                best[retune] = min(best[retune], time.perf_counter() - t0)
         rows.append({"n_d": n_d, "answers": count, "candidates": len(st.index.ids_of_level(st.candidate_level)),
-                     "next_question_s": best})
+                     "next_question_s": best[False], "with_tuning_s": best[True]})
     return rows
 
 
@@ -95,10 +98,12 @@ def main() -> None:
               f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
               f"{r['peak_MiB']:>9.1f}")
     questions = [r for n_d in (3, 4) for r in question_times(n_d)]
-    print("\n# adaptive: time to choose the next question (best of 3, surrogate refit each time)")
-    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'next question ms':>17}")
+    print("\n# adaptive: time to choose the next question (best of 3, surrogate refit each time;")
+    print("# with tuning: also the length-scale search, run on every answer up to 30, then every 10th)")
+    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'next question ms':>17} {'with tuning ms':>15}")
     for r in questions:
-        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f}")
+        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f} "
+              f"{1000 * r['with_tuning_s']:>15.1f}")
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps({"construction": rows, "next_question": questions}, indent=1))

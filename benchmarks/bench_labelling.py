@@ -8,8 +8,8 @@ shared font sets):
             weights with an RBF support vector machine (scikit-learn SVC(C=10, gamma="scale")):
             10 random labels, then each question is the candidate with the smallest |margin|
             among 2,000 fresh random weights; judged by its own predictions (no complex);
-  adaptive  this project's default (`strategy="adaptive"`: a kernel surrogate picks the
-            question most likely mislabelled; the complex is built on max_level from it).
+  adaptive  this project's default (`strategy="adaptive"`: a kernel surrogate asks where an
+            answer is expected to fix the most labels; the complex is built on max_level from it).
 One session per (set, seed, strategy) answers with the set's oracle and, at every budget
 of the grid, builds its complex (continuing the same session) and is scored by agreement
 on the same 4,000 held-out uniform weights per set and seed:

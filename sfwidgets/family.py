@@ -74,8 +74,8 @@ class Family(traitlets.HasTraits):
     drawings : registered example drawings (same curves and point counts; see `register`).
     rendering : "linear" (blend point positions) or "intrinsic" (blend edge lengths and angles).
     strategy : order of the questions: "adaptive" (default: a kernel surrogate of the legal
-        region fitted to the answers picks the point most likely mislabelled, and labels every
-        unasked point of the build level; see `authoring.surrogate`), "paper" (Eq. 1 diffusion,
+        region fitted to the answers asks where an answer is expected to fix the most labels,
+        and labels every unasked point of the build level; see `authoring.surrogate`), "paper" (Eq. 1 diffusion,
         every point level by level) or "random".
     seed : seeds the tie-breaking of the question order (and nothing else).
     oracle : optional function Drawing -> bool, used by `classify_with()` when none is

@@ -6,9 +6,10 @@ direction): f(x) = k(x, X) (K + r I)^-1 y is the posterior mean and
 s(x)^2 = 1 - k(x, X) (K + r I)^-1 k(X, x) the posterior variance of a unit-amplitude GP.
 sign(f) labels a point; |f| / s is how many standard deviations it sits from the
 decision boundary, so the smallest |f| / s is the point most likely mislabelled (uncertainty
-sampling with the exploration built in: far from every answer s is large and f small).
+sampling with the exploration built in: far from every answer s is large and f small); it
+shortlists the questions.
 
-Questions are ranked by expected error reduction: adding an answer y at x changes the
+The shortlist is ranked by expected error reduction: adding an answer y at x changes the
 posterior in closed form (f(q) += c(q, x) (y - f(x)) / (s(x)^2 + r), s(q)^2 -= c(q, x)^2 /
 (s(x)^2 + r), c the posterior covariance), so for each candidate x the expected number of
 evaluation points labelled wrong afterwards, sum_q Phi(-|f(q)| / s(q)) averaged over y = +-1
