@@ -15,7 +15,7 @@ of the grid, builds its complex (continuing the same session) and is scored by a
 on the same 4,000 held-out uniform weights per set and seed:
 share of weights where `complex.contains(w) == oracle(w)`.
 
-    .venv/bin/python benchmarks/bench_labelling.py            # full run: 5 seeds, budgets 10..400
+    .venv/bin/python benchmarks/bench_labelling.py            # full run: 5 seeds, 22 budgets 10..400 (~22 min, 2 cores)
     .venv/bin/python benchmarks/bench_labelling.py --quick    # 1 seed, 3 sets, a short grid
 
 Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg.
@@ -43,7 +43,8 @@ import numpy as np  # noqa: E402
 import sfwidgets as sf  # noqa: E402
 
 STRATEGIES = ("paper", "random", "svm", "adaptive")
-BUDGETS = (10, 20, 30, 50, 75, 100, 150, 200, 300, 400)
+# one question apart where the strategies are close (up to 22), wider where they are not
+BUDGETS = (10, 12, 14, 16, 18, 20, 22, 25, 30, 35, 40, 45, 50, 60, 75, 100, 125, 150, 200, 250, 300, 400)
 TARGETS = (0.90, 0.95)
 N_TEST = 4000
 COLOURS = {"paper": "#1f77b4", "random": "#7f7f7f", "svm": "#ff7f0e", "adaptive": "#2ca02c"}
