@@ -170,7 +170,9 @@ def test_progress_and_values():
     assert v.shape == (len(st.index.ids_of_level(5)),) and np.all(np.abs(v) <= 1)
 
 
-@pytest.mark.parametrize("name, budget, floor", [("glyph_y", 40, 0.93), ("hands", 60, 0.93)])
+# seed 0 reaches 0.969, 0.958 and 0.960 here; the floors leave room for other BLAS builds
+@pytest.mark.parametrize("name, budget, floor", [("glyph_y", 30, 0.95), ("glyph_guillemotright", 20, 0.94),
+                                                 ("hands", 40, 0.94)])
 def test_agreement_floor_on_bundled_sets(name, budget, floor):
     ex = sf.examples.load(name)
     fam = sf.Family(ex.drawings, rendering=ex.rendering, seed=0)
