@@ -252,8 +252,8 @@ class AuthoringState:
         by_f = np.lexsort((tiebreak, f))
         near = by_f[:NEAR]
         post = sur.posterior(weights[near])
-        short = np.arange(min(SHORTLIST, len(near)))
-        by_score = short[np.lexsort((tiebreak[near[short]], f[near[short]] / post.std[short]))]
+        short = near[:SHORTLIST]  # near is ordered by |f|: these are post's first rows
+        by_score = np.lexsort((tiebreak[short], f[short] / post.std[:len(short)]))
         choices = by_score[:CHOICES]
         first = choices[np.lexsort((tiebreak[near[choices]], post.expected_errors(choices)))]
         return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short):]])]]
