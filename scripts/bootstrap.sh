@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up everything sfwidgets needs on a fresh Debian machine: Chromium (for the browser
-# tests), a virtual environment in .venv with the package (editable) and its test extras,
+# tests), a virtual environment in .venv with the package (editable) and its test, fonts and docs extras,
 # pinned by requirements-lock.txt. Safe to run again: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,9 +25,9 @@ if [ ! -x .venv/bin/python ]; then
 fi
 stamp=.venv/.sfwidgets-installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ] || [ requirements-lock.txt -nt "$stamp" ]; then
-  echo "== installing sfwidgets and its test extras into .venv"
+  echo "== installing sfwidgets and its test, fonts and docs extras into .venv"
   .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -c requirements-lock.txt -e ".[test,fonts]"
+  .venv/bin/python -m pip install -q -c requirements-lock.txt -e ".[test,fonts,docs]"
   touch "$stamp"
 fi
 echo "== ready: $(.venv/bin/python -c 'import sfwidgets; print("sfwidgets", sfwidgets.__version__)')"

@@ -39,6 +39,7 @@ class Hierarchy:
     leaf_simplex: np.ndarray
 
     def level_data(self, level: int | None = None):
+        """The subdivision level (points, leaves) this complex was built on, or another ``level`` of it."""
         from .authoring.subdivision import subdivision_level
 
         return subdivision_level(self.dim, self.level if level is None else level)
@@ -101,10 +102,12 @@ class SimplicialComplex:
     # ------------------------------------------------------------------ basic facts
     @property
     def n_d(self) -> int:
+        """Number of weights per point: the drawings the complex is over."""
         return self.points.shape[1]
 
     @property
     def n_vertices(self) -> int:
+        """Number of vertices (rows of ``points``)."""
         return len(self.points)
 
     def __len__(self) -> int:
@@ -121,9 +124,11 @@ class SimplicialComplex:
 
     @property
     def dims(self) -> np.ndarray:
+        """(S,) dimension of every maximal simplex (its vertex count minus one)."""
         return self.sizes - 1
 
     def counts_by_dim(self) -> dict[int, int]:
+        """Number of maximal simplices of each dimension: {dimension: count}."""
         vals, counts = np.unique(self.dims, return_counts=True)
         return {int(v): int(c) for v, c in zip(vals, counts)}
 
@@ -297,8 +302,10 @@ class SimplicialComplex:
 
     # ------------------------------------------------------------------ plain data
     def to_dict(self) -> dict:
+        """Plain JSON-able lists of the points and simplices (read back by `from_dict`)."""
         return {"points": self.points.tolist(), "simplices": [list(s) for s in self.simplices]}
 
     @classmethod
     def from_dict(cls, data: dict) -> "SimplicialComplex":
+        """The complex that `to_dict` wrote (family files store it this way)."""
         return cls(data["points"], [tuple(s) for s in data["simplices"]])

@@ -124,18 +124,22 @@ class Family(traitlets.HasTraits):
     # ------------------------------------------------------------------ basic facts
     @property
     def n_d(self) -> int:
+        """Number of example drawings (weight vectors are this long)."""
         return len(self.drawings)
 
     @property
     def strategy(self) -> str:
+        """The question strategy: "adaptive", "paper" or "random"."""
         return self._state.strategy
 
     @property
     def seed(self) -> int:
+        """Seed of the question order (fixed when the family is made, saved with it)."""
         return self._state.seed
 
     @property
     def max_level(self) -> int:
+        """Deepest subdivision level the authoring may reach (fixed when the family is made)."""
         return self._state.max_level
 
     @property
@@ -186,6 +190,7 @@ class Family(traitlets.HasTraits):
         return self.rendering.blend(w, self.example_params)
 
     def render_drawings(self, weights) -> list[Drawing]:
+        """The drawings at k weight vectors (rows of ``weights``)."""
         return [self.template.with_points(p) for p in self.render_batch(weights)]
 
     # ------------------------------------------------------------------ authoring
@@ -246,7 +251,7 @@ class Family(traitlets.HasTraits):
         return self._state.answers
 
     def progress(self) -> dict:
-        """answered, level, settled (share of the level's unknown points with |v| > 0.5), ..."""
+        """answered, level, settled (share of the level's unknown points with ``|v| > 0.5``), ..."""
         return self._state.progress()
 
     def classify_with(self, oracle: Callable[[Drawing], bool] | None = None, budget: int = 200,
@@ -357,6 +362,7 @@ class Family(traitlets.HasTraits):
         return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        """``k`` drawings at weights from `sample` (the same keywords)."""
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -436,6 +442,7 @@ class Family(traitlets.HasTraits):
 
     # ------------------------------------------------------------------ save / load
     def to_file_data(self) -> FamilyFile:
+        """Everything `save` writes (drawings, rendering, answers, current weights), as one record."""
         return FamilyFile(
             drawings=[d.to_dict() for d in self.drawings],
             names=list(self.names),

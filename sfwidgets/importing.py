@@ -89,12 +89,14 @@ class Report:
 
     @property
     def errors(self) -> list[str]:
+        """Every error, each prefixed with the drawing it concerns; empty when the drawings can be registered."""
         out = [f"{_q(n)}: {i.text}" for n, issues in zip(self.names, self.drawings) for i in issues
                if i.level == "error"]
         return out + [i.text for i in self.general if i.level == "error"]
 
     @property
     def ok(self) -> bool:
+        """True when there is no error (warnings may remain)."""
         return not self.errors
 
     def __str__(self) -> str:
@@ -218,10 +220,12 @@ class ImportSession(traitlets.HasTraits):
     # ------------------------------------------------------------------ sources
     @property
     def names(self) -> list[str]:
+        """The drawings' names (their file names unless given)."""
         return [s.name for s in self._sources]
 
     @property
     def n_drawings(self) -> int:
+        """Number of imported drawings."""
         return len(self._sources)
 
     def __len__(self) -> int:
@@ -479,6 +483,7 @@ class ImportSession(traitlets.HasTraits):
         return Drawing(curves, closed=[d.closed[c] for c in src.order], style=[d.style[c] for c in src.order])
 
     def arranged_drawings(self) -> list[Drawing]:
+        """Every drawing with its curves in the chosen order, flips and starts applied."""
         return [self.arranged(k) for k in range(len(self._sources))]
 
     @staticmethod
@@ -607,10 +612,12 @@ class ImportSession(traitlets.HasTraits):
             self._changed()
 
     def delete_anchor(self, anchor_id: int) -> None:
+        """Remove the anchor with this id."""
         self._anchors.remove(self._anchor(anchor_id))
         self._changed()
 
     def clear_anchors(self) -> None:
+        """Remove every anchor."""
         if self._anchors:
             self._anchors = []
             self._changed()
@@ -658,6 +665,7 @@ class ImportSession(traitlets.HasTraits):
     # ------------------------------------------------------------------ points per curve
     @property
     def points_per_curve(self):
+        """Points per curve after registration: None (the most any drawing has), an int, or one int per curve."""
         return self._ppc
 
     @points_per_curve.setter

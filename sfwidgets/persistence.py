@@ -57,6 +57,9 @@ class FamilyFileError(ValueError):
 
 @dataclass
 class FamilyFile:
+    """What a family file holds, as plain JSON-able values: the drawings, names, rendering map,
+    question strategy, seed and deepest level, the answer events and the current weights."""
+
     drawings: list
     names: list
     rendering: dict

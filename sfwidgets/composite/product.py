@@ -238,12 +238,14 @@ class ProductFamily(CompositeAuthoring):
     # ------------------------------------------------------------------ configuration
     @property
     def parts(self) -> list:
+        """The parts' families, in order (also ``families``, the name composites share)."""
         return self._families
 
     families = parts
 
     @property
     def n_weights(self) -> int:
+        """Length of a product weight vector: the parts' drawing counts added up."""
         return int(sum(self.sizes))
 
     def __repr__(self) -> str:
@@ -269,6 +271,7 @@ class ProductFamily(CompositeAuthoring):
         return np.concatenate(pieces, axis=-1)
 
     def member_labels(self) -> list[str]:
+        """A label per part for the widgets' part selector ("Part: eyes", ...)."""
         return [f"Part: {n}" for n in self.names]
 
     def member_weights(self, s: int, w=None) -> np.ndarray:
@@ -345,12 +348,14 @@ class ProductFamily(CompositeAuthoring):
         return out
 
     def render(self, w) -> Drawing:
+        """The whole drawing at one product weight vector (``n_weights`` long), every part rendered in place."""
         w = np.asarray(w, dtype=np.float64)
         if w.shape != (self.n_weights,):
             raise ValueError(f"render() needs {self.n_weights} weights, got shape {w.shape}")
         return self.template.with_points(self.render_batch(w[None])[0])
 
     def render_drawings(self, W) -> list[Drawing]:
+        """The whole drawings at k product weight vectors."""
         return [self.template.with_points(p) for p in self.render_batch(W)]
 
     def part_points(self, drawing) -> list[np.ndarray]:
@@ -384,6 +389,7 @@ class ProductFamily(CompositeAuthoring):
 
     @property
     def complexes(self) -> list:
+        """One complex per part (None for a part not built yet)."""
         return [fam.complex for fam in self._families]
 
     def _require_complexes(self) -> None:
@@ -414,6 +420,7 @@ class ProductFamily(CompositeAuthoring):
                           for fam, s, n in zip(self._families, seeds, nears)])
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        """``k`` drawings at weights from `sample` (the same keywords)."""
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -424,6 +431,7 @@ class ProductFamily(CompositeAuthoring):
         return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        """The drawings along `morph` (each part morphs inside its own family)."""
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def project(self, drawing) -> ProductProjection:

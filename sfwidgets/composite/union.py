@@ -590,18 +590,22 @@ class UnionFamily(CompositeAuthoring):
     # ------------------------------------------------------------------ basic facts
     @property
     def families(self) -> list[Family]:
+        """One Family per subset, in the order of ``subsets``."""
         return self._families
 
     @property
     def n_d(self) -> int:
+        """Number of example drawings of the whole union (weights are this long)."""
         return len(self.drawings)
 
     @property
     def example_points(self) -> np.ndarray:
+        """(n, N, 2) points of the n example drawings."""
         return self._points
 
     @property
     def max_level(self) -> int:
+        """Deepest subdivision level of every subset (the same for all)."""
         return self._families[0].max_level
 
     def __repr__(self) -> str:
@@ -644,6 +648,7 @@ class UnionFamily(CompositeAuthoring):
         return out
 
     def member_labels(self) -> list[str]:
+        """A label per subset for the widgets' subset selector ("Subset 1: drawings 0, 1, 2")."""
         return [f"Subset {s + 1}: drawings {', '.join(str(d) for d in sub)}" for s, sub in enumerate(self.subsets)]
 
     def member_weights(self, s: int, w=None) -> np.ndarray | None:
@@ -733,6 +738,7 @@ class UnionFamily(CompositeAuthoring):
         return self.rendering.blend(w, self.example_params)
 
     def render_drawings(self, weights) -> list[Drawing]:
+        """The drawings at k weight vectors of the union."""
         return [self.template.with_points(p) for p in self.render_batch(weights)]
 
     # ------------------------------------------------------------------ the complex
@@ -761,6 +767,7 @@ class UnionFamily(CompositeAuthoring):
 
     @property
     def is_stale(self) -> bool:
+        """True when answers were given after the last build."""
         return self._built_answers_version != self.answers_version
 
     def _require_complex(self) -> SimplicialComplex:
@@ -803,6 +810,7 @@ class UnionFamily(CompositeAuthoring):
         return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        """``k`` drawings at weights from `sample` (the same keywords)."""
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -810,6 +818,7 @@ class UnionFamily(CompositeAuthoring):
         return self.morph_result(w_from, w_to, steps=steps, shorten=shorten).weights
 
     def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
+        """Like `morph` but returns the full result (weights, the simplices passed, lengths); needs `build()` first."""
         from ..ops.morphing import morph
 
         self._require_complex()
@@ -817,6 +826,7 @@ class UnionFamily(CompositeAuthoring):
                      steps=int(steps), shorten=shorten)
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        """The drawings along `morph`."""
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def project(self, drawing, method: str = "subsets") -> Projection:
@@ -860,6 +870,7 @@ class UnionFamily(CompositeAuthoring):
         return self.tug_result(w, point_index, target_xy, **kwargs).weights
 
     def tug_result(self, w, point_index, target_xy, **kwargs):
+        """Like `tug` but returns the full result (weights, simplex, blocked, ...); needs `build()` first."""
         from ..ops.tugging import tug
 
         self._require_complex()

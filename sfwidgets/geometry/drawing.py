@@ -68,9 +68,11 @@ class Drawing:
 
     @property
     def n_points(self) -> int:
+        """Number of points, all curves together."""
         return int(sum(self.counts))
 
     def same_topology(self, other: "Drawing") -> bool:
+        """True if ``other`` has the same point count per curve and the same closed flags (so the two can blend)."""
         return self.counts == other.counts and self.closed == other.closed
 
     # ------------------------------------------------------------------ geometry
@@ -110,6 +112,7 @@ class Drawing:
         return drawing_to_svg(self, **kwargs)
 
     def save_svg(self, path, **kwargs) -> None:
+        """Write `to_svg` (with these keywords) to ``path`` as UTF-8."""
         from pathlib import Path
 
         Path(path).write_text(self.to_svg(**kwargs), encoding="utf-8")
@@ -126,6 +129,7 @@ class Drawing:
 
     # ------------------------------------------------------------------ plain data
     def to_dict(self) -> dict:
+        """Plain JSON-able curves, closed flags and styles (read back by `from_dict`)."""
         return {
             "curves": [c.tolist() for c in self.curves],
             "closed": list(self.closed),
@@ -134,6 +138,7 @@ class Drawing:
 
     @classmethod
     def from_dict(cls, data: dict) -> "Drawing":
+        """The drawing that `to_dict` wrote."""
         return cls(data["curves"], closed=data.get("closed"), style=data.get("style"))
 
     def __repr__(self) -> str:

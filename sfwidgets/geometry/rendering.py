@@ -171,6 +171,7 @@ class RenderingMap:
         return {}
 
     def to_dict(self) -> dict:
+        """The map's name and options, JSON-able (family files store it; `rendering_map` reads it back)."""
         return {"name": self.name, **self.options()}
 
     @classmethod

@@ -236,6 +236,7 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
         return True
 
     def close(self) -> None:
+        """Close the widget and stop following its family."""
         for name in ("_link", "_target_link"):
             if getattr(self, name, None) is not None:
                 getattr(self, name).unlink()

@@ -426,6 +426,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             self.status.value = f"<small>not selectable: {e}</small>"
 
     def close(self) -> None:
+        """Close the widget and its figure, and stop following the family."""
         if getattr(self, "_pending", None) is not None:
             self._pending.cancel()
         for name in ("_link", "_target_link"):

@@ -211,9 +211,11 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
 
     # ------------------------------------------------------------------ Python API
     def registered(self) -> list[Drawing]:
+        """The session's registered drawings, anchors applied (`ImportSession.registered`)."""
         return self.session.registered()
 
     def report(self):
+        """The session's report of what does not match (`ImportSession.report`)."""
         return self.session.report()
 
     @property
@@ -230,6 +232,7 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
         return editor
 
     def close(self) -> None:
+        """Close the widget and stop following the import session."""
         session = getattr(self, "session", None)
         if session is not None:
             try:

@@ -334,6 +334,7 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         return self.session.report()
 
     def registered(self):
+        """The session's registered drawings (`ImportSession.registered`)."""
         return self.session.registered()
 
     def correspondence(self, **kwargs):
@@ -352,6 +353,7 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         return panel
 
     def close(self) -> None:
+        """Close the panel and its parts, and stop following the import session."""
         session = getattr(self, "session", None)
         if session is not None:
             try:

@@ -57,6 +57,7 @@ class Studio(StaticSnapshot, widgets.GridBox):
 
     @property
     def family(self):
+        """The family (or union, or product) the studio shows."""
         return self._family
 
     @property
@@ -71,6 +72,7 @@ class Studio(StaticSnapshot, widgets.GridBox):
         self.carousel.member = m
 
     def close(self) -> None:
+        """Close the studio and its three widgets."""
         if getattr(self, "_member_link", None) is not None:
             self._member_link.unlink()
             self._member_link = None

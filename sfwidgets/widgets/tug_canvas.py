@@ -101,6 +101,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
 
     @property
     def family(self):
+        """The family (or union, or product) the canvas drags in."""
         return self._family
 
     # ------------------------------------------------------------------ the model's shape
@@ -324,6 +325,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         return W
 
     def close(self) -> None:
+        """Close the widget and stop following its family."""
         for link in [getattr(self, "_link", None)] + list(getattr(self, "_part_links", [])):
             if link is not None:
                 link.unlink()
