@@ -59,6 +59,9 @@ html_static_path = ["_static"]
 html_css_files = ["sfw-docs.css"]
 html_last_updated_fmt = None
 html_copy_source = False
+# no left column where it would be empty, nor on the notebooks (the widgets need the width; the
+# notebooks index lists them all)
+html_sidebars = {page: [] for page in ("notebooks/*", "getting-started", "gallery", "benchmarks", "reliability")}
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

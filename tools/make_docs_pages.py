@@ -226,6 +226,16 @@ def widget_script(path: Path) -> None:
                     "(() => {\n" + text + runner + "})();\n", encoding="utf-8")
 
 
+NBVAL_MARKER = re.compile(r"^# NBVAL_\w+[ \t]*\n?", re.M)
+
+
+def strip_test_markers(nb) -> None:
+    """Drop nbval's marker comments (``# NBVAL_CHECK_OUTPUT``): test plumbing, not for readers."""
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.source = NBVAL_MARKER.sub("", cell.source)
+
+
 def has_widgets(nb) -> bool:
     return any(WIDGET_VIEW in out.get("data", {}) for cell in nb.cells for out in cell.get("outputs", []))
 
@@ -245,6 +255,7 @@ def notebook_pages(out: Path) -> None:
                            resources={"metadata": {"path": str(path.parent)}}).execute()
             print(f"make_docs_pages: executed {path.name} for its widget state "
                   f"({time.perf_counter() - start:.0f} s)", flush=True)
+        strip_test_markers(nb)
         nbformat.write(nb, dest / path.name)
         names.append(path.stem)
     index = ["# Notebooks", "",

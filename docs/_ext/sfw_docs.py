@@ -17,20 +17,16 @@ import inspect
 import json
 import re
 
-from sphinx.ext.napoleon import Config as NapoleonConfig
-from sphinx.ext.napoleon.docstring import NumpyDocstring
 from sphinx.pycode import ModuleAnalyzer
 from sphinx.errors import PycodeError
+from sphinx.util import inspect as sphinx_inspect
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
-# The docstrings are numpydoc-style ("Parameters" / "----------" / "name : text"), where the text
-# after the colon is prose, not a type to link. Napoleon reads them, used standalone (its
-# documented Config use) rather than as an extension: as an extension it also reads a property's
-# first line "Simplices as nodes: ..." as "type: description".
-NAPOLEON = NapoleonConfig(napoleon_google_docstring=False, napoleon_numpy_docstring=True,
-                          napoleon_use_param=False, napoleon_use_rtype=False)
+# A docstring's "Parameters" section (numpydoc layout) lists "name : text", the text prose
+# (continued on deeper-indented lines) or, in a few, a short type with the description below.
+PARAM_ENTRY = re.compile(r"^(?P<names>[*\w][\w*, ]*?)\s*:(?:\s+(?P<text>.*))?$")
 
 STATE_MIME = "application/vnd.jupyter.widget-state+json"
 VIEW_RE = re.compile(r'<script type="application/vnd\.jupyter\.widget-view\+json">(.*?)</script>', re.S)
@@ -102,16 +98,79 @@ def skip_member(app, what, name, obj, skip, options):
     return None
 
 
+def _indent(line: str) -> int:
+    return len(line) - len(line.lstrip())
+
+
+def _is_type(text: str) -> bool:
+    """A short type ("int or None", "sequence of bool") rather than a sentence."""
+    return len(text.split()) <= 6 and not text.rstrip().endswith((".", ",", ";"))
+
+
+def parameter_fields(lines: list[str]) -> list[str]:
+    """Turn each "Parameters" / "----------" section into Sphinx ``:param name: text`` fields."""
+    out: list[str] = []
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        underline = lines[i + 1].strip() if i + 1 < len(lines) else ""
+        if line.strip() != "Parameters" or not underline or set(underline) != {"-"}:
+            out.append(line)
+            i += 1
+            continue
+        base, i = _indent(line), i + 2
+        entries: list[tuple[str, str, list[str]]] = []
+        while i < len(lines):
+            cur = lines[i]
+            if not cur.strip():
+                nxt = next((ln for ln in lines[i + 1:] if ln.strip()), None)
+                if nxt is None or _indent(nxt) < base or (_indent(nxt) == base and not PARAM_ENTRY.match(nxt.strip())):
+                    break
+                i += 1
+                continue
+            m = PARAM_ENTRY.match(cur.strip()) if _indent(cur) == base else None
+            if m:
+                entries.append((m["names"], m["text"] or "", []))
+            elif _indent(cur) > base and entries:
+                entries[-1][2].append(cur.strip())
+            else:
+                break
+            i += 1
+        for names, text, more in entries:
+            if more and text and _is_type(text):
+                text = f"({text})"
+            for one in (n.strip().replace("*", "\\*") for n in names.split(",")):
+                out.append(" " * base + f":param {one}: " + " ".join([text, *more]).strip())
+        out.append("")
+    return out
+
+
+def class_signature(app, what, name, obj, options, signature, return_annotation):
+    """traitlets classes: show the ``__init__`` signature, not HasTraits' ``(*args, **kwargs)``."""
+    if what != "class" or not inspect.isclass(obj) or "__init__" not in vars(obj):
+        return None
+    try:
+        from traitlets import HasTraits
+    except ImportError:  # pragma: no cover - traitlets is a dependency
+        return None
+    if not issubclass(obj, HasTraits):
+        return None
+    sig = sphinx_inspect.signature(obj.__init__, bound_method=True)
+    short = app.config.autodoc_typehints_format == "short"
+    return (sphinx_inspect.stringify_signature(sig, show_return_annotation=False, unqualified_typehints=short),
+            return_annotation)
+
+
 def process_docstring(app, what, name, obj, options, lines):
     """A trait's docstring is its help; a documented object without a docstring is an error;
-    numpydoc sections of classes and functions become Sphinx fields."""
+    "Parameters" sections become Sphinx fields."""
     if isinstance(obj, _trait_type()):
         lines[:] = [_own_doc(obj)] if _own_doc(obj) else []
     if what in ("module", "class", "exception", "function") and not _own_doc(obj):
         logger.warning(f"{what} {name} has no docstring (add one in the source: what and why)",
                        type="sfw", subtype="docstring")
     if what in ("module", "class", "exception", "function", "method") and lines:
-        lines[:] = NumpyDocstring(lines, NAPOLEON, app, what, name, obj, options).lines()
+        lines[:] = parameter_fields(lines)
 
 
 def check_widget_state(app, pagename, templatename, context, doctree):
@@ -171,5 +230,6 @@ def setup(app):
     app.connect("missing-reference", resolve_public_name)
     app.connect("autodoc-skip-member", skip_member)
     app.connect("autodoc-process-docstring", process_docstring)
+    app.connect("autodoc-process-signature", class_signature)
     app.connect("html-page-context", check_widget_state)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
