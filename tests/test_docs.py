@@ -59,24 +59,32 @@ def test_the_api_documents_every_public_name_by_layer(docs_site):
             assert html.escape(doc, quote=False)[:20] in pages[page].replace("\u2019", "'"), name
 
 
+def plain(text: str) -> str:
+    """Page text without tags, entities or typographic quotes."""
+    text = html.unescape(re.sub(r"<[^>]+>", "", text))
+    return text.translate({0x201C: '"', 0x201D: '"', 0x2018: "'", 0x2019: "'"})
+
+
 @pytest.mark.slow
 def test_the_gallery_shows_every_example_set_with_the_readme_share(docs_site):
     table = make_docs_pages.readme_example_table((ROOT / "README.md").read_text(encoding="utf-8"))
-    text = read(docs_site, "gallery.html")
-    sections = re.split(r"<section ", text)
+    sections = read(docs_site, "gallery.html").split("<section ")
     for name in sf.examples.names():
-        (section,) = [s for s in sections if f'gallery/{name}.svg"' in s]
-        assert (docs_site / "gallery" / f"{name}.svg").read_text(encoding="utf-8").startswith("<svg")
-        assert f"<strong>Illegal share:</strong> {table[name]['illegal share']}" in section, name
-        assert html.escape(table[name]["legal iff"], quote=False).replace('"', "&quot;")[:25] in section.replace("\u201c", "&quot;").replace("\u201d", "&quot;"), name
+        found = [(s, m) for s in sections for m in re.finditer(rf'src="(_images/{re.escape(name)}\d*\.svg)"', s)]
+        assert len(found) == 1, f"{name}: {len(found)} figures in the gallery"
+        section, image = found[0]
+        assert (docs_site / image.group(1)).read_text(encoding="utf-8").startswith("<svg")
+        text = plain(section)
+        assert f"Illegal share: {table[name]['illegal share']}" in text, name
+        assert f"Legal iff: {plain(table[name]['legal iff'])}" in text, name
 
 
 @pytest.mark.slow
 def test_benchmarks_and_reliability_pages(docs_site):
     text = read(docs_site, "benchmarks.html")
-    assert 'src="_images/labelling.svg"' in text or "labelling.svg" in text
-    assert "Median agreement over seeds" in text
-    assert "Reliability and security" in read(docs_site, "reliability.html")
+    assert re.search(r'<img [^>]*src="_images/labelling\d*\.svg"', text)
+    assert "Median agreement over seeds" in plain(text)
+    assert "Reliability and security" in plain(read(docs_site, "reliability.html"))
 
 
 @pytest.mark.slow
