@@ -1,5 +1,7 @@
 """Bundled example sets: registered drawings with legality oracles.
 
+Use::
+
     import sfwidgets as sf
     ex = sf.examples.load("hands")
     ex.drawings                      # registered drawings
