@@ -36,7 +36,6 @@ import math
 import numbers
 import os
 import re
-import tempfile
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +44,7 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
+from .fileio import atomic_write, read_regular_file
 from .geometry.drawing import Drawing
 from .geometry.registration import RegistrationError, register
 from .geometry.svg_read import SVGError, SVGWarning, read_svg
@@ -1006,29 +1006,19 @@ class ImportSession(traitlets.HasTraits):
         """Write the session beside a family file as ``<path>.import.json`` (atomic); returns that path."""
         target = import_state_path(path)
         text = json.dumps(self.to_dict(), separators=(",", ":"), allow_nan=False)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, target)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        atomic_write(target, text.encode("utf-8"), error=ImportSessionError)
         return target
 
     @classmethod
     def load(cls, path) -> "ImportSession":
         """Read ``<path>.import.json`` (``path`` is the family file or the sidecar itself)."""
         target = import_state_path(path)
-        if not target.is_file():
-            raise FileNotFoundError(f"no import state at {target} (save one with save_import_state)")
-        if target.stat().st_size > MAX_STATE_BYTES:
-            raise ImportSessionError(f"{target}: larger than the {MAX_STATE_BYTES} bytes allowed")
         try:
-            data = json.loads(target.read_text(encoding="utf-8"), parse_constant=_reject_constant)
+            blob = read_regular_file(target, MAX_STATE_BYTES, error=ImportSessionError)
+        except FileNotFoundError:
+            raise FileNotFoundError(f"no import state at {target} (save one with save_import_state)") from None
+        try:
+            data = json.loads(blob.decode("utf-8"), parse_constant=_reject_constant)
         except (UnicodeDecodeError, ValueError, RecursionError) as e:
             raise ImportSessionError(f"{target}: not valid JSON ({e})") from None
         return cls.from_dict(data, where=str(target))

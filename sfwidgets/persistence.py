@@ -35,13 +35,13 @@ import itertools
 import json
 import math
 import os
-import stat
-import tempfile
 import warnings
 from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
+
+from .fileio import atomic_write, fsync_dir, read_regular_file
 
 FORMAT = "sfwidgets.family"
 VERSION = 1
@@ -71,46 +71,17 @@ def journal_path(path: Path) -> Path:
     return path.with_name(path.name + ".journal")
 
 
-def _fsync_dir(folder: Path) -> None:
-    """Make a rename or a new file in `folder` durable (POSIX); a no-op where folders cannot be opened."""
-    try:
-        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
 def write_family_file(path: Path, data: FamilyFile) -> None:
-    """Atomic write: a temporary file in the same folder, fsync, rename over the target, fsync the folder.
-
-    A kill at any moment leaves either the old file or the new one (and maybe a stray
-    ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions are kept.
+    """Atomic write (`fileio.atomic_write`): a kill at any moment leaves either the old file or the new
+    one (and maybe a stray ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions
+    are kept; a symbolic link or a non-regular file (``/dev/null``) is refused, never written through.
     """
     # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
     fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
     payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
     text = json.dumps(payload, separators=(",", ":"), allow_nan=False)
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        if path.exists():
-            os.chmod(tmp, stat.S_IMODE(path.stat().st_mode))
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(folder)
+    atomic_write(path, text.encode("utf-8"), error=FamilyFileError)
     _remember_digest(path, events_digest(data.events))
 
 
@@ -234,12 +205,11 @@ def _reject_constant(name):
 def read_family_file(path) -> tuple[FamilyFile, list[dict]]:
     """Read and validate a family file; returns it and the journal events written after it."""
     path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"no family file at {path}")
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        _fail(path, f"file is {size} bytes, larger than the {MAX_FILE_BYTES} bytes allowed")
-    raw = _load_json(path)
+    try:
+        blob = read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no family file at {path}") from None
+    raw = _parse_json(path, blob)
     family = _validate(path, raw)
     digest = events_digest(raw["events"])
     _remember_digest(path, digest)
@@ -247,8 +217,12 @@ def read_family_file(path) -> tuple[FamilyFile, list[dict]]:
 
 
 def _load_json(path: Path):
+    return _parse_json(path, read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError))
+
+
+def _parse_json(path: Path, blob: bytes):
     try:
-        return json.loads(path.read_bytes().decode("utf-8"), parse_constant=_reject_constant)
+        return json.loads(blob.decode("utf-8"), parse_constant=_reject_constant)
     except (UnicodeDecodeError, ValueError, RecursionError) as exc:
         raise FamilyFileError(f"{path}: not valid JSON ({str(exc)[:200]})") from None
 
@@ -293,7 +267,7 @@ def _base_digest(line: bytes) -> str | None:
 
 def _journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
     """(complete lines, the bytes they span, the file's size): a torn last line is left out."""
-    blob = jp.read_bytes()
+    blob = read_regular_file(jp, MAX_FILE_BYTES, error=FamilyFileError)
     end = blob.rfind(b"\n") + 1
     return blob[:end].split(b"\n")[:-1], end, len(blob)
 
@@ -360,7 +334,7 @@ class Journal:
                 return
         self._fh = open(self.path, "wb")
         self.append({"op": "base", "events_sha256": digest})
-        _fsync_dir(self.path.parent)
+        fsync_dir(self.path.parent)
 
     def append(self, event: dict) -> None:
         self._fh.write(json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n")
