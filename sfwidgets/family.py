@@ -20,7 +20,8 @@ from .authoring.questions import AuthoringState
 from .complex import SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .geometry.rendering import rendering_map
-from .persistence import FamilyFile, Journal, read_family_file, write_family_file
+from .journal import Journal, lock_family, release_lock, resume_journal, save_family
+from .persistence import FamilyFile, FamilyFileError, check_names, read_family_file
 
 log = logging.getLogger(__name__)
 
@@ -105,9 +106,8 @@ class Family(traitlets.HasTraits):
         self._points = stack_points(drawings)  # raises naming the drawing that is not registered
         self.drawings = drawings
         self.template = drawings[0]
-        self.names = list(names) if names is not None else [f"drawing {i + 1}" for i in range(len(drawings))]
-        if len(self.names) != len(drawings):
-            raise ValueError(f"names has {len(self.names)} entries for {len(drawings)} drawings")
+        self.names = (check_names(names, len(drawings)) if names is not None
+                      else [f"drawing {i + 1}" for i in range(len(drawings))])
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
         _warn_if_degenerate(self._points)
@@ -451,23 +451,43 @@ class Family(traitlets.HasTraits):
         """Write the family (drawings, styles, rendering map, every answer in order, seed) as JSON.
 
         The write is atomic. From now on every answer is also appended to a journal beside the
-        file (`<path>.journal`, fsync'd), so a killed kernel loses none; `load` replays it.
+        file (`<path>.journal`, fsync'd), so a killed kernel loses none; `load` replays it. The
+        family holds ``<path>.lock`` while it journals there: another process cannot write the
+        file meanwhile (`FamilyLockedError`). A symbolic link or a non-regular file is refused.
+        If the save fails, the family goes on journaling where it did before.
         """
         path = Path(path)
-        write_family_file(path, self.to_file_data())
-        if self._journal is not None:
-            self._journal.close()
-        self._journal = Journal(path, reset=True)
+        self._journal = save_family(path, self.to_file_data(), self._journal)
         self.path = path
         return path
 
-    @classmethod
-    def load(cls, path, oracle=None) -> "Family":
-        """Read a family saved with `save` and replay its journal: same answers, same next question."""
-        path = Path(path)
-        data, journal_events = read_family_file(path)
-        from .persistence import FamilyFileError
+    @property
+    def read_only(self) -> bool:
+        """True when answers cannot be recorded in the family's file (loaded read-only, or taken over)."""
+        return self._journal is not None and not self._journal.writable
 
+    @classmethod
+    def load(cls, path, oracle=None, read_only: bool = False) -> "Family":
+        """Read a family saved with `save` and replay its journal: same answers, same next question.
+
+        The loaded family journals its answers beside the file and holds its lock (see `save`).
+        With ``read_only=True`` (or where nothing can be written beside the file, with a warning)
+        no lock is taken and answers are refused until the family is saved to a writable place.
+        """
+        path = Path(path)
+        locked = lock_family(path, read_only)
+        try:
+            fam = cls._from_file(path, oracle)
+            fam._journal = resume_journal(path, locked)
+        except BaseException:
+            release_lock(locked)
+            raise
+        fam.path = path
+        return fam
+
+    @classmethod
+    def _from_file(cls, path: Path, oracle) -> "Family":
+        data, journal_events = read_family_file(path)
         try:
             drawings = [Drawing.from_dict(d) for d in data.drawings]
             fam = cls(drawings, rendering=data.rendering, strategy=data.strategy, seed=data.seed,
@@ -495,6 +515,4 @@ class Family(traitlets.HasTraits):
         fam._changed(answers=True)
         if data.current is not None:
             fam.current = data.current
-        fam._journal = Journal(path, reset=False)
-        fam.path = path
         return fam

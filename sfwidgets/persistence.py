@@ -41,7 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .fileio import atomic_write, fsync_dir, read_regular_file
+from .fileio import atomic_write, read_regular_file
+from .geometry.drawing import check_style
 
 FORMAT = "sfwidgets.family"
 VERSION = 1
@@ -132,9 +133,12 @@ def _validate_drawings(path: Path, drawings: list) -> None:
         if not isinstance(style, list) or len(style) != len(counts):
             _fail(path, f"drawing {i}: 'style' must be a list with one dict per curve ({len(counts)})")
         for c, st in enumerate(style):
-            if not isinstance(st, dict) or not all(isinstance(k, str) and (isinstance(v, str) or _is_number(v))
-                                                   for k, v in st.items()):
-                _fail(path, f"drawing {i} curve {c}: style should map names to strings or numbers, got {str(st)[:80]}")
+            if st is None:
+                _fail(path, f"drawing {i} curve {c}: style should map names to strings or numbers, got null")
+            try:
+                check_style(st, f"drawing {i} curve {c}")
+            except ValueError as exc:
+                _fail(path, str(exc))
         if counts0 is None:
             counts0, closed0 = counts, closed
         elif counts != counts0:
@@ -168,8 +172,10 @@ def _validate(path: Path, raw) -> FamilyFile:
     drawings = raw["drawings"]
     _validate_drawings(path, drawings)
     n_d = len(drawings)
-    if len(raw["names"]) != n_d or not all(isinstance(n, str) for n in raw["names"]):
-        _fail(path, f"names should be {n_d} strings, one per drawing, got {str(raw['names'])[:80]}")
+    try:
+        check_names(raw["names"], n_d)
+    except ValueError as exc:
+        _fail(path, str(exc))
     if not isinstance(raw["rendering"].get("name"), str) or raw["rendering"]["name"] not in RENDERINGS:
         _fail(path, f"unknown rendering map {str(raw['rendering'].get('name'))[:40]!r}; "
                     f"expected one of {sorted(RENDERINGS)}")
@@ -196,6 +202,14 @@ def _validate(path: Path, raw) -> FamilyFile:
     return FamilyFile(drawings=drawings, names=raw["names"], rendering=raw["rendering"], strategy=raw["strategy"],
                       seed=raw["seed"], max_level=raw["max_level"], events=[(e[0], e[1]) for e in raw["events"]],
                       current=current)
+
+
+def check_names(names, n_d: int) -> list[str]:
+    """Names of a family's drawings: n_d strings (the one rule, at construction and on load)."""
+    names = list(names)
+    if len(names) != n_d or not all(isinstance(n, str) for n in names):
+        raise ValueError(f"names should be {n_d} strings, one per drawing, got {str(names)[:80]}")
+    return names
 
 
 def _reject_constant(name):
@@ -245,7 +259,7 @@ def _remember_digest(path: Path, digest: str) -> None:
     _DIGESTS[str(Path(path).resolve())] = (_identity(Path(path)), digest)
 
 
-def _file_digest(path: Path) -> str:
+def file_digest(path: Path) -> str:
     """History hash of a family file: remembered from its last read or write, else parsed again."""
     known = _DIGESTS.get(str(path.resolve()))
     if known is not None and known[0] == _identity(path):
@@ -254,7 +268,7 @@ def _file_digest(path: Path) -> str:
     return events_digest(raw["events"]) if isinstance(raw, dict) and isinstance(raw.get("events"), list) else ""
 
 
-def _base_digest(line: bytes) -> str | None:
+def base_digest(line: bytes) -> str | None:
     """The history hash of a journal's base line, or None when the line is not one."""
     try:
         ev = json.loads(line.decode("utf-8"))
@@ -265,7 +279,7 @@ def _base_digest(line: bytes) -> str | None:
     return None
 
 
-def _journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
+def journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
     """(complete lines, the bytes they span, the file's size): a torn last line is left out."""
     blob = read_regular_file(jp, MAX_FILE_BYTES, error=FamilyFileError)
     end = blob.rfind(b"\n") + 1
@@ -282,9 +296,9 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
     jp = journal_path(Path(path))
     if not jp.exists():
         return []
-    lines, end, size = _journal_lines(jp)
+    lines, end, size = journal_lines(jp)
     if end < size:
-        warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=4)
+        warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=5)
     events = []
     for n, line in enumerate(lines):
         if not line.strip():
@@ -295,12 +309,12 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
             raise FamilyFileError(f"{jp}: line {n + 1} is not valid JSON; the journal is damaged (move it away "
                                   "to load the family as last saved)") from None
         if n == 0 and isinstance(ev, dict) and ev.get("op") == "base":
-            base = _base_digest(line)
+            base = base_digest(line)
             if base is None:
                 raise FamilyFileError(f"{jp}: line 1 is a base line without an events_sha256 hash")
             if file_digest is not None and base != file_digest:
                 warnings.warn(f"{jp}: continues an earlier version of {Path(path).name} (a save was interrupted); "
-                              "its answers are already in the file, so it is not replayed", stacklevel=4)
+                              "its answers are already in the file, so it is not replayed", stacklevel=5)
                 return []
             continue
         ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
@@ -309,44 +323,3 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
             raise FamilyFileError(f"{jp}: line {n + 1} is not an answer or undo event: {line[:80]!r}")
         events.append(ev)
     return events
-
-
-class Journal:
-    """Append-only answer journal beside a family file; every line is fsync'd as written.
-
-    ``reset=True`` (after a save) starts a new journal whose base line is the history hash
-    of the file just written. ``reset=False`` (after a load) continues the journal: a torn
-    last line is cut off first (so the next line does not join it), and a journal that is
-    empty or belongs to an earlier history of the file is started afresh.
-    """
-
-    def __init__(self, path: Path, reset: bool):
-        path = Path(path)
-        self.path = journal_path(path)
-        digest = _file_digest(path)
-        if not reset and self.path.exists():
-            lines, end, size = _journal_lines(self.path)
-            base = _base_digest(lines[0]) if lines else None
-            if lines and (base is None or base == digest):  # a journal without a base line predates them
-                if end < size:
-                    os.truncate(self.path, end)
-                self._fh = open(self.path, "ab")
-                return
-        self._fh = open(self.path, "wb")
-        self.append({"op": "base", "events_sha256": digest})
-        fsync_dir(self.path.parent)
-
-    def append(self, event: dict) -> None:
-        self._fh.write(json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n")
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
-
-    def close(self) -> None:
-        if not self._fh.closed:
-            self._fh.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:  # noqa: BLE001 - interpreter shutdown
-            pass

@@ -336,7 +336,7 @@ def kill_save_loop(folder: Path, trials: int, seed: int) -> int:
         strays += len(list(folder.glob(".loop.json.*.tmp")))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            loaded = sf.Family.load(path)
+            loaded = sf.Family.load(path, read_only=True)  # a reader: the next run must take the lock
         # step acked + 1 may have reached the journal before the kill
         assert loaded.answers in (states[acked], states[acked + 1]), (trial, acked, len(loaded.answers))
         for tmp in folder.glob(".loop.json.*.tmp"):

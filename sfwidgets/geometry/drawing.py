@@ -8,6 +8,9 @@ from __future__ import annotations
 
 from typing import Iterable, Sequence
 
+import math
+import numbers
+
 import numpy as np
 
 DEFAULT_STYLE = {"stroke": "currentColor", "fill": "none", "stroke-width": 2.0}
@@ -47,7 +50,7 @@ class Drawing:
             raise ValueError(f"closed has {len(closed)} entries for {n} curves")
         if style is None:
             style = [{} for _ in range(n)]
-        style = [dict(s or {}) for s in style]
+        style = [check_style(s, f"curve {i}") for i, s in enumerate(style)]
         if len(style) != n:
             raise ValueError(f"style has {len(style)} entries for {n} curves")
         self.curves = arrays
@@ -150,6 +153,31 @@ class Drawing:
         )
 
     __hash__ = None
+
+
+def check_style(style, where: str = "curve") -> dict:
+    """A curve's style as a flat dict of attribute names to strings or finite numbers (None: no style).
+
+    The one rule for styles, at construction and when a family file is read: a family saves
+    what it was built from and can always load it again. numpy numbers become Python numbers.
+    """
+    if style is None:
+        return {}
+    if not isinstance(style, dict):
+        raise ValueError(f"{where}: style should map names to strings or numbers, got {type(style).__name__} "
+                         f"{str(style)[:60]}")
+    out = {}
+    for key, value in style.items():
+        if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
+            value = int(value) if isinstance(value, numbers.Integral) else float(value)
+            ok = math.isfinite(value)
+        else:
+            ok = isinstance(value, str)
+        if not isinstance(key, str) or not ok:
+            raise ValueError(f"{where}: style should map names to strings or numbers, got {key!r}: {value!r} "
+                             f"in {str(style)[:80]}")
+        out[key] = value
+    return out
 
 
 def stack_points(drawings: Iterable[Drawing]) -> np.ndarray:

@@ -1,0 +1,301 @@
+"""The answer journal beside a family file, the writer's lock, and the save sequence.
+
+- One writer per family file: ``<file>.lock`` holds an advisory ``fcntl.flock`` (as SQLite and
+  pip do) for as long as a family journals there. Another process gets `FamilyLockedError`
+  naming the file; it can open the family read-only. Within one process the family loaded or
+  saved last takes the lock over, and the earlier object stops journaling (its answers are
+  refused with `JournalError`), so two objects never interleave one journal.
+- Every journal line is written unbuffered at a known offset and fsync'd before `append`
+  returns. A write or fsync that fails (disk full, I/O error) is cut back off the file, so a
+  refused answer never reaches the disk later (a buffered file would keep it and write it
+  with the next flush).
+- `save_family` writes the new journal (its base line) to a temporary file first, then the
+  family file (atomic), then renames the journal into place. A failure before the rename of
+  the family file leaves the old file and journal in use (the family keeps journaling where it
+  did); a failure after it makes the family refuse answers until a save succeeds.
+- Links and non-regular files are never written through (`fileio.check_write_target`).
+"""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import stat
+import tempfile
+import warnings
+import weakref
+from pathlib import Path
+
+from .fileio import check_write_target, fsync_dir
+from .persistence import (FamilyFile, FamilyFileError, base_digest, events_digest, file_digest, journal_lines,
+                          journal_path, write_family_file)
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: no lock (see docs/reliability.md)
+    fcntl = None
+
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+_READ_ONLY_ERRNOS = (errno.EACCES, errno.EPERM, errno.EROFS)
+
+
+class FamilyLockedError(FamilyFileError):
+    """Another process writes this family file (it holds ``<file>.lock``)."""
+
+
+class JournalError(OSError):
+    """The family does not record answers here: opened read-only, taken over, or its journal failed."""
+
+
+def lock_path(path: Path) -> Path:
+    return path.with_name(path.name + ".lock")
+
+
+def _key(path: Path) -> str:
+    return os.path.realpath(path)
+
+
+class _Lock:
+    """An exclusive flock on ``<file>.lock``, held while the file descriptor is open."""
+
+    def __init__(self, path: Path):
+        lp = lock_path(path)
+        check_write_target(lp, FamilyFileError)
+        self.fd = os.open(lp, os.O_RDWR | os.O_CREAT | _NOFOLLOW, 0o644)
+        if fcntl is None:
+            return
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(self.fd)
+            self.fd = None
+            raise FamilyLockedError(
+                f"{path}: is open for writing in another process (it holds {lp}); close it there first, or open "
+                "it read-only here with Family.load(path, read_only=True)") from None
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing the descriptor releases the flock
+            self.fd = None
+
+    def __del__(self):
+        try:
+            self.release()
+        except Exception:  # noqa: BLE001 - interpreter shutdown
+            pass
+
+
+_WRITERS: "weakref.WeakValueDictionary[str, Journal]" = weakref.WeakValueDictionary()
+
+
+def _lock_for(path: Path) -> tuple[_Lock, "Journal | None"]:
+    """The lock of `path`: the one an earlier writer of this process holds (returned beside it, to
+    be taken over once the new writer is set up), or a new one (FamilyLockedError if another
+    process holds it)."""
+    holder = _WRITERS.get(_key(path))
+    if holder is not None and holder.lock is not None:
+        return holder.lock, holder
+    return _Lock(path), None
+
+
+def _take_over(holder: "Journal | None", new: "Journal") -> None:
+    if holder is not None and holder is not new:
+        holder.lock = None
+        holder.refuse(f"{holder.family_path}: was loaded or saved again by another Family object in this process, "
+                      "which journals there now; this one no longer records answers (so none is lost silently)")
+    _WRITERS[_key(new.family_path)] = new
+
+
+class Journal:
+    """Append-only answer journal of one family file; every line is fsync'd as written.
+
+    Make one with `resume_journal` (after a load), `save_family` (a save) or `read_only_journal`.
+    """
+
+    def __init__(self, family_path: Path, fd: int | None, size: int, lock: _Lock | None, refusal: str | None = None):
+        self.family_path = Path(family_path)
+        self.path = journal_path(self.family_path)
+        self._fd = fd
+        self._size = size
+        self.lock = lock
+        self._refusal = refusal
+
+    @property
+    def writable(self) -> bool:
+        return self._refusal is None and self._fd is not None
+
+    def append(self, event: dict) -> None:
+        """Write one event line and fsync it; on failure the file is cut back and JournalError/OSError raised."""
+        if not self.writable:
+            raise JournalError(self._refusal or f"{self.path}: the journal is closed")
+        line = json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n"
+        try:
+            done = 0
+            while done < len(line):
+                done += os.pwrite(self._fd, line[done:], self._size + done)
+            os.fsync(self._fd)
+        except OSError as exc:
+            try:
+                os.ftruncate(self._fd, self._size)
+                os.fsync(self._fd)
+            except OSError as cut:
+                self.refuse(f"{self.path}: a failed write ({exc.strerror}) could not be cut back ({cut.strerror}); "
+                            "answers are refused so the journal is not damaged: free the space and save again")
+            raise
+        self._size += len(line)
+
+    def refuse(self, reason: str) -> None:
+        """Stop journaling: every later append raises JournalError(reason)."""
+        self._refusal = reason
+        self.close()
+
+    def close(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+        if self.lock is not None:
+            self.lock.release()
+            self.lock = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # noqa: BLE001 - interpreter shutdown
+            pass
+
+
+def read_only_journal(path: Path, why: str) -> Journal:
+    return Journal(path, None, 0, None, refusal=f"{path}: {why}; answers here are not recorded, so they are refused "
+                                                f"(save(path) to a writable file to go on answering)")
+
+
+def _new_journal_file(path: Path, digest: str) -> tuple[int, str, int]:
+    """A temporary journal holding only its base line, fsync'd: (fd, its path, its size)."""
+    folder = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{journal_path(path).name}.", suffix=".tmp", dir=folder)
+    line = json.dumps({"op": "base", "events_sha256": digest}, separators=(",", ":")).encode("utf-8") + b"\n"
+    try:
+        done = 0
+        while done < len(line):
+            done += os.write(fd, line[done:])
+        os.fsync(fd)
+    except BaseException:
+        os.close(fd)
+        os.unlink(tmp)
+        raise
+    return fd, tmp, len(line)
+
+
+def _install(path: Path, fd: int, tmp: str) -> None:
+    """Rename a temporary journal into place (with the family file's permissions)."""
+    try:
+        if path.exists():
+            os.chmod(tmp, stat.S_IMODE(path.stat().st_mode))
+        os.replace(tmp, journal_path(path))
+    except BaseException:
+        os.close(fd)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    fsync_dir(path.parent if str(path.parent) else Path("."))
+
+
+def lock_family(path: Path, read_only: bool = False):
+    """The lock for loading `path` (None when read-only): FamilyLockedError if another process
+    writes it; on a folder where nothing can be written, None and a warning (load read-only)."""
+    if read_only:
+        return None
+    check_write_target(path, FamilyFileError)
+    check_write_target(journal_path(path), FamilyFileError)
+    try:
+        return _lock_for(path)
+    except OSError as exc:
+        if exc.errno not in _READ_ONLY_ERRNOS:
+            raise
+        warnings.warn(f"{path}: cannot write beside the file ({exc.strerror}); loaded read-only: answers are refused "
+                      "until you save to a writable place", stacklevel=3)
+        return None
+
+
+def resume_journal(path: Path, locked) -> Journal:
+    """The journal to go on with after a load (`locked` from `lock_family`, None: read-only).
+
+    A torn last line is cut off first (so the next line does not join it); a journal that is
+    missing, empty or belongs to an earlier history of the file is started afresh.
+    """
+    if locked is None:
+        return read_only_journal(path, "opened read-only")
+    lock, holder = locked
+    jp = journal_path(path)
+    digest = file_digest(path)
+    lines, end, size = journal_lines(jp) if jp.exists() else ([], 0, 0)
+    base = base_digest(lines[0]) if lines else None
+    try:
+        if lines and (base is None or base == digest):  # a journal without a base line predates them
+            fd = os.open(jp, os.O_WRONLY | _NOFOLLOW)
+            if end < size:
+                os.ftruncate(fd, end)
+            journal = Journal(path, fd, end, lock)
+        else:
+            fd, tmp, size = _new_journal_file(path, digest)
+            _install(path, fd, tmp)
+            journal = Journal(path, fd, size, lock)
+    except OSError as exc:
+        release_lock(locked)
+        if exc.errno not in _READ_ONLY_ERRNOS:
+            raise
+        warnings.warn(f"{path}: cannot write its journal ({exc.strerror}); loaded read-only: answers are refused "
+                      "until you save to a writable place", stacklevel=3)
+        return read_only_journal(path, f"its journal cannot be written ({exc.strerror})")
+    _take_over(holder, journal)
+    return journal
+
+
+def release_lock(locked) -> None:
+    """Give back a lock taken by `lock_family` for a load that failed."""
+    if locked is not None and locked[1] is None:
+        locked[0].release()
+
+
+def save_family(path: Path, data: FamilyFile, previous: Journal | None) -> Journal:
+    """Write `data` to `path` and start its journal; returns the journal to use from now on.
+
+    On failure `previous` is left as it was (it still journals for the file it belongs to),
+    unless the family file was already replaced: then `previous` (now stale) refuses answers.
+    """
+    path = Path(path)
+    check_write_target(path, FamilyFileError)
+    check_write_target(journal_path(path), FamilyFileError)
+    same = previous is not None and previous.lock is not None and _key(previous.family_path) == _key(path)
+    lock, holder = (previous.lock, previous) if same else _lock_for(path)
+    fresh = holder is None
+    try:
+        fd, tmp, size = _new_journal_file(path, events_digest(data.events))
+    except BaseException:
+        if fresh:
+            lock.release()
+        raise
+    try:
+        write_family_file(path, data)
+    except BaseException:
+        os.close(fd)
+        os.unlink(tmp)
+        if fresh:
+            lock.release()
+        raise
+    try:
+        _install(path, fd, tmp)
+    except BaseException as exc:
+        if fresh:
+            lock.release()
+        reason = (f"{path}: saved, but its journal could not be started ({exc}); answers are refused until a save "
+                  "succeeds")
+        if previous is not None:
+            previous.refuse(reason)
+        raise
+    journal = Journal(path, fd, size, lock)
+    _take_over(holder, journal)
+    if previous is not None and previous is not holder:
+        previous.close()
+    return journal
