@@ -30,6 +30,17 @@ def file_kind(mode: int) -> str:
     return next((word for test, word in _KINDS if test(mode)), "not a regular file")
 
 
+def _not_regular(path, mode: int) -> str:
+    return f"{path}: is {file_kind(mode)}, not a regular file; only regular files are read"
+
+
+def check_regular_file(path, error: type[Exception] = ValueError) -> None:
+    """Raise FileNotFoundError, or `error` naming the file when `path` (links followed) is not a regular file."""
+    st = os.stat(path)
+    if not stat.S_ISREG(st.st_mode):
+        raise error(_not_regular(path, st.st_mode))
+
+
 def read_regular_file(path, max_bytes: int, error: type[Exception] = ValueError) -> bytes:
     """The bytes of the regular file at `path` (links are followed), at most `max_bytes` of them.
 
@@ -44,7 +55,7 @@ def read_regular_file(path, max_bytes: int, error: type[Exception] = ValueError)
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
-            raise error(f"{path}: is {file_kind(st.st_mode)}, not a regular file; only regular files are read")
+            raise error(_not_regular(path, st.st_mode))
         if st.st_size > max_bytes:
             raise error(f"{path}: file is {st.st_size} bytes, larger than the {max_bytes} bytes allowed")
         chunks, total = [], 0

@@ -18,7 +18,6 @@
 
 from __future__ import annotations
 
-import errno
 import json
 import os
 import stat
@@ -27,7 +26,7 @@ import warnings
 import weakref
 from pathlib import Path
 
-from .fileio import check_write_target, fsync_dir
+from .fileio import check_regular_file, check_write_target, fsync_dir
 from .persistence import (FamilyFile, FamilyFileError, base_digest, events_digest, file_digest, journal_lines,
                           journal_path, write_family_file)
 
@@ -37,7 +36,6 @@ except ImportError:  # pragma: no cover - not POSIX: no lock (see docs/reliabili
     fcntl = None
 
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
-_READ_ONLY_ERRNOS = (errno.EACCES, errno.EPERM, errno.EROFS)
 
 
 class FamilyLockedError(FamilyFileError):
@@ -204,15 +202,17 @@ def _install(path: Path, fd: int, tmp: str) -> None:
 def lock_family(path: Path, read_only: bool = False):
     """The lock for loading `path` (None when read-only): FamilyLockedError if another process
     writes it; on a folder where nothing can be written, None and a warning (load read-only)."""
+    try:
+        check_regular_file(path, FamilyFileError)  # before a lock file is made beside it
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no family file at {path}") from None
     if read_only:
         return None
     check_write_target(path, FamilyFileError)
     check_write_target(journal_path(path), FamilyFileError)
     try:
         return _lock_for(path)
-    except OSError as exc:
-        if exc.errno not in _READ_ONLY_ERRNOS:
-            raise
+    except OSError as exc:  # no lock file can be made: read-only folder, full disk, /proc
         warnings.warn(f"{path}: cannot write beside the file ({exc.strerror}); loaded read-only: answers are refused "
                       "until you save to a writable place", stacklevel=3)
         return None
@@ -243,8 +243,6 @@ def resume_journal(path: Path, locked) -> Journal:
             journal = Journal(path, fd, size, lock)
     except OSError as exc:
         release_lock(locked)
-        if exc.errno not in _READ_ONLY_ERRNOS:
-            raise
         warnings.warn(f"{path}: cannot write its journal ({exc.strerror}); loaded read-only: answers are refused "
                       "until you save to a writable place", stacklevel=3)
         return read_only_journal(path, f"its journal cannot be written ({exc.strerror})")

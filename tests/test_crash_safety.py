@@ -65,7 +65,7 @@ def reference(n: int):
 def check_restored(path: Path, acked: int, states, nexts) -> int:
     """Load `path`: its history must be the uninterrupted session's after some step s >= acked, with
     the same answers and next question. Returns s (where the next run resumes)."""
-    loaded = sf.Family.load(path)
+    loaded = sf.Family.load(path, read_only=True)  # a reader: the next run takes the lock
     got = history(loaded)
     matches = [s for s in range(acked, len(states)) if states[s] == got]
     assert matches, f"loaded history ({len(got)} events) is no state of the session at or after step {acked}"

@@ -155,7 +155,7 @@ def test_kill_during_session_loses_no_answer(tmp_path):
                 break
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-        loaded = sf.Family.load(path)
+        loaded = sf.Family.load(path, read_only=True)  # a reader: the next trial's process takes the lock
         ids = [pid for pid, _ in loaded.answers]
         assert ids[: len(acknowledged)] == acknowledged  # every acknowledged answer survived
         reference = triangle_family(seed=1)
