@@ -1,7 +1,8 @@
 """The answer journal beside a family file, the writer's lock, and the save sequence.
 
-- One writer per family file: ``<file>.lock`` holds an advisory ``fcntl.flock`` (as SQLite and
-  pip do) for as long as a family journals there. Another process gets `FamilyLockedError`
+- One writer per family file: the family holds an advisory ``fcntl.flock`` on the file itself
+  for as long as it journals there (a save locks the new file before renaming it into place,
+  and a lock taken on a file that was replaced meanwhile is dropped and taken again). Another process gets `FamilyLockedError`
   naming the file; it can open the family read-only. Within one process the family loaded or
   saved last takes the lock over, and the earlier object stops journaling (its answers are
   refused with `JournalError`), so two objects never interleave one journal.
@@ -26,14 +27,9 @@ import warnings
 import weakref
 from pathlib import Path
 
-from .fileio import check_regular_file, check_write_target, fsync_dir
+from .fileio import check_regular_file, check_write_target, flock_exclusive, fsync_dir
 from .persistence import (FamilyFile, FamilyFileError, base_digest, events_digest, file_digest, journal_lines,
                           journal_path, write_family_file)
-
-try:
-    import fcntl
-except ImportError:  # pragma: no cover - not POSIX: no lock (see docs/reliability.md)
-    fcntl = None
 
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
 
@@ -46,31 +42,35 @@ class JournalError(OSError):
     """The family does not record answers here: opened read-only, taken over, or its journal failed."""
 
 
-def lock_path(path: Path) -> Path:
-    return path.with_name(path.name + ".lock")
-
-
 def _key(path: Path) -> str:
     return os.path.realpath(path)
 
 
 class _Lock:
-    """An exclusive flock on ``<file>.lock``, held while the file descriptor is open."""
+    """An exclusive flock on the family file itself, held while the descriptor is open."""
 
-    def __init__(self, path: Path):
-        lp = lock_path(path)
-        check_write_target(lp, FamilyFileError)
-        self.fd = os.open(lp, os.O_RDWR | os.O_CREAT | _NOFOLLOW, 0o644)
-        if fcntl is None:
-            return
-        try:
-            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(self.fd)
-            self.fd = None
-            raise FamilyLockedError(
-                f"{path}: is open for writing in another process (it holds {lp}); close it there first, or open "
-                "it read-only here with Family.load(path, read_only=True)") from None
+    def __init__(self, fd: int):
+        self.fd = fd
+
+    @classmethod
+    def acquire(cls, path: Path) -> "_Lock":
+        """Lock the file now at `path`; FamilyLockedError if another process holds it."""
+        for _ in range(100):
+            fd = os.open(path, os.O_RDONLY | _NOFOLLOW)
+            if not flock_exclusive(fd):
+                os.close(fd)
+                raise FamilyLockedError(
+                    f"{path}: is open for writing in another process (it holds a lock on the file); close it there "
+                    "first, or open it read-only here with Family.load(path, read_only=True)")
+            try:
+                now = os.stat(path)
+            except FileNotFoundError:
+                now = None
+            st = os.fstat(fd)
+            if now is not None and (now.st_ino, now.st_dev) == (st.st_ino, st.st_dev):
+                return cls(fd)
+            os.close(fd)  # a save elsewhere replaced the file while we locked it: lock the new one
+        raise FamilyLockedError(f"{path}: is being replaced again and again by another process; try again later")
 
     def release(self) -> None:
         if self.fd is not None:
@@ -88,18 +88,19 @@ _WRITERS: "weakref.WeakValueDictionary[str, Journal]" = weakref.WeakValueDiction
 
 
 def _lock_for(path: Path) -> tuple[_Lock, "Journal | None"]:
-    """The lock of `path`: the one an earlier writer of this process holds (returned beside it, to
-    be taken over once the new writer is set up), or a new one (FamilyLockedError if another
-    process holds it)."""
+    """The lock of the file at `path`: the one an earlier writer of this process holds (returned
+    beside it, to be taken over once the new writer is set up), or a new one."""
     holder = _WRITERS.get(_key(path))
     if holder is not None and holder.lock is not None:
         return holder.lock, holder
-    return _Lock(path), None
+    return _Lock.acquire(path), None
 
 
 def _take_over(holder: "Journal | None", new: "Journal") -> None:
+    """Make `new` the writer of its file; an earlier writer of this process stops journaling."""
     if holder is not None and holder is not new:
-        holder.lock = None
+        if holder.lock is new.lock:
+            holder.lock = None  # handed over, not released
         holder.refuse(f"{holder.family_path}: was loaded or saved again by another Family object in this process, "
                       "which journals there now; this one no longer records answers (so none is lost silently)")
     _WRITERS[_key(new.family_path)] = new
@@ -265,32 +266,38 @@ def save_family(path: Path, data: FamilyFile, previous: Journal | None) -> Journ
     path = Path(path)
     check_write_target(path, FamilyFileError)
     check_write_target(journal_path(path), FamilyFileError)
-    same = previous is not None and previous.lock is not None and _key(previous.family_path) == _key(path)
-    lock, holder = (previous.lock, previous) if same else _lock_for(path)
-    fresh = holder is None
+    if previous is not None and previous.lock is not None and _key(previous.family_path) == _key(path):
+        old_lock, holder = previous.lock, previous
+    elif path.exists():
+        old_lock, holder = _lock_for(path)  # FamilyLockedError when another process writes it
+    else:
+        old_lock, holder = None, None
+    fresh = old_lock is not None and holder is None
+
+    def give_back():
+        if fresh:
+            old_lock.release()
+
     try:
         fd, tmp, size = _new_journal_file(path, events_digest(data.events))
     except BaseException:
-        if fresh:
-            lock.release()
+        give_back()
         raise
     try:
-        write_family_file(path, data)
+        lock = _Lock(write_family_file(path, data, lock=True))  # the new file is locked before it is in place
     except BaseException:
         os.close(fd)
         os.unlink(tmp)
-        if fresh:
-            lock.release()
+        give_back()
         raise
+    give_back()  # the old file is gone; the new one is locked
     try:
         _install(path, fd, tmp)
     except BaseException as exc:
-        if fresh:
-            lock.release()
-        reason = (f"{path}: saved, but its journal could not be started ({exc}); answers are refused until a save "
-                  "succeeds")
-        if previous is not None:
-            previous.refuse(reason)
+        lock.release()
+        for stale in {id(j): j for j in (previous, holder) if j is not None}.values():
+            stale.refuse(f"{path}: saved, but its journal could not be started ({exc}); answers are refused "
+                         "until a save succeeds")
         raise
     journal = Journal(path, fd, size, lock)
     _take_over(holder, journal)

@@ -72,18 +72,20 @@ def journal_path(path: Path) -> Path:
     return path.with_name(path.name + ".journal")
 
 
-def write_family_file(path: Path, data: FamilyFile) -> None:
+def write_family_file(path: Path, data: FamilyFile, lock: bool = False) -> int | None:
     """Atomic write (`fileio.atomic_write`): a kill at any moment leaves either the old file or the new
     one (and maybe a stray ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions
     are kept; a symbolic link or a non-regular file (``/dev/null``) is refused, never written through.
+    With ``lock=True`` returns the new file's descriptor, flock'ed before it was renamed into place.
     """
     # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
     fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
     payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
     text = json.dumps(payload, separators=(",", ":"), allow_nan=False)
     path = Path(path)
-    atomic_write(path, text.encode("utf-8"), error=FamilyFileError)
+    fd = atomic_write(path, text.encode("utf-8"), error=FamilyFileError, lock=lock)
     _remember_digest(path, events_digest(data.events))
+    return fd
 
 
 def _fail(path: Path, msg: str):

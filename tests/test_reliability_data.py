@@ -198,6 +198,12 @@ OTHER_PROCESS = textwrap.dedent("""
     except Exception as exc:
         out["writer"] = type(exc).__name__ + ": " + str(exc)
     try:
+        from test_family import triangle_family
+        triangle_family().save({path!r})
+        out["save"] = "saved"
+    except Exception as exc:
+        out["save"] = type(exc).__name__ + ": " + str(exc)
+    try:
         fam = sf.Family.load({path!r}, read_only=True)
         out["answers"] = [list(a) for a in fam.answers]
         fam.answer(fam.pending.id, True)
@@ -223,9 +229,11 @@ def test_a_second_process_cannot_write_the_family_but_can_read_it(tmp_path):
     other = run_other_process(path)
     assert other["writer"].startswith("FamilyLockedError: ") and str(path) in other["writer"]
     assert "is open for writing in another process" in other["writer"] and "read_only=True" in other["writer"]
+    assert other["save"].startswith("FamilyLockedError: ") and str(path) in other["save"]
     assert other["answer"].startswith("JournalError: ") and "opened read-only" in other["answer"]
     assert [tuple(a) for a in other["answers"]] == fam.answers  # the read-only copy sees the journal too
-    fam.classify_with(oracle, budget=2)  # the writer goes on, alone
+    fam.classify_with(oracle, budget=2)  # the writer goes on, alone: nothing of it was lost
+    same_session(sf.Family.load(path, read_only=True), fam)
     del fam
     gc.collect()  # its lock is released with it
     assert run_other_process(path)["writer"] == "loaded"
