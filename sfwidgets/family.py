@@ -485,6 +485,28 @@ class Family(traitlets.HasTraits):
         fam.path = path
         return fam
 
+    def replay(self, events, where: str = "the events", refresh: bool = True) -> None:
+        """Apply recorded events ({"op": "answer", "id", "legal"} or {"op": "undo", "id"}) as a load does:
+        not journaled, one refresh at the end. FamilyFileError (naming `where`) for an unknown id or
+        an undo that does not match the last answer."""
+        try:
+            for ev in events:
+                if ev["op"] == "answer":
+                    self._state.answer(ev["id"], ev["legal"])
+                elif ev["op"] == "undo":
+                    undone = self._state.undo()
+                    if undone is None or undone[0] != ev["id"]:
+                        raise FamilyFileError(f"{where}: an undo of question {ev['id']} does not match "
+                                              f"the last answer ({undone})")
+        except (KeyError, ValueError) as exc:
+            if isinstance(exc, FamilyFileError):
+                raise
+            raise FamilyFileError(f"{where}: an event names a question that does not exist ({exc})") from None
+        finally:
+            if refresh:
+                self._refresh_pending()
+                self._changed(answers=True)
+
     @classmethod
     def _from_file(cls, path: Path, oracle) -> "Family":
         data, journal_events = read_family_file(path)
@@ -495,24 +517,9 @@ class Family(traitlets.HasTraits):
         except (ValueError, TypeError) as exc:
             raise FamilyFileError(f"{path}: {exc}") from None
 
-        try:
-            for pid, legal in data.events:
-                fam._state.answer(pid, legal)
-        except (KeyError, ValueError) as exc:
-            raise FamilyFileError(f"{path}: an event names a question that does not exist ({exc})") from None
-        try:
-            for ev in journal_events:
-                if ev["op"] == "answer":
-                    fam._state.answer(ev["id"], ev["legal"])
-                elif ev["op"] == "undo":
-                    undone = fam._state.undo()
-                    if undone is None or undone[0] != ev["id"]:
-                        raise FamilyFileError(f"{path}.journal: an undo of question {ev['id']} does not match "
-                                              f"the last answer ({undone})")
-        except (KeyError, ValueError) as exc:
-            raise FamilyFileError(f"{path}.journal: an event names a question that does not exist ({exc})") from None
-        fam._refresh_pending()
-        fam._changed(answers=True)
+        fam.replay([{"op": "answer", "id": pid, "legal": legal} for pid, legal in data.events], str(path),
+                   refresh=False)
+        fam.replay(journal_events, f"{path}.journal")
         if data.current is not None:
             fam.current = data.current
         return fam

@@ -258,7 +258,14 @@ def release_lock(locked) -> None:
 
 
 def save_family(path: Path, data: FamilyFile, previous: Journal | None) -> Journal:
-    """Write `data` to `path` and start its journal; returns the journal to use from now on.
+    """Write a family's `data` to `path` and start its journal (see `save_file`)."""
+    path = Path(path)
+    return save_file(path, events_digest(data.events), lambda: write_family_file(path, data, lock=True), previous)
+
+
+def save_file(path: Path, digest: str, write, previous: Journal | None) -> Journal:
+    """Write a file with `write()` (atomic; returns the new file's locked descriptor) and start its
+    journal, whose base line is `digest`; returns the journal to use from now on.
 
     On failure `previous` is left as it was (it still journals for the file it belongs to),
     unless the family file was already replaced: then `previous` (now stale) refuses answers.
@@ -279,12 +286,12 @@ def save_family(path: Path, data: FamilyFile, previous: Journal | None) -> Journ
             old_lock.release()
 
     try:
-        fd, tmp, size = _new_journal_file(path, events_digest(data.events))
+        fd, tmp, size = _new_journal_file(path, digest)
     except BaseException:
         give_back()
         raise
     try:
-        lock = _Lock(write_family_file(path, data, lock=True))  # the new file is locked before it is in place
+        lock = _Lock(write())  # the new file is locked before it is in place
     except BaseException:
         os.close(fd)
         os.unlink(tmp)

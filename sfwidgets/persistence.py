@@ -81,10 +81,15 @@ def write_family_file(path: Path, data: FamilyFile, lock: bool = False) -> int |
     # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
     fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
     payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
+    return write_json_file(path, payload, events_digest(data.events), lock)
+
+
+def write_json_file(path: Path, payload: dict, digest: str, lock: bool = False) -> int | None:
+    """Write a family (or composite) file atomically, remembering its history hash `digest`."""
     text = json.dumps(payload, separators=(",", ":"), allow_nan=False)
     path = Path(path)
     fd = atomic_write(path, text.encode("utf-8"), error=FamilyFileError, lock=lock)
-    _remember_digest(path, events_digest(data.events))
+    remember_digest(path, digest)
     return fd
 
 
@@ -120,9 +125,11 @@ def _curve_array(path: Path, where: str, curve) -> np.ndarray:
     return arr
 
 
-def _validate_drawings(path: Path, drawings: list) -> None:
-    if not 2 <= len(drawings) <= MAX_DRAWINGS:
-        _fail(path, f"a family needs 2 to {MAX_DRAWINGS} drawings, the file has {len(drawings)}")
+def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWINGS) -> None:
+    """Registered drawings as a file holds them (dicts of curves, closed flags, styles), or FamilyFileError."""
+    if not isinstance(drawings, list) or not 2 <= len(drawings) <= max_drawings:
+        _fail(path, f"a family needs 2 to {max_drawings} drawings, the file has "
+                    f"{len(drawings) if isinstance(drawings, list) else type(drawings).__name__}")
     counts0 = closed0 = None
     for i, d in enumerate(drawings):
         if not isinstance(d, dict) or not isinstance(d.get("curves"), list) or not d["curves"]:
@@ -172,7 +179,7 @@ def _validate(path: Path, raw) -> FamilyFile:
     if raw["n_events"] != len(raw["events"]):
         _fail(path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)")
     drawings = raw["drawings"]
-    _validate_drawings(path, drawings)
+    validate_drawings(path, drawings)
     n_d = len(drawings)
     try:
         check_names(raw["names"], n_d)
@@ -191,9 +198,7 @@ def _validate(path: Path, raw) -> FamilyFile:
     if _sample_points(n_d, level) > MAX_SAMPLE_POINTS:
         _fail(path, f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
                     f"more than the {MAX_SAMPLE_POINTS} allowed")
-    for j, ev in enumerate(raw["events"]):
-        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
-            _fail(path, f"event {j} should be [question id, true/false], got {str(ev)[:60]}")
+    check_events(path, raw["events"])
     current = raw.get("current")
     if current is not None:
         if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
@@ -214,6 +219,29 @@ def check_names(names, n_d: int) -> list[str]:
     return names
 
 
+def check_events(path: Path, events, where: str = "") -> None:
+    """An answer history as a file holds it: a list of [question id, true/false]."""
+    if not isinstance(events, list):
+        _fail(path, f"{where}events should be a list, got {type(events).__name__}")
+    for j, ev in enumerate(events):
+        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
+            _fail(path, f"{where}event {j} should be [question id, true/false], got {str(ev)[:60]}")
+
+
+def validate_family(path: Path, raw) -> FamilyFile:
+    """A family file's parsed JSON, validated (see the module docstring), or FamilyFileError."""
+    return _validate(path, raw)
+
+
+def parse_json_file(path: Path):
+    """A file's JSON (read with the size bound; only regular files), or FamilyFileError."""
+    try:
+        blob = read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no family file at {path}") from None
+    return _parse_json(path, blob)
+
+
 def _reject_constant(name):
     raise ValueError(f"non-standard JSON constant {name}")
 
@@ -221,14 +249,10 @@ def _reject_constant(name):
 def read_family_file(path) -> tuple[FamilyFile, list[dict]]:
     """Read and validate a family file; returns it and the journal events written after it."""
     path = Path(path)
-    try:
-        blob = read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError)
-    except FileNotFoundError:
-        raise FileNotFoundError(f"no family file at {path}") from None
-    raw = _parse_json(path, blob)
+    raw = parse_json_file(path)
     family = _validate(path, raw)
     digest = events_digest(raw["events"])
-    _remember_digest(path, digest)
+    remember_digest(path, digest)
     return family, read_journal(path, digest)
 
 
@@ -257,7 +281,7 @@ def _identity(path: Path) -> tuple:
     return st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
 
 
-def _remember_digest(path: Path, digest: str) -> None:
+def remember_digest(path: Path, digest: str) -> None:
     _DIGESTS[str(Path(path).resolve())] = (_identity(Path(path)), digest)
 
 
@@ -267,6 +291,8 @@ def file_digest(path: Path) -> str:
     if known is not None and known[0] == _identity(path):
         return known[1]
     raw = _load_json(path)
+    if isinstance(raw, dict) and isinstance(raw.get("history_sha256"), str):  # a composite's file
+        return raw["history_sha256"]
     return events_digest(raw["events"]) if isinstance(raw, dict) and isinstance(raw.get("events"), list) else ""
 
 
@@ -288,7 +314,12 @@ def journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
     return blob[:end].split(b"\n")[:-1], end, len(blob)
 
 
-def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
+def _is_family_event(ev) -> bool:
+    return isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
+        and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
+
+
+def read_journal(path: Path, file_digest: str | None = None, check=_is_family_event) -> list[dict]:
     """Events of `<path>.journal` that continue the family file whose history hash is `file_digest`.
 
     A torn last line (a write cut short by a crash; it has no newline) is dropped with a
@@ -319,9 +350,7 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
                               "its answers are already in the file, so it is not replayed", stacklevel=5)
                 return []
             continue
-        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
-            and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
-        if not ok:
+        if not check(ev):
             raise FamilyFileError(f"{jp}: line {n + 1} is not an answer or undo event: {line[:80]!r}")
         events.append(ev)
     return events
