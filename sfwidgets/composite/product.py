@@ -18,6 +18,7 @@ own it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import Sequence
 
 import numpy as np
@@ -26,6 +27,7 @@ import traitlets
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
+from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
 from .union import CompositeAuthoring, _target_points, check_weights
 
 __all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
@@ -116,7 +118,7 @@ def curve_point_map(drawing: Drawing, curve_groups) -> list[list[tuple[int, int]
     return owners
 
 
-class ProductFamily(CompositeAuthoring):
+class ProductFamily(CompositePersistence, CompositeAuthoring):
     """The product of part families: a drawing made of parts that vary independently.
 
     Parameters
@@ -132,6 +134,16 @@ class ProductFamily(CompositeAuthoring):
     """
 
     _member_word = "part"
+    _format = PRODUCT_FORMAT
+
+    def _payload(self):
+        return product_payload(self)
+
+    @classmethod
+    def load(cls, path, oracles=None, read_only: bool = False) -> "ProductFamily":
+        """Read a product saved with `save` (parts that are Family objects) and replay its journal (as
+        `Family.load`). oracles: None or one function (part Drawing -> bool) per part."""
+        return load_composite(cls, path, read_only, partial(build_product, cls, oracles))
 
     def __init__(self, parts: Sequence, point_map=None, template: Drawing | None = None,
                  names: Sequence[str] | None = None, order: str = "least_settled", **kwargs):

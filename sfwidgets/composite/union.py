@@ -39,6 +39,7 @@ from ..complex import DEFAULT_TOL, SimplicialComplex
 from ..family import Family, Projection
 from ..geometry.drawing import Drawing, stack_points
 from ..geometry.rendering import rendering_map
+from .persist import UNION_FORMAT, CompositePersistence, build_union, load_composite, union_payload
 
 __all__ = ["UnionFamily", "UnionQuestion", "UnionComplex", "MergedComplex", "merge_complexes", "complex_at_level",
            "ORDERS"]
@@ -518,7 +519,7 @@ def check_weights(w, n: int, name: str) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------- the union family
-class UnionFamily(CompositeAuthoring):
+class UnionFamily(CompositePersistence, CompositeAuthoring):
     """A family of n registered drawings authored as subsets of 2..6 drawings.
 
     Parameters
@@ -540,6 +541,16 @@ class UnionFamily(CompositeAuthoring):
     """
 
     _member_word = "subset"
+    _format = UNION_FORMAT
+
+    def _payload(self):
+        return union_payload(self)
+
+    @classmethod
+    def load(cls, path, oracle=None, read_only: bool = False) -> "UnionFamily":
+        """Read a union saved with `save` and replay its journal (as `Family.load`): same answers in every
+        subset, same history for undo, same next question."""
+        return load_composite(cls, path, read_only, partial(build_union, cls, oracle))
 
     def __init__(self, drawings: Sequence[Drawing], subsets=None, rendering="linear", strategy: str = "adaptive",
                  seed: int = 0, oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
