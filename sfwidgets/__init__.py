@@ -29,6 +29,8 @@ _LAZY = {
     "read_svg": ("sfwidgets.geometry.svg_read", "read_svg"),
     "SVGError": ("sfwidgets.geometry.svg_read", "SVGError"),
     "FamilyFileError": ("sfwidgets.persistence", "FamilyFileError"),
+    "FamilyLockedError": ("sfwidgets.journal", "FamilyLockedError"),
+    "JournalError": ("sfwidgets.journal", "JournalError"),
     "examples": ("sfwidgets.examples", None),
     "fonts": ("sfwidgets.fonts", None),
     "widgets": ("sfwidgets.widgets", None),
