@@ -461,6 +461,14 @@ class Family(traitlets.HasTraits):
         self.path = path
         return path
 
+    def close(self) -> None:
+        """Stop journaling to the family's file and release its lock, so another process can write it.
+
+        The family stays usable in memory, but answers are refused until it is saved again
+        (they would not be on disk)."""
+        if self._journal is not None:
+            self._journal.refuse(f"{self.path}: closed with close(); save(path) to go on answering")
+
     @property
     def read_only(self) -> bool:
         """True when answers cannot be recorded in the family's file (loaded read-only, or taken over)."""

@@ -234,8 +234,14 @@ def test_a_second_process_cannot_write_the_family_but_can_read_it(tmp_path):
     assert [tuple(a) for a in other["answers"]] == fam.answers  # the read-only copy sees the journal too
     fam.classify_with(oracle, budget=2)  # the writer goes on, alone: nothing of it was lost
     same_session(sf.Family.load(path, read_only=True), fam)
+    fam.close()  # releases the lock
+    assert run_other_process(path)["writer"] == "loaded"
+    with pytest.raises(JournalError, match="closed with close"):
+        fam.answer(fam.pending.id, True)
+    fam.save(path)  # takes it again
+    assert run_other_process(path)["writer"].startswith("FamilyLockedError")
     del fam
-    gc.collect()  # its lock is released with it
+    gc.collect()  # a family's lock is released with it too
     assert run_other_process(path)["writer"] == "loaded"
 
 

@@ -161,7 +161,13 @@ class CompositePersistence:
 
     @property
     def read_only(self) -> bool:
+        """True when answers cannot be recorded in the file (loaded read-only, taken over or closed)."""
         return self._journal is not None and not self._journal.writable
+
+    def close(self) -> None:
+        """Stop journaling and release the file's lock (as `Family.close`)."""
+        if self._journal is not None:
+            self._journal.refuse(f"{self.path}: closed with close(); save(path) to go on answering")
 
     # ------------------------------------------------------------------ the file
     def _state_fields(self) -> dict:
