@@ -457,6 +457,10 @@ class Family(traitlets.HasTraits):
         If the save fails, the family goes on journaling where it did before.
         """
         path = Path(path)
+        owner = getattr(self._journal, "composite", None)
+        if owner is not None and owner.path is not None:
+            raise ValueError(f"this family is a member of a composite saved at {owner.path}, which journals its "
+                             "answers; save the composite instead (a file of its own would leave its journal)")
         self._journal = save_family(path, self.to_file_data(), self._journal)
         self.path = path
         return path

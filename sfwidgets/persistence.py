@@ -34,7 +34,6 @@ import hashlib
 import itertools
 import json
 import math
-import os
 import warnings
 from dataclasses import dataclass, fields
 from pathlib import Path

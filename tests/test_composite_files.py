@@ -164,6 +164,8 @@ def test_a_failed_journal_write_takes_the_composite_answer_back(tmp_path):
     with pytest.raises(JournalError):
         ro.undo()
     assert state(ro) == before and ro.read_only
+    with pytest.raises(ValueError, match="member of a composite saved at .*save the composite instead"):
+        c.families[0].save(tmp_path / "member.json")
 
 
 UNION_LOOP = textwrap.dedent("""

@@ -21,7 +21,7 @@ import pytest
 
 import sfwidgets as sf
 from sfwidgets import persistence
-from sfwidgets.journal import FamilyLockedError, JournalError
+from sfwidgets.journal import JournalError
 from sfwidgets.persistence import FamilyFileError, journal_path
 from test_family import oracle, triangle_family
 from test_reliability_files import history, same_session

@@ -69,6 +69,11 @@ class _MemberJournal:
         self._member = member
 
     @property
+    def composite(self):
+        """The composite whose journal this member's answers go to."""
+        return self._owner
+
+    @property
     def writable(self) -> bool:
         journal = self._owner._journal
         return journal is not None and journal.writable
