@@ -34,14 +34,14 @@ import hashlib
 import itertools
 import json
 import math
-import os
-import stat
-import tempfile
 import warnings
 from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
+
+from .fileio import atomic_write, read_regular_file
+from .geometry.drawing import check_style
 
 FORMAT = "sfwidgets.family"
 VERSION = 1
@@ -74,47 +74,25 @@ def journal_path(path: Path) -> Path:
     return path.with_name(path.name + ".journal")
 
 
-def _fsync_dir(folder: Path) -> None:
-    """Make a rename or a new file in `folder` durable (POSIX); a no-op where folders cannot be opened."""
-    try:
-        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
-def write_family_file(path: Path, data: FamilyFile) -> None:
-    """Atomic write: a temporary file in the same folder, fsync, rename over the target, fsync the folder.
-
-    A kill at any moment leaves either the old file or the new one (and maybe a stray
-    ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions are kept.
+def write_family_file(path: Path, data: FamilyFile, lock: bool = False) -> int | None:
+    """Atomic write (`fileio.atomic_write`): a kill at any moment leaves either the old file or the new
+    one (and maybe a stray ``.<name>.*.tmp`` file that nothing reads). An existing file's permissions
+    are kept; a symbolic link or a non-regular file (``/dev/null``) is refused, never written through.
+    With ``lock=True`` returns the new file's descriptor, flock'ed before it was renamed into place.
     """
     # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
     fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
     payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
+    return write_json_file(path, payload, events_digest(data.events), lock)
+
+
+def write_json_file(path: Path, payload: dict, digest: str, lock: bool = False) -> int | None:
+    """Write a family (or composite) file atomically, remembering its history hash `digest`."""
     text = json.dumps(payload, separators=(",", ":"), allow_nan=False)
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        if path.exists():
-            os.chmod(tmp, stat.S_IMODE(path.stat().st_mode))
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(folder)
-    _remember_digest(path, events_digest(data.events))
+    fd = atomic_write(path, text.encode("utf-8"), error=FamilyFileError, lock=lock)
+    remember_digest(path, digest)
+    return fd
 
 
 def _fail(path: Path, msg: str):
@@ -149,9 +127,11 @@ def _curve_array(path: Path, where: str, curve) -> np.ndarray:
     return arr
 
 
-def _validate_drawings(path: Path, drawings: list) -> None:
-    if not 2 <= len(drawings) <= MAX_DRAWINGS:
-        _fail(path, f"a family needs 2 to {MAX_DRAWINGS} drawings, the file has {len(drawings)}")
+def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWINGS) -> None:
+    """Registered drawings as a file holds them (dicts of curves, closed flags, styles), or FamilyFileError."""
+    if not isinstance(drawings, list) or not 2 <= len(drawings) <= max_drawings:
+        _fail(path, f"a family needs 2 to {max_drawings} drawings, the file has "
+                    f"{len(drawings) if isinstance(drawings, list) else type(drawings).__name__}")
     counts0 = closed0 = None
     for i, d in enumerate(drawings):
         if not isinstance(d, dict) or not isinstance(d.get("curves"), list) or not d["curves"]:
@@ -164,9 +144,12 @@ def _validate_drawings(path: Path, drawings: list) -> None:
         if not isinstance(style, list) or len(style) != len(counts):
             _fail(path, f"drawing {i}: 'style' must be a list with one dict per curve ({len(counts)})")
         for c, st in enumerate(style):
-            if not isinstance(st, dict) or not all(isinstance(k, str) and (isinstance(v, str) or _is_number(v))
-                                                   for k, v in st.items()):
-                _fail(path, f"drawing {i} curve {c}: style should map names to strings or numbers, got {str(st)[:80]}")
+            if st is None:
+                _fail(path, f"drawing {i} curve {c}: style should map names to strings or numbers, got null")
+            try:
+                check_style(st, f"drawing {i} curve {c}")
+            except ValueError as exc:
+                _fail(path, str(exc))
         if counts0 is None:
             counts0, closed0 = counts, closed
         elif counts != counts0:
@@ -198,10 +181,12 @@ def _validate(path: Path, raw) -> FamilyFile:
     if raw["n_events"] != len(raw["events"]):
         _fail(path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)")
     drawings = raw["drawings"]
-    _validate_drawings(path, drawings)
+    validate_drawings(path, drawings)
     n_d = len(drawings)
-    if len(raw["names"]) != n_d or not all(isinstance(n, str) for n in raw["names"]):
-        _fail(path, f"names should be {n_d} strings, one per drawing, got {str(raw['names'])[:80]}")
+    try:
+        check_names(raw["names"], n_d)
+    except ValueError as exc:
+        _fail(path, str(exc))
     if not isinstance(raw["rendering"].get("name"), str) or raw["rendering"]["name"] not in RENDERINGS:
         _fail(path, f"unknown rendering map {str(raw['rendering'].get('name'))[:40]!r}; "
                     f"expected one of {sorted(RENDERINGS)}")
@@ -215,9 +200,7 @@ def _validate(path: Path, raw) -> FamilyFile:
     if _sample_points(n_d, level) > MAX_SAMPLE_POINTS:
         _fail(path, f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
                     f"more than the {MAX_SAMPLE_POINTS} allowed")
-    for j, ev in enumerate(raw["events"]):
-        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
-            _fail(path, f"event {j} should be [question id, true/false], got {str(ev)[:60]}")
+    check_events(path, raw["events"])
     current = raw.get("current")
     if current is not None:
         if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
@@ -230,6 +213,37 @@ def _validate(path: Path, raw) -> FamilyFile:
                       current=current)
 
 
+def check_names(names, n_d: int) -> list[str]:
+    """Names of a family's drawings: n_d strings (the one rule, at construction and on load)."""
+    names = list(names)
+    if len(names) != n_d or not all(isinstance(n, str) for n in names):
+        raise ValueError(f"names should be {n_d} strings, one per drawing, got {str(names)[:80]}")
+    return names
+
+
+def check_events(path: Path, events, where: str = "") -> None:
+    """An answer history as a file holds it: a list of [question id, true/false]."""
+    if not isinstance(events, list):
+        _fail(path, f"{where}events should be a list, got {type(events).__name__}")
+    for j, ev in enumerate(events):
+        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
+            _fail(path, f"{where}event {j} should be [question id, true/false], got {str(ev)[:60]}")
+
+
+def validate_family(path: Path, raw) -> FamilyFile:
+    """A family file's parsed JSON, validated (see the module docstring), or FamilyFileError."""
+    return _validate(path, raw)
+
+
+def parse_json_file(path: Path):
+    """A file's JSON (read with the size bound; only regular files), or FamilyFileError."""
+    try:
+        blob = read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no family file at {path}") from None
+    return _parse_json(path, blob)
+
+
 def _reject_constant(name):
     raise ValueError(f"non-standard JSON constant {name}")
 
@@ -237,21 +251,20 @@ def _reject_constant(name):
 def read_family_file(path) -> tuple[FamilyFile, list[dict]]:
     """Read and validate a family file; returns it and the journal events written after it."""
     path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"no family file at {path}")
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        _fail(path, f"file is {size} bytes, larger than the {MAX_FILE_BYTES} bytes allowed")
-    raw = _load_json(path)
+    raw = parse_json_file(path)
     family = _validate(path, raw)
     digest = events_digest(raw["events"])
-    _remember_digest(path, digest)
+    remember_digest(path, digest)
     return family, read_journal(path, digest)
 
 
 def _load_json(path: Path):
+    return _parse_json(path, read_regular_file(path, MAX_FILE_BYTES, error=FamilyFileError))
+
+
+def _parse_json(path: Path, blob: bytes):
     try:
-        return json.loads(path.read_bytes().decode("utf-8"), parse_constant=_reject_constant)
+        return json.loads(blob.decode("utf-8"), parse_constant=_reject_constant)
     except (UnicodeDecodeError, ValueError, RecursionError) as exc:
         raise FamilyFileError(f"{path}: not valid JSON ({str(exc)[:200]})") from None
 
@@ -270,20 +283,22 @@ def _identity(path: Path) -> tuple:
     return st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
 
 
-def _remember_digest(path: Path, digest: str) -> None:
+def remember_digest(path: Path, digest: str) -> None:
     _DIGESTS[str(Path(path).resolve())] = (_identity(Path(path)), digest)
 
 
-def _file_digest(path: Path) -> str:
+def file_digest(path: Path) -> str:
     """History hash of a family file: remembered from its last read or write, else parsed again."""
     known = _DIGESTS.get(str(path.resolve()))
     if known is not None and known[0] == _identity(path):
         return known[1]
     raw = _load_json(path)
+    if isinstance(raw, dict) and isinstance(raw.get("history_sha256"), str):  # a composite's file
+        return raw["history_sha256"]
     return events_digest(raw["events"]) if isinstance(raw, dict) and isinstance(raw.get("events"), list) else ""
 
 
-def _base_digest(line: bytes) -> str | None:
+def base_digest(line: bytes) -> str | None:
     """The history hash of a journal's base line, or None when the line is not one."""
     try:
         ev = json.loads(line.decode("utf-8"))
@@ -294,14 +309,19 @@ def _base_digest(line: bytes) -> str | None:
     return None
 
 
-def _journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
+def journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
     """(complete lines, the bytes they span, the file's size): a torn last line is left out."""
-    blob = jp.read_bytes()
+    blob = read_regular_file(jp, MAX_FILE_BYTES, error=FamilyFileError)
     end = blob.rfind(b"\n") + 1
     return blob[:end].split(b"\n")[:-1], end, len(blob)
 
 
-def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
+def _is_family_event(ev) -> bool:
+    return isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
+        and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
+
+
+def read_journal(path: Path, file_digest: str | None = None, check=_is_family_event) -> list[dict]:
     """Events of `<path>.journal` that continue the family file whose history hash is `file_digest`.
 
     A torn last line (a write cut short by a crash; it has no newline) is dropped with a
@@ -311,9 +331,9 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
     jp = journal_path(Path(path))
     if not jp.exists():
         return []
-    lines, end, size = _journal_lines(jp)
+    lines, end, size = journal_lines(jp)
     if end < size:
-        warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=4)
+        warnings.warn(f"{jp}: dropped a torn last line (written when the kernel was killed)", stacklevel=5)
     events = []
     for n, line in enumerate(lines):
         if not line.strip():
@@ -324,58 +344,15 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
             raise FamilyFileError(f"{jp}: line {n + 1} is not valid JSON; the journal is damaged (move it away "
                                   "to load the family as last saved)") from None
         if n == 0 and isinstance(ev, dict) and ev.get("op") == "base":
-            base = _base_digest(line)
+            base = base_digest(line)
             if base is None:
                 raise FamilyFileError(f"{jp}: line 1 is a base line without an events_sha256 hash")
             if file_digest is not None and base != file_digest:
                 warnings.warn(f"{jp}: continues an earlier version of {Path(path).name} (a save was interrupted); "
-                              "its answers are already in the file, so it is not replayed", stacklevel=4)
+                              "its answers are already in the file, so it is not replayed", stacklevel=5)
                 return []
             continue
-        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
-            and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
-        if not ok:
+        if not check(ev):
             raise FamilyFileError(f"{jp}: line {n + 1} is not an answer or undo event: {line[:80]!r}")
         events.append(ev)
     return events
-
-
-class Journal:
-    """Append-only answer journal beside a family file; every line is fsync'd as written.
-
-    ``reset=True`` (after a save) starts a new journal whose base line is the history hash
-    of the file just written. ``reset=False`` (after a load) continues the journal: a torn
-    last line is cut off first (so the next line does not join it), and a journal that is
-    empty or belongs to an earlier history of the file is started afresh.
-    """
-
-    def __init__(self, path: Path, reset: bool):
-        path = Path(path)
-        self.path = journal_path(path)
-        digest = _file_digest(path)
-        if not reset and self.path.exists():
-            lines, end, size = _journal_lines(self.path)
-            base = _base_digest(lines[0]) if lines else None
-            if lines and (base is None or base == digest):  # a journal without a base line predates them
-                if end < size:
-                    os.truncate(self.path, end)
-                self._fh = open(self.path, "ab")
-                return
-        self._fh = open(self.path, "wb")
-        self.append({"op": "base", "events_sha256": digest})
-        _fsync_dir(self.path.parent)
-
-    def append(self, event: dict) -> None:
-        self._fh.write(json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n")
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
-
-    def close(self) -> None:
-        if not self._fh.closed:
-            self._fh.close()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:  # noqa: BLE001 - interpreter shutdown
-            pass
