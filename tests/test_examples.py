@@ -2,6 +2,8 @@
 
 import csv
 import importlib.util
+import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -17,9 +19,11 @@ from sfwidgets.geometry.drawing import stack_points
 from sfwidgets.geometry.simplex import uniform_simplex_weights
 
 ROOT = Path(__file__).resolve().parents[1]
-NAMES = ["hands", "islands", "palm", "flowers", "figure", "glyph_y", "glyph_guillemotright"]
-DRAWN = NAMES[:5]
-COUNTS = {"hands": 3, "islands": 3, "palm": 4, "flowers": 4, "figure": 4, "glyph_y": 3, "glyph_guillemotright": 3}
+NAMES = ["hands", "islands", "palm", "flowers", "figure", "glyph_y", "glyph_guillemotright",
+         "figure5", "figure6", "glyph_s5", "glyph_guillemotright6"]
+DRAWN = ["hands", "islands", "palm", "flowers", "figure", "figure5", "figure6"]
+COUNTS = {"hands": 3, "islands": 3, "palm": 4, "flowers": 4, "figure": 4, "glyph_y": 3, "glyph_guillemotright": 3,
+          "figure5": 5, "figure6": 6, "glyph_s5": 5, "glyph_guillemotright6": 6}
 # Blends checked by hand (pictures) and numerically (a neighbourhood of them is illegal too).
 TANGLED = {
     "hands": [0.5, 0.5, 0.0],                      # the hands pass through each other
@@ -29,8 +33,15 @@ TANGLED = {
     "figure": [0.2, 0.0, 0.8, 0.0],                # the right arm sweeps through the head
     "glyph_y": [0.0, 0.35, 0.65],                  # the y's outline crosses itself
     "glyph_guillemotright": [0.5, 0.0, 0.5],       # the two chevrons touch
+    "figure5": [0.5, 0.0, 0.0, 0.0, 0.5],          # the right arm swings through the head
+    "figure6": [0.0, 0.0, 0.5, 0.0, 0.0, 0.5],     # the left arm sweeps through the head
+    "glyph_s5": [0.0, 0.0, 0.0, 0.3, 0.7],         # the s's outline crosses itself
+    "glyph_guillemotright6": [0.0, 0.5, 0.0, 0.0, 0.0, 0.5],  # the two chevrons touch
 }
-GLYPH_FILES = {"glyph_y": "robotoflex_y_3masters", "glyph_guillemotright": "robotoflex_guillemotright_3masters"}
+GLYPH_FILES = {"glyph_y": "robotoflex_y_3masters", "glyph_guillemotright": "robotoflex_guillemotright_3masters",
+               "glyph_s5": "robotoflex_s_5masters", "glyph_guillemotright6": "robotoflex_guillemotright_6masters"}
+# the sets with more drawings than one complex of the paper's method handles easily (issue #15)
+MANY = [name for name in NAMES if COUNTS[name] >= 5]
 
 
 @pytest.fixture(scope="module")
@@ -101,6 +112,19 @@ def test_bundled_svg_files_are_what_the_generator_draws(name):
         assert read.style == d.style
 
 
+@pytest.mark.parametrize("set_id", ["robotoflex_s_5masters", "robotoflex_guillemotright_6masters"])
+def test_packaged_many_master_families_are_what_the_generator_writes(set_id):
+    generator = ROOT / "tools" / "make_glyph_families.py"
+    if not generator.is_file():
+        pytest.skip("tools/make_glyph_families.py is not shipped with this copy")
+    pytest.importorskip("fontTools")
+    spec = importlib.util.spec_from_file_location("make_glyph_families", generator)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    for file_name, text in module.build(set_id).items():
+        assert (FONT_DATA / file_name).read_text(encoding="utf-8") == text, file_name
+
+
 # ---------------------------------------------------------------------- oracles on the sets
 @pytest.mark.parametrize("name", NAMES)
 def test_originals_are_legal(sets, name):
@@ -137,6 +161,42 @@ def test_non_trivial_under_linear_blending(sets, name):
     assert 0.10 <= 1.0 - legal.mean() <= 0.90
 
 
+@pytest.mark.parametrize("name", MANY)
+def test_many_drawing_sets_illegal_share_on_more_samples(sets, name):
+    # 20,000 fresh samples: the share's standard error is under 0.004, so 10-90 % is not luck
+    ex = sets[name]
+    legal = ex.oracle_batch(ex.blend(samples(ex, 20_000, seed=7)))
+    assert 0.12 <= 1.0 - legal.mean() <= 0.88
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_masters_are_distinct_and_span_the_simplex(sets, name):
+    ex = sets[name]
+    flat = ex.points.reshape(len(ex.drawings), -1)
+    gaps = [np.abs(flat[i] - flat[j]).max() for i in range(len(flat)) for j in range(i + 1, len(flat))]
+    assert min(gaps) > 1.0  # no two masters the same (units: SVG pixels or font units)
+    # none is a blend of the others: the differences to master 0 are linearly independent
+    sv = np.linalg.svd(flat[1:] - flat[0], compute_uv=False)
+    assert sv.min() > 1e-3 * sv.max()
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_family_of_a_set_raises_no_degenerate_warning(sets, name):
+    ex = sets[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", sf.DegenerateSimplexWarning)
+        fam = sf.Family(ex.drawings, rendering=ex.rendering)
+    assert fam.n_d == COUNTS[name]
+
+
+def test_the_degenerate_warning_would_be_caught():
+    # the check above can fail: a master that is a blend of two others warns
+    ex = load("figure5")
+    blend = ex.drawings[0].with_points(ex.blend([0.5, 0.5, 0.0, 0.0, 0.0])[0])
+    with pytest.warns(sf.DegenerateSimplexWarning):
+        sf.Family(ex.drawings[:4] + [blend], rendering=ex.rendering)
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_batch_oracle_equals_scalar_oracle(sets, name):
     ex = sets[name]
@@ -170,16 +230,19 @@ def test_glyph_set_is_the_packaged_family_flipped(sets, name):
 @pytest.mark.parametrize("name", list(GLYPH_FILES))
 def test_glyph_oracle_agrees_with_every_labelled_grid_point(sets, name):
     ex = sets[name]
+    meta = load_glyph_family(GLYPH_FILES[name])[1]["labels"]
     with open(FONT_DATA / f"{GLYPH_FILES[name]}_labels.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == 231
-    w = np.array([[float(r["w0"]), float(r["w1"]), float(r["w2"])] for r in rows])
+    n, res = COUNTS[name], meta["grid_resolution"]
+    assert len(rows) == meta["num_grid_points"] == math.comb(res + n - 1, n - 1)
+    w = np.array([[float(r[f"w{k}"]) for k in range(n)] for r in rows])
+    assert len({tuple(np.round(row * res).astype(int)) for row in w}) == len(rows)  # the whole grid, once each
     labels = np.array([r["legal"] == "1" for r in rows])
     assert 0 < labels.sum() < len(labels)
     batch = ex.oracle_batch(ex.blend(w))
     scalar = np.array([ex.oracle(ex.drawings[0].with_points(p)) for p in ex.blend(w)])
-    assert int((batch == labels).sum()) == 231
-    assert int((scalar == labels).sum()) == 231
+    assert int((batch == labels).sum()) == len(rows)
+    assert int((scalar == labels).sum()) == len(rows)
 
 
 # ---------------------------------------------------------------------- CurveRule on small cases

@@ -10,7 +10,8 @@ from sfwidgets.fonts import (FONT_DATA, flatten_contour, glyph_control_points, g
                              load_glyph_family)
 
 FONT = FONT_DATA / "RobotoFlex-latin-full.woff2"
-SETS = ["robotoflex_guillemotright_3masters", "robotoflex_y_3masters"]
+SETS = ["robotoflex_guillemotright_3masters", "robotoflex_guillemotright_6masters", "robotoflex_s_5masters",
+        "robotoflex_y_3masters"]
 
 
 def meta_of(set_id):

@@ -332,9 +332,20 @@ FIGURE_POSES = [
 ]
 
 
+# two more poses for the 5- and 6-drawing figures (figure5 = the four above + the first,
+# figure6 = all six): each kicks a leg out sideways and reaches over its head the other way
+# from the existing poses, so blends wind those arms through the head.
+FIGURE_MORE_POSES = [
+    dict(lean=-8, head=(-4, 1),  # screen-left arm held out low, screen-right arm over the head, right leg kicked out
+         arms=((220, 210, 200), (12, 305, 250)), legs=((195, 185, 270), (95, 70, 40))),
+    dict(lean=8, head=(4, 1),  # screen-left arm over the head, screen-right arm held out low, left leg kicked out
+         arms=((345, 50, 110), (140, 150, 160)), legs=((265, 290, 320), (165, 175, 90))),
+]
+
+
 def make_figure(poses=None) -> list[Drawing]:
-    """Four poses; two reach over the head to the other side, so blends with the hanging and
-    cheering poses sweep those arms through the head or the torso."""
+    """Four poses (or ``poses``); two reach over the head to the other side, so blends with the
+    hanging and cheering poses sweep those arms through the head or the torso."""
     poses = FIGURE_POSES if poses is None else poses
     drawings = []
     c = np.array([200.0, 170.0])
@@ -364,6 +375,8 @@ SETS = {
     "palm": make_palm,
     "flowers": make_flowers,
     "figure": make_figure,
+    "figure5": lambda: make_figure(FIGURE_POSES + FIGURE_MORE_POSES[:1]),
+    "figure6": lambda: make_figure(FIGURE_POSES + FIGURE_MORE_POSES),
 }
 
 

@@ -101,14 +101,28 @@ _DRAWN = {
            "the head or another limb.",
         _FIGURE, (True, True, False, False, False, False),
         lambda: dict(apart=all_pairs((2, 3, 4, 5), (0, 1)) + all_pairs((2, 3, 4, 5)))),
+    "figure5": _DrawnSpec(
+        5, "The cartoon figure of the set figure with a fifth pose, one leg kicked out sideways and one arm "
+           "reaching over its head the other way; legal iff no limb touches the torso, the head or another limb.",
+        _FIGURE, (True, True, False, False, False, False),
+        lambda: dict(apart=all_pairs((2, 3, 4, 5), (0, 1)) + all_pairs((2, 3, 4, 5)))),
+    "figure6": _DrawnSpec(
+        6, "The cartoon figure of the set figure5 with a sixth pose, its mirror image with the other leg "
+           "kicked out and the other arm over its head; legal iff no limb touches the torso, the head or "
+           "another limb.",
+        _FIGURE, (True, True, False, False, False, False),
+        lambda: dict(apart=all_pairs((2, 3, 4, 5), (0, 1)) + all_pairs((2, 3, 4, 5)))),
 }
 
 _GLYPHS = {
     "glyph_y": "robotoflex_y_3masters",
     "glyph_guillemotright": "robotoflex_guillemotright_3masters",
+    "glyph_s5": "robotoflex_s_5masters",
+    "glyph_guillemotright6": "robotoflex_guillemotright_6masters",
 }
 
-_NAMES = ["hands", "islands", "palm", "flowers", "figure", "glyph_y", "glyph_guillemotright"]
+_NAMES = ["hands", "islands", "palm", "flowers", "figure", "glyph_y", "glyph_guillemotright",
+          "figure5", "figure6", "glyph_s5", "glyph_guillemotright6"]
 
 
 def names() -> list[str]:
