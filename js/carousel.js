@@ -18,6 +18,7 @@ export function progressText(p) {
   if (typeof p.settled === "number" && p.settled >= 0 && p.settled <= 1) parts.push(`${pct(p.settled)} settled`);
   if (p.done) parts.push("done");
   if (typeof p.agreement === "number") parts.push(`agreement ${pct(p.agreement)}`);
+  if (typeof p.balanced_accuracy === "number") parts.push(`balanced accuracy ${pct(p.balanced_accuracy)}`);
   else if (p.built) parts.push("built");
   return parts.join(" \u00b7 ");
 }
@@ -114,6 +115,7 @@ function render({ model, el: host }) {
     root.dataset.answered = String(p.answered ?? "");
     root.dataset.complexVersion = String(p.complex_version ?? "");
     if (typeof p.agreement === "number") root.dataset.agreement = String(p.agreement);
+    if (typeof p.balanced_accuracy === "number") root.dataset.balancedAccuracy = String(p.balanced_accuracy);
     bUndo.disabled = !(p.answered > 0);
   }
 

@@ -21,6 +21,7 @@ _LAZY = {
     "Question": ("sfwidgets.family", "Question"),
     "Projection": ("sfwidgets.family", "Projection"),
     "DegenerateSimplexWarning": ("sfwidgets.family", "DegenerateSimplexWarning"),
+    "Scores": ("sfwidgets.scores", "Scores"),
     "SimplicialComplex": ("sfwidgets.complex", "SimplicialComplex"),
     "register": ("sfwidgets.geometry.registration", "register"),
     "RegistrationError": ("sfwidgets.geometry.registration", "RegistrationError"),

@@ -21,6 +21,7 @@ from .complex import SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .geometry.rendering import rendering_map
 from .persistence import FamilyFile, Journal, read_family_file, write_family_file
+from .scores import Scores, oracle_labels, score_labels
 
 log = logging.getLogger(__name__)
 
@@ -320,20 +321,21 @@ class Family(traitlets.HasTraits):
             raise ValueError("the complex is empty: every sample point is illegal")
         return self.complex
 
-    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Share of n uniform random weights where the complex and the oracle agree."""
+    def scores(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> Scores:
+        """Agreement and balanced accuracy of the complex against the oracle, on the same n uniform
+        random weights (``batch``: a vectorised oracle over (k, N, 2) blended points)."""
         cx = self._require_complex()
         rng = np.random.default_rng(seed)
         w = rng.dirichlet(np.ones(self.n_d), size=n)
-        inside = cx.contains(w)
-        if batch is not None:
-            legal = np.asarray(batch(self.render_batch(w)), dtype=bool)
-        else:
-            oracle = oracle if oracle is not None else self.oracle
-            if oracle is None:
-                raise ValueError("agreement() needs an oracle")
-            legal = np.array([bool(oracle(d)) for d in self.render_drawings(w)])
-        return float(np.mean(inside == legal))
+        return score_labels(cx.contains(w), oracle_labels(self, w, oracle, batch))
+
+    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
+        """Share of n uniform random weights where the complex and the oracle agree (see `scores`)."""
+        return self.scores(oracle, n=n, seed=seed, batch=batch).agreement
+
+    def balanced_accuracy(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
+        """Mean of the legal and the illegal recall on the weights of `agreement` (see `scores`)."""
+        return self.scores(oracle, n=n, seed=seed, batch=batch).balanced_accuracy
 
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,

@@ -177,3 +177,40 @@ def test_default_sampling_prefers_full_dimensional_simplices():
     # the paper's unscaled formula (density=1) lets isolated points win in weight space
     w1 = fam.sample(400, seed=3, density=1.0)
     assert cx.contains(w1).all()
+
+
+# ---------------------------------------------------------------------- agreement and balanced accuracy
+def test_score_labels_on_a_dominant_label():
+    from sfwidgets.scores import score_labels
+
+    truth = np.array([True] * 94 + [False] * 6)
+    everything_legal = score_labels(np.ones(100, bool), truth)
+    assert everything_legal.agreement == pytest.approx(0.94)
+    assert everything_legal.balanced_accuracy == pytest.approx(0.5)  # agreement flatters, this does not
+    assert (everything_legal.legal_recall, everything_legal.illegal_recall) == (1.0, 0.0)
+    guess = np.array([True] * 90 + [False] * 4 + [False] * 3 + [True] * 3)
+    s = score_labels(guess, truth)
+    assert s.legal_recall == pytest.approx(90 / 94) and s.illegal_recall == pytest.approx(3 / 6)
+    assert s.balanced_accuracy == pytest.approx((90 / 94 + 0.5) / 2) and (s.n_legal, s.n_illegal) == (94, 6)
+    one_label = score_labels([True, False, True], [True, True, True])
+    assert one_label.balanced_accuracy == pytest.approx(2 / 3) and np.isnan(one_label.illegal_recall)
+    with pytest.raises(ValueError, match="3 predictions for 2 true labels"):
+        score_labels([True, True, False], [True, False])
+
+
+def test_family_scores_are_agreement_and_balanced_accuracy_on_the_same_weights():
+    ex = sf.examples.load("figure5")
+    fam = sf.Family(ex.drawings, strategy="paper", oracle=ex.oracle)
+    fam.classify_with(budget=60)
+    cx = fam.build()
+    got = fam.scores(n=1500, seed=3, batch=ex.oracle_batch)
+    w = np.random.default_rng(3).dirichlet(np.ones(5), size=1500)
+    inside, truth = cx.contains(w), ex.oracle_batch(ex.blend(w))
+    assert got.agreement == pytest.approx(np.mean(inside == truth))
+    recalls = (np.mean(inside[truth]), np.mean(~inside[~truth]))
+    assert got.balanced_accuracy == pytest.approx(np.mean(recalls))
+    assert got.agreement != pytest.approx(got.balanced_accuracy, abs=1e-3)  # they differ here: the check means something
+    assert fam.agreement(n=1500, seed=3, batch=ex.oracle_batch) == got.agreement
+    assert fam.balanced_accuracy(n=1500, seed=3, batch=ex.oracle_batch) == got.balanced_accuracy
+    # the scalar oracle (the family's own) gives the same scores
+    assert fam.scores(n=200, seed=4) == fam.scores(n=200, seed=4, batch=ex.oracle_batch)

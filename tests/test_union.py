@@ -391,6 +391,14 @@ def test_agreement_is_that_of_the_subsets(union):
     assert got > 0.7 and got == pytest.approx(np.mean(per_subset), abs=0.05)
 
 
+def test_union_scores_hold_agreement_and_balanced_accuracy(union):
+    s = union.scores(n=2000, batch=RULE.check_batch)
+    assert s.agreement == union.agreement(n=2000, batch=RULE.check_batch)
+    assert s.balanced_accuracy == union.balanced_accuracy(n=2000, batch=RULE.check_batch)
+    assert s.n_legal + s.n_illegal == 2000 // len(union.subsets) * len(union.subsets)
+    assert min(s.legal_recall, s.illegal_recall) <= s.balanced_accuracy <= max(s.legal_recall, s.illegal_recall)
+
+
 def test_intrinsic_rendering_needs_every_subset_on_the_unions_angle_branch():
     five = UnionFamily(DRAWINGS[:5], subsets=[(0, 1, 2), (2, 3, 4)], rendering="intrinsic", max_level=2)
     w = np.array([0.2, 0.5, 0.3])

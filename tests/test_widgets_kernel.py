@@ -251,6 +251,10 @@ def test_carousel_build_message_builds_and_reports_agreement(fam):
     send(c, {"type": "build"})
     assert fam.complex is not None and c.progress["built"]
     assert 0.0 <= c.progress["agreement"] <= 1.0
+    # balanced accuracy beside it, measured on the same samples
+    scores = fam.scores(n=c.agreement_samples, batch=getattr(fam, "oracle_batch", None))
+    assert (c.progress["agreement"], c.progress["balanced_accuracy"]) == pytest.approx(
+        (scores.agreement, scores.balanced_accuracy))
     assert c.progress["complex_version"] == fam.complex_version
 
 

@@ -39,6 +39,7 @@ from ..complex import DEFAULT_TOL, SimplicialComplex
 from ..family import Family, Projection
 from ..geometry.drawing import Drawing, stack_points
 from ..geometry.rendering import rendering_map
+from ..scores import Scores, oracle_labels, score_labels
 
 __all__ = ["UnionFamily", "UnionQuestion", "UnionComplex", "MergedComplex", "merge_complexes", "complex_at_level",
            "ORDERS"]
@@ -774,23 +775,23 @@ class UnionFamily(CompositeAuthoring):
         """(k,) bool: are the weight rows (k, n) inside the union complex (up to tol)."""
         return self._require_complex().contains(np.atleast_2d(np.asarray(W, dtype=np.float64)), tol)
 
-    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Share of random weights where the complex and the oracle agree; the weights are
-        uniform in the subsets' simplices (n split evenly), the only places the union covers."""
+    def scores(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> Scores:
+        """Agreement and balanced accuracy against the oracle on the same random weights: uniform
+        in the subsets' simplices (n split evenly), the only places the union covers."""
         cx = self._require_complex()
         rng = np.random.default_rng(seed)
         per = max(1, n // len(self.subsets))
         W = np.concatenate([self.embed(s, rng.dirichlet(np.ones(len(sub)), size=per))
                             for s, sub in enumerate(self.subsets)])
-        inside = cx.contains(W)
-        if batch is not None:
-            legal = np.asarray(batch(self.render_batch(W)), dtype=bool)
-        else:
-            oracle = oracle if oracle is not None else self.oracle
-            if oracle is None:
-                raise ValueError("agreement() needs an oracle")
-            legal = np.array([bool(oracle(d)) for d in self.render_drawings(W)])
-        return float(np.mean(inside == legal))
+        return score_labels(cx.contains(W), oracle_labels(self, W, oracle, batch))
+
+    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
+        """Share of the random weights of `scores` where the complex and the oracle agree."""
+        return self.scores(oracle, n=n, seed=seed, batch=batch).agreement
+
+    def balanced_accuracy(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
+        """Mean of the legal and the illegal recall on the random weights of `scores`."""
+        return self.scores(oracle, n=n, seed=seed, batch=batch).balanced_accuracy
 
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:

@@ -68,7 +68,7 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
         self._ready = False
         self._card_ids: set[int] = set()
         self._last_key = None
-        self._agreement: float | None = None
+        self._agreement = None  # Scores of the last build, measured on first use
         self._target_link = None
         self.n_cards = int(cards)
         if composite:
@@ -167,18 +167,21 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
         if getattr(tgt, "oracle", None) is not None and tgt.complex is not None:
             if self._agreement is None and len(tgt.complex):
                 self._agreement = self._measure_agreement()
-            p["agreement"] = self._agreement
+            if self._agreement is not None:
+                p["agreement"] = self._agreement.agreement
+                p["balanced_accuracy"] = self._agreement.balanced_accuracy
         return p
 
-    def _measure_agreement(self) -> float | None:
-        """Agreement of the complex with the family's oracle (batched when the oracle can)."""
+    def _measure_agreement(self):
+        """Scores (agreement, balanced accuracy) of the complex against the family's oracle, batched
+        when the oracle can be; None when the oracle fails."""
         fam = self._target
         # A vectorised oracle when there is one: the family's, or the example set's that the
         # oracle is a method of (sf.examples ExampleSet.oracle / oracle_batch).
         batch = getattr(fam, "oracle_batch", None) or getattr(getattr(fam.oracle, "__self__", None),
                                                               "oracle_batch", None)
         try:
-            return float(fam.agreement(n=self.agreement_samples, batch=batch if callable(batch) else None))
+            return fam.scores(n=self.agreement_samples, batch=batch if callable(batch) else None)
         except Exception as e:  # noqa: BLE001 - a failing oracle only loses the figure
             log.warning("ClassifyCarousel: agreement could not be measured: %s", e)
             return None
