@@ -12,11 +12,14 @@ shared font sets):
             answer is expected to fix the most labels; the complex is built on max_level from it).
 One session per (set, seed, strategy) answers with the set's oracle and, at every budget
 of the grid, builds its complex (continuing the same session) and is scored by agreement
-on the same 4,000 held-out uniform weights per set and seed:
-share of weights where `complex.contains(w) == oracle(w)`.
+on the same 4,000 held-out uniform weights per set and seed: agreement (share of weights
+where `complex.contains(w) == oracle(w)`) and balanced accuracy (the mean of the legal and
+the illegal recall, `sfwidgets.scores.score_labels`), which agreement flatters where one
+label dominates. Questions to a target are counted for each measure.
 
     .venv/bin/python benchmarks/bench_labelling.py            # full run: 5 seeds, 22 budgets 10..400 (~22 min, 2 cores)
     .venv/bin/python benchmarks/bench_labelling.py --quick    # 1 seed, 3 sets, a short grid
+    .venv/bin/python benchmarks/bench_labelling.py --drawings 4 5 6   # only the sets of 4 to 6 drawings
 
 Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg.
 """
@@ -41,6 +44,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
+from sfwidgets.scores import score_labels  # noqa: E402
 
 STRATEGIES = ("paper", "random", "svm", "adaptive")
 # one question apart where the strategies are close (up to 22), wider where they are not
@@ -123,8 +127,9 @@ def svm_session(name: str, seed: int, budgets, n_seed: int = 10, pool: int = 200
 
 def _row(name, strategy, seed, budget, asked, inside, truth, t_ask, t_build, **extra) -> dict:
     inside = np.asarray(inside, dtype=bool)
+    scores = score_labels(inside, truth)
     return {"set": name, "strategy": strategy, "seed": seed, "budget": budget, "asked": int(asked),
-            "agreement": float(np.mean(inside == truth)),
+            "agreement": scores.agreement, "balanced_accuracy": scores.balanced_accuracy,
             # share of the held-out weights the model calls legal that are illegal (and legal ones it misses)
             "false_legal": float(np.mean(inside & ~truth)), "missed_legal": float(np.mean(~inside & truth)),
             "ask_seconds": round(t_ask, 3), "build_seconds": round(t_build, 3), **extra}
@@ -138,10 +143,13 @@ def run_task(task) -> list[dict]:
 
 
 # ---------------------------------------------------------------------- summaries
-def questions_to(rows: list[dict], target: float) -> float:
-    """The first budget of the grid whose agreement reaches `target` (inf if none does)."""
+MEASURES = ("agreement", "balanced_accuracy")
+
+
+def questions_to(rows: list[dict], target: float, measure: str = "agreement") -> float:
+    """The first budget of the grid whose `measure` reaches `target` (inf if none does)."""
     for r in sorted(rows, key=lambda r: r["budget"]):
-        if r["agreement"] >= target:
+        if r[measure] >= target:
             return float(r["asked"])
     return math.inf
 
@@ -155,20 +163,30 @@ def median(values) -> float:
     return v[mid] if len(v) % 2 else (v[mid - 1] + v[mid]) / 2 if math.isfinite(v[mid]) else math.inf
 
 
-def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
+def summarise_measure(rows: list[dict], sets, strategies, seeds, budgets, measure: str) -> dict:
+    """Questions to each target and median curves over seeds, for one measure."""
     need = {}
     for name in sets:
         for strategy in strategies:
             for seed in seeds:
                 sel = [r for r in rows if r["set"] == name and r["strategy"] == strategy and r["seed"] == seed]
-                need[(name, strategy, seed)] = {t: questions_to(sel, t) for t in TARGETS}
+                need[(name, strategy, seed)] = {t: questions_to(sel, t, measure) for t in TARGETS}
     per_set = {name: {s: {str(t): median([need[(name, s, seed)][t] for seed in seeds]) for t in TARGETS}
                       for s in strategies} for name in sets}
     overall = {s: {str(t): median([need[(name, s, seed)][t] for name in sets for seed in seeds]) for t in TARGETS}
                for s in strategies}
-    curves = {name: {s: [float(np.median([r["agreement"] for r in rows if r["set"] == name and r["strategy"] == s
+    curves = {name: {s: [float(np.median([r[measure] for r in rows if r["set"] == name and r["strategy"] == s
                                           and r["budget"] == b])) for b in budgets] for s in strategies}
               for name in sets}
+    return {"questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
+            "median_per_set": per_set, "median_overall": overall, "median_curves": curves}
+
+
+def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
+    """Agreement's summary at the top level (as before), balanced accuracy's under "balanced"."""
+    summary = summarise_measure(rows, sets, strategies, seeds, budgets, "agreement")
+    summary["balanced"] = summarise_measure(rows, sets, strategies, seeds, budgets, "balanced_accuracy")
+    per_set, overall = summary["median_per_set"], summary["median_overall"]
     verdict = {}
     if {"adaptive", "paper"} <= set(strategies):
         a, p = overall["adaptive"]["0.95"], overall["paper"]["0.95"]
@@ -180,9 +198,14 @@ def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
                 verdict[f"fewer_than_{rival}_every_set{suffix}"] = all(
                     math.isfinite(per_set[n]["adaptive"][t]) and per_set[n]["adaptive"][t] < per_set[n][rival][t]
                     for n in sets)
+    if "adaptive" in strategies and 300 in budgets:
+        i = sorted(budgets).index(300)
+        for key, part in (("agreement", summary), ("balanced_accuracy", summary["balanced"])):
+            verdict[f"adaptive_{key}_at_300_ge_0.95_every_set"] = all(
+                part["median_curves"][n]["adaptive"][i] >= 0.95 for n in sets)
     verdict["adaptive_complex_always_valid"] = all(r.get("valid", True) for r in rows if r["strategy"] == "adaptive")
-    return {"questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
-            "median_per_set": per_set, "median_overall": overall, "median_curves": curves, "verdict": verdict}
+    summary["verdict"] = verdict
+    return summary
 
 
 def fmt(q: float, cap: int) -> str:
@@ -191,25 +214,29 @@ def fmt(q: float, cap: int) -> str:
 
 def print_tables(summary: dict, sets, strategies, budgets) -> None:
     cap = max(budgets)
-    print("\nMedian agreement over seeds (rows: set / strategy, columns: questions asked)")
-    print(f"{'set':<22} {'strategy':<9}" + "".join(f"{b:>7}" for b in budgets))
-    for name in sets:
-        for s in strategies:
-            print(f"{name:<22} {s:<9}" + "".join(f"{a:>7.3f}" for a in summary["median_curves"][name][s]))
-    for t in TARGETS:
-        print(f"\nQuestions to reach {t:.2f} agreement (median over seeds; >{cap}: not within {cap})")
-        print(f"{'set':<22}" + "".join(f"{s:>10}" for s in strategies))
+    for title, part in (("agreement", summary), ("balanced accuracy", summary.get("balanced"))):
+        if part is None:  # a results file from before balanced accuracy was recorded
+            continue
+        print(f"\nMedian {title} over seeds (rows: set / strategy, columns: questions asked)")
+        print(f"{'set':<22} {'strategy':<9}" + "".join(f"{b:>7}" for b in budgets))
         for name in sets:
-            print(f"{name:<22}" + "".join(f"{fmt(summary['median_per_set'][name][s][str(t)], cap):>10}"
-                                          for s in strategies))
-        print(f"{'median (sets x seeds)':<22}" + "".join(f"{fmt(summary['median_overall'][s][str(t)], cap):>10}"
-                                                     for s in strategies))
+            for s in strategies:
+                print(f"{name:<22} {s:<9}" + "".join(f"{a:>7.3f}" for a in part["median_curves"][name][s]))
+        for t in TARGETS:
+            print(f"\nQuestions to reach {t:.2f} {title} (median over seeds; >{cap}: not within {cap})")
+            print(f"{'set':<22}" + "".join(f"{s:>10}" for s in strategies))
+            for name in sets:
+                print(f"{name:<22}" + "".join(f"{fmt(part['median_per_set'][name][s][str(t)], cap):>10}"
+                                              for s in strategies))
+            print(f"{'median (sets x seeds)':<22}" + "".join(f"{fmt(part['median_overall'][s][str(t)], cap):>10}"
+                                                         for s in strategies))
     print("\nTarget:", json.dumps(summary["verdict"]))
 
 
 # ---------------------------------------------------------------------- plot
 def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
-    """Small multiples: median agreement against questions, one panel per set, 0.90 / 0.95 dashed."""
+    """Small multiples: median agreement (solid) and balanced accuracy (dashed) against questions,
+    one panel per set, 0.90 / 0.95 as grey dashed lines."""
     cols, pw, ph, m = 4, 260, 190, 38
     rows_ = math.ceil(len(sets) / cols)
     width, height = cols * pw, rows_ * ph + 40
@@ -244,14 +271,19 @@ def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
         for s in strategies:
             pts = " ".join("%.1f,%.1f" % xy(b, a) for b, a in zip(budgets, summary["median_curves"][name][s]))
             out.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" stroke-width="1.6"/>')
+            if "balanced" in summary:  # balanced accuracy: the same colour, dashed
+                pts = " ".join("%.1f,%.1f" % xy(b, a)
+                               for b, a in zip(budgets, summary["balanced"]["median_curves"][name][s]))
+                out.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" '
+                           'stroke-width="1" stroke-dasharray="4 2"/>')
     lx = 10
     for s in strategies:
         out.append(f'<line x1="{lx}" y1="{height - 15}" x2="{lx + 20}" y2="{height - 15}" '
                    f'stroke="{COLOURS.get(s, "#000")}" stroke-width="2"/>')
         out.append(f'<text x="{lx + 24}" y="{height - 11}">{s}</text>')
         lx += 90
-    out.append(f'<text x="{lx + 10}" y="{height - 11}">median agreement over seeds against questions asked '
-               '(4,000 held-out uniform weights)</text>')
+    out.append(f'<text x="{lx + 10}" y="{height - 11}">median agreement (solid) and balanced accuracy (dashed) '
+               'over seeds against questions asked (4,000 held-out uniform weights)</text>')
     out.append("</svg>")
     path.write_text("\n".join(out) + "\n")
 
@@ -289,6 +321,8 @@ def tables_of(path: Path, budgets=None) -> None:
     if missing:
         raise SystemExit(f"{path}: budgets {missing} were not run (it has {cfg['budgets']})")
     rows = [r for r in payload["rows"] if r["budget"] in budgets]
+    if not all("balanced_accuracy" in r for r in rows):
+        raise SystemExit(f"{path}: rows without balanced accuracy (a run from before it was recorded); run again")
     summary = summarise(rows, cfg["sets"], cfg["strategies"], cfg["seeds"], budgets)
     print_tables(summary, cfg["sets"], cfg["strategies"], budgets)
 
@@ -298,6 +332,8 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="1 seed, 3 sets, budgets 10..100")
     ap.add_argument("--seeds", type=int, default=5, help="number of seeds (0..n-1)")
     ap.add_argument("--sets", nargs="+", default=None)
+    ap.add_argument("--drawings", type=int, nargs="+", default=None,
+                    help="only the bundled sets with these numbers of drawings (e.g. 4 5 6)")
     ap.add_argument("--strategies", nargs="+", default=list(STRATEGIES), choices=STRATEGIES)
     ap.add_argument("--budgets", type=int, nargs="+", default=None)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
@@ -309,6 +345,8 @@ def main() -> None:
         tables_of(Path(args.tables_of), args.budgets)
         return
     sets = args.sets or (["hands", "figure", "glyph_y"] if args.quick else sf.examples.names())
+    if args.drawings:
+        sets = [n for n in sets if len(sf.examples.load(n).drawings) in args.drawings]
     seeds = list(range(1 if args.quick and args.seeds == 5 else args.seeds))
     budgets = sorted(args.budgets or ((10, 20, 30, 50, 75, 100) if args.quick else BUDGETS))
     # the costly sessions (4 drawings, complexes on fine levels) first, so the pool ends evenly
