@@ -47,7 +47,8 @@ import traitlets
 
 from .geometry.drawing import Drawing
 from .geometry.registration import RegistrationError, register
-from .geometry.svg_read import SVGError, SVGWarning, read_svg
+from .geometry.svg_read import MAX_SVG_BYTES, SVGError, SVGWarning, read_svg
+from .fileio import read_regular_file
 
 __all__ = ["ImportSession", "ImportSessionError", "Issue", "Report", "Preview", "CURVE_COLORS",
            "colour_by_position", "import_state_path", "FORMAT", "VERSION"]
@@ -250,16 +251,20 @@ class ImportSession(traitlets.HasTraits):
         """Read an SVG (a path, SVG text or bytes) as a new drawing; returns its index.
 
         A file that cannot be read is kept too, with the reason in :meth:`report` (remove it
-        with :meth:`remove`); a path that does not exist raises FileNotFoundError.
+        with :meth:`remove`); a path that does not exist raises FileNotFoundError, and a path
+        that is not a regular file (a FIFO, a device) or holds more than ``MAX_SVG_BYTES``
+        raises SVGError before anything is read or added.
         """
         if isinstance(source, (bytes, bytearray, memoryview)):
             text, err = _decode(bytes(source))
             default = f"drawing {len(self._sources) + 1}.svg"
         elif isinstance(source, os.PathLike) or (isinstance(source, str) and "<" not in source and "\n" not in source):
             path = Path(source)
-            if not path.is_file():
-                raise FileNotFoundError(f"no SVG file at {path}")
-            text, err = _decode(path.read_bytes())
+            try:
+                blob = read_regular_file(path, MAX_SVG_BYTES, error=SVGError)
+            except FileNotFoundError:
+                raise FileNotFoundError(f"no SVG file at {path}") from None
+            text, err = _decode(blob)
             default = path.name
         elif isinstance(source, str):
             text, err = source.lstrip("\ufeff"), None

@@ -37,9 +37,11 @@ import defusedxml.ElementTree as DET
 import numpy as np
 import svgelements as se
 
+from ..fileio import read_regular_file
 from .drawing import Drawing
+from .svg_budget import BudgetError, check_parentheses, check_work, hoist_css, resolve_use_references, style_entries
 
-__all__ = ["read_svg", "SVGError", "SVGWarning"]
+__all__ = ["read_svg", "SVGError", "SVGWarning", "MAX_SVG_BYTES"]
 
 
 class SVGError(ValueError):
@@ -51,7 +53,6 @@ class SVGWarning(UserWarning):
 
 
 _SVG_NS = "{http://www.w3.org/2000/svg}"
-_XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
 _MARK = "data-sfwidgets-index"
 _SHAPES = {"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"}
 _CLOSED_SHAPES = {"polygon", "rect", "circle", "ellipse"}
@@ -67,6 +68,7 @@ _IGNORED = {
 }
 _NUMBER = re.compile(se.PATTERN_FLOAT)
 MAX_DEPTH = 500  # element nesting; svgelements and ElementTree recurse per level
+MAX_SVG_BYTES = 64 * 1024 * 1024  # a file, text or bytes; the XML tree takes several times this
 # Geometry attributes read by svgelements as numbers: NaN, infinity or text there would
 # silently become 0, so they are checked first (a length: a number and an optional unit).
 _GEOMETRY_ATTRS = {
@@ -84,11 +86,12 @@ _EXTRA_STYLE = ("stroke-linejoin", "stroke-linecap", "fill-rule")
 class _Element:
     """What the XML says about one element: for naming it and for deciding what to expect."""
 
-    __slots__ = ("tag", "svg_ns", "id", "ordinal", "hidden", "points")
+    __slots__ = ("tag", "svg_ns", "id", "ordinal", "hidden", "points", "written")
 
     def __init__(self, tag, svg_ns, id_, ordinal, hidden):
         self.tag, self.svg_ns, self.id, self.ordinal, self.hidden = tag, svg_ns, id_, ordinal, hidden
         self.points = None  # polyline / polygon: the points attribute as an (n, 2) array
+        self.written = 0  # points its path or points data gives at least
 
     def __str__(self):
         if self.id:
@@ -96,7 +99,7 @@ class _Element:
         return f"<{self.tag}> #{self.ordinal}"
 
 
-def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Drawing:
+def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000, max_elements: int = 100_000) -> Drawing:
     """Read SVG text, bytes or a file path into a :class:`Drawing`.
 
     A str is SVG text when it starts with '<' (after whitespace), or when it holds a '<',
@@ -125,16 +128,25 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
     usable curves, or more than ``max_points`` points in total. The path and points data
     are counted (a lower bound: one point per command argument set) while the XML is
     checked, drawn or not, so a file with too many points is refused before svgelements
-    spends time on it.
+    spends time on it; each ``<use>`` instance counts its target's points again.
+
+    ``max_elements`` bounds the work svgelements does (see ``svg_budget``): element instances
+    (each ``<use>`` copy counted), plus the attribute entries and transform text each one
+    inherits and the CSS it matches, in element equivalents; a file over it is refused before
+    svgelements runs. Only same-document ``#id`` references are followed (``href="x.svg#a"``
+    or ``href="a"`` draw nothing, as in browsers); all ``<style>`` rules apply to the whole
+    document. Files over ``MAX_SVG_BYTES`` and paths that are not regular files (FIFOs,
+    devices) are refused before reading.
     """
     if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
             math.isfinite(tolerance) and tolerance > 0):
         raise ValueError(f"tolerance must be a positive finite number, got {tolerance!r}")
-    if isinstance(max_points, bool) or not isinstance(max_points, numbers.Integral) or max_points < 1:
-        raise ValueError(f"max_points must be a positive integer, got {max_points!r}")
+    for arg, value in (("max_points", max_points), ("max_elements", max_elements)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+            raise ValueError(f"{arg} must be a positive integer, got {value!r}")
     data, name = _load(source)
-    root = _parse_xml(data, name)
-    info = _annotate(root, name, int(max_points))
+    root = _parse_xml(data, name, int(max_elements))
+    info = _annotate(root, name, int(max_points), int(max_elements))
     svg = _parse_geometry(root, name, info, parse_display_none=False)
 
     curves, closed, styles, unusable, seen = [], [], [], [], set()
@@ -175,6 +187,7 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
 # ---------------------------------------------------------------------- input and XML
 def _load(source) -> tuple[bytes | str, str]:
     if isinstance(source, (bytes, bytearray, memoryview)):
+        _check_size(len(source), "<svg text>")
         return bytes(source).lstrip(b" \t\r\n"), "<svg text>"
     if isinstance(source, str):
         text = source.lstrip("\ufeff \t\r\n")
@@ -182,16 +195,48 @@ def _load(source) -> tuple[bytes | str, str]:
             raise SVGError("<svg text>: the SVG text is empty")
         # Text, not a file name: it starts with '<', or holds characters no sane file name has.
         if text.startswith("<") or (any(ch in text for ch in "<\n\x00") and not os.path.exists(source)):
+            _check_size(len(text), "<svg text>")
             return text, "<svg text>"
     if isinstance(source, (str, os.PathLike)):
         path = Path(source)
-        return path.read_bytes(), str(path)
+        return read_regular_file(path, MAX_SVG_BYTES, error=SVGError), str(path)
     raise TypeError(f"read_svg: expected SVG text, bytes or a file path, got {type(source).__name__}")
 
 
-def _parse_xml(data, name: str) -> ET.Element:
+def _check_size(size: int, name: str) -> None:
+    if size > MAX_SVG_BYTES:
+        raise SVGError(f"{name}: the SVG is {size} bytes, larger than the {MAX_SVG_BYTES} bytes allowed")
+
+
+class _CountingTreeBuilder(ET.TreeBuilder):
+    """An ElementTree builder that stops at ``max_elements`` elements or 10 times as many attributes.
+
+    The tree is bounded while it is built, not after: 12.5 million empty <g/> (50 MB) made a
+    6 GB tree before any count was taken.
+    """
+
+    def __init__(self, max_elements: int):
+        super().__init__()
+        self.max_elements, self.elements, self.attributes = max_elements, 0, 0
+
+    def start(self, tag, attrs):
+        self.elements += 1
+        self.attributes += len(attrs)
+        if self.elements > self.max_elements or self.attributes > 10 * self.max_elements:
+            raise BudgetError(f"the file has more than max_elements={self.max_elements} elements "
+                              f"(or more than {10 * self.max_elements} attributes); raise max_elements "
+                              "if the file is trusted")
+        return super().start(tag, attrs)
+
+
+def _parse_xml(data, name: str, max_elements: int) -> ET.Element:
     try:
-        root = DET.fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+        parser = DET.DefusedXMLParser(target=_CountingTreeBuilder(max_elements), forbid_dtd=False,
+                                      forbid_entities=True, forbid_external=True)
+        parser.feed(data)
+        root = parser.close()
+    except BudgetError as e:
+        raise SVGError(f"{name}: {e}") from None
     except defusedxml.DefusedXmlException as e:
         what = f" (entity {e.name!r})" if getattr(e, "name", None) else ""
         raise SVGError(f"{name}: the file uses XML entities or a DTD declaring them{what}; "
@@ -212,11 +257,12 @@ def _local(tag) -> str:
     return tag.rsplit("}", 1)[-1] if tag.startswith("{") else tag
 
 
-def _annotate(root: ET.Element, name: str, max_points: int) -> list[_Element]:
-    """Number every element (for naming), check points data and <use> expansion, fix the root viewport."""
+def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -> list[_Element]:
+    """Number every element (for naming), check points data and the work bound, fix the root viewport."""
     info: list[_Element] = []
     ordinals: dict[str, int] = {}
     written = 0  # points the path and points data give at least, drawn or not
+    empty, parent_of = [], {}  # nested <svg> viewports of no area, and every element's parent
     stack = [(root, False, 1)]
     while stack:
         elem, hidden, depth = stack.pop()
@@ -234,17 +280,37 @@ def _annotate(root: ET.Element, name: str, max_points: int) -> list[_Element]:
             _check_numbers(elem, tag, name, e)
         if e.svg_ns and tag in ("polyline", "polygon"):
             e.points = _points_attr(elem.get("points", ""), name, e)
-            written += len(e.points)
+            e.written = len(e.points)
         if e.svg_ns and tag == "path":
             if elem.get("d") is None:
                 elem.set("d", "")  # svgelements cannot take a missing d
-            written += _path_points_at_least(_path_data(elem.get("d"), name, e))
+            e.written = _path_points_at_least(_path_data(elem.get("d"), name, e))
+        written += e.written
         if written > max_points:  # refused before svgelements spends time on every segment
             raise SVGError(f"{name}: {e}: the file has more than max_points={max_points} points in total; "
                            "raise max_points or tolerance")
         child_hidden = hidden or (e.svg_ns and tag in _HIDDEN)
+        if e.svg_ns and tag == "svg" and depth > 1 and _empty_viewport(elem):
+            empty.append((parent_of[id(elem)], elem))  # draws nothing; svgelements stopped reading there
+            child_hidden = True
+        for child in elem:
+            parent_of[id(child)] = elem
         stack.extend((child, child_hidden, depth + 1) for child in reversed(list(elem)))
-    _check_use_expansion(root, name, info, limit=len(info) + max_points)
+    for parent, elem in empty:
+        parent.remove(elem)
+
+    def describe(elem):
+        mark = elem.get(_MARK)
+        return info[int(mark)] if mark is not None else f"<{_local(elem.tag)}>"
+
+    try:
+        resolve_use_references(root)
+        styles = hoist_css(root)
+        check_work(root, lambda elem: info[int(elem.get(_MARK))].written if elem.get(_MARK) else 0,
+                   max_elements, max_points, styles, describe)
+    except BudgetError as exc:
+        where = f"{describe(exc.element)}: " if exc.element is not None else ""
+        raise SVGError(f"{name}: {where}{exc}") from None
     _drop_root_viewport(root, name)
     return info
 
@@ -261,6 +327,13 @@ def _check_numbers(elem: ET.Element, tag: str, name: str, e: _Element) -> None:
     transform = elem.get("transform")
     if transform is not None and _NON_FINITE.search(transform):
         raise SVGError(f"{name}: {e}: NaN or infinite number in transform={transform[:60]!r}")
+    checked = [(k, v) for k, v in style_entries(elem.get("style", "")) if k in ("transform", "clip-path")]
+    checked += [(k, elem.get(k)) for k in ("transform", "clip-path") if elem.get(k) is not None]
+    for key, value in checked:
+        try:
+            check_parentheses(value, key)
+        except BudgetError as exc:
+            raise SVGError(f"{name}: {e}: {exc}") from None
 
 
 _PATH_SEPARATORS = re.compile(r"[MmLlHhVvCcSsQqTtAaZz\s,]+")
@@ -303,44 +376,21 @@ def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
     return np.array(numbers_, dtype=np.float64).reshape(-1, 2)
 
 
-def _href(elem: ET.Element):
-    url = elem.get("href", elem.get(_XLINK_HREF))
-    return url[1:] if url and url.startswith("#") else None
+def _empty_viewport(elem: ET.Element) -> bool:
+    """A nested <svg> whose viewBox (or width/height with a viewBox) has no area: it draws nothing.
 
-
-def _check_use_expansion(root: ET.Element, name: str, info, limit: int) -> None:
-    """Refuse <use> cycles and <use> chains that expand to a huge tree, before svgelements expands them."""
-    by_id = {}
-    for elem in root.iter():
-        if isinstance(elem.tag, str) and elem.get("id") is not None:
-            by_id[elem.get("id")] = elem  # the last one wins, as in svgelements
-    size: dict[int, int] = {}
-    active: set[int] = set()
-    stack = [(root, False)]
-    while stack:
-        elem, done = stack.pop()
-        key = id(elem)
-        if key in size:
-            continue
-        kids = [c for c in elem if isinstance(c.tag, str)]
-        ref = by_id.get(_href(elem)) if _local(elem.tag) == "use" else None
-        if ref is not None:
-            kids.append(ref)
-        if done:
-            active.discard(key)
-            size[key] = 1 + sum(size[id(k)] for k in kids)
-            if size[key] > limit:
-                raise SVGError(f"{name}: {info[int(elem.get(_MARK))]}: <use> references expand to more "
-                               f"than {limit} elements")
-            continue
-        active.add(key)
-        stack.append((elem, True))
-        for k in kids:
-            if id(k) in active:
-                raise SVGError(f"{name}: {info[int(elem.get(_MARK))]}: <use> reference cycle through "
-                               f"{info[int(k.get(_MARK))]}")
-            if id(k) not in size:
-                stack.append((k, False))
+    svgelements stops reading the whole file at such an element, so it is taken out first.
+    """
+    vb = elem.get("viewBox")
+    if vb is None:
+        return False
+    nums = _NUMBER.findall(vb)
+    sizes = [float(v) for v in nums[2:4]] if len(nums) >= 4 else []
+    for attr in ("width", "height"):
+        m = _NUMBER.match(elem.get(attr, "").strip())
+        if m:
+            sizes.append(float(m.group()))
+    return len(nums) < 4 or any(not v > 0 for v in sizes)
 
 
 def _drop_root_viewport(root: ET.Element, name: str) -> None:
