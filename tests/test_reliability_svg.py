@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import inspect
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -21,6 +22,7 @@ from hypothesis import strategies as st
 from sfwidgets import Drawing
 from sfwidgets.geometry import svg_read
 from sfwidgets.geometry.svg_read import SVGError, SVGWarning, read_svg
+from sfwidgets.importing import ImportSession
 
 DATA = Path(__file__).parent / "data" / "svg"
 NS = 'xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"'
@@ -249,6 +251,173 @@ def test_a_long_attribute_is_read():
     assert d.counts == [2]
 
 
+# ---------------------------------------------------------------------------- work bounds (issue #20)
+def read_in_child(path: Path, cpu_seconds: int = 30, mem_mib: int = 1536, call: str = "read_svg(path)"):
+    """Run `call` on `path` in a fresh process under RLIMIT_CPU / RLIMIT_AS; (outcome, seconds, peak RSS MiB).
+
+    The limits are hang and memory guards (the unfixed reader took minutes or gigabytes on these
+    inputs); the figures are printed (pytest -s), no test asserts a time.
+    """
+    script = textwrap.dedent(f"""
+        import json, resource, sys, time, warnings
+        lim = {mem_mib} * 2**20
+        resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
+        resource.setrlimit(resource.RLIMIT_CPU, ({cpu_seconds}, {cpu_seconds}))
+        from sfwidgets.geometry.svg_read import read_svg
+        from sfwidgets.importing import ImportSession
+        warnings.simplefilter("ignore")
+        path = {str(path)!r}
+        t0 = time.perf_counter()
+        try:
+            result = {call}
+            out = f"ok {{getattr(result, 'n_points', result)}}"
+        except MemoryError:
+            out = "MemoryError"
+        except Exception as e:
+            out = f"{{type(e).__name__}}: {{e}}"
+        print(json.dumps([out, time.perf_counter() - t0,
+                          resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024]))
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=cpu_seconds * 4 + 60)
+    lines = proc.stdout.strip().splitlines()
+    assert lines, f"the child died (return code {proc.returncode}, a CPU or memory limit?): {proc.stderr[-500:]}"
+    out, seconds, rss = json.loads(lines[-1])
+    print(f"\n{path.name}: {out[:120]}; {seconds:.2f} s, peak RSS {rss:.0f} MiB")
+    return out, seconds, rss
+
+
+P = '<path d="M0 0 L1 1"/>'
+
+
+def test_use_references_without_hash_are_not_followed():
+    """href="xp" or href=" #p" named no element, but svgelements looked up href[1:] ("p", "#p") anyway,
+    dodging the expansion and cycle checks: a 1 kB file of such doubling references ran > 90 s and 4 GB."""
+    d = read_svg(svg('<defs><path id="p" d="M5 5 L6 6"/><path id="#q" d="M7 7 L8 8"/></defs>' + P
+                     + '<use href="xp"/><use href=" #q"/><use xlink:href="#p" href="other.svg#p"/>'))
+    assert d.counts == [2]  # only the path itself: none of the three references is a same-document #id
+    assert read_svg(svg('<defs><path id="p" d="M5 5 L6 6"/></defs><use href="#p"/>')).counts == [2]
+    # the doubling chain from the issue (2**17 instances if followed) gives no drawing at once
+    chain = ('<g id="a0">' + P + "</g>" + "".join(f'<g id="a{k}"><use href="xa{k - 1}"/><use href="xa{k - 1}"/></g>'
+                                                  for k in range(1, 18)))
+    with pytest.raises(SVGError, match="no usable curves"):
+        read_svg(svg("<defs>" + chain + '</defs><use href="xa17"/>'))
+
+
+def test_use_instances_count_their_points_again():
+    """A 100-point path in <defs> used 20 times is 2,000 points for svgelements to parse (drawn or not)."""
+    d100 = "M0 0 " + " ".join(f"L{i} {i % 3}" for i in range(1, 100))
+    body = P + f'<defs><path id="p" d="{d100}"/><g id="g">' + '<use href="#p"/>' * 20 + "</g></defs>"
+    with pytest.raises(SVGError, match=r"more than max_points=1000 points in total, counting each <use> instance"):
+        read_svg(svg(body), max_points=1000)
+    assert read_svg(svg(body), max_points=3000).counts == [2]
+
+
+def test_element_count_is_bounded_while_parsing(tmp_path):
+    """12.5 million empty <g/> (50 MB) built a 6 GB tree; the count now stops the XML parse itself."""
+    assert inspect.signature(read_svg).parameters["max_elements"].default == 100_000
+    with pytest.raises(SVGError, match=r"more than max_elements=100 elements"):
+        read_svg(svg(P + "<g/>" * 100), max_elements=100)
+    assert read_svg(svg(P + "<g/>" * 90), max_elements=100).counts == [2]
+    with pytest.raises(SVGError, match=r"more than max_elements=10 elements \(or more than 100 attributes\)"):
+        read_svg(svg(P + "<g " + " ".join(f'a{i}="1"' for i in range(100)) + "/>"), max_elements=10)
+    path = tmp_path / "empty_groups.svg"
+    path.write_text(svg(P + "<g/>" * 12_500_000))
+    out, _, rss = read_in_child(path, mem_mib=1536)
+    assert out.startswith("SVGError") and "more than max_elements=100000 elements" in out, out
+    path.write_text(svg(P + "<defs>" + '<rect width="1" height="1"/>' * 1_700_000 + "</defs>"))  # 48 MB of shapes
+    out, _, _ = read_in_child(path, mem_mib=1536)
+    assert out.startswith("SVGError") and "more than max_elements=100000 elements" in out, out
+
+
+@pytest.mark.parametrize("body, expected", [
+    # svgelements copies every inherited attribute into each descendant: 1,000 x 5,000 = 5 million entries
+    ("<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>",
+     r"<g> #1: reading the file needs more than max_elements=100000 element-equivalents of work \(5001 element "
+     r"instances counting each <use> copy, 50\d{5} inherited attribute entries"),
+    # ... and re-parses the transforms it inherits: 1,000 translates x 2,000 paths took 18.7 s
+    ('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>", r"characters of inherited transforms"),
+    # ... and joins and splits the CSS each element matches: 110 kB of '*' rules x 2,000 paths
+    ("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000, r"characters of matched CSS"),
+])
+def test_inherited_work_is_bounded(body, expected):
+    with pytest.raises(SVGError, match=expected):
+        read_svg(svg(body))
+
+
+@pytest.mark.parametrize("body, expected", [
+    (f'<path id="p" clip-path="{"url(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed clip-path value'),
+    (f'<path id="p" transform="{"translate(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed transform value'),
+    (f'<path id="p" style="fill:red;transform:{"rotate(" * 100}" d="M0 0 L1 1"/>',
+     '<path id="p">: malformed transform value'),
+    ('<path id="p" transform="translate(translate(1))" d="M0 0 L1 1"/>', "its parentheses do not pair up"),
+    ("<style>.c { clip-path: " + "url(" * 100 + "}</style>" + P, r"malformed CSS \.c \{clip-path\} value"),
+])
+def test_unpaired_parentheses_in_transforms_and_clip_paths_are_refused(body, expected):
+    """svgelements' transform and url() regexes rescan an unclosed 'name(' to the end of the value from every
+    occurrence: 200 kB of 'translate(' ran for minutes, 160 kB of 'url(' in clip-path > 20 s."""
+    with pytest.raises(SVGError, match=expected):
+        read_svg(svg(P + body))
+
+
+def test_css_is_read_in_linear_time(tmp_path):
+    """svgelements' CSS regexes are quadratic on malformed text (40 kB of '<style>aaa...' took 17 s) and its
+    per-rule appends on repeated selectors; the rules are now merged per selector before it sees them."""
+    cases = {"no_braces": "a" * 400_000, "open_comments": "/*" * 200_000, "open_brace": "a{" + "b" * 400_000,
+             "empty_bodies": "a" * 400_000 + "{}", "repeated": "path{stroke:red}" * 50_000}
+    for label, css in cases.items():
+        path = tmp_path / f"css_{label}.svg"
+        path.write_text(svg(P + "<style>" + css + "</style>"))
+        out, _, _ = read_in_child(path, cpu_seconds=20)
+        assert out == "ok 2", (label, out)
+
+
+def test_css_applies_to_the_whole_document_as_in_browsers():
+    """svgelements applied a <style> only to elements after it, and one inside <use>d content once per copy."""
+    d = read_svg(svg('<path d="M0 0 L1 1"/><style>path { stroke: #ff0000 } .b, .c { fill: #00ff00 }'
+                     '/* a comment */ .b { stroke-width: 3 }</style><path class="b" d="M2 2 L3 3"/>'))
+    assert d.style[0]["stroke"] == "#ff0000" and d.style[1]["stroke"] == "#ff0000"
+    assert d.style[1]["fill"] == "#00ff00" and d.style[1]["stroke-width"] == 3
+    # the merge reproduces svgelements' own reading of odd CSS: junk is skipped, the next rule is kept
+    from sfwidgets.geometry import svg_budget  # (imported here so that this test runs, and fails, without it)
+
+    assert svg_budget.parse_css(["a{} b{fill:red} c{ } d{x:1;y:2} d{z:3} e,f{w:4} g{"]) == \
+        {"} b": "fill:red", "c": "", "d": "x:1;y:2;z:3", "e": "w:4", "f": "w:4"}
+
+
+def test_a_nested_viewport_of_no_area_draws_nothing_and_the_rest_is_read():
+    """svgelements stopped reading the whole file at <svg viewBox="0 0 0 0">: the shapes after it were lost
+    and reported as having no points."""
+    d = read_svg(svg('<svg viewBox="0 0 0 0"><path d="M5 5 L6 6"/></svg>' + P
+                     + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg><path d="M2 2 L3 3"/>'))
+    assert d.counts == [2, 2]
+    np.testing.assert_allclose(d.curves[1], [[2, 2], [3, 3]])
+    # a viewBox of negative size or unreadable is an error browsers ignore: the content is drawn without it
+    # (a negative size **was** read as a mirroring scale: the line below came out at (0, 3000)-(-5000, -2000))
+    for vb in ("0 0 -1 5", "a b"):
+        d = read_svg(svg(f'<svg viewBox="{vb}"><path d="M0 0 L5 5"/></svg>' + P))
+        np.testing.assert_allclose(d.curves[0], [[0, 0], [5, 5]])
+
+
+@pytest.mark.timeout(120)
+def test_only_regular_files_are_read_and_with_a_bound(tmp_path):
+    """read_svg and ImportSession.add_file read /dev/zero until MemoryError and hung on a FIFO."""
+    fifo = tmp_path / "pipe.svg"
+    os.mkfifo(fifo)
+    for call in ("read_svg(path)", "ImportSession().add_file(path)"):
+        out, _, _ = read_in_child(Path("/dev/zero"), call=call, mem_mib=1024)
+        assert out.startswith("SVGError") and "is a character device, not a regular file" in out, (call, out)
+        out, _, _ = read_in_child(fifo, call=call, cpu_seconds=10)
+        assert out.startswith("SVGError") and "is a FIFO (named pipe), not a regular file" in out, (call, out)
+    big = tmp_path / "big.svg"
+    with open(big, "wb") as fh:  # sparse: no disk space used
+        fh.truncate(svg_read.MAX_SVG_BYTES + 1)
+    for call in (read_svg, lambda p: ImportSession().add_file(p)):
+        with pytest.raises(SVGError, match=rf"big.svg: file is {svg_read.MAX_SVG_BYTES + 1} bytes, larger than"):
+            call(big)
+    with pytest.raises(SVGError, match="larger than the"):
+        read_svg(b" " * (svg_read.MAX_SVG_BYTES + 1))
+
+
 # ---------------------------------------------------------------------------- the fuzzer
 # Hypothesis draws a list of integers (the "genome"); `Genome` reads it as a sequence of grammar
 # choices. Option 0 of every choice is the plain, valid one and a used-up genome reads as zeros,
@@ -312,7 +481,7 @@ def g_transform(g: Genome) -> str:
 
 
 def g_attribute(g: Genome) -> tuple[str, str]:
-    kind = g.pick(13)
+    kind = g.pick(14)
     if kind == 0:
         return "d", g_path(g)
     if kind == 1:
@@ -332,12 +501,29 @@ def g_attribute(g: Genome) -> tuple[str, str]:
     if kind == 8:
         return "id", g.choice(IDS)
     if kind == 9:
-        return g.choice(["href", "xlink:href"]), "#" + g.choice(IDS)
+        # same-document references, and the ones browsers do not follow (no '#', a space, another file)
+        return g.choice(["href", "xlink:href"]), g.choice(["#", "#", "", " #", "x.svg#"]) + g.choice(IDS)
+    if kind == 12:
+        return "clip-path", g.choice(["url(#a)", "url(", "url(#a", "url(url(#b))", "none", "inset(1px)"])
     if kind == 10:
         return g.choice(["display", "visibility"]), g.choice(["none", "inline", "hidden"])
     if kind == 11:
         return "viewBox", " ".join(g_number(g) for _ in range(g.pick(6)))
     return g.choice(["class", "data-x", "preserveAspectRatio", "style"]), g.choice(GARBAGE)
+
+
+CSS_SELECTORS = ["path", "*", ".a", "#a", "rect.b", "path, rect", "", "a{", "}", "@media x"]
+CSS_BITS = ["stroke:red", "fill:#00f", "stroke-width:3", "transform:rotate(5)", "transform:rotate(", "clip-path:url(",
+            "display:none", "", ";", "/*", "*/", "//", "{", "}"]
+
+
+def g_css(g: Genome) -> str:
+    """A <style> text: rules, repeated selectors, comments and the odd unclosed brace or comment."""
+    rules = []
+    for _ in range(g.pick(5)):
+        body = ";".join(g.choice(CSS_BITS) for _ in range(g.pick(4)))
+        rules.append(f"{g.choice(CSS_SELECTORS)} {{{body}}}" if not g.chance(6) else g.choice(CSS_BITS))
+    return " ".join(rules)
 
 
 def _points(g: Genome) -> str:
@@ -367,6 +553,8 @@ def g_element(g: Genome, depth: int) -> str:
     attrs.update(g_attribute(g) for _ in range(g.pick(6)))  # XML forbids duplicate attributes: last wins
     text = " ".join(f'{k}="{_escape(v)}"' for k, v in attrs.items())
     kids = [g_element(g, depth + 1) for _ in range(g.pick(4) if depth < 4 else 0)]
+    if tag == "style":
+        kids = [_escape(g_css(g))]
     if g.chance(6):
         kids.append(_escape(g.choice(GARBAGE)))
     return f"<{tag} {text}>{''.join(kids)}</{tag}>" if kids else f"<{tag} {text}/>"
@@ -433,26 +621,27 @@ def read_or_svgerror(text: str, **kwargs):
 
 
 FUZZ_ARGS = dict(genome=genomes, as_bytes=st.booleans(), max_points=st.integers(1, 5000),
+                 max_elements=st.sampled_from([100_000, 100_000, 30, 5]),
                  tolerance=st.sampled_from([1e-3, 0.1, 10.0]))
 
 
 @pytest.mark.timeout(900)  # hang guard only
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(**FUZZ_ARGS)
-def test_fuzz_read_svg_gives_a_drawing_or_svgerror(genome, as_bytes, max_points, tolerance):
+def test_fuzz_read_svg_gives_a_drawing_or_svgerror(genome, as_bytes, max_points, max_elements, tolerance):
     text = g_document(Genome(genome))
     note(f"document: {text!r}")
-    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, tolerance=tolerance)
+    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, max_elements=max_elements, tolerance=tolerance)
 
 
 @pytest.mark.slow
 @pytest.mark.timeout(3600)
 @settings(max_examples=10_000, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(**FUZZ_ARGS)
-def test_fuzz_read_svg_long_run(genome, as_bytes, max_points, tolerance):
+def test_fuzz_read_svg_long_run(genome, as_bytes, max_points, max_elements, tolerance):
     text = g_document(Genome(genome))
     note(f"document: {text!r}")
-    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, tolerance=tolerance)
+    read_or_svgerror(text, as_bytes=as_bytes, max_points=max_points, max_elements=max_elements, tolerance=tolerance)
 
 
 def test_fuzz_grammar_reaches_both_outcomes():

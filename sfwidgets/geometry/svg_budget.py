@@ -33,7 +33,7 @@ import re
 import xml.etree.ElementTree as ET
 
 __all__ = ["ENTRIES_PER_ELEMENT", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
-           "BudgetError", "resolve_use_references", "hoist_css", "check_work", "check_parentheses",
+           "BudgetError", "resolve_use_references", "parse_css", "hoist_css", "check_work", "check_parentheses",
            "style_entries"]
 
 ENTRIES_PER_ELEMENT = 50
@@ -218,10 +218,16 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
     each <use> instance again.
     """
     describe = describe or _name
-    by_id = {}
+    by_id, keys = {}, {"color", "fill", "stroke"}  # svgelements starts every document with these three
     for elem in root.iter():
         if isinstance(elem.tag, str) and elem.get("id") is not None:
             by_id[elem.get("id")] = elem  # the last one wins, as in svgelements
+        keys.update(elem.attrib)
+        keys.update(k for k, _ in style_entries(elem.get("style", "")))
+    for value in styles.values():
+        keys.update(k for k, _ in style_entries(value))
+    # An element's attribute dictionary holds each name once, so it has at most len(keys) entries.
+    distinct = len(keys)
     # per element: (instances, points, inner entries, inner transform chars, css chars)
     memo: dict[int, tuple[int, int, int, int, int]] = {}
     active: set[int] = set()
@@ -261,15 +267,16 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
         if points > max_points:
             raise BudgetError(f"the file has more than max_points={max_points} points in total, counting each "
                               "<use> instance; raise max_points or tolerance", elem)
-        work = _work(n, entries, transform, css)
+        work = _work(n, min(entries, n * distinct), transform, css)
         if work > max_elements:
             raise BudgetError(
                 f"reading the file needs more than max_elements={max_elements} element-equivalents of work "
-                f"({n} element instances counting each <use> copy, {entries} inherited attribute entries, "
+                f"({n} element instances counting each <use> copy, {min(entries, n * distinct)} inherited "
+                f"attribute entries, "
                 f"{transform} characters of inherited transforms, {css} characters of matched CSS); "
                 "raise max_elements if the file is trusted", elem)
     n, _, entries, transform, css = memo[id(root)]
-    return _work(n, entries, transform, css)
+    return _work(n, min(entries, n * distinct), transform, css)
 
 
 def _work(n: int, entries: int, transform: int, css: int) -> int:

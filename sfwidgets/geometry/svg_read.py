@@ -377,20 +377,25 @@ def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
 
 
 def _empty_viewport(elem: ET.Element) -> bool:
-    """A nested <svg> whose viewBox (or width/height with a viewBox) has no area: it draws nothing.
+    """A nested <svg> with a viewBox of no area, or a width/height of 0 beside a viewBox: it draws nothing.
 
-    svgelements stops reading the whole file at such an element, so it is taken out first.
+    svgelements stopped reading the whole file at such an element, so it is taken out first. An
+    unreadable viewBox or one of negative size is an error that browsers ignore (the content is
+    drawn without it); it is removed the same way here.
     """
     vb = elem.get("viewBox")
     if vb is None:
         return False
     nums = _NUMBER.findall(vb)
-    sizes = [float(v) for v in nums[2:4]] if len(nums) >= 4 else []
+    if len(nums) != 4 or _NUMBER.sub("", vb).strip(" \t\r\n,") or float(nums[2]) < 0 or float(nums[3]) < 0:
+        del elem.attrib["viewBox"]
+        return False
+    sizes = [float(v) for v in nums[2:4]]
     for attr in ("width", "height"):
         m = _NUMBER.match(elem.get(attr, "").strip())
         if m:
             sizes.append(float(m.group()))
-    return len(nums) < 4 or any(not v > 0 for v in sizes)
+    return any(not v > 0 for v in sizes)
 
 
 def _drop_root_viewport(root: ET.Element, name: str) -> None:
