@@ -68,13 +68,15 @@ except MemoryError:
     out = "MemoryError"
 except Exception as e:
     out = f"{type(e).__name__}: {str(e).split(': ', 2)[-1][:90]}"
-print(json.dumps([out, time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024]))
+hwm = [line for line in open("/proc/self/status") if line.startswith("VmHWM:")]  # ru_maxrss keeps the parent's
+print(json.dumps([out, time.perf_counter() - t0, int(hwm[0].split()[1]) / 1024]))
 """
 
 
 def run(path: Path, code: str, cpu: int, mem: int):
     env = dict(os.environ, PYTHONPATH=code, PYTHONHASHSEED="0")
-    proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env,
+    # cwd: `python -c` puts the working folder first on sys.path, before PYTHONPATH
+    proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env, cwd=path.parent,
                           capture_output=True, text=True, timeout=cpu * 4 + 120)
     if not proc.stdout.strip():
         return f"killed (CPU limit {cpu} s or memory)", None, None
@@ -83,7 +85,8 @@ def run(path: Path, code: str, cpu: int, mem: int):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--code", default=str(Path(__file__).resolve().parents[1]), help="checkout to import sfwidgets from")
+    ap.add_argument("--code", default=str(Path(__file__).resolve().parents[1]),
+                    help="checkout to import sfwidgets from")
     ap.add_argument("--cpu", type=int, default=60, help="CPU seconds allowed per input")
     ap.add_argument("--mem", type=int, default=2048, help="address space allowed per input, MiB")
     ap.add_argument("--only", nargs="*", help="input names")

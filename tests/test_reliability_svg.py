@@ -275,8 +275,8 @@ def read_in_child(path: Path, cpu_seconds: int = 30, mem_mib: int = 1536, call: 
             out = "MemoryError"
         except Exception as e:
             out = f"{{type(e).__name__}}: {{e}}"
-        print(json.dumps([out, time.perf_counter() - t0,
-                          resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024]))
+        hwm = [line for line in open("/proc/self/status") if line.startswith("VmHWM:")]  # not ru_maxrss: it
+        print(json.dumps([out, time.perf_counter() - t0, int(hwm[0].split()[1]) / 1024]))  # keeps the parent's
     """)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=cpu_seconds * 4 + 60)
     lines = proc.stdout.strip().splitlines()

@@ -8,6 +8,7 @@ split again for it. A small file can therefore cost hours. This module
 * makes ``<use>`` references what browsers see (:func:`resolve_use_references`): only a
   same-document ``#id`` refers to an element; svgelements looked up ``href[1:]`` of any
   value, so ``href="xid"`` or ``href=" #id"`` dodged every check;
+* stops the XML parse at ``max_elements`` elements (:class:`CountingTreeBuilder`);
 * counts the work of the expanded tree (:func:`check_work`): element instances, the points
   their path and points data hold, inherited attribute entries, inherited transform text
   and matched CSS text, refusing a file over the budget with the element where it overflows;
@@ -32,11 +33,12 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 
-__all__ = ["ENTRIES_PER_ELEMENT", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
-           "BudgetError", "resolve_use_references", "parse_css", "hoist_css", "check_work", "check_parentheses",
-           "style_entries"]
+__all__ = ["ENTRIES_PER_ELEMENT", "FREE_ENTRIES", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
+           "BudgetError", "CountingTreeBuilder", "resolve_use_references", "parse_css", "hoist_css", "check_work",
+           "check_parentheses", "style_entries", "svgelements_tag", "use_target"]
 
 ENTRIES_PER_ELEMENT = 50
+FREE_ENTRIES = 10  # attribute entries per element included in its own cost (defaults, root attributes, its own)
 TRANSFORM_CHARS_PER_ELEMENT = 100
 CSS_CHARS_PER_ELEMENT = 1000
 MAX_CSS_CHARS = 1_000_000  # all <style> rules once merged per selector
@@ -97,6 +99,27 @@ def style_entries(style: str):
         parts = equate.split(":")
         if len(parts) == 2:
             yield parts[0].strip(), parts[1].strip()
+
+
+class CountingTreeBuilder(ET.TreeBuilder):
+    """An ElementTree builder that stops at ``max_elements`` elements or 10 times as many attributes.
+
+    The tree is bounded while it is built, not after: 12.5 million empty <g/> (50 MB) made a
+    6 GB tree before any count was taken.
+    """
+
+    def __init__(self, max_elements: int):
+        super().__init__()
+        self.max_elements, self.elements, self.attributes = max_elements, 0, 0
+
+    def start(self, tag, attrs):
+        self.elements += 1
+        self.attributes += len(attrs)
+        if self.elements > self.max_elements or self.attributes > 10 * self.max_elements:
+            raise BudgetError(f"the file has more than max_elements={self.max_elements} elements "
+                              f"(or more than {10 * self.max_elements} attributes); raise max_elements "
+                              "if the file is trusted")
+        return super().start(tag, attrs)
 
 
 # ---------------------------------------------------------------------- CSS
@@ -208,13 +231,14 @@ def _css_chars(elem: ET.Element, tag: str, styles: dict[str, str]) -> int:
 
 
 def check_work(root: ET.Element, written_points, max_elements: int, max_points: int, styles: dict[str, str],
-               describe=None) -> int:
+               describe=None, marker: str = "") -> int:
     """Refuse <use> cycles and files whose expanded tree needs more than the budget; returns the work.
 
     ``written_points(elem)`` is the number of points an element's own data holds; ``describe(elem)``
-    names an element in messages. Each element
+    names an element in messages; ``marker`` is an attribute the caller added (not counted). Each element
     instance costs 1, plus the attribute entries and transform text it inherits, plus the CSS
-    it matches (scaled, see the module docstring); points are counted against ``max_points``,
+    it matches (scaled, see the module docstring; the first ``FREE_ENTRIES`` entries of each
+    instance are part of its cost of 1); points are counted against ``max_points``,
     each <use> instance again.
     """
     describe = describe or _name
@@ -252,7 +276,7 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
             continue
         active.discard(key)
         tag = svgelements_tag(elem.tag) or ""
-        own_entries = len(elem.attrib)
+        own_entries = len(elem.attrib) - (marker in elem.attrib)
         own_transform = len(elem.get("transform", ""))
         for k_, v_ in style_entries(elem.get("style", "")):
             own_entries += 1
@@ -280,7 +304,8 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
 
 
 def _work(n: int, entries: int, transform: int, css: int) -> int:
-    return (n + entries // ENTRIES_PER_ELEMENT + transform // TRANSFORM_CHARS_PER_ELEMENT
+    return (n + max(0, entries - FREE_ENTRIES * n) // ENTRIES_PER_ELEMENT
+            + transform // TRANSFORM_CHARS_PER_ELEMENT
             + css // CSS_CHARS_PER_ELEMENT)
 
 

@@ -39,7 +39,8 @@ import svgelements as se
 
 from ..fileio import read_regular_file
 from .drawing import Drawing
-from .svg_budget import BudgetError, check_parentheses, check_work, hoist_css, resolve_use_references, style_entries
+from .svg_budget import (BudgetError, CountingTreeBuilder, check_parentheses, check_work, hoist_css,
+                         resolve_use_references, style_entries)
 
 __all__ = ["read_svg", "SVGError", "SVGWarning", "MAX_SVG_BYTES"]
 
@@ -208,30 +209,9 @@ def _check_size(size: int, name: str) -> None:
         raise SVGError(f"{name}: the SVG is {size} bytes, larger than the {MAX_SVG_BYTES} bytes allowed")
 
 
-class _CountingTreeBuilder(ET.TreeBuilder):
-    """An ElementTree builder that stops at ``max_elements`` elements or 10 times as many attributes.
-
-    The tree is bounded while it is built, not after: 12.5 million empty <g/> (50 MB) made a
-    6 GB tree before any count was taken.
-    """
-
-    def __init__(self, max_elements: int):
-        super().__init__()
-        self.max_elements, self.elements, self.attributes = max_elements, 0, 0
-
-    def start(self, tag, attrs):
-        self.elements += 1
-        self.attributes += len(attrs)
-        if self.elements > self.max_elements or self.attributes > 10 * self.max_elements:
-            raise BudgetError(f"the file has more than max_elements={self.max_elements} elements "
-                              f"(or more than {10 * self.max_elements} attributes); raise max_elements "
-                              "if the file is trusted")
-        return super().start(tag, attrs)
-
-
 def _parse_xml(data, name: str, max_elements: int) -> ET.Element:
     try:
-        parser = DET.DefusedXMLParser(target=_CountingTreeBuilder(max_elements), forbid_dtd=False,
+        parser = DET.DefusedXMLParser(target=CountingTreeBuilder(max_elements), forbid_dtd=False,
                                       forbid_entities=True, forbid_external=True)
         parser.feed(data)
         root = parser.close()
@@ -307,7 +287,7 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
         resolve_use_references(root)
         styles = hoist_css(root)
         check_work(root, lambda elem: info[int(elem.get(_MARK))].written if elem.get(_MARK) else 0,
-                   max_elements, max_points, styles, describe)
+                   max_elements, max_points, styles, describe, marker=_MARK)
     except BudgetError as exc:
         where = f"{describe(exc.element)}: " if exc.element is not None else ""
         raise SVGError(f"{name}: {where}{exc}") from None
