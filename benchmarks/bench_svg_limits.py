@@ -44,6 +44,8 @@ INPUTS = {
         "<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>"),
     "inherited_transform_1000x2000": lambda: svg('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>"),
     "css_star_110kB_x2000": lambda: svg("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000),
+    "image_data_1MB_x1000": lambda: svg('<defs><image id="i" width="1" height="1" href="data:image/png;base64,'
+                                        + "QUFB" * 250_000 + '"/></defs>' + '<use href="#i"/>' * 1000 + P),
     "css_no_braces_40kB": lambda: svg(P + "<style>" + "a" * 40_000 + "</style>"),
     "css_no_braces_400kB": lambda: svg(P + "<style>" + "a" * 400_000 + "</style>"),
     "css_open_comments_400kB": lambda: svg(P + "<style>" + "/*" * 200_000 + "</style>"),
@@ -69,7 +71,8 @@ except MemoryError:
 except Exception as e:
     out = f"{type(e).__name__}: {str(e).split(': ', 2)[-1][:90]}"
 hwm = [line for line in open("/proc/self/status") if line.startswith("VmHWM:")]  # ru_maxrss keeps the parent's
-print(json.dumps([out, time.perf_counter() - t0, int(hwm[0].split()[1]) / 1024]))
+use = resource.getrusage(resource.RUSAGE_SELF)
+print(json.dumps([out, time.perf_counter() - t0, int(hwm[0].split()[1]) / 1024, use.ru_utime + use.ru_stime]))
 """
 
 
@@ -79,7 +82,7 @@ def run(path: Path, code: str, cpu: int, mem: int):
     proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env, cwd=path.parent,
                           capture_output=True, text=True, timeout=cpu * 4 + 120)
     if not proc.stdout.strip():
-        return f"killed (CPU limit {cpu} s or memory)", None, None
+        return f"killed (CPU limit {cpu} s or memory)", None, None, None
     return tuple(json.loads(proc.stdout.strip().splitlines()[-1]))
 
 
@@ -93,17 +96,18 @@ def main() -> None:
     args = ap.parse_args()
     names = args.only or list(INPUTS)
     print(f"code: {args.code}; limits {args.cpu} s CPU, {args.mem} MiB address space; load {os.getloadavg()[0]:.1f}")
-    print(f"| input | size | outcome | read_svg time | peak RSS |\n|---|---|---|---|---|")
+    print("| input | size | outcome | read_svg wall time | process CPU time | peak RSS |\n|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             text = INPUTS[name]()
             path = Path(tmp) / f"{name}.svg"
             path.write_text(text)
-            out, secs, rss = run(path, args.code, args.cpu, args.mem)
+            out, secs, rss, cpu = run(path, args.code, args.cpu, args.mem)
             size = f"{len(text) / 1e6:.1f} MB" if len(text) > 1e6 else f"{len(text) / 1e3:.0f} kB"
             secs = "-" if secs is None else f"{secs:.2f} s"
             rss = "-" if rss is None else f"{rss:.0f} MiB"
-            print(f"| {name} | {size} | {out} | {secs} | {rss} |", flush=True)
+            cpu = "-" if cpu is None else f"{cpu:.2f} s"
+            print(f"| {name} | {size} | {out} | {secs} | {cpu} | {rss} |", flush=True)
             path.unlink()
 
 

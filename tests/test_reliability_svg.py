@@ -265,6 +265,7 @@ def read_in_child(path: Path, cpu_seconds: int = 30, mem_mib: int = 1536, call: 
         resource.setrlimit(resource.RLIMIT_CPU, ({cpu_seconds}, {cpu_seconds}))
         from sfwidgets.geometry.svg_read import read_svg
         from sfwidgets.importing import ImportSession
+        from sfwidgets import Drawing
         warnings.simplefilter("ignore")
         path = {str(path)!r}
         t0 = time.perf_counter()
@@ -338,6 +339,9 @@ def test_element_count_is_bounded_while_parsing(tmp_path):
     ('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>", r"characters of inherited transforms"),
     # ... and joins and splits the CSS each element matches: 110 kB of '*' rules x 2,000 paths
     ("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000, r"characters of matched CSS"),
+    # ... and decodes an embedded image again for every <use> copy: 1 MB used 1,000 times took 770 MiB
+    ('<defs><image id="i" width="1" height="1" href="data:image/png;base64,' + "QUFB" * 250_000 + '"/></defs>'
+     + '<use href="#i"/>' * 1000 + P, r"1001022022 characters of embedded image data"),
 ])
 def test_inherited_work_is_bounded(body, expected):
     with pytest.raises(SVGError, match=expected):
@@ -400,10 +404,11 @@ def test_a_nested_viewport_of_no_area_draws_nothing_and_the_rest_is_read():
 
 @pytest.mark.timeout(120)
 def test_only_regular_files_are_read_and_with_a_bound(tmp_path):
-    """read_svg and ImportSession.add_file read /dev/zero until MemoryError and hung on a FIFO."""
+    """read_svg (so Drawing.from_svg) read /dev/zero until MemoryError and hung on a FIFO; ImportSession.add_file
+    (ImportPanel.add_files) called them "no SVG file" and read any regular file whole."""
     fifo = tmp_path / "pipe.svg"
     os.mkfifo(fifo)
-    for call in ("read_svg(path)", "ImportSession().add_file(path)"):
+    for call in ("read_svg(path)", "Drawing.from_svg(path)", "ImportSession().add_file(path)"):
         out, _, _ = read_in_child(Path("/dev/zero"), call=call, mem_mib=1024)
         assert out.startswith("SVGError") and "is a character device, not a regular file" in out, (call, out)
         out, _, _ = read_in_child(fifo, call=call, cpu_seconds=10)

@@ -10,8 +10,8 @@ split again for it. A small file can therefore cost hours. This module
   value, so ``href="xid"`` or ``href=" #id"`` dodged every check;
 * stops the XML parse at ``max_elements`` elements (:class:`CountingTreeBuilder`);
 * counts the work of the expanded tree (:func:`check_work`): element instances, the points
-  their path and points data hold, inherited attribute entries, inherited transform text
-  and matched CSS text, refusing a file over the budget with the element where it overflows;
+  their path and points data hold, inherited attribute entries, inherited transform text,
+  matched CSS text and embedded image data (decoded again for each copy), refusing a file over the budget with the element where it overflows;
 * rewrites the CSS of ``<style>`` elements into one equivalent rule per selector at the
   start of the document (:func:`hoist_css`), so svgelements' CSS regexes (quadratic on
   malformed text) and its per-rule string appends (quadratic in repeated selectors) stay
@@ -23,7 +23,8 @@ split again for it. A small file can therefore cost hours. This module
 Work is measured in *element equivalents*: one element instance is 1, and the other costs
 are scaled by what they cost svgelements relative to one element (measured on the
 development machine: an element ~50-130 us, an inherited attribute entry ~0.5 us and ~40 bytes
-kept, a character of inherited transform ~0.8 us, a character of matched CSS ~0.08 us; the
+kept, a character of inherited transform ~0.8 us, a character of matched CSS ~0.08 us, a character of an
+embedded data: image ~0.02 us and ~0.75 bytes kept per <use> copy; the
 weights below round these so that a file at the bound costs about as much as
 ``max_elements`` plain elements).
 """
@@ -33,7 +34,8 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 
-__all__ = ["ENTRIES_PER_ELEMENT", "FREE_ENTRIES", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
+__all__ = ["ENTRIES_PER_ELEMENT", "FREE_ENTRIES", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT",
+           "IMAGE_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
            "BudgetError", "CountingTreeBuilder", "resolve_use_references", "parse_css", "hoist_css", "check_work",
            "check_parentheses", "style_entries", "svgelements_tag", "use_target"]
 
@@ -41,6 +43,7 @@ ENTRIES_PER_ELEMENT = 50
 FREE_ENTRIES = 10  # attribute entries per element included in its own cost (defaults, root attributes, its own)
 TRANSFORM_CHARS_PER_ELEMENT = 100
 CSS_CHARS_PER_ELEMENT = 1000
+IMAGE_CHARS_PER_ELEMENT = 1000  # data: URLs of <image>, decoded and kept once per instance
 MAX_CSS_CHARS = 1_000_000  # all <style> rules once merged per selector
 
 _SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -252,8 +255,8 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
         keys.update(k for k, _ in style_entries(value))
     # An element's attribute dictionary holds each name once, so it has at most len(keys) entries.
     distinct = len(keys)
-    # per element: (instances, points, inner entries, inner transform chars, css chars)
-    memo: dict[int, tuple[int, int, int, int, int]] = {}
+    # per element: (instances, points, inner entries, inner transform chars, css chars, image data chars)
+    memo: dict[int, tuple[int, int, int, int, int, int]] = {}
     active: set[int] = set()
     stack = [(root, False)]
     while stack:
@@ -287,26 +290,29 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
         entries = own_entries * n + sum(memo[id(k)][2] for k in kids)
         transform = own_transform * n + sum(memo[id(k)][3] for k in kids)
         css = _css_chars(elem, tag, styles) + sum(memo[id(k)][4] for k in kids)
-        memo[key] = (n, points, entries, transform, css)
+        url = (elem.get("href") if "href" in elem.attrib else elem.get(_XLINK_HREF)) if tag == "image" else None
+        image = (len(url) if url and url.lstrip().startswith("data:") else 0) + sum(memo[id(k)][5] for k in kids)
+        memo[key] = (n, points, entries, transform, css, image)
         if points > max_points:
             raise BudgetError(f"the file has more than max_points={max_points} points in total, counting each "
                               "<use> instance; raise max_points or tolerance", elem)
-        work = _work(n, min(entries, n * distinct), transform, css)
+        work = _work(n, min(entries, n * distinct), transform, css, image)
         if work > max_elements:
             raise BudgetError(
                 f"reading the file needs more than max_elements={max_elements} element-equivalents of work "
                 f"({n} element instances counting each <use> copy, {min(entries, n * distinct)} inherited "
                 f"attribute entries, "
-                f"{transform} characters of inherited transforms, {css} characters of matched CSS); "
+                f"{transform} characters of inherited transforms, {css} characters of matched CSS, "
+                f"{image} characters of embedded image data); "
                 "raise max_elements if the file is trusted", elem)
-    n, _, entries, transform, css = memo[id(root)]
-    return _work(n, min(entries, n * distinct), transform, css)
+    n, _, entries, transform, css, image = memo[id(root)]
+    return _work(n, min(entries, n * distinct), transform, css, image)
 
 
-def _work(n: int, entries: int, transform: int, css: int) -> int:
+def _work(n: int, entries: int, transform: int, css: int, image: int) -> int:
     return (n + max(0, entries - FREE_ENTRIES * n) // ENTRIES_PER_ELEMENT
             + transform // TRANSFORM_CHARS_PER_ELEMENT
-            + css // CSS_CHARS_PER_ELEMENT)
+            + css // CSS_CHARS_PER_ELEMENT + image // IMAGE_CHARS_PER_ELEMENT)
 
 
 def _name(elem: ET.Element) -> str:
