@@ -340,8 +340,8 @@ def test_element_count_is_bounded_while_parsing(tmp_path):
     # ... and joins and splits the CSS each element matches: 110 kB of '*' rules x 2,000 paths
     ("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000, r"characters of matched CSS"),
     # ... and decodes an embedded image again for every <use> copy: 1 MB used 1,000 times took 770 MiB
-    ('<defs><image id="i" width="1" height="1" href="data:image/png;base64,' + "QUFB" * 250_000 + '"/></defs>'
-     + '<use href="#i"/>' * 1000 + P, r"1001022022 characters of embedded image data"),
+    ('<defs><image id="i" width="1" height="1" href="data:image/png;base64,' + "QUFB" * 62_500 + '"/></defs>'
+     + '<use href="#i"/>' * 1000 + P, r"250272022 characters of embedded image data"),
 ])
 def test_inherited_work_is_bounded(body, expected):
     with pytest.raises(SVGError, match=expected):
@@ -395,8 +395,11 @@ def test_a_nested_viewport_of_no_area_draws_nothing_and_the_rest_is_read():
                      + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg><path d="M2 2 L3 3"/>'))
     assert d.counts == [2, 2]
     np.testing.assert_allclose(d.curves[1], [[2, 2], [3, 3]])
-    # a viewBox of negative size or unreadable is an error browsers ignore: the content is drawn without it
-    # (a negative size **was** read as a mirroring scale: the line below came out at (0, 3000)-(-5000, -2000))
+
+
+def test_a_nested_viewbox_of_negative_size_or_unreadable_is_ignored():
+    """A viewBox of negative size or unreadable is an error browsers ignore (the content is drawn without it);
+    a negative size was read as a mirroring scale: the line below came out at (0, 3000)-(-5000, -2000)."""
     for vb in ("0 0 -1 5", "a b"):
         d = read_svg(svg(f'<svg viewBox="{vb}"><path d="M0 0 L5 5"/></svg>' + P))
         np.testing.assert_allclose(d.curves[0], [[0, 0], [5, 5]])
