@@ -79,8 +79,11 @@ print(json.dumps([out, time.perf_counter() - t0, int(hwm[0].split()[1]) / 1024, 
 def run(path: Path, code: str, cpu: int, mem: int):
     env = dict(os.environ, PYTHONPATH=code, PYTHONHASHSEED="0")
     # cwd: `python -c` puts the working folder first on sys.path, before PYTHONPATH
-    proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env, cwd=path.parent,
-                          capture_output=True, text=True, timeout=cpu * 4 + 120)
+    try:
+        proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env,
+                              cwd=path.parent, capture_output=True, text=True, timeout=cpu * 10 + 120)
+    except subprocess.TimeoutExpired:
+        return f"wall-clock timeout ({cpu * 10 + 120} s; CPU limit {cpu} s not reached: paging?)", None, None, None
     if not proc.stdout.strip():
         return f"killed (CPU limit {cpu} s or memory)", None, None, None
     return tuple(json.loads(proc.stdout.strip().splitlines()[-1]))
