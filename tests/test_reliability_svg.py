@@ -422,8 +422,10 @@ def test_only_regular_files_are_read_and_with_a_bound(tmp_path):
     for call in (read_svg, lambda p: ImportSession().add_file(p)):
         with pytest.raises(SVGError, match=rf"big.svg: file is {svg_read.MAX_SVG_BYTES + 1} bytes, larger than"):
             call(big)
-    with pytest.raises(SVGError, match="larger than the"):
+    with pytest.raises(SVGError, match=rf"the SVG is {svg_read.MAX_SVG_BYTES + 1} bytes, larger than the"):
         read_svg(b" " * (svg_read.MAX_SVG_BYTES + 1))
+    with pytest.raises(SVGError, match=rf"the SVG is {svg_read.MAX_SVG_BYTES + 1} characters, larger than the"):
+        read_svg("<" + " " * svg_read.MAX_SVG_BYTES)
 
 
 # ---------------------------------------------------------------------------- the fuzzer

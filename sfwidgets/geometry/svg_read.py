@@ -196,7 +196,7 @@ def _load(source) -> tuple[bytes | str, str]:
             raise SVGError("<svg text>: the SVG text is empty")
         # Text, not a file name: it starts with '<', or holds characters no sane file name has.
         if text.startswith("<") or (any(ch in text for ch in "<\n\x00") and not os.path.exists(source)):
-            _check_size(len(text), "<svg text>")
+            _check_size(len(text), "<svg text>", "characters")
             return text, "<svg text>"
     if isinstance(source, (str, os.PathLike)):
         path = Path(source)
@@ -204,9 +204,9 @@ def _load(source) -> tuple[bytes | str, str]:
     raise TypeError(f"read_svg: expected SVG text, bytes or a file path, got {type(source).__name__}")
 
 
-def _check_size(size: int, name: str) -> None:
+def _check_size(size: int, name: str, unit: str = "bytes") -> None:
     if size > MAX_SVG_BYTES:
-        raise SVGError(f"{name}: the SVG is {size} bytes, larger than the {MAX_SVG_BYTES} bytes allowed")
+        raise SVGError(f"{name}: the SVG is {size} {unit}, larger than the {MAX_SVG_BYTES} allowed")
 
 
 def _parse_xml(data, name: str, max_elements: int) -> ET.Element:
