@@ -21,6 +21,11 @@ import stat
 import tempfile
 from pathlib import Path
 
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: nothing is locked (see docs/reliability.md)
+    fcntl = None
+
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"), (stat.S_ISLNK, "a symbolic link"))
 
@@ -28,6 +33,17 @@ _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (s
 def file_kind(mode: int) -> str:
     """What a non-regular file is, in words ("a FIFO (named pipe)", "a character device", ...)."""
     return next((word for test, word in _KINDS if test(mode)), "not a regular file")
+
+
+def _not_regular(path, mode: int) -> str:
+    return f"{path}: is {file_kind(mode)}, not a regular file; only regular files are read"
+
+
+def check_regular_file(path, error: type[Exception] = ValueError) -> None:
+    """Raise FileNotFoundError, or `error` naming the file when `path` (links followed) is not a regular file."""
+    st = os.stat(path)
+    if not stat.S_ISREG(st.st_mode):
+        raise error(_not_regular(path, st.st_mode))
 
 
 def read_regular_file(path, max_bytes: int, error: type[Exception] = ValueError) -> bytes:
@@ -44,7 +60,7 @@ def read_regular_file(path, max_bytes: int, error: type[Exception] = ValueError)
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
-            raise error(f"{path}: is {file_kind(st.st_mode)}, not a regular file; only regular files are read")
+            raise error(_not_regular(path, st.st_mode))
         if st.st_size > max_bytes:
             raise error(f"{path}: file is {st.st_size} bytes, larger than the {max_bytes} bytes allowed")
         chunks, total = [], 0
@@ -94,27 +110,50 @@ def fsync_dir(folder) -> None:
         os.close(fd)
 
 
-def atomic_write(path, data: bytes, error: type[Exception] = ValueError) -> None:
+def atomic_write(path, data: bytes, error: type[Exception] = ValueError, lock: bool = False) -> int | None:
     """Write `data` to `path` atomically: a kill at any moment leaves the old file or the new one.
 
     A temporary ``.<name>.*.tmp`` file in the same folder is written, fsync'd and renamed over
     the target, then the folder is fsync'd (the rename survives a power cut). An existing file's
     permissions are kept. Links and non-regular targets are refused (`check_write_target`).
+    With ``lock=True`` the new file is flock'ed before the rename and its descriptor returned,
+    held open (the lock lasts until it is closed): no other process can lock it in between.
     """
     path = Path(path)
     check_write_target(path, error)
     folder = path.parent if str(path.parent) else Path(".")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+        done = 0
+        while done < len(data):
+            done += os.write(fd, data[done:])
+        os.fsync(fd)
+        if lock:
+            flock_exclusive(fd)
         if path.exists():
             os.chmod(tmp, stat.S_IMODE(path.stat().st_mode))
         os.replace(tmp, path)
     except BaseException:
+        os.close(fd)
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
     fsync_dir(folder)
+    if lock:
+        return fd
+    os.close(fd)
+    return None
+
+
+def flock_exclusive(fd: int) -> bool:
+    """Take an exclusive advisory lock on an open file without waiting; False if another holds it.
+
+    Where flock does not exist (not POSIX) nothing is locked and True is returned.
+    """
+    if fcntl is None:  # pragma: no cover
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return False
+    return True
