@@ -392,7 +392,8 @@ def test_a_nested_viewport_of_no_area_draws_nothing_and_the_rest_is_read():
     """svgelements stopped reading the whole file at <svg viewBox="0 0 0 0">: the shapes after it were lost
     and reported as having no points."""
     d = read_svg(svg('<svg viewBox="0 0 0 0"><path d="M5 5 L6 6"/></svg>' + P
-                     + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg><path d="M2 2 L3 3"/>'))
+                     + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg>'
+                     + '<path d="M2 2 L3 3"/>'))
     assert d.counts == [2, 2]
     np.testing.assert_allclose(d.curves[1], [[2, 2], [3, 3]])
 

@@ -257,7 +257,8 @@ def test_use_bomb_is_refused_before_expansion():
     for k in range(1, 9):  # 10**8 instances if expanded
         uses = "".join(f'<use href="#u{k - 1}"/>' for _ in range(10))
         levels.append(f'<g id="u{k}">{uses}</g>')
-    with pytest.raises(SVGError, match=r"more than max_elements=100000 element-equivalents of work \(222221 element instances counting each <use> copy"):
+    with pytest.raises(SVGError, match=r"more than max_elements=100000 element-equivalents of work "
+                                        r"\(222221 element instances counting each <use> copy"):
         read_svg(svg("<defs>" + "".join(levels) + '</defs><use href="#u8"/>'))
 
 

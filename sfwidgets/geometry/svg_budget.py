@@ -11,7 +11,8 @@ split again for it. A small file can therefore cost hours. This module
 * stops the XML parse at ``max_elements`` elements (:class:`CountingTreeBuilder`);
 * counts the work of the expanded tree (:func:`check_work`): element instances, the points
   their path and points data hold, inherited attribute entries, inherited transform text,
-  matched CSS text and embedded image data (decoded again for each copy), refusing a file over the budget with the element where it overflows;
+  matched CSS text and embedded image data (decoded again for each copy), refusing a file
+  over the budget with the element where it overflows;
 * rewrites the CSS of ``<style>`` elements into one equivalent rule per selector at the
   start of the document (:func:`hoist_css`), so svgelements' CSS regexes (quadratic on
   malformed text) and its per-rule string appends (quadratic in repeated selectors) stay
@@ -21,12 +22,11 @@ split again for it. A small file can therefore cost hours. This module
   ``name(`` to its end (a 200 kB transform took minutes).
 
 Work is measured in *element equivalents*: one element instance is 1, and the other costs
-are scaled by what they cost svgelements relative to one element (measured on the
-development machine: an element ~50-130 us, an inherited attribute entry ~0.5 us and ~40 bytes
-kept, a character of inherited transform ~0.8 us, a character of matched CSS ~0.08 us, a character of an
-embedded data: image ~0.02 us and ~0.75 bytes kept per <use> copy; the
-weights below round these so that a file at the bound costs about as much as
-``max_elements`` plain elements).
+are scaled by what they cost svgelements relative to one element, measured on the development
+machine: an element ~50-130 us, an inherited attribute entry ~0.5 us and ~40 bytes kept, a
+character of inherited transform ~0.8 us, a character of matched CSS ~0.08 us, a character of
+an embedded ``data:`` image ~0.02 us and ~0.75 bytes kept per ``<use>`` copy. The weights below
+round these so that a file at the bound costs about as much as ``max_elements`` plain elements.
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ __all__ = ["ENTRIES_PER_ELEMENT", "FREE_ENTRIES", "TRANSFORM_CHARS_PER_ELEMENT",
            "check_parentheses", "style_entries", "svgelements_tag", "use_target"]
 
 ENTRIES_PER_ELEMENT = 50
-FREE_ENTRIES = 10  # attribute entries per element included in its own cost (defaults, root attributes, its own)
+FREE_ENTRIES = 10  # attribute entries per element included in its cost of 1 (defaults, root attributes, its own)
 TRANSFORM_CHARS_PER_ELEMENT = 100
 CSS_CHARS_PER_ELEMENT = 1000
 IMAGE_CHARS_PER_ELEMENT = 1000  # data: URLs of <image>, decoded and kept once per instance
