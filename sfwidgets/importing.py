@@ -48,7 +48,6 @@ from .fileio import atomic_write, read_regular_file
 from .geometry.drawing import Drawing
 from .geometry.registration import RegistrationError, register
 from .geometry.svg_read import MAX_SVG_BYTES, SVGError, SVGWarning, read_svg
-from .fileio import read_regular_file
 
 __all__ = ["ImportSession", "ImportSessionError", "Issue", "Report", "Preview", "CURVE_COLORS",
            "colour_by_position", "import_state_path", "FORMAT", "VERSION"]
