@@ -17,6 +17,7 @@ import numpy as np
 import traitlets
 
 from .authoring.questions import AuthoringState
+from .checks import MAX_MORPH_STEPS, check_bool_label, check_drawing_budget, check_int, check_seed, check_weights
 from .complex import SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .geometry.rendering import rendering_map
@@ -66,6 +67,13 @@ def _warn_if_degenerate(points: np.ndarray) -> None:
                   DegenerateSimplexWarning, stacklevel=3)
 
 
+class WeightsTrait(traitlets.Any):
+    """The `current` trait of the families: any value goes to the validator, None included
+    (a plain `Any` lets None through without calling it)."""
+
+    allow_none = False
+
+
 class Family(traitlets.HasTraits):
     """A simplicial family of drawings.
 
@@ -86,7 +94,7 @@ class Family(traitlets.HasTraits):
     version = traitlets.Int(0, help="bumps on every change of the family")
     answers_version = traitlets.Int(0, help="bumps on every answer or undo")
     complex_version = traitlets.Int(0, help="bumps on every build")
-    current = traitlets.Any(help="weights (n_d,) of the current drawing")
+    current = WeightsTrait(help="weights (n_d,) of the current drawing")
     pending = traitlets.Any(None, allow_none=True, help="the next Question, or None when done")
 
     def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "adaptive", seed: int = 0,
@@ -111,6 +119,8 @@ class Family(traitlets.HasTraits):
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
         _warn_if_degenerate(self._points)
+        if oracle is not None and not callable(oracle):
+            raise TypeError(f"oracle must be a function Drawing -> bool, got {oracle!r}")
         self.oracle = oracle
         self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
         self.complex: SimplicialComplex | None = None
@@ -151,14 +161,12 @@ class Family(traitlets.HasTraits):
 
     @traitlets.validate("current")
     def _validate_current(self, proposal):
-        w = np.array(proposal["value"], dtype=np.float64).reshape(-1)
-        if w.shape != (self.n_d,):
-            raise traitlets.TraitError(f"current must be {self.n_d} weights, got shape {w.shape}")
-        if np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-9 or not np.all(np.isfinite(w)):
-            raise traitlets.TraitError(f"current must be convex weights (>= 0, sum 1), got {w.tolist()}")
-        w = np.clip(w, 0.0, None)
+        try:
+            w = check_weights("current", proposal["value"], self.n_d, normalise=True)
+        except ValueError as exc:
+            raise traitlets.TraitError(str(exc)) from None
         w.setflags(write=False)
-        return w / w.sum()
+        return w
 
     @traitlets.observe("current")
     def _on_current(self, change):
@@ -203,19 +211,20 @@ class Family(traitlets.HasTraits):
 
     def upcoming(self, k: int = 4) -> list[Question]:
         """The next k questions in order, the pending one first."""
+        check_drawing_budget("upcoming()", check_int("k", k, minimum=0), self.template.n_points)
         return [self._question(int(pid)) for pid in self._state.next_ids(k)]
 
     def question(self, qid: int) -> Question:
         """Any sample point as a question (the carousel may show several)."""
-        if not 0 <= int(qid) < self._state.index.n_points:
+        qid = check_int("question id", qid)
+        if not 0 <= qid < self._state.index.n_points:
             raise KeyError(f"unknown question id {qid}")
-        return self._question(int(qid))
+        return self._question(qid)
 
     def answer(self, qid: int, legal: bool) -> None:
         """Classify sample point `qid`; answering an id again replaces the earlier answer."""
-        if isinstance(legal, str) or legal is None:
-            raise TypeError(f"legal must be True or False, got {legal!r}")
-        self._state.answer(int(qid), bool(legal))
+        qid, legal = check_int("question id", qid), check_bool_label("legal", legal)
+        self._state.answer(qid, legal)
         if self._journal is not None:
             try:
                 self._journal.append({"op": "answer", "id": int(qid), "legal": bool(legal)})
@@ -255,12 +264,13 @@ class Family(traitlets.HasTraits):
         oracle = oracle if oracle is not None else self.oracle
         if oracle is None:
             raise ValueError("classify_with() needs an oracle (a function Drawing -> bool), and the family has none")
-        if budget < 0:
-            raise ValueError(f"budget must be >= 0, got {budget}")
+        if not callable(oracle):
+            raise TypeError(f"oracle must be a function Drawing -> bool, got {oracle!r}")
+        budget = check_int("budget", budget, minimum=0)
         asked = 0
         while asked < budget and self.pending is not None:
             q = self.pending
-            self.answer(q.id, bool(oracle(q.drawing)))
+            self.answer(q.id, check_bool_label(f"the oracle's answer to question {q.id}", oracle(q.drawing)))
             asked += 1
             if on_progress is not None:
                 on_progress(asked, budget)
@@ -282,7 +292,7 @@ class Family(traitlets.HasTraits):
         """
         st = self._state
         if level is not None:
-            ids = st.index.ids_of_level(int(level))
+            ids = st.index.ids_of_level(check_int("level", level, minimum=0, maximum=self.max_level))
         else:
             answered = np.flatnonzero(st.status != 0)
             ids = np.union1d(st.index.ids_of_level(self.view_level), answered)
@@ -322,6 +332,7 @@ class Family(traitlets.HasTraits):
 
     def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
         """Share of n uniform random weights where the complex and the oracle agree."""
+        n, seed = check_int("n", n, minimum=1), check_seed("seed", seed)
         cx = self._require_complex()
         rng = np.random.default_rng(seed)
         w = rng.dirichlet(np.ones(self.n_d), size=n)
@@ -350,13 +361,15 @@ class Family(traitlets.HasTraits):
         """
         from .ops.sampling import sample
 
+        seed = check_seed("seed", seed, allow_none=True)
         cx = self._require_complex()
         if density is None:
             level = cx.hierarchy.level if cx.hierarchy is not None else self._state.current_level()
             density = 1000.0 * 2.0 ** level
-        return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
+        return sample(cx, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -364,11 +377,13 @@ class Family(traitlets.HasTraits):
         from .ops.morphing import morph
 
         self._require_complex()
-        return morph(self.space, self._weights_arg(w_from, "w_from"), self._weights_arg(w_to, "w_to"),
-                     steps=int(steps), shorten=shorten).weights
+        return morph(self.space, check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d),
+                     steps=steps, shorten=shorten).weights
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
         """The drawings of a morph (see `morph`)."""
+        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
+        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def morph_svg(self, w_from, w_to, steps: int = 50, duration: float = 2.0, bounce: bool = True,
@@ -419,20 +434,7 @@ class Family(traitlets.HasTraits):
         from .ops.tugging import tug
 
         self._require_complex()
-        n = self.template.n_points
-        idx = np.atleast_1d(np.asarray(point_index))
-        if np.any(idx < 0) or np.any(idx >= n):
-            raise IndexError(f"tug(): point index {point_index} outside 0..{n - 1}")
-        return tug(self.space, self._weights_arg(w, "w"), point_index, np.asarray(target_xy, dtype=np.float64),
-                   **kwargs)
-
-    def _weights_arg(self, w, name: str) -> np.ndarray:
-        w = np.asarray(w, dtype=np.float64).reshape(-1)
-        if w.shape != (self.n_d,):
-            raise ValueError(f"{name} must have {self.n_d} weights, got shape {w.shape}")
-        if np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-6:
-            raise ValueError(f"{name} must be convex weights (>= 0, sum 1), got {w.tolist()}")
-        return w
+        return tug(self.space, check_weights("w", w, self.n_d), point_index, target_xy, **kwargs)
 
     # ------------------------------------------------------------------ save / load
     def to_file_data(self) -> FamilyFile:

@@ -26,6 +26,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from .checks import check_weights
 from .complex import TET_FACES, TET_OPPOSITE, SimplicialComplex, boundary_face_mask
 from .geometry.drawing import Drawing
 from .geometry.svg_write import curve_elements, fitted_viewbox, strip_svg
@@ -331,11 +332,8 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
     if n_d != 3:
         raise ValueError(f"simplex_figure shows the triangle of 3 drawings, this family has {n_d}; "
                          "use complex_figure for 4 drawings")
-    W_in = np.atleast_2d(np.asarray(inbetweens, dtype=np.float64)) if len(inbetweens) else np.zeros((0, 3))
-    if W_in.shape[1] != 3:
-        raise ValueError(f"inbetweens must be weights of shape (k, 3), got {W_in.shape}")
-    if len(W_in) and (W_in.min() < -1e-9 or np.abs(W_in.sum(axis=1) - 1).max() > 1e-6):
-        raise ValueError("inbetweens must be convex weights (>= 0, each row summing to 1)")
+    W_in = check_weights("inbetweens", np.atleast_2d(np.asarray(inbetweens, dtype=np.float64)), 3, rows=True) \
+        if len(inbetweens) else np.zeros((0, 3))
     if (len(W_in) or examples) and fam is None:
         W_in, examples = np.zeros((0, 3)), False  # a bare complex has no drawings to show
     show_thumbs = bool(len(W_in)) or examples

@@ -45,6 +45,7 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
+from .checks import check_float, is_int
 from .geometry.drawing import Drawing
 from .geometry.registration import RegistrationError, register
 from .geometry.svg_read import SVGError, SVGWarning, read_svg
@@ -165,9 +166,6 @@ def _plural(n: int, word: str) -> str:
     return f"{n} {word}" + ("" if n == 1 else "s")
 
 
-def _is_int(v) -> bool:
-    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
-
 
 def _cum(points: np.ndarray, closed: bool) -> np.ndarray:
     """Arc length at every vertex (and, for a closed curve, at the return to the first one)."""
@@ -193,10 +191,7 @@ class ImportSession(traitlets.HasTraits):
     def __init__(self, files: Sequence = (), drawings: Sequence[Drawing] = (), names: Sequence[str] | None = None,
                  tolerance: float = 0.1, points_per_curve=None):
         super().__init__()
-        if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
-                math.isfinite(tolerance) and tolerance > 0):
-            raise ValueError(f"tolerance must be a positive finite number, got {tolerance!r}")
-        self.tolerance = float(tolerance)
+        self.tolerance = check_float("tolerance", tolerance, minimum=0.0, open_min=True)
         self._sources: list[_Source] = []
         self._anchors: list[_Anchor] = []
         self._next_uid = 0
@@ -346,7 +341,7 @@ class ImportSession(traitlets.HasTraits):
                 self._changed(arrangement=arrangement)
 
     def _source(self, drawing, usable: bool = True) -> _Source:
-        if not _is_int(drawing) or not 0 <= drawing < len(self._sources):
+        if not is_int(drawing) or not 0 <= drawing < len(self._sources):
             raise IndexError(f"drawing index {drawing!r} is out of range (the session has "
                              f"{_plural(len(self._sources), 'drawing')})")
         src = self._sources[int(drawing)]
@@ -356,7 +351,7 @@ class ImportSession(traitlets.HasTraits):
 
     def _file_curve(self, src: _Source, curve) -> int:
         n = len(src.drawing.curves)
-        if not _is_int(curve) or not 0 <= curve < n:
+        if not is_int(curve) or not 0 <= curve < n:
             raise IndexError(f"{_q(src.name)}: file curve {curve!r} is out of range (the file has "
                              f"{_plural(n, 'curve')}, 0..{n - 1})")
         return int(curve)
@@ -419,7 +414,7 @@ class ImportSession(traitlets.HasTraits):
         src = self._source(drawing)
         curve = self._file_curve(src, curve)
         n = len(src.order)
-        if not _is_int(position) or not 0 <= position < n:
+        if not is_int(position) or not 0 <= position < n:
             raise IndexError(f"{_q(src.name)}: position {position!r} is out of range (0..{n - 1})")
         order = list(src.order)
         other = order[position]
@@ -443,7 +438,7 @@ class ImportSession(traitlets.HasTraits):
             return
         order = list(src.order)
         position = len(order) if position is None else position
-        if not _is_int(position) or not 0 <= position <= len(order):
+        if not is_int(position) or not 0 <= position <= len(order):
             raise IndexError(f"{_q(src.name)}: position {position!r} is out of range (0..{len(order)})")
         order.insert(int(position), curve)
         self.set_order(drawing, order)
@@ -465,7 +460,7 @@ class ImportSession(traitlets.HasTraits):
         if not src.drawing.closed[curve]:
             raise ValueError(f"{_q(src.name)}: file curve {curve} is open; only a closed curve has a start "
                              "to choose (flip an open curve to swap its ends)")
-        if not _is_int(point) or not 0 <= point < n:
+        if not is_int(point) or not 0 <= point < n:
             raise IndexError(f"{_q(src.name)}: point {point!r} is out of range (file curve {curve} has {n} points)")
         if src.start[curve] != point:
             src.start[curve] = int(point)
@@ -496,7 +491,7 @@ class ImportSession(traitlets.HasTraits):
         """A file-curve entry (index or arc fraction) as the same point's entry on the arranged curve."""
         pts, closed = src.drawing.curves[c], src.drawing.closed[c]
         n, flipped = len(pts), src.flipped[c]
-        if _is_int(entry):
+        if is_int(entry):
             if closed:
                 r = (entry - src.start[c]) % n
                 return int((-r) % n if flipped else r)
@@ -513,7 +508,7 @@ class ImportSession(traitlets.HasTraits):
         """Inverse of _to_arranged."""
         pts, closed = src.drawing.curves[c], src.drawing.closed[c]
         n, flipped = len(pts), src.flipped[c]
-        if _is_int(entry):
+        if is_int(entry):
             if closed:
                 r = (-entry) % n if flipped else entry
                 return int((r + src.start[c]) % n)
@@ -529,7 +524,7 @@ class ImportSession(traitlets.HasTraits):
     @staticmethod
     def _check_entry(src: _Source, position: int, c: int, entry, where: str):
         n = len(src.drawing.curves[c])
-        if _is_int(entry):
+        if is_int(entry):
             if not 0 <= entry < n:
                 raise IndexError(f"{where}: point index {entry} is out of range (curve {position + 1} of "
                                  f"{_q(src.name)} has {n} points)")
@@ -544,11 +539,11 @@ class ImportSession(traitlets.HasTraits):
     def point_of(self, drawing: int, position: int, entry) -> np.ndarray:
         """Where an entry (point index or arc fraction) is on an arranged curve: an (x, y) array."""
         src = self._source(drawing)
-        if not _is_int(position) or not 0 <= position < len(src.order):
+        if not is_int(position) or not 0 <= position < len(src.order):
             raise IndexError(f"{_q(src.name)}: position {position!r} is out of range (0..{len(src.order) - 1})")
         pts = self._arranged_curve(src, src.order[position])
         entry = self._check_entry(src, position, src.order[position], entry, f"{_q(src.name)}")
-        if _is_int(entry):
+        if is_int(entry):
             return pts[entry].copy()
         closed = src.drawing.closed[src.order[position]]
         cum = _cum(pts, closed)
@@ -572,7 +567,7 @@ class ImportSession(traitlets.HasTraits):
                              "(one point per drawing)")
         at = {}
         for k, (src, entry) in enumerate(zip(srcs, points)):
-            if not _is_int(curve) or not 0 <= curve < len(src.order):
+            if not is_int(curve) or not 0 <= curve < len(src.order):
                 raise IndexError(f"add_anchor: curve {curve!r} is out of range ({_q(src.name)} has "
                                  f"{_plural(len(src.order), 'curve')} in use)")
             c = src.order[curve]
@@ -586,7 +581,7 @@ class ImportSession(traitlets.HasTraits):
 
     def _anchor(self, anchor_id) -> _Anchor:
         for a in self._anchors:
-            if a.id == anchor_id and _is_int(anchor_id):
+            if a.id == anchor_id and is_int(anchor_id):
                 return a
         raise KeyError(f"there is no anchor with id {anchor_id!r} (ids: {[a.id for a in self._anchors]})")
 
@@ -664,12 +659,12 @@ class ImportSession(traitlets.HasTraits):
     def points_per_curve(self, value):
         if value is None:
             new = None
-        elif _is_int(value):
+        elif is_int(value):
             if value < 1:
                 raise ValueError(f"points_per_curve must be a positive int, got {value}")
             new = int(value)
         elif isinstance(value, (list, tuple)):
-            if not value or not all(_is_int(v) and v >= 1 for v in value):
+            if not value or not all(is_int(v) and v >= 1 for v in value):
                 raise ValueError(f"points_per_curve must list positive ints (one per curve), got {value!r}")
             new = [int(v) for v in value]
         else:
@@ -969,7 +964,7 @@ class ImportSession(traitlets.HasTraits):
                 flipped, start = item.get("flipped", [False] * n), item.get("start", [0] * n)
                 if not (isinstance(flipped, list) and len(flipped) == n and all(isinstance(f, bool) for f in flipped)):
                     raise ValueError(f"flipped should be {n} true/false values, got {flipped!r}")
-                if not (isinstance(start, list) and len(start) == n and all(_is_int(v) for v in start)):
+                if not (isinstance(start, list) and len(start) == n and all(is_int(v) for v in start)):
                     raise ValueError(f"start should be {n} point indices, got {start!r}")
                 for c, (f, s) in enumerate(zip(flipped, start)):
                     session.flip(k, c, f)
@@ -987,7 +982,7 @@ class ImportSession(traitlets.HasTraits):
             for src, entry in zip(session._sources, row):
                 if entry is None or src.drawing is None:
                     continue
-                ok = isinstance(entry, list) and len(entry) == 2 and _is_int(entry[0])
+                ok = isinstance(entry, list) and len(entry) == 2 and is_int(entry[0])
                 if not ok or not 0 <= entry[0] < len(src.drawing.curves):
                     fail(f"anchors[{j}]: bad entry {entry!r} for {_q(src.name)} (expected [file curve, point])")
                 c = int(entry[0])

@@ -43,6 +43,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .checks import check_weights, is_int
+
 FORMAT = "sfwidgets.family"
 VERSION = 1
 MAX_FILE_BYTES = 512 * 1024 * 1024
@@ -118,9 +120,6 @@ def _fail(path: Path, msg: str):
     raise FamilyFileError(f"{path}: {msg}")
 
 
-def _is_int(v) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool)
-
 
 def _is_number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
@@ -182,7 +181,7 @@ def _validate(path: Path, raw) -> FamilyFile:
         _fail(path, "not a family file (the top level is not a JSON object)")
     if raw.get("format") != FORMAT:
         _fail(path, f"not a family file (format is {str(raw.get('format'))[:60]!r}, expected {FORMAT!r})")
-    if raw.get("version") != VERSION or not _is_int(raw.get("version")):
+    if raw.get("version") != VERSION or not is_int(raw.get("version")):
         _fail(path, f"unsupported family file version {str(raw.get('version'))[:20]}; this sfwidgets reads "
                     f"version {VERSION}")
     required = {"drawings": list, "names": list, "rendering": dict, "strategy": str, "seed": int,
@@ -213,15 +212,16 @@ def _validate(path: Path, raw) -> FamilyFile:
         _fail(path, f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
                     f"more than the {MAX_SAMPLE_POINTS} allowed")
     for j, ev in enumerate(raw["events"]):
-        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
+        if not isinstance(ev, list) or len(ev) != 2 or not is_int(ev[0]) or not isinstance(ev[1], bool):
             _fail(path, f"event {j} should be [question id, true/false], got {str(ev)[:60]}")
     current = raw.get("current")
     if current is not None:
         if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
             _fail(path, f"current should be {n_d} weights, got {str(current)[:80]}")
-        w = np.asarray(current, dtype=np.float64)
-        if np.any(~np.isfinite(w)) or np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-9:
-            _fail(path, f"current weights {w.tolist()} are outside the interpolation simplex")
+        try:
+            check_weights("current", current, n_d)
+        except ValueError:
+            _fail(path, f"current weights {current} are outside the interpolation simplex")
     return FamilyFile(drawings=drawings, names=raw["names"], rendering=raw["rendering"], strategy=raw["strategy"],
                       seed=raw["seed"], max_level=raw["max_level"], events=[(e[0], e[1]) for e in raw["events"]],
                       current=current)
@@ -329,7 +329,7 @@ def read_journal(path: Path, file_digest: str | None = None) -> list[dict]:
                               "its answers are already in the file, so it is not replayed", stacklevel=4)
                 return []
             continue
-        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
+        ok = isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and is_int(ev.get("id")) \
             and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
         if not ok:
             raise FamilyFileError(f"{jp}: line {n + 1} is not an answer or undo event: {line[:80]!r}")

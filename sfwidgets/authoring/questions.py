@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_int, check_seed
 from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
 from .subdivision import KEY_BITS, subdivision_level
@@ -156,11 +157,10 @@ class AuthoringState:
         self.n_d = n_d
         self.d = n_d - 1
         self.strategy = strategy
-        self.seed = int(seed)
+        self.seed = check_seed("seed", seed)
         self.iterations = iterations
-        self.max_level = default_max_level(n_d, strategy) if max_level is None else int(max_level)
-        if not 1 <= self.max_level <= 12:
-            raise ValueError(f"max_level must be between 1 and 12, got {self.max_level}")
+        self.max_level = default_max_level(n_d, strategy) if max_level is None else \
+            check_int("max_level", max_level, minimum=1, maximum=12)
         from .subdivision import expected_counts
 
         n_points = expected_counts(self.d, self.max_level)[0]

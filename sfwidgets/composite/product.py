@@ -23,10 +23,11 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
+from ..checks import (MAX_MORPH_STEPS, check_drawing_budget, check_index, check_int, check_seed, check_weights)
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
-from .union import CompositeAuthoring, _target_points, check_weights
+from .union import CompositeAuthoring, _target_points
 
 __all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
            "SHARED_MODES"]
@@ -281,7 +282,7 @@ class ProductFamily(CompositeAuthoring):
         """Configuration w (default `current`) with part s's weights replaced by `local`."""
         s = self.check_member(s)
         pieces = list(self.split(self.current if w is None else self._check_config(w, "w")))
-        pieces[s] = check_weights(local, self.sizes[s], f"weights of part {s} ({self.names[s]})")
+        pieces[s] = check_weights(f"weights of part {s} ({self.names[s]})", local, self.sizes[s])
         return self.join(pieces)
 
     def example_configurations(self) -> np.ndarray:
@@ -301,14 +302,12 @@ class ProductFamily(CompositeAuthoring):
 
     def owners(self, point: int) -> list[tuple[int, int]]:
         """The (part, part point) pairs that own whole-drawing point `point`."""
-        if not 0 <= int(point) < self.template.n_points:
-            raise IndexError(f"point {point} outside 0..{self.template.n_points - 1}")
-        return list(self._owners[int(point)])
+        return list(self._owners[check_index("point", point, self.template.n_points)])
 
     def _check_config(self, w, name: str) -> np.ndarray:
         w = np.asarray(w, dtype=np.float64).reshape(-1)
         pieces = self.split(w)
-        return self.join([check_weights(p, k, f"{name} (part {i})")
+        return self.join([check_weights(f"{name} (part {i})", p, k)
                           for i, (p, k) in enumerate(zip(pieces, self.sizes))])
 
     @traitlets.validate("current")
@@ -317,8 +316,7 @@ class ProductFamily(CompositeAuthoring):
             w = self._check_config(proposal["value"], "current")
         except ValueError as exc:
             raise traitlets.TraitError(str(exc)) from None
-        pieces = [np.clip(p, 0.0, None) for p in self.split(w)]
-        w = self.join([p / p.sum() for p in pieces])
+        w = self.join([check_weights("current", p, k, normalise=True) for p, k in zip(self.split(w), self.sizes)])
         w.setflags(write=False)
         return w
 
@@ -407,6 +405,7 @@ class ProductFamily(CompositeAuthoring):
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
         """(k, n_weights) configurations: independent samples of every factor."""
+        seed = check_seed("seed", seed, allow_none=True)
         self._require_complexes()
         seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
         nears = [None] * len(self._families) if near is None else self.split(self._check_config(near, "near"))
@@ -414,6 +413,7 @@ class ProductFamily(CompositeAuthoring):
                           for fam, s, n in zip(self._families, seeds, nears)])
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -424,6 +424,8 @@ class ProductFamily(CompositeAuthoring):
         return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
+        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def project(self, drawing) -> ProductProjection:
@@ -452,16 +454,15 @@ class ProductFamily(CompositeAuthoring):
         self._require_complexes()
         w = self._check_config(w, "w")
         n = self.template.n_points
-        handles = [point_index] if np.ndim(point_index) == 0 else list(point_index)
-        handles = [int(h) for h in handles]
+        if np.ndim(point_index) == 0:
+            handles = [check_index("point_index", point_index, n)]
+        else:
+            handles = [check_index(f"point_index[{i}]", h, n) for i, h in enumerate(point_index)]
         T = np.asarray(target_xy, dtype=np.float64)
         if T.shape == (2,) and len(handles) == 1:
             T = T[None]
         if T.shape != (len(handles), 2):
             raise ValueError(f"target_xy must be one (x, y) per handle point: shape ({len(handles)}, 2), got {T.shape}")
-        bad = [h for h in handles if not 0 <= h < n]
-        if bad:
-            raise IndexError(f"tug(): point index {bad[0]} outside 0..{n - 1}")
         per_part: dict[int, list[tuple[int, np.ndarray]]] = {}
         for h, t in zip(handles, T):
             owners = self._owners[h] if shared == "all" else self._owners[h][:1]
@@ -469,9 +470,7 @@ class ProductFamily(CompositeAuthoring):
                 per_part.setdefault(part, []).append((j, t))
         pins: dict[int, list[int]] = {}
         for q in ([] if pinned is None else np.atleast_1d(pinned).tolist()):
-            if not 0 <= int(q) < n:
-                raise IndexError(f"tug(): pinned point {q} outside 0..{n - 1}")
-            for part, j in self._owners[int(q)]:
+            for part, j in self._owners[check_index("pinned point", q, n)]:
                 pins.setdefault(part, []).append(j)
         pieces = list(self.split(w))
         results = {}

@@ -35,8 +35,10 @@ import traitlets
 from ..authoring.questions import default_max_level
 from ..authoring.reconstruction import reconstruct
 from ..authoring.subdivision import KEY_BITS
+from ..checks import (MAX_MORPH_STEPS, ArgumentIndexError, ArgumentTypeError, check_bool_label, check_coordinates,
+                      check_drawing_budget, check_int, check_seed, check_weights, is_int)
 from ..complex import DEFAULT_TOL, SimplicialComplex
-from ..family import Family, Projection
+from ..family import Family, Projection, WeightsTrait
 from ..geometry.drawing import Drawing, stack_points
 from ..geometry.rendering import rendering_map
 
@@ -269,7 +271,7 @@ class CompositeAuthoring(traitlets.HasTraits):
     version = traitlets.Int(0, help="bumps on every change")
     answers_version = traitlets.Int(0, help="bumps on every answer or undo, here or in a member")
     complex_version = traitlets.Int(0, help="bumps on every build")
-    current = traitlets.Any(help="the current configuration (weights)")
+    current = WeightsTrait(help="the current configuration (weights)")
     pending = traitlets.Any(None, allow_none=True, help="the next question, or None when done")
 
     _member_word = "member"
@@ -305,19 +307,20 @@ class CompositeAuthoring(traitlets.HasTraits):
 
     def check_member(self, s) -> int:
         """s as a member index, or a clear error."""
-        if isinstance(s, bool) or not isinstance(s, (int, np.integer)):
-            raise TypeError(f"a {self._member_word} index must be an int, got {s!r}")
+        if not is_int(s):
+            raise ArgumentTypeError(f"a {self._member_word} index must be an int, got {s!r}")
         if not 0 <= int(s) < len(self._families):
-            raise IndexError(f"{self._member_word} {s} does not exist: there are {len(self._families)} "
-                             f"({self._member_word}s 0..{len(self._families) - 1})")
+            raise ArgumentIndexError(f"{self._member_word} {s} does not exist: there are {len(self._families)} "
+                                     f"({self._member_word}s 0..{len(self._families) - 1})")
         return int(s)
 
     def question_id(self, s: int, local: int) -> int:
         """The composite-wide id of member s's question `local`."""
         s = self.check_member(s)
-        if not 0 <= int(local) < int(self._offsets[s + 1] - self._offsets[s]):
+        local = check_int("local question id", local)
+        if not 0 <= local < int(self._offsets[s + 1] - self._offsets[s]):
             raise KeyError(f"{self._member_word} {s} has no question {local}")
-        return int(self._offsets[s]) + int(local)
+        return int(self._offsets[s]) + local
 
     def member_question(self, qid) -> tuple[int, int]:
         """(member, the member's own question id) of a composite-wide question id."""
@@ -342,9 +345,7 @@ class CompositeAuthoring(traitlets.HasTraits):
                 fam.current = local
 
     def _split_id(self, qid) -> tuple[int, int]:
-        if isinstance(qid, bool) or not isinstance(qid, (int, np.integer)):
-            raise TypeError(f"question id must be an int, got {qid!r}")
-        qid = int(qid)
+        qid = check_int("question id", qid)
         if not 0 <= qid < self.n_questions:
             raise KeyError(f"unknown question id {qid}: ids run from 0 to {self.n_questions - 1}")
         s = int(np.searchsorted(self._offsets, qid, side="right") - 1)
@@ -385,6 +386,7 @@ class CompositeAuthoring(traitlets.HasTraits):
 
     def upcoming(self, k: int = 4) -> list:
         """About the next k questions: the pending one, then the members' next ones in turn."""
+        check_drawing_budget("upcoming()", check_int("k", k, minimum=0), self.template.n_points)
         if self.pending is None:
             return []
         first = self._member_of(self.pending)
@@ -407,12 +409,11 @@ class CompositeAuthoring(traitlets.HasTraits):
 
     def answer(self, qid: int, legal: bool) -> None:
         """Classify question `qid` (a union-wide id, as in `question.id`)."""
-        if isinstance(legal, str) or legal is None:
-            raise TypeError(f"legal must be True or False, got {legal!r}")
+        legal = check_bool_label("legal", legal)
         s, local = self._split_id(qid)
         self._busy = True
         try:
-            touched = self._answer_member(s, local, bool(legal))
+            touched = self._answer_member(s, local, legal)
         finally:
             self._busy = False
         self._history.append(touched)
@@ -474,12 +475,12 @@ class CompositeAuthoring(traitlets.HasTraits):
         oracle: a function Drawing -> bool, a list of them (one per member), or None for each
         member's own oracle.
         """
-        if budget < 0:
-            raise ValueError(f"budget must be >= 0, got {budget}")
+        budget = check_int("budget", budget, minimum=0)
         asked = 0
         while asked < budget and self.pending is not None:
             q = self.pending
-            self.answer(q.id, bool(self._oracle_for(self._member_of(q), oracle)(self._oracle_drawing(q))))
+            got = self._oracle_for(self._member_of(q), oracle)(self._oracle_drawing(q))
+            self.answer(q.id, check_bool_label(f"the oracle's answer to question {q.id}", got))
             asked += 1
             if on_progress is not None:
                 on_progress(asked, budget)
@@ -506,15 +507,6 @@ def _n_questions(fam) -> int:
         return int(n)
     ids, _, _ = fam.sample_points(fam.max_level)  # the finest grid holds every sample point
     return int(ids.max()) + 1
-
-
-def check_weights(w, n: int, name: str) -> np.ndarray:
-    w = np.asarray(w, dtype=np.float64).reshape(-1)
-    if w.shape != (n,):
-        raise ValueError(f"{name} must have {n} weights, got shape {w.shape}")
-    if not np.all(np.isfinite(w)) or np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-6:
-        raise ValueError(f"{name} must be convex weights (>= 0, sum 1), got {w.tolist()}")
-    return w
 
 
 # ---------------------------------------------------------------------- the union family
@@ -612,11 +604,9 @@ class UnionFamily(CompositeAuthoring):
     @traitlets.validate("current")
     def _validate_current(self, proposal):
         try:
-            w = check_weights(proposal["value"], self.n_d, "current")
+            w = check_weights("current", proposal["value"], self.n_d, normalise=True)
         except ValueError as exc:
             raise traitlets.TraitError(str(exc)) from None
-        w = np.clip(w, 0.0, None)
-        w = w / w.sum()
         w.setflags(write=False)
         return w
 
@@ -650,7 +640,7 @@ class UnionFamily(CompositeAuthoring):
         """Subset s's own weights of w (default `current`): w restricted to the subset's drawings
         when they carry all of w's weight, else None (w is not a drawing of that subset)."""
         s = self.check_member(s)
-        w = self.current if w is None else check_weights(w, self.n_d, "w")
+        w = self.current if w is None else check_weights("w", w, self.n_d)
         sub = list(self.subsets[s])
         local = np.asarray(w, dtype=np.float64)[sub]
         if local.sum() < 1.0 - 1e-9:
@@ -661,11 +651,11 @@ class UnionFamily(CompositeAuthoring):
         """Subset s's weights `local` as weights over all n drawings (w is not needed: the
         drawing is the subset's)."""
         s = self.check_member(s)
-        return self.embed(s, check_weights(local, len(self.subsets[s]), f"weights of subset {s}"))
+        return self.embed(s, check_weights(f"weights of subset {s}", local, len(self.subsets[s])))
 
     def subsets_of(self, w) -> list[int]:
         """The subsets whose drawings carry all of w's weight."""
-        w = check_weights(w, self.n_d, "w")
+        w = check_weights("w", w, self.n_d)
         support = set(np.flatnonzero(w > 1e-12).tolist())
         return [i for i, s in enumerate(self.subsets) if support <= set(s)]
 
@@ -777,6 +767,7 @@ class UnionFamily(CompositeAuthoring):
     def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
         """Share of random weights where the complex and the oracle agree; the weights are
         uniform in the subsets' simplices (n split evenly), the only places the union covers."""
+        n, seed = check_int("n", n, minimum=1), check_seed("seed", seed)
         cx = self._require_complex()
         rng = np.random.default_rng(seed)
         per = max(1, n // len(self.subsets))
@@ -797,12 +788,12 @@ class UnionFamily(CompositeAuthoring):
         """(k, n) random weights inside the union (volume x density^(vertices-1) per simplex)."""
         from ..ops.sampling import sample
 
+        seed = check_seed("seed", seed, allow_none=True)
         cx = self._require_complex()
-        if near is not None:
-            near = check_weights(near, self.n_d, "near")
-        return sample(cx, int(k), np.random.default_rng(seed), density=density, near=near, spread=spread)
+        return sample(cx, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
+        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
@@ -813,10 +804,12 @@ class UnionFamily(CompositeAuthoring):
         from ..ops.morphing import morph
 
         self._require_complex()
-        return morph(self.space, check_weights(w_from, self.n_d, "w_from"), check_weights(w_to, self.n_d, "w_to"),
-                     steps=int(steps), shorten=shorten)
+        return morph(self.space, check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d),
+                     steps=steps, shorten=shorten)
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
+        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
+        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def project(self, drawing, method: str = "subsets") -> Projection:
@@ -863,12 +856,7 @@ class UnionFamily(CompositeAuthoring):
         from ..ops.tugging import tug
 
         self._require_complex()
-        n = self.template.n_points
-        idx = np.atleast_1d(np.asarray(point_index))
-        if np.any(idx < 0) or np.any(idx >= n):
-            raise IndexError(f"tug(): point index {point_index} outside 0..{n - 1}")
-        return tug(self.space, check_weights(w, self.n_d, "w"), point_index, np.asarray(target_xy, dtype=np.float64),
-                   **kwargs)
+        return tug(self.space, check_weights("w", w, self.n_d), point_index, target_xy, **kwargs)
 
 
 def default_union_level(subsets, strategy: str = "adaptive") -> int:
@@ -890,7 +878,7 @@ def _target_points(drawing, template: Drawing, what: str) -> np.ndarray:
             raise ValueError(f"{what}: the drawing has point counts {drawing.counts} (closed {drawing.closed}) but the "
                              f"family's drawings have {template.counts} (closed {template.closed}); register it first")
         return drawing.points
-    pts = np.asarray(drawing, dtype=np.float64).reshape(-1, 2)
+    pts = check_coordinates(f"{what}: the points", np.asarray(drawing, dtype=np.float64).reshape(-1, 2))
     if len(pts) != template.n_points:
         raise ValueError(f"{what}: expected {template.n_points} points, got {len(pts)}")
     return pts

@@ -10,6 +10,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from ..checks import check_coordinates
+
 DEFAULT_STYLE = {"stroke": "currentColor", "fill": "none", "stroke-width": 2.0}
 
 
@@ -18,8 +20,9 @@ class Drawing:
 
     Parameters
     ----------
-    curves : sequence of (n_i, 2) array-likes
-        The polylines. A closed curve does not repeat its first point at the end.
+    curves : sequence of (n_i, 2) array-likes (at least one)
+        The polylines. A closed curve does not repeat its first point at the end. They are
+        copied and kept read-only: a drawing cannot change under a family made from it. Coordinates must be finite and within +-1e15 (`checks.MAX_COORDINATE`).
     closed : sequence of bool, or a bool for every curve (default: all open)
     style : sequence of dicts (SVG presentation attributes: stroke, fill,
         stroke-width, opacity, ...), one per curve; missing entries take defaults.
@@ -30,16 +33,14 @@ class Drawing:
     def __init__(self, curves: Sequence, closed=None, style=None):
         arrays = []
         for i, curve in enumerate(curves):
-            a = np.array(curve, dtype=np.float64)
-            if a.ndim != 2 or a.shape[1] != 2:
-                raise ValueError(f"curve {i}: expected an (n, 2) array of points, got shape {a.shape}")
+            a = check_coordinates(f"curve {i}", curve)  # a copy: finite, within +-MAX_COORDINATE
             if len(a) == 0:
                 raise ValueError(f"curve {i}: is empty (a curve needs at least one point)")
-            if not np.all(np.isfinite(a)):
-                bad = int(np.argwhere(~np.isfinite(a))[0][0])
-                raise ValueError(f"curve {i}: point {bad} has a NaN or infinite coordinate")
+            a.setflags(write=False)  # frozen: a family made from this drawing keeps what it saw
             arrays.append(a)
         n = len(arrays)
+        if n == 0:
+            raise ValueError("a drawing needs at least one curve, got none")
         if closed is None or isinstance(closed, (bool, np.bool_)):
             closed = [bool(closed)] * n
         closed = [bool(c) for c in closed]

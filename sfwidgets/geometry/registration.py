@@ -14,6 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..checks import is_int
 from .drawing import Drawing
 
 __all__ = ["register", "check_registered", "RegistrationError"]
@@ -114,13 +115,13 @@ def _word(closed: bool) -> str:
 
 def _requested_counts(points_per_curve, n_curves: int) -> list:
     def valid(v, where):
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
+        if not is_int(v) or v < 1:
             raise RegistrationError(f"points_per_curve{where} must be a positive int, got {v!r}")
         return int(v)
 
     if points_per_curve is None:
         return [None] * n_curves
-    if isinstance(points_per_curve, numbers.Integral) and not isinstance(points_per_curve, bool):
+    if is_int(points_per_curve):
         return [valid(points_per_curve, "")] * n_curves
     try:
         values = list(points_per_curve)
@@ -145,7 +146,7 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
         except (TypeError, ValueError):
             raise RegistrationError(f"anchors[{a}] must be a pair (curve_index, [one entry per drawing]), "
                                     f"got {item!r}") from None
-        if isinstance(curve, bool) or not isinstance(curve, numbers.Integral) or not 0 <= curve < n_c:
+        if not is_int(curve) or not 0 <= curve < n_c:
             raise RegistrationError(f"anchors[{a}]: curve index {curve!r} is out of range (0..{n_c - 1})")
         curve = int(curve)
         if len(entries) != n_d:

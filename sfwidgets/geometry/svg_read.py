@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import io
 import math
-import numbers
 import os
 import re
 import warnings
@@ -37,6 +36,7 @@ import defusedxml.ElementTree as DET
 import numpy as np
 import svgelements as se
 
+from ..checks import MAX_COORDINATE, check_float, check_int
 from .drawing import Drawing
 
 __all__ = ["read_svg", "SVGError", "SVGWarning"]
@@ -127,11 +127,8 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000) -> Dra
     checked, drawn or not, so a file with too many points is refused before svgelements
     spends time on it.
     """
-    if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not (
-            math.isfinite(tolerance) and tolerance > 0):
-        raise ValueError(f"tolerance must be a positive finite number, got {tolerance!r}")
-    if isinstance(max_points, bool) or not isinstance(max_points, numbers.Integral) or max_points < 1:
-        raise ValueError(f"max_points must be a positive integer, got {max_points!r}")
+    tolerance = check_float("tolerance", tolerance, minimum=0.0, open_min=True)
+    max_points = check_int("max_points", max_points, minimum=1)
     data, name = _load(source)
     root = _parse_xml(data, name)
     info = _annotate(root, name, int(max_points))
@@ -560,7 +557,12 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
         pts = user(np.concatenate(chunks))
         if not np.all(np.isfinite(pts)):
             raise bad_number()
-        eps = 1e-10 * max(1.0, float(np.abs(pts).max()))
+        if np.abs(pts).max() > MAX_COORDINATE:
+            raise SVGError(f"{name}: {elem_info}: a coordinate is beyond +-{MAX_COORDINATE:g} (after the transforms); "
+                           "sfwidgets computes exactly only below that: rescale the drawing")
+        # repeated points (a lineto to where the pen is, a closing point) go, at rounding level
+        # of the coordinates' size: an absolute floor would merge the points of a tiny drawing
+        eps = 1e-10 * float(np.abs(pts).max())
         keep = np.ones(len(pts), dtype=bool)
         keep[1:] = np.abs(np.diff(pts, axis=0)).max(axis=1) > eps
         pts = pts[keep]

@@ -11,6 +11,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..checks import check_float, check_int
 from .drawing import DEFAULT_STYLE, Drawing
 
 _STYLE_ATTRS = ("stroke", "fill", "stroke-width", "opacity", "fill-opacity", "stroke-opacity",
@@ -86,8 +87,9 @@ def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | N
     drawings = list(drawings)
     if not drawings:
         raise ValueError("strip_svg needs at least one drawing")
+    cell = check_float("cell", cell, minimum=0.0, open_min=True)
     vx, vy, vw, vh = viewbox if viewbox is not None else fitted_viewbox(drawings)
-    columns = columns or len(drawings)
+    columns = len(drawings) if columns is None else check_int("columns", columns, minimum=1)
     rows = -(-len(drawings) // columns)
     scale = cell / max(vw, vh)
     label_h = 16.0 if labels else 0.0
@@ -125,8 +127,7 @@ def animated_svg(drawings: Sequence[Drawing], duration: float = 2.0, loop: bool 
     for i, d in enumerate(drawings[1:], start=1):
         if not first.same_topology(d):
             raise ValueError(f"drawing {i} has point counts {d.counts}, drawing 0 has {first.counts}")
-    if not duration > 0:
-        raise ValueError(f"duration must be positive, got {duration!r}")
+    duration = check_float("duration", duration, minimum=0.0, open_min=True)
     frames = drawings + drawings[-2:0:-1] if bounce else drawings
     vx, vy, vw, vh = fitted_viewbox(drawings)
     size = f' width="{_fmt(round(width, 2))}" height="{_fmt(round(width * vh / vw, 2))}"' if width else ""

@@ -21,6 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
+from ..checks import check_coordinates
 from ..complex import SimplicialComplex
 from ..geometry.drawing import Drawing
 
@@ -181,9 +182,7 @@ class ImageSpace:
         if K.shape not in ((self.n_points, 2), (2 * self.n_points,)):
             raise ValueError(f"expected ({self.n_points}, 2) points or a ({2 * self.n_points},) image vector, "
                              f"got shape {K.shape}")
-        if not np.all(np.isfinite(K)):
-            raise ValueError("the drawing to project has a NaN or infinite coordinate")
-        return K.reshape(-1)
+        return check_coordinates("the drawing to project", K.reshape(-1, 2)).reshape(-1)
 
     def vertex_dots(self, K: np.ndarray) -> tuple[np.ndarray, float]:
         """(m,) dot products of the centred vertex images with the centred target, and |K_c|^2."""

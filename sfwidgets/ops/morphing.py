@@ -27,6 +27,7 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 from scipy.spatial import cKDTree
 
+from ..checks import MAX_MORPH_STEPS, check_int, check_weights
 from .imagespace import ImageSpace
 
 __all__ = ["MorphResult", "morph", "segments_inside"]
@@ -247,13 +248,8 @@ def _smooth(space: ImageSpace, P: np.ndarray, steps: int, w_from: np.ndarray, w_
 def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True) -> MorphResult:
     """A morph of ``steps`` weight rows from w_from to w_to, every row inside the complex."""
     mesh = space.mesh
-    a = np.asarray(w_from, dtype=np.float64)
-    b = np.asarray(w_to, dtype=np.float64)
-    for name, w in (("w_from", a), ("w_to", b)):
-        if w.shape != (mesh.n_d,):
-            raise ValueError(f"{name} must be a ({mesh.n_d},) weight vector, got shape {w.shape}")
-    if int(steps) != steps or steps < 2:
-        raise ValueError(f"steps must be an integer >= 2, got {steps!r}")
+    a, b = check_weights("w_from", w_from, mesh.n_d), check_weights("w_to", w_to, mesh.n_d)
+    steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
     loc, _ = mesh.locate(np.stack([a, b]))
     for name, w, j in (("w_from", a, loc[0]), ("w_to", b, loc[1])):
         if j < 0:
@@ -277,6 +273,6 @@ def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True
     if shorten:
         P = _shorten(space, P)
     shortened_length = _length(space, P) if shorten else dijkstra_length
-    rows = _smooth(space, P, int(steps), a, b)
+    rows = _smooth(space, P, steps, a, b)
     return MorphResult(weights=rows, dijkstra_length=dijkstra_length, shortened_length=shortened_length,
                        path_vertices=vertices)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import MAX_SAMPLES, check_float, check_int, check_weights
 from ..complex import SimplicialComplex
 from ..geometry.simplex import uniform_simplex_weights
 from .projection import project_simplices
@@ -55,11 +56,8 @@ def sample(complex: SimplicialComplex, k: int, rng=None, density: float = 1.0, n
     weights to sample around, spread: the Gaussian's standard deviation in weight space.
     """
     cx = complex
-    if int(k) != k or k < 0:
-        raise ValueError(f"k must be a nonnegative integer, got {k!r}")
-    k = int(k)
-    if not density > 0:
-        raise ValueError(f"density must be positive, got {density!r}")
+    k = check_int("k", k, minimum=0, maximum=MAX_SAMPLES)
+    density = check_float("density", density, minimum=0.0, open_min=True)
     if len(cx) == 0:
         raise ValueError("the complex has no simplices: there is no legal drawing to sample")
     rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
@@ -71,11 +69,8 @@ def sample(complex: SimplicialComplex, k: int, rng=None, density: float = 1.0, n
         p = np.exp(log_w - log_w.max())
         return _points_in(cx, rng.choice(len(cx), size=k, p=p / p.sum()), rng)
 
-    w0 = np.asarray(near, dtype=np.float64)
-    if w0.shape != (cx.n_d,):
-        raise ValueError(f"near must be a ({cx.n_d},) weight vector, got shape {w0.shape}")
-    if not spread > 0:
-        raise ValueError(f"spread must be positive, got {spread!r}")
+    w0 = check_weights("near", near, cx.n_d)
+    spread = check_float("spread", spread, minimum=0.0, open_min=True)
     two_s2 = 2.0 * spread * spread
     dmin2 = _weight_space_distances(cx, w0)
     log_q = log_w - dmin2 / two_s2

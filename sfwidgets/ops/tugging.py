@@ -35,6 +35,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..checks import check_coordinates, check_float, check_index, check_int
 from ..geometry.simplex import barycentric_in
 from .imagespace import ImageSpace
 from .tug_scalar import IMPROVE_RTOL, PINV_RCOND, TIE_RTOL, ZERO, tug_single
@@ -42,6 +43,7 @@ from .tug_scalar import IMPROVE_RTOL, PINV_RCOND, TIE_RTOL, ZERO, tug_single
 __all__ = ["TugResult", "tug", "tug_state"]
 
 TOL_RTOL = 1e-9  # x scale: default distance at which the target counts as reached
+MAX_PIN_WEIGHT = 1e6  # pin rows weigh at most this much more than handle rows (squares stay finite)
 ENGINES = ("auto", "scalar", "numpy")
 
 
@@ -183,18 +185,25 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
     mesh = space.mesh
-    handles = [int(point_index)] if np.ndim(point_index) == 0 else [int(p) for p in point_index]
+    n = space.n_points
+    if np.ndim(point_index) == 0:
+        handles = [check_index("point_index", point_index, n)]
+    else:
+        handles = [check_index(f"point_index[{i}]", p, n) for i, p in enumerate(point_index)]
     T = np.asarray(target_xy, dtype=np.float64)
     if T.shape == (2,) and len(handles) == 1:
         T = T[None]
-    if T.shape != (len(handles), 2) or not np.all(np.isfinite(T)):
+    if T.shape != (len(handles), 2):
         raise ValueError(f"target_xy must be {'(2,)' if len(handles) == 1 else f'({len(handles)}, 2)'} finite "
                          f"coordinates, one (x, y) per handle point; got {np.asarray(target_xy).tolist()}")
-    pins = [] if pinned is None else [int(q) for q in np.atleast_1d(pinned)]
+    T = check_coordinates("target_xy", T)
+    pins = [] if pinned is None else [check_index("pinned point", q, n) for q in np.atleast_1d(pinned).tolist()]
     if set(pins) & set(handles):
         raise ValueError(f"points {sorted(set(pins) & set(handles))} are both dragged and pinned")
-    if int(max_iter) != max_iter or max_iter < 0:
-        raise ValueError(f"max_iter must be a nonnegative integer, got {max_iter!r}")
+    max_iter = check_int("max_iter", max_iter, minimum=0)
+    pin_weight = check_float("pin_weight", pin_weight, minimum=0.0, maximum=MAX_PIN_WEIGHT)
+    if tol is not None:
+        tol = check_float("tol", tol, minimum=0.0)
     s, lam = tug_state(space, w, simplex)
     Hh = np.concatenate([space.handle_positions(p) for p in handles], axis=1)  # (m, 2h)
     scale = float(np.ptp(Hh, axis=0).max()) or 1.0
