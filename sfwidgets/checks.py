@@ -26,8 +26,10 @@ MAX_COORDINATE = 1e15
 MAX_MORPH_STEPS = 100_000
 #: most weight rows `sample` returns in one call
 MAX_SAMPLES = 1_000_000
-#: most points of the drawings one call renders (sample_drawings, morph_drawings, upcoming):
-#: about 0.3 GB of float64 coordinates, before the per-Drawing overhead
+#: most drawings one call renders (sample_drawings, morph_drawings, upcoming): a Drawing
+#: object costs about 0.8 kB and 0.1 ms beyond its points
+MAX_DRAWINGS = 100_000
+#: most points of the drawings one call renders: 160 MB of float64 coordinates
 MAX_DRAWN_POINTS = 10_000_000
 
 
@@ -156,19 +158,22 @@ def check_coordinates(name: str, points) -> np.ndarray:
         raise ArgumentTypeError(f"{name} must be (x, y) coordinates, got {points!r}") from None
     if a.ndim != 2 or a.shape[1] != 2:
         raise ArgumentError(f"{name}: expected an (n, 2) array of points, got shape {a.shape}")
-    finite = np.isfinite(a).all(axis=1)
-    if not finite.all():
-        raise ArgumentError(f"{name}: point {int(np.argmin(finite))} has a NaN or infinite coordinate")
-    big = np.abs(a).max(axis=1, initial=0.0) > MAX_COORDINATE
-    if big.any():
-        i = int(np.argmax(big))
+    if a.size and not np.abs(a).max() <= MAX_COORDINATE:  # one pass; NaN fails the comparison too
+        finite = np.isfinite(a).all(axis=1)
+        if not finite.all():
+            raise ArgumentError(f"{name}: point {int(np.argmin(finite))} has a NaN or infinite coordinate")
+        i = int(np.argmax(np.abs(a).max(axis=1)))
         raise ArgumentError(f"{name}: point {i} = {a[i].tolist()} has a coordinate beyond +-{MAX_COORDINATE:g} "
                             "(the largest sfwidgets computes with exactly; rescale the drawing)")
     return a
 
 
 def check_drawing_budget(what: str, k: int, n_points: int) -> None:
-    """Refuse a call that would render more than MAX_DRAWN_POINTS points (k drawings of n_points)."""
+    """Refuse a call that would render more than MAX_DRAWINGS drawings or MAX_DRAWN_POINTS
+    points in all (k drawings of n_points)."""
+    if k > MAX_DRAWINGS:
+        raise ArgumentError(f"{what}: {k:,} drawings are more than the {MAX_DRAWINGS:,} one call renders "
+                            "(sfwidgets.checks.MAX_DRAWINGS); ask for fewer, or in batches")
     if k * n_points > MAX_DRAWN_POINTS:
         raise ArgumentError(f"{what}: {k:,} drawings of {n_points:,} points are {k * n_points:,} points, more than "
                             f"the {MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); "

@@ -181,3 +181,65 @@ def spaces(draw, hierarchy: bool | None = None, max_points: int = 12):
     rng = np.random.default_rng(draw(seeds))
     drawings = random_drawings(rng, cx.n_d, draw(st.integers(1, max_points)))
     return make_space(cx, drawings), rng
+
+
+# ---------------------------------------------------------------------- public arguments
+# Values the public API must refuse (with a message naming the argument) or accept exactly;
+# sfwidgets.checks holds the rules, these draw from both sides of every boundary.
+WEIGHT_TOL = 1e-9  # the one tolerance of convex weights (sfwidgets.checks.WEIGHT_TOL)
+MAX_COORDINATE = 1e15  # sfwidgets.checks.MAX_COORDINATE
+
+#: anything that is not an integer: fractional and integral floats (2.0 is refused too: no
+#: silent truncation), nan, inf, bools, numpy floats and bools, text, None, containers
+not_integers = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(-1e6, 1e6).map(lambda x: np.float64(x)),
+    st.booleans(), st.just(np.True_), st.just(np.False_),
+    st.text(max_size=3), st.none(), st.lists(st.integers(0, 3), max_size=2),
+)
+
+#: labels that are not True/False/1/0: text ("no" is truthy), None, other numbers, containers
+bad_labels = st.one_of(
+    st.text(max_size=4), st.none(),
+    st.integers().filter(lambda v: v not in (0, 1)),
+    st.floats(allow_nan=True), st.lists(st.booleans(), max_size=2),
+)
+good_labels = st.one_of(st.booleans(), st.sampled_from([np.True_, np.False_, 0, 1, np.int64(1), np.int8(0)]))
+
+#: floats that are not finite
+non_finite = st.sampled_from([float("nan"), float("inf"), float("-inf")])
+
+
+@st.composite
+def good_weights(draw, n_d: int):
+    """Convex weights, sometimes off by less than the tolerance (accepted everywhere)."""
+    w = np.random.default_rng(draw(seeds)).dirichlet(np.ones(n_d))
+    if draw(st.booleans()):
+        w = w.copy()
+        w[draw(st.integers(0, n_d - 1))] += draw(st.floats(-0.5, 0.5)) * WEIGHT_TOL
+    return w
+
+
+@st.composite
+def bad_weights(draw, n_d: int):
+    """Not convex weights over n_d drawings: a negative entry, a sum off by more than the
+    tolerance, a NaN or infinite entry, or the wrong length (refused everywhere)."""
+    w = np.random.default_rng(draw(seeds)).dirichlet(np.ones(n_d))
+    kind = draw(st.sampled_from(["negative", "sum", "non-finite", "length"]))
+    i = draw(st.integers(0, n_d - 1))
+    if kind == "negative":
+        w[i] = -draw(st.floats(10 * WEIGHT_TOL, 1.0))
+        w[(i + 1) % n_d] += 1.0 - w.sum()  # still sums to 1
+    elif kind == "sum":
+        w[i] += draw(st.floats(10 * WEIGHT_TOL, 1.0)) * draw(st.sampled_from([-1, 1]))
+        w = np.abs(w)
+    elif kind == "non-finite":
+        w[i] = draw(non_finite)
+    else:
+        w = np.append(w, 0.0) if draw(st.booleans()) or n_d < 2 else w[:-1]
+    return w
+
+
+#: a coordinate beyond the largest the library computes with (finite)
+huge_coordinates = st.floats(min_value=MAX_COORDINATE * 1.0001, max_value=1e308).map(
+    lambda x: x if x > MAX_COORDINATE else 2 * MAX_COORDINATE)

@@ -23,7 +23,7 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
-from ..checks import (MAX_MORPH_STEPS, check_drawing_budget, check_index, check_int, check_seed, check_weights)
+from ..checks import MAX_MORPH_STEPS, ArgumentError, check_drawing_budget, check_index, check_int, check_seed, check_weights
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
@@ -305,8 +305,14 @@ class ProductFamily(CompositeAuthoring):
         return list(self._owners[check_index("point", point, self.template.n_points)])
 
     def _check_config(self, w, name: str) -> np.ndarray:
-        w = np.asarray(w, dtype=np.float64).reshape(-1)
-        pieces = self.split(w)
+        try:
+            a = np.array(w, dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            a = None
+        if a is None or a.shape != (self.n_weights,):
+            raise ArgumentError(f"{name} must be a configuration of {self.n_weights} weights "
+                                f"({' + '.join(map(str, self.sizes))} for the parts), got {w!r}")
+        pieces = self.split(a)
         return self.join([check_weights(f"{name} (part {i})", p, k)
                           for i, (p, k) in enumerate(zip(pieces, self.sizes))])
 
@@ -458,6 +464,8 @@ class ProductFamily(CompositeAuthoring):
             handles = [check_index("point_index", point_index, n)]
         else:
             handles = [check_index(f"point_index[{i}]", h, n) for i, h in enumerate(point_index)]
+            if not handles:
+                raise ValueError("point_index must name at least one point, got an empty list")
         T = np.asarray(target_xy, dtype=np.float64)
         if T.shape == (2,) and len(handles) == 1:
             T = T[None]

@@ -190,6 +190,8 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
         handles = [check_index("point_index", point_index, n)]
     else:
         handles = [check_index(f"point_index[{i}]", p, n) for i, p in enumerate(point_index)]
+        if not handles:
+            raise ValueError("point_index must name at least one point, got an empty list")
     T = np.asarray(target_xy, dtype=np.float64)
     if T.shape == (2,) and len(handles) == 1:
         T = T[None]
