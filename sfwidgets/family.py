@@ -17,7 +17,8 @@ import numpy as np
 import traitlets
 
 from .authoring.questions import AuthoringState
-from .checks import MAX_MORPH_STEPS, check_bool_label, check_drawing_budget, check_int, check_seed, check_weights
+from .checks import (MAX_MORPH_STEPS, check_bool_label, check_drawing_budget, check_float, check_int, check_seed,
+                     check_weights)
 from .complex import SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .geometry.rendering import rendering_map
@@ -391,6 +392,7 @@ class Family(traitlets.HasTraits):
         """A morph as one animated SVG (SMIL; plays on GitHub and in any browser)."""
         from .geometry.svg_write import animated_svg
 
+        check_float("duration", duration, minimum=0.0, open_min=True)  # before the morph's work
         return animated_svg(self.morph_drawings(w_from, w_to, steps=steps, **kwargs), duration=duration,
                             bounce=bounce)
 
@@ -398,6 +400,7 @@ class Family(traitlets.HasTraits):
         """A morph as a strip of `frames` drawings side by side (SVG)."""
         from .geometry.svg_write import strip_svg
 
+        check_float("cell", cell, minimum=0.0, open_min=True)  # before the morph's work
         return strip_svg(self.morph_drawings(w_from, w_to, steps=frames, **kwargs), cell=cell)
 
     def project(self, drawing, register: bool = False) -> Projection:

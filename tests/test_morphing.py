@@ -12,7 +12,9 @@ from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.ops import morph, sample
 from sfwidgets.ops.morphing import segments_inside
-from strategies import complex_from_labels, font_complex, make_space, seeds, spaces
+from hypothesis import strategies as st
+
+from strategies import bad_weights, complex_from_labels, font_complex, make_space, not_integers, seeds, spaces
 
 CORNERS = [Drawing([np.array([[0.0, 0.0]])]), Drawing([np.array([[1.0, 0.0]])]),
            Drawing([np.array([[0.5, np.sqrt(0.75)]])])]  # 1-point drawings: image space = the triangle
@@ -154,3 +156,20 @@ def test_morph_exports_as_animated_svg_and_strip():
     assert np.allclose(first, drawings[0].curves[0]) and np.allclose(last, drawings[-1].curves[0])
     strip = ET.fromstring(fam.morph_strip(eye[0], eye[1], frames=5))
     assert len(list(strip.iter(ns + "g"))) == 5
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(max_points=6), seeds, st.data())
+def test_bad_ends_and_steps_are_refused(space_rng, seed, data):
+    """Ends that are not convex weights and steps that are not integers in 2..100,000 are
+    refused by name (steps=2.5 was truncated to 2)."""
+    space, _ = space_rng
+    a = sample(space.complex, 1, seed)[0]
+    bad = data.draw(bad_weights(space.n_d))
+    with pytest.raises(ValueError, match="w_from"):
+        morph(space, bad, a)
+    with pytest.raises(ValueError, match="w_to"):
+        morph(space, a, bad)
+    steps = data.draw(st.one_of(not_integers, st.integers(max_value=1), st.integers(min_value=100_001)))
+    with pytest.raises(ValueError, match="steps must be an integer >= 2 and <= 100,000"):
+        morph(space, a, a, steps=steps)

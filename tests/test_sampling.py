@@ -10,7 +10,8 @@ from scipy.stats import chisquare
 
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.ops import sample
-from strategies import build_labelled_complex, delaunay_complexes, labelled_complexes, seeds
+from strategies import (bad_weights, build_labelled_complex, delaunay_complexes, labelled_complexes, non_finite,
+                        not_integers, seeds)
 
 
 @settings(max_examples=40, deadline=None)
@@ -91,3 +92,31 @@ def test_seeds_reproduce_and_errors_are_clear():
         sample(cx, 5, 0, near=[0.5, 0.5, 0], spread=0)
     with pytest.raises(ValueError, match="no simplices"):
         sample(SimplicialComplex(np.eye(3), []), 5, 0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.one_of(delaunay_complexes(), labelled_complexes()), seeds, st.integers(0, 200))
+def test_k_rows_for_every_k_in_range(cx, seed, k):
+    assert sample(cx, k, seed).shape == (k, cx.n_d)
+
+
+@settings(max_examples=60, deadline=None)
+@given(labelled_complexes(), not_integers)
+def test_non_integer_k_is_refused_not_truncated(cx, k):
+    with pytest.raises(ValueError, match="k must be an integer"):
+        sample(cx, k, 0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(labelled_complexes(), st.one_of(non_finite, st.floats(max_value=0.0)), st.sampled_from(["density", "spread"]))
+def test_density_and_spread_must_be_positive_and_finite(cx, value, which):
+    kw = {"density": value} if which == "density" else {"near": np.eye(cx.n_d)[0], "spread": value}
+    with pytest.raises(ValueError, match=f"{which} must be a finite number > 0"):
+        sample(cx, 3, 0, **kw)
+
+
+@settings(max_examples=40, deadline=None)
+@given(labelled_complexes(), st.data())
+def test_near_must_be_convex_weights(cx, data):
+    with pytest.raises(ValueError, match="near"):
+        sample(cx, 3, 0, near=data.draw(bad_weights(cx.n_d)))

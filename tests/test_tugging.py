@@ -11,7 +11,8 @@ from sfwidgets.authoring.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.ops import project_point_to_simplex, sample, tug, tug_state
-from strategies import complex_from_labels, font_complex, make_space, seeds, spaces
+from strategies import (complex_from_labels, font_complex, huge_coordinates, make_space, non_finite, not_integers,
+                        seeds, spaces)
 
 TRI = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(0.75)]])
 CORNERS = [Drawing([TRI[i:i + 1]]) for i in range(3)]
@@ -188,3 +189,29 @@ def test_ordered_reduce_is_sequential():
         for i in range(n):
             acc = acc + y[:, i]
         assert np.array_equal(_seq_sum(y, axis=1), acc), n
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spaces(), seeds, st.data())
+def test_bad_tug_arguments_are_refused_by_name(space_rng, seed, data):
+    """Point indices and pins that are not integers in range (1.7 was truncated to 1), a NaN
+    or negative tol (nan silently did nothing), a pin weight out of [0, 1e6] (1e300 gave an
+    IndexError), and targets beyond 1e15 (1e77 gave a TypeError) are refused by name."""
+    space, w, p, H, target = random_drag(space_rng, seed, 0.5)
+    n = space.n_points
+    bad_index = data.draw(st.one_of(not_integers.filter(lambda v: not isinstance(v, list)),
+                                    st.integers(max_value=-1), st.integers(min_value=n)))
+    with pytest.raises(ValueError, match="point_index"):
+        tug(space, w, bad_index, target)
+    if n > 1:
+        with pytest.raises(ValueError, match="pinned point"):
+            tug(space, w, p, target, pinned=[bad_index])
+    with pytest.raises(ValueError, match="tol must be a finite number >= 0"):
+        tug(space, w, p, target, tol=data.draw(st.one_of(non_finite, st.floats(max_value=-1e-300))))
+    with pytest.raises(ValueError, match="pin_weight"):
+        tug(space, w, p, target, pin_weight=data.draw(st.one_of(non_finite, st.floats(min_value=1.0000001e6),
+                                                                st.floats(max_value=-1e-300))))
+    far = np.array(target, dtype=float)
+    far[data.draw(st.integers(0, 1))] = data.draw(huge_coordinates)
+    with pytest.raises(ValueError, match="target_xy"):
+        tug(space, w, p, far)
