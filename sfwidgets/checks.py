@@ -132,8 +132,8 @@ def check_weights(name: str, w, n_d: int, rows: bool = False, normalise: bool = 
     if not rows:
         a = a.reshape(-1) if a.size == n_d else a
     if a.ndim != (2 if rows else 1) or a.shape[-1] != n_d:
-        raise ArgumentError(f"{name} must be {n_d} convex weights of shape {shape}, got shape {a.shape}: {w!r}"
-                            if a.size <= 12 else f"{name} must be weights of shape {shape}, got shape {a.shape}")
+        got = f"got shape {a.shape}: {w!r}" if a.size <= 12 else f"got shape {a.shape}"
+        raise ArgumentError(f"{name} must have {n_d} weights (convex, shape {shape}), {got}")
     A = a.reshape(-1, n_d)
     bad = ~np.isfinite(A).all(axis=1) | (A.min(axis=1, initial=0.0) < -WEIGHT_TOL) \
         | (np.abs(A.sum(axis=1) - 1.0) > WEIGHT_TOL)

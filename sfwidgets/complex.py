@@ -17,6 +17,7 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 
+from .checks import check_weights
 from .geometry.simplex import simplex_volumes
 
 DEFAULT_TOL = 1e-9
@@ -82,9 +83,8 @@ class SimplicialComplex:
         pts = np.array(points, dtype=np.float64)
         if pts.ndim != 2:
             raise ValueError(f"points must be (m, n_d), got shape {pts.shape}")
-        if len(pts) and not np.allclose(pts.sum(axis=1), 1.0, atol=1e-9):
-            bad = int(np.argmax(np.abs(pts.sum(axis=1) - 1.0)))
-            raise ValueError(f"point {bad} of the complex is not a convex weight vector (sums to {pts[bad].sum()})")
+        if len(pts):
+            check_weights("points of the complex", pts, pts.shape[1], rows=True)
         simp = [tuple(int(i) for i in s) for s in simplices]
         for j, s in enumerate(simp):
             if not s:

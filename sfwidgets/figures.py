@@ -26,7 +26,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from .checks import check_weights
+from .checks import check_int, check_weights, is_int
 from .complex import TET_FACES, TET_OPPOSITE, SimplicialComplex, boundary_face_mask
 from .geometry.drawing import Drawing
 from .geometry.svg_write import curve_elements, fitted_viewbox, strip_svg
@@ -515,12 +515,10 @@ def _box_exit(centre: np.ndarray, target: np.ndarray, half: float):
 
 # ---------------------------------------------------------------------- Fig. 2
 def _level_list(levels) -> list[int]:
-    if isinstance(levels, (int, np.integer)):
-        if levels < 0:
-            raise ValueError(f"levels must be >= 0, got {levels}")
-        return list(range(int(levels) + 1))
-    out = [int(v) for v in levels]
-    if not out or min(out) < 0:
+    if is_int(levels):
+        return list(range(check_int("levels", levels, minimum=0) + 1))
+    out = [check_int(f"levels[{i}]", v, minimum=0) for i, v in enumerate(levels)]
+    if not out:
         raise ValueError(f"levels must be a nonnegative int or a non-empty list of levels, got {levels!r}")
     return out
 

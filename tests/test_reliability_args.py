@@ -97,7 +97,7 @@ def test_classify_with_refuses_oracle_answers_that_are_not_booleans(kind, reply)
 def test_current_none_is_refused(kind):
     fam = fresh(kind)
     before = np.array(fam.current)
-    with pytest.raises(traitlets.TraitError, match="current must be"):
+    with pytest.raises(traitlets.TraitError, match="current must (have|be)"):
         fam.current = None
     np.testing.assert_array_equal(fam.current, before)
 
