@@ -301,7 +301,8 @@ class Family(traitlets.HasTraits):
 
     def diffusion_values(self, level: int | None = None) -> np.ndarray:
         """Eq. 1 values of the points of a level (aligned with `sample_points(level)`)."""
-        return self._state.values(level)
+        return self._state.values(None if level is None else check_int("level", level, minimum=0,
+                                                                         maximum=self.max_level))
 
     # ------------------------------------------------------------------ the complex
     def build(self) -> SimplicialComplex:

@@ -16,6 +16,7 @@ import networkx as nx
 import numpy as np
 from scipy.spatial.distance import pdist, squareform
 
+from ..checks import check_int
 from ..geometry.drawing import Drawing, stack_points
 
 __all__ = ["propose_subsets", "image_distances"]
@@ -63,16 +64,11 @@ def propose_subsets(drawings, max_size: int = 4, overlap: int = 2, neighbours: i
     n = len(D)
     if n < 2:
         raise ValueError(f"need at least 2 drawings, got {n}")
-    if not 2 <= int(max_size) <= 6:
-        raise ValueError(f"max_size must be between 2 and 6 (one complex covers at most 6 drawings), got {max_size}")
-    max_size = int(max_size)
-    if not 1 <= int(overlap) < max_size:
-        raise ValueError(f"overlap must be between 1 and max_size - 1 = {max_size - 1}, got {overlap}")
+    max_size = check_int("max_size", max_size, minimum=2, maximum=6)  # one complex covers at most 6 drawings
+    overlap = check_int("overlap", overlap, minimum=1, maximum=max_size - 1)
     if n <= max_size:
         return [tuple(range(n))]
-    k = max_size - 1 if neighbours is None else int(neighbours)
-    if not 1 <= k < n:
-        raise ValueError(f"neighbours must be between 1 and {n - 1}, got {neighbours}")
+    k = max_size - 1 if neighbours is None else check_int("neighbours", neighbours, minimum=1, maximum=n - 1)
 
     candidates: set[tuple[int, ...]] = set()
     for v in range(n):

@@ -562,7 +562,7 @@ class UnionFamily(CompositeAuthoring):
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
         self.oracle = oracle
-        self.share_answers = bool(share_answers)
+        self.share_answers = check_bool_label("share_answers", share_answers)
         if max_level is None:
             max_level = default_union_level(self.subsets, strategy)
         families = [Family([drawings[i] for i in s], rendering=rendering, strategy=strategy, seed=seed,

@@ -156,7 +156,7 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
             where = f"anchors[{a}] (curve {curve}), drawing {k}"
             if isinstance(v, bool):
                 raise RegistrationError(f"{where}: expected a point index or an arc-length fraction, got {v!r}")
-            if isinstance(v, numbers.Integral):
+            if is_int(v):
                 if not 0 <= v < size:
                     raise RegistrationError(f"{where}: point index {v} is out of range (the curve has {size} points)")
             elif isinstance(v, numbers.Real):
@@ -197,7 +197,7 @@ def _reverse_closed(points: np.ndarray) -> np.ndarray:
 
 
 def _reverse_entry(entry, size: int):
-    if isinstance(entry, numbers.Integral):
+    if is_int(entry):
         return (size - int(entry)) % size
     return (1.0 - float(entry)) % 1.0
 
@@ -211,11 +211,11 @@ class _Layout:
         self.table = _arc_table(points, closed)
         self.length = float(self.table[1][-1])
         cum = self.table[1]
-        self.s = np.array([cum[int(v)] if isinstance(v, numbers.Integral) else float(v) * self.length
+        self.s = np.array([cum[int(v)] if is_int(v) else float(v) * self.length
                            for v in entries], dtype=np.float64)
         # Anchor points exactly: a point index gives the point itself, a fraction its interpolation.
         exact = _resample(*self.table, self.s)
-        ints = [j for j, v in enumerate(entries) if isinstance(v, numbers.Integral)]
+        ints = [j for j, v in enumerate(entries) if is_int(v)]
         exact[ints] = points[[int(entries[j]) for j in ints]]
         self.exact = exact
 
