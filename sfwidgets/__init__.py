@@ -29,6 +29,7 @@ _LAZY = {
     "read_svg": ("sfwidgets.geometry.svg_read", "read_svg"),
     "SVGError": ("sfwidgets.geometry.svg_read", "SVGError"),
     "FamilyFileError": ("sfwidgets.persistence", "FamilyFileError"),
+    "ArgumentError": ("sfwidgets.checks", "ArgumentError"),
     "examples": ("sfwidgets.examples", None),
     "fonts": ("sfwidgets.fonts", None),
     "widgets": ("sfwidgets.widgets", None),

@@ -5,9 +5,10 @@ accepted range) instead of truncating, coercing or failing later inside numpy.
 This module imports nothing from sfwidgets: it sits below the geometry layer, and every layer
 (geometry, complex, authoring, ops, persistence, family, composites) may use it.
 
-The errors are `ArgumentError` (a ValueError) for a value out of range, and
-`ArgumentTypeError` (a TypeError and an ArgumentError) for a value of the wrong kind, so code
-that catches ValueError, as the widgets' message handlers do, catches both.
+The errors are `ArgumentError` (a ValueError, `sfwidgets.ArgumentError`) for a value out of
+range, `ArgumentTypeError` (also a TypeError) for a value of the wrong kind and
+`ArgumentIndexError` (also an IndexError) for an index out of range, so code that catches
+ValueError, as the widgets' message handlers do, catches all three.
 """
 
 from __future__ import annotations
@@ -24,10 +25,10 @@ WEIGHT_TOL = 1e-9
 MAX_COORDINATE = 1e15
 #: most rows of a morph (a 60 frames/s animation of 27 minutes)
 MAX_MORPH_STEPS = 100_000
-#: most weight rows `sample` returns in one call
+#: most weight rows `sample` returns in one call (160 MiB peak for 3 drawings)
 MAX_SAMPLES = 1_000_000
 #: most drawings one call renders (sample_drawings, morph_drawings, upcoming): a Drawing
-#: object costs about 0.8 kB and 0.1 ms beyond its points
+#: object costs about 0.8 kB and 0.1 ms beyond its points (sample_drawings(10**6) took 5.9 GB)
 MAX_DRAWINGS = 100_000
 #: most points of the drawings one call renders: 160 MB of float64 coordinates
 MAX_DRAWN_POINTS = 10_000_000

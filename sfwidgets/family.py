@@ -17,8 +17,8 @@ import numpy as np
 import traitlets
 
 from .authoring.questions import AuthoringState
-from .checks import (MAX_MORPH_STEPS, check_bool_label, check_drawing_budget, check_float, check_int, check_seed,
-                     check_weights)
+from .checks import (MAX_MORPH_STEPS, MAX_SAMPLES, check_bool_label, check_drawing_budget, check_float, check_int,
+                     check_seed, check_weights)
 from .complex import SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .geometry.rendering import rendering_map
@@ -363,7 +363,7 @@ class Family(traitlets.HasTraits):
         """
         from .ops.sampling import sample
 
-        seed = check_seed("seed", seed, allow_none=True)
+        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
         cx = self._require_complex()
         if density is None:
             level = cx.hierarchy.level if cx.hierarchy is not None else self._state.current_level()

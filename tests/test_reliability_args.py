@@ -203,6 +203,14 @@ def test_morph_strip_cell_nan_is_refused():
     assert "nan" not in fam.morph_strip(a, b, cell=100.0)
 
 
+def test_every_refusal_is_an_argument_error_a_value_error():
+    fam = built("family")
+    for fn in (lambda: fam.sample(2.5), lambda: fam.upcoming(-1), lambda: fam.tug(fam.sample(1)[0], 10**6, [0, 0])):
+        with pytest.raises(sf.ArgumentError):
+            fn()
+    assert issubclass(sf.ArgumentError, ValueError)
+
+
 def test_drawing_without_curves_is_refused():
     with pytest.raises(ValueError, match="a drawing needs at least one curve"):
         sf.Drawing([])

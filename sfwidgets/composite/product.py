@@ -23,7 +23,8 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
-from ..checks import MAX_MORPH_STEPS, ArgumentError, check_drawing_budget, check_index, check_int, check_seed, check_weights
+from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentError, check_drawing_budget, check_index, check_int,
+                      check_seed, check_weights)
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
@@ -411,7 +412,7 @@ class ProductFamily(CompositeAuthoring):
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
         """(k, n_weights) configurations: independent samples of every factor."""
-        seed = check_seed("seed", seed, allow_none=True)
+        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
         self._require_complexes()
         seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
         nears = [None] * len(self._families) if near is None else self.split(self._check_config(near, "near"))

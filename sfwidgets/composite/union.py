@@ -35,8 +35,8 @@ import traitlets
 from ..authoring.questions import default_max_level
 from ..authoring.reconstruction import reconstruct
 from ..authoring.subdivision import KEY_BITS
-from ..checks import (MAX_MORPH_STEPS, ArgumentIndexError, ArgumentTypeError, check_bool_label, check_coordinates,
-                      check_drawing_budget, check_int, check_seed, check_weights, is_int)
+from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentIndexError, ArgumentTypeError, check_bool_label,
+                      check_coordinates, check_drawing_budget, check_int, check_seed, check_weights, is_int)
 from ..complex import DEFAULT_TOL, SimplicialComplex
 from ..family import Family, Projection, WeightsTrait
 from ..geometry.drawing import Drawing, stack_points
@@ -788,7 +788,7 @@ class UnionFamily(CompositeAuthoring):
         """(k, n) random weights inside the union (volume x density^(vertices-1) per simplex)."""
         from ..ops.sampling import sample
 
-        seed = check_seed("seed", seed, allow_none=True)
+        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
         cx = self._require_complex()
         return sample(cx, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
 
