@@ -378,9 +378,9 @@ class Family(traitlets.HasTraits):
         """(steps, n_d) weights from w_from to w_to, every row inside the complex."""
         from .ops.morphing import morph
 
+        a, b = check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d)
         self._require_complex()
-        return morph(self.space, check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d),
-                     steps=steps, shorten=shorten).weights
+        return morph(self.space, a, b, steps=steps, shorten=shorten).weights
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
         """The drawings of a morph (see `morph`)."""
@@ -437,8 +437,9 @@ class Family(traitlets.HasTraits):
         """Like `tug` but returns the full result (weights, simplex, local, blocked, ...)."""
         from .ops.tugging import tug
 
+        w = check_weights("w", w, self.n_d)
         self._require_complex()
-        return tug(self.space, check_weights("w", w, self.n_d), point_index, target_xy, **kwargs)
+        return tug(self.space, w, point_index, target_xy, **kwargs)
 
     # ------------------------------------------------------------------ save / load
     def to_file_data(self) -> FamilyFile:

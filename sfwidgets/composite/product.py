@@ -425,9 +425,9 @@ class ProductFamily(CompositeAuthoring):
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
         """(steps, n_weights): one morph per factor, all with `steps` rows."""
-        self._require_complexes()
         a = self.split(self._check_config(w_from, "w_from"))
         b = self.split(self._check_config(w_to, "w_to"))
+        self._require_complexes()
         return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
@@ -458,8 +458,8 @@ class ProductFamily(CompositeAuthoring):
         """
         if shared not in SHARED_MODES:
             raise ValueError(f"shared must be one of {', '.join(SHARED_MODES)}, got {shared!r}")
-        self._require_complexes()
         w = self._check_config(w, "w")
+        self._require_complexes()
         n = self.template.n_points
         if np.ndim(point_index) == 0:
             handles = [check_index("point_index", point_index, n)]

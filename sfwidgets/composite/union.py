@@ -803,9 +803,9 @@ class UnionFamily(CompositeAuthoring):
     def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
         from ..ops.morphing import morph
 
+        a, b = check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d)
         self._require_complex()
-        return morph(self.space, check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d),
-                     steps=steps, shorten=shorten)
+        return morph(self.space, a, b, steps=steps, shorten=shorten)
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
         steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
@@ -855,8 +855,9 @@ class UnionFamily(CompositeAuthoring):
     def tug_result(self, w, point_index, target_xy, **kwargs):
         from ..ops.tugging import tug
 
+        w = check_weights("w", w, self.n_d)
         self._require_complex()
-        return tug(self.space, check_weights("w", w, self.n_d), point_index, target_xy, **kwargs)
+        return tug(self.space, w, point_index, target_xy, **kwargs)
 
 
 def default_union_level(subsets, strategy: str = "adaptive") -> int:
