@@ -32,6 +32,7 @@ _LAZY = {
     "FamilyFileError": ("sfwidgets.persistence", "FamilyFileError"),
     "FamilyLockedError": ("sfwidgets.journal", "FamilyLockedError"),
     "JournalError": ("sfwidgets.journal", "JournalError"),
+    "ArgumentError": ("sfwidgets.checks", "ArgumentError"),
     "examples": ("sfwidgets.examples", None),
     "fonts": ("sfwidgets.fonts", None),
     "widgets": ("sfwidgets.widgets", None),

@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .checks import check_weights, is_int
 from .fileio import atomic_write, read_regular_file
 from .geometry.drawing import check_style
 
@@ -98,9 +99,6 @@ def write_json_file(path: Path, payload: dict, digest: str, lock: bool = False) 
 def _fail(path: Path, msg: str):
     raise FamilyFileError(f"{path}: {msg}")
 
-
-def _is_int(v) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool)
 
 
 def _is_number(v) -> bool:
@@ -168,7 +166,7 @@ def _validate(path: Path, raw) -> FamilyFile:
         _fail(path, "not a family file (the top level is not a JSON object)")
     if raw.get("format") != FORMAT:
         _fail(path, f"not a family file (format is {str(raw.get('format'))[:60]!r}, expected {FORMAT!r})")
-    if raw.get("version") != VERSION or not _is_int(raw.get("version")):
+    if raw.get("version") != VERSION or not is_int(raw.get("version")):
         _fail(path, f"unsupported family file version {str(raw.get('version'))[:20]}; this sfwidgets reads "
                     f"version {VERSION}")
     required = {"drawings": list, "names": list, "rendering": dict, "strategy": str, "seed": int,
@@ -205,9 +203,10 @@ def _validate(path: Path, raw) -> FamilyFile:
     if current is not None:
         if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
             _fail(path, f"current should be {n_d} weights, got {str(current)[:80]}")
-        w = np.asarray(current, dtype=np.float64)
-        if np.any(~np.isfinite(w)) or np.any(w < -1e-9) or abs(w.sum() - 1.0) > 1e-9:
-            _fail(path, f"current weights {w.tolist()} are outside the interpolation simplex")
+        try:
+            check_weights("current", current, n_d)
+        except ValueError:
+            _fail(path, f"current weights {current} are outside the interpolation simplex")
     return FamilyFile(drawings=drawings, names=raw["names"], rendering=raw["rendering"], strategy=raw["strategy"],
                       seed=raw["seed"], max_level=raw["max_level"], events=[(e[0], e[1]) for e in raw["events"]],
                       current=current)
@@ -226,7 +225,7 @@ def check_events(path: Path, events, where: str = "") -> None:
     if not isinstance(events, list):
         _fail(path, f"{where}events should be a list, got {type(events).__name__}")
     for j, ev in enumerate(events):
-        if not isinstance(ev, list) or len(ev) != 2 or not _is_int(ev[0]) or not isinstance(ev[1], bool):
+        if not isinstance(ev, list) or len(ev) != 2 or not is_int(ev[0]) or not isinstance(ev[1], bool):
             _fail(path, f"{where}event {j} should be [question id, true/false], got {str(ev)[:60]}")
 
 
@@ -317,7 +316,7 @@ def journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
 
 
 def _is_family_event(ev) -> bool:
-    return isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and _is_int(ev.get("id")) \
+    return isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and is_int(ev.get("id")) \
         and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import traitlets
 
+from ..checks import is_int
 from ..geometry.drawing import Drawing
 from ..journal import lock_family, release_lock, resume_journal, save_file
 from ..persistence import (FORMAT, VERSION, FamilyFileError, check_names, parse_json_file, read_journal,
@@ -38,10 +39,6 @@ from ..persistence import (FORMAT, VERSION, FamilyFileError, check_names, parse_
 UNION_FORMAT = "sfwidgets.union"
 PRODUCT_FORMAT = "sfwidgets.product"
 MAX_MEMBERS = 64  # subsets or parts in one file: a bound on the work a file can ask for
-
-
-def _is_int(v) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool)
 
 
 def history_digest(member_events, history) -> str:
@@ -56,9 +53,9 @@ def _is_composite_event(ev) -> bool:
     if "group" in ev:
         width = 3 if ev["op"] == "answer" else 2
         return isinstance(ev["group"], list) and all(
-            isinstance(g, list) and len(g) == width and _is_int(g[0]) and _is_int(g[1])
+            isinstance(g, list) and len(g) == width and is_int(g[0]) and is_int(g[1])
             and (width == 2 or isinstance(g[2], bool)) for g in ev["group"])
-    return _is_int(ev.get("m")) and _is_int(ev.get("id")) and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
+    return is_int(ev.get("m")) and is_int(ev.get("id")) and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
 
 
 class _MemberJournal:
@@ -200,12 +197,12 @@ class CompositePersistence:
                                          f"{path}: member {m}", refresh=False)
             for g, group in enumerate(history):
                 if not isinstance(group, list) or not group or not all(
-                        isinstance(e, list) and len(e) == 2 and _is_int(e[0]) and _is_int(e[1]) and 0 <= e[0] < M
+                        isinstance(e, list) and len(e) == 2 and is_int(e[0]) and is_int(e[1]) and 0 <= e[0] < M
                         for e in group):
                     raise FamilyFileError(f"{path}: history entry {g} should be a list of [member, question id] "
                                           f"with members 0..{M - 1}, got {str(group)[:80]}")
                 self._history.append([(int(s), int(local)) for s, local in group])
-            if not _is_int(turn) or not 0 <= turn < M:
+            if not is_int(turn) or not 0 <= turn < M:
                 raise FamilyFileError(f"{path}: turn should be a member index 0..{M - 1}, got {str(turn)[:20]}")
             self._turn = turn
             jp = f"{path}.journal"
@@ -240,7 +237,7 @@ def check_composite(path: Path, raw, fmt: str) -> None:
         raise FamilyFileError(f"{path}: not a composite family file (the top level is not a JSON object)")
     if raw.get("format") != fmt:
         raise FamilyFileError(f"{path}: not a {fmt} file (format is {str(raw.get('format'))[:60]!r})")
-    if raw.get("version") != VERSION or not _is_int(raw.get("version")):
+    if raw.get("version") != VERSION or not is_int(raw.get("version")):
         raise FamilyFileError(f"{path}: unsupported {fmt} file version {str(raw.get('version'))[:20]}; this sfwidgets "
                               f"reads version {VERSION}")
     for key, typ in {"names": list, "order": str, "history": list, "turn": int, "history_sha256": str}.items():
@@ -344,7 +341,7 @@ def build_union(cls, oracle, path: Path, raw: dict):
     subsets = checked_members(path, raw, "subsets", None)
     members = checked_members(path, raw, "members", len(subsets))
     for s, sub in enumerate(subsets):
-        if not isinstance(sub, list) or not all(_is_int(i) and 0 <= i < n for i in sub):
+        if not isinstance(sub, list) or not all(is_int(i) and 0 <= i < n for i in sub):
             raise FamilyFileError(f"{path}: subset {s} should list drawings 0..{n - 1}, got {str(sub)[:60]}")
         if not isinstance(members[s], dict):
             raise FamilyFileError(f"{path}: member {s} should be an object with its events")

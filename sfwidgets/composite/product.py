@@ -24,11 +24,13 @@ from typing import Sequence
 import numpy as np
 import traitlets
 
+from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentError, check_drawing_budget, check_index, check_int,
+                      check_seed, check_weights)
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
 from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
-from .union import CompositeAuthoring, _target_points, check_weights
+from .union import CompositeAuthoring, _target_points
 
 __all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
            "SHARED_MODES"]
@@ -296,7 +298,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         """Configuration w (default `current`) with part s's weights replaced by `local`."""
         s = self.check_member(s)
         pieces = list(self.split(self.current if w is None else self._check_config(w, "w")))
-        pieces[s] = check_weights(local, self.sizes[s], f"weights of part {s} ({self.names[s]})")
+        pieces[s] = check_weights(f"weights of part {s} ({self.names[s]})", local, self.sizes[s])
         return self.join(pieces)
 
     def example_configurations(self) -> np.ndarray:
@@ -316,14 +318,18 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def owners(self, point: int) -> list[tuple[int, int]]:
         """The (part, part point) pairs that own whole-drawing point `point`."""
-        if not 0 <= int(point) < self.template.n_points:
-            raise IndexError(f"point {point} outside 0..{self.template.n_points - 1}")
-        return list(self._owners[int(point)])
+        return list(self._owners[check_index("point", point, self.template.n_points)])
 
     def _check_config(self, w, name: str) -> np.ndarray:
-        w = np.asarray(w, dtype=np.float64).reshape(-1)
-        pieces = self.split(w)
-        return self.join([check_weights(p, k, f"{name} (part {i})")
+        try:
+            a = np.array(w, dtype=np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            a = None
+        if a is None or a.shape != (self.n_weights,):
+            raise ArgumentError(f"{name} must be a configuration of {self.n_weights} weights "
+                                f"({' + '.join(map(str, self.sizes))} for the parts), got {w!r}")
+        pieces = self.split(a)
+        return self.join([check_weights(f"{name} (part {i})", p, k)
                           for i, (p, k) in enumerate(zip(pieces, self.sizes))])
 
     @traitlets.validate("current")
@@ -332,8 +338,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
             w = self._check_config(proposal["value"], "current")
         except ValueError as exc:
             raise traitlets.TraitError(str(exc)) from None
-        pieces = [np.clip(p, 0.0, None) for p in self.split(w)]
-        w = self.join([p / p.sum() for p in pieces])
+        w = self.join([check_weights("current", p, k, normalise=True) for p, k in zip(self.split(w), self.sizes)])
         w.setflags(write=False)
         return w
 
@@ -425,6 +430,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
     # ------------------------------------------------------------------ operations
     def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
         """(k, n_weights) configurations: independent samples of every factor."""
+        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
         self._require_complexes()
         seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
         nears = [None] * len(self._families) if near is None else self.split(self._check_config(near, "near"))
@@ -433,17 +439,20 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
         """``k`` drawings at weights from `sample` (the same keywords)."""
+        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
         return self.render_drawings(self.sample(k, **kwargs))
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
         """(steps, n_weights): one morph per factor, all with `steps` rows."""
-        self._require_complexes()
         a = self.split(self._check_config(w_from, "w_from"))
         b = self.split(self._check_config(w_to, "w_to"))
+        self._require_complexes()
         return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
 
     def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
         """The drawings along `morph` (each part morphs inside its own family)."""
+        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
+        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
     def project(self, drawing) -> ProductProjection:
@@ -469,19 +478,20 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         """
         if shared not in SHARED_MODES:
             raise ValueError(f"shared must be one of {', '.join(SHARED_MODES)}, got {shared!r}")
-        self._require_complexes()
         w = self._check_config(w, "w")
+        self._require_complexes()
         n = self.template.n_points
-        handles = [point_index] if np.ndim(point_index) == 0 else list(point_index)
-        handles = [int(h) for h in handles]
+        if np.ndim(point_index) == 0:
+            handles = [check_index("point_index", point_index, n)]
+        else:
+            handles = [check_index(f"point_index[{i}]", h, n) for i, h in enumerate(point_index)]
+            if not handles:
+                raise ValueError("point_index must name at least one point, got an empty list")
         T = np.asarray(target_xy, dtype=np.float64)
         if T.shape == (2,) and len(handles) == 1:
             T = T[None]
         if T.shape != (len(handles), 2):
             raise ValueError(f"target_xy must be one (x, y) per handle point: shape ({len(handles)}, 2), got {T.shape}")
-        bad = [h for h in handles if not 0 <= h < n]
-        if bad:
-            raise IndexError(f"tug(): point index {bad[0]} outside 0..{n - 1}")
         per_part: dict[int, list[tuple[int, np.ndarray]]] = {}
         for h, t in zip(handles, T):
             owners = self._owners[h] if shared == "all" else self._owners[h][:1]
@@ -489,9 +499,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
                 per_part.setdefault(part, []).append((j, t))
         pins: dict[int, list[int]] = {}
         for q in ([] if pinned is None else np.atleast_1d(pinned).tolist()):
-            if not 0 <= int(q) < n:
-                raise IndexError(f"tug(): pinned point {q} outside 0..{n - 1}")
-            for part, j in self._owners[int(q)]:
+            for part, j in self._owners[check_index("pinned point", q, n)]:
                 pins.setdefault(part, []).append(j)
         pieces = list(self.split(w))
         results = {}

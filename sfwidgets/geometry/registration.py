@@ -14,6 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..checks import is_int
 from .drawing import Drawing
 
 __all__ = ["register", "check_registered", "RegistrationError"]
@@ -114,13 +115,13 @@ def _word(closed: bool) -> str:
 
 def _requested_counts(points_per_curve, n_curves: int) -> list:
     def valid(v, where):
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
+        if not is_int(v) or v < 1:
             raise RegistrationError(f"points_per_curve{where} must be a positive int, got {v!r}")
         return int(v)
 
     if points_per_curve is None:
         return [None] * n_curves
-    if isinstance(points_per_curve, numbers.Integral) and not isinstance(points_per_curve, bool):
+    if is_int(points_per_curve):
         return [valid(points_per_curve, "")] * n_curves
     try:
         values = list(points_per_curve)
@@ -145,7 +146,7 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
         except (TypeError, ValueError):
             raise RegistrationError(f"anchors[{a}] must be a pair (curve_index, [one entry per drawing]), "
                                     f"got {item!r}") from None
-        if isinstance(curve, bool) or not isinstance(curve, numbers.Integral) or not 0 <= curve < n_c:
+        if not is_int(curve) or not 0 <= curve < n_c:
             raise RegistrationError(f"anchors[{a}]: curve index {curve!r} is out of range (0..{n_c - 1})")
         curve = int(curve)
         if len(entries) != n_d:
@@ -155,7 +156,7 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
             where = f"anchors[{a}] (curve {curve}), drawing {k}"
             if isinstance(v, bool):
                 raise RegistrationError(f"{where}: expected a point index or an arc-length fraction, got {v!r}")
-            if isinstance(v, numbers.Integral):
+            if is_int(v):
                 if not 0 <= v < size:
                     raise RegistrationError(f"{where}: point index {v} is out of range (the curve has {size} points)")
             elif isinstance(v, numbers.Real):
@@ -196,7 +197,7 @@ def _reverse_closed(points: np.ndarray) -> np.ndarray:
 
 
 def _reverse_entry(entry, size: int):
-    if isinstance(entry, numbers.Integral):
+    if is_int(entry):
         return (size - int(entry)) % size
     return (1.0 - float(entry)) % 1.0
 
@@ -210,11 +211,11 @@ class _Layout:
         self.table = _arc_table(points, closed)
         self.length = float(self.table[1][-1])
         cum = self.table[1]
-        self.s = np.array([cum[int(v)] if isinstance(v, numbers.Integral) else float(v) * self.length
+        self.s = np.array([cum[int(v)] if is_int(v) else float(v) * self.length
                            for v in entries], dtype=np.float64)
         # Anchor points exactly: a point index gives the point itself, a fraction its interpolation.
         exact = _resample(*self.table, self.s)
-        ints = [j for j, v in enumerate(entries) if isinstance(v, numbers.Integral)]
+        ints = [j for j, v in enumerate(entries) if is_int(v)]
         exact[ints] = points[[int(entries[j]) for j in ints]]
         self.exact = exact
 
