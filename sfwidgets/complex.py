@@ -30,6 +30,9 @@ class Hierarchy:
     simplex is a face of; grid_vertex: (m,) the level's point index of every complex vertex;
     leaf_simplex: (leaves,) for every leaf of the level, a maximal simplex that contains the
     leaf's legal face (-1 when the leaf has no legal vertex).
+    cells: True when the simplices are not faces of the level's leaves but lie inside them
+    (a refined and cut mesh, `authoring.cutting`): point location then tests the simplices of
+    the point's leaf (grid_vertex and leaf_simplex are unused).
     """
 
     dim: int
@@ -37,6 +40,7 @@ class Hierarchy:
     leaf_of_simplex: np.ndarray
     grid_vertex: np.ndarray
     leaf_simplex: np.ndarray
+    cells: bool = False
 
     def level_data(self, level: int | None = None):
         from .authoring.subdivision import subdivision_level
@@ -217,7 +221,9 @@ class SimplicialComplex:
         if len(rows) and len(self):
             wr = np.clip(w[rows], 0.0, None)
             wr /= wr.sum(axis=1, keepdims=True)
-            if self.hierarchy is not None and tol <= 1e-6:
+            if self.hierarchy is not None and self.hierarchy.cells:
+                found[rows], local[rows] = self._locate_cells(wr, tol)
+            elif self.hierarchy is not None and tol <= 1e-6:
                 found[rows], local[rows] = self._locate_grid(wr, tol)
             else:
                 found[rows], local[rows] = self._locate_generic(wr, tol)
@@ -286,6 +292,41 @@ class SimplicialComplex:
             local[rows] = np.where(sa >= 0, local[rows], 0.0)
             local[rows] /= local[rows].sum(axis=1, keepdims=True)
         return simplex, local
+
+    @cached_property
+    def _cell_index(self):
+        """Simplices grouped by the hierarchy leaf they lie in (CSR), and each full simplex's
+        inverse vertex matrix (barycentric coordinates are w @ inverse)."""
+        h = self.hierarchy
+        n_leaves = len(h.level_data().simplices)
+        order = np.argsort(h.leaf_of_simplex, kind="stable")
+        indptr = np.searchsorted(h.leaf_of_simplex[order], np.arange(n_leaves + 1))
+        if len(self) and not np.all(self.sizes == self.n_d):
+            raise ValueError("a cell hierarchy needs full-dimensional simplices")
+        verts = self.points[self.simplex_array] if len(self) else np.zeros((0, self.n_d, self.n_d))
+        return indptr, order, np.linalg.inv(verts)
+
+    def _locate_cells(self, w: np.ndarray, tol: float):
+        from .authoring.subdivision import leaf_index
+
+        h = self.hierarchy
+        indptr, order, inv = self._cell_index
+        leaf, _ = leaf_index(w, h.dim, h.level)
+        counts = indptr[leaf + 1] - indptr[leaf]
+        point = np.repeat(np.arange(len(w)), counts)
+        offs = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        simplex = order[np.repeat(indptr[leaf], counts) + offs]
+        lam = np.einsum("pn,pnm->pm", w[point], inv[simplex])
+        ok = lam.min(axis=1) >= -max(tol, 1e-12)
+        found = np.full(len(w), -1, dtype=np.int64)
+        local = np.full((len(w), self.n_d), np.nan)
+        # the first containing simplex of each point (pairs are grouped by point)
+        hit_pt, first = np.unique(point[ok], return_index=True)
+        sel = np.flatnonzero(ok)[first]
+        found[hit_pt] = simplex[sel]
+        lam_hit = np.clip(lam[sel], 0.0, None)
+        local[hit_pt] = lam_hit / lam_hit.sum(axis=1, keepdims=True)
+        return found, local
 
     @cached_property
     def _vertex_of_grid(self) -> np.ndarray:

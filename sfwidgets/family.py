@@ -207,7 +207,7 @@ class Family(traitlets.HasTraits):
 
     def question(self, qid: int) -> Question:
         """Any sample point as a question (the carousel may show several)."""
-        if not 0 <= int(qid) < self._state.index.n_points:
+        if not self._state.index.is_id(int(qid)):
             raise KeyError(f"unknown question id {qid}")
         return self._question(int(qid))
 
@@ -284,9 +284,8 @@ class Family(traitlets.HasTraits):
         if level is not None:
             ids = st.index.ids_of_level(int(level))
         else:
-            answered = np.flatnonzero(st.status != 0)
-            ids = np.union1d(st.index.ids_of_level(self.view_level), answered)
-        return ids, st.index.weights(ids), st.status[ids].astype(np.int8)
+            ids = np.union1d(st.index.ids_of_level(self.view_level), st.answered_ids())
+        return ids, st.index.weights(ids), st.status_of(ids)
 
     def diffusion_values(self, level: int | None = None) -> np.ndarray:
         """Eq. 1 values of the points of a level (aligned with `sample_points(level)`)."""

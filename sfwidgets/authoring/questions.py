@@ -28,13 +28,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from .diffusion import DEFAULT_ITERATIONS, diffuse
+from .cutting import cut_complex
 from .reconstruction import reconstruct
+from .refinement import ID_BITS, RefinedMesh, decode_points, point_codes, refine_boundary
 from .subdivision import KEY_BITS, subdivision_level
 from .surrogate import Surrogate, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
 MAX_SAMPLE_POINTS = 1_000_000
+#: ids of points deeper than the index's levels (refined meshes): this offset plus the point's
+#: code (`refinement.point_codes`); below 2**53, so ids stay exact in JSON and JavaScript
+EXTENDED_ID = 1 << 52
 
 
 @dataclass(frozen=True)
@@ -85,7 +90,7 @@ class SamplePointIndex:
         return len(self._level_of_id)
 
     def level_of(self, pid: int) -> int:
-        return int(self._level_of_id[pid])
+        return int(self.level_of_ids([pid])[0])
 
     def ids_of_level(self, level: int) -> np.ndarray:
         """Ids of every point of level `level`'s grid, aligned with subdivision_level(d, level)."""
@@ -97,8 +102,60 @@ class SamplePointIndex:
         end = self._level_start[level + 1] if level + 1 < len(self._level_start) else self.n_points
         return np.arange(start, end, dtype=np.int64)
 
+    @property
+    def bits(self) -> int:
+        """Numerator bits of extended ids (points of refined meshes)."""
+        return ID_BITS[self.d]
+
+    def is_id(self, pid: int) -> bool:
+        """Is `pid` a sample point: one of the index's levels or an extended id of a point of the simplex."""
+        pid = int(pid)
+        if 0 <= pid < self.n_points:
+            return True
+        if not EXTENDED_ID <= pid < 2 * EXTENDED_ID or self.d < 1:
+            return False
+        num = decode_points(np.array([pid - EXTENDED_ID]), self.n_d, self.bits)[0]
+        radix = (1 << self.bits) + 1
+        return bool(num.min() >= 0 and pid - EXTENDED_ID < radix ** self.d)
+
+    def ids_of_numerators(self, num: np.ndarray) -> np.ndarray:
+        """Ids of points given as (k, n_d) numerators over 2**bits: the index's id where the point
+        is on one of its levels, else the extended id."""
+        num = np.asarray(num, dtype=np.int64)
+        shift = self.bits - self.max_level
+        on_grid = ~((num & ((1 << shift) - 1)).any(axis=1)) if shift > 0 else np.ones(len(num), dtype=bool)
+        ids = EXTENDED_ID + point_codes(num, self.bits)
+        if on_grid.any():
+            keys = np.ascontiguousarray(num[on_grid] << (KEY_BITS - self.bits))
+            rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * keys.shape[1]))).ravel()
+            pos = np.searchsorted(self._sorted_keys, rows)
+            ids[on_grid] = self._sorted_ids[pos]
+        return ids
+
+    def level_of_ids(self, ids) -> np.ndarray:
+        """The coarsest uniform level holding each point (extended ids included)."""
+        ids = np.atleast_1d(np.asarray(ids, dtype=np.int64))
+        out = np.zeros(len(ids), dtype=np.int64)
+        inner = ids < EXTENDED_ID
+        out[inner] = self._level_of_id[ids[inner]]
+        if (~inner).any():
+            num = decode_points(ids[~inner] - EXTENDED_ID, self.n_d, self.bits)
+            level = np.zeros(len(num), dtype=np.int64)
+            for lev in range(self.bits, 0, -1):
+                level = np.where(((num >> (self.bits - lev)) & 1).any(axis=1) & (level == 0), lev, level)
+            out[~inner] = level
+        return out
+
     def weights(self, pid) -> np.ndarray:
-        """Weights of one id ((n_d,)) or of an array of ids ((k, n_d))."""
+        """Weights of one id ((n_d,)) or of an array of ids ((k, n_d)); extended ids included."""
+        arr = np.asarray(pid, dtype=np.int64)
+        if (arr >= EXTENDED_ID).any():
+            flat = arr.reshape(-1)
+            out = np.empty((len(flat), self.n_d))
+            ext = flat >= EXTENDED_ID
+            out[~ext] = self.weights(flat[~ext])
+            out[ext] = decode_points(flat[ext] - EXTENDED_ID, self.n_d, self.bits) / float(1 << self.bits)
+            return out.reshape(arr.shape + (self.n_d,))
         if self._all_weights is None:
             out = np.empty((self.n_points, self.n_d))
             for level in range(self.max_level + 1):
@@ -112,23 +169,40 @@ def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
     """The deepest level offered: a few thousand sample points (more for "adaptive", which
     asks about few of them and builds its complex on this level)."""
     if strategy == "adaptive":
-        return {2: 10, 3: 8, 4: 6, 5: 4, 6: 3}[n_d]
+        return {2: 10, 3: 8, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}[n_d]
     return {2: 8, 3: 6, 4: 4, 5: 3, 6: 3}[n_d]
 
 
+#: "adaptive" with 4 to 6 drawings: the uniform level the refined mesh starts from (the
+#: index's deepest level), the leaves it may grow to, and the bisections below a base leaf
+BASE_LEVEL = {4: 3, 5: 3, 6: 2}
+MAX_LEAVES = {4: 40_000, 5: 50_000, 6: 40_000}
+MAX_GENERATION = {4: 12, 5: 12, 6: 10}
 #: "adaptive": the level whose points are the candidate questions: 8,385 for 3 drawings (grid
 #: steps of 1/128, so answers can pin the boundary finer than the view's grid), 969 for 4
 #: (level 5's 6,545 lost a whole illegal region of `figure` for 200 questions in trials)
-CANDIDATE_LEVEL = {2: 10, 3: 7, 4: 4, 5: 3, 6: 3}
+CANDIDATE_LEVEL = {2: 10, 3: 7, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
 #: "adaptive": the coarser grid views draw of the candidates (561 points for 3 drawings, under
 #: the 1,000 rings simplex_figure draws); answered points of any level are drawn as well
-VIEW_LEVEL = {2: 8, 3: 5, 4: 4, 5: 3, 6: 3}
+VIEW_LEVEL = {2: 8, 3: 5, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
 #: "adaptive": expected errors are counted over this many open candidates of smallest |f|
 NEAR = 2048
 #: "adaptive": the candidates are this many of those, of smallest |f|
 SHORTLIST = 256
 #: "adaptive": expected error reduction is computed for this many candidates of smallest |f| / s
 CHOICES = 64
+#: refined meshes: an answered point's value is at least this far from 0, on its answer's side
+ANSWER_MARGIN = 0.05
+
+
+def hashed_tiebreak(ids: np.ndarray, seed: int) -> np.ndarray:
+    """A seeded pseudo-random number in [0, 1) per id (splitmix64), the same whenever asked."""
+    with np.errstate(over="ignore"):
+        z = np.asarray(ids, dtype=np.uint64) + np.uint64(seed) * np.uint64(0x9E3779B97F4A7C15)
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) / float(1 << 53)
 
 
 def retune_count(n_answers: int) -> int:
@@ -177,29 +251,61 @@ class AuthoringState:
         self.candidate_level = min(CANDIDATE_LEVEL[n_d], self.max_level)
         self._surrogate: Surrogate | None = None
         self._tuned: dict[tuple, tuple[float, float]] = {}  # answer prefix -> (length scale, ridge)
+        #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
+        self.refined = strategy == "adaptive" and n_d >= 4
+        self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
+        self._mesh: tuple[RefinedMesh, np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ answers
     def answer(self, pid: int, legal: bool) -> None:
         pid = int(pid)
-        if not 0 <= pid < self.index.n_points:
-            raise KeyError(f"unknown question id {pid}: sample point ids run from 0 to {self.index.n_points - 1}")
-        if self.index.level_of(pid) == 0:
+        if not self.index.is_id(pid):
+            raise KeyError(f"unknown question id {pid}: sample point ids run from 0 to {self.index.n_points - 1}"
+                           f" (and from {EXTENDED_ID} for points of refined meshes)")
+        if pid < self.index.n_points and self.index.level_of(pid) == 0:
             raise ValueError(f"question id {pid} is example drawing {pid}; examples are legal by definition")
-        self.events.append((pid, bool(legal), int(self.status[pid])))
-        self.status[pid] = 1 if legal else -1
+        self.events.append((pid, bool(legal), self._status_one(pid)))
+        self._set_status(pid, 1 if legal else -1)
         self._changed()
 
     def undo(self) -> tuple[int, bool] | None:
         if not self.events:
             return None
         pid, legal, previous = self.events.pop()
-        self.status[pid] = previous
+        self._set_status(pid, previous)
         self._changed()
         return pid, legal
+
+    def _status_one(self, pid: int) -> int:
+        return int(self.status[pid]) if pid < len(self.status) else self._extra_status.get(pid, 0)
+
+    def _set_status(self, pid: int, value: int) -> None:
+        if pid < len(self.status):
+            self.status[pid] = value
+        elif value:
+            self._extra_status[pid] = value
+        else:
+            self._extra_status.pop(pid, None)
+
+    def status_of(self, ids) -> np.ndarray:
+        """+1 / -1 / 0 of each id (extended ids included)."""
+        ids = np.asarray(ids, dtype=np.int64)
+        out = np.zeros(ids.shape, dtype=np.int8)
+        inner = ids < len(self.status)
+        out[inner] = self.status[ids[inner]]
+        if self._extra_status and (~inner).any():
+            out[~inner] = [self._extra_status.get(int(p), 0) for p in ids[~inner]]
+        return out
+
+    def answered_ids(self) -> np.ndarray:
+        """Every id with a status (answers and the examples), sorted."""
+        return np.union1d(np.flatnonzero(self.status != 0),
+                          np.array(sorted(self._extra_status), dtype=np.int64))
 
     def _changed(self) -> None:
         self._order_cache = None
         self._surrogate = None
+        self._mesh = None
 
     @property
     def answers(self) -> list[tuple[int, bool]]:
@@ -240,15 +346,20 @@ class AuthoringState:
         (`Posterior.expected_errors`). Each cut orders its rest by the previous score; ties
         go by the seeded random order.
         """
-        level = self.candidate_level
-        ids = self.index.ids_of_level(level)
-        open_ = np.flatnonzero(self.status[ids] == 0)
+        if self.refined:
+            ids = self._refined_candidates()
+            open_ = np.arange(len(ids))
+            tiebreak = hashed_tiebreak(ids, self.seed)
+        else:
+            level = self.candidate_level
+            ids = self.index.ids_of_level(level)
+            open_ = np.flatnonzero(self.status[ids] == 0)
+            tiebreak = self._tiebreak[level][open_]
         if not len(open_):
             return np.zeros(0, dtype=np.int64)
         sur = self.surrogate()
         weights = self.index.weights(ids[open_])
         f = np.abs(sur.mean(weights))
-        tiebreak = self._tiebreak[level][open_]
         by_f = np.lexsort((tiebreak, f))
         near = by_f[:NEAR]
         post = sur.posterior(weights[near])
@@ -257,6 +368,41 @@ class AuthoringState:
         choices = by_score[:CHOICES]
         first = choices[np.lexsort((tiebreak[near[choices]], post.expected_errors(choices)))]
         return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short):]])]]
+
+    def refined_mesh(self) -> tuple[RefinedMesh, np.ndarray, np.ndarray]:
+        """4 to 6 drawings, "adaptive": (mesh, id of each mesh point, value of each mesh point) for
+        the current answers (cached). The base level is bisected where the values' signs
+        disagree (`refinement.refine_boundary`); a value is the surrogate's f, or at an answered
+        point at least ANSWER_MARGIN on the answer's side. A function of the answers only."""
+        if self._mesh is None:
+            sur = self.surrogate()
+            mesh = RefinedMesh.uniform(self.d, BASE_LEVEL[self.n_d])
+            ids_parts, f_parts = [], []
+
+            def label_of(idx):
+                num = mesh.numerators[idx]
+                ids = self.index.ids_of_numerators(num)
+                f = sur.mean(num / float(1 << mesh.bits))
+                st = self.status_of(ids)
+                f = np.where(st != 0, st * np.maximum(np.abs(f), ANSWER_MARGIN), f)
+                ids_parts.append(ids)
+                f_parts.append(f)
+                return f > 0
+
+            refine_boundary(mesh, label_of, MAX_LEAVES[self.n_d], MAX_GENERATION[self.n_d])
+            self._mesh = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
+        return self._mesh
+
+    def _refined_candidates(self) -> np.ndarray:
+        """Unanswered candidate ids of a refined mesh: its points, and the midpoints of the
+        next bisection edges of the leaves the boundary crosses (questions finer than the mesh)."""
+        mesh, ids, f = self.refined_mesh()
+        lab = f[mesh.leaves] > 0
+        rows = np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1))
+        s = mesh.numerators[mesh.leaves[rows, 0]] + mesh.numerators[mesh.leaves[rows, mesh.tag[rows]]]
+        s = s[~(s & 1).any(axis=1)]
+        cand = np.unique(np.concatenate([ids, self.index.ids_of_numerators(s >> 1)]))
+        return cand[self.status_of(cand) == 0]
 
     def surrogate_labels(self, level: int) -> np.ndarray:
         """Legal flag of every point of a level: the answer where there is one, else sign(f)."""
@@ -282,6 +428,9 @@ class AuthoringState:
         surrogate labels them); none for the other strategies."""
         if self.strategy != "adaptive":
             return np.zeros(0, dtype=np.int64)
+        if self.refined:
+            ids = self.refined_mesh()[1]
+            return np.sort(ids[self.status_of(ids) == 0])
         ids = self.index.ids_of_level(self.candidate_level)
         return np.sort(ids[self.status[ids] == 0])
 
@@ -384,6 +533,9 @@ class AuthoringState:
         return self.labels(target)
 
     def build(self):
+        if self.refined:
+            mesh, _, values = self.refined_mesh()
+            return cut_complex(mesh, values)
         level = self.build_level()
         return reconstruct(self.extended_labels(level), self.d, level)
 
