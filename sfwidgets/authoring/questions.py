@@ -177,6 +177,9 @@ def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
 #: index's deepest level), the leaves it may grow to, and the bisections below a base leaf
 BASE_LEVEL = {4: 3, 5: 3, 6: 2}
 MAX_LEAVES = {4: 40_000, 5: 50_000, 6: 40_000}
+#: the candidate questions come from a coarser refinement of the same kind (its leaves / this):
+#: a full refinement per question would take about a second
+QUESTION_MESH_SHARE = 8
 MAX_GENERATION = {4: 12, 5: 12, 6: 10}
 #: "adaptive": the level whose points are the candidate questions: 8,385 for 3 drawings (grid
 #: steps of 1/128, so answers can pin the boundary finer than the view's grid), 969 for 4
@@ -254,7 +257,7 @@ class AuthoringState:
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
         self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
-        self._mesh: tuple[RefinedMesh, np.ndarray, np.ndarray] | None = None
+        self._mesh: dict[int, tuple[RefinedMesh, np.ndarray, np.ndarray]] = {}  # by leaf budget
 
     # ------------------------------------------------------------------ answers
     def answer(self, pid: int, legal: bool) -> None:
@@ -305,7 +308,7 @@ class AuthoringState:
     def _changed(self) -> None:
         self._order_cache = None
         self._surrogate = None
-        self._mesh = None
+        self._mesh = {}
 
     @property
     def answers(self) -> list[tuple[int, bool]]:
@@ -369,12 +372,13 @@ class AuthoringState:
         first = choices[np.lexsort((tiebreak[near[choices]], post.expected_errors(choices)))]
         return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short):]])]]
 
-    def refined_mesh(self) -> tuple[RefinedMesh, np.ndarray, np.ndarray]:
+    def refined_mesh(self, max_leaves: int | None = None) -> tuple[RefinedMesh, np.ndarray, np.ndarray]:
         """4 to 6 drawings, "adaptive": (mesh, id of each mesh point, value of each mesh point) for
         the current answers (cached). The base level is bisected where the values' signs
         disagree (`refinement.refine_boundary`); a value is the surrogate's f, or at an answered
         point at least ANSWER_MARGIN on the answer's side. A function of the answers only."""
-        if self._mesh is None:
+        budget = MAX_LEAVES[self.n_d] if max_leaves is None else int(max_leaves)
+        if budget not in self._mesh:
             sur = self.surrogate()
             mesh = RefinedMesh.uniform(self.d, BASE_LEVEL[self.n_d])
             ids_parts, f_parts = [], []
@@ -389,14 +393,14 @@ class AuthoringState:
                 f_parts.append(f)
                 return f > 0
 
-            refine_boundary(mesh, label_of, MAX_LEAVES[self.n_d], MAX_GENERATION[self.n_d])
-            self._mesh = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
-        return self._mesh
+            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d])
+            self._mesh[budget] = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
+        return self._mesh[budget]
 
     def _refined_candidates(self) -> np.ndarray:
         """Unanswered candidate ids of a refined mesh: its points, and the midpoints of the
         next bisection edges of the leaves the boundary crosses (questions finer than the mesh)."""
-        mesh, ids, f = self.refined_mesh()
+        mesh, ids, f = self.refined_mesh(MAX_LEAVES[self.n_d] // QUESTION_MESH_SHARE)
         lab = f[mesh.leaves] > 0
         rows = np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1))
         s = mesh.numerators[mesh.leaves[rows, 0]] + mesh.numerators[mesh.leaves[rows, mesh.tag[rows]]]
@@ -429,7 +433,7 @@ class AuthoringState:
         if self.strategy != "adaptive":
             return np.zeros(0, dtype=np.int64)
         if self.refined:
-            ids = self.refined_mesh()[1]
+            ids = self.refined_mesh(MAX_LEAVES[self.n_d] // QUESTION_MESH_SHARE)[1]
             return np.sort(ids[self.status_of(ids) == 0])
         ids = self.index.ids_of_level(self.candidate_level)
         return np.sort(ids[self.status[ids] == 0])

@@ -106,8 +106,11 @@ class RefinedMesh:
 
     # ------------------------------------------------------------------ lookups
     def _sorted(self):
-        order = np.argsort(self.codes, kind="stable")
-        return self.codes[order], order
+        cache = self.__dict__.get("_sorted_cache")
+        if cache is None or len(cache[0]) != len(self.codes):
+            order = np.argsort(self.codes, kind="stable")
+            cache = self.__dict__["_sorted_cache"] = (self.codes[order], order)
+        return cache
 
     def find(self, codes: np.ndarray) -> np.ndarray:
         """Point index of each code, -1 where the mesh has no such point."""
@@ -136,11 +139,12 @@ class RefinedMesh:
         return np.where(odd, -1, codes)  # an edge at the finest resolution has no midpoint
 
     # ------------------------------------------------------------------ bisection
-    def bisect(self, rows: np.ndarray) -> None:
-        """Bisect the leaves `rows` (Maubach's rule); children replace each leaf in place and at the end."""
+    def bisect(self, rows: np.ndarray) -> np.ndarray:
+        """Bisect the leaves `rows` (Maubach's rule); children replace each leaf in place and at
+        the end. Returns the vertices of the leaves bisected."""
         rows = np.unique(np.asarray(rows, dtype=np.int64))
         if not len(rows):
-            return
+            return np.zeros(0, dtype=np.int64)
         leaves, tag = self.leaves[rows], self.tag[rows]
         k_rows = np.arange(len(rows))
         x0 = leaves[:, 0]
@@ -165,26 +169,33 @@ class RefinedMesh:
         self.tag = np.concatenate([self.tag, new_tag])
         self.base = np.concatenate([self.base, self.base[rows]])
         self.generation = np.concatenate([self.generation, self.generation[rows]])
+        return np.unique(leaves)
 
-    def hanging(self) -> np.ndarray:
-        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming)."""
-        mids = self.edge_midpoints()
+    def hanging(self, near: np.ndarray | None = None) -> np.ndarray:
+        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming);
+        with `near` (vertex indices), only leaves with one of those vertices are looked at."""
+        rows = None
+        if near is not None:
+            rows = np.flatnonzero(np.isin(self.leaves, near).any(axis=1))
+        mids = self.edge_midpoints(rows)
         found = self.find(np.maximum(mids.reshape(-1), 0)).reshape(mids.shape)
-        return np.flatnonzero(((found >= 0) & (mids >= 0)).any(axis=1))
+        bad = ((found >= 0) & (mids >= 0)).any(axis=1)
+        return np.flatnonzero(bad) if rows is None else rows[bad]
 
-    def conform(self) -> int:
-        """Bisect leaves with hanging vertices until there are none; returns the rounds taken."""
+    def conform(self, near: np.ndarray | None = None) -> int:
+        """Bisect leaves with hanging vertices until there are none; returns the rounds taken.
+        `near`: the vertices of the leaves bisected last (a hanging vertex can only sit on a
+        leaf holding both ends of the edge it halves, which were vertices of a bisected leaf)."""
         for rounds in range(MAX_CLOSURE_ROUNDS):
-            bad = self.hanging()
+            bad = self.hanging(near)
             if not len(bad):
                 return rounds
-            self.bisect(bad)
+            near = self.bisect(bad)
         raise RuntimeError(f"refinement closure did not end in {MAX_CLOSURE_ROUNDS} rounds")
 
     def refine(self, rows: np.ndarray) -> None:
         """Bisect `rows`, then restore conformity."""
-        self.bisect(rows)
-        self.conform()
+        self.conform(self.bisect(rows))
 
     # ------------------------------------------------------------------ checks
     def volumes(self) -> np.ndarray:

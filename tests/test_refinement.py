@@ -1,0 +1,174 @@
+"""Refined meshes (Maubach bisection with closure) and the complex cut from them: conforming,
+valid, and what every operation of a 4-6 drawing family runs on."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+import sfwidgets as sf
+from sfwidgets.authoring.cutting import cut_complex, staircase
+from sfwidgets.authoring.questions import EXTENDED_ID
+from sfwidgets.authoring.refinement import RefinedMesh, refine_boundary
+
+
+def ball(d, radius=0.3):
+    centre = np.full(d + 1, 1.0 / (d + 1))
+    centre[0] += 0.15
+    centre /= centre.sum()
+    return lambda w: radius - np.linalg.norm(w - centre, axis=1)
+
+
+def refined(d, base, max_leaves, f):
+    mesh = RefinedMesh.uniform(d, base)
+    return refine_boundary(mesh, lambda idx: f(mesh.weights[idx]) > 0, max_leaves, 40)
+
+
+def facet_counts(rows):
+    n = rows.shape[1]
+    faces = np.sort(rows[:, list(itertools.combinations(range(n), n - 1))].reshape(-1, n - 1), axis=1)
+    return np.unique(faces, axis=0, return_counts=True)
+
+
+def staircase_volumes(weights):
+    """|det| / d! of (s, n, n) simplex vertex weights in staircase coordinates (the simplex has 1/d!)."""
+    y = np.cumsum(weights[..., ::-1], axis=-1)[..., ::-1][..., 1:]
+    e = y[:, 1:] - y[:, :1]
+    return np.abs(np.linalg.det(e)) / math.factorial(weights.shape[1] - 1)
+
+
+@pytest.mark.parametrize("d, base, max_leaves", [(2, 2, 3000), (3, 2, 8000), (4, 2, 12000), (5, 2, 12000)])
+def test_refined_mesh_is_conforming_and_fills_the_simplex(d, base, max_leaves):
+    mesh = refined(d, base, max_leaves, ball(d))
+    assert mesh.generation.max() >= 3  # refined below the base level
+    finest = base + -(-int(mesh.generation.max()) // d)  # the uniform level as fine as the finest leaf
+    assert len(mesh.leaves) < (1 << finest) ** d / 2
+    assert len(mesh.hanging()) == 0
+    faces, counts = facet_counts(mesh.leaves)
+    assert counts.max() <= 2
+    # a face of one leaf only lies on the simplex's boundary (a weight zero at all its vertices)
+    outer = faces[counts == 1]
+    assert np.all((mesh.numerators[outer] == 0).all(axis=1).any(axis=1))
+    inner = faces[counts == 2]
+    assert not np.all((mesh.numerators[inner] == 0).all(axis=1).any(axis=1))
+    vol = staircase_volumes(mesh.weights[mesh.leaves])
+    assert vol.min() > 0
+    assert vol.sum() == pytest.approx(1.0 / math.factorial(d), rel=1e-12)
+
+
+def test_refinement_is_deterministic_and_local():
+    f = ball(3)
+    a, b = refined(3, 2, 8000, f), refined(3, 2, 8000, f)
+    assert np.array_equal(a.codes, b.codes) and np.array_equal(a.leaves, b.leaves)
+    # leaves far from the boundary stay coarser (the closure grades the mesh, it does not spread)
+    centroid = a.weights[a.leaves].mean(axis=1)
+    far = np.abs(f(centroid)) > 0.2
+    near = np.abs(f(centroid)) < 0.02
+    assert far.any() and near.any()
+    assert a.generation[far].max() < a.generation[near].max()
+    assert a.generation[far].mean() < a.generation[near].mean() - 2
+
+
+def test_staircase_counts():
+    for k in range(1, 6):
+        for m in range(0, 6 - k):
+            assert len(staircase(k, m)) == math.comb(k - 1 + m, m)
+
+
+@pytest.mark.parametrize("d, base, max_leaves", [(2, 2, 3000), (3, 2, 8000), (4, 2, 12000)])
+def test_cut_complex_is_valid_and_matches_the_interpolated_region(d, base, max_leaves):
+    f = ball(d)
+    mesh = refined(d, base, max_leaves, f)
+    values = f(mesh.weights)
+    cx = cut_complex(mesh, values)
+    rows = np.array(cx.simplices)
+    assert rows.shape[1] == d + 1 and len(set(map(tuple, rows.tolist()))) == len(rows)
+    _, counts = facet_counts(rows)
+    assert counts.max() <= 2
+    vol = staircase_volumes(cx.points[rows])
+    assert vol.min() > 0
+    # no overlaps: the simplices' volumes sum to the measure of their union (Monte Carlo on the
+    # region the cut represents: f linear in each leaf, legal where > 0)
+    rng = np.random.default_rng(1)
+    w = rng.dirichlet(np.ones(d + 1), 6000)
+    inv = np.linalg.inv(mesh.weights[mesh.leaves])
+    lam = np.einsum("pn,lnm->plm", w, inv)
+    leaf = np.argmax(lam.min(axis=2), axis=1)
+    interp = np.einsum("pn,pn->p", lam[np.arange(len(w)), leaf], values[mesh.leaves[leaf]])
+    inside = cx.contains(w)
+    assert np.mean(inside == (interp > 0)) > 0.998
+    share = vol.sum() * math.factorial(d)
+    assert share == pytest.approx(np.mean(interp > 0), abs=0.02)
+    # every vertex of the complex is inside its own complex, and located consistently
+    found, local = cx.locate(cx.points)
+    assert np.all(found >= 0)
+    back = np.einsum("pk,pkn->pn", local, cx.points[rows[found]])
+    assert np.allclose(back, cx.points, atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def figure_family():
+    ex = sf.examples.load("figure")
+    fam = sf.Family(ex.drawings, oracle=ex.oracle, seed=0)
+    fam.classify_with(budget=25)
+    fam.build()
+    return fam, ex
+
+
+def test_four_drawings_ask_finer_than_the_grid_and_build_a_valid_cut_complex(figure_family):
+    fam, ex = figure_family
+    assert fam._state.refined
+    assert any(pid >= EXTENDED_ID for pid, _ in fam.answers)  # questions land between grid points
+    cx = fam.complex
+    assert cx.hierarchy is not None and cx.hierarchy.cells
+    rows = np.array(cx.simplices)
+    _, counts = facet_counts(rows)
+    assert counts.max() <= 2
+    assert np.isclose(cx.volumes.sum(), cx.volumes.sum())  # cached volumes are finite
+    assert staircase_volumes(cx.points[rows]).min() > 0
+    q = fam.next_question()
+    assert q is not None and fam._state.status_of([q.id])[0] == 0
+    assert np.allclose(fam.question(q.id).weights, q.weights)
+
+
+def test_operations_stay_inside_the_refined_complex(figure_family):
+    fam, ex = figure_family
+    cx = fam.complex
+    s = fam.sample(300, seed=2)
+    assert cx.contains(s).all()
+    j = int(cx.locate(s[:1])[0][0])
+    k = int(cx.vertex_simplices[cx.simplices[j][0]][-1])  # a simplex joined to j's at a vertex
+    a, b = s[0], cx.points[list(cx.simplices[k])].mean(axis=0)
+    path = fam.morph(a, b, steps=20)
+    assert cx.contains(path, tol=1e-7).all()
+    target = ex.drawings[0].with_points(ex.drawings[0].points + 7.0)
+    p = fam.project(target)
+    assert cx.contains(p.weights[None], tol=1e-7).all()
+    from sfwidgets.ops.imagespace import ImageSpace
+    from sfwidgets.ops.projection import project
+
+    space = ImageSpace(cx, fam.rendering, fam.example_params)
+    assert project(space, target, "bnb").distance == pytest.approx(project(space, target, "brute").distance,
+                                                                   rel=1e-9, abs=1e-9)
+    w = fam.tug(s[0], 0, ex.drawings[0].points[0] + 5.0)
+    assert cx.contains(w[None], tol=1e-7).all()
+
+
+def test_save_and_load_give_the_same_refined_complex_and_question(figure_family, tmp_path):
+    fam, ex = figure_family
+    path = tmp_path / "fig.json"
+    fam.save(path)
+    back = sf.Family.load(path)
+    cx, cx2 = fam.build(), back.build()
+    assert np.array_equal(cx.points, cx2.points) and cx.simplices == cx2.simplices
+    assert back.next_question().id == fam.next_question().id
+
+
+def test_extended_ids_are_checked():
+    ex = sf.examples.load("figure")
+    fam = sf.Family(ex.drawings, seed=0)
+    with pytest.raises(KeyError, match="unknown question id"):
+        fam.answer(EXTENDED_ID * 2 + 5, True)
+    with pytest.raises(KeyError, match="unknown question id"):
+        fam.question(-3)
