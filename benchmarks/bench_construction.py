@@ -6,11 +6,16 @@ unknown but the coarser ones answered, and reconstructing the complex from label
 the peak memory of the whole step (tracemalloc). The labels come from a smooth synthetic
 rule (a ball around the centre plus one corner) so that the complex has boundary faces.
 
-Then, for the default "adaptive" strategy with 3 and 4 drawings: the time to choose the
+Then, for the default "adaptive" strategy with 3 drawings: the time to choose the
 next question (surrogate fit plus expected-error ranking, nothing cached) after 10 to 400
 answers of the same rule, the figure an artist waits for between two questions.
 
-    .venv/bin/python benchmarks/bench_construction.py [--json benchmarks/results/construction.json]
+Last, the refined meshes of "adaptive" with 4 to 6 drawings (`authoring.refinement`): the
+first AuthoringState of a size in a fresh process, and after 10 to 300 answers of the rule the
+next question (mesh refinement for the candidates, surrogate, ranking; nothing cached) and
+build() (the full refinement and the cut complex), with leaves and simplices.
+
+    .venv/bin/python benchmarks/bench_construction.py [--json benchmarks/results/construction.json] [--refined-only]
 """
 
 from __future__ import annotations
@@ -83,10 +88,48 @@ def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 
     return rows
 
 
+def first_state_seconds(n_d: int) -> float:
+    """Seconds to the first AuthoringState of n_d drawings in a fresh process (imports excluded)."""
+    import subprocess
+    import sys
+
+    code = ("import time; from sfwidgets.authoring.questions import AuthoringState; t = time.perf_counter(); "
+            f"st = AuthoringState({n_d}); st.next_ids(1); print(time.perf_counter() - t)")
+    return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+
+
+def refined_times(n_d: int, counts=(10, 50, 100, 200, 300), repeats: int = 2) -> list[dict]:
+    """Next-question and build() seconds of a refined "adaptive" state (best of `repeats`)."""
+    from sfwidgets.authoring.questions import AuthoringState
+
+    st = AuthoringState(n_d)
+    rows = []
+    for count in counts:
+        while len(st.answers) < count:
+            q = int(st.next_ids(1)[0])
+            st.answer(q, bool(rule(st.index.weights([q]))[0]))
+        ask = build = np.inf
+        for _ in range(repeats):
+            st._changed()
+            t0 = time.perf_counter()
+            st.next_ids(1)
+            t1 = time.perf_counter()
+            cx = st.build()
+            t2 = time.perf_counter()
+            ask, build = min(ask, t1 - t0), min(build, t2 - t1)
+        rows.append({"n_d": n_d, "answers": count, "candidates": len(st._refined_candidates()) + 1,
+                     "leaves": len(st.refined_mesh()[0].leaves), "simplices": len(cx),
+                     "next_question_s": ask, "build_s": build})
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default="benchmarks/results/construction.json")
+    ap.add_argument("--refined-only", action="store_true", help="only the refined meshes of 4 to 6 drawings")
     args = ap.parse_args()
+    if args.refined_only:
+        return print_refined(args.json)
     rows = [measure(n_d, level) for n_d, top in LEVELS.items() for level in range(1, top + 1)]
     head = f"{'n_d':>3} {'lvl':>3} {'points':>7} {'leaves':>7} {'cx':>6} {'subdiv s':>9} {'order s':>8} " \
            f"{'recon s':>8} {'total s':>8} {'peak MiB':>9}"
@@ -97,16 +140,36 @@ def main() -> None:
         print(f"{r['n_d']:>3} {r['level']:>3} {r['points']:>7} {r['leaves']:>7} {r['simplices']:>6} "
               f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
               f"{r['peak_MiB']:>9.1f}")
-    questions = [r for n_d in (3, 4) for r in question_times(n_d)]
+    questions = [r for n_d in (3,) for r in question_times(n_d)]
     print("\n# adaptive: time to choose the next question (best of 3, surrogate refit each time;")
     print("# with tuning: also the length-scale search, run on every answer up to 30, then every 10th)")
     print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'next question ms':>17} {'with tuning ms':>15}")
     for r in questions:
         print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f} "
               f"{1000 * r['with_tuning_s']:>15.1f}")
+    refined = print_refined(None)
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps({"construction": rows, "next_question": questions}, indent=1))
+    out.write_text(json.dumps({"construction": rows, "next_question": questions, "refined": refined}, indent=1))
+
+
+def print_refined(json_path) -> dict:
+    first = {n_d: first_state_seconds(n_d) for n_d in (4, 5, 6)}
+    print("\n# adaptive, 4-6 drawings (refined meshes): first AuthoringState + first question in a fresh process")
+    print("  ".join(f"n_d={n}: {t:.2f} s" for n, t in first.items()))
+    rows = [r for n_d in (4, 5, 6) for r in refined_times(n_d)]
+    print("# next question (candidate mesh, surrogate, ranking) and build() (full mesh, cut), best of 2")
+    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'leaves':>7} {'simplices':>9} {'next question ms':>17} "
+          f"{'build s':>8}")
+    for r in rows:
+        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {r['leaves']:>7} {r['simplices']:>9} "
+              f"{1000 * r['next_question_s']:>17.1f} {r['build_s']:>8.2f}")
+    result = {"first_state_s": first, "times": rows}
+    if json_path is not None:
+        out = Path(json_path).with_name("construction_refined.json")
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(result, indent=1))
+    return result
 
 
 if __name__ == "__main__":

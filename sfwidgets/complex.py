@@ -89,6 +89,22 @@ class SimplicialComplex:
         if len(pts) and not np.allclose(pts.sum(axis=1), 1.0, atol=1e-9):
             bad = int(np.argmax(np.abs(pts.sum(axis=1) - 1.0)))
             raise ValueError(f"point {bad} of the complex is not a convex weight vector (sums to {pts[bad].sum()})")
+        if isinstance(simplices, np.ndarray) and simplices.ndim == 2 and simplices.dtype.kind in "iu":
+            # one dimension, as an array (refined complexes: 10^5 simplices): checked vectorised
+            arr = np.asarray(simplices, dtype=np.int64)
+            srt = np.sort(arr, axis=1)
+            if arr.shape[1] == 0:
+                raise ValueError("simplex 0 is empty")
+            bad = np.flatnonzero((srt[:, 1:] == srt[:, :-1]).any(axis=1) | (srt[:, 0] < 0) | (srt[:, -1] >= len(pts)))
+            if len(bad):
+                raise ValueError(f"simplex {bad[0]} repeats a vertex or refers to one outside 0..{len(pts) - 1}: "
+                                 f"{tuple(arr[bad[0]].tolist())}")
+            pts.setflags(write=False)
+            self.points = pts
+            self.hierarchy = hierarchy  # `simplices` (tuples) is made from the array when first read
+            self.__dict__["simplex_array"] = arr
+            self.__dict__["sizes"] = np.full(len(arr), arr.shape[1], dtype=np.int64)
+            return
         simp = [tuple(int(i) for i in s) for s in simplices]
         for j, s in enumerate(simp):
             if not s:
@@ -112,11 +128,18 @@ class SimplicialComplex:
         return len(self.points)
 
     def __len__(self) -> int:
-        return len(self.simplices)
+        arr = self.__dict__.get("simplex_array")
+        return len(arr) if arr is not None and "simplices" not in self.__dict__ else len(self.simplices)
 
     def __repr__(self) -> str:
         dims = ", ".join(f"{n} of dim {k}" for k, n in sorted(self.counts_by_dim().items(), reverse=True))
         return f"SimplicialComplex({self.n_vertices} vertices; {len(self)} simplices: {dims or 'none'})"
+
+    @cached_property
+    def simplices(self) -> list[tuple[int, ...]]:
+        """The maximal simplices as tuples of vertex indices (built from `simplex_array` when the
+        complex was given an array)."""
+        return list(map(tuple, self.__dict__["simplex_array"].tolist()))
 
     @cached_property
     def sizes(self) -> np.ndarray:

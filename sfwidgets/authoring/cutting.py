@@ -96,5 +96,5 @@ def cut_complex(mesh: RefinedMesh, values: np.ndarray) -> SimplicialComplex:
     hierarchy = Hierarchy(dim=mesh.d, level=mesh.base_level, leaf_of_simplex=mesh.base[owner],
                           grid_vertex=np.zeros(0, dtype=np.int64), leaf_simplex=np.zeros(0, dtype=np.int64),
                           cells=True)
-    return SimplicialComplex(points, [tuple(r) for r in np.sort(new, axis=1).tolist()], hierarchy=hierarchy)
+    return SimplicialComplex(points, np.sort(new, axis=1), hierarchy=hierarchy)
 

@@ -173,6 +173,15 @@ def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
     return {2: 8, 3: 6, 4: 4, 5: 3, 6: 3}[n_d]
 
 
+def default_uniform_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
+    """The deepest uniform level a complex of this many drawings is built on where a uniform
+    grid is needed (the subsets of a union): `default_max_level`, except that "adaptive" with 4
+    to 6 drawings builds its own complex on a refined mesh and offers only its base level."""
+    if strategy == "adaptive" and n_d >= 4:
+        return {4: 6, 5: 4, 6: 3}[n_d]
+    return default_max_level(n_d, strategy)
+
+
 #: "adaptive" with 4 to 6 drawings: the uniform level the refined mesh starts from (the
 #: index's deepest level), the leaves it may grow to, and the bisections below a base leaf
 BASE_LEVEL = {4: 3, 5: 3, 6: 2}
@@ -405,7 +414,13 @@ class AuthoringState:
         rows = np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1))
         s = mesh.numerators[mesh.leaves[rows, 0]] + mesh.numerators[mesh.leaves[rows, mesh.tag[rows]]]
         s = s[~(s & 1).any(axis=1)]
-        cand = np.unique(np.concatenate([ids, self.index.ids_of_numerators(s >> 1)]))
+        # and every leaf's centre (rounded to the id grid): most mesh points lie on faces of the
+        # simplex in 5-D, where few drawings are; the centres are inside
+        centre = np.rint(mesh.numerators[mesh.leaves].mean(axis=1)).astype(np.int64)
+        centre[:, -1] = (1 << mesh.bits) - centre[:, :-1].sum(axis=1)
+        centre = centre[centre[:, -1] >= 0]
+        cand = np.unique(np.concatenate([ids, self.index.ids_of_numerators(s >> 1),
+                                         self.index.ids_of_numerators(centre)]))
         return cand[self.status_of(cand) == 0]
 
     def surrogate_labels(self, level: int) -> np.ndarray:

@@ -130,13 +130,14 @@ class RefinedMesh:
         return idx[inverse.reshape(-1)]
 
     def edge_midpoints(self, rows: np.ndarray | None = None) -> np.ndarray:
-        """(L, E) codes of the midpoints of every edge of the leaves (E = n (n-1) / 2)."""
+        """(L, E) codes of the midpoints of every edge of the leaves (E = n (n-1) / 2); -1 for an
+        edge at the finest resolution. Codes are linear in the numerators, so a midpoint's code
+        is the mean of its ends' codes, defined where the ends agree in every numerator's parity."""
         leaves = self.leaves if rows is None else self.leaves[rows]
         pairs = _edge_pairs(self.n)
-        s = self.numerators[leaves[:, pairs[:, 0]]] + self.numerators[leaves[:, pairs[:, 1]]]  # (L, E, n)
-        odd = (s & 1).any(axis=2)
-        codes = point_codes((s >> 1).reshape(-1, self.n), self.bits).reshape(s.shape[:2])
-        return np.where(odd, -1, codes)  # an edge at the finest resolution has no midpoint
+        parity = ((self.numerators & 1) << np.arange(self.n)).sum(axis=1)
+        a, b = leaves[:, pairs[:, 0]], leaves[:, pairs[:, 1]]
+        return np.where(parity[a] == parity[b], (self.codes[a] + self.codes[b]) >> 1, -1)
 
     # ------------------------------------------------------------------ bisection
     def bisect(self, rows: np.ndarray) -> np.ndarray:

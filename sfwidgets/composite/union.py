@@ -32,7 +32,7 @@ import numpy as np
 import scipy.sparse as sparse
 import traitlets
 
-from ..authoring.questions import default_max_level
+from ..authoring.questions import default_uniform_level
 from ..authoring.reconstruction import reconstruct
 from ..authoring.subdivision import KEY_BITS
 from ..complex import DEFAULT_TOL, SimplicialComplex
@@ -248,9 +248,11 @@ def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
     ``Family._state`` until Family can build at a given level itself.)
     """
     cx = fam.complex
-    if cx is not None and not fam.is_stale and cx.hierarchy is not None and cx.hierarchy.level == level:
-        return cx
     state = fam._state
+    # a refined family's own complex has cut points off every grid: unions merge uniform levels
+    if cx is not None and not fam.is_stale and cx.hierarchy is not None and cx.hierarchy.level == level \
+            and not state.refined:
+        return cx
     if not 1 <= level <= state.max_level:
         raise ValueError(f"level {level} is outside this family's levels 1..{state.max_level}")
     labels = state.extended_labels(level) if state.strategy == "adaptive" else state.labels(level)
@@ -742,7 +744,7 @@ class UnionFamily(CompositeAuthoring):
 
         for fam in self._families:
             fam.build()
-        level = max(fam.complex.hierarchy.level for fam in self._families)
+        level = max(fam.max_level if fam._state.refined else fam.complex.hierarchy.level for fam in self._families)
         parts = [complex_at_level(fam, level) for fam in self._families]
         merged = merge_complexes(parts, self.subsets, self.n_d)
         self.merged = merged
@@ -876,7 +878,7 @@ def default_union_level(subsets, strategy: str = "adaptive") -> int:
     low enough that all subsets together have no more leaves than the largest one alone would
     at its default (the union's operations search all of them)."""
     dims = [len(s) - 1 for s in subsets]
-    defaults = [default_max_level(d + 1, strategy) for d in dims]
+    defaults = [default_uniform_level(d + 1, strategy) for d in dims]
     budget = max(2 ** (lv * d) for lv, d in zip(defaults, dims))
     level = min(defaults)
     while level > 1 and sum(2 ** (level * d) for d in dims) > budget:
