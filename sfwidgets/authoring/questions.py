@@ -18,6 +18,14 @@ the deepest level with every point labelled by its answer or else by sign(f). Th
 deterministic function of the ordered answers (its length scale is re-tuned at fixed
 answer counts on that prefix), so saved answers give the same questions and complex.
 
+With 4 to 6 drawings "adaptive" does not build on a uniform level (level 5 has 58,905 points
+for 5 drawings and still misses the boundary layer): it bisects a coarse level where the
+labels change sign (`refinement.py`, conforming) and cuts the leaves the boundary crosses along
+f = 0 (`cutting.py`). Its candidates are that mesh's points, the midpoints of its boundary
+leaves' next bisection edges and its leaves' centres, so questions land between grid points:
+a point off the index's levels has the id EXTENDED_ID + its code (deterministic, so saved
+answers mean the same points again).
+
 Strategy "random": level by level, in a seeded random order (a baseline).
 """
 
@@ -194,6 +202,8 @@ MAX_GENERATION = {4: 12, 5: 12, 6: 10}
 #: steps of 1/128, so answers can pin the boundary finer than the view's grid), 969 for 4
 #: (level 5's 6,545 lost a whole illegal region of `figure` for 200 questions in trials)
 CANDIDATE_LEVEL = {2: 10, 3: 7, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
+#: "adaptive" on uniform levels only (`AuthoringState.use_uniform_levels`): the candidate level
+UNIFORM_CANDIDATE_LEVEL = {2: 10, 3: 7, 4: 4, 5: 3, 6: 3}
 #: "adaptive": the coarser grid views draw of the candidates (561 points for 3 drawings, under
 #: the 1,000 rings simplex_figure draws); answered points of any level are drawn as well
 VIEW_LEVEL = {2: 8, 3: 5, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
@@ -287,6 +297,15 @@ class AuthoringState:
         self._set_status(pid, previous)
         self._changed()
         return pid, legal
+
+    def use_uniform_levels(self) -> None:
+        """Ask and build on uniform levels only, as with 3 drawings (the subsets of a union,
+        whose question ids and merged complex need every point on the index's grids)."""
+        if self.events:
+            raise RuntimeError("use_uniform_levels() must come before the first answer")
+        self.refined = False
+        self.candidate_level = min(UNIFORM_CANDIDATE_LEVEL[self.n_d], self.max_level)
+        self._changed()
 
     def _status_one(self, pid: int) -> int:
         return int(self.status[pid]) if pid < len(self.status) else self._extra_status.get(pid, 0)

@@ -578,6 +578,10 @@ class UnionFamily(CompositeAuthoring):
         families = [Family([drawings[i] for i in s], rendering=rendering, strategy=strategy, seed=seed,
                            oracle=oracle, max_level=max_level, names=[self.names[i] for i in s])
                     for s in self.subsets]
+        for fam in families:  # global question ids and the merge need every point on a uniform grid
+            if fam._state.refined:
+                fam._state.use_uniform_levels()
+                fam._refresh_pending()
         self._check_branches(families)
         self._init_authoring(families, order)
         self.complex: SimplicialComplex | None = None
