@@ -301,8 +301,11 @@ class AuthoringState:
     def use_uniform_levels(self) -> None:
         """Ask and build on uniform levels only, as with 3 drawings (the subsets of a union,
         whose question ids and merged complex need every point on the index's grids)."""
-        if self.events:
-            raise RuntimeError("use_uniform_levels() must come before the first answer")
+        off_grid = [pid for pid, _ in self.answers if pid >= len(self.status)]
+        if off_grid:
+            raise ValueError(f"{len(off_grid)} answers are at points between grid points (e.g. question id "
+                             f"{off_grid[0]}), which a union or product cannot hold: add the family "
+                             "before answering, or answer its grid questions only")
         self.refined = False
         self.candidate_level = min(UNIFORM_CANDIDATE_LEVEL[self.n_d], self.max_level)
         self._changed()

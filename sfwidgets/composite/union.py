@@ -281,6 +281,10 @@ class CompositeAuthoring(traitlets.HasTraits):
             raise ValueError(f"unknown order {order!r}; choose one of {', '.join(ORDERS)}")
         self.order = order
         self._families = list(families)
+        for fam in self._families:  # global question ids and the merge need every point on a uniform grid
+            if fam._state.refined:
+                fam._state.use_uniform_levels()
+                fam._refresh_pending()
         counts = [_n_questions(f) for f in self._families]
         self._offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         self._history: list[list[tuple[int, int]]] = []
@@ -578,10 +582,6 @@ class UnionFamily(CompositeAuthoring):
         families = [Family([drawings[i] for i in s], rendering=rendering, strategy=strategy, seed=seed,
                            oracle=oracle, max_level=max_level, names=[self.names[i] for i in s])
                     for s in self.subsets]
-        for fam in families:  # global question ids and the merge need every point on a uniform grid
-            if fam._state.refined:
-                fam._state.use_uniform_levels()
-                fam._refresh_pending()
         self._check_branches(families)
         self._init_authoring(families, order)
         self.complex: SimplicialComplex | None = None
