@@ -282,8 +282,9 @@ class CompositeAuthoring(traitlets.HasTraits):
         self.order = order
         self._families = list(families)
         for fam in self._families:  # global question ids and the merge need every point on a uniform grid
-            if fam._state.refined:
-                fam._state.use_uniform_levels()
+            state = getattr(fam, "_state", None)  # a part may itself be a composite
+            if state is not None and state.refined:
+                state.use_uniform_levels()
                 fam._refresh_pending()
         counts = [_n_questions(f) for f in self._families]
         self._offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
