@@ -204,6 +204,7 @@ MAX_GENERATION = {4: 12, 5: 12, 6: 10}
 CANDIDATE_LEVEL = {2: 10, 3: 7, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
 #: "adaptive" on uniform levels only (`AuthoringState.use_uniform_levels`): the candidate level
 UNIFORM_CANDIDATE_LEVEL = {2: 10, 3: 7, 4: 4, 5: 3, 6: 3}
+UNIFORM_VIEW_LEVEL = {2: 8, 3: 5, 4: 4, 5: 3, 6: 3}
 #: "adaptive": the coarser grid views draw of the candidates (561 points for 3 drawings, under
 #: the 1,000 rings simplex_figure draws); answered points of any level are drawn as well
 VIEW_LEVEL = {2: 8, 3: 5, 4: BASE_LEVEL[4], 5: BASE_LEVEL[5], 6: BASE_LEVEL[6]}
@@ -479,7 +480,7 @@ class AuthoringState:
         """The grid a view of the authoring draws: the current level, or for "adaptive" a
         coarser grid of its candidates (VIEW_LEVEL)."""
         if self.strategy == "adaptive":
-            return min(VIEW_LEVEL[self.n_d], self.candidate_level)
+            return min((VIEW_LEVEL if self.refined else UNIFORM_VIEW_LEVEL)[self.n_d], self.candidate_level)
         return self.current_level()
 
     def current_level(self) -> int:
