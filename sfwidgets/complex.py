@@ -31,6 +31,9 @@ class Hierarchy:
     simplex is a face of; grid_vertex: (m,) the level's point index of every complex vertex;
     leaf_simplex: (leaves,) for every leaf of the level, a maximal simplex that contains the
     leaf's legal face (-1 when the leaf has no legal vertex).
+    cells: True when the simplices are not faces of the level's leaves but lie inside them
+    (a refined and cut mesh, `authoring.cutting`): point location then tests the simplices of
+    the point's leaf (grid_vertex and leaf_simplex are unused).
     """
 
     dim: int
@@ -38,6 +41,7 @@ class Hierarchy:
     leaf_of_simplex: np.ndarray
     grid_vertex: np.ndarray
     leaf_simplex: np.ndarray
+    cells: bool = False
 
     def level_data(self, level: int | None = None):
         """The subdivision level (points, leaves) this complex was built on, or another ``level`` of it."""
@@ -86,6 +90,22 @@ class SimplicialComplex:
             raise ValueError(f"points must be (m, n_d), got shape {pts.shape}")
         if len(pts):
             check_weights("points of the complex", pts, pts.shape[1], rows=True)
+        if isinstance(simplices, np.ndarray) and simplices.ndim == 2 and simplices.dtype.kind in "iu":
+            # one dimension, as an array (refined complexes: 10^5 simplices): checked vectorised
+            arr = np.asarray(simplices, dtype=np.int64)
+            srt = np.sort(arr, axis=1)
+            if arr.shape[1] == 0:
+                raise ValueError("simplex 0 is empty")
+            bad = np.flatnonzero((srt[:, 1:] == srt[:, :-1]).any(axis=1) | (srt[:, 0] < 0) | (srt[:, -1] >= len(pts)))
+            if len(bad):
+                raise ValueError(f"simplex {bad[0]} repeats a vertex or refers to one outside 0..{len(pts) - 1}: "
+                                 f"{tuple(arr[bad[0]].tolist())}")
+            pts.setflags(write=False)
+            self.points = pts
+            self.hierarchy = hierarchy  # `simplices` (tuples) is made from the array when first read
+            self.__dict__["simplex_array"] = arr
+            self.__dict__["sizes"] = np.full(len(arr), arr.shape[1], dtype=np.int64)
+            return
         simp = [tuple(int(i) for i in s) for s in simplices]
         for j, s in enumerate(simp):
             if not s:
@@ -111,11 +131,18 @@ class SimplicialComplex:
         return len(self.points)
 
     def __len__(self) -> int:
-        return len(self.simplices)
+        arr = self.__dict__.get("simplex_array")
+        return len(arr) if arr is not None and "simplices" not in self.__dict__ else len(self.simplices)
 
     def __repr__(self) -> str:
         dims = ", ".join(f"{n} of dim {k}" for k, n in sorted(self.counts_by_dim().items(), reverse=True))
         return f"SimplicialComplex({self.n_vertices} vertices; {len(self)} simplices: {dims or 'none'})"
+
+    @cached_property
+    def simplices(self) -> list[tuple[int, ...]]:
+        """The maximal simplices as tuples of vertex indices (built from `simplex_array` when the
+        complex was given an array)."""
+        return list(map(tuple, self.__dict__["simplex_array"].tolist()))
 
     @cached_property
     def sizes(self) -> np.ndarray:
@@ -222,7 +249,9 @@ class SimplicialComplex:
         if len(rows) and len(self):
             wr = np.clip(w[rows], 0.0, None)
             wr /= wr.sum(axis=1, keepdims=True)
-            if self.hierarchy is not None and tol <= 1e-6:
+            if self.hierarchy is not None and self.hierarchy.cells:
+                found[rows], local[rows] = self._locate_cells(wr, tol)
+            elif self.hierarchy is not None and tol <= 1e-6:
                 found[rows], local[rows] = self._locate_grid(wr, tol)
             else:
                 found[rows], local[rows] = self._locate_generic(wr, tol)
@@ -291,6 +320,41 @@ class SimplicialComplex:
             local[rows] = np.where(sa >= 0, local[rows], 0.0)
             local[rows] /= local[rows].sum(axis=1, keepdims=True)
         return simplex, local
+
+    @cached_property
+    def _cell_index(self):
+        """Simplices grouped by the hierarchy leaf they lie in (CSR), and each full simplex's
+        inverse vertex matrix (barycentric coordinates are w @ inverse)."""
+        h = self.hierarchy
+        n_leaves = len(h.level_data().simplices)
+        order = np.argsort(h.leaf_of_simplex, kind="stable")
+        indptr = np.searchsorted(h.leaf_of_simplex[order], np.arange(n_leaves + 1))
+        if len(self) and not np.all(self.sizes == self.n_d):
+            raise ValueError("a cell hierarchy needs full-dimensional simplices")
+        verts = self.points[self.simplex_array] if len(self) else np.zeros((0, self.n_d, self.n_d))
+        return indptr, order, np.linalg.inv(verts)
+
+    def _locate_cells(self, w: np.ndarray, tol: float):
+        from .authoring.subdivision import leaf_index
+
+        h = self.hierarchy
+        indptr, order, inv = self._cell_index
+        leaf, _ = leaf_index(w, h.dim, h.level)
+        counts = indptr[leaf + 1] - indptr[leaf]
+        point = np.repeat(np.arange(len(w)), counts)
+        offs = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        simplex = order[np.repeat(indptr[leaf], counts) + offs]
+        lam = np.einsum("pn,pnm->pm", w[point], inv[simplex])
+        ok = lam.min(axis=1) >= -max(tol, 1e-12)
+        found = np.full(len(w), -1, dtype=np.int64)
+        local = np.full((len(w), self.n_d), np.nan)
+        # the first containing simplex of each point (pairs are grouped by point)
+        hit_pt, first = np.unique(point[ok], return_index=True)
+        sel = np.flatnonzero(ok)[first]
+        found[hit_pt] = simplex[sel]
+        lam_hit = np.clip(lam[sel], 0.0, None)
+        local[hit_pt] = lam_hit / lam_hit.sum(axis=1, keepdims=True)
+        return found, local
 
     @cached_property
     def _vertex_of_grid(self) -> np.ndarray:
