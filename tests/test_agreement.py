@@ -6,16 +6,16 @@ import pytest
 import sfwidgets as sf
 
 
-# With 5 and 6 drawings the default strategy builds on a grid too coarse for 0.90 (issue #15:
-# labelling every point of that grid with the oracle agrees 0.56-0.87 on these sets; measured
-# 0.63-0.85 after 300 questions, benchmarks/README.md "before boundary refinement"). Strict: once
-# the boundary-following complex passes, the mark must go.
-MANY_DRAWINGS = pytest.mark.xfail(strict=True, reason="issue #15 part 2: no complex beyond the grid for 5-6 drawings")
+# figure6 (6 drawings) stays below 0.90 after 300 questions even on the boundary-following
+# complex (0.885 at seed 0, benchmarks/README.md "Refined meshes for 4 to 6 drawings"; the SVM
+# baseline reaches 0.903). Strict: once it passes, the mark must go.
+BELOW_090 = {"figure6"}
+MANY_DRAWINGS = pytest.mark.xfail(strict=True, reason="issue #15: figure6 is below 0.90 after 300 questions")
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [pytest.param(n, marks=MANY_DRAWINGS) if len(sf.examples.load(n).drawings) >= 5
-                                  else n for n in sf.examples.names()])
+@pytest.mark.parametrize("name", [pytest.param(n, marks=MANY_DRAWINGS) if n in BELOW_090 else n
+                                  for n in sf.examples.names()])
 def test_budget_300_reaches_090_agreement(name):
     ex = sf.examples.load(name)
     fam = sf.Family(ex.drawings, rendering=ex.rendering)  # default strategy
