@@ -487,8 +487,11 @@ class Family(traitlets.HasTraits):
                 elif ev["op"] == "undo":
                     undone = fam._state.undo()
                     if undone is None or undone[0] != ev["id"]:
-                        raise FamilyFileError(f"{path}.journal: an undo of question {ev['id']} does not match "
-                                              f"the last answer ({undone})")
+                        last = ("there is no answer to undo" if undone is None
+                                else f"the last answer is to question {undone[0]}")
+                        raise FamilyFileError(f"{path}.journal: an undo of question {ev['id']} does not match: {last}")
+        except FamilyFileError:  # a ValueError too, but not a missing question
+            raise
         except (KeyError, ValueError) as exc:
             raise FamilyFileError(f"{path}.journal: an event names a question that does not exist ({exc})") from None
         fam._refresh_pending()

@@ -70,6 +70,24 @@ def test_answer_replace_undo_and_errors():
         AuthoringState(7)
 
 
+@pytest.mark.parametrize("strategy", ["paper", "adaptive"])
+def test_undo_of_a_re_answer_restores_the_first_answer(strategy):
+    """Legal, then re-answered illegal, then undone: legal again, in the status that the
+    question order and the complex read (not only in `answers`), and not asked again."""
+    st = AuthoringState(3, strategy=strategy)
+    q = int(st.next_ids(1)[0])
+    st.answer(q, True)
+    legal_order = st.open_order().copy()
+    st.answer(q, False)
+    assert st.undo() == (q, False)
+    assert st.answers == [(q, True)]
+    assert st.status[q] == 1 and st.known[q] == 1
+    assert q not in st.open_order()
+    np.testing.assert_array_equal(st.open_order(), legal_order)
+    assert st.progress()["answered"] == 1
+    assert st.undo() == (q, True) and st.status[q] == 0 and q in st.open_order()
+
+
 def test_progress_reports_level_and_settledness():
     st = AuthoringState(3, strategy="paper", max_level=3)
     p = st.progress()

@@ -12,7 +12,7 @@ from scipy.optimize import minimize
 
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
-from sfwidgets.ops import ImageSpace, project, project_point_to_simplex
+from sfwidgets.ops import ImageSpace, project, project_point_to_simplex, project_simplices
 from strategies import build_labelled_complex, font_complex, make_space, random_drawings, seeds, spaces
 
 RTOL = 1e-9
@@ -152,6 +152,27 @@ def test_single_simplex_matches_slsqp(seed, k):
                    bounds=[(0, 1)] * k, constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1}],
                    options={"ftol": 1e-14, "maxiter": 500})
     assert dist <= np.sqrt(max(res.fun, 0)) + 1e-6
+
+
+def test_ties_go_to_the_smaller_face_so_weights_are_sparse():
+    """A target on a proper face gets exactly zero weight off that face: the larger faces reach
+    the same distance up to rounding, and the docstring's tie rule keeps the smaller one."""
+    rng = np.random.default_rng(7)
+    n, k, dim = 2000, 4, 6
+    V = rng.normal(size=(n, k, dim))
+    on_face = rng.random((n, k)) < 0.5
+    on_face[np.arange(n), rng.integers(k, size=n)] = True  # at least one vertex
+    on_face[on_face.all(axis=1), 0] = False  # a proper face: at least one vertex off it
+    lam_true = np.where(on_face, rng.random((n, k)) + 0.1, 0.0)
+    lam_true /= lam_true.sum(axis=1, keepdims=True)
+    K = np.einsum("nk,nkd->nd", lam_true, V)
+    G = np.einsum("nid,njd->nij", V, V)
+    lam, d2 = project_simplices(G, np.einsum("nkd,nd->nk", V, K), np.einsum("nd,nd->n", K, K))
+    assert np.sqrt(d2).max() < 1e-6
+    np.testing.assert_allclose(lam, lam_true, atol=1e-9)
+    off = np.abs(np.where(on_face, 0.0, lam))
+    assert np.count_nonzero(off) == 0, f"{np.count_nonzero(off.any(axis=1))} of {n} targets on a face got " \
+                                       f"weight up to {off.max():.1e} off it"
 
 
 @pytest.mark.parametrize("points", [

@@ -207,6 +207,33 @@ def test_damaged_journal_lines_are_refused_naming_the_line(tmp_path):
         sf.Family.load(path)
 
 
+def test_loading_a_journal_with_an_undone_re_answer_restores_the_first_answer(tmp_path):
+    fam, path = saved_family(tmp_path, after=0)
+    q = fam.next_question().id
+    fam.answer(q, True)
+    fam.answer(q, False)
+    fam.undo()
+    loaded = sf.Family.load(path)
+    same_session(loaded, fam)
+    assert dict(loaded.answers)[q] is True
+    assert loaded._state.status[q] == 1  # what the order and the complex read, not only `answers`
+    assert q not in loaded._state.open_order() and loaded.next_question().id != q
+
+
+def test_journal_undo_of_another_question_is_refused_with_its_own_message(tmp_path):
+    fam, path = saved_family(tmp_path, after=2)
+    last, other = fam.answers[-1][0], fam.answers[-2][0]
+    jp = journal_path(path)
+    with open(jp, "a") as fh:
+        fh.write(json.dumps({"op": "undo", "id": other}) + "\n")  # the last answer is `last`
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: an undo of question {other} does not match: the last "
+                                                        f"answer is to question {last}")):
+        sf.Family.load(path)
+    jp.write_text(jp.read_text().splitlines()[0] + "\n" + json.dumps({"op": "undo", "id": other}) + "\n")
+    with pytest.raises(FamilyFileError, match="does not match: the last answer is to question"):
+        sf.Family.load(path)  # the saved history ends with another question
+
+
 def test_journal_without_base_line_is_still_replayed(tmp_path):
     """Journals written before base lines existed hold only events; they are replayed as before."""
     fam, path = saved_family(tmp_path)

@@ -112,6 +112,24 @@ def test_pinned_point_stays_put():
     assert space.complex.contains(held.weights[None])[0]
 
 
+def test_heavier_pins_drift_less():
+    """pin_weight scales the pin rows: the pinned point's drift falls with the weight
+    (about 1/weight^2 here: 0.037, 5e-4, 5e-6 at weights 1, 10, 100)."""
+    rng = np.random.default_rng(0)
+    base = rng.normal(size=(2, 2))
+    drawings = [Drawing([base + rng.normal(size=(2, 2))]) for _ in range(4)]
+    space = make_space(SimplicialComplex(np.eye(4), [(0, 1, 2, 3)]), drawings)
+    w = np.full(4, 0.25)
+    p1_start = space.render_weights(w)[0, 1]
+    target = space.render_weights(w)[0, 0] + np.array([0.3, -0.2])
+    drift = []
+    for weight in (1.0, 10.0, 100.0):
+        res = tug(space, w, 0, target, pinned=[1], pin_weight=weight)
+        drift.append(np.linalg.norm(space.render_weights(res.weights)[0, 1] - p1_start))
+    assert drift[0] > 0.01  # a weight-1 pin gives way: the handle pulls as hard as the pin holds
+    assert drift[1] < drift[0] / 20 and drift[2] < drift[1] / 20, drift
+
+
 def test_two_handles_at_once():
     rng = np.random.default_rng(1)
     drawings = [Drawing([rng.normal(size=(3, 2))]) for _ in range(5)]
