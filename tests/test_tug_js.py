@@ -1,4 +1,5 @@
-"""js/tug_math.js computes the same tugs as sfwidgets.ops.tug (to 1e-9), run under node."""
+"""js/tug_math.js computes the same tugs as sfwidgets.ops.tug (to 1e-9), and js/codec.js keeps its
+contract, run under node."""
 
 from __future__ import annotations
 
@@ -64,7 +65,36 @@ def _cases():
                 "expect": {"weights": res.weights.tolist(), "blocked": bool(res.blocked),
                            "iterations": int(res.iterations), "points": np.ravel(pts).tolist()},
             })
+        cases += _edge_cases(space, si, W[0], rng)
     return {"spaces": payload, "cases": cases}
+
+
+def _case(space, si, w, p, target, max_iter, kind):
+    s, local = tug_state(space, w)
+    res = tug(space, w, p, target, simplex=s, max_iter=max_iter)
+    pts = _at(space, res.simplex, res.local, space.vertex_images)
+    return {
+        "space": si, "point": p, "target": np.asarray(target, dtype=float).tolist(), "maxIter": max_iter,
+        "kind": kind, "start": {"simplex": s, "local": local.tolist()},
+        "handles": space.handle_positions(p).ravel().tolist(),
+        "expect": {"weights": res.weights.tolist(), "blocked": bool(res.blocked),
+                   "iterations": int(res.iterations), "points": np.ravel(pts).tolist()},
+    }
+
+
+def _edge_cases(space, si, w, rng):
+    """The iteration limit at 0, 1 and 2 on a long walk, a zero-length drag (the target is where
+    the point already is) and a blocked start (the end state of a drag toward a far target)."""
+    p = int(rng.integers(space.n_points))
+    s, local = tug_state(space, w)
+    H = space.handle_positions(p)
+    far = _at(space, s, local, H) + rng.normal(size=2) * 3.0 * (float(np.ptp(H, axis=0).max()) or 1.0)
+    out = [_case(space, si, w, p, far, k, f"maxIter {k}") for k in (0, 1, 2)]
+    out.append(_case(space, si, w, p, _at(space, s, local, H), 64, "zero-length"))
+    end = tug(space, w, p, far, simplex=s)
+    if end.blocked:
+        out.append(_case(space, si, end.weights, p, far, 64, "blocked start"))
+    return out
 
 
 @pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
@@ -73,9 +103,26 @@ def test_js_matches_python(tmp_path):
     assert len(data["cases"]) >= 50
     blocked = sum(c["expect"]["blocked"] for c in data["cases"])
     assert 0 < blocked < len(data["cases"])
+    edge = [c for c in data["cases"] if "kind" in c]
+    by_kind = {k: [c["expect"] for c in edge if c["kind"] == k] for k in {c["kind"] for c in edge}}
+    assert all(e["iterations"] == 0 and not e["blocked"] for e in by_kind["maxIter 0"])
+    for k in (1, 2):  # the limit binds in most cases: a JS loop running one step too many would show
+        assert sum(e["iterations"] == k for e in by_kind[f"maxIter {k}"]) >= 4
+    assert all(e["iterations"] == 0 for e in by_kind["zero-length"])
+    assert len(by_kind["blocked start"]) >= 2
+    assert all(e["iterations"] == 0 and e["blocked"] for e in by_kind["blocked start"])
     path = tmp_path / "tug_cases.json"
     path.write_text(json.dumps(data))
     proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "tug_math.test.mjs")],
                           env={**os.environ, "TUG_CASES": str(path)}, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
-    assert "# pass 2" in proc.stdout, proc.stdout[-2000:]
+    assert "# pass 4" in proc.stdout, proc.stdout[-2000:]
+
+
+@pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
+def test_js_codec():
+    """js/codec.js under node: round trips, odd offsets, refused sizes/dtypes/buffers (tests/js/codec.test.mjs)."""
+    proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "codec.test.mjs")], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
+    assert "# pass 4" in proc.stdout, proc.stdout[-2000:]

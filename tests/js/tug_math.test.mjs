@@ -34,6 +34,63 @@ test("a single triangle: the handle reaches a target inside the triangle's image
   assert.equal(locate(state, [1.2, -0.2, 0]), null);
 });
 
+test("edge parameters: maxIter 0, 1 and 2, a zero-length drag, a blocked start", () => {
+  // a strip of 4 triangles over 6 vertices; one 1-point drawing per vertex at (i, 0) / (i, 1)
+  const pts = [];
+  for (let v = 0; v < 6; v++) for (let a = 0; a < 6; a++) pts.push(a === v ? 1 : 0);
+  const basis = [0, 0, 0, 1, 1, 0, 1, 1, 2, 0, 2, 1];
+  const state = createTugState({
+    points: pts, nD: 6, simplices: [0, 1, 2, 1, 2, 3, 2, 3, 4, 3, 4, 5], nMax: 3, basis, coords: pts, nPoints: 1,
+  });
+  const start = { simplex: 0, local: [1, 0, 0] }; // the point sits at (0, 0)
+  const far = [2, 1];
+  const zero = tugStep(state, start, 0, far, { maxIter: 0 });
+  assert.equal(zero.iterations, 0);
+  assert.equal(zero.blocked, false);
+  assert.equal(zero.simplex, 0);
+  close(Array.from(zero.local), [1, 0, 0], 0, "maxIter 0 leaves the state alone");
+  const full = tugStep(state, start, 0, far);
+  assert.ok(full.iterations >= 3, `the walk crosses triangles (${full.iterations} steps)`);
+  assert.ok(full.distance < 1e-9);
+  let previous = Math.hypot(far[0], far[1]);
+  for (const k of [1, 2]) {
+    const r = tugStep(state, start, 0, far, { maxIter: k });
+    assert.equal(r.iterations, k, `maxIter ${k}`);
+    assert.ok(r.distance < previous, `maxIter ${k} gets closer`);
+    previous = r.distance;
+  }
+  const here = tugStep(state, start, 0, [0, 0]);
+  assert.equal(here.iterations, 0);
+  assert.equal(here.blocked, false);
+  assert.equal(here.distance, 0);
+  const stuck = tugStep(state, start, 0, [-1, -1]); // away from the strip: nothing gets closer
+  assert.equal(stuck.iterations, 0);
+  assert.equal(stuck.blocked, true);
+  close(Array.from(stuck.weights), [1, 0, 0, 0, 0, 0], 0, "a blocked start does not move");
+  const slid = tugStep(state, start, 0, [1, -1]); // slides along the bottom edge to (1, 0)
+  assert.equal(slid.blocked, true);
+  close(Array.from(renderPoints(state, slid.simplex, slid.local)), [1, 0], 1e-12, "slid to the edge's closest point");
+});
+
+test("a coordinate that ends within ZERO of its face is exactly 0; tiny drawings tug like large ones", () => {
+  const tri = createTugState({
+    points: [1, 0, 0, 0, 1, 0, 0, 0, 1], nD: 3, simplices: [0, 1, 2], nMax: 3,
+    basis: [0, 0, 1, 0, 0, 1], coords: [1, 0, 0, 0, 1, 0, 0, 0, 1], nPoints: 1,
+  });
+  const r = tugStep(tri, { simplex: 0, local: [1 / 3, 1 / 3, 1 / 3] }, 0, [0.4 - 4e-13, 4e-13]);
+  assert.equal(r.iterations, 1);
+  assert.equal(r.local[2], 0, `local[2] = ${r.local[2]}`); // 4e-13 <= ZERO: on the face
+  assert.equal(r.local[0] + r.local[1], 1);
+  // one point moving only vertically, 1e-10 apart: the tolerances scale with the extent
+  for (const size of [1, 1e-10]) {
+    const seg = createTugState({ points: [1, 0, 0, 1], nD: 2, simplices: [0, 1], nMax: 2,
+      basis: [0, 0, 0, size], coords: [1, 0, 0, 1], nPoints: 1 });
+    const s = tugStep(seg, { simplex: 0, local: [1, 0] }, 0, [0, 0.25 * size]);
+    assert.equal(s.iterations, 1, `size ${size}`);
+    close(Array.from(s.local), [0.75, 0.25], 1e-12, `size ${size}`);
+  }
+});
+
 const path = process.env.TUG_CASES;
 if (path) {
   const data = JSON.parse(readFileSync(path, "utf8"));

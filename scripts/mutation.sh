@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Mutation testing of the compute core with mutmut, one module at a time.
+#
+#   bash scripts/mutation.sh                 # every module below, smallest first
+#   bash scripts/mutation.sh persistence     # one module (or several), by the names below
+#   bash scripts/mutation.sh --list          # the modules and the tests each one runs
+#
+# Each module runs in its own scratch copy (build/mutation/<module>/: sfwidgets, tests and a
+# setup.cfg that names the file to mutate and the test files that cover it), under nice -n 10,
+# with one worker unless MUTATION_CHILDREN says otherwise. mutmut first runs the module's tests
+# once to learn which test calls which function; each mutant then runs only the tests that
+# reach the mutated function. The result per module is build/mutation/<module>.txt: the
+# score line and every surviving mutant with its diff. Rerunning resumes: mutants already
+# judged are not run again (delete build/mutation/<module>/ to start over).
+# Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+PY=${PYTHON:-$ROOT/.venv/bin/python}
+[ -x "$PY" ] || PY=/work/main/.venv/bin/python
+MUTMUT="$(dirname "$PY")/mutmut"
+OUT=${MUTATION_DIR:-$ROOT/build/mutation}
+CHILDREN=${MUTATION_CHILDREN:-1}
+
+# module name | file to mutate | the test files that cover it (no subprocess or browser tests:
+# those import the installed sfwidgets, not the mutated copy)
+MODULES=(
+  "simplex|sfwidgets/geometry/simplex.py|tests/test_projection.py tests/test_tugging.py tests/test_complex.py"
+  "diffusion|sfwidgets/authoring/diffusion.py|tests/test_authoring.py"
+  "sampling|sfwidgets/ops/sampling.py|tests/test_sampling.py"
+  "reconstruction|sfwidgets/authoring/reconstruction.py|tests/test_complex.py tests/test_subdivision.py tests/test_authoring.py"
+  "tug_scalar|sfwidgets/ops/tug_scalar.py|tests/test_tugging.py"
+  "drawing|sfwidgets/geometry/drawing.py|tests/test_svg_read.py tests/test_rendering.py tests/test_family.py"
+  "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
+  "projection|sfwidgets/ops/projection.py|tests/test_projection.py"
+  "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py"
+  "subdivision|sfwidgets/authoring/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
+  "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
+  "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py"
+  "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
+  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py"
+  "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
+)
+
+list() { for m in "${MODULES[@]}"; do IFS='|' read -r name file tests <<<"$m"; echo "$name: $file <- $tests"; done; }
+if [ "${1:-}" = "--list" ]; then list; exit 0; fi
+
+run_module() {
+  local name=$1 file=$2 tests=$3 dir="$OUT/$1"
+  mkdir -p "$dir"
+  rm -rf "$dir/sfwidgets" "$dir/tests"
+  cp -a "$ROOT/sfwidgets" "$ROOT/tests" "$dir/"  # -a keeps mtimes: mutmut reuses unchanged results
+  rm -rf "$dir/tests/browser"
+  # no [tool.mutmut] in this copy's pyproject.toml, so mutmut reads setup.cfg
+  sed '/^\[tool.mutmut\]/,$d' "$ROOT/pyproject.toml" >"$dir/pyproject.toml"
+  {
+    echo "[mutmut]"
+    echo "source_paths = sfwidgets"
+    echo "only_mutate = $file"
+    echo "pytest_add_cli_args = -pno:cacheprovider"
+    echo "pytest_add_cli_args_test_selection ="
+    for t in $tests; do echo "    $t"; done
+  } >"$dir/setup.cfg"
+  echo "== $name ($file): $(date +%H:%M:%S)"
+  (cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" \
+     >"$dir/run.log" 2>&1) || echo "   mutmut exited with $? (see $dir/run.log)"
+  (cd "$dir" && env -u PYTHONPATH "$PY" "$ROOT/tools/mutation_report.py" "$name" "$file") >"$OUT/$name.txt"; head -1 "$OUT/$name.txt"
+}
+
+selected=("$@")
+for m in "${MODULES[@]}"; do
+  IFS='|' read -r name file tests <<<"$m"
+  if [ ${#selected[@]} -eq 0 ] || printf '%s\n' "${selected[@]}" | grep -qx "$name"; then
+    run_module "$name" "$file" "$tests"
+  fi
+done
