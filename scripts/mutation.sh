@@ -25,7 +25,7 @@ CHILDREN=${MUTATION_CHILDREN:-1}
 # module name | file to mutate | the test files that cover it (no subprocess or browser tests:
 # those import the installed sfwidgets, not the mutated copy)
 MODULES=(
-  "simplex|sfwidgets/geometry/simplex.py|tests/test_projection.py tests/test_tugging.py tests/test_complex.py"
+  "simplex|sfwidgets/geometry/simplex.py|tests/test_simplex.py tests/test_subdivision.py tests/test_tugging.py"
   "diffusion|sfwidgets/authoring/diffusion.py|tests/test_authoring.py"
   "sampling|sfwidgets/ops/sampling.py|tests/test_sampling.py"
   "reconstruction|sfwidgets/authoring/reconstruction.py|tests/test_complex.py tests/test_subdivision.py tests/test_authoring.py"

@@ -25,6 +25,17 @@ def test_diffusion_matches_equation_one_by_hand():
     assert np.all(diffuse(status, 2, 1)[vertices] == status[vertices])
 
 
+def test_diffusion_history_is_every_iteration():
+    lv = subdivision_level(2, 2)
+    status = np.zeros(len(lv.weights))
+    status[:3] = [1, -1, 1]
+    steps = diffuse(status, 2, 2, iterations=3, history=True)
+    assert isinstance(steps, list) and len(steps) == 3
+    for k, step in enumerate(steps, 1):
+        np.testing.assert_array_equal(step, diffuse(status, 2, 2, iterations=k))
+    assert not np.array_equal(steps[0], steps[1])  # copies, not one array changed in place
+
+
 def test_paper_order_asks_smallest_uncertainty_first():
     st = AuthoringState(3, strategy="paper", seed=0)
     level1 = st.index.new_ids(1)
