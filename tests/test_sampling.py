@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -91,3 +93,55 @@ def test_seeds_reproduce_and_errors_are_clear():
         sample(cx, 5, 0, near=[0.5, 0.5, 0], spread=0)
     with pytest.raises(ValueError, match="no simplices"):
         sample(SimplicialComplex(np.eye(3), []), 5, 0)
+
+
+def degenerate_complex() -> SimplicialComplex:
+    """A flat triangle (collinear weight points, volume 0) and an edge of positive length."""
+    pts = np.array([[1, 0, 0], [0.5, 0.5, 0], [0, 1, 0], [0, 0, 1], [0.1, 0.1, 0.8]])
+    return SimplicialComplex(pts, [(0, 1, 2), (3, 4)])
+
+
+def test_zero_volume_simplices_are_never_sampled_and_raise_nothing():
+    cx = degenerate_complex()
+    assert cx.volumes[0] == 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no log(0) warning either
+        W = sample(cx, 200, 4)
+        found, _ = cx.locate(W)
+        assert np.all(found == 1)
+        V = sample(cx, 50, 4, near=[1.0, 0.0, 0.0], spread=0.3)  # nearest the flat triangle: still the edge
+        assert np.all(cx.locate(V)[0] == 1)
+    with pytest.raises(ValueError, match=r"^every simplex of the complex has zero volume: nothing to sample from$"):
+        sample(SimplicialComplex(cx.points, [(0, 1, 2)]), 5, 0)
+    with pytest.raises(ValueError, match=r"^the complex has no simplices: there is no legal drawing to sample$"):
+        sample(SimplicialComplex(np.eye(3), []), 5, 0)
+
+
+def test_tiny_density_samples_the_lowest_dimension():
+    """density**(k - 1) far below the float range still compares simplices (in logs)."""
+    cx = mixed_complex()
+    W = sample(cx, 100, 5, density=1e-200)
+    found, _ = cx.locate(W)
+    assert set(found.tolist()) == {3}  # the lone vertex: k = 1 has no density factor
+    np.testing.assert_array_equal(sample(cx, 50, 6), sample(cx, 50, 6, density=1.0))  # the documented default
+
+
+def test_near_outside_the_complex_gathers_at_its_closest_point():
+    """A narrow Gaussian around an illegal drawing: the samples sit at the legal point nearest to it,
+    found in a few proposals because every simplex is proposed by its distance to w0."""
+    cx = mixed_complex()
+    w0 = np.array([0.0, 0.5, 0.5])  # outside; the closest legal points are on an edge of the second triangle
+    d_min = np.linalg.norm(sample(cx, 200_000, 1) - w0, axis=1).min()  # 0.232
+    W = sample(cx, 100, 7, near=w0, spread=0.02)
+    assert np.all(cx.locate(W)[0] == 1)
+    d = np.linalg.norm(W - w0, axis=1)
+    assert d.min() > d_min - 0.01 and d.max() < d_min + 0.02
+    np.testing.assert_array_equal(sample(cx, 30, 8, near=w0), sample(cx, 30, 8, near=w0, spread=0.1))  # default
+
+
+def test_near_sampling_gives_up_with_a_clear_error(monkeypatch):
+    monkeypatch.setattr("sfwidgets.ops.sampling.MAX_PROPOSALS", 100_000)
+    cx = SimplicialComplex(np.eye(3), [(0, 1, 2)])
+    with pytest.raises(ValueError, match=r"^near-sampling accepted only \d+ of 50 samples in \d+ proposals: "
+                                         r"spread=1e-06 is too small for this complex; use a larger spread$"):
+        sample(cx, 50, 0, near=[0.2, 0.3, 0.5], spread=1e-6)
