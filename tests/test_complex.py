@@ -106,8 +106,11 @@ def test_volumes_adjacency_and_validation():
         cx.contains(np.zeros((2, 4)))
 
 
+@pytest.mark.parametrize("chunk", [None, 5])
 @pytest.mark.parametrize("d,level,p", [(2, 3, 0.5), (3, 2, 0.6), (4, 2, 0.5), (5, 1, 0.6), (3, 3, 0.8)])
-def test_reconstruction_equals_brute_force_maximal_faces(d, level, p):
+def test_reconstruction_equals_brute_force_maximal_faces(d, level, p, chunk, monkeypatch):
+    if chunk is not None:  # many small batches (and faces with more candidates than a batch holds)
+        monkeypatch.setattr("sfwidgets.authoring.reconstruction.PAIR_CHUNK", chunk)
     rng = np.random.default_rng(d * 7 + level)
     lv = subdivision_level(d, level)
     legal = rng.random(len(lv.weights)) < p

@@ -13,6 +13,8 @@ import numpy as np
 from ..complex import Hierarchy, SimplicialComplex
 from .subdivision import subdivision_level
 
+PAIR_CHUNK = 400_000  # (face, candidate leaf) pairs per batch of the containment test: bounds its memory
+
 
 def reconstruct(legal: np.ndarray, d: int, level: int) -> SimplicialComplex:
     """Build the complex from a boolean label per point of `subdivision_level(d, level)`."""
@@ -56,7 +58,7 @@ def reconstruct(legal: np.ndarray, d: int, level: int) -> SimplicialComplex:
     return SimplicialComplex(lv.weights[used], simplices, hierarchy=hierarchy)
 
 
-def _largest_containing_leaf(uface, usize, leaves, size, n_points, chunk=400_000):
+def _largest_containing_leaf(uface, usize, leaves, size, n_points):
     """For each face (rows of point ids padded with -1), the leaf with the most legal
     vertices among the leaves that contain the whole face (-1 for the empty face)."""
     n = leaves.shape[1]
@@ -84,7 +86,8 @@ def _largest_containing_leaf(uface, usize, leaves, size, n_points, chunk=400_000
     deg = starts[first + 1] - starts[first]
     bounds = np.concatenate([[0], np.cumsum(deg)])
     # process the (face, candidate leaf) pairs in chunks to bound memory
-    cut = np.searchsorted(bounds, np.arange(0, bounds[-1] + chunk, chunk))
+    # a batch starts at the face whose pairs cross a multiple of PAIR_CHUNK; the last ends after the last face
+    cut = np.r_[np.searchsorted(bounds, np.arange(0, bounds[-1], PAIR_CHUNK)), len(faces)]
     for lo, hi in zip(cut[:-1], cut[1:]):
         if hi <= lo:
             continue
