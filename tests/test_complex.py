@@ -120,6 +120,10 @@ def test_reconstruction_equals_brute_force_maximal_faces(d, level, p, chunk, mon
     maximal = {f for f in faces if not any(f < g for g in faces)}
     got = {frozenset(int(cx.hierarchy.grid_vertex[v]) for v in s) for s in cx.simplices}
     assert got == maximal
+    # every simplex is the legal face of the leaf recorded for it (its cell for branch and bound)
+    assert len(cx.hierarchy.leaf_of_simplex) == len(cx)
+    for s, leaf in zip(cx.simplices, cx.hierarchy.leaf_of_simplex):
+        assert {int(cx.hierarchy.grid_vertex[v]) for v in s} == {int(v) for v in lv.simplices[leaf] if legal[v]}
     # every leaf's legal face lies in the simplex recorded for that leaf
     for leaf, sid in enumerate(cx.hierarchy.leaf_simplex):
         face = {int(v) for v in lv.simplices[leaf] if legal[v]}
@@ -149,3 +153,8 @@ def test_boundary_face_mask_small_and_huge_vertex_ids():
     assert mask.sum() == 6
     np.testing.assert_array_equal(boundary_face_mask(tets + (1 << 22)), mask)
     assert boundary_face_mask(np.zeros((0, 4), dtype=int)).shape == (0,)
+
+
+def test_reconstruction_refuses_labels_of_another_level():
+    with pytest.raises(ValueError, match=r"^need one label per level-2 point \(15\), got \(10,\)$"):
+        reconstruct(np.ones(10, dtype=bool), 2, 2)
