@@ -76,6 +76,31 @@ def test_walks_across_neighbouring_simplices():
     assert res.iterations > 3  # had to cross several triangles
 
 
+@pytest.mark.parametrize("engine", ["scalar", "numpy"])
+def test_iteration_limit_zero_length_drag_and_blocked_start(engine):
+    lev = subdivision_level(2, 3)
+    cx = complex_from_labels(2, 3, np.ones(len(lev.weights), dtype=bool))
+    space = make_space(cx, CORNERS)
+    w = np.array([0.9, 0.05, 0.05])
+    goal = [0.45, 0.7]
+    full = tug(space, w, 0, goal, engine=engine)
+    assert full.iterations > 3 and not full.blocked
+    none = tug(space, w, 0, goal, max_iter=0, engine=engine)
+    assert none.iterations == 0 and not none.blocked and none.distances == (none.distance,)
+    np.testing.assert_array_equal(none.weights, w)
+    for k in (1, 2):
+        res = tug(space, w, 0, goal, max_iter=k, engine=engine)
+        assert res.iterations == k and len(res.distances) == k + 1
+        np.testing.assert_array_equal(res.distances, full.distances[:k + 1])
+    here = tug(space, w, 0, w @ TRI, engine=engine)  # the point is already at the target
+    assert here.iterations == 0 and not here.blocked and here.distance < 1e-12
+    far = np.array([3.0, -2.0])
+    end = tug(space, w, 0, far, engine=engine)
+    again = tug(space, end.weights, 0, far, engine=engine)  # a blocked start stays put
+    assert end.blocked and again.blocked and again.iterations == 0
+    np.testing.assert_allclose(again.weights, end.weights, atol=1e-15)
+
+
 def test_stops_at_a_hole_and_slides_along_it():
     lev = subdivision_level(2, 4)
     w = lev.weights
