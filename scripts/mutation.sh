@@ -12,7 +12,8 @@
 # reach the mutated function. The result per module is build/mutation/<module>.txt: the
 # score line and every surviving mutant with its diff. Rerunning resumes: mutants already
 # judged are not run again (delete build/mutation/<module>/ to start over).
-# Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run.
+# Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run; tests
+# marked slow (the long kill and fuzz loops) and SUBPROCESS_TESTS are left out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -42,6 +43,11 @@ MODULES=(
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
 )
 
+# tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a
+# mutant, and they take minutes
+SUBPROCESS_TESTS="tests/test_reliability_files.py::test_kill_during_a_loop_of_saves_always_leaves_a_loadable_file
+tests/test_family.py::test_kill_during_session_loses_no_answer"
+
 list() { for m in "${MODULES[@]}"; do IFS='|' read -r name file tests <<<"$m"; echo "$name: $file <- $tests"; done; }
 if [ "${1:-}" = "--list" ]; then list; exit 0; fi
 
@@ -57,7 +63,8 @@ run_module() {
     echo "[mutmut]"
     echo "source_paths = sfwidgets"
     echo "only_mutate = $file"
-    echo "pytest_add_cli_args = -pno:cacheprovider"
+    printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
+    for t in $SUBPROCESS_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
     for t in $tests; do echo "    $t"; done
   } >"$dir/setup.cfg"

@@ -123,6 +123,8 @@ def test_tiny_density_samples_the_lowest_dimension():
     W = sample(cx, 100, 5, density=1e-200)
     found, _ = cx.locate(W)
     assert set(found.tolist()) == {3}  # the lone vertex: k = 1 has no density factor
+    no_vertex = SimplicialComplex(cx.points, cx.simplices[:3])  # every weight about 1e-200 or less
+    assert set(no_vertex.locate(sample(no_vertex, 100, 5, density=1e-200))[0].tolist()) == {2}  # the edge
     np.testing.assert_array_equal(sample(cx, 50, 6), sample(cx, 50, 6, density=1.0))  # the documented default
 
 
@@ -132,15 +134,15 @@ def test_near_outside_the_complex_gathers_at_its_closest_point():
     cx = mixed_complex()
     w0 = np.array([0.0, 0.5, 0.5])  # outside; the closest legal points are on an edge of the second triangle
     d_min = np.linalg.norm(sample(cx, 200_000, 1) - w0, axis=1).min()  # 0.232
-    W = sample(cx, 100, 7, near=w0, spread=0.02)
+    W = sample(cx, 20, 7, near=w0, spread=0.007)  # every simplex's Gaussian factor is below 1e-230
     assert np.all(cx.locate(W)[0] == 1)
     d = np.linalg.norm(W - w0, axis=1)
-    assert d.min() > d_min - 0.01 and d.max() < d_min + 0.02
+    assert d.min() > d_min - 0.005 and d.max() < d_min + 0.015
     np.testing.assert_array_equal(sample(cx, 30, 8, near=w0), sample(cx, 30, 8, near=w0, spread=0.1))  # default
 
 
 def test_near_sampling_gives_up_with_a_clear_error(monkeypatch):
-    monkeypatch.setattr("sfwidgets.ops.sampling.MAX_PROPOSALS", 100_000)
+    monkeypatch.setattr("sfwidgets.ops.sampling.MAX_PROPOSALS", 1_500_000)  # more than one batch (1e6) holds
     cx = SimplicialComplex(np.eye(3), [(0, 1, 2)])
     with pytest.raises(ValueError, match=r"^near-sampling accepted only \d+ of 50 samples in \d+ proposals: "
                                          r"spread=1e-06 is too small for this complex; use a larger spread$"):
