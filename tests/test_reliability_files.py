@@ -140,6 +140,15 @@ def test_not_json_is_refused(tmp_path, what, text):
         sf.Family.load(path)
 
 
+def test_non_standard_constants_are_named(tmp_path):
+    _, path = saved_family(tmp_path)
+    for name in ("NaN", "Infinity", "-Infinity"):
+        path.write_bytes(b'{"format": "sfwidgets.family", "version": ' + name.encode() + b"}")
+        message = f"{path}: not valid JSON (non-standard JSON constant {name})"
+        with pytest.raises(FamilyFileError, match=re.escape(message)):
+            sf.Family.load(path)
+
+
 def test_missing_and_oversized_files(tmp_path, monkeypatch):
     with pytest.raises(FileNotFoundError, match="no family file"):
         sf.Family.load(tmp_path / "nothing.json")
