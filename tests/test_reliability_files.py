@@ -188,8 +188,9 @@ def test_torn_last_line_is_dropped_and_later_answers_are_not_glued_to_it(tmp_pat
     jp = journal_path(path)
     with open(jp, "ab") as fh:
         fh.write(b'{"op":"answer","id":4')  # a write cut short (no newline)
-    with pytest.warns(UserWarning, match="torn last line"):
+    with pytest.warns(UserWarning, match="torn last line") as caught:
         loaded = sf.Family.load(path)
+    assert caught[0].filename == __file__  # the warning points at the caller's load, not at persistence.py
     same_session(loaded, fam)
     # answering after the load must not append to the torn fragment (that line would be garbage later)
     loaded.classify_with(oracle, budget=3)
@@ -267,8 +268,9 @@ def test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice(tmp_p
     fam.undo()
     fam.undo()  # the journal now ends with three undos, the last one reaching into the saved history
     write_family_file(path, fam.to_file_data())  # save()'s first half: renamed into place, journal not reset
-    with pytest.warns(UserWarning, match="a save was interrupted"):
+    with pytest.warns(UserWarning, match="a save was interrupted") as caught:
         loaded = sf.Family.load(path)
+    assert caught[0].filename == __file__
     same_session(loaded, fam)
     # and the stale journal is started afresh, so answers after this load are kept
     loaded.classify_with(oracle, budget=2)
