@@ -206,6 +206,7 @@ def test_damaged_journal_lines_are_refused_naming_the_line(tmp_path):
     jp = journal_path(path)
     lines = jp.read_text().splitlines()
     for bad, message in ((b"garbage", "line 3 is not valid JSON"),
+                         (b'{"op": "answer", "id": 5, "legal": true, "x": NaN}', "line 3 is not valid JSON"),
                          (b'{"op": "answer", "id": 5, "legal": 1}', "line 3 is not an answer or undo event"),
                          (b'{"op": "rm -rf", "id": 5}', "line 3 is not an answer or undo event"),
                          (b'{"op": "answer", "id": "5", "legal": true}', "line 3 is not an answer or undo event")):
@@ -242,6 +243,14 @@ def test_journal_undo_of_another_question_is_refused_with_its_own_message(tmp_pa
     jp.write_text(jp.read_text().splitlines()[0] + "\n" + json.dumps({"op": "undo", "id": other}) + "\n")
     with pytest.raises(FamilyFileError, match="does not match: the last answer is to question"):
         sf.Family.load(path)  # the saved history ends with another question
+
+
+def test_blank_journal_lines_are_skipped_and_the_rest_replayed(tmp_path):
+    fam, path = saved_family(tmp_path, after=3)
+    jp = journal_path(path)
+    lines = jp.read_text().splitlines()
+    jp.write_text("\n".join(lines[:2] + ["", "   "] + lines[2:]) + "\n")
+    same_session(sf.Family.load(path), fam)
 
 
 def test_journal_without_base_line_is_still_replayed(tmp_path):
