@@ -101,6 +101,22 @@ def test_iteration_limit_zero_length_drag_and_blocked_start(engine):
     np.testing.assert_allclose(again.weights, end.weights, atol=1e-15)
 
 
+@pytest.mark.parametrize("engine", ["scalar", "numpy"])
+def test_tiny_and_vertical_drawings_tug_like_unit_ones(engine):
+    """The pseudo-inverse's cutoff and the tolerances are relative to the drawing's size, and a
+    family that only moves vertically (images on one vertical line) still moves."""
+    for size in (1.0, 1e-10):
+        tri = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), [Drawing([size * TRI[i:i + 1]]) for i in range(3)])
+        res = tug(tri, [0.8, 0.1, 0.1], 0, size * np.array([0.5, 0.3]), engine=engine)
+        assert res.iterations == 1 and not res.blocked, size
+        np.testing.assert_allclose(res.weights, np.linalg.solve(np.vstack([TRI.T, np.ones(3)]), [0.5, 0.3, 1.0]),
+                                   atol=1e-9)  # the target's barycentric coordinates
+        seg = make_space(SimplicialComplex(np.eye(2), [(0, 1)]), [Drawing([[[0.0, 0.0]]]), Drawing([[[0.0, size]]])])
+        res = tug(seg, [1.0, 0.0], 0, [0.0, 0.25 * size], engine=engine)
+        assert res.iterations == 1, size
+        np.testing.assert_allclose(res.weights, [0.75, 0.25], atol=1e-12)
+
+
 def test_stops_at_a_hole_and_slides_along_it():
     lev = subdivision_level(2, 4)
     w = lev.weights
