@@ -245,6 +245,19 @@ def test_journal_undo_of_another_question_is_refused_with_its_own_message(tmp_pa
         sf.Family.load(path)  # the saved history ends with another question
 
 
+def test_damaged_journal_messages_say_what_to_do(tmp_path):
+    _, path = saved_family(tmp_path)
+    jp = journal_path(path)
+    lines = jp.read_text().splitlines()
+    jp.write_text("\n".join(lines[:2] + ["garbage"] + lines[2:]) + "\n")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 3 is not valid JSON; the journal is damaged "
+                                                        "(move it away to load the family as last saved)") + "$"):
+        sf.Family.load(path)
+    jp.write_text('{"op": "base"}\n' + "\n".join(lines[1:]) + "\n")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 1 is a base line without an events_sha256 hash")):
+        sf.Family.load(path)
+
+
 def test_blank_journal_lines_are_skipped_and_the_rest_replayed(tmp_path):
     fam, path = saved_family(tmp_path, after=3)
     jp = journal_path(path)
