@@ -75,7 +75,7 @@ EDITS = [
     ("point as text", lambda r: _edit_curve(r, ["0", 1]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("point as bools", lambda r: _edit_curve(r, [True, False]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("curve not a list", lambda r: r["drawings"][1]["curves"].__setitem__(0, {"x": 1}),
-     "drawing 1 curve 0: expected a non-empty list"),
+     "drawing 1 curve 0: expected a non-empty list of [x, y] points, got dict"),
     ("empty curve", lambda r: r["drawings"][1]["curves"].__setitem__(1, []), "drawing 1 curve 1: expected a non-empty"),
     ("no curves", lambda r: r["drawings"][2].update(curves=[]), "drawing 2 has no list of curves"),
     ("huge coordinate", lambda r: _edit_curve(r, [1e308 * 10, 0]), "not valid JSON"),  # Infinity is not JSON
@@ -94,7 +94,8 @@ EDITS = [
     ("unknown strategy", lambda r: r.update(strategy="greedy"), "unknown strategy 'greedy'"),
     ("negative seed", lambda r: r.update(seed=-4), "seed must be >= 0"),
     ("max_level 0", lambda r: r.update(max_level=0), "max_level must be between 1 and 12"),
-    ("max_level huge work", lambda r: r.update(max_level=11), "sample points, more than the 1000000 allowed"),
+    ("max_level huge work", lambda r: r.update(max_level=11),
+     "max_level 11 with 3 drawings means 2100225 sample points, more than the 1000000 allowed"),  # C(2^11 + 2, 2)
     ("tampered count", lambda r: r.update(n_events=r["n_events"] - 1), "n_events says"),
     ("event shape", lambda r: r["events"].__setitem__(0, [r["events"][0][0], 1]), "event 0 should be [question id"),
     ("event id bool", lambda r: r["events"].__setitem__(1, [True, True]), "event 1 should be [question id"),
@@ -293,6 +294,8 @@ def test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice(tmp_p
     with pytest.warns(UserWarning, match="a save was interrupted") as caught:
         loaded = sf.Family.load(path)
     assert caught[0].filename == __file__
+    assert str(caught[0].message) == (f"{journal_path(path)}: continues an earlier version of fam.json (a save was "
+                                      "interrupted); its answers are already in the file, so it is not replayed")
     same_session(loaded, fam)
     # and the stale journal is started afresh, so answers after this load are kept
     loaded.classify_with(oracle, budget=2)
