@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 
 import sfwidgets as sf
 from sfwidgets import persistence
-from sfwidgets.persistence import FamilyFileError, journal_path, write_family_file
+from sfwidgets.persistence import FamilyFile, FamilyFileError, journal_path, read_family_file, write_family_file
 from test_family import oracle, triangle_family
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -573,3 +573,45 @@ def test_fuzz_reaches_both_outcomes():
     collect()
     assert outcomes.get("loaded", 0) > 10 and outcomes.get("error", 0) > 10, outcomes
     print("\nloader fuzz outcomes of 200 files:", outcomes)
+
+
+# ---------------------------------------------------------------------------- the validator's edges
+def _minimal_file(path: Path, n_drawings: int, **drawing_fields) -> Path:
+    """A valid family file of n one-curve drawings written by write_family_file, then edited as JSON."""
+    drawings = [{"curves": [[[float(i), 0.0], [0.0, 1.0]]], "closed": [False], "style": [{}]}
+                for i in range(n_drawings)]
+    write_family_file(path, FamilyFile(drawings=drawings, names=[f"d{i}" for i in range(n_drawings)],
+                                       rendering={"name": "linear"}, strategy="paper", seed=0, max_level=2,
+                                       events=[]))
+    raw = json.loads(path.read_text())
+    for d in raw["drawings"]:
+        for key, value in drawing_fields.items():
+            if value is None:
+                d.pop(key)
+            else:
+                d[key] = value
+    path.write_text(json.dumps(raw))
+    return path
+
+
+def test_two_and_six_drawings_are_accepted_one_and_seven_refused(tmp_path):
+    for n in (2, 6):
+        family, _ = read_family_file(_minimal_file(tmp_path / f"f{n}.json", n))
+        assert len(family.drawings) == n
+    for n in (1, 7):
+        with pytest.raises(FamilyFileError, match=f"a family needs 2 to 6 drawings, the file has {n}"):
+            read_family_file(_minimal_file(tmp_path / f"f{n}.json", n))
+
+
+def test_closed_and_style_may_be_left_out_and_styles_hold_strings_or_numbers(tmp_path):
+    family, _ = read_family_file(_minimal_file(tmp_path / "a.json", 3, closed=None, style=None))
+    assert all("closed" not in d and "style" not in d for d in family.drawings)
+    read_family_file(_minimal_file(tmp_path / "b.json", 3, style=[{"stroke": "#000", "stroke-width": 2.5}]))
+    path = _minimal_file(tmp_path / "c.json", 3, style={"stroke": "#000"})  # a dict, not a list of dicts
+    message = "drawing 0: 'style' must be a list with one dict per curve (1)"
+    with pytest.raises(FamilyFileError, match=re.escape(message)):
+        read_family_file(path)
+    path = _minimal_file(tmp_path / "d.json", 3, style=[{"stroke": [1, 2]}])
+    with pytest.raises(FamilyFileError, match=re.escape("drawing 0 curve 0: style should map names to strings or "
+                                                        "numbers, got {'stroke': [1, 2]}")):
+        read_family_file(path)
