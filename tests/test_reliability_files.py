@@ -615,3 +615,19 @@ def test_closed_and_style_may_be_left_out_and_styles_hold_strings_or_numbers(tmp
     with pytest.raises(FamilyFileError, match=re.escape("drawing 0 curve 0: style should map names to strings or "
                                                         "numbers, got {'stroke': [1, 2]}")):
         read_family_file(path)
+
+
+def test_closed_flags_that_differ_and_a_top_level_list_are_named(tmp_path):
+    path = _minimal_file(tmp_path / "a.json", 3)
+    for flags, message in (([True, False, False], "drawing 1 curve 0 is open, in drawing 0 it is closed"),
+                           ([False, True, False], "drawing 1 curve 0 is closed, in drawing 0 it is open")):
+        raw = json.loads(path.read_text())
+        for d, flag in zip(raw["drawings"], flags):
+            d["closed"] = [flag]
+        path.write_text(json.dumps(raw))
+        with pytest.raises(FamilyFileError, match=re.escape(f"{path}: {message} (not registered)") + "$"):
+            read_family_file(path)
+    path.write_text("[1, 2, 3]")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: not a family file (the top level is not a JSON "
+                                                        "object)") + "$"):
+        read_family_file(path)
