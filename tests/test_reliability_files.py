@@ -71,7 +71,10 @@ EDITS = [
     ("missing seed", lambda r: r.pop("seed"), "missing field 'seed'"),
     ("seed as bool", lambda r: r.update(seed=True), "field 'seed' should be a int, got bool"),
     ("strategy as list", lambda r: r.update(strategy=["paper"]), "field 'strategy' should be a str"),
-    ("point with 3 numbers", lambda r: _edit_curve(r, [0, 0, 0]), "drawing 0 curve 0: point 1 should be [x, y]"),
+    ("point with 3 numbers", lambda r: _edit_curve(r, [0, 0, 0]),
+     "drawing 0 curve 0: point 1 should be [x, y] with two numbers, got [0, 0, 0]"),
+    ("another format", lambda r: r.update(format="other"),
+     "not a family file (format is 'other', expected 'sfwidgets.family')"),
     ("point as text", lambda r: _edit_curve(r, ["0", 1]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("point as bools", lambda r: _edit_curve(r, [True, False]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("curve not a list", lambda r: r["drawings"][1]["curves"].__setitem__(0, {"x": 1}),
@@ -630,4 +633,14 @@ def test_closed_flags_that_differ_and_a_top_level_list_are_named(tmp_path):
     path.write_text("[1, 2, 3]")
     with pytest.raises(FamilyFileError, match=re.escape(f"{path}: not a family file (the top level is not a JSON "
                                                         "object)") + "$"):
+        read_family_file(path)
+
+
+def test_a_number_too_large_for_a_float_is_named(tmp_path):
+    path = _minimal_file(tmp_path / "a.json", 3)
+    text = path.read_text()
+    assert text.count("[[[1.0, 0.0], [0.0, 1.0]]]") == 1
+    path.write_text(text.replace("[[[1.0, 0.0], [0.0, 1.0]]]", "[[[1.0, 0.0], [0.0, 1e999]]]"))  # json reads inf
+    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: drawing 1 curve 0: point 1 has a non-finite "
+                                                        "coordinate") + "$"):
         read_family_file(path)
