@@ -640,7 +640,7 @@ def test_a_number_too_large_for_a_float_is_named(tmp_path):
     path = _minimal_file(tmp_path / "a.json", 3)
     text = path.read_text()
     assert text.count("[[[1.0, 0.0], [0.0, 1.0]]]") == 1
-    path.write_text(text.replace("[[[1.0, 0.0], [0.0, 1.0]]]", "[[[1.0, 0.0], [0.0, 1e999]]]"))  # json reads inf
+    path.write_text(text.replace("[[[1.0, 0.0], [0.0, 1.0]]]", "[[[1.0, 0.0], [1e999, 1.0]]]"))  # json reads inf
     with pytest.raises(FamilyFileError, match=re.escape(f"{path}: drawing 1 curve 0: point 1 has a non-finite "
                                                         "coordinate") + "$"):
         read_family_file(path)
