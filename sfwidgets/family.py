@@ -523,8 +523,9 @@ class Family(traitlets.HasTraits):
                 elif ev["op"] == "undo":
                     undone = self._state.undo()
                     if undone is None or undone[0] != ev["id"]:
-                        raise FamilyFileError(f"{where}: an undo of question {ev['id']} does not match "
-                                              f"the last answer ({undone})")
+                        last = ("there is no answer to undo" if undone is None
+                                else f"the last answer is to question {undone[0]}")
+                        raise FamilyFileError(f"{where}: an undo of question {ev['id']} does not match: {last}")
         except (KeyError, ValueError) as exc:
             if isinstance(exc, FamilyFileError):
                 raise

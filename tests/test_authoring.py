@@ -25,6 +25,17 @@ def test_diffusion_matches_equation_one_by_hand():
     assert np.all(diffuse(status, 2, 1)[vertices] == status[vertices])
 
 
+def test_diffusion_history_is_every_iteration():
+    lv = subdivision_level(2, 2)
+    status = np.zeros(len(lv.weights))
+    status[:3] = [1, -1, 1]
+    steps = diffuse(status, 2, 2, iterations=3, history=True)
+    assert isinstance(steps, list) and len(steps) == 3
+    for k, step in enumerate(steps, 1):
+        np.testing.assert_array_equal(step, diffuse(status, 2, 2, iterations=k))
+    assert not np.array_equal(steps[0], steps[1])  # copies, not one array changed in place
+
+
 def test_paper_order_asks_smallest_uncertainty_first():
     st = AuthoringState(3, strategy="paper", seed=0)
     level1 = st.index.new_ids(1)
@@ -68,6 +79,24 @@ def test_answer_replace_undo_and_errors():
         AuthoringState(3, strategy="clever")
     with pytest.raises(ValueError, match="at most 6"):
         AuthoringState(7)
+
+
+@pytest.mark.parametrize("strategy", ["paper", "adaptive"])
+def test_undo_of_a_re_answer_restores_the_first_answer(strategy):
+    """Legal, then re-answered illegal, then undone: legal again, in the status that the
+    question order and the complex read (not only in `answers`), and not asked again."""
+    st = AuthoringState(3, strategy=strategy)
+    q = int(st.next_ids(1)[0])
+    st.answer(q, True)
+    legal_order = st.open_order().copy()
+    st.answer(q, False)
+    assert st.undo() == (q, False)
+    assert st.answers == [(q, True)]
+    assert st.status[q] == 1 and st.known[q] == 1
+    assert q not in st.open_order()
+    np.testing.assert_array_equal(st.open_order(), legal_order)
+    assert st.progress()["answered"] == 1
+    assert st.undo() == (q, True) and st.status[q] == 0 and q in st.open_order()
 
 
 def test_progress_reports_level_and_settledness():

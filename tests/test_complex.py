@@ -106,8 +106,11 @@ def test_volumes_adjacency_and_validation():
         cx.contains(np.zeros((2, 4)))
 
 
+@pytest.mark.parametrize("chunk", [None, 5])
 @pytest.mark.parametrize("d,level,p", [(2, 3, 0.5), (3, 2, 0.6), (4, 2, 0.5), (5, 1, 0.6), (3, 3, 0.8)])
-def test_reconstruction_equals_brute_force_maximal_faces(d, level, p):
+def test_reconstruction_equals_brute_force_maximal_faces(d, level, p, chunk, monkeypatch):
+    if chunk is not None:  # many small batches (and faces with more candidates than a batch holds)
+        monkeypatch.setattr("sfwidgets.authoring.reconstruction.PAIR_CHUNK", chunk)
     rng = np.random.default_rng(d * 7 + level)
     lv = subdivision_level(d, level)
     legal = rng.random(len(lv.weights)) < p
@@ -117,6 +120,10 @@ def test_reconstruction_equals_brute_force_maximal_faces(d, level, p):
     maximal = {f for f in faces if not any(f < g for g in faces)}
     got = {frozenset(int(cx.hierarchy.grid_vertex[v]) for v in s) for s in cx.simplices}
     assert got == maximal
+    # every simplex is the legal face of the leaf recorded for it (its cell for branch and bound)
+    assert len(cx.hierarchy.leaf_of_simplex) == len(cx)
+    for s, leaf in zip(cx.simplices, cx.hierarchy.leaf_of_simplex):
+        assert {int(cx.hierarchy.grid_vertex[v]) for v in s} == {int(v) for v in lv.simplices[leaf] if legal[v]}
     # every leaf's legal face lies in the simplex recorded for that leaf
     for leaf, sid in enumerate(cx.hierarchy.leaf_simplex):
         face = {int(v) for v in lv.simplices[leaf] if legal[v]}
@@ -146,3 +153,8 @@ def test_boundary_face_mask_small_and_huge_vertex_ids():
     assert mask.sum() == 6
     np.testing.assert_array_equal(boundary_face_mask(tets + (1 << 22)), mask)
     assert boundary_face_mask(np.zeros((0, 4), dtype=int)).shape == (0,)
+
+
+def test_reconstruction_refuses_labels_of_another_level():
+    with pytest.raises(ValueError, match=r"^need one label per level-2 point \(15\), got \(10,\)$"):
+        reconstruct(np.ones(10, dtype=bool), 2, 2)

@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 
 import sfwidgets as sf
 from sfwidgets import persistence
-from sfwidgets.persistence import FamilyFileError, journal_path, write_family_file
+from sfwidgets.persistence import FamilyFile, FamilyFileError, journal_path, read_family_file, write_family_file
 from test_family import oracle, triangle_family
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,11 +71,14 @@ EDITS = [
     ("missing seed", lambda r: r.pop("seed"), "missing field 'seed'"),
     ("seed as bool", lambda r: r.update(seed=True), "field 'seed' should be a int, got bool"),
     ("strategy as list", lambda r: r.update(strategy=["paper"]), "field 'strategy' should be a str"),
-    ("point with 3 numbers", lambda r: _edit_curve(r, [0, 0, 0]), "drawing 0 curve 0: point 1 should be [x, y]"),
+    ("point with 3 numbers", lambda r: _edit_curve(r, [0, 0, 0]),
+     "drawing 0 curve 0: point 1 should be [x, y] with two numbers, got [0, 0, 0]"),
+    ("another format", lambda r: r.update(format="other"),
+     "not a family file (format is 'other', expected 'sfwidgets.family')"),
     ("point as text", lambda r: _edit_curve(r, ["0", 1]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("point as bools", lambda r: _edit_curve(r, [True, False]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("curve not a list", lambda r: r["drawings"][1]["curves"].__setitem__(0, {"x": 1}),
-     "drawing 1 curve 0: expected a non-empty list"),
+     "drawing 1 curve 0: expected a non-empty list of [x, y] points, got dict"),
     ("empty curve", lambda r: r["drawings"][1]["curves"].__setitem__(1, []), "drawing 1 curve 1: expected a non-empty"),
     ("no curves", lambda r: r["drawings"][2].update(curves=[]), "drawing 2 has no list of curves"),
     ("huge coordinate", lambda r: _edit_curve(r, [1e308 * 10, 0]), "not valid JSON"),  # Infinity is not JSON
@@ -94,7 +97,8 @@ EDITS = [
     ("unknown strategy", lambda r: r.update(strategy="greedy"), "unknown strategy 'greedy'"),
     ("negative seed", lambda r: r.update(seed=-4), "seed must be >= 0"),
     ("max_level 0", lambda r: r.update(max_level=0), "max_level must be between 1 and 12"),
-    ("max_level huge work", lambda r: r.update(max_level=11), "sample points, more than the 1000000 allowed"),
+    ("max_level huge work", lambda r: r.update(max_level=11),
+     "max_level 11 with 3 drawings means 2100225 sample points, more than the 1000000 allowed"),  # C(2^11 + 2, 2)
     ("tampered count", lambda r: r.update(n_events=r["n_events"] - 1), "n_events says"),
     ("event shape", lambda r: r["events"].__setitem__(0, [r["events"][0][0], 1]), "event 0 should be [question id"),
     ("event id bool", lambda r: r["events"].__setitem__(1, [True, True]), "event 1 should be [question id"),
@@ -140,6 +144,15 @@ def test_not_json_is_refused(tmp_path, what, text):
         sf.Family.load(path)
 
 
+def test_non_standard_constants_are_named(tmp_path):
+    _, path = saved_family(tmp_path)
+    for name in ("NaN", "Infinity", "-Infinity"):
+        path.write_bytes(b'{"format": "sfwidgets.family", "version": ' + name.encode() + b"}")
+        message = f"{path}: not valid JSON (non-standard JSON constant {name})"
+        with pytest.raises(FamilyFileError, match=re.escape(message)):
+            sf.Family.load(path)
+
+
 def test_missing_and_oversized_files(tmp_path, monkeypatch):
     with pytest.raises(FileNotFoundError, match="no family file"):
         sf.Family.load(tmp_path / "nothing.json")
@@ -179,8 +192,9 @@ def test_torn_last_line_is_dropped_and_later_answers_are_not_glued_to_it(tmp_pat
     jp = journal_path(path)
     with open(jp, "ab") as fh:
         fh.write(b'{"op":"answer","id":4')  # a write cut short (no newline)
-    with pytest.warns(UserWarning, match="torn last line"):
+    with pytest.warns(UserWarning, match="torn last line") as caught:
         loaded = sf.Family.load(path)
+    assert caught[0].filename == __file__  # the warning points at the caller's load, not at persistence.py
     same_session(loaded, fam)
     # answering after the load must not append to the torn fragment (that line would be garbage later)
     loaded.classify_with(oracle, budget=3)
@@ -196,6 +210,7 @@ def test_damaged_journal_lines_are_refused_naming_the_line(tmp_path):
     jp = journal_path(path)
     lines = jp.read_text().splitlines()
     for bad, message in ((b"garbage", "line 3 is not valid JSON"),
+                         (b'{"op": "answer", "id": 5, "legal": true, "x": NaN}', "line 3 is not valid JSON"),
                          (b'{"op": "answer", "id": 5, "legal": 1}', "line 3 is not an answer or undo event"),
                          (b'{"op": "rm -rf", "id": 5}', "line 3 is not an answer or undo event"),
                          (b'{"op": "answer", "id": "5", "legal": true}', "line 3 is not an answer or undo event")):
@@ -205,6 +220,54 @@ def test_damaged_journal_lines_are_refused_naming_the_line(tmp_path):
     jp.write_text(lines[0] + "\n" + '{"op":"answer","id":99999999,"legal":true}\n')
     with pytest.raises(FamilyFileError, match="journal: an event names a question that does not exist"):
         sf.Family.load(path)
+
+
+def test_loading_a_journal_with_an_undone_re_answer_restores_the_first_answer(tmp_path):
+    fam, path = saved_family(tmp_path, after=0)
+    q = fam.next_question().id
+    fam.answer(q, True)
+    fam.answer(q, False)
+    fam.undo()
+    loaded = sf.Family.load(path)
+    same_session(loaded, fam)
+    assert dict(loaded.answers)[q] is True
+    assert loaded._state.status[q] == 1  # what the order and the complex read, not only `answers`
+    assert q not in loaded._state.open_order() and loaded.next_question().id != q
+
+
+def test_journal_undo_of_another_question_is_refused_with_its_own_message(tmp_path):
+    fam, path = saved_family(tmp_path, after=2)
+    last, other = fam.answers[-1][0], fam.answers[-2][0]
+    jp = journal_path(path)
+    with open(jp, "a") as fh:
+        fh.write(json.dumps({"op": "undo", "id": other}) + "\n")  # the last answer is `last`
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: an undo of question {other} does not match: the last "
+                                                        f"answer is to question {last}")):
+        sf.Family.load(path)
+    jp.write_text(jp.read_text().splitlines()[0] + "\n" + json.dumps({"op": "undo", "id": other}) + "\n")
+    with pytest.raises(FamilyFileError, match="does not match: the last answer is to question"):
+        sf.Family.load(path)  # the saved history ends with another question
+
+
+def test_damaged_journal_messages_say_what_to_do(tmp_path):
+    _, path = saved_family(tmp_path)
+    jp = journal_path(path)
+    lines = jp.read_text().splitlines()
+    jp.write_text("\n".join(lines[:2] + ["garbage"] + lines[2:]) + "\n")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 3 is not valid JSON; the journal is damaged "
+                                                        "(move it away to load the family as last saved)") + "$"):
+        sf.Family.load(path)
+    jp.write_text('{"op": "base"}\n' + "\n".join(lines[1:]) + "\n")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 1 is a base line without an events_sha256 hash")):
+        sf.Family.load(path)
+
+
+def test_blank_journal_lines_are_skipped_and_the_rest_replayed(tmp_path):
+    fam, path = saved_family(tmp_path, after=3)
+    jp = journal_path(path)
+    lines = jp.read_text().splitlines()
+    jp.write_text("\n".join(lines[:2] + ["", "   "] + lines[2:]) + "\n")
+    same_session(sf.Family.load(path), fam)
 
 
 def test_journal_without_base_line_is_still_replayed(tmp_path):
@@ -231,8 +294,11 @@ def test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice(tmp_p
     fam.undo()
     fam.undo()  # the journal now ends with three undos, the last one reaching into the saved history
     write_family_file(path, fam.to_file_data())  # save()'s first half: renamed into place, journal not reset
-    with pytest.warns(UserWarning, match="a save was interrupted"):
+    with pytest.warns(UserWarning, match="a save was interrupted") as caught:
         loaded = sf.Family.load(path)
+    assert caught[0].filename == __file__
+    assert str(caught[0].message) == (f"{journal_path(path)}: continues an earlier version of fam.json (a save was "
+                                      "interrupted); its answers are already in the file, so it is not replayed")
     same_session(loaded, fam)
     # and the stale journal is started afresh, so answers after this load are kept
     loaded.classify_with(oracle, budget=2)
@@ -510,3 +576,71 @@ def test_fuzz_reaches_both_outcomes():
     collect()
     assert outcomes.get("loaded", 0) > 10 and outcomes.get("error", 0) > 10, outcomes
     print("\nloader fuzz outcomes of 200 files:", outcomes)
+
+
+# ---------------------------------------------------------------------------- the validator's edges
+def _minimal_file(path: Path, n_drawings: int, **drawing_fields) -> Path:
+    """A valid family file of n one-curve drawings written by write_family_file, then edited as JSON."""
+    drawings = [{"curves": [[[float(i), 0.0], [0.0, 1.0]]], "closed": [False], "style": [{}]}
+                for i in range(n_drawings)]
+    write_family_file(path, FamilyFile(drawings=drawings, names=[f"d{i}" for i in range(n_drawings)],
+                                       rendering={"name": "linear"}, strategy="paper", seed=0, max_level=2,
+                                       events=[]))
+    raw = json.loads(path.read_text())
+    for d in raw["drawings"]:
+        for key, value in drawing_fields.items():
+            if value is None:
+                d.pop(key)
+            else:
+                d[key] = value
+    path.write_text(json.dumps(raw))
+    return path
+
+
+def test_two_and_six_drawings_are_accepted_one_and_seven_refused(tmp_path):
+    for n in (2, 6):
+        family, _ = read_family_file(_minimal_file(tmp_path / f"f{n}.json", n))
+        assert len(family.drawings) == n
+    for n in (1, 7):
+        with pytest.raises(FamilyFileError, match=f"a family needs 2 to 6 drawings, the file has {n}"):
+            read_family_file(_minimal_file(tmp_path / f"f{n}.json", n))
+
+
+def test_closed_and_style_may_be_left_out_and_styles_hold_strings_or_numbers(tmp_path):
+    family, _ = read_family_file(_minimal_file(tmp_path / "a.json", 3, closed=None, style=None))
+    assert all("closed" not in d and "style" not in d for d in family.drawings)
+    read_family_file(_minimal_file(tmp_path / "b.json", 3, style=[{"stroke": "#000", "stroke-width": 2.5}]))
+    path = _minimal_file(tmp_path / "c.json", 3, style={"stroke": "#000"})  # a dict, not a list of dicts
+    message = "drawing 0: 'style' must be a list with one dict per curve (1)"
+    with pytest.raises(FamilyFileError, match=re.escape(message)):
+        read_family_file(path)
+    path = _minimal_file(tmp_path / "d.json", 3, style=[{"stroke": [1, 2]}])
+    with pytest.raises(FamilyFileError, match=re.escape("drawing 0 curve 0: style should map names to strings or "
+                                                        "numbers, got {'stroke': [1, 2]}")):
+        read_family_file(path)
+
+
+def test_closed_flags_that_differ_and_a_top_level_list_are_named(tmp_path):
+    path = _minimal_file(tmp_path / "a.json", 3)
+    for flags, message in (([True, False, False], "drawing 1 curve 0 is open, in drawing 0 it is closed"),
+                           ([False, True, False], "drawing 1 curve 0 is closed, in drawing 0 it is open")):
+        raw = json.loads(path.read_text())
+        for d, flag in zip(raw["drawings"], flags):
+            d["closed"] = [flag]
+        path.write_text(json.dumps(raw))
+        with pytest.raises(FamilyFileError, match=re.escape(f"{path}: {message} (not registered)") + "$"):
+            read_family_file(path)
+    path.write_text("[1, 2, 3]")
+    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: not a family file (the top level is not a JSON "
+                                                        "object)") + "$"):
+        read_family_file(path)
+
+
+def test_a_number_too_large_for_a_float_is_named(tmp_path):
+    path = _minimal_file(tmp_path / "a.json", 3)
+    text = path.read_text()
+    assert text.count("[[[1.0, 0.0], [0.0, 1.0]]]") == 1
+    path.write_text(text.replace("[[[1.0, 0.0], [0.0, 1.0]]]", "[[[1.0, 0.0], [1e999, 1.0]]]"))  # json reads inf
+    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: drawing 1 curve 0: point 1 has a non-finite "
+                                                        "coordinate") + "$"):
+        read_family_file(path)

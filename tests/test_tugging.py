@@ -77,6 +77,47 @@ def test_walks_across_neighbouring_simplices():
     assert res.iterations > 3  # had to cross several triangles
 
 
+@pytest.mark.parametrize("engine", ["scalar", "numpy"])
+def test_iteration_limit_zero_length_drag_and_blocked_start(engine):
+    lev = subdivision_level(2, 3)
+    cx = complex_from_labels(2, 3, np.ones(len(lev.weights), dtype=bool))
+    space = make_space(cx, CORNERS)
+    w = np.array([0.9, 0.05, 0.05])
+    goal = [0.45, 0.7]
+    full = tug(space, w, 0, goal, engine=engine)
+    assert full.iterations > 3 and not full.blocked
+    none = tug(space, w, 0, goal, max_iter=0, engine=engine)
+    assert none.iterations == 0 and not none.blocked and none.distances == (none.distance,)
+    np.testing.assert_array_equal(none.weights, w)
+    for k in (1, 2):
+        res = tug(space, w, 0, goal, max_iter=k, engine=engine)
+        assert res.iterations == k and len(res.distances) == k + 1
+        np.testing.assert_array_equal(res.distances, full.distances[:k + 1])
+    here = tug(space, w, 0, w @ TRI, engine=engine)  # the point is already at the target
+    assert here.iterations == 0 and not here.blocked and here.distance < 1e-12
+    far = np.array([3.0, -2.0])
+    end = tug(space, w, 0, far, engine=engine)
+    again = tug(space, end.weights, 0, far, engine=engine)  # a blocked start stays put
+    assert end.blocked and again.blocked and again.iterations == 0
+    np.testing.assert_allclose(again.weights, end.weights, atol=1e-15)
+
+
+@pytest.mark.parametrize("engine", ["scalar", "numpy"])
+def test_tiny_and_vertical_drawings_tug_like_unit_ones(engine):
+    """The pseudo-inverse's cutoff and the tolerances are relative to the drawing's size, and a
+    family that only moves vertically (images on one vertical line) still moves."""
+    for size in (1.0, 1e-10):
+        tri = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), [Drawing([size * TRI[i:i + 1]]) for i in range(3)])
+        res = tug(tri, [0.8, 0.1, 0.1], 0, size * np.array([0.5, 0.3]), engine=engine)
+        assert res.iterations == 1 and not res.blocked, size
+        np.testing.assert_allclose(res.weights, np.linalg.solve(np.vstack([TRI.T, np.ones(3)]), [0.5, 0.3, 1.0]),
+                                   atol=1e-9)  # the target's barycentric coordinates
+        seg = make_space(SimplicialComplex(np.eye(2), [(0, 1)]), [Drawing([[[0.0, 0.0]]]), Drawing([[[0.0, size]]])])
+        res = tug(seg, [1.0, 0.0], 0, [0.0, 0.25 * size], engine=engine)
+        assert res.iterations == 1, size
+        np.testing.assert_allclose(res.weights, [0.75, 0.25], atol=1e-12)
+
+
 def test_stops_at_a_hole_and_slides_along_it():
     lev = subdivision_level(2, 4)
     w = lev.weights
@@ -111,6 +152,24 @@ def test_pinned_point_stays_put():
     moved_held = np.linalg.norm(space.render_weights(held.weights)[0, 1] - p1_start)
     assert moved_held < 0.2 * moved_free
     assert space.complex.contains(held.weights[None])[0]
+
+
+def test_heavier_pins_drift_less():
+    """pin_weight scales the pin rows: the pinned point's drift falls with the weight
+    (about 1/weight^2 here: 0.037, 5e-4, 5e-6 at weights 1, 10, 100)."""
+    rng = np.random.default_rng(0)
+    base = rng.normal(size=(2, 2))
+    drawings = [Drawing([base + rng.normal(size=(2, 2))]) for _ in range(4)]
+    space = make_space(SimplicialComplex(np.eye(4), [(0, 1, 2, 3)]), drawings)
+    w = np.full(4, 0.25)
+    p1_start = space.render_weights(w)[0, 1]
+    target = space.render_weights(w)[0, 0] + np.array([0.3, -0.2])
+    drift = []
+    for weight in (1.0, 10.0, 100.0):
+        res = tug(space, w, 0, target, pinned=[1], pin_weight=weight)
+        drift.append(np.linalg.norm(space.render_weights(res.weights)[0, 1] - p1_start))
+    assert drift[0] > 0.01  # a weight-1 pin gives way: the handle pulls as hard as the pin holds
+    assert drift[1] < drift[0] / 20 and drift[2] < drift[1] / 20, drift
 
 
 def test_two_handles_at_once():
