@@ -616,7 +616,7 @@ def test_closed_and_style_may_be_left_out_and_styles_hold_strings_or_numbers(tmp
         read_family_file(path)
     path = _minimal_file(tmp_path / "d.json", 3, style=[{"stroke": [1, 2]}])
     with pytest.raises(FamilyFileError, match=re.escape("drawing 0 curve 0: style should map names to strings or "
-                                                        "numbers, got {'stroke': [1, 2]}")):
+                                                        "numbers, got 'stroke': [1, 2] in {'stroke': [1, 2]}")):
         read_family_file(path)
 
 
