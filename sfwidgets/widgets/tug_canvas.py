@@ -25,11 +25,14 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure
-from ._base import FamilyLink, OpensWithFullState, as_weights, check_family, check_kwargs, log, topology
+from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, as_weights, check_family, check_kwargs,
+                    checked_int, log, refuse_or_keep, topology)
 from .serialize import array_from_json, array_to_json
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
 INSIDE_TOL = 1e-7
+#: the canvas side in pixels
+MIN_SIZE, MAX_SIZE = 100, 4000
 
 
 def _is_product(family) -> bool:
@@ -37,7 +40,7 @@ def _is_product(family) -> bool:
     return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
 
 
-class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
+class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.AnyWidget):
     """The family's current drawing; press near a point of any curve and drag it.
 
     Buttons: Sample (a random legal drawing), Morph (to a sampled drawing or an example, with a
@@ -47,6 +50,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
 
     _esm = _assets.esm("tug_canvas.js")
     _css = _assets.css()
+    _view_writable = ("weights",)
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
@@ -62,8 +66,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
     def __init__(self, family, ghosts: bool = True, size: int = 480, morph_steps: int = 60, **kwargs):
         check_kwargs("TugCanvas", kwargs, ("family", "ghosts", "size", "morph_steps"))
         check_family("TugCanvas", family)
-        if not isinstance(size, (int, np.integer)) or size < 100:
-            raise ValueError(f"size must be an integer number of pixels >= 100, got {size!r}")
+        checked_int(size, MIN_SIZE, MAX_SIZE, "size (pixels)")
         if not isinstance(morph_steps, (int, np.integer)) or morph_steps < 2:
             raise ValueError(f"morph_steps must be an integer >= 2, got {morph_steps!r}")
         super().__init__(**kwargs)
@@ -102,6 +105,14 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
     @property
     def family(self):
         return self._family
+
+    @traitlets.validate("size")
+    def _validate_size(self, proposal):
+        n = proposal["value"]
+        try:
+            return checked_int(n, MIN_SIZE, MAX_SIZE, "size (pixels)")
+        except ValueError as e:
+            return refuse_or_keep(self, "size", n, str(e))
 
     # ------------------------------------------------------------------ the model's shape
     def _built(self) -> bool:

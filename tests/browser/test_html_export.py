@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import sfwidgets as sf
+from sfwidgets.widgets.complex_view import LABELS
 from sfwidgets.widgets.html_export import STATE_MIME, to_html
 
 pytestmark = pytest.mark.browser
@@ -57,7 +58,7 @@ def test_the_file_holds_the_standard_state_and_no_remote_reference(exported):
     assert {"GridBoxModel", "AnyModel", "LayoutModel"} <= names
     figure = next(e["state"] for e in state.values() if "_widget_data" in e["state"])
     kinds = {t.get("name"): t for t in figure["_widget_data"]}
-    assert kinds["triangles"]["type"] == "mesh3d" and kinds["triangles"].get("i")  # the current complex, not the first empty sync
+    assert kinds[LABELS["triangles"]]["type"] == "mesh3d" and kinds[LABELS["triangles"]].get("i")  # the current complex, not the first empty sync
     # JSON strings carry "<" as \u003c, so every literal tag is page markup: none loads anything
     assert not re.search(r"<(script|link|img|iframe)\b[^>]*\b(src|href)=", text)
 
