@@ -27,8 +27,7 @@ function render({ model, el: host }) {
   const root = el("div", { class: "sfw-widget sfw-tug", "data-testid": "sfw-tug", "data-sent-seq": "0", "data-echo-seq": "0" });
   const stage = el("div", { class: "sfw-tug-stage", "data-testid": "sfw-tug-stage" });
   const size = model.get("size") || 480;
-  stage.style.width = `${size}px`;
-  stage.style.height = `${size}px`;
+  stage.style.maxWidth = `${size}px`; // as wide as the widget gets, square, at most `size` px
   const svg = svgEl("svg", { preserveAspectRatio: "xMidYMid meet", role: "img", "aria-label": "current drawing" });
   const ghostG = svgEl("g", { class: "sfw-ghost" });
   const curG = svgEl("g", { class: "sfw-current", "data-testid": "sfw-current" });
@@ -48,7 +47,8 @@ function render({ model, el: host }) {
   const blockedNote = el("span", { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" }, "held back by the family's boundary");
   toolbar.append(bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote);
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
-  root.append(stage, toolbar, status);
+  const parts = el("div", { class: "sfw-hint", "data-testid": "sfw-parts" });
+  root.append(stage, toolbar, status, parts);
   host.appendChild(root);
 
   // ---------------------------------------------------------------- state
@@ -283,11 +283,22 @@ function render({ model, el: host }) {
 
   function fillSelects() {
     const names = model.get("names") || [];
+    const [keepMorph, keepReset] = [morphTo.value, resetTo.value];
     morphTo.textContent = "";
     morphTo.appendChild(el("option", { value: "sample" }, "to a sample"));
-    names.forEach((n, i) => morphTo.appendChild(el("option", { value: String(i) }, `to ${n}`)));
+    // an example in another part of the legal region: marked, and not chosen (Python says why)
+    const reach = model.get("reachable") || [];
+    names.forEach((n, i) => {
+      const away = reach[i] === false;
+      const opt = el("option", { value: String(i) }, away ? `to ${n} (other part)` : `to ${n}`);
+      if (away) opt.dataset.unreachable = "1";
+      morphTo.appendChild(opt);
+    });
+    parts.textContent = model.get("parts_text") || "";
     resetTo.textContent = "";
     names.forEach((n, i) => resetTo.appendChild(el("option", { value: String(i) }, n)));
+    if (keepMorph && morphTo.querySelector(`option[value="${keepMorph}"]`)) morphTo.value = keepMorph;
+    if (keepReset && resetTo.querySelector(`option[value="${keepReset}"]`)) resetTo.value = keepReset;
   }
 
   function onStatus() {
@@ -495,6 +506,7 @@ function render({ model, el: host }) {
   model.on("change:examples", onExamples);
   model.on("change:ghosts", drawGhosts);
   model.on("change:names", fillSelects);
+  model.on("change:reachable change:parts_text", fillSelects);
 
   // ---------------------------------------------------------------- first render
   const c0 = model.get("current");
@@ -564,6 +576,7 @@ function render({ model, el: host }) {
     model.off("change:examples", onExamples);
     model.off("change:ghosts", drawGhosts);
     model.off("change:names", fillSelects);
+    model.off("change:reachable change:parts_text", fillSelects);
     delete root.sfw;
     root.remove();
   };

@@ -122,3 +122,70 @@ def test_view_and_static_figures_share_one_orientation():
     assert np.argmax(E4[:, 2]) == 0 and first_camera(4)["up"] == dict(x=0.0, y=0.0, z=1.0)
     for n in (3, 4):
         np.testing.assert_allclose(np.linalg.norm(embedding(n)[0] - embedding(n)[1]), 1.0)
+
+
+# ---------------------------------------------------------------------------- words
+def test_progress_in_plain_words():
+    from sfwidgets.widgets.progress_words import progress_words
+
+    w = progress_words({"answered": 0, "settled": 0.2, "built": False}, has_oracle=True)
+    assert w["answered"] == "0 questions answered." and "20 %" in w["sure"] and "Build" in w["next"]
+    assert "oracle checks" in w["how"]
+    w = progress_words({"answered": 1, "settled": 0.97, "built": True})
+    assert w["answered"] == "1 question answered." and w["next"].startswith("You can stop now")
+    assert "no oracle" in w["how"]
+    w = progress_words({"answered": 60, "built": True, "agreement": 0.96, "balanced_accuracy": 0.8}, samples=500)
+    assert "96 %" in w["sure"] and "80 % balanced accuracy" in w["sure"] and "500 random blends" in w["how"]
+    assert w["next"].startswith("Keep answering")  # balanced accuracy still low
+    w = progress_words({"answered": 60, "built": True, "agreement": 0.97})
+    assert w["next"].startswith("You can stop now")
+    assert progress_words({"answered": 5, "done": True})["next"].startswith("No more questions")
+
+
+def test_carousel_sends_words_and_names(built):
+    from sfwidgets.widgets import ClassifyCarousel
+
+    c = ClassifyCarousel(built)
+    assert c.names == list(built.names)
+    words = c.progress["words"]
+    assert words["answered"] == f"{len(built.answers)} questions answered."
+    assert "agrees with the oracle" in words["sure"]
+
+
+# ---------------------------------------------------------------------------- parts
+def test_parts_of_the_complex(built):
+    cx = built.complex
+    labels = cx.component_of
+    assert labels.shape == (len(cx),) and labels.min() == 0
+    sizes = cx.part_sizes()
+    assert len(sizes) == cx.n_components() and (np.diff(sizes[:, 0]) <= 0).all()  # biggest part first
+    # a legal morph joins two points exactly when they are in one part
+    W = built.sample(12, seed=4)
+    parts = cx.parts_of(W)
+    for i in range(1, len(W)):
+        try:
+            built.morph(W[0], W[i], steps=3)
+            joined = True
+        except ValueError:
+            joined = False
+        assert joined == (parts[0] == parts[i])
+    assert (cx.parts_of(np.array([[2.0, -1.0, 0.0]])) == -1).all()
+
+
+def test_morph_between_parts_says_which_examples_are_where(built):
+    from sfwidgets.widgets import TugCanvas
+    from sfwidgets.widgets.parts_words import Parts
+
+    t = TugCanvas(built)
+    parts = t.parts()
+    assert isinstance(parts, Parts) and parts.n_regions >= 2, "the hands family at 60 answers has 2 parts"
+    here = t._part_of(built.current)
+    away = [i for i, p in enumerate(parts.of_example) if p != here]
+    assert away and t.reachable == [bool(p == here) for p in parts.of_example]
+    t._handle_custom_msg({"type": "morph", "to": away[0]}, [])
+    msg = t.status
+    assert msg.startswith(f"No legal morph reaches {t.names[away[0]]}")
+    assert "simplices" not in msg and "component" not in msg and "Reset to" in msg
+    assert "separate parts" in t.parts_text and t.names[away[0]] in t.parts_text
+    t._handle_custom_msg({"type": "morph", "to": "sample"}, [])
+    assert t.morph_path is not None and t.status == ""

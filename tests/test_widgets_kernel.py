@@ -511,7 +511,7 @@ def test_studio_shares_one_family(built):
 
     s = Studio(built)
     assert s.family is s.carousel.family is s.canvas.family is s.view.family is built
-    assert list(s.children) == [s.carousel, s.canvas, s.view]
+    assert list(s.children) == [s._top, s.view] and list(s._top.children) == [s.carousel, s.canvas]
     qid = s.carousel.cards[0]["id"]
     send(s.carousel, {"type": "answer", "id": qid, "legal": False})
     ids, W, status = built.sample_points()

@@ -23,6 +23,7 @@ from .snapshot import StaticSnapshot, drawing_figure, family_summary
 from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, ShowsMember, check_family, check_kwargs,
                     checked_int, initial_member, is_composite, link_member, log, refuse_or_keep, topology,
                     validated_member)
+from .progress_words import progress_words
 from .serialize import array_to_json
 
 
@@ -51,6 +52,8 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
+    #: the drawings' names, for the question's words ("a blend of 33 % hands 1, ...")
+    names = traitlets.List().tag(sync=True)
     cards = traitlets.List().tag(sync=True)
     progress = traitlets.Dict().tag(sync=True)
     n_cards = traitlets.Int(4).tag(sync=True)
@@ -105,6 +108,8 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
         self._last_key = None
         self.topology = topology(self._target.drawings[0])
         self.examples = [array_to_json(d.points) for d in self._target.drawings]
+        names = getattr(self._target, "names", None)
+        self.names = [str(n) for n in names] if names is not None else []
 
     @traitlets.validate("member")
     def _validate_member(self, proposal):
@@ -182,6 +187,8 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
             if self._agreement is None and len(tgt.complex):
                 self._agreement = self._measure_agreement()
             p["agreement"] = self._agreement
+        p["words"] = progress_words(p, samples=self.agreement_samples,
+                                    has_oracle=getattr(tgt, "oracle", None) is not None)
         return p
 
     def _measure_agreement(self) -> float | None:
