@@ -1,7 +1,7 @@
 // ClassifyCarousel: the pending question large, the next ones as small cards, the examples
 // for reference; Legal / Illegal / Undo / Build buttons and y n u keys. Answers go to Python as
 // custom messages; Python replies with the next cards (trait "cards") at once.
-import { el } from "./dom.js";
+import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
@@ -54,6 +54,8 @@ function render({ model, el: host }) {
   root.append(memberBox, main, side);
   host.appendChild(root);
 
+  const offline = markOffline(model, [bLegal, bIllegal, bUndo, bBuild]);
+  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
   let activeId = null; // a card picked in the strip; otherwise the first open card (the pending one)
   let viewBox = null;
@@ -172,6 +174,7 @@ function render({ model, el: host }) {
   }
 
   function answer(legal) {
+    if (offline) { sayOffline(); return; }
     const c = activeCard();
     if (!c) return;
     sent.add(c.id);
@@ -181,6 +184,7 @@ function render({ model, el: host }) {
   }
 
   function undo() {
+    if (offline) { sayOffline(); return; }
     const p = model.get("progress") || {};
     // a composite's undo is its own (any member's last answer): name the answers_version seen
     if (typeof p.answers_version === "number") model.send({ type: "undo", version: p.answers_version + sent.size });
@@ -188,6 +192,7 @@ function render({ model, el: host }) {
   }
 
   function build() {
+    if (offline) { sayOffline(); return; }
     status.textContent = "Building...";
     model.send({ type: "build" });
   }

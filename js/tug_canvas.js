@@ -7,7 +7,7 @@
 // point of every part point) and every whole point's owner count: dragging a point tugs every
 // factor owning it, shared points are drawn at their owners' mean, and the weights sent are
 // the factors' concatenated.
-import { el } from "./dom.js";
+import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
@@ -479,12 +479,16 @@ function render({ model, el: host }) {
     if (!scrubRaf) scrubRaf = requestAnimationFrame(() => { scrubRaf = 0; sendWeights(false); });
   };
   const onScrubEnd = () => sendWeights(true);
-  const onSample = () => { stopPlay(); model.send({ type: "sample" }); };
+  // Sample, Morph and Reset ask Python; in an exported page they say so instead
+  const offline = markOffline(model, [bSample, bMorph, bReset]);
+  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
+  const onSample = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "sample" }); };
   const onMorph = () => {
+    if (offline) return sayOffline();
     const v = morphTo.value;
     model.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
   };
-  const onReset = () => { stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
+  const onReset = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
   const onTopology = () => { topo = topologyOf(model.get("topology")); buildPaths(); drawGhosts(); drawCurrent(); };
   const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
 

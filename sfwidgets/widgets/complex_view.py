@@ -235,6 +235,13 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         if getattr(self, "_ready", False):
             self._set_target(change["new"])
 
+    def marker_link(self) -> dict | None:
+        """How a page without Python moves the current marker: the figure's model id, the trace
+        and the embedding (scene point = weights @ embedding); None on a composite."""
+        if self._composite or not isinstance(self.figure, go.FigureWidget):
+            return None
+        return {"figure": self.figure.model_id, "trace": T["current"], "embedding": self._E.tolist()}
+
     def _current_weights(self):
         """The current point in the target's weights (None: not a drawing of this member)."""
         if self._composite:
