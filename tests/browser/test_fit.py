@@ -47,6 +47,14 @@ def check_fits(page, when: str) -> None:
         assert b["width"] > 0 and b["left"] >= b["pl"] and b["right"] <= b["pr"], f"{when}: {b} is out of view"
 
 
+def wait_for_scene(page) -> None:
+    """The 3-D view has drawn its scene (a WebGL canvas) with the legal region in it."""
+    page.wait_for_function(
+        "() => { const gd = document.querySelector('.jp-OutputArea-output .js-plotly-plot');"
+        " return gd && gd._fullLayout && gd._fullLayout.scene && gd.querySelector('.gl-container canvas')"
+        " && gd.data.some(t => t.type === 'mesh3d' && t.i && t.i.length); }", timeout=60_000)
+
+
 def answer_and_build(lab) -> None:
     page = lab.page
     car = lab.widget("sfw-carousel")
@@ -74,11 +82,13 @@ def test_studio_fits_jupyterlab_with_the_file_browser_open(lab, setup_code):
     check_fits(page, "after answering and building")
     shots = Path(os.environ.get("SFW_SCREENSHOTS") or lab.server.root)
     shots.mkdir(parents=True, exist_ok=True)
-    page.screenshot(path=str(shots / "studio-lab-1280x800.png"))
+    page.screenshot(path=str(lab.server.root / "studio-lab-1280x800.png"))
+    wait_for_scene(page)
     # the README's picture: the same page, tall enough to show the whole studio
     page.set_viewport_size({"width": 1280, "height": 1560})
-    page.locator(".jp-OutputArea-output .widget-gridbox").first.scroll_into_view_if_needed()
+    page.locator(".jp-OutputArea-output .widget-gridbox").first.evaluate("el => el.scrollIntoView({block: 'start'})")
     check_fits(page, "at 1280 x 1560")
+    wait_for_scene(page)
     page.screenshot(path=str(shots / "studio.png"))
 
 
@@ -97,5 +107,4 @@ def test_studio_fits_notebook7(lab, setup_code):
     check_fits(page, "Notebook 7, after opening")
     answer_and_build(lab)
     check_fits(page, "Notebook 7, after answering and building")
-    if os.environ.get("SFW_SCREENSHOTS"):
-        page.screenshot(path=str(Path(os.environ["SFW_SCREENSHOTS"]) / "studio-nb7-1280x800.png"))
+    page.screenshot(path=str(lab.server.root / "studio-nb7-1280x800.png"))
