@@ -189,3 +189,19 @@ def test_morph_between_parts_says_which_examples_are_where(built):
     assert "separate parts" in t.parts_text and t.names[away[0]] in t.parts_text
     t._handle_custom_msg({"type": "morph", "to": "sample"}, [])
     assert t.morph_path is not None and t.status == ""
+
+
+def test_view_names_and_colours_the_parts(built):
+    from sfwidgets.widgets import ComplexView
+    from sfwidgets.widgets.complex_view import PART_COLORS, T
+
+    v = ComplexView(built)
+    assert "2 separate parts" in v.parts_note.value and "stray point" in v.parts_note.value
+    assert v.color_parts.layout.display == ""  # offered: the region has several parts
+    tri = v.figure.data[T["triangles"]]
+    assert tri.facecolor is None
+    v.color_parts.value = True
+    colours = set(v.figure.data[T["triangles"]].facecolor)
+    assert colours == set(PART_COLORS[:2])
+    v.color_parts.value = False
+    assert v.figure.data[T["triangles"]].facecolor is None

@@ -27,6 +27,7 @@ from ..figures import DEFAULT_VIEW, corner_positions, view_direction
 from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
+from .parts_words import Parts
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
 from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
                     link_member, log, validated_member)
@@ -46,6 +47,8 @@ LABELS = {"tetrahedra": "legal region (tetrahedra)", "triangles": "legal region 
 NAME_OF = {label: name for name, label in LABELS.items()}
 #: traces hidden until their legend entry is clicked: thousands of markers would hide the fill
 ON_DEMAND = ("vertices", "unclassified")
+#: colours of the parts when "colour the parts" is on (part 1, part 2, ...; then repeating)
+PART_COLORS = ("#2ca02c", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
 #: flat colour, no shading: a flat region shows exactly its legend colour
 FLAT_LIGHT = dict(ambient=1.0, diffuse=0.0, specular=0.0, roughness=1.0, fresnel=0.0)
 # What to redraw after a change of each Family trait.
@@ -154,6 +157,11 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         # opens with the entire first figure (anywidget can lose updates sent while it loads)
         self.figure = go.Figure(data=self._initial_traces(), layout=self._layout(height))
         self.status = widgets.HTML("")
+        #: the parts of the legal region in words, and a switch to colour them apart
+        self.parts_note = widgets.HTML("")
+        self.color_parts = widgets.Checkbox(value=False, description="colour the parts", indent=False,
+                                            layout=widgets.Layout(width="max-content", display="none"))
+        self.color_parts.observe(lambda _change: self._update_complex_now(), names="value")
         self.member_select = None
         self.corner_select = None
         self._corner_box = widgets.HBox([])
@@ -204,7 +212,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             self.figure = go.FigureWidget(self.figure)
             for name in ("vertices", "legal", "illegal", "unclassified", "points"):
                 self.figure.data[T[name]].on_click(self._on_click)
-        children = [self.figure, self.status]
+        children = [self.figure, self.status, widgets.HBox([self.color_parts, self.parts_note])]
         if n_d > 4:
             children.insert(0, self._corner_box)
         if self.member_select is not None:
@@ -339,6 +347,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     def _update_complex(self) -> None:
         cx = self._target.complex
         data = self.figure.data
+        self._update_parts(cx, cx.simplex_array[cx.sizes == 3] if cx is not None and len(cx) else [])
         if cx is None or len(cx) == 0:
             self._vertex_w = np.zeros((0, self._target.n_d))
             for name in ("tetrahedra", "triangles"):
@@ -376,6 +385,25 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         data[T["vertices"]].update(x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(),
                                    customdata=used.tolist())
         self._listed("vertices", bool(len(used)))
+
+    def _update_complex_now(self) -> None:
+        with self.figure.batch_update():
+            self._update_complex()
+
+    def _update_parts(self, cx, tris) -> None:
+        """Name the parts under the plot; colour the triangles by part when asked."""
+        n_d = self._target.n_d
+        parts = Parts(cx, np.eye(n_d), [self._label(i) for i in range(n_d)]) if cx is not None and len(cx) else None
+        text = parts.summary() if parts is not None else ""
+        self.parts_note.value = f"<small>{text}</small>" if text else ""
+        several = parts is not None and parts.n_regions > 1
+        self.color_parts.layout.display = "" if several else "none"
+        tr = self.figure.data[T["triangles"]]
+        if several and self.color_parts.value and len(tris):
+            part = cx.component_of[np.flatnonzero(cx.sizes == 3)]
+            tr.facecolor = [PART_COLORS[int(p) % len(PART_COLORS)] for p in part]
+        elif tr.facecolor is not None:
+            tr.facecolor = None
 
     def _update_current(self) -> None:
         cur = self._current_weights()
