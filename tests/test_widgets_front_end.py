@@ -103,7 +103,7 @@ def test_view_legend_lists_only_what_is_present_and_markers_wait(built):
     # thousands of vertex markers and not-asked rings would hide the fill: shown on demand
     assert data[T["vertices"]].visible == "legendonly" and data[T["unclassified"]].visible == "legendonly"
     tri = data[T["triangles"]]
-    assert tri.opacity == 1.0 and tri.lighting.diffuse == 0 and tri.lighting.ambient == 1
+    assert tri.opacity >= 0.99 and tri.lighting.diffuse == 0 and tri.lighting.ambient == 1
 
 
 def test_view_and_static_figures_share_one_orientation():

@@ -49,6 +49,9 @@ NAME_OF = {label: name for name, label in LABELS.items()}
 ON_DEMAND = ("vertices", "unclassified")
 #: colours of the parts when "colour the parts" is on (part 1, part 2, ...; then repeating)
 PART_COLORS = ("#2ca02c", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+#: nearly opaque (the legend's colour within 1 %), but drawn in plotly's translucent pass: an
+#: opaque fill at the points' depth would take the clicks meant for the points on it
+FILL_OPACITY = 0.99
 #: flat colour, no shading: a flat region shows exactly its legend colour
 FLAT_LIGHT = dict(ambient=1.0, diffuse=0.0, specular=0.0, roughness=1.0, fresnel=0.0)
 # What to redraw after a change of each Family trait.
@@ -284,7 +287,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         return [
             go.Mesh3d(name=LABELS["tetrahedra"], **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
                       flatshading=True, showlegend=False, hoverinfo="skip"),
-            go.Mesh3d(name=LABELS["triangles"], **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=1.0,
+            go.Mesh3d(name=LABELS["triangles"], **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=FILL_OPACITY,
                       flatshading=True, lighting=FLAT_LIGHT, showlegend=False, hoverinfo="skip"),
             go.Scatter3d(name=LABELS["edges"], mode="lines", **empty, line=dict(color=COLORS["edges"], width=5),
                          hoverinfo="skip", showlegend=False),
