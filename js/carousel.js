@@ -1,7 +1,7 @@
 // ClassifyCarousel: the pending question large, the next ones as small cards, the examples
 // for reference; Legal / Illegal / Undo / Build buttons and y n u keys. Answers go to Python as
 // custom messages; Python replies with the next cards (trait "cards") at once.
-import { el } from "./dom.js";
+import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
@@ -33,6 +33,7 @@ function render({ model, el: host }) {
   const memberSelect = el("select", { "data-testid": "sfw-member" });
   memberBox.append(memberSelect);
   const main = el("div", { class: "sfw-carousel-main" });
+  const prompt = el("div", { class: "sfw-prompt", "data-testid": "sfw-prompt" });
   const big = el("div", { class: "sfw-card sfw-card-big", "data-testid": "sfw-big-card" });
   const actions = el("div", { class: "sfw-actions" });
   const bLegal = el("button", { type: "button", class: "sfw-btn sfw-legal" }, "Legal");
@@ -41,7 +42,7 @@ function render({ model, el: host }) {
   const bBuild = el("button", { type: "button", class: "sfw-btn sfw-build" }, "Build");
   actions.append(bLegal, bIllegal, bUndo, bBuild);
   const keysHelp = el("div", { class: "sfw-hint" }, "keys: y / \u2192 legal \u00b7 n / \u2190 illegal \u00b7 u / \u232b undo");
-  main.append(big, actions, keysHelp);
+  main.append(prompt, big, actions, keysHelp);
   const strip = el("div", { class: "sfw-strip", "data-testid": "sfw-strip" });
   const exWrap = el("div", { class: "sfw-examples" });
   const exLabel = el("div", { class: "sfw-hint" }, "examples");
@@ -54,6 +55,8 @@ function render({ model, el: host }) {
   root.append(memberBox, main, side);
   host.appendChild(root);
 
+  const offline = markOffline(model, [bLegal, bIllegal, bUndo, bBuild]);
+  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
   let activeId = null; // a card picked in the strip; otherwise the first open card (the pending one)
   let viewBox = null;
@@ -83,14 +86,26 @@ function render({ model, el: host }) {
     });
   }
 
+  // "33 · 63 · 4 %": a card's blend weights, so cards that look alike say how they differ
+  const weightWords = (c) => `${(c.weights || []).map((w) => Math.round(100 * w)).join(" \u00b7 ")} %`;
+  function blendWords(c) {
+    const names = model.get("names") || [];
+    return (c.weights || []).map((w, i) => [w, names[i] || `drawing ${i + 1}`])
+      .filter(([w]) => w >= 0.005).map(([w, n]) => `${Math.round(100 * w)} % ${n}`).join(", ");
+  }
+
   function drawCards() {
     const act = activeCard();
     if (act) {
-      big.innerHTML = svgMarkup(cardPoints(act), topo, { viewBox, title: `question ${act.id}` });
+      const pts = cardPoints(act);
+      // the drawing fills the card (its own bounds), so touching or not is easy to judge
+      big.innerHTML = svgMarkup(pts, topo, { viewBox: fitViewBox([pts], 0.04), title: `question ${act.id}` });
       big.dataset.qid = String(act.id);
+      prompt.textContent = `Is this drawing legal? (a blend of ${blendWords(act)})`;
     } else {
       big.innerHTML = "";
       delete big.dataset.qid;
+      prompt.textContent = "";
     }
     strip.textContent = "";
     for (const c of cards()) {
@@ -99,7 +114,10 @@ function render({ model, el: host }) {
         "aria-label": `Question ${c.id}`, "aria-pressed": String(!!act && c.id === act.id),
       });
       if (sent.has(c.id)) { b.disabled = true; b.classList.add("sfw-sent"); }
-      b.innerHTML = svgMarkup(cardPoints(c), topo, { viewBox, strokeScale: 0.6 });
+      const pts = cardPoints(c);
+      b.title = `a blend of ${blendWords(c)}`;
+      b.innerHTML = svgMarkup(pts, topo, { viewBox: fitViewBox([pts], 0.06), strokeScale: 0.6 });
+      b.appendChild(el("span", { class: "sfw-card-caption" }, weightWords(c)));
       strip.appendChild(b);
     }
     const none = !act;
@@ -111,7 +129,11 @@ function render({ model, el: host }) {
 
   function drawProgress() {
     const p = model.get("progress") || {};
-    progress.textContent = progressText(p);
+    // plain words when Python sends them (progress_words.py), the short form otherwise
+    const w = p.words;
+    progress.textContent = w ? [w.answered, w.sure, w.next].filter(Boolean).join(" ") : progressText(p);
+    progress.title = w ? [w.how, progressText(p)].filter(Boolean).join("\n") : "";
+    if (w && w.how) progress.appendChild(el("div", { class: "sfw-hint" }, w.how));
     root.dataset.answered = String(p.answered ?? "");
     root.dataset.complexVersion = String(p.complex_version ?? "");
     if (typeof p.agreement === "number") root.dataset.agreement = String(p.agreement);
@@ -154,6 +176,7 @@ function render({ model, el: host }) {
   }
 
   function answer(legal) {
+    if (offline) { sayOffline(); return; }
     const c = activeCard();
     if (!c) return;
     sent.add(c.id);
@@ -163,6 +186,7 @@ function render({ model, el: host }) {
   }
 
   function undo() {
+    if (offline) { sayOffline(); return; }
     const p = model.get("progress") || {};
     // a composite's undo is its own (any member's last answer): name the answers_version seen
     if (typeof p.answers_version === "number") model.send({ type: "undo", version: p.answers_version + sent.size });
@@ -170,6 +194,7 @@ function render({ model, el: host }) {
   }
 
   function build() {
+    if (offline) { sayOffline(); return; }
     status.textContent = "Building...";
     model.send({ type: "build" });
   }
@@ -213,6 +238,7 @@ function render({ model, el: host }) {
   model.on("change:examples", onExamples);
   model.on("change:member", drawMembers);
   model.on("change:member_labels", drawMembers);
+  model.on("change:names", drawCards);
 
   drawMembers();
   computeViewBox();
@@ -232,6 +258,7 @@ function render({ model, el: host }) {
     memberSelect.removeEventListener("change", onMemberSelect);
     model.off("change:member", drawMembers);
     model.off("change:member_labels", drawMembers);
+    model.off("change:names", drawCards);
     model.off("change:cards", onCards);
     model.off("change:progress", drawProgress);
     model.off("change:status", drawStatus);

@@ -7,3 +7,21 @@ export function el(tag, attrs = {}, text = "") {
   if (text) e.textContent = text;
   return e;
 }
+
+/** The words for a button that needs Python, in a page exported without a kernel. */
+export const OFFLINE_WHY = "Needs a running Jupyter kernel: this page is a static export. "
+  + "Open the notebook in Jupyter to use it.";
+
+/** In an exported page (the static model says so), mark `buttons` unavailable with the reason
+ * on hover; returns true there, so the click handlers show the reason instead of sending. */
+export function markOffline(model, buttons) {
+  const offline = model.sfwStatic === true;
+  if (offline) {
+    for (const b of buttons) {
+      b.setAttribute("aria-disabled", "true");
+      b.classList.add("sfw-off");
+      b.title = OFFLINE_WHY;
+    }
+  }
+  return offline;
+}

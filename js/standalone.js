@@ -54,6 +54,8 @@ class StaticModel {
     this.widget_manager = manager;
     this.handlers = new Map();
   }
+  /** Widgets ask this to show kernel-only buttons as unavailable, with the reason. */
+  get sfwStatic() { return true; }
   get(name) { return this.attrs[name]; }
   set(name, value) {
     const old = this.attrs[name];
@@ -248,6 +250,31 @@ const RENDERERS = {
   RadioButtonsModel: renderToggles,
 };
 
+const LINKS_MIME = "application/x.sfwidgets-links+json";
+
+/** What Python does between widgets, done here for the page: a tug canvas's weights move the
+ * 3-D view's current marker (trace `trace`, scene point = weights @ embedding). */
+function linkMarkers(root, manager) {
+  const tag = root.querySelector(`script[type="${LINKS_MIME}"]`);
+  if (!tag) return;
+  for (const link of JSON.parse(tag.textContent)) {
+    const tug = manager.model(link.tug);
+    const fig = manager.model(link.figure);
+    let edit = 0;
+    tug.on("change:weights", () => {
+      const v = tug.get("weights");
+      const buf = v && v.weights && v.weights.buffer;
+      if (!buf) return;
+      const w = ArrayBuffer.isView(buf) ? new Float64Array(buf.buffer, buf.byteOffset, buf.byteLength / 8)
+        : new Float64Array(buf);
+      const xyz = [0, 1, 2].map((c) => link.embedding.reduce((s, row, i) => s + (w[i] || 0) * row[c], 0));
+      fig.set("_py2js_restyle", { restyle_data: { x: [[xyz[0]]], y: [[xyz[1]]], z: [[xyz[2]]] },
+        restyle_traces: [link.trace], trace_edit_id: ++edit, source_view_id: null });
+      document.documentElement.dataset.sfwMarker = xyz.map((c) => c.toFixed(6)).join(",");
+    });
+  }
+}
+
 /** Render every view script tag of the page (or of `root`) from the page's widget state. */
 export async function renderPage(root = document) {
   const stateTag = root.querySelector(`script[type="${STATE_MIME}"]`);
@@ -261,6 +288,7 @@ export async function renderPage(root = document) {
     tag.after(host);
     await manager.render(id, host);
   }
+  linkMarkers(root, manager);
   document.documentElement.dataset.sfwRendered = String(views.length);
   return manager;
 }

@@ -7,7 +7,7 @@
 // point of every part point) and every whole point's owner count: dragging a point tugs every
 // factor owning it, shared points are drawn at their owners' mean, and the weights sent are
 // the factors' concatenated.
-import { el } from "./dom.js";
+import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
@@ -27,8 +27,7 @@ function render({ model, el: host }) {
   const root = el("div", { class: "sfw-widget sfw-tug", "data-testid": "sfw-tug", "data-sent-seq": "0", "data-echo-seq": "0" });
   const stage = el("div", { class: "sfw-tug-stage", "data-testid": "sfw-tug-stage" });
   const size = model.get("size") || 480;
-  stage.style.width = `${size}px`;
-  stage.style.height = `${size}px`;
+  stage.style.maxWidth = `${size}px`; // as wide as the widget gets, square, at most `size` px
   const svg = svgEl("svg", { preserveAspectRatio: "xMidYMid meet", role: "img", "aria-label": "current drawing" });
   const ghostG = svgEl("g", { class: "sfw-ghost" });
   const curG = svgEl("g", { class: "sfw-current", "data-testid": "sfw-current" });
@@ -48,7 +47,8 @@ function render({ model, el: host }) {
   const blockedNote = el("span", { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" }, "held back by the family's boundary");
   toolbar.append(bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote);
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
-  root.append(stage, toolbar, status);
+  const parts = el("div", { class: "sfw-hint", "data-testid": "sfw-parts" });
+  root.append(stage, toolbar, status, parts);
   host.appendChild(root);
 
   // ---------------------------------------------------------------- state
@@ -283,11 +283,22 @@ function render({ model, el: host }) {
 
   function fillSelects() {
     const names = model.get("names") || [];
+    const [keepMorph, keepReset] = [morphTo.value, resetTo.value];
     morphTo.textContent = "";
     morphTo.appendChild(el("option", { value: "sample" }, "to a sample"));
-    names.forEach((n, i) => morphTo.appendChild(el("option", { value: String(i) }, `to ${n}`)));
+    // an example in another part of the legal region: marked, and not chosen (Python says why)
+    const reach = model.get("reachable") || [];
+    names.forEach((n, i) => {
+      const away = reach[i] === false;
+      const opt = el("option", { value: String(i) }, away ? `to ${n} (other part)` : `to ${n}`);
+      if (away) opt.dataset.unreachable = "1";
+      morphTo.appendChild(opt);
+    });
+    parts.textContent = model.get("parts_text") || "";
     resetTo.textContent = "";
     names.forEach((n, i) => resetTo.appendChild(el("option", { value: String(i) }, n)));
+    if (keepMorph && morphTo.querySelector(`option[value="${keepMorph}"]`)) morphTo.value = keepMorph;
+    if (keepReset && resetTo.querySelector(`option[value="${keepReset}"]`)) resetTo.value = keepReset;
   }
 
   function onStatus() {
@@ -468,12 +479,16 @@ function render({ model, el: host }) {
     if (!scrubRaf) scrubRaf = requestAnimationFrame(() => { scrubRaf = 0; sendWeights(false); });
   };
   const onScrubEnd = () => sendWeights(true);
-  const onSample = () => { stopPlay(); model.send({ type: "sample" }); };
+  // Sample, Morph and Reset ask Python; in an exported page they say so instead
+  const offline = markOffline(model, [bSample, bMorph, bReset]);
+  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
+  const onSample = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "sample" }); };
   const onMorph = () => {
+    if (offline) return sayOffline();
     const v = morphTo.value;
     model.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
   };
-  const onReset = () => { stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
+  const onReset = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
   const onTopology = () => { topo = topologyOf(model.get("topology")); buildPaths(); drawGhosts(); drawCurrent(); };
   const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
 
@@ -495,6 +510,7 @@ function render({ model, el: host }) {
   model.on("change:examples", onExamples);
   model.on("change:ghosts", drawGhosts);
   model.on("change:names", fillSelects);
+  model.on("change:reachable change:parts_text", fillSelects);
 
   // ---------------------------------------------------------------- first render
   const c0 = model.get("current");
@@ -564,6 +580,7 @@ function render({ model, el: host }) {
     model.off("change:examples", onExamples);
     model.off("change:ghosts", drawGhosts);
     model.off("change:names", fillSelects);
+    model.off("change:reachable change:parts_text", fillSelects);
     delete root.sfw;
     root.remove();
   };

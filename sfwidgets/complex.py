@@ -228,7 +228,48 @@ class SimplicialComplex:
 
     def n_components(self) -> int:
         """Connected components of the complex (simplices joined through shared faces)."""
-        return nx.number_connected_components(self.adjacency) if len(self) else 0
+        return int(self.component_of.max()) + 1 if len(self) else 0
+
+    @cached_property
+    def component_of(self) -> np.ndarray:
+        """(S,) int: the connected component ("part") of every simplex, numbered by size: part 0
+        has the most simplices; a stray vertex (an isolated legal point) is a part of its own.
+        Two points are joined by a legal morph exactly when they are in one part."""
+        S = len(self)
+        if not S:
+            return np.zeros(0, dtype=np.int64)
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        # simplices and vertices as one bipartite graph: a simplex is joined to its vertices
+        sa = self.simplex_array
+        rows, cols = np.nonzero(sa >= 0)
+        n_v = int(sa.max()) + 1
+        g = coo_matrix((np.ones(len(rows)), (rows, S + sa[rows, cols])), shape=(S + n_v, S + n_v))
+        _, raw = connected_components(g, directed=False)
+        raw = raw[:S]
+        counts = np.bincount(raw)
+        first = np.full(len(counts), S)
+        np.minimum.at(first, raw, np.arange(S))
+        order = np.lexsort((first, -counts))  # most simplices first, ties by first simplex
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        return rank[raw].astype(np.int64)
+
+    def parts_of(self, weights, tol: float = DEFAULT_TOL) -> np.ndarray:
+        """(k,) int: the part (``component_of``) holding each weight vector, -1 outside the complex."""
+        found, _ = self.locate(weights, tol)
+        return np.where(found >= 0, self.component_of[np.maximum(found, 0)], -1)
+
+    def part_sizes(self) -> np.ndarray:
+        """(P,) the number of simplices of every part, and (P,) their top dimension, as a
+        (P, 2) int array: column 0 simplices, column 1 dimension."""
+        labels = self.component_of
+        n = int(labels.max()) + 1 if len(labels) else 0
+        counts = np.bincount(labels, minlength=n)
+        dims = np.zeros(n, dtype=np.int64)
+        np.maximum.at(dims, labels, self.sizes - 1)
+        return np.column_stack([counts, dims])
 
     # ------------------------------------------------------------------ point location
     def locate(self, weights, tol: float = DEFAULT_TOL) -> tuple[np.ndarray, np.ndarray]:

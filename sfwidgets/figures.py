@@ -182,6 +182,29 @@ _TETRA = np.vstack([[0.0, 0.0, 1.0], np.column_stack([
     np.sqrt(8 / 9) * np.sin(np.radians([-90.0, 30.0, 150.0])), np.full(3, -1.0 / 3)])])
 
 
+#: the (azimuth, elevation) in degrees complex_figure draws a tetrahedron from by default
+DEFAULT_VIEW = (24.0, 16.0)
+
+
+def corner_positions(n_d: int) -> np.ndarray:
+    """(n_d, 3) where the figures put the corner of drawing i, for 3 or 4 drawings, scaled to
+    edge length 1: x right, y up; the triangle lies in z = 0 with drawing 1 on top, the
+    tetrahedron stands on a face (z up) with drawing 1 on top. The 3-D view uses the same
+    positions, so the interactive and the static figures show one orientation."""
+    if n_d == 3:
+        U = np.column_stack([_TRIANGLE[:, 0], -_TRIANGLE[:, 1], np.zeros(3)])  # figures' y points down
+    elif n_d == 4:
+        U = _TETRA
+    else:
+        raise ValueError(f"corner_positions is for 3 or 4 drawings, got {n_d}")
+    return U / np.linalg.norm(U[0] - U[1])
+
+
+def view_direction(view=DEFAULT_VIEW) -> np.ndarray:
+    """The unit vector from the centre toward the viewer for a view (azimuth, elevation) in degrees."""
+    return _view_basis(view)[2]
+
+
 def _view_basis(view) -> np.ndarray:
     """(3, 3) rows: screen right, screen up and the direction toward the viewer, for a view
     (azimuth, elevation) in degrees (orthographic; world z is up)."""
@@ -713,7 +736,7 @@ def _union_rings(triangles: np.ndarray) -> list[list[np.ndarray]]:
             for p in polygons if not p.is_empty and p.area > 0]
 
 
-def complex_figure(source, view=(24.0, 16.0), size: float = 420, outline: bool = True, legend: bool = True,
+def complex_figure(source, view=DEFAULT_VIEW, size: float = 420, outline: bool = True, legend: bool = True,
                    labels: Sequence[str] | None = None, paths=(), marks=(), title: str = "") -> SVGFigure:
     """A complex of 3 or 4 drawings, tetrahedra blue, triangles green, edges red (Fig. 4).
 

@@ -152,7 +152,7 @@ def test_carousel_rejects_unknown_kwargs_and_non_families(fam):
         ClassifyCarousel(fam, card=3)
     with pytest.raises(TypeError, match="needs a sfwidgets.Family"):
         ClassifyCarousel(object())
-    with pytest.raises(ValueError, match="positive integer"):
+    with pytest.raises(ValueError, match="cards must be an integer from 1 to"):
         ClassifyCarousel(fam, cards=0)
 
 
@@ -411,12 +411,12 @@ def _updates(fig):
 
 def test_complex_view_traces_and_in_place_updates(built):
     from sfwidgets.widgets import ComplexView
-    from sfwidgets.widgets.complex_view import TRACES, T
+    from sfwidgets.widgets.complex_view import LABELS, TRACES, T
 
     v = ComplexView(built)
     assert v.family is built
     data = v.figure.data
-    assert [d.name for d in data] == list(TRACES)
+    assert [d.name for d in data] == [LABELS[n] for n in TRACES]
     assert data[T["triangles"]].type == "mesh3d" and data[T["tetrahedra"]].type == "mesh3d"
     assert data[T["edges"]].mode == "lines" and data[T["legal"]].mode == "markers"
     counts = built.complex.counts_by_dim()
@@ -515,7 +515,7 @@ def test_studio_shares_one_family(built):
 
     s = Studio(built)
     assert s.family is s.carousel.family is s.canvas.family is s.view.family is built
-    assert list(s.children) == [s.carousel, s.canvas, s.view]
+    assert list(s.children) == [s._top, s.view] and list(s._top.children) == [s.carousel, s.canvas]
     qid = s.carousel.cards[0]["id"]
     send(s.carousel, {"type": "answer", "id": qid, "legal": False})
     ids, W, status = built.sample_points()

@@ -35,7 +35,9 @@ def test_each_widget_adds_a_snapshot_and_a_stable_text(family):
         assert b["image/svg+xml"].startswith("<svg") and b["image/svg+xml"].rstrip().endswith("</svg>")
         text = b["text/plain"]
         assert not re.search(r"0x[0-9a-f]{6,}", text), text
-        assert text == f"{type(w).__name__}(3 drawings, 30 answers, complex of {len(family.complex)} simplices)"
+        n = family.complex.n_components()  # this family's region has 2 parts, no stray point
+        assert n == 2 and len(family.complex.part_sizes()) == 2
+        assert text == f"{type(w).__name__}(3 drawings, 30 answers, complex of {len(family.complex)} simplices in 2 parts)"
     # the carousel shows the pending question, the canvas the current drawing
     q = family.pending
     assert f"question {q.id}" in bundle_of(studio.carousel)["image/svg+xml"]

@@ -57,6 +57,51 @@ class OpensWithFullState:
         self.open()
 
 
+def from_view(widget, name: str) -> bool:
+    """Is trait ``name`` being set from the browser (a comm update) rather than from Python."""
+    return name in getattr(widget, "_property_lock", {})
+
+
+def refuse_or_keep(widget, name: str, value, problem: str):
+    """A traitlets validator's answer to a bad ``value`` of ``name``: from Python a TraitError
+    naming the problem; from the browser a warning, and the widget keeps (and sends back) the
+    value it has, so a front end cannot put the kernel into a state Python would refuse."""
+    if from_view(widget, name):
+        log.warning("%s: ignoring %s=%r from the view: %s", type(widget).__name__, name, value, problem)
+        # the value before this update (inside set_state the trait already holds the new one)
+        return getattr(widget, "_before_view", {}).get(name, getattr(widget, name))
+    raise traitlets.TraitError(f"{type(widget).__name__}.{name}={value!r}: {problem}")
+
+
+def checked_int(value, lo: int, hi: int, what: str) -> int:
+    """value as an int in lo..hi, else ValueError naming ``what`` and the accepted range."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise ValueError(f"{what} must be an integer from {lo} to {hi}, got {value!r}")
+    return int(value)
+
+
+class GuardsViewState:
+    """Take from the browser only the traits a view may set (``_view_writable``; each then goes
+    through its validator). Any other synced trait a front end sends is dropped with a warning
+    and the kernel's value is sent back. Put it before the ipywidgets base class."""
+
+    _view_writable: tuple[str, ...] = ()
+
+    def set_state(self, sync_data):
+        refused = sorted(k for k in sync_data if k not in self._view_writable)
+        if refused:
+            log.warning("%s: ignoring %s set from the view (only %s may be)", type(self).__name__,
+                        ", ".join(refused), ", ".join(self._view_writable) or "nothing")
+            sync_data = {k: v for k, v in sync_data.items() if k in self._view_writable}
+            self.send_state([k for k in refused if k in self.keys])
+        if sync_data:
+            self._before_view = {k: getattr(self, k) for k in sync_data}
+            try:
+                super().set_state(sync_data)
+            finally:
+                self._before_view = {}
+
+
 class FamilyLink:
     """Observe some of a Family's traits for one widget; `unlink` drops the observers again."""
 

@@ -20,12 +20,19 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import (FamilyLink, OpensWithFullState, ShowsMember, check_family, check_kwargs, initial_member,
-                    is_composite, link_member, log, topology, validated_member)
+from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, ShowsMember, check_family, check_kwargs,
+                    checked_int, initial_member, is_composite, link_member, log, refuse_or_keep, topology,
+                    validated_member)
+from .progress_words import progress_words
 from .serialize import array_to_json
 
 
-class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidget.AnyWidget):
+#: the most upcoming questions the carousel shows (each card is a drawing sent to the browser;
+#: 200 hands cards are about 0.5 MB)
+MAX_CARDS = 200
+
+
+class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, ShowsMember, anywidget.AnyWidget):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -41,9 +48,12 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
 
     _esm = _assets.esm("carousel.js")
     _css = _assets.css()
+    _view_writable = ("member", "n_cards")
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
+    #: the drawings' names, for the question's words ("a blend of 33 % hands 1, ...")
+    names = traitlets.List().tag(sync=True)
     cards = traitlets.List().tag(sync=True)
     progress = traitlets.Dict().tag(sync=True)
     n_cards = traitlets.Int(4).tag(sync=True)
@@ -58,8 +68,7 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
     def __init__(self, family, cards: int = 4, member: int | None = None, **kwargs):
         check_kwargs("ClassifyCarousel", kwargs, ("family", "cards", "member"))
         check_family("ClassifyCarousel", family)
-        if not isinstance(cards, (int, np.integer)) or isinstance(cards, bool) or cards < 1:
-            raise ValueError(f"cards must be a positive integer, got {cards!r}")
+        checked_int(cards, 1, MAX_CARDS, "cards")
         composite = is_composite(family)
         m = initial_member(family, member)
         super().__init__(**kwargs)
@@ -99,6 +108,8 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
         self._last_key = None
         self.topology = topology(self._target.drawings[0])
         self.examples = [array_to_json(d.points) for d in self._target.drawings]
+        names = getattr(self._target, "names", None)
+        self.names = [str(n) for n in names] if names is not None else []
 
     @traitlets.validate("member")
     def _validate_member(self, proposal):
@@ -110,6 +121,14 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
                 log.warning("ClassifyCarousel: ignoring member %r from the view: %s", m, e)
                 return self._member_ok
             raise
+
+    @traitlets.validate("n_cards")
+    def _validate_n_cards(self, proposal):
+        n = proposal["value"]
+        try:
+            return checked_int(n, 1, MAX_CARDS, "n_cards (how many questions to show)")
+        except ValueError as e:
+            return refuse_or_keep(self, "n_cards", n, str(e))
 
     @traitlets.observe("member")
     def _on_member(self, change) -> None:
@@ -170,6 +189,8 @@ class ClassifyCarousel(OpensWithFullState, StaticSnapshot, ShowsMember, anywidge
             if self._agreement is not None:
                 p["agreement"] = self._agreement.agreement
                 p["balanced_accuracy"] = self._agreement.balanced_accuracy
+        p["words"] = progress_words(p, samples=self.agreement_samples,
+                                    has_oracle=getattr(tgt, "oracle", None) is not None)
         return p
 
     def _measure_agreement(self):

@@ -23,9 +23,11 @@ import numpy as np
 import plotly.graph_objects as go
 
 from ..complex import TET_FACES, boundary_face_mask
+from ..figures import DEFAULT_VIEW, corner_positions, view_direction
 from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
+from .parts_words import Parts
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
 from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
                     link_member, log, validated_member)
@@ -37,29 +39,58 @@ T = {name: i for i, name in enumerate(TRACES)}
 COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
           "vertices": "#555555", "legal": "#2ca02c", "illegal": "#d62728", "unclassified": "#9a9a9a",
           "current": "#ff9f1a", "outline": "#9a9a9a"}
+#: the legend's words for the traces (a trace is listed only while it has something to show)
+LABELS = {"tetrahedra": "legal region (tetrahedra)", "triangles": "legal region (triangles)",
+          "edges": "legal region (edges)", "points": "isolated legal points", "vertices": "complex vertices",
+          "legal": "answered legal", "illegal": "answered illegal", "unclassified": "not asked",
+          "current": "current drawing", "examples": "examples", "outline": "interpolation space"}
+NAME_OF = {label: name for name, label in LABELS.items()}
+#: traces hidden until their legend entry is clicked: thousands of markers would hide the fill
+ON_DEMAND = ("vertices", "unclassified")
+#: colours of the parts when "colour the parts" is on (part 1, part 2, ...; then repeating)
+PART_COLORS = ("#2ca02c", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+#: nearly opaque (the legend's colour within 1 %), but drawn in plotly's translucent pass: an
+#: opaque fill at the points' depth would take the clicks meant for the points on it
+FILL_OPACITY = 0.99
+#: flat colour, no shading: a flat region shows exactly its legend colour
+FLAT_LIGHT = dict(ambient=1.0, diffuse=0.0, specular=0.0, roughness=1.0, fresnel=0.0)
 # What to redraw after a change of each Family trait.
 _DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"},
           "current": {"current"}}
 
 
 def embedding(n_d: int, corners=None) -> np.ndarray:
-    """(n_d, 3) positions of the drawings' corners: a regular simplex padded to 3-D.
+    """(n_d, 3) positions of the drawings' corners, edge length 1.
 
-    For n_d > 4, the four ``corners`` span a regular tetrahedron and every other drawing sits
-    at its centroid (the origin), so a weight vector maps to a point by its corner weights.
+    3 and 4 drawings sit where the static figures put them (``figures.corner_positions``:
+    drawing 1 on top), so the 3-D view and the stored figures share one orientation. For
+    n_d > 4, the four ``corners`` span that tetrahedron and every other drawing sits at its
+    centroid (the origin), so a weight vector maps to a point by its corner weights.
     """
     if n_d < 1:
         raise ValueError("a family needs at least one drawing")
     out = np.zeros((n_d, 3))
-    if n_d <= 4:
+    if n_d in (3, 4):
+        return corner_positions(n_d)
+    if n_d < 3:
         e = regular_simplex_embedding(n_d)
         out[:, : e.shape[1]] = e
         return out
     corners = list(range(4)) if corners is None else [int(c) for c in corners]
     if len(corners) != 4 or len(set(corners)) != 4 or min(corners) < 0 or max(corners) >= n_d:
         raise ValueError(f"choose 4 different drawings out of 0..{n_d - 1} to span the view, got {corners}")
-    out[corners] = regular_simplex_embedding(4)
+    out[corners] = corner_positions(4)
     return out
+
+
+def first_camera(n_d: int) -> dict:
+    """The camera the view opens with (and Reset returns to): a triangle seen from above, a
+    tetrahedron from the static figures' default view, z up."""
+    if n_d <= 3:
+        return dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0.0, y=1.0, z=0.0), center=dict(x=0.0, y=0.0, z=0.0))
+    d = 2.0 * view_direction(DEFAULT_VIEW)
+    return dict(eye=dict(x=float(d[0]), y=float(d[1]), z=float(d[2])), up=dict(x=0.0, y=0.0, z=1.0),
+                center=dict(x=0.0, y=0.0, z=0.0))
 
 
 def boundary_faces(tets: np.ndarray) -> np.ndarray:
@@ -129,6 +160,11 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         # opens with the entire first figure (anywidget can lose updates sent while it loads)
         self.figure = go.Figure(data=self._initial_traces(), layout=self._layout(height))
         self.status = widgets.HTML("")
+        #: the parts of the legal region in words, and a switch to colour them apart
+        self.parts_note = widgets.HTML("")
+        self.color_parts = widgets.Checkbox(value=False, description="colour the parts", indent=False,
+                                            layout=widgets.Layout(width="max-content", display="none"))
+        self.color_parts.observe(lambda _change: self._update_complex_now(), names="value")
         self.member_select = None
         self.corner_select = None
         self._corner_box = widgets.HBox([])
@@ -179,7 +215,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             self.figure = go.FigureWidget(self.figure)
             for name in ("vertices", "legal", "illegal", "unclassified", "points"):
                 self.figure.data[T[name]].on_click(self._on_click)
-        children = [self.figure, self.status]
+        children = [self.figure, self.status, widgets.HBox([self.color_parts, self.parts_note])]
         if n_d > 4:
             children.insert(0, self._corner_box)
         if self.member_select is not None:
@@ -194,10 +230,8 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         self._dirty = set()
         with self.figure.batch_update():
             self.figure.layout.title.text = title
-            if self._ready:  # another member: a triangle is seen from above, a tetrahedron from aside
-                self.figure.layout.scene.camera = (dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0, y=1, z=0))
-                                                   if n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9),
-                                                                         up=dict(x=0, y=0, z=1)))
+            if self._ready:  # another member: its first view
+                self.figure.layout.scene.camera = first_camera(n_d)
             self._update_outline()
             self._update_samples()
             self._update_complex()
@@ -211,6 +245,13 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     def _on_member(self, change) -> None:
         if getattr(self, "_ready", False):
             self._set_target(change["new"])
+
+    def marker_link(self) -> dict | None:
+        """How a page without Python moves the current marker: the figure's model id, the trace
+        and the embedding (scene point = weights @ embedding); None on a composite."""
+        if self._composite or not isinstance(self.figure, go.FigureWidget):
+            return None
+        return {"figure": self.figure.model_id, "trace": T["current"], "embedding": self._E.tolist()}
 
     def _current_weights(self):
         """The current point in the target's weights (None: not a drawing of this member)."""
@@ -230,37 +271,50 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             plot_bgcolor="rgba(0,0,0,0)", font=dict(color="#888"), uirevision="keep",
             title=dict(text="interpolation space", x=0.02, font=dict(size=13)),
             legend=dict(itemclick="toggle", bgcolor="rgba(0,0,0,0)"),
-            scene=dict(xaxis=axis, yaxis=axis, zaxis=axis, aspectmode="data",
-                       camera=dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0, y=1, z=0))
-                       if self._target.n_d <= 3 else dict(eye=dict(x=1.3, y=-1.3, z=0.9))),
+            # plotly's "reset camera to default" goes to its own default camera, not to ours;
+            # "reset camera to last save" returns to the first view
+            modebar=dict(remove=["resetCameraDefault3d"]),
+            scene=dict(xaxis=axis, yaxis=axis, zaxis=axis, aspectmode="data", camera=first_camera(self._target.n_d)),
         )
 
     def _initial_traces(self) -> list:
         empty = dict(x=[], y=[], z=[])
-        mk = lambda name, size, **kw: go.Scatter3d(name=name, mode="markers", **empty, **kw,  # noqa: E731
-                                                   marker=dict(size=size, color=COLORS[name]))
+
+        def mk(name, size, **kw):
+            return go.Scatter3d(name=LABELS[name], mode="markers", **empty, **kw,
+                                marker=dict(size=size, color=COLORS[name]))
+
         return [
-            go.Mesh3d(name="tetrahedra", **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
-                      flatshading=True, showlegend=True, hoverinfo="skip"),
-            go.Mesh3d(name="triangles", **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=0.55,
-                      flatshading=True, showlegend=True, hoverinfo="skip"),
-            go.Scatter3d(name="edges", mode="lines", **empty, line=dict(color=COLORS["edges"], width=5),
-                         hoverinfo="skip"),
-            mk("points", 5),
-            mk("vertices", 2.5, hovertemplate="vertex %{customdata}<extra></extra>", customdata=[]),
-            mk("legal", 3.5, customdata=[], hovertemplate="legal sample %{customdata}<extra></extra>"),
-            mk("illegal", 3.5, customdata=[], hovertemplate="illegal sample %{customdata}<extra></extra>"),
-            go.Scatter3d(name="unclassified", mode="markers", **empty, customdata=[],
-                         marker=dict(size=2, color=COLORS["unclassified"], opacity=0.35),
-                         hovertemplate="sample %{customdata}<extra></extra>"),
-            go.Scatter3d(name="current", mode="markers", **empty,
+            go.Mesh3d(name=LABELS["tetrahedra"], **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
+                      flatshading=True, showlegend=False, hoverinfo="skip"),
+            go.Mesh3d(name=LABELS["triangles"], **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=FILL_OPACITY,
+                      flatshading=True, lighting=FLAT_LIGHT, showlegend=False, hoverinfo="skip"),
+            go.Scatter3d(name=LABELS["edges"], mode="lines", **empty, line=dict(color=COLORS["edges"], width=5),
+                         hoverinfo="skip", showlegend=False),
+            mk("points", 5, showlegend=False),
+            mk("vertices", 2.5, hovertemplate="vertex %{customdata}<extra></extra>", customdata=[],
+               visible="legendonly", showlegend=False),
+            mk("legal", 3.5, customdata=[], hovertemplate="legal sample %{customdata}<extra></extra>",
+               showlegend=False),
+            mk("illegal", 3.5, customdata=[], hovertemplate="illegal sample %{customdata}<extra></extra>",
+               showlegend=False),
+            go.Scatter3d(name=LABELS["unclassified"], mode="markers", **empty, customdata=[],
+                         marker=dict(size=2, color=COLORS["unclassified"], opacity=0.35), visible="legendonly",
+                         hovertemplate="sample %{customdata}<extra></extra>", showlegend=False),
+            go.Scatter3d(name=LABELS["current"], mode="markers", **empty,
                          marker=dict(size=9, color=COLORS["current"], symbol="diamond",
-                                     line=dict(color="#000", width=1)), hoverinfo="skip"),
-            go.Scatter3d(name="examples", mode="markers+text", **empty, text=[], textposition="top center",
+                                     line=dict(color="#000", width=1)), hoverinfo="skip", showlegend=False),
+            go.Scatter3d(name=LABELS["examples"], mode="markers+text", **empty, text=[], textposition="top center",
                          marker=dict(size=3, color="#888"), hoverinfo="text", showlegend=False),
-            go.Scatter3d(name="outline", mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
+            go.Scatter3d(name=LABELS["outline"], mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
                          hoverinfo="skip", showlegend=False),
         ]
+
+    def _listed(self, name: str, present: bool) -> None:
+        """List trace ``name`` in the legend only while it has something to show."""
+        tr = self.figure.data[T[name]]
+        if bool(tr.showlegend) != present:
+            tr.showlegend = present
 
     def _xyz(self, W) -> tuple[list, list, list]:
         """Scene coordinates of weight rows; NaN rows become None (a gap in a line trace)."""
@@ -291,16 +345,20 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             tr = self.figure.data[T[name]]
             tr.x, tr.y, tr.z = self._xyz(W[sel])
             tr.customdata = ids[sel].tolist()
+            self._listed(name, bool(sel.any()))
 
     def _update_complex(self) -> None:
         cx = self._target.complex
         data = self.figure.data
+        self._update_parts(cx, cx.simplex_array[cx.sizes == 3] if cx is not None and len(cx) else [])
         if cx is None or len(cx) == 0:
             self._vertex_w = np.zeros((0, self._target.n_d))
             for name in ("tetrahedra", "triangles"):
                 data[T[name]].update(x=[], y=[], z=[], i=[], j=[], k=[])
             for name in ("edges", "points", "vertices"):
                 data[T[name]].update(x=[], y=[], z=[])
+            for name in ("tetrahedra", "triangles", "edges", "points", "vertices"):
+                self._listed(name, False)
             return
         x, y, z = self._xyz(cx.points)
         sa, sizes = cx.simplex_array, cx.sizes
@@ -308,6 +366,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         faces = boundary_faces(tets)
         tris = sa[sizes == 3, :3] if sa.shape[1] >= 3 else np.zeros((0, 3), dtype=np.int64)
         for name, f in (("tetrahedra", faces), ("triangles", tris)):
+            self._listed(name, bool(len(f)))
             if len(f):
                 data[T[name]].update(x=x, y=y, z=z, i=f[:, 0].tolist(), j=f[:, 1].tolist(), k=f[:, 2].tolist())
             else:
@@ -320,16 +379,39 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
             seg = np.zeros((0, 3))
         ex, ey, ez = _columns(seg)
         data[T["edges"]].update(x=ex, y=ey, z=ez)
+        self._listed("edges", bool(len(edges)))
         pts = P[sa[sizes == 1, 0]]
+        self._listed("points", bool(len(pts)))
         data[T["points"]].update(x=pts[:, 0].tolist(), y=pts[:, 1].tolist(), z=pts[:, 2].tolist())
         used = np.unique(sa[sa >= 0])
         self._vertex_w = cx.points[used]
         data[T["vertices"]].update(x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(),
                                    customdata=used.tolist())
+        self._listed("vertices", bool(len(used)))
+
+    def _update_complex_now(self) -> None:
+        with self.figure.batch_update():
+            self._update_complex()
+
+    def _update_parts(self, cx, tris) -> None:
+        """Name the parts under the plot; colour the triangles by part when asked."""
+        n_d = self._target.n_d
+        parts = Parts(cx, np.eye(n_d), [self._label(i) for i in range(n_d)]) if cx is not None and len(cx) else None
+        text = parts.summary() if parts is not None else ""
+        self.parts_note.value = f"<small>{text}</small>" if text else ""
+        several = parts is not None and parts.n_regions > 1
+        self.color_parts.layout.display = "" if several else "none"
+        tr = self.figure.data[T["triangles"]]
+        if several and self.color_parts.value and len(tris):
+            part = cx.component_of[np.flatnonzero(cx.sizes == 3)]
+            tr.facecolor = [PART_COLORS[int(p) % len(PART_COLORS)] for p in part]
+        elif tr.facecolor is not None:
+            tr.facecolor = None
 
     def _update_current(self) -> None:
         cur = self._current_weights()
         tr = self.figure.data[T["current"]]
+        self._listed("current", cur is not None)
         if cur is None:
             tr.x, tr.y, tr.z = [], [], []
             if self._composite and self._family.current is not None:
@@ -399,7 +481,9 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         if not points.point_inds:
             return
         i = points.point_inds[0]
-        name = trace.name
+        name = NAME_OF.get(trace.name)
+        if not isinstance(i, (int, np.integer)) or i < 0:
+            return
         W = self._vertex_w if name in ("vertices", "points") else self._sample_w.get(name)
         if name == "points":  # isolated vertices: map back through their weights
             cx = self._target.complex

@@ -95,6 +95,24 @@ def widget_state(widget) -> dict:
     return state
 
 
+LINKS_MIME = "application/x.sfwidgets-links+json"
+
+
+def marker_links(widget) -> list[dict]:
+    """For the page: each tug canvas and 3-D view on the same plain Family, so that a drag in
+    the page moves the view's current marker as Python would (standalone.js linkMarkers)."""
+    tree = _widget_tree(widget)
+    canvases = [w for w in tree if hasattr(w, "apply_weights") and hasattr(w, "family")]
+    views = [w for w in tree if callable(getattr(w, "marker_link", None))]
+    links = []
+    for c in canvases:
+        for v in views:
+            link = v.marker_link()
+            if link is not None and v.family is c.family:
+                links.append({"tug": c.model_id, **link})
+    return links
+
+
 def _script_json(value) -> str:
     # "<" only occurs inside JSON strings, where \u003c means the same: no "</script>" can end the tag
     return json.dumps(value, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
@@ -124,6 +142,7 @@ def to_html(widget, path=None, title: str = "sfwidgets") -> str:
         "point and rotating the 3-D view work here; answering, building and sampling need a Jupyter kernel.</p>",
         f'<script type="{STATE_MIME}">{_script_json(payload)}</script>',
         f'<script type="{VIEW_MIME}">{_script_json(view)}</script>',
+        f'<script type="{LINKS_MIME}">{_script_json(marker_links(widget))}</script>',
         '<script type="module">',
         loader.replace("export async function renderPage", "async function renderPage"),
         "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "

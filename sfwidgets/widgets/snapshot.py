@@ -26,8 +26,20 @@ def family_summary(family) -> str:
             "complexes of " + " x ".join(str(len(c)) for c in complexes) + " simplices"
         return f"{len(parts)} parts, {n_answers} answers, {built}"
     cx = getattr(family, "complex", None)
-    built = "not built yet" if cx is None else f"complex of {len(cx)} simplices"
+    built = "not built yet" if cx is None else f"complex of {len(cx)} simplices" + parts_note(cx)
     return f"{family.n_d} drawings, {n_answers} answers, {built}"
+
+
+def parts_note(cx) -> str:
+    """' in 2 parts and 2 stray points' for a legal region of several parts, else ''."""
+    if cx is None or not len(cx) or not hasattr(cx, "part_sizes"):
+        return ""
+    dims = cx.part_sizes()[:, 1]
+    regions, strays = int((dims > 0).sum()), int((dims == 0).sum())
+    if regions <= 1 and not strays:
+        return ""
+    note = f" in {regions} part{'s' if regions != 1 else ''}"
+    return note + (f" and {strays} stray point{'s' if strays != 1 else ''}" if strays else "")
 
 
 def drawing_figure(drawing, caption: str = "", size: float = SNAPSHOT_PX):

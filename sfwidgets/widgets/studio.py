@@ -18,8 +18,13 @@ from .complex_view import ComplexView
 from .tug_canvas import TugCanvas
 
 
+#: the narrowest column of the studio's grid (pixels)
+STUDIO_COLUMN = 400
+
+
 class Studio(StaticSnapshot, widgets.GridBox):
-    """Classify (top left), tug (top right) and the 3-D view of the complex (below), sharing ``family``.
+    """Classify and tug (side by side when the page is wide enough, else stacked) and the 3-D
+    view of the complex (below), sharing ``family``.
 
     The parts are ``.carousel``, ``.canvas`` and ``.view``; a change made in one shows in the
     others at once because they all observe the same Family.
@@ -36,13 +41,18 @@ class Studio(StaticSnapshot, widgets.GridBox):
         # composites: one member choice for the carousel and the view
         self._member_link = traitlets.link((self.carousel, "member"), (self.view, "member")) \
             if is_composite(family) else None
-        self.carousel.layout.grid_area = "carousel"
-        self.canvas.layout.grid_area = "canvas"
-        self.view.layout.grid_area = "view"
+        # the carousel and the canvas side by side when both get STUDIO_COLUMN px, else stacked
+        # (flex wrap); the 3-D view below, as wide as the page. min_width 0 lets a part shrink
+        # to the width it gets instead of pushing the page sideways.
+        for part in (self.carousel, self.canvas):
+            part.layout.flex = f"1 1 {STUDIO_COLUMN}px"
+            part.layout.min_width = "0"
+        self.view.layout.min_width = "0"
+        self._top = widgets.Box([self.carousel, self.canvas], layout=widgets.Layout(
+            display="flex", flex_flow="row wrap", grid_gap="10px", align_items="flex-start", min_width="0"))
         layout = kwargs.pop("layout", None) or widgets.Layout(
-            grid_template_columns="auto auto", grid_template_areas='"carousel canvas" "view view"',
-            grid_gap="10px", align_items="flex-start")
-        super().__init__(children=[self.carousel, self.canvas, self.view], layout=layout, **kwargs)
+            grid_template_columns="minmax(0, 1fr)", grid_gap="10px", width="100%")
+        super().__init__(children=[self._top, self.view], layout=layout, **kwargs)
 
     def _snapshot(self):
         from ..figures import side_by_side
@@ -76,7 +86,7 @@ class Studio(StaticSnapshot, widgets.GridBox):
         if getattr(self, "_member_link", None) is not None:
             self._member_link.unlink()
             self._member_link = None
-        for name in ("carousel", "canvas", "view"):
+        for name in ("carousel", "canvas", "view", "_top"):
             part = getattr(self, name, None)
             if part is not None:
                 part.close()

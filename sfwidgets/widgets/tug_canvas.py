@@ -25,11 +25,15 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure
-from ._base import FamilyLink, OpensWithFullState, as_weights, check_family, check_kwargs, log, topology
+from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, as_weights, check_family, check_kwargs,
+                    checked_int, log, refuse_or_keep, topology)
+from .parts_words import Parts
 from .serialize import array_from_json, array_to_json
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
 INSIDE_TOL = 1e-7
+#: the canvas side in pixels
+MIN_SIZE, MAX_SIZE = 100, 4000
 
 
 def _is_product(family) -> bool:
@@ -37,7 +41,7 @@ def _is_product(family) -> bool:
     return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
 
 
-class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
+class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.AnyWidget):
     """The family's current drawing; press near a point of any curve and drag it.
 
     Buttons: Sample (a random legal drawing), Morph (to a sampled drawing or an example, with a
@@ -47,6 +51,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
 
     _esm = _assets.esm("tug_canvas.js")
     _css = _assets.css()
+    _view_writable = ("weights",)
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
@@ -58,12 +63,15 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
     ghosts = traitlets.Bool(True).tag(sync=True)
     status = traitlets.Unicode("").tag(sync=True)
     size = traitlets.Int(480).tag(sync=True)
+    #: per example: can a legal morph reach it from the current drawing (None: not built)
+    reachable = traitlets.List().tag(sync=True)
+    #: the parts of the legal region in words ('' when it is one part)
+    parts_text = traitlets.Unicode("").tag(sync=True)
 
     def __init__(self, family, ghosts: bool = True, size: int = 480, morph_steps: int = 60, **kwargs):
         check_kwargs("TugCanvas", kwargs, ("family", "ghosts", "size", "morph_steps"))
         check_family("TugCanvas", family)
-        if not isinstance(size, (int, np.integer)) or size < 100:
-            raise ValueError(f"size must be an integer number of pixels >= 100, got {size!r}")
+        checked_int(size, MIN_SIZE, MAX_SIZE, "size (pixels)")
         if not isinstance(morph_steps, (int, np.integer)) or morph_steps < 2:
             raise ValueError(f"morph_steps must be an integer >= 2, got {morph_steps!r}")
         super().__init__(**kwargs)
@@ -72,6 +80,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         self._echo_seq = 0
         self._in_seq: int | None = None
         self._sample_seed = 0
+        self._parts = None  # Parts of the current complex (examples' parts), made on first use
         self.morph_steps = int(morph_steps)
         self.ghosts = bool(ghosts)
         self.size = int(size)
@@ -103,6 +112,14 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
     def family(self):
         """The family (or union, or product) the canvas drags in."""
         return self._family
+
+    @traitlets.validate("size")
+    def _validate_size(self, proposal):
+        n = proposal["value"]
+        try:
+            return checked_int(n, MIN_SIZE, MAX_SIZE, "size (pixels)")
+        except ValueError as e:
+            return refuse_or_keep(self, "size", n, str(e))
 
     # ------------------------------------------------------------------ the model's shape
     def _built(self) -> bool:
@@ -175,6 +192,29 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         w = np.asarray(fam.current, dtype=np.float64)
         self.current = {"weights": array_to_json(w), "points": array_to_json(fam.render(w).points),
                         "seq": int(self._echo_seq), "blocked": bool(blocked)}
+        self._send_reachable(w)
+
+    def parts(self) -> Parts | None:
+        """The parts of the legal region and the part of every example (None: a product, whose
+        parts have their own complexes, or not built)."""
+        if self._product or not self._built():
+            return None
+        if self._parts is None:
+            W = np.array([self._example_weights(i) for i in range(len(self._example_configs))])
+            self._parts = Parts(self._family.complex, W, self.names)
+        return self._parts
+
+    def _part_of(self, w) -> int:
+        return int(self._family.complex.parts_of(np.asarray(w, dtype=np.float64)[None], tol=1e-7)[0])
+
+    def _send_reachable(self, w) -> None:
+        parts = self.parts()
+        if parts is None:
+            self.reachable, self.parts_text = [], ""
+            return
+        here = self._part_of(w)
+        self.reachable = [bool(here >= 0 and p == here) for p in parts.of_example.tolist()]
+        self.parts_text = parts.summary()
 
     def _on_part_built(self, change) -> None:
         if not self._family.building:  # the product's own build sends once, after
@@ -184,6 +224,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         try:
             if change["name"] == "complex_version":
                 self.morph_path = None
+                self._parts = None
                 self._send_geometry()
             if self._in_seq is not None:
                 self._echo_seq = self._in_seq
@@ -241,7 +282,7 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
             self._dispatch(content)
         except Exception as e:  # noqa: BLE001
             log.warning("TugCanvas: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
+            self.status = str(e) if isinstance(e, ValueError) else f"Something went wrong: {e}"
 
     def _dispatch(self, content) -> None:
         if not isinstance(content, dict) or not isinstance(content.get("type"), str):
@@ -303,21 +344,24 @@ class TugCanvas(OpensWithFullState, StaticSnapshot, anywidget.AnyWidget):
         if not self._need_complex():
             return None
         fam = self._family
+        parts = self.parts()
+        here = self._part_of(fam.current) if parts is not None else None
         if to == "sample":
-            # A random legal drawing that a legal morph reaches (the complex may have several parts).
+            # A random legal drawing that a legal morph reaches: one in the current drawing's part.
             self._sample_seed += 1
-            W, error = None, None
-            for target in fam.sample(8, seed=self._sample_seed):
-                try:
-                    W = np.asarray(fam.morph(fam.current, target, steps=self.morph_steps), dtype=np.float64)
-                    break
-                except ValueError as e:
-                    error = e
-            if W is None:
-                raise ValueError(f"no sampled drawing is reachable by a legal morph: {error}")
+            targets = fam.sample(64, seed=self._sample_seed)
+            if parts is not None:
+                targets = targets[fam.complex.parts_of(targets, tol=1e-7) == here]
+            if not len(targets):
+                raise ValueError("No legal morph starts here: the current drawing is "
+                                 f"{parts.label(here) if parts is not None else 'cut off'}, with no other "
+                                 "legal drawing joined to it. Reset to an example first.")
+            W = np.asarray(fam.morph(fam.current, targets[0], steps=self.morph_steps), dtype=np.float64)
         else:
-            W = np.asarray(fam.morph(fam.current, self._example_weights(int(to)), steps=self.morph_steps),
-                           dtype=np.float64)
+            goal = self._example_weights(int(to))
+            if parts is not None and parts.of_example[int(to)] != here:
+                raise ValueError(parts.no_morph(here, int(parts.of_example[int(to)]), self.names[int(to)]))
+            W = np.asarray(fam.morph(fam.current, goal, steps=self.morph_steps), dtype=np.float64)
         pts = fam.render_batch(W).astype(np.float32)
         self.morph_path = {"weights": array_to_json(W), "points": array_to_json(pts),
                            "steps": int(len(W)), "version": int(fam.complex_version)}

@@ -9,6 +9,7 @@ the end. Kernel-side state is read back through a second client on the page's ke
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import json
 import os
@@ -30,6 +31,10 @@ ALLOWED_PREFIXES = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
 CONSOLE_ALLOW = ("GPU stall due to ReadPixels", "Automatic fallback to software WebGL",
                  # Notebook 7's own start-up noise (recipe, section 10; the second shows under load)
                  "reading 'schema'", "Command 'filebrowser:open-path' not registered")
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "viewport(width, height): the browser window size of the `lab` fixture")
+
 
 def pytest_collection_modifyitems(items):
     for item in items:
@@ -204,6 +209,26 @@ class KernelProbe:
         self.client.stop_channels()
 
 
+# Decode a PNG with the browser (an <img> drawn on a 2-D canvas): pick(points) and find(colour).
+_PNG_JS = """async ({b64, pts, rgb, tol, maxX}) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const data = g.getImageData(0, 0, c.width, c.height);
+    const pick = (d, ps) => ps.map(([x, y]) => { const i = 4 * (y * d.width + x); return [d.data[i], d.data[i + 1], d.data[i + 2]]; });
+    const find = (d, want, t, mx) => { let sx = 0, sy = 0, n = 0;
+        const w = mx == null ? d.width : Math.min(d.width, Math.floor(mx));
+        for (let y = 0; y < d.height; y++) for (let x = 0; x < w; x++) { const i = 4 * (y * d.width + x);
+            if (Math.abs(d.data[i] - want[0]) <= t && Math.abs(d.data[i + 1] - want[1]) <= t
+                && Math.abs(d.data[i + 2] - want[2]) <= t) { sx += x; sy += y; n++; } }
+        return n ? {x: sx / n, y: sy / n, n} : {x: null, y: null, n: 0}; };
+"""
+
+
 class LabPage:
     """A JupyterLab tab on one notebook, with its kernel probe."""
 
@@ -271,6 +296,24 @@ class LabPage:
         texts = [t for t in outs.all_inner_texts() if "Traceback (most recent call last)" in t]
         assert not texts, f"a notebook cell raised:\n{texts[0][-3000:]}"
 
+    def open_file_browser(self) -> None:
+        """Show JupyterLab's file browser in the left sidebar (as a user usually has it)."""
+        self.page.evaluate("() => window.jupyterapp.shell.activateById('filebrowser')")
+        self.page.wait_for_function("() => !window.jupyterapp.shell.leftCollapsed"
+                                    " && document.querySelector('.jp-FileBrowser').offsetWidth > 100")
+
+    def pixels(self, png: bytes, points) -> list[list[int]]:
+        """RGB of a PNG screenshot at pixel (x, y) points, decoded by the browser itself."""
+        return self.page.evaluate(_PNG_JS + "return pick(data, pts); }",
+                                  {"b64": base64.b64encode(png).decode(), "pts": [list(map(int, p)) for p in points]})
+
+    def find_color(self, png: bytes, rgb, tol: int = 40, max_x: float | None = None):
+        """(x, y) centroid and count of the screenshot's pixels within ``tol`` of ``rgb`` per channel
+        (left of ``max_x`` if given)."""
+        return self.page.evaluate(_PNG_JS + "return find(data, rgb, tol, maxX); }",
+                                  {"b64": base64.b64encode(png).decode(), "rgb": list(rgb), "tol": tol,
+                                   "maxX": max_x})
+
     def widget(self, testid: str, nth: int = 0, timeout: float = 60_000):
         """The nth rendered widget root with this data-testid, once it says data-ready=1."""
         loc = self.page.locator(f".jp-OutputArea-output [data-testid='{testid}'][data-ready='1']").nth(nth)
@@ -293,8 +336,11 @@ class LabPage:
 
 @pytest.fixture
 def lab(browser, lab_server, request):
-    """A fresh browser context + JupyterLab page; fails the test on page errors or outside requests."""
-    ctx = browser.new_context(viewport={"width": 1400, "height": 1000})
+    """A fresh browser context + JupyterLab page; fails the test on page errors or outside requests.
+    ``@pytest.mark.viewport(w, h)`` sets the window size (default 1400 x 1000)."""
+    mark = request.node.get_closest_marker("viewport")
+    width, height = mark.args if mark else (1400, 1000)
+    ctx = browser.new_context(viewport={"width": width, "height": height})
     page = ctx.new_page()
     page_errors: list[str] = []
     console_errors: list[str] = []

@@ -108,4 +108,4 @@ def test_answers_by_clicks_and_keys_undo_and_build(lab, setup_code):
     assert k.value("fam.complex is not None and len(fam.complex) > 0") is True
     agreement = float(w.get_attribute("data-agreement"))
     assert 0.0 <= agreement <= 1.0
-    assert "agreement" in w.locator("[data-testid='sfw-progress']").inner_text()
+    assert f"agrees with the oracle on {round(100 * agreement)} %" in w.locator("[data-testid='sfw-progress']").inner_text()

@@ -3,7 +3,7 @@ after answers, and the current-point marker following a tug in the TugCanvas."""
 
 from __future__ import annotations
 
-from sfwidgets.widgets.complex_view import T
+from sfwidgets.widgets.complex_view import TRACES, T
 
 PLOT = "document.querySelector('.jp-OutputArea-output .js-plotly-plot')"
 TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
@@ -27,7 +27,7 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     k.run("import numpy as np\nfrom sfwidgets.widgets.complex_view import boundary_faces")
     counts = k.value("{str(d): n for d, n in fam.complex.counts_by_dim().items()}")
     assert counts.get("3", 0) > 0, counts  # the flowers complex has tetrahedra
-    tr = {t["name"]: t for t in _traces(page)}
+    tr = dict(zip(TRACES, _traces(page)))
     # one trace per dimension, of the right kind
     outer = k.value(f"len(v.figure.data[{T['tetrahedra']}].i)")  # the solid's outer faces
     assert tr["tetrahedra"]["type"] == "mesh3d" and tr["tetrahedra"]["faces"] == outer > 0

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import sfwidgets as sf
+from sfwidgets.widgets.complex_view import LABELS, T
 from sfwidgets.widgets.html_export import STATE_MIME, to_html
 
 pytestmark = pytest.mark.browser
@@ -57,7 +58,7 @@ def test_the_file_holds_the_standard_state_and_no_remote_reference(exported):
     assert {"GridBoxModel", "AnyModel", "LayoutModel"} <= names
     figure = next(e["state"] for e in state.values() if "_widget_data" in e["state"])
     kinds = {t.get("name"): t for t in figure["_widget_data"]}
-    assert kinds["triangles"]["type"] == "mesh3d" and kinds["triangles"].get("i")  # the current complex, not the first empty sync
+    assert kinds[LABELS["triangles"]]["type"] == "mesh3d" and kinds[LABELS["triangles"]].get("i")  # the current complex, not the first empty sync
     # JSON strings carry "<" as \u003c, so every literal tag is page markup: none loads anything
     assert not re.search(r"<(script|link|img|iframe)\b[^>]*\b(src|href)=", text)
 
@@ -97,9 +98,27 @@ def test_the_page_renders_offline_and_tugging_works(browser, exported):
         assert not np.allclose(after, before)
         assert fam.complex.contains(after[None], tol=1e-9)[0]  # the browser's tug stayed legal
         assert np.linalg.norm(moved[p] - goal) < np.linalg.norm(pts[p] - goal)
-        # what needs Python says so instead of failing silently
-        page.get_by_role("button", name="Legal", exact=True).click()
-        page.get_by_role("status").filter(has_text="needs a running Jupyter kernel").wait_for(timeout=10_000)
+        # the 3-D view's current marker follows the drag, as Python would move it
+        want = (after @ studio.view._E).tolist()
+        page.wait_for_function(
+            f"(w) => {{ const c = document.querySelector('.js-plotly-plot').data[{T['current']}];"
+            " return Math.abs(c.x[0] - w[0]) + Math.abs(c.y[0] - w[1]) + Math.abs(c.z[0] - w[2]) < 1e-6; }",
+            arg=want, timeout=10_000)
+        # what needs Python is marked so, with the reason on hover and on click
+        car = page.locator("[data-testid='sfw-carousel']")
+        for name in ("Legal", "Illegal", "Undo", "Build"):
+            b = car.get_by_role("button", name=name, exact=True)
+            assert b.get_attribute("aria-disabled") == "true"
+            assert "Needs a running Jupyter kernel" in b.get_attribute("title")
+        answered = car.get_attribute("data-answered")
+        car.get_by_role("button", name="Build", exact=True).click(force=True)  # aria-disabled: a click still lands
+        status = car.locator("[data-testid='sfw-status']")
+        assert "Needs a running Jupyter kernel" in status.inner_text() and "Building" not in status.inner_text()
+        car.get_by_role("button", name="Legal", exact=True).click(force=True)
+        assert car.get_attribute("data-answered") == answered and car.locator(".sfw-sent").count() == 0
+        tug = page.locator("[data-testid='sfw-tug']")
+        tug.get_by_role("button", name="Sample", exact=True).click(force=True)
+        assert "Needs a running Jupyter kernel" in tug.locator("[data-testid='sfw-status']").inner_text()
     finally:
         page.close()
     assert not errors, errors[:5]

@@ -35,6 +35,10 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
         const p = e.points[0]; window.__sfwHover = {{ curve: p.curveNumber, point: p.pointNumber }}; }}); }}""")
     plot = page.locator(".jp-OutputArea-output .js-plotly-plot").first
     plot.scroll_into_view_if_needed()
+    # the complex's vertices and the points not asked are drawn on demand: show them
+    k.run(f"v.figure.data[{T['vertices']}].visible = True\nv.figure.data[{T['unclassified']}].visible = True")
+    for name in ("vertices", "unclassified"):
+        page.wait_for_function(f"() => {PLOT}.data[{T[name]}].visible === true", timeout=10_000)
     box = plot.bounding_box()
     wanted = {T[name] for name in CLICKABLE}
 
