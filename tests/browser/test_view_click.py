@@ -11,6 +11,9 @@ from sfwidgets.widgets.complex_view import T
 PLOT = "document.querySelector('.jp-OutputArea-output .js-plotly-plot')"
 TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
 CLICKABLE = ("legal", "unclassified", "vertices")  # (a click on an illegal point is refused)
+# Points away from the simplex's outer edges: once vertices or not-asked points are shown from the
+# legend (they start hidden), plotly's pick on the outer edge gives the outline, drawn earlier, and
+# the click selects nothing there (README, limitations; issue #16).
 
 
 def _hover_at(page, x, y):
@@ -54,7 +57,7 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
             h = _hover_at(page, x, y)
             if h and h["curve"] in wanted:
                 want, inside = weights_of(h)
-                if inside and not np.allclose(want, k.value("fam.current.tolist()")):
+                if inside and min(want) > 0.02 and not np.allclose(want, k.value("fam.current.tolist()")):
                     hit = (x, y, want)
                     break
         if hit:
