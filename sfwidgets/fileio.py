@@ -124,10 +124,7 @@ def atomic_write(path, data: bytes, error: type[Exception] = ValueError, lock: b
     folder = path.parent if str(path.parent) else Path(".")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
-        done = 0
-        while done < len(data):
-            done += os.write(fd, data[done:])
-        os.fsync(fd)
+        write_all(fd, data)
         if lock:
             flock_exclusive(fd)
         if path.exists():
@@ -143,6 +140,15 @@ def atomic_write(path, data: bytes, error: type[Exception] = ValueError, lock: b
         return fd
     os.close(fd)
     return None
+
+
+def write_all(fd: int, data: bytes, offset: int | None = None) -> None:
+    """Write all of `data` to the open file `fd` (at `offset` when given) and fsync it: os.write
+    may write less than it is given."""
+    done = 0
+    while done < len(data):
+        done += (os.write(fd, data[done:]) if offset is None else os.pwrite(fd, data[done:], offset + done))
+    os.fsync(fd)
 
 
 def flock_exclusive(fd: int) -> bool:

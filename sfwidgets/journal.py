@@ -27,7 +27,7 @@ import warnings
 import weakref
 from pathlib import Path
 
-from .fileio import check_regular_file, check_write_target, flock_exclusive, fsync_dir
+from .fileio import check_regular_file, check_write_target, flock_exclusive, fsync_dir, write_all
 from .persistence import (FamilyFile, FamilyFileError, base_digest, events_digest, file_digest, journal_lines,
                           journal_path, write_family_file)
 
@@ -130,10 +130,7 @@ class Journal:
             raise JournalError(self._refusal or f"{self.path}: the journal is closed")
         line = json.dumps(event, separators=(",", ":")).encode("utf-8") + b"\n"
         try:
-            done = 0
-            while done < len(line):
-                done += os.pwrite(self._fd, line[done:], self._size + done)
-            os.fsync(self._fd)
+            write_all(self._fd, line, self._size)
         except OSError as exc:
             try:
                 os.ftruncate(self._fd, self._size)
@@ -175,10 +172,7 @@ def _new_journal_file(path: Path, digest: str) -> tuple[int, str, int]:
     fd, tmp = tempfile.mkstemp(prefix=f".{journal_path(path).name}.", suffix=".tmp", dir=folder)
     line = json.dumps({"op": "base", "events_sha256": digest}, separators=(",", ":")).encode("utf-8") + b"\n"
     try:
-        done = 0
-        while done < len(line):
-            done += os.write(fd, line[done:])
-        os.fsync(fd)
+        write_all(fd, line)
     except BaseException:
         os.close(fd)
         os.unlink(tmp)
