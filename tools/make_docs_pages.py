@@ -53,11 +53,13 @@ LAYERS = [
     ("composite", "Composite families", ("sfwidgets.composite",),
      "More than six drawings (a union of subsets, each at most six) and drawings of several "
      "parts (a product of families, one per part), with the Family's operations."),
-    ("family", "Family", ("sfwidgets.family", "sfwidgets.persistence", "sfwidgets.importing"),
+    ("family", "Family", ("sfwidgets.family", "sfwidgets.persistence", "sfwidgets.journal", "sfwidgets.fileio",
+                          "sfwidgets.scores", "sfwidgets.checks", "sfwidgets.importing"),
      "The one shared model (traitlets): drawings, rendering map, authoring state, complex and "
      "the current drawing; sampling, morphing, projection and tugging (``sfwidgets/ops``, "
-     "``sfwidgets/authoring``) are its methods; its file and answer journal; the SVG import "
-     "session behind the import panel."),
+     "``sfwidgets/authoring``) are its methods; its file, answer journal and writer's lock; its "
+     "scores against an oracle (agreement, balanced accuracy); the argument checks of the public "
+     "methods; the SVG import session behind the import panel."),
     ("complex", "Simplicial complex", ("sfwidgets.complex",),
      "The legal region: simplices over barycentric weights, point location, graphs, volumes."),
     ("geometry", "Geometry", ("sfwidgets.geometry",),
@@ -68,7 +70,7 @@ LAYERS = [
 ]
 
 EXTRAS = {
-    "widgets": ("sfwidgets.widgets.snapshot.StaticSnapshot",),
+    "widgets": ("sfwidgets.widgets.snapshot.StaticSnapshot", "sfwidgets.widgets.parts_words.Parts"),
     "composite": ("sfwidgets.composite.product.ProductTug", "sfwidgets.composite.product.ProductProjection"),
     "family": ("sfwidgets.importing.Report", "sfwidgets.importing.Issue", "sfwidgets.importing.Preview",
                "sfwidgets.importing.ImportSessionError", "sfwidgets.persistence.FamilyFile"),

@@ -36,6 +36,7 @@ class Parts:
         return "a stray point" if self.stray[part] else f"part {part + 1}"
 
     def members(self, part: int) -> list[str]:
+        """Names of the examples that lie in ``part``."""
         return [n for n, p in zip(self.names, self.of_example) if p == part]
 
     def summary(self) -> str:
