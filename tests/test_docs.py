@@ -70,13 +70,17 @@ def test_the_gallery_shows_every_example_set_with_the_readme_share(docs_site):
     table = make_docs_pages.readme_example_table((ROOT / "README.md").read_text(encoding="utf-8"))
     sections = read(docs_site, "gallery.html").split("<section ")
     for name in sf.examples.names():
-        found = [(s, m) for s in sections for m in re.finditer(rf'src="(_images/{re.escape(name)}\d*\.svg)"', s)]
-        assert len(found) == 1, f"{name}: {len(found)} figures in the gallery"
+        # the set's own section (figure's must not count figure5's picture), one picture in it
+        slug = name.replace("_", "-")  # docutils' section id
+        found = [(s, m) for s in sections if s.startswith(f'id="{slug}"')
+                 for m in re.finditer(r'src="(_images/[^"]+\.svg)"', s)]
+        assert len(found) == 1, f"{name}: {len(found)} figures in its gallery section"
         section, image = found[0]
         assert (docs_site / image.group(1)).read_text(encoding="utf-8").startswith("<svg")
         text = plain(section)
         assert f"Illegal share: {table[name]['illegal share']}" in text, name
-        assert f"Legal iff: {plain(table[name]['legal iff'])}" in text, name
+        rule = plain(table[name]["legal iff"]).replace("`", "")  # the README's code spans render as text
+        assert f"Legal iff: {rule}" in text, name
 
 
 @pytest.mark.slow
