@@ -9,7 +9,8 @@
 
 from .grouping import image_distances, propose_subsets
 from .product import PartQuestion, ProductFamily, ProductProjection, ProductTug, curve_point_map, split_drawing
-from .union import MergedComplex, UnionComplex, UnionFamily, UnionQuestion, complex_at_level, merge_complexes
+from .merge import MergedComplex, UnionComplex, merge_complexes
+from .union import UnionFamily, UnionQuestion, complex_at_level
 
 __all__ = [
     "UnionFamily",

@@ -30,7 +30,8 @@ from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..geometry.drawing import Drawing
 from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
-from .union import CompositeAuthoring, _target_points
+from .authoring import CompositeAuthoring
+from .union import _target_points
 
 __all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
            "SHARED_MODES"]

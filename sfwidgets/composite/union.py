@@ -29,26 +29,23 @@ from functools import partial
 from typing import Callable, Sequence
 
 import numpy as np
-import scipy.sparse as sparse
 import traitlets
 
 from ..authoring.questions import default_uniform_level
 from ..authoring.reconstruction import reconstruct
-from ..authoring.subdivision import KEY_BITS
-from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentIndexError, ArgumentTypeError, check_bool_label,
-                      check_coordinates, check_drawing_budget, check_int, check_seed, check_weights, is_int)
+from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, check_bool_label, check_coordinates, check_drawing_budget,
+                      check_int, check_seed, check_weights)
 from ..complex import DEFAULT_TOL, SimplicialComplex
-from ..family import Family, Projection, WeightsTrait
+from ..family import Family, Projection
 from ..geometry.drawing import Drawing, stack_points
 from ..geometry.rendering import rendering_map
 from ..scores import Scores, oracle_labels, score_labels
+from .authoring import ORDERS, CompositeAuthoring
+from .merge import MergedComplex, UnionComplex, exact_keys, merge_complexes
 from .persist import UNION_FORMAT, CompositePersistence, build_union, load_composite, union_payload
 
 __all__ = ["UnionFamily", "UnionQuestion", "UnionComplex", "MergedComplex", "merge_complexes", "complex_at_level",
            "ORDERS"]
-
-ORDERS = ("least_settled", "round_robin")
-_KEY_SCALE = float(1 << KEY_BITS)
 
 
 # ---------------------------------------------------------------------- questions
@@ -68,181 +65,6 @@ class UnionQuestion:
         return self.drawing._repr_svg_()
 
 
-# ---------------------------------------------------------------------- merging
-@dataclass(frozen=True)
-class MergedComplex:
-    """The union complex and where its parts came from.
-
-    complex: over all n drawings; simplex_subset (S,): the subset each simplex came from (the
-    first one when several had it); vertex_subsets (m, n_subsets) bool: which subsets have each
-    vertex; keys (m, n) int64: exact weight numerators over 2**KEY_BITS; dropped: duplicate or
-    subsumed simplices removed.
-    """
-
-    complex: SimplicialComplex
-    simplex_subset: np.ndarray
-    vertex_subsets: np.ndarray
-    keys: np.ndarray
-    dropped: int
-
-
-def _exact_keys(points: np.ndarray, which: str) -> np.ndarray:
-    keys = np.rint(points * _KEY_SCALE).astype(np.int64)
-    if not np.array_equal(keys / _KEY_SCALE, points):
-        bad = int(np.flatnonzero(np.any(keys / _KEY_SCALE != points, axis=1))[0])
-        raise ValueError(f"{which}: vertex {bad} has weights {points[bad].tolist()} that are not multiples of "
-                         f"2**-{KEY_BITS}; only complexes built on the subdivision grid can be merged exactly")
-    return keys
-
-
-class UnionComplex(SimplicialComplex):
-    """The merged complex. Point location goes through the subsets' complexes (each on its
-    subdivision grid: no search over simplices) and maps the simplex found to the merged one.
-
-    parts: the subset complexes; subsets: their drawings; vertex_maps[i] (m_i,): merged vertex
-    of every vertex of part i; part_simplex[i] (S_i,): the merged simplex holding each simplex
-    of part i (itself, or the simplex it is a face of).
-    """
-
-    def __init__(self, points, simplices, parts, subsets, vertex_maps, part_simplex):
-        super().__init__(points, simplices)
-        self.parts = list(parts)
-        self.subsets = [tuple(int(v) for v in s) for s in subsets]
-        self.vertex_maps = list(vertex_maps)
-        self.part_simplex = list(part_simplex)
-
-    def locate(self, weights, tol: float = DEFAULT_TOL) -> tuple[np.ndarray, np.ndarray]:
-        """As `SimplicialComplex.locate` (simplex index or -1, local coordinates aligned with
-        `simplex_array`), located in the first subset whose complex holds the point."""
-        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
-        if w.ndim != 2 or w.shape[1] != self.n_d:
-            raise ValueError(f"weights must have {self.n_d} columns (one per drawing), got shape {w.shape}")
-        n_max = self.simplex_array.shape[1]
-        found = np.full(len(w), -1, dtype=np.int64)
-        local = np.full((len(w), n_max), np.nan)
-        valid = np.all(np.isfinite(w), axis=1) & (w.min(axis=1) >= -tol) \
-            & (np.abs(w.sum(axis=1) - 1.0) <= max(tol, 1e-12) * self.n_d)
-        if not len(self):
-            return found, local
-        for s, sub in enumerate(self.subsets):
-            part = self.parts[s]
-            if not len(part):
-                continue
-            outside = np.setdiff1d(np.arange(self.n_d), sub)
-            rows = np.flatnonzero(valid & (found < 0) & ~np.any(w[:, outside] > tol, axis=1))
-            if not len(rows):
-                continue
-            loc = np.clip(w[rows][:, list(sub)], 0.0, None)
-            loc /= loc.sum(axis=1, keepdims=True)
-            js, lam = part.locate(loc, tol)
-            hit = js >= 0
-            if not hit.any():
-                continue
-            r, j = rows[hit], js[hit]
-            merged = self.part_simplex[s][j]
-            pv = part.simplex_array[j]
-            mv = np.where(pv >= 0, self.vertex_maps[s][np.maximum(pv, 0)], -2)
-            match = self.simplex_array[merged][:, :, None] == mv[:, None, :]  # (h, n_max, n_max_part)
-            coords = (match * np.nan_to_num(lam[hit])[:, None, :]).sum(axis=2)
-            found[r] = merged
-            local[r] = coords / coords.sum(axis=1, keepdims=True)
-        return found, local
-
-
-def merge_complexes(complexes: Sequence[SimplicialComplex], subsets: Sequence[Sequence[int]],
-                    n_d: int) -> MergedComplex:
-    """Merge subset complexes into one complex over n_d drawings.
-
-    complexes[i] lives in the weights of drawings ``subsets[i]`` (column j is drawing
-    subsets[i][j]). Vertices are identified by exact keys, duplicate simplices kept once and
-    simplices contained in another simplex dropped, so every simplex of the result is maximal.
-    """
-    if len(complexes) != len(subsets):
-        raise ValueError(f"{len(complexes)} complexes for {len(subsets)} subsets")
-    key_rows, simp_rows, simp_sizes, simp_subset, vert_subset = [], [], [], [], []
-    offset = 0
-    for i, (cx, sub) in enumerate(zip(complexes, subsets)):
-        sub = [int(s) for s in sub]
-        if cx.n_d != len(sub):
-            raise ValueError(f"complex {i} has {cx.n_d} weights per vertex but subset {i} names {len(sub)} drawings")
-        if min(sub) < 0 or max(sub) >= n_d:
-            raise ValueError(f"subset {i} = {tuple(sub)} names a drawing outside 0..{n_d - 1}")
-        emb = np.zeros((cx.n_vertices, n_d))
-        emb[:, sub] = cx.points
-        key_rows.append(_exact_keys(emb, f"complex {i} (subset {tuple(sub)})"))
-        vert_subset.append(np.full(cx.n_vertices, i, dtype=np.int64))
-        n_max_i = cx.simplex_array.shape[1] if len(cx) else 1
-        sa_i = cx.simplex_array if len(cx) else np.zeros((0, n_max_i), dtype=np.int64)
-        simp_rows.append(np.where(sa_i >= 0, sa_i + offset, -1))
-        simp_sizes.append(cx.sizes if len(cx) else np.zeros(0, dtype=np.int64))
-        simp_subset.append(np.full(len(cx), i, dtype=np.int64))
-        offset += cx.n_vertices
-    keys_all = np.concatenate(key_rows) if key_rows else np.zeros((0, n_d), dtype=np.int64)
-    keys, inverse = np.unique(keys_all, axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    m = len(keys)
-    owner = np.concatenate(vert_subset) if vert_subset else np.zeros(0, dtype=np.int64)
-    vertex_subsets = np.zeros((m, len(subsets)), dtype=bool)
-    vertex_subsets[inverse, owner] = True
-    points = keys / _KEY_SCALE
-    counts = [cx.n_vertices for cx in complexes]
-    starts = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-    vertex_maps = [inverse[starts[i]:starts[i + 1]] for i in range(len(complexes))]
-
-    n_max = max(r.shape[1] for r in simp_rows) if simp_rows else 1
-    total = sum(len(r) for r in simp_rows)
-    sa = np.full((total, n_max), -1, dtype=np.int64)
-    row = 0
-    for r in simp_rows:
-        sa[row:row + len(r), :r.shape[1]] = np.where(r >= 0, inverse[np.maximum(r, 0)], -1)
-        row += len(r)
-    sizes = np.concatenate(simp_sizes) if simp_sizes else np.zeros(0, dtype=np.int64)
-    origin = np.concatenate(simp_subset) if simp_subset else np.zeros(0, dtype=np.int64)
-    big = np.iinfo(np.int64).max  # sort each simplex's vertex ids, padding last
-    sa = np.where(sa >= 0, sa, big)
-    sa.sort(axis=1)
-    sa[sa == big] = -1
-
-    container = _containers(sa, sizes, vertex_subsets.sum(axis=1) >= 2, m)
-    keep = container < 0
-    new_index = np.cumsum(keep) - 1
-    rep = np.where(keep, new_index, new_index[np.maximum(container, 0)])
-    simp_starts = np.concatenate([[0], np.cumsum([len(r) for r in simp_rows])]).astype(np.int64)
-    part_simplex = [rep[simp_starts[i]:simp_starts[i + 1]] for i in range(len(complexes))]
-    kept = np.flatnonzero(keep)
-    simplices = [tuple(r[:k]) for r, k in zip(sa[kept].tolist(), sizes[kept].tolist())]
-    cx = UnionComplex(points, simplices, complexes, subsets, vertex_maps, part_simplex)
-    return MergedComplex(cx, origin[kept], vertex_subsets, keys, int((~keep).sum()))
-
-
-def _containers(sa: np.ndarray, sizes: np.ndarray, shared_vertex: np.ndarray, m: int) -> np.ndarray:
-    """(S,) for every simplex that is a proper face of another one, or a later duplicate, the
-    simplex kept in its place (the largest containing one, the first among equals); -1 if kept.
-
-    Within one subset every simplex is maximal, so only simplices made of vertices that
-    several subsets have can be redundant; their containment counts come from one sparse
-    product of the simplex-vertex incidence matrix.
-    """
-    S = len(sa)
-    container = np.full(S, -1, dtype=np.int64)
-    if S == 0:
-        return container
-    valid = sa >= 0
-    rows = np.repeat(np.arange(S), valid.sum(axis=1))
-    inc = sparse.csr_matrix((np.ones(len(rows)), (rows, sa[valid])), shape=(S, m))
-    cand = np.flatnonzero(np.all(np.where(valid, shared_vertex[np.maximum(sa, 0)], True), axis=1))
-    if len(cand) == 0:
-        return container
-    common = (inc[cand] @ inc.T).tocoo()
-    c, t, n = cand[common.row], common.col, np.rint(common.data).astype(np.int64)
-    inside = (n == sizes[c]) & (t != c) & ((sizes[t] > sizes[c]) | ((sizes[t] == sizes[c]) & (t < c)))
-    c, t = c[inside], t[inside]
-    order = np.lexsort((t, -sizes[t], c))  # per c: largest container first, then lowest index
-    c, t = c[order], t[order]
-    first = np.concatenate([[True], c[1:] != c[:-1]]) if len(c) else np.zeros(0, dtype=bool)
-    container[c[first]] = t[first]
-    return container
-
 
 def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
     """The complex of `fam`'s current answers reconstructed at subdivision level `level`.
@@ -261,261 +83,6 @@ def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
         raise ValueError(f"level {level} is outside this family's levels 1..{state.max_level}")
     labels = state.extended_labels(level) if state.strategy == "adaptive" else state.labels(level)
     return reconstruct(labels, state.d, level)
-
-
-# ---------------------------------------------------------------------- shared authoring machinery
-class CompositeAuthoring(traitlets.HasTraits):
-    """Questions, answers and undo delegated to member families (subsets or parts).
-
-    Question ids are union-wide: member i's question q has id ``offsets[i] + q``. The next
-    question comes from the member that is least settled (lowest level, then lowest share of
-    settled points, `order="least_settled"`) or from each member in turn ("round_robin").
-    """
-
-    version = traitlets.Int(0, help="bumps on every change")
-    answers_version = traitlets.Int(0, help="bumps on every answer or undo, here or in a member")
-    complex_version = traitlets.Int(0, help="bumps on every build")
-    current = WeightsTrait(help="the current configuration (weights)")
-    pending = traitlets.Any(None, allow_none=True, help="the next question, or None when done")
-
-    _member_word = "member"
-
-    def _init_authoring(self, families: Sequence, order: str) -> None:
-        if order not in ORDERS:
-            raise ValueError(f"unknown order {order!r}; choose one of {', '.join(ORDERS)}")
-        self.order = order
-        self._families = list(families)
-        for fam in self._families:  # global question ids and the merge need every point on a uniform grid
-            state = getattr(fam, "_state", None)  # a part may itself be a composite
-            if state is not None and state.refined:
-                state.use_uniform_levels()
-                fam._refresh_pending()
-        counts = [_n_questions(f) for f in self._families]
-        self._offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-        self._history: list[list[tuple[int, int]]] = []
-        self._turn = 0
-        self._busy = False
-        self._progress_cache: dict[int, tuple[int, dict]] = {}
-        for i, fam in enumerate(self._families):
-            fam.observe(partial(self._on_member_answers, i), names=["answers_version"])
-
-    @property
-    def n_questions(self) -> int:
-        """Sample points over all members (ids run from 0 to this - 1)."""
-        return int(self._offsets[-1])
-
-    # ------------------------------------------------------------------ members (what the widgets select)
-    @property
-    def member_word(self) -> str:
-        """What a member is called here: "subset" or "part"."""
-        return self._member_word
-
-    def member_labels(self) -> list[str]:
-        """One accessible label per member, e.g. "Subset 2: drawings 2, 3, 4, 5" or "Part: mouth"."""
-        raise NotImplementedError
-
-    def check_member(self, s) -> int:
-        """s as a member index, or a clear error."""
-        if not is_int(s):
-            raise ArgumentTypeError(f"a {self._member_word} index must be an int, got {s!r}")
-        if not 0 <= int(s) < len(self._families):
-            raise ArgumentIndexError(f"{self._member_word} {s} does not exist: there are {len(self._families)} "
-                                     f"({self._member_word}s 0..{len(self._families) - 1})")
-        return int(s)
-
-    def question_id(self, s: int, local: int) -> int:
-        """The composite-wide id of member s's question `local`."""
-        s = self.check_member(s)
-        local = check_int("local question id", local)
-        if not 0 <= local < int(self._offsets[s + 1] - self._offsets[s]):
-            raise KeyError(f"{self._member_word} {s} has no question {local}")
-        return int(self._offsets[s]) + local
-
-    def member_question(self, qid) -> tuple[int, int]:
-        """(member, the member's own question id) of a composite-wide question id."""
-        return self._split_id(qid)
-
-    def member_weights(self, s: int, w=None) -> np.ndarray | None:
-        """Member s's weights of configuration w (default: `current`), or None if w is not in member s."""
-        raise NotImplementedError
-
-    def with_member(self, s: int, local, w=None) -> np.ndarray:
-        """The configuration with member s at its weights `local` (the rest from w, default `current`)."""
-        raise NotImplementedError
-
-    @traitlets.observe("current")
-    def _sync_member_current(self, change) -> None:
-        """Every member's `current` follows this one (where the member has it), so a widget on
-        a member shows the composite's current point. One way: set the composite's current to
-        move the members."""
-        for s, fam in enumerate(getattr(self, "_families", ())):
-            local = self.member_weights(s, change["new"])
-            if local is not None and not np.array_equal(fam.current, local):
-                fam.current = local
-
-    def _split_id(self, qid) -> tuple[int, int]:
-        qid = check_int("question id", qid)
-        if not 0 <= qid < self.n_questions:
-            raise KeyError(f"unknown question id {qid}: ids run from 0 to {self.n_questions - 1}")
-        s = int(np.searchsorted(self._offsets, qid, side="right") - 1)
-        return s, qid - int(self._offsets[s])
-
-    def _wrap(self, s: int, q):
-        raise NotImplementedError
-
-    def question(self, qid: int):
-        """Any sample point of any member, as a question."""
-        s, local = self._split_id(qid)
-        return self._wrap(s, self._families[s].question(local))
-
-    def _member_progress(self, s: int) -> dict:
-        fam = self._families[s]
-        got = self._progress_cache.get(s)
-        if got is None or got[0] != fam.answers_version:
-            got = (fam.answers_version, fam.progress())
-            self._progress_cache[s] = got
-        return got[1]
-
-    def _next_member(self) -> int | None:
-        open_ = [s for s, f in enumerate(self._families) if f.next_question() is not None]
-        if not open_:
-            return None
-        if self.order == "round_robin":
-            M = len(self._families)
-            return min(open_, key=lambda s: (s - self._turn) % M)
-        return min(open_, key=lambda s: (self._member_progress(s)["level"], self._member_progress(s)["settled"], s))
-
-    def _refresh_pending(self) -> None:
-        s = self._next_member()
-        self.pending = None if s is None else self._wrap(s, self._families[s].next_question())
-
-    def next_question(self):
-        """The question to ask next (it names its member), or None when every member is done."""
-        return self.pending
-
-    def upcoming(self, k: int = 4) -> list:
-        """About the next k questions: the pending one, then the members' next ones in turn."""
-        check_drawing_budget("upcoming()", check_int("k", k, minimum=0), self.template.n_points)
-        if self.pending is None:
-            return []
-        first = self._member_of(self.pending)
-        M = len(self._families)
-        lists = {s: self._families[s].upcoming(k) for s in range(M)}
-        out, depth = [], 0
-        while len(out) < k and any(depth < len(v) for v in lists.values()):
-            for s in [(first + j) % M for j in range(M)]:
-                if depth < len(lists[s]) and len(out) < k:
-                    out.append(self._wrap(s, lists[s][depth]))
-            depth += 1
-        return out
-
-    def _member_of(self, q) -> int:
-        return self._split_id(q.id)[0]
-
-    def _answer_member(self, s: int, local: int, legal: bool) -> list[tuple[int, int]]:
-        self._families[s].answer(local, legal)
-        return [(s, local)]
-
-    def answer(self, qid: int, legal: bool) -> None:
-        """Classify question `qid` (a union-wide id, as in `question.id`)."""
-        legal = check_bool_label("legal", legal)
-        s, local = self._split_id(qid)
-        self._busy = True
-        try:
-            touched = self._answer_member(s, local, legal)
-        finally:
-            self._busy = False
-        self._history.append(touched)
-        self._turn = (s + 1) % len(self._families)
-        self._answers_changed()
-
-    def undo(self) -> tuple[int, bool] | None:
-        """Take back the last answer given here (and the copies it made); None if there is none."""
-        if not self._history:
-            return None
-        group = self._history[-1]
-        for s, local in group:
-            last = self._families[s].answers
-            if not last or last[-1][0] != local:
-                raise RuntimeError(
-                    f"{self._member_word} {s} was answered directly after the last answer given here; "
-                    f"undo that first on the {self._member_word} itself (families[{s}].undo())")
-        self._history.pop()
-        first = None
-        self._busy = True
-        try:
-            for s, local in reversed(group):
-                got = self._families[s].undo()
-                first = (int(self._offsets[s]) + local, got[1])
-        finally:
-            self._busy = False
-        self._answers_changed()
-        return first
-
-    @property
-    def answers(self) -> list[tuple[int, bool]]:
-        """(union-wide id, legal) of every member's answers, member by member."""
-        return [(int(self._offsets[s]) + pid, legal) for s, f in enumerate(self._families) for pid, legal in f.answers]
-
-    def _on_member_answers(self, s: int, change) -> None:
-        if not self._busy:  # answered directly on the member (e.g. a carousel over one subset)
-            self._answers_changed()
-
-    def _answers_changed(self) -> None:
-        self._refresh_pending()
-        with self.hold_trait_notifications():
-            self.answers_version += 1
-            self.version += 1
-
-    def _oracle_for(self, s: int, oracle):
-        if oracle is None:
-            oracle = getattr(self._families[s], "oracle", None) or getattr(self, "oracle", None)
-        elif isinstance(oracle, (list, tuple)):
-            oracle = oracle[s]
-        if oracle is None:
-            raise ValueError(f"classify_with() needs an oracle (a function Drawing -> bool) for "
-                             f"{self._member_word} {s}")
-        return oracle
-
-    def classify_with(self, oracle=None, budget: int = 200,
-                      on_progress: Callable[[int, int], None] | None = None) -> int:
-        """Answer up to `budget` more questions with an oracle; returns how many were asked.
-
-        oracle: a function Drawing -> bool, a list of them (one per member), or None for each
-        member's own oracle.
-        """
-        budget = check_int("budget", budget, minimum=0)
-        asked = 0
-        while asked < budget and self.pending is not None:
-            q = self.pending
-            got = self._oracle_for(self._member_of(q), oracle)(self._oracle_drawing(q))
-            self.answer(q.id, check_bool_label(f"the oracle's answer to question {q.id}", got))
-            asked += 1
-            if on_progress is not None:
-                on_progress(asked, budget)
-        return asked
-
-    def _oracle_drawing(self, q) -> Drawing:
-        return q.drawing
-
-    def progress(self) -> dict:
-        """answered, done, level (the lowest over members) and every member's own progress."""
-        members = [self._member_progress(s) for s in range(len(self._families))]
-        return {
-            "answered": int(sum(p["answered"] for p in members)),
-            "level": int(min(p["level"] for p in members)),
-            "settled": float(np.mean([p["settled"] for p in members])),
-            "done": bool(all(p.get("done", False) for p in members)),
-            "members": members,
-        }
-
-
-def _n_questions(fam) -> int:
-    n = getattr(fam, "n_questions", None)
-    if n is not None:
-        return int(n)
-    ids, _, _ = fam.sample_points(fam.max_level)  # the finest grid holds every sample point
-    return int(ids.max()) + 1
 
 
 # ---------------------------------------------------------------------- the union family
@@ -706,7 +273,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
                 outside = np.setdiff1d(np.arange(len(sub)), cols)
                 on_shared |= ~support[:, outside].any(axis=1)
             keep = on_shared & (support.sum(axis=1) >= 2)
-            keys = _exact_keys(self.embed(s, W[keep]), f"subset {sub}")
+            keys = exact_keys(self.embed(s, W[keep]), f"subset {sub}")
             out[s] = {k.tobytes(): int(i) for k, i in zip(keys, ids[keep])}
         return out
 
@@ -717,7 +284,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         if not self.share_answers:
             return touched
         w = self.embed(s, fam.question(local).weights)
-        key = _exact_keys(w[None], f"subset {self.subsets[s]}")[0].tobytes()
+        key = exact_keys(w[None], f"subset {self.subsets[s]}")[0].tobytes()
         if key not in self._shared.get(s, {}):
             return touched
         for t in range(len(self.subsets)):
