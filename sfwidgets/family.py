@@ -14,17 +14,17 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
-import traitlets
 
 from .authoring.questions import AuthoringState
-from .checks import (MAX_MORPH_STEPS, MAX_SAMPLES, check_bool_label, check_drawing_budget, check_float, check_int,
-                     check_seed, check_weights)
+from .authoring.reconstruction import reconstruct
+from .checks import check_bool_label, check_drawing_budget, check_int
 from .complex import SimplicialComplex
-from .geometry.drawing import Drawing, stack_points
+from .family_base import WeightsTrait  # noqa: F401 (its old home: sfwidgets.family.WeightsTrait)
+from .family_base import FamilyBase, check_example_drawings, check_kwargs, check_oracle, target_points
+from .geometry.drawing import Drawing
 from .geometry.rendering import rendering_map
 from .journal import Journal, lock_family, release_lock, resume_journal, save_family
 from .persistence import FamilyFile, FamilyFileError, check_names, read_family_file
-from .scores import Scores, oracle_labels, score_labels
 
 log = logging.getLogger(__name__)
 
@@ -70,14 +70,7 @@ def _warn_if_degenerate(points: np.ndarray) -> None:
                   DegenerateSimplexWarning, stacklevel=3)
 
 
-class WeightsTrait(traitlets.Any):
-    """The `current` trait of the families: any value goes to the validator, None included
-    (a plain `Any` lets None through without calling it)."""
-
-    allow_none = False
-
-
-class Family(traitlets.HasTraits):
+class Family(FamilyBase):
     """A simplicial family of drawings.
 
     Parameters
@@ -94,26 +87,12 @@ class Family(traitlets.HasTraits):
     max_level : deepest subdivision level offered (default depends on the number of drawings).
     """
 
-    version = traitlets.Int(0, help="bumps on every change of the family")
-    answers_version = traitlets.Int(0, help="bumps on every answer or undo")
-    complex_version = traitlets.Int(0, help="bumps on every build")
-    current = WeightsTrait(help="weights (n_d,) of the current drawing")
-    pending = traitlets.Any(None, allow_none=True, help="the next Question, or None when done")
-
     def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "adaptive", seed: int = 0,
                  oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
                  names: Sequence[str] | None = None, **kwargs):
-        if kwargs:
-            raise TypeError(f"Family() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
-                            "accepted: rendering, strategy, seed, oracle, max_level, names")
+        check_kwargs("Family", kwargs, "rendering, strategy, seed, oracle, max_level, names")
         super().__init__()
-        drawings = list(drawings)
-        if len(drawings) < 2:
-            raise ValueError(f"a family needs at least 2 example drawings, got {len(drawings)}")
-        for i, d in enumerate(drawings):
-            if not isinstance(d, Drawing):
-                raise TypeError(f"drawing {i} is a {type(d).__name__}, not a sfwidgets.Drawing")
-        self._points = stack_points(drawings)  # raises naming the drawing that is not registered
+        drawings, self._points = check_example_drawings(drawings)
         self.drawings = drawings
         self.template = drawings[0]
         self.names = (check_names(names, len(drawings)) if names is not None
@@ -121,13 +100,10 @@ class Family(traitlets.HasTraits):
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
         _warn_if_degenerate(self._points)
-        if oracle is not None and not callable(oracle):
-            raise TypeError(f"oracle must be a function Drawing -> bool, got {oracle!r}")
-        self.oracle = oracle
+        self.oracle = check_oracle(oracle)
         self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
         self.complex: SimplicialComplex | None = None
         self.space = None
-        self._built_answers_version = -1
         self._journal: Journal | None = None
         self.path: Path | None = None
         self.current = np.eye(self.n_d)[0]
@@ -164,44 +140,6 @@ class Family(traitlets.HasTraits):
         cx = "not built" if self.complex is None else repr(self.complex)
         return (f"Family({self.n_d} drawings, {self.template.n_points} points each, rendering={self.rendering.name!r}, "
                 f"strategy={self.strategy!r}; {p['answered']} answers, level {p['level']}; complex {cx})")
-
-    @traitlets.validate("current")
-    def _validate_current(self, proposal):
-        try:
-            w = check_weights("current", proposal["value"], self.n_d, normalise=True)
-        except ValueError as exc:
-            raise traitlets.TraitError(str(exc)) from None
-        w.setflags(write=False)
-        return w
-
-    @traitlets.observe("current")
-    def _on_current(self, change):
-        self.version += 1
-
-    def _changed(self, answers: bool = False, built: bool = False) -> None:
-        with self.hold_trait_notifications():
-            if answers:
-                self.answers_version += 1
-            if built:
-                self.complex_version += 1
-            self.version += 1
-
-    # ------------------------------------------------------------------ rendering
-    def render(self, weights) -> Drawing:
-        """The drawing at the given weights (with the first example's styles)."""
-        w = np.asarray(weights, dtype=np.float64)
-        if w.shape != (self.n_d,):
-            raise ValueError(f"render() needs {self.n_d} weights, got shape {w.shape}")
-        return self.template.with_points(self.rendering.blend(w, self.example_params))
-
-    def render_batch(self, weights) -> np.ndarray:
-        """(k, N, 2) points of the drawings at k weight vectors."""
-        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
-        return self.rendering.blend(w, self.example_params)
-
-    def render_drawings(self, weights) -> list[Drawing]:
-        """The drawings at k weight vectors (rows of ``weights``)."""
-        return [self.template.with_points(p) for p in self.render_batch(weights)]
 
     # ------------------------------------------------------------------ authoring
     def _question(self, pid: int) -> Question:
@@ -315,102 +253,43 @@ class Family(traitlets.HasTraits):
         sign, or for "adaptive" the surrogate's)."""
         cx = self._state.build()
         self.complex = cx
-        self._built_answers_version = self.answers_version
         from .ops.imagespace import ImageSpace
 
         self.space = ImageSpace(cx, self.rendering, self.example_params)
-        if len(cx) and not bool(cx.contains(self.current[None])[0]):
-            nearest = int(np.argmin(np.linalg.norm(cx.points - self.current, axis=1)))
-            self.current = cx.points[nearest]
-        self._changed(built=True)
+        self._finish_build(cx)
         return cx
 
     @property
-    def is_stale(self) -> bool:
-        """True when answers were given after the last build."""
-        return self._built_answers_version != self.answers_version
+    def refined(self) -> bool:
+        """True when the complex is a refined mesh cut along the surrogate's zero set ("adaptive",
+        4 to 6 drawings) rather than a uniform subdivision level."""
+        return self._state.refined
 
-    def _require_complex(self) -> SimplicialComplex:
-        if self.complex is None:
-            self.build()
-        if len(self.complex) == 0:
-            raise ValueError("the complex is empty: every sample point is illegal")
-        return self.complex
+    def use_uniform_levels(self) -> None:
+        """Ask and build on uniform subdivision levels only (what a union needs to merge its subsets)."""
+        self._state.use_uniform_levels()
+        self._refresh_pending()
 
-    def scores(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> Scores:
-        """Agreement and balanced accuracy of the complex against the oracle, on the same n uniform
-        random weights (``batch``: a vectorised oracle over (k, N, 2) blended points)."""
-        n, seed = check_int("n", n, minimum=1), check_seed("seed", seed)
-        cx = self._require_complex()
-        rng = np.random.default_rng(seed)
-        w = rng.dirichlet(np.ones(self.n_d), size=n)
-        return score_labels(cx.contains(w), oracle_labels(self, w, oracle, batch))
+    def complex_at_level(self, level: int) -> SimplicialComplex:
+        """The complex of the current answers reconstructed at uniform subdivision level `level`: the
+        last build when it is at that level and up to date, else the labels rebuilt at `level` as
+        `build` does."""
+        cx, state = self.complex, self._state
+        # a refined family's own complex has cut points off every grid: unions merge uniform levels
+        if cx is not None and not self.is_stale and cx.hierarchy is not None and cx.hierarchy.level == level \
+                and not state.refined:
+            return cx
+        level = check_int("level", level)
+        if not 1 <= level <= state.max_level:
+            raise ValueError(f"level {level} is outside this family's levels 1..{state.max_level}")
+        labels = state.extended_labels(level) if state.strategy == "adaptive" else state.labels(level)
+        return reconstruct(labels, state.d, level)
 
-    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Share of n uniform random weights where the complex and the oracle agree (see `scores`)."""
-        return self.scores(oracle, n=n, seed=seed, batch=batch).agreement
-
-    def balanced_accuracy(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Mean of the legal and the illegal recall on the weights of `agreement` (see `scores`)."""
-        return self.scores(oracle, n=n, seed=seed, batch=batch).balanced_accuracy
+    def _leaf_level(self) -> int:
+        cx = self.complex
+        return cx.hierarchy.level if cx.hierarchy is not None else self._state.current_level()
 
     # ------------------------------------------------------------------ operations
-    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
-               spread: float = 0.1) -> np.ndarray:
-        """(k, n_d) random weights inside the complex.
-
-        A simplex is chosen with probability volume x density^(vertices - 1) (the paper's
-        sampling density rho, so lower-dimensional simplices get a say), then a uniform point
-        in it. Volumes are in weight space, where a leaf of the subdivision has edges of
-        length about h = 2^-level; the default density (None) is rho = 1000 / h, so a
-        top-dimensional leaf outweighs an edge or an isolated point of the reconstruction
-        by about a thousand to one. Pass density=1.0 for the paper's unscaled formula.
-        ``near`` (weights) with ``spread`` biases the samples toward one drawing.
-        """
-        from .ops.sampling import sample
-
-        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
-        cx = self._require_complex()
-        if density is None:
-            level = cx.hierarchy.level if cx.hierarchy is not None else self._state.current_level()
-            density = 1000.0 * 2.0 ** level
-        return sample(cx, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
-
-    def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
-        """``k`` drawings at weights from `sample` (the same keywords)."""
-        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
-        return self.render_drawings(self.sample(k, **kwargs))
-
-    def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
-        """(steps, n_d) weights from w_from to w_to, every row inside the complex."""
-        from .ops.morphing import morph
-
-        a, b = check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d)
-        self._require_complex()
-        return morph(self.space, a, b, steps=steps, shorten=shorten).weights
-
-    def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
-        """The drawings of a morph (see `morph`)."""
-        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
-        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
-        return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
-
-    def morph_svg(self, w_from, w_to, steps: int = 50, duration: float = 2.0, bounce: bool = True,
-                  **kwargs) -> str:
-        """A morph as one animated SVG (SMIL; plays on GitHub and in any browser)."""
-        from .geometry.svg_write import animated_svg
-
-        check_float("duration", duration, minimum=0.0, open_min=True)  # before the morph's work
-        return animated_svg(self.morph_drawings(w_from, w_to, steps=steps, **kwargs), duration=duration,
-                            bounce=bounce)
-
-    def morph_strip(self, w_from, w_to, frames: int = 6, cell: float = 140.0, **kwargs) -> str:
-        """A morph as a strip of `frames` drawings side by side (SVG)."""
-        from .geometry.svg_write import strip_svg
-
-        check_float("cell", cell, minimum=0.0, open_min=True)  # before the morph's work
-        return strip_svg(self.morph_drawings(w_from, w_to, steps=frames, **kwargs), cell=cell)
-
     def project(self, drawing, register: bool = False) -> Projection:
         """The closest legal drawing to `drawing` (L2 distance of the points)."""
         from .ops.projection import project
@@ -429,24 +308,10 @@ class Family(traitlets.HasTraits):
                 drawing = register_drawings([self.template, drawing], points_per_curve=self.template.counts)[1]
             pts = drawing.points
         else:
-            pts = np.asarray(drawing, dtype=np.float64).reshape(-1, 2)
-            if len(pts) != self.template.n_points:
-                raise ValueError(f"project(): expected {self.template.n_points} points, got {len(pts)}")
+            pts = target_points(drawing, self.template, "project()")
         res = project(self.space, pts)
         w = np.asarray(res.weights)
         return Projection(weights=w, drawing=self.render(w), distance=float(res.distance))
-
-    def tug(self, w, point_index, target_xy, **kwargs) -> np.ndarray:
-        """Weights inside the complex after dragging point `point_index` toward `target_xy`."""
-        return self.tug_result(w, point_index, target_xy, **kwargs).weights
-
-    def tug_result(self, w, point_index, target_xy, **kwargs):
-        """Like `tug` but returns the full result (weights, simplex, local, blocked, ...)."""
-        from .ops.tugging import tug
-
-        w = check_weights("w", w, self.n_d)
-        self._require_complex()
-        return tug(self.space, w, point_index, target_xy, **kwargs)
 
     # ------------------------------------------------------------------ save / load
     def to_file_data(self) -> FamilyFile:

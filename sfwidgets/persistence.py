@@ -101,6 +101,16 @@ def _fail(path: Path, msg: str):
 
 
 
+def require_fields(path: Path, raw: dict, fields: dict) -> None:
+    """FamilyFileError unless every key of `fields` is in the JSON object `raw` with the type
+    it maps to (an int field takes an int, never a bool)."""
+    for key, typ in fields.items():
+        if key not in raw:
+            _fail(path, f"missing field {key!r}")
+        if not (is_int(raw[key]) if typ is int else isinstance(raw[key], typ)):
+            _fail(path, f"field {key!r} should be a {typ.__name__}, got {type(raw[key]).__name__}")
+
+
 def _is_number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
@@ -160,7 +170,7 @@ def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWIN
 
 def _validate(path: Path, raw) -> FamilyFile:
     from .authoring.questions import STRATEGIES
-    from .geometry.rendering import _MAPS as RENDERINGS
+    from .geometry.rendering import MAP_NAMES as RENDERINGS
 
     if not isinstance(raw, dict):
         _fail(path, "not a family file (the top level is not a JSON object)")
@@ -171,11 +181,7 @@ def _validate(path: Path, raw) -> FamilyFile:
                     f"version {VERSION}")
     required = {"drawings": list, "names": list, "rendering": dict, "strategy": str, "seed": int,
                 "max_level": int, "events": list, "n_events": int}
-    for key, typ in required.items():
-        if key not in raw:
-            _fail(path, f"missing field {key!r}")
-        if not isinstance(raw[key], typ) or (typ is int and isinstance(raw[key], bool)):
-            _fail(path, f"field {key!r} should be a {typ.__name__}, got {type(raw[key]).__name__}")
+    require_fields(path, raw, required)
     if raw["n_events"] != len(raw["events"]):
         _fail(path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)")
     drawings = raw["drawings"]

@@ -53,7 +53,7 @@ LAYERS = [
     ("composite", "Composite families", ("sfwidgets.composite",),
      "More than six drawings (a union of subsets, each at most six) and drawings of several "
      "parts (a product of families, one per part), with the Family's operations."),
-    ("family", "Family", ("sfwidgets.family", "sfwidgets.persistence", "sfwidgets.journal", "sfwidgets.fileio",
+    ("family", "Family", ("sfwidgets.family", "sfwidgets.family_base", "sfwidgets.persistence", "sfwidgets.journal", "sfwidgets.fileio",
                           "sfwidgets.scores", "sfwidgets.checks", "sfwidgets.importing"),
      "The one shared model (traitlets): drawings, rendering map, authoring state, complex and "
      "the current drawing; sampling, morphing, projection and tugging (``sfwidgets/ops``, "

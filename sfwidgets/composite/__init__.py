@@ -8,7 +8,8 @@
 """
 
 from .grouping import image_distances, propose_subsets
-from .product import PartQuestion, ProductFamily, ProductProjection, ProductTug, curve_point_map, split_drawing
+from .product import PartQuestion, ProductFamily, ProductProjection, ProductTug
+from .splitting import curve_point_map, split_drawing
 from .merge import MergedComplex, UnionComplex, merge_complexes
 from .union import UnionFamily, UnionQuestion, complex_at_level
 

@@ -14,7 +14,7 @@ import numpy as np
 import traitlets
 
 from ..checks import ArgumentIndexError, ArgumentTypeError, check_bool_label, check_drawing_budget, check_int, is_int
-from ..family import WeightsTrait
+from ..family_base import FamilyBase
 from ..geometry.drawing import Drawing
 
 __all__ = ["CompositeAuthoring", "ORDERS"]
@@ -23,19 +23,13 @@ __all__ = ["CompositeAuthoring", "ORDERS"]
 ORDERS = ("least_settled", "round_robin")
 
 
-class CompositeAuthoring(traitlets.HasTraits):
+class CompositeAuthoring(FamilyBase):
     """Questions, answers and undo delegated to member families (subsets or parts).
 
     Question ids are union-wide: member i's question q has id ``offsets[i] + q``. The next
     question comes from the member that is least settled (lowest level, then lowest share of
     settled points, `order="least_settled"`) or from each member in turn ("round_robin").
     """
-
-    version = traitlets.Int(0, help="bumps on every change")
-    answers_version = traitlets.Int(0, help="bumps on every answer or undo, here or in a member")
-    complex_version = traitlets.Int(0, help="bumps on every build")
-    current = WeightsTrait(help="the current configuration (weights)")
-    pending = traitlets.Any(None, allow_none=True, help="the next question, or None when done")
 
     _member_word = "member"
 
@@ -45,10 +39,8 @@ class CompositeAuthoring(traitlets.HasTraits):
         self.order = order
         self._families = list(families)
         for fam in self._families:  # global question ids and the merge need every point on a uniform grid
-            state = getattr(fam, "_state", None)  # a part may itself be a composite
-            if state is not None and state.refined:
-                state.use_uniform_levels()
-                fam._refresh_pending()
+            if getattr(fam, "refined", False):  # a part may itself be a composite (never refined)
+                fam.use_uniform_levels()
         counts = [_n_questions(f) for f in self._families]
         self._offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         self._history: list[list[tuple[int, int]]] = []

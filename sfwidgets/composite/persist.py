@@ -34,7 +34,7 @@ from ..checks import is_int
 from ..geometry.drawing import Drawing
 from ..journal import lock_family, release_lock, resume_journal, save_file
 from ..persistence import (FORMAT, VERSION, FamilyFileError, check_names, parse_json_file, read_journal,
-                           validate_drawings, validate_family, write_json_file)
+                           require_fields, validate_drawings, validate_family, write_json_file)
 
 UNION_FORMAT = "sfwidgets.union"
 PRODUCT_FORMAT = "sfwidgets.product"
@@ -240,11 +240,7 @@ def check_composite(path: Path, raw, fmt: str) -> None:
     if raw.get("version") != VERSION or not is_int(raw.get("version")):
         raise FamilyFileError(f"{path}: unsupported {fmt} file version {str(raw.get('version'))[:20]}; this sfwidgets "
                               f"reads version {VERSION}")
-    for key, typ in {"names": list, "order": str, "history": list, "turn": int, "history_sha256": str}.items():
-        if key not in raw:
-            raise FamilyFileError(f"{path}: missing field {key!r}")
-        if not isinstance(raw[key], typ) or (typ is int and isinstance(raw[key], bool)):
-            raise FamilyFileError(f"{path}: field {key!r} should be a {typ.__name__}, got {type(raw[key]).__name__}")
+    require_fields(path, raw, {"names": list, "order": str, "history": list, "turn": int, "history_sha256": str})
 
 
 def member_file(raw: dict, drawings, names, events) -> dict:
@@ -308,14 +304,6 @@ def drawings_of(raw_drawings) -> list[Drawing]:
 MAX_UNION_DRAWINGS = 256
 
 
-def _require(path: Path, raw: dict, fields: dict) -> None:
-    for key, typ in fields.items():
-        if key not in raw:
-            raise FamilyFileError(f"{path}: missing field {key!r}")
-        if not isinstance(raw[key], typ) or (typ is int and isinstance(raw[key], bool)):
-            raise FamilyFileError(f"{path}: field {key!r} should be a {typ.__name__}, got {type(raw[key]).__name__}")
-
-
 # ---------------------------------------------------------------------- union
 def union_payload(u) -> tuple[dict, str]:
     st = u._state_fields()
@@ -330,7 +318,7 @@ def union_payload(u) -> tuple[dict, str]:
 
 
 def build_union(cls, oracle, path: Path, raw: dict):
-    _require(path, raw, {"drawings": list, "subsets": list, "rendering": dict, "strategy": str, "seed": int,
+    require_fields(path, raw, {"drawings": list, "subsets": list, "rendering": dict, "strategy": str, "seed": int,
                          "max_level": int, "share_answers": bool, "members": list})
     validate_drawings(path, raw["drawings"], MAX_UNION_DRAWINGS)
     n = len(raw["drawings"])
@@ -380,7 +368,7 @@ def product_payload(p) -> tuple[dict, str]:
 def build_product(cls, oracles, path: Path, raw: dict):
     from ..family import Family
 
-    _require(path, raw, {"parts": list, "point_map": list, "template": dict})
+    require_fields(path, raw, {"parts": list, "point_map": list, "template": dict})
     parts_raw = checked_members(path, raw, "parts", None)
     if oracles is not None and len(oracles) != len(parts_raw):
         raise ValueError(f"{len(oracles)} oracles for {len(parts_raw)} parts")

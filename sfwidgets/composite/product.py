@@ -22,19 +22,17 @@ from functools import partial
 from typing import Sequence
 
 import numpy as np
-import traitlets
 
-from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentError, check_drawing_budget, check_index, check_int,
-                      check_seed, check_weights)
+from ..checks import MAX_SAMPLES, ArgumentError, check_index, check_int, check_seed, check_weights
 from ..complex import DEFAULT_TOL
 from ..family import Family
+from ..family_base import TugFactor, check_kwargs, nearest_vertex, target_points
 from ..geometry.drawing import Drawing
-from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
 from .authoring import CompositeAuthoring
-from .union import _target_points
+from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
+from .splitting import curve_point_map, split_drawing  # noqa: F401 (also importable from here, as before)
 
-__all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "split_drawing", "curve_point_map",
-           "SHARED_MODES"]
+__all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "SHARED_MODES"]
 
 SHARED_MODES = ("all", "first")
 
@@ -73,54 +71,6 @@ class ProductTug:
     parts: dict
 
 
-def _check_groups(drawing: Drawing, curve_groups, cover: bool) -> list[list[int]]:
-    groups = []
-    n = len(drawing.curves)
-    for g, group in enumerate(curve_groups):
-        idx = [int(c) for c in (group if np.ndim(group) else [group])]
-        if not idx:
-            raise ValueError(f"curve group {g} is empty")
-        bad = [c for c in idx if not 0 <= c < n]
-        if bad:
-            raise ValueError(f"curve group {g} names curve(s) {bad}, but the drawing has {n} curves")
-        if len(set(idx)) != len(idx):
-            raise ValueError(f"curve group {g} names a curve twice: {idx}")
-        groups.append(idx)
-    if not groups:
-        raise ValueError("need at least one curve group")
-    missing = sorted(set(range(n)) - {c for g in groups for c in g})
-    if cover and missing:
-        raise ValueError(f"curves {missing} are in no group; every curve of the drawing must be in a part")
-    return groups
-
-
-def split_drawing(drawing: Drawing, curve_groups) -> list[Drawing]:
-    """The parts of a drawing: one Drawing per group of curve indices (styles kept).
-
-    A curve may be in several groups; its points are then shared by those parts. Curves in no
-    group are left out (`curve_point_map`, for a product, needs every curve in a group).
-    """
-    if not isinstance(drawing, Drawing):
-        raise TypeError(f"split_drawing needs a Drawing, got {type(drawing).__name__}")
-    groups = _check_groups(drawing, curve_groups, cover=False)
-    return [Drawing([drawing.curves[c] for c in g], closed=[drawing.closed[c] for c in g],
-                    style=[drawing.style[c] for c in g]) for g in groups]
-
-
-def curve_point_map(drawing: Drawing, curve_groups) -> list[list[tuple[int, int]]]:
-    """For every point of `drawing`, the (part, point) pairs of `split_drawing(drawing, curve_groups)` owning it."""
-    groups = _check_groups(drawing, curve_groups, cover=True)
-    off = drawing.offsets
-    owners: list[list[tuple[int, int]]] = [[] for _ in range(drawing.n_points)]
-    for p, g in enumerate(groups):
-        start = 0
-        for c in g:
-            for j in range(drawing.counts[c]):
-                owners[off[c] + j].append((p, start + j))
-            start += drawing.counts[c]
-    return owners
-
-
 class ProductFamily(CompositePersistence, CompositeAuthoring):
     """The product of part families: a drawing made of parts that vary independently.
 
@@ -138,6 +88,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     _member_word = "part"
     _format = PRODUCT_FORMAT
+    weights_word = "weights (the parts' concatenated)"
 
     def _payload(self):
         return product_payload(self)
@@ -150,9 +101,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def __init__(self, parts: Sequence, point_map=None, template: Drawing | None = None,
                  names: Sequence[str] | None = None, order: str = "least_settled", **kwargs):
-        if kwargs:
-            raise TypeError(f"ProductFamily() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
-                            "accepted: parts, point_map, template, names, order")
+        check_kwargs("ProductFamily", kwargs, "parts, point_map, template, names, order")
         super().__init__()
         self._building = False
         parts = list(parts)
@@ -292,13 +241,13 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
     def member_weights(self, s: int, w=None) -> np.ndarray:
         """Part s's weights of configuration w (default `current`)."""
         s = self.check_member(s)
-        w = self.current if w is None else self._check_config(w, "w")
+        w = self.current if w is None else self.check_config("w", w)
         return np.array(self.split(w)[s])
 
     def with_member(self, s: int, local, w=None) -> np.ndarray:
         """Configuration w (default `current`) with part s's weights replaced by `local`."""
         s = self.check_member(s)
-        pieces = list(self.split(self.current if w is None else self._check_config(w, "w")))
+        pieces = list(self.split(self.current if w is None else self.check_config("w", w)))
         pieces[s] = check_weights(f"weights of part {s} ({self.names[s]})", local, self.sizes[s])
         return self.join(pieces)
 
@@ -321,7 +270,9 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         """The (part, part point) pairs that own whole-drawing point `point`."""
         return list(self._owners[check_index("point", point, self.template.n_points)])
 
-    def _check_config(self, w, name: str) -> np.ndarray:
+    def check_config(self, name: str, w, normalise: bool = False) -> np.ndarray:
+        """w as a configuration: one convex weight vector per part (within `checks.WEIGHT_TOL`),
+        concatenated; an ArgumentError naming the part otherwise."""
         try:
             a = np.array(w, dtype=np.float64).reshape(-1)
         except (TypeError, ValueError):
@@ -329,23 +280,24 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         if a is None or a.shape != (self.n_weights,):
             raise ArgumentError(f"{name} must be a configuration of {self.n_weights} weights "
                                 f"({' + '.join(map(str, self.sizes))} for the parts), got {w!r}")
-        pieces = self.split(a)
-        return self.join([check_weights(f"{name} (part {i})", p, k)
-                          for i, (p, k) in enumerate(zip(pieces, self.sizes))])
+        return self.join([check_weights(f"{name} (part {i})", p, k, normalise=normalise)
+                          for i, (p, k) in enumerate(zip(self.split(a), self.sizes))])
 
-    @traitlets.validate("current")
-    def _validate_current(self, proposal):
-        try:
-            w = self._check_config(proposal["value"], "current")
-        except ValueError as exc:
-            raise traitlets.TraitError(str(exc)) from None
-        w = self.join([check_weights("current", p, k, normalise=True) for p, k in zip(self.split(w), self.sizes)])
-        w.setflags(write=False)
-        return w
+    def pieces(self, w) -> list[np.ndarray]:
+        """The parts' weight vectors of a configuration (`split`)."""
+        return self.split(w)
 
-    @traitlets.observe("current")
-    def _on_current(self, change):
-        self.version += 1
+    def from_pieces(self, pieces) -> np.ndarray:
+        """The configuration of the parts' weight vectors (`join`)."""
+        return self.join(pieces)
+
+    def piece_label(self, p: int) -> str:
+        """" of part p (its name)", for messages about part p's weights."""
+        return f" of part {p} ({self.names[p]})"
+
+    def example_labels(self) -> list[str]:
+        """A name per row of `example_configurations` ("example 1", ...)."""
+        return [f"example {i + 1}" for i in range(max(self.sizes))]
 
     # ------------------------------------------------------------------ questions
     def _wrap(self, p: int, q) -> PartQuestion:
@@ -353,32 +305,21 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
                             level=int(q.level), part=p, part_id=int(q.id))
 
     # ------------------------------------------------------------------ rendering
-    def render_batch(self, W) -> np.ndarray:
-        """(k, N, 2) whole-drawing points of k configurations (k, n_weights)."""
-        W = np.atleast_2d(np.asarray(W, dtype=np.float64))
-        if W.ndim != 2 or W.shape[1] != self.n_weights:
-            raise ValueError(f"render_batch() needs configurations of shape (k, {self.n_weights}), got {W.shape}")
+    def _blend(self, W: np.ndarray) -> np.ndarray:
+        """Whole-drawing points of configurations (n_weights,) or (k, n_weights): every part
+        rendered in place, a shared point at its owners' mean."""
+        one = W.ndim == 1
+        W = np.atleast_2d(W)
         out = np.zeros((len(W), self.template.n_points, 2))
         for fam, sl, idx in zip(self._families, self._slices, self._whole_of):
             out[:, idx] += fam.render_batch(W[:, sl])
         if self.has_shared_points:
             out /= self._n_owners[None, :, None]
-        return out
-
-    def render(self, w) -> Drawing:
-        """The whole drawing at one product weight vector (``n_weights`` long), every part rendered in place."""
-        w = np.asarray(w, dtype=np.float64)
-        if w.shape != (self.n_weights,):
-            raise ValueError(f"render() needs {self.n_weights} weights, got shape {w.shape}")
-        return self.template.with_points(self.render_batch(w[None])[0])
-
-    def render_drawings(self, W) -> list[Drawing]:
-        """The whole drawings at k product weight vectors."""
-        return [self.template.with_points(p) for p in self.render_batch(W)]
+        return out[0] if one else out
 
     def part_points(self, drawing) -> list[np.ndarray]:
         """Each part's points taken from a whole drawing ((N, 2) arrays, shared points copied to every owner)."""
-        K = _target_points(drawing, self.template, "part_points()")
+        K = target_points(drawing, self.template, "part_points()")
         return [K[idx] for idx in self._whole_of]
 
     # ------------------------------------------------------------------ the complexes
@@ -395,22 +336,31 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
             complexes = [fam.build() for fam in self._families]
         finally:
             self._building = False
-        pieces = list(self.split(self.current))
-        for i, (cx, piece) in enumerate(zip(complexes, pieces)):
-            if len(cx) and not bool(cx.contains(piece[None])[0]):
-                pieces[i] = cx.points[int(np.argmin(np.linalg.norm(cx.points - piece, axis=1)))]
-        self.current = self.join(pieces)
-        with self.hold_trait_notifications():
-            self.complex_version += 1
-            self.version += 1
+        self.current = self.join([nearest_vertex(cx, piece) for cx, piece in zip(complexes, self.split(self.current))])
+        self._changed(built=True)
         return complexes
+
+    @property
+    def is_stale(self) -> bool:
+        """True when a part was answered after its last build."""
+        return any(fam.is_stale for fam in self._families)
+
+    @property
+    def ready(self) -> bool:
+        """True when every part has a built, nonempty complex."""
+        return all(fam.ready for fam in self._families)
+
+    @property
+    def factor_families(self) -> list:
+        """The parts: a part built on its own changes the product's geometry."""
+        return self._families
 
     @property
     def complexes(self) -> list:
         """One complex per part (None for a part not built yet)."""
         return [fam.complex for fam in self._families]
 
-    def _require_complexes(self) -> None:
+    def _require_complex(self) -> None:
         if any(fam.complex is None for fam in self._families):
             self.build()
         for i, fam in enumerate(self._families):
@@ -423,52 +373,67 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def contains_parts(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
         """(k, n_parts) bool: is part p's weight vector of each row inside part p's complex."""
-        self._require_complexes()
+        self._require_complex()
         W = np.atleast_2d(np.asarray(W, dtype=np.float64))
         return np.stack([fam.complex.contains(piece, tol) for fam, piece in zip(self._families, self.split(W))],
                         axis=1)
 
+    def outside_parts(self, w, tol: float = DEFAULT_TOL) -> list[int]:
+        """The parts whose complex does not hold their weights of w; [] when inside or not built."""
+        if not self.ready:
+            return []
+        return np.flatnonzero(~self.contains_parts(np.asarray(w, dtype=np.float64)[None], tol)[0]).tolist()
+
+    def nearest_inside(self, w, outside=None) -> np.ndarray:
+        """w with the parts `outside` (default: every part) at their closest legal drawings."""
+        pieces = list(self.split(np.asarray(w, dtype=np.float64)))
+        for p in range(len(pieces)) if outside is None else outside:
+            part = self._families[p]
+            pieces[p] = np.asarray(part.project(part.render(pieces[p])).weights, dtype=np.float64)
+        return self.join(pieces)
+
+    def tug_factors(self) -> list[TugFactor]:
+        """One factor per part: its ImageSpace, its offset in the configuration, its points' whole points."""
+        return [TugFactor(fam.space, sl.start, self.part_point_indices(p))
+                for p, (fam, sl) in enumerate(zip(self._families, self._slices))]
+
     # ------------------------------------------------------------------ operations
-    def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
-        """(k, n_weights) configurations: independent samples of every factor."""
+    def _score_weights(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """n configurations: every part's weights uniform random."""
+        return self.join([rng.dirichlet(np.ones(k), size=n) for k in self.sizes])
+
+    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
+               spread: float = 0.1) -> np.ndarray:
+        """(k, n_weights) configurations: independent samples of every factor, each with
+        `density` as its own `sample` means it (None: each part's default)."""
         k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
-        self._require_complexes()
+        self._require_complex()
         seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
-        nears = [None] * len(self._families) if near is None else self.split(self._check_config(near, "near"))
+        nears = [None] * len(self._families) if near is None else self.split(self.check_config("near", near))
         return self.join([fam.sample(k, seed=s, density=density, near=n, spread=spread)
                           for fam, s, n in zip(self._families, seeds, nears)])
 
-    def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
-        """``k`` drawings at weights from `sample` (the same keywords)."""
-        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
-        return self.render_drawings(self.sample(k, **kwargs))
-
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
         """(steps, n_weights): one morph per factor, all with `steps` rows."""
-        a = self.split(self._check_config(w_from, "w_from"))
-        b = self.split(self._check_config(w_to, "w_to"))
-        self._require_complexes()
+        a = self.split(self.check_config("w_from", w_from))
+        b = self.split(self.check_config("w_to", w_to))
+        self._require_complex()
         return self.join([fam.morph(x, y, steps=steps, shorten=shorten) for fam, x, y in zip(self._families, a, b)])
 
-    def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
-        """The drawings along `morph` (each part morphs inside its own family)."""
-        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
-        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
-        return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
+    def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
+        """Not one result: a product morphs factor by factor (`morph`, or each part's `morph_result`)."""
+        raise NotImplementedError("a ProductFamily morphs factor by factor: use morph(), or parts[i].morph_result() "
+                                  "on the parts' weights (split())")
 
     def project(self, drawing) -> ProductProjection:
         """Each part's points projected into its family; exact for the whole when no point is shared."""
-        self._require_complexes()
-        K = _target_points(drawing, self.template, "project()")
+        self._require_complex()
+        K = target_points(drawing, self.template, "project()")
         parts = tuple(fam.project(K[idx]) for fam, idx in zip(self._families, self._whole_of))
         w = self.join([p.weights for p in parts])
         pts = self.render_batch(w[None])[0]
         return ProductProjection(weights=w, drawing=self.template.with_points(pts),
                                  distance=float(np.linalg.norm(pts - K)), parts=parts)
-
-    def tug(self, w, point_index, target_xy, shared: str = "all", **kwargs) -> np.ndarray:
-        """Configuration after dragging whole-drawing point(s) toward target(s); only owning factors move."""
-        return self.tug_result(w, point_index, target_xy, shared=shared, **kwargs).weights
 
     def tug_result(self, w, point_index, target_xy, shared: str = "all", pinned=None, **kwargs) -> ProductTug:
         """Like `tug`, with every moved part's TugResult.
@@ -479,8 +444,8 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         """
         if shared not in SHARED_MODES:
             raise ValueError(f"shared must be one of {', '.join(SHARED_MODES)}, got {shared!r}")
-        w = self._check_config(w, "w")
-        self._require_complexes()
+        w = self.check_config("w", w)
+        self._require_complex()
         n = self.template.n_points
         if np.ndim(point_index) == 0:
             handles = [check_index("point_index", point_index, n)]

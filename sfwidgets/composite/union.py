@@ -29,17 +29,15 @@ from functools import partial
 from typing import Callable, Sequence
 
 import numpy as np
-import traitlets
 
 from ..authoring.questions import default_uniform_level
-from ..authoring.reconstruction import reconstruct
-from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, check_bool_label, check_coordinates, check_drawing_budget,
-                      check_int, check_seed, check_weights)
-from ..complex import DEFAULT_TOL, SimplicialComplex
+from ..checks import WEIGHT_TOL, ArgumentTypeError, check_bool_label, check_weights, is_int
+from ..complex import SimplicialComplex
 from ..family import Family, Projection
-from ..geometry.drawing import Drawing, stack_points
+from ..family_base import check_example_drawings, check_kwargs, check_oracle, target_points
+from ..geometry.drawing import Drawing
 from ..geometry.rendering import rendering_map
-from ..scores import Scores, oracle_labels, score_labels
+from ..persistence import check_names
 from .authoring import ORDERS, CompositeAuthoring
 from .merge import MergedComplex, UnionComplex, exact_keys, merge_complexes
 from .persist import UNION_FORMAT, CompositePersistence, build_union, load_composite, union_payload
@@ -67,22 +65,9 @@ class UnionQuestion:
 
 
 def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
-    """The complex of `fam`'s current answers reconstructed at subdivision level `level`.
-
-    Uses the family's last build when it is at that level and up to date; otherwise rebuilds
-    the labels at `level` the way `AuthoringState.build` does. (This reaches into
-    ``Family._state`` until Family can build at a given level itself.)
-    """
-    cx = fam.complex
-    state = fam._state
-    # a refined family's own complex has cut points off every grid: unions merge uniform levels
-    if cx is not None and not fam.is_stale and cx.hierarchy is not None and cx.hierarchy.level == level \
-            and not state.refined:
-        return cx
-    if not 1 <= level <= state.max_level:
-        raise ValueError(f"level {level} is outside this family's levels 1..{state.max_level}")
-    labels = state.extended_labels(level) if state.strategy == "adaptive" else state.labels(level)
-    return reconstruct(labels, state.d, level)
+    """The complex of `fam`'s current answers reconstructed at subdivision level `level`
+    (`Family.complex_at_level`): its last build when that is at `level` and up to date."""
+    return fam.complex_at_level(level)
 
 
 # ---------------------------------------------------------------------- the union family
@@ -109,6 +94,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
 
     _member_word = "subset"
     _format = UNION_FORMAT
+    _empty_message = "the union complex is empty"
 
     def _payload(self):
         return union_payload(self)
@@ -123,23 +109,14 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
                  seed: int = 0, oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
                  names: Sequence[str] | None = None, order: str = "least_settled", share_answers: bool = True,
                  max_size: int = 4, **kwargs):
-        if kwargs:
-            raise TypeError(f"UnionFamily() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; accepted: "
-                            "subsets, rendering, strategy, seed, oracle, max_level, names, order, share_answers, "
-                            "max_size")
+        check_kwargs("UnionFamily", kwargs, "subsets, rendering, strategy, seed, oracle, max_level, names, order, "
+                     "share_answers, max_size")
         super().__init__()
-        drawings = list(drawings)
-        if len(drawings) < 2:
-            raise ValueError(f"a family needs at least 2 example drawings, got {len(drawings)}")
-        for i, d in enumerate(drawings):
-            if not isinstance(d, Drawing):
-                raise TypeError(f"drawing {i} is a {type(d).__name__}, not a sfwidgets.Drawing")
-        self._points = stack_points(drawings)
+        drawings, self._points = check_example_drawings(drawings)
         self.drawings = drawings
         self.template = drawings[0]
-        self.names = list(names) if names is not None else [f"drawing {i + 1}" for i in range(len(drawings))]
-        if len(self.names) != len(drawings):
-            raise ValueError(f"names has {len(self.names)} entries for {len(drawings)} drawings")
+        self.names = (check_names(names, len(drawings)) if names is not None
+                      else [f"drawing {i + 1}" for i in range(len(drawings))])
         if subsets is None:
             from .grouping import propose_subsets
 
@@ -147,7 +124,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         self.subsets = _check_subsets(subsets, len(drawings))
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
-        self.oracle = oracle
+        self.oracle = check_oracle(oracle)
         self.share_answers = check_bool_label("share_answers", share_answers)
         if max_level is None:
             max_level = default_union_level(self.subsets, strategy)
@@ -160,7 +137,6 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         self.merged: MergedComplex | None = None
         self.space = None
         self.level: int | None = None
-        self._built_answers_version = -1
         self._shared = self._shared_points() if self.share_answers else {}
         self.current = np.eye(self.n_d)[0]
         self._refresh_pending()
@@ -190,19 +166,6 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         cx = "not built" if self.complex is None else repr(self.complex)
         return (f"UnionFamily({self.n_d} drawings in {len(self.subsets)} subsets {self.subsets}; "
                 f"{len(self.answers)} answers; complex {cx})")
-
-    @traitlets.validate("current")
-    def _validate_current(self, proposal):
-        try:
-            w = check_weights("current", proposal["value"], self.n_d, normalise=True)
-        except ValueError as exc:
-            raise traitlets.TraitError(str(exc)) from None
-        w.setflags(write=False)
-        return w
-
-    @traitlets.observe("current")
-    def _on_current(self, change):
-        self.version += 1
 
     def _check_branches(self, families: list[Family]) -> None:
         """Nonlinear maps unwrap angles per family: each subset must blend on the union's branch."""
@@ -234,7 +197,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         w = self.current if w is None else check_weights("w", w, self.n_d)
         sub = list(self.subsets[s])
         local = np.asarray(w, dtype=np.float64)[sub]
-        if local.sum() < 1.0 - 1e-9:
+        if local.sum() < 1.0 - WEIGHT_TOL:
             return None
         return local / local.sum()
 
@@ -298,25 +261,6 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
                 touched.append((t, tid))
         return touched
 
-    # ------------------------------------------------------------------ rendering
-    def render(self, weights) -> Drawing:
-        """The drawing at n weights (styles of drawing 0)."""
-        w = np.asarray(weights, dtype=np.float64)
-        if w.shape != (self.n_d,):
-            raise ValueError(f"render() needs {self.n_d} weights, got shape {w.shape}")
-        return self.template.with_points(self.rendering.blend(w, self.example_params))
-
-    def render_batch(self, weights) -> np.ndarray:
-        """(k, N, 2) points of the drawings at k weight vectors (k, n)."""
-        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
-        if w.ndim != 2 or w.shape[1] != self.n_d:
-            raise ValueError(f"render_batch() needs weights of shape (k, {self.n_d}), got {w.shape}")
-        return self.rendering.blend(w, self.example_params)
-
-    def render_drawings(self, weights) -> list[Drawing]:
-        """The drawings at k weight vectors of the union."""
-        return [self.template.with_points(p) for p in self.render_batch(weights)]
-
     # ------------------------------------------------------------------ the complex
     def build(self) -> SimplicialComplex:
         """Build every subset, lift them to one level, merge (see the module docstring)."""
@@ -324,90 +268,26 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
 
         for fam in self._families:
             fam.build()
-        level = max(fam.max_level if fam._state.refined else fam.complex.hierarchy.level for fam in self._families)
+        level = max(fam.max_level if fam.refined else fam.complex.hierarchy.level for fam in self._families)
         parts = [complex_at_level(fam, level) for fam in self._families]
         merged = merge_complexes(parts, self.subsets, self.n_d)
         self.merged = merged
         self.complex = merged.complex
         self.level = level
         self.space = ImageSpace(merged.complex, self.rendering, self.example_params)
-        self._built_answers_version = self.answers_version
-        cx = merged.complex
-        if len(cx) and not bool(cx.contains(self.current[None])[0]):
-            nearest = int(np.argmin(np.linalg.norm(cx.points - self.current, axis=1)))
-            self.current = cx.points[nearest]
-        with self.hold_trait_notifications():
-            self.complex_version += 1
-            self.version += 1
-        return cx
+        self._finish_build(merged.complex)
+        return merged.complex
 
-    @property
-    def is_stale(self) -> bool:
-        """True when answers were given after the last build."""
-        return self._built_answers_version != self.answers_version
+    def _leaf_level(self) -> int:
+        return self.level
 
-    def _require_complex(self) -> SimplicialComplex:
-        if self.complex is None:
-            self.build()
-        if len(self.complex) == 0:
-            raise ValueError("the union complex is empty")
-        return self.complex
-
-    def contains(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
-        """(k,) bool: are the weight rows (k, n) inside the union complex (up to tol)."""
-        return self._require_complex().contains(np.atleast_2d(np.asarray(W, dtype=np.float64)), tol)
-
-    def scores(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> Scores:
-        """Agreement and balanced accuracy against the oracle on the same random weights: uniform
-        in the subsets' simplices (n split evenly), the only places the union covers."""
-        n, seed = check_int("n", n, minimum=1), check_seed("seed", seed)
-        cx = self._require_complex()
-        rng = np.random.default_rng(seed)
+    def _score_weights(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """Uniform in the subsets' simplices (n split evenly), the only places the union covers."""
         per = max(1, n // len(self.subsets))
-        W = np.concatenate([self.embed(s, rng.dirichlet(np.ones(len(sub)), size=per))
-                            for s, sub in enumerate(self.subsets)])
-        return score_labels(cx.contains(W), oracle_labels(self, W, oracle, batch))
-
-    def agreement(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Share of the random weights of `scores` where the complex and the oracle agree."""
-        return self.scores(oracle, n=n, seed=seed, batch=batch).agreement
-
-    def balanced_accuracy(self, oracle=None, n: int = 4000, seed: int = 0, batch: Callable | None = None) -> float:
-        """Mean of the legal and the illegal recall on the random weights of `scores`."""
-        return self.scores(oracle, n=n, seed=seed, batch=batch).balanced_accuracy
+        return np.concatenate([self.embed(s, rng.dirichlet(np.ones(len(sub)), size=per))
+                               for s, sub in enumerate(self.subsets)])
 
     # ------------------------------------------------------------------ operations
-    def sample(self, k: int, seed: int = 0, density: float = 1.0, near=None, spread: float = 0.1) -> np.ndarray:
-        """(k, n) random weights inside the union (volume x density^(vertices-1) per simplex)."""
-        from ..ops.sampling import sample
-
-        k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
-        cx = self._require_complex()
-        return sample(cx, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
-
-    def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
-        """``k`` drawings at weights from `sample` (the same keywords)."""
-        check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
-        return self.render_drawings(self.sample(k, **kwargs))
-
-    def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
-        """(steps, n) weights from w_from to w_to inside the union (across subsets through shared vertices)."""
-        return self.morph_result(w_from, w_to, steps=steps, shorten=shorten).weights
-
-    def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
-        """Like `morph` but returns the full result (weights, the simplices passed, lengths); needs `build()` first."""
-        from ..ops.morphing import morph
-
-        a, b = check_weights("w_from", w_from, self.n_d), check_weights("w_to", w_to, self.n_d)
-        self._require_complex()
-        return morph(self.space, a, b, steps=steps, shorten=shorten)
-
-    def morph_drawings(self, w_from, w_to, steps: int = 50, **kwargs) -> list[Drawing]:
-        """The drawings along `morph`."""
-        steps = check_int("steps", steps, minimum=2, maximum=MAX_MORPH_STEPS)
-        check_drawing_budget("morph_drawings()", steps, self.template.n_points)
-        return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
-
     def project(self, drawing, method: str = "subsets") -> Projection:
         """The closest drawing of the union to `drawing` (L2 in image space).
 
@@ -420,7 +300,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         self._require_complex()
         if method not in ("subsets", "brute"):
             raise ValueError(f"method must be 'subsets' or 'brute', got {method!r}")
-        pts = _target_points(drawing, self.template, "project()")
+        pts = target_points(drawing, self.template, "project()")
         if method == "brute" or not self.rendering.linear:
             w = np.asarray(project(self.space, pts, method="brute").weights)
         else:
@@ -444,19 +324,6 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
             self._spaces_version = self.complex_version
         return self._spaces
 
-    def tug(self, w, point_index, target_xy, **kwargs) -> np.ndarray:
-        """Weights inside the union after dragging point(s) `point_index` toward `target_xy`."""
-        return self.tug_result(w, point_index, target_xy, **kwargs).weights
-
-    def tug_result(self, w, point_index, target_xy, **kwargs):
-        """Like `tug` but returns the full result (weights, simplex, blocked, ...); needs `build()` first."""
-        from ..ops.tugging import tug
-
-        w = check_weights("w", w, self.n_d)
-        self._require_complex()
-        return tug(self.space, w, point_index, target_xy, **kwargs)
-
-
 def default_union_level(subsets, strategy: str = "adaptive") -> int:
     """The deepest level of every subset of a union: at most each subset's own default, and
     low enough that all subsets together have no more leaves than the largest one alone would
@@ -470,25 +337,16 @@ def default_union_level(subsets, strategy: str = "adaptive") -> int:
     return level
 
 
-def _target_points(drawing, template: Drawing, what: str) -> np.ndarray:
-    if isinstance(drawing, Drawing):
-        if not drawing.same_topology(template):
-            raise ValueError(f"{what}: the drawing has point counts {drawing.counts} (closed {drawing.closed}) but the "
-                             f"family's drawings have {template.counts} (closed {template.closed}); register it first")
-        return drawing.points
-    pts = check_coordinates(f"{what}: the points", np.asarray(drawing, dtype=np.float64).reshape(-1, 2))
-    if len(pts) != template.n_points:
-        raise ValueError(f"{what}: expected {template.n_points} points, got {len(pts)}")
-    return pts
-
-
 def _check_subsets(subsets, n: int) -> list[tuple[int, ...]]:
     out = []
     for i, s in enumerate(subsets):
         try:
-            t = tuple(int(v) for v in s)
-        except (TypeError, ValueError):
-            raise TypeError(f"subset {i} must be a tuple of drawing indices, got {s!r}") from None
+            t = tuple(s)
+        except TypeError:
+            t = None
+        if t is None or not all(is_int(v) for v in t):
+            raise ArgumentTypeError(f"subset {i} must be a tuple of drawing indices (ints), got {s!r}")
+        t = tuple(int(v) for v in t)
         if not 2 <= len(t) <= 6:
             raise ValueError(f"subset {i} = {t} has {len(t)} drawings; a subset needs 2 to 6")
         if len(set(t)) != len(t):
