@@ -112,6 +112,7 @@ class FamilyBase(traitlets.HasTraits):
     current = WeightsTrait(help="weights of the current drawing (a configuration)")
     pending = traitlets.Any(None, allow_none=True, help="the next question, or None when done")
 
+    #: the one complex (None before a build, and for a product, whose parts have their own) and its ImageSpace
     complex: SimplicialComplex | None = None
     space = None
     oracle: Callable[[Drawing], bool] | None = None
@@ -232,6 +233,10 @@ class FamilyBase(traitlets.HasTraits):
         if not self.ready:
             return []
         return [] if bool(self.complex.contains(np.asarray(w, dtype=np.float64)[None], tol=tol)[0]) else [0]
+
+    def outside_words(self, outside: Sequence[int]) -> str:
+        """What `outside_parts` found, in words for a message ("the complex"; a product names its parts)."""
+        return "the complex"
 
     def nearest_inside(self, w, outside: Sequence[int] = (0,)) -> np.ndarray:
         """w with the pieces `outside` replaced by their closest legal drawings (projection)."""

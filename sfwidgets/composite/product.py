@@ -384,6 +384,10 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
             return []
         return np.flatnonzero(~self.contains_parts(np.asarray(w, dtype=np.float64)[None], tol)[0]).tolist()
 
+    def outside_words(self, outside) -> str:
+        """The parts `outside_parts` found, by name ("part(s) ['mouth']")."""
+        return f"part(s) {[self.names[p] for p in outside]}"
+
     def nearest_inside(self, w, outside=None) -> np.ndarray:
         """w with the parts `outside` (default: every part) at their closest legal drawings."""
         pieces = list(self.split(np.asarray(w, dtype=np.float64)))

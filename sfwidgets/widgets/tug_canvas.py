@@ -36,11 +36,6 @@ INSIDE_TOL = 1e-7
 MIN_SIZE, MAX_SIZE = 100, 4000
 
 
-def _is_product(family) -> bool:
-    """A ProductFamily (one complex per part) rather than a model with one complex."""
-    return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
-
-
 class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.AnyWidget):
     """The family's current drawing; press near a point of any curve and drag it.
 
@@ -76,7 +71,6 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
             raise ValueError(f"morph_steps must be an integer >= 2, got {morph_steps!r}")
         super().__init__(**kwargs)
         self._family = family
-        self._product = _is_product(family)
         self._echo_seq = 0
         self._in_seq: int | None = None
         self._sample_seed = 0
@@ -84,22 +78,16 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
         self.morph_steps = int(morph_steps)
         self.ghosts = bool(ghosts)
         self.size = int(size)
-        if self._product:
-            self._n = int(family.n_weights)
-            self._example_configs = np.asarray(family.example_configurations(), dtype=np.float64)
-            drawings = family.render_drawings(self._example_configs)
-            self.names = [f"example {i + 1}" for i in range(len(drawings))]
-        else:
-            self._n = int(family.n_d)
-            self._example_configs = np.eye(self._n)
-            drawings = family.drawings
-            self.names = [str(n) for n in getattr(family, "names", [f"drawing {i + 1}" for i in range(family.n_d)])]
-        self.topology = topology(family.template if self._product else family.drawings[0])
+        self._n = int(family.n_weights)
+        self._example_configs = np.asarray(family.example_configurations(), dtype=np.float64)
+        drawings = family.render_drawings(self._example_configs)
+        self.names = family.example_labels()
+        self.topology = topology(family.template)
         self.examples = [array_to_json(d.points) for d in drawings]
         self._link = FamilyLink(family, self._on_family, ("complex_version", "current"))
         # a part built on its own (not through the product) sends its new geometry too
         self._part_links = [FamilyLink(part, self._on_part_built, ("complex_version",))
-                            for part in (family.parts if self._product else [])]
+                            for part in family.factor_families]
         self.on_msg(self._on_msg)
         self._send_geometry()
         self._send_current()
@@ -124,31 +112,15 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
     # ------------------------------------------------------------------ the model's shape
     def _built(self) -> bool:
         """Is there a nonempty complex (every part's, for a product) to tug in."""
-        fam = self._family
-        if self._product:
-            return all(p.complex is not None and getattr(p, "space", None) is not None and len(p.complex)
-                       for p in fam.parts)
-        return fam.complex is not None and getattr(fam, "space", None) is not None and len(fam.complex) > 0
+        return bool(self._family.ready)
 
     def _outside(self, w: np.ndarray, tol: float = INSIDE_TOL) -> list[int]:
-        """The parts (product) or [0] (family) whose complex does not hold w; [] when inside."""
-        fam = self._family
-        if not self._built():
-            return []
-        if self._product:
-            return np.flatnonzero(~fam.contains_parts(w[None], tol)[0]).tolist()
-        return [] if bool(fam.complex.contains(w[None], tol=tol)[0]) else [0]
+        """The pieces of w (a product's parts; a family's one) outside their complex; [] when inside."""
+        return self._family.outside_parts(w, tol)
 
     def _nearest_inside(self, w: np.ndarray, outside: list[int]) -> np.ndarray:
-        """w with the parts outside their complexes replaced by their closest legal drawings."""
-        fam = self._family
-        if not self._product:
-            return np.asarray(fam.project(fam.render(w)).weights, dtype=np.float64)
-        pieces = list(fam.split(w))
-        for p in outside:
-            part = fam.parts[p]
-            pieces[p] = np.asarray(part.project(part.render(pieces[p])).weights, dtype=np.float64)
-        return fam.join(pieces)
+        """w with the pieces outside their complexes replaced by their closest legal drawings."""
+        return self._family.nearest_inside(w, outside)
 
     @staticmethod
     def _space_geometry(space) -> dict:
@@ -170,21 +142,21 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
             self.geometry = None
             self.status = "Build the family (Build in the carousel) to tug, sample and morph."
             return
-        if self._product:
-            factors, offset = [], 0
-            for p, part in enumerate(fam.parts):
-                g = self._space_geometry(part.space)
-                g["offset"] = offset
-                g["wholeOf"] = array_to_json(np.asarray(fam.part_point_indices(p), dtype=np.int32))
+        tug_factors = fam.tug_factors()
+        if len(tug_factors) == 1 and tug_factors[0].whole_of is None:  # one complex over the whole drawing
+            self.geometry = {"version": int(fam.complex_version), **self._space_geometry(tug_factors[0].space)}
+        else:  # one complex per factor (a product's parts): the browser tugs the owners of a point
+            factors = []
+            for f in tug_factors:
+                g = self._space_geometry(f.space)
+                g["offset"] = int(f.offset)
+                g["wholeOf"] = array_to_json(np.asarray(f.whole_of, dtype=np.int32))
                 factors.append(g)
-                offset += g["nD"]
             self.geometry = {
                 "version": int(fam.complex_version), "nD": int(fam.n_weights),
                 "nPoints": int(fam.template.n_points), "linear": all(f["linear"] for f in factors),
                 "factors": factors, "nOwners": array_to_json(np.asarray(fam.owner_counts, dtype=np.int32)),
             }
-        else:
-            self.geometry = {"version": int(fam.complex_version), **self._space_geometry(fam.space)}
         self.status = ""
 
     def _send_current(self, blocked: bool = False) -> None:
@@ -197,7 +169,7 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
     def parts(self) -> Parts | None:
         """The parts of the legal region and the part of every example (None: a product, whose
         parts have their own complexes, or not built)."""
-        if self._product or not self._built():
+        if self._family.complex is None or not self._built():
             return None
         if self._parts is None:
             W = np.array([self._example_weights(i) for i in range(len(self._example_configs))])
@@ -253,18 +225,10 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
 
         A product's weights are the parts' concatenated; each part is checked on its own."""
         fam = self._family
-        w = as_weights(w, self._n, "weights (the parts' concatenated)" if self._product else "weights")
-        pieces = fam.split(w) if self._product else [w]
-        for p, piece in enumerate(pieces):
-            if np.any(piece < -1e-9) or abs(piece.sum() - 1.0) > 1e-6:
-                where = f" of part {p} ({fam.names[p]})" if self._product else ""
-                raise ValueError(f"weights{where} are not convex (>= 0, sum 1): {piece.tolist()}")
-        pieces = [np.clip(piece, 0.0, None) for piece in pieces]
-        pieces = [piece / piece.sum() for piece in pieces]
-        w = fam.join(pieces) if self._product else pieces[0]
+        w = fam.convex_configuration(as_weights(w, self._n, fam.weights_word))
         outside = self._outside(w)
         if outside:
-            what = f"part(s) {[fam.names[p] for p in outside]}" if self._product else "the complex"
+            what = fam.outside_words(outside)
             log.warning("TugCanvas: browser weights %s are outside %s; projecting them", np.round(w, 6).tolist(), what)
             w = self._nearest_inside(w, outside)
         self._in_seq = int(seq)
