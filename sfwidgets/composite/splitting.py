@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import ArgumentTypeError, is_int
 from ..geometry.drawing import Drawing
 
 __all__ = ["split_drawing", "curve_point_map"]
@@ -17,7 +18,10 @@ def _check_groups(drawing: Drawing, curve_groups, cover: bool) -> list[list[int]
     groups = []
     n = len(drawing.curves)
     for g, group in enumerate(curve_groups):
-        idx = [int(c) for c in (group if np.ndim(group) else [group])]
+        raw = list(group) if np.ndim(group) else [group]
+        if not all(is_int(c) for c in raw):
+            raise ArgumentTypeError(f"curve group {g} must name curves by integer index, got {group!r}")
+        idx = [int(c) for c in raw]
         if not idx:
             raise ValueError(f"curve group {g} is empty")
         bad = [c for c in idx if not 0 <= c < n]
