@@ -73,7 +73,8 @@ EXTRAS = {
     "widgets": ("sfwidgets.widgets.snapshot.StaticSnapshot", "sfwidgets.widgets.parts_words.Parts"),
     "composite": ("sfwidgets.composite.product.ProductTug", "sfwidgets.composite.product.ProductProjection"),
     "family": ("sfwidgets.importing.Report", "sfwidgets.importing.Issue", "sfwidgets.importing.Preview",
-               "sfwidgets.importing.ImportSessionError", "sfwidgets.persistence.FamilyFile"),
+               "sfwidgets.importing.ImportSessionError", "sfwidgets.persistence.FamilyFile",
+               "sfwidgets.family_base.FamilyBase", "sfwidgets.family_base.TugFactor"),
     "complex": ("sfwidgets.complex.Hierarchy",),
     "geometry": ("sfwidgets.geometry.rendering.RenderingMap", "sfwidgets.geometry.svg_read.SVGWarning"),
 }
