@@ -24,7 +24,7 @@ from .checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentError, check_coordina
                      check_float, check_int, check_seed, check_weights)
 from .complex import DEFAULT_TOL, SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
-from .ops.morphing import MorphResult, morph
+from .ops.morphing import morph
 from .ops.sampling import sample
 from .ops.tugging import tug
 from .scores import Scores, oracle_labels, score_labels
@@ -291,7 +291,7 @@ class FamilyBase(traitlets.HasTraits):
         check_drawing_budget("sample_drawings()", check_int("k", k, minimum=0), self.template.n_points)
         return self.render_drawings(self.sample(k, **kwargs))
 
-    def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> MorphResult:
+    def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
         """Like `morph` but returns the full result (weights, the simplices passed, lengths)."""
         a, b = self.check_config("w_from", w_from), self.check_config("w_to", w_to)
         self._require_complex()
