@@ -15,7 +15,7 @@ The widgets ask the model rather than its type: `ready`, `outside_parts`, `neare
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 import traitlets
@@ -114,7 +114,12 @@ class FamilyBase(traitlets.HasTraits):
 
     #: the one complex (None before a build, and for a product, whose parts have their own) and its ImageSpace
     complex: SimplicialComplex | None = None
-    space = None
+    space: Any = None
+    # what every subclass sets in its constructor
+    template: Drawing
+    names: list[str]
+    rendering: Any
+    example_params: np.ndarray
     oracle: Callable[[Drawing], bool] | None = None
     _built_answers_version = -1
     _empty_message = "the complex is empty: every sample point is illegal"
@@ -125,7 +130,7 @@ class FamilyBase(traitlets.HasTraits):
     @property
     def n_weights(self) -> int:
         """Length of a configuration (a weight vector): n_d for a family, the parts' sum for a product."""
-        return int(self.n_d)
+        return int(self.n_d)  # type: ignore[attr-defined]  # Family and UnionFamily define it
 
     def check_config(self, name: str, w, normalise: bool = False) -> np.ndarray:
         """w as a configuration: convex weights (within `checks.WEIGHT_TOL`), else an ArgumentError naming it."""
@@ -216,23 +221,31 @@ class FamilyBase(traitlets.HasTraits):
         """True when there is a built, nonempty complex (every part's, for a product) to work in."""
         return self.complex is not None and self.space is not None and len(self.complex) > 0
 
-    def _require_complex(self) -> SimplicialComplex:
+    def build(self):
+        """Build the complex(es) from the answers so far."""
+        raise NotImplementedError(f"{type(self).__name__} defines build()")
+
+    def project(self, drawing):
+        """The closest legal drawing to `drawing` (L2 distance of the points)."""
+        raise NotImplementedError(f"{type(self).__name__} defines project()")
+
+    def _require_complex(self) -> Any:
         if self.complex is None:
             self.build()
-        if len(self.complex) == 0:
+        if self.complex is None or len(self.complex) == 0:
             raise ValueError(self._empty_message)
         return self.complex
 
     def contains(self, W, tol: float = DEFAULT_TOL) -> np.ndarray:
         """(k,) bool: are the configurations (rows of W) inside the family's complex (up to tol)."""
-        self._require_complex()
-        return self.complex.contains(np.atleast_2d(np.asarray(W, dtype=np.float64)), tol)
+        return self._require_complex().contains(np.atleast_2d(np.asarray(W, dtype=np.float64)), tol)
 
     def outside_parts(self, w, tol: float = DEFAULT_TOL) -> list[int]:
         """The pieces of configuration w (see `pieces`) outside their complex; [] when inside or not built."""
         if not self.ready:
             return []
-        return [] if bool(self.complex.contains(np.asarray(w, dtype=np.float64)[None], tol=tol)[0]) else [0]
+        inside = self._require_complex().contains(np.asarray(w, dtype=np.float64)[None], tol=tol)[0]
+        return [] if bool(inside) else [0]
 
     def outside_words(self, outside: Sequence[int]) -> str:
         """What `outside_parts` found, in words for a message ("the complex"; a product names its parts)."""
@@ -266,7 +279,7 @@ class FamilyBase(traitlets.HasTraits):
     # ------------------------------------------------------------------ operations
     def _leaf_level(self) -> int:
         """The subdivision level of the complex's leaves (h = 2^-level), for the default density."""
-        return self.complex.hierarchy.level
+        return self._require_complex().hierarchy.level
 
     def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
                spread: float = 0.1) -> np.ndarray:
@@ -284,7 +297,8 @@ class FamilyBase(traitlets.HasTraits):
         self._require_complex()
         if density is None:
             density = DEFAULT_DENSITY_SCALE * 2.0 ** self._leaf_level()
-        return sample(self.complex, k, np.random.default_rng(seed), density=density, near=near, spread=spread)
+        return sample(self._require_complex(), k, np.random.default_rng(seed), density=density, near=near,
+                      spread=spread)
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
         """``k`` drawings at weights from `sample` (the same keywords)."""
