@@ -177,9 +177,9 @@ def test_entries_map_between_file_and_arranged_curves_both_ways():
         for c, position in [(1, HEAD), (0, MOUTH)]:
             n = len(src.drawing.curves[c])
             for entry in [0, 1, n - 1, int(rng.integers(n)), 0.0, 0.25, float(rng.random())]:
-                arranged = s._to_arranged(src, c, entry)
-                assert s._from_arranged(src, c, arranged) == pytest.approx(entry, abs=1e-12) or (
-                    entry == 0.0 and s._from_arranged(src, c, arranged) in (0, n - 1))
+                arranged = src.to_arranged(c, entry)
+                assert src.from_arranged(c, arranged) == pytest.approx(entry, abs=1e-12) or (
+                    entry == 0.0 and src.from_arranged(c, arranged) in (0, n - 1))
                 # the same place: an int is the file point itself
                 if isinstance(entry, int):
                     assert np.array_equal(s.point_of(1, position, arranged), src.drawing.curves[c][entry])

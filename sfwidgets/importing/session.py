@@ -1,0 +1,546 @@
+"""`ImportSession`: the state of one import and every decision an author makes while importing.
+
+The session holds the sources (`Source`), the anchors (`Anchor`) and ``points_per_curve``, and
+notifies each change (``version``, ``arrangement``) to the widgets that show it. What the
+other modules of the package compute, it exposes: the report (`findings`), the direction and
+start guesses (`orientation`), the saved state (`state`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import traitlets
+
+from ..checks import check_float, is_int
+from ..family import Family
+from ..fileio import read_regular_file
+from ..geometry.drawing import Drawing
+from ..geometry.registration import RegistrationError, register
+from ..geometry.svg_read import MAX_SVG_BYTES, SVGError
+from .anchors import Anchor, anchor_points, anchor_views, usable_anchors
+from .findings import check_sources, explain_registration
+from .orientation import orientation
+from .report import ImportSessionError, Issue, Preview, Report, plural, quoted
+from .sources import Source, decode_svg
+from .state import read_state, restore_session, state_dict, write_state
+
+
+class ImportSession(traitlets.HasTraits):
+    """The state of one import: sources, curve order, flips, starts, anchors, points_per_curve.
+
+    Parameters
+    ----------
+    files : SVG file paths (or SVG text) to read, in order.
+    drawings : drawings to use as they are (after the files).
+    names : names for the drawings given directly (default "drawing N").
+    tolerance : flattening tolerance for reading curves, in the files' user units.
+    points_per_curve : passed to :func:`sfwidgets.register` (None, an int, or one int per curve).
+    """
+
+    version = traitlets.Int(0, help="bumps on every change")
+    arrangement = traitlets.Int(0, help="bumps when sources, curve order, flips or starts change")
+
+    def __init__(self, files: Sequence = (), drawings: Sequence[Drawing] = (), names: Sequence[str] | None = None,
+                 tolerance: float = 0.1, points_per_curve=None):
+        super().__init__()
+        self.tolerance = check_float("tolerance", tolerance, minimum=0.0, open_min=True)
+        self._sources: list[Source] = []
+        self._anchors: list[Anchor] = []
+        self._next_uid = 0
+        self._next_anchor = 0
+        self._ppc = None
+        self._held = None
+        self._preview: tuple[int, Preview] | None = None  # (version, preview) of the last registration
+        self.points_per_curve = points_per_curve
+        if isinstance(files, (str, os.PathLike, bytes)):
+            files = [files]
+        for f in files:
+            self.add_file(f)
+        drawings = list(drawings)
+        if names is not None and len(names) != len(drawings):
+            raise ValueError(f"names has {len(names)} entries for {len(drawings)} drawings")
+        for i, d in enumerate(drawings):
+            self.add_drawing(d, name=None if names is None else names[i])
+
+    # ------------------------------------------------------------------ sources
+    @property
+    def names(self) -> list[str]:
+        """The drawings' names (their file names unless given)."""
+        return [s.name for s in self._sources]
+
+    @property
+    def n_drawings(self) -> int:
+        """Number of imported drawings."""
+        return len(self._sources)
+
+    def __len__(self) -> int:
+        return len(self._sources)
+
+    def __repr__(self) -> str:
+        if not self._sources:
+            return "ImportSession(no drawings)"
+        rep = self.report()
+        state = "ready" if rep.ok else f"{plural(len(rep.errors), 'problem')}"
+        return (f"ImportSession({plural(len(self._sources), 'drawing')}: {', '.join(map(quoted, self.names))}; "
+                f"{plural(len(self._anchors), 'anchor')}; {state})")
+
+    def _unique_name(self, name: str) -> str:
+        taken = set(self.names)
+        if name not in taken:
+            return name
+        stem, dot, ext = name.rpartition(".")
+        stem, ext = (stem, dot + ext) if dot else (name, "")
+        n = 2
+        while f"{stem} ({n}){ext}" in taken:
+            n += 1
+        return f"{stem} ({n}){ext}"
+
+    def add_file(self, source, name: str | None = None) -> int:
+        """Read an SVG (a path, SVG text or bytes) as a new drawing; returns its index.
+
+        A file that cannot be read is kept too, with the reason in :meth:`report` (remove it
+        with :meth:`remove`); a path that does not exist raises FileNotFoundError, and a path
+        that is not a regular file (a FIFO, a device) or holds more than ``MAX_SVG_BYTES``
+        raises SVGError before anything is read or added.
+        """
+        if isinstance(source, (bytes, bytearray, memoryview)):
+            text, err = decode_svg(bytes(source))
+            default = f"drawing {len(self._sources) + 1}.svg"
+        elif isinstance(source, os.PathLike) or (isinstance(source, str) and "<" not in source and "\n" not in source):
+            path = Path(source)
+            try:
+                blob = read_regular_file(path, MAX_SVG_BYTES, error=SVGError)
+            except FileNotFoundError:
+                raise FileNotFoundError(f"no SVG file at {path}") from None
+            text, err = decode_svg(blob)
+            default = path.name
+        elif isinstance(source, str):
+            text, err = source.lstrip("\ufeff"), None
+            default = f"drawing {len(self._sources) + 1}.svg"
+        else:
+            raise TypeError(f"add_file: expected a path, SVG text or bytes, got {type(source).__name__}")
+        if name is not None and not isinstance(name, str):
+            raise TypeError(f"name must be a str, got {type(name).__name__}")
+        src = Source(uid=self._new_uid(), name=self._unique_name(name or default), svg=text, data=None,
+                     drawing=None, error=err, ignored=None)
+        if err is None:
+            src.read(self.tolerance)
+        self._append(src)
+        return len(self._sources) - 1
+
+    def add_drawing(self, drawing: Drawing, name: str | None = None) -> int:
+        """Use a Drawing as a new source (curves in its own order); returns its index."""
+        if not isinstance(drawing, Drawing):
+            raise TypeError(f"add_drawing: expected a sfwidgets.Drawing, got {type(drawing).__name__}")
+        src = Source(uid=self._new_uid(), name=self._unique_name(name or f"drawing {len(self._sources) + 1}"),
+                     svg=None, data=drawing.to_dict(), drawing=drawing, error=None, ignored=None)
+        src.reset_arrangement()
+        self._append(src)
+        return len(self._sources) - 1
+
+    def remove(self, drawing: int) -> None:
+        """Remove a drawing (and its points from every anchor)."""
+        src = self._source(drawing, usable=False)
+        self._sources.remove(src)
+        for a in self._anchors:
+            a.at.pop(src.uid, None)
+        self._changed(arrangement=True)
+
+    def _new_uid(self) -> int:
+        self._next_uid += 1
+        return self._next_uid - 1
+
+    def _append(self, src: Source) -> None:
+        self._sources.append(src)
+        self._changed(arrangement=True)
+
+    def _changed(self, arrangement: bool = False) -> None:
+        if self._held is not None:  # inside batch(): one notification at its end
+            self._held[0] = True
+            self._held[1] = self._held[1] or arrangement
+            return
+        with self.hold_trait_notifications():
+            if arrangement:
+                self.arrangement += 1
+            self.version += 1
+
+    @contextlib.contextmanager
+    def batch(self):
+        """Make several changes with one notification (``version`` bumps once) at the end."""
+        if self._held is not None:
+            yield
+            return
+        self._held = [False, False]
+        try:
+            yield
+        finally:
+            changed, arrangement = self._held
+            self._held = None
+            if changed:
+                self._changed(arrangement=arrangement)
+
+    def _source(self, drawing, usable: bool = True) -> Source:
+        if not is_int(drawing) or not 0 <= drawing < len(self._sources):
+            raise IndexError(f"drawing index {drawing!r} is out of range (the session has "
+                             f"{plural(len(self._sources), 'drawing')})")
+        src = self._sources[int(drawing)]
+        if usable and src.drawing is None:
+            raise ImportSessionError(f"drawing {drawing} ({quoted(src.name)}) could not be read: {src.error}")
+        return src
+
+    def source_drawing(self, drawing: int) -> Drawing | None:
+        """The drawing as read from its file (None if it could not be read)."""
+        return self._source(drawing, usable=False).drawing
+
+    def uid(self, drawing: int) -> int:
+        """A drawing's id, which stays the same when other drawings are removed (the widgets use it)."""
+        return self._source(drawing, usable=False).uid
+
+    def index_of(self, uid) -> int | None:
+        """The index of the drawing with this id, or None if there is none (any longer)."""
+        for k, s in enumerate(self._sources):
+            if s.uid == uid:
+                return k
+        return None
+
+    # ------------------------------------------------------------------ arrangement
+    def order(self, drawing: int) -> list[int]:
+        """The file curves of a drawing in their arranged order (curve 1 first)."""
+        return list(self._source(drawing).order)
+
+    def flipped(self, drawing: int) -> list[bool]:
+        """Per file curve: is it travelled the other way?"""
+        return list(self._source(drawing).flipped)
+
+    def starts(self, drawing: int) -> list[int]:
+        """Per file curve: the point (index in the file curve) a closed curve starts at."""
+        return list(self._source(drawing).start)
+
+    def left_out(self, drawing: int) -> list[int]:
+        """The file curves of a drawing that are not used."""
+        src = self._source(drawing)
+        used = set(src.order)
+        return [c for c in range(len(src.drawing.curves)) if c not in used]
+
+    def set_order(self, drawing: int, order: Sequence[int]) -> None:
+        """Arrange a drawing's curves: ``order[p]`` is the file curve at position p (others are left out)."""
+        src = self._source(drawing)
+        try:
+            new = [src.file_curve(c) for c in order]
+        except TypeError:
+            raise TypeError(f"order must be a sequence of file curve indices, got {order!r}") from None
+        if len(set(new)) != len(new):
+            dup = next(c for c in new if new.count(c) > 1)
+            raise ValueError(f"{quoted(src.name)}: order lists file curve {dup} twice: {new}")
+        if not new:
+            raise ValueError(f"{quoted(src.name)}: order must keep at least one curve")
+        if new != src.order:
+            src.order = new
+            self._changed(arrangement=True)
+
+    def place(self, drawing: int, curve: int, position: int) -> None:
+        """Put file curve ``curve`` at ``position``; the curve that was there takes its old place.
+
+        A left-out curve placed this way is used again and the one it replaces is left out.
+        """
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        n = len(src.order)
+        if not is_int(position) or not 0 <= position < n:
+            raise IndexError(f"{quoted(src.name)}: position {position!r} is out of range (0..{n - 1})")
+        order = list(src.order)
+        other = order[position]
+        if curve in order:
+            order[order.index(curve)] = other
+        order[position] = curve
+        self.set_order(drawing, order)
+
+    def leave_out(self, drawing: int, curve: int) -> None:
+        """Do not use file curve ``curve`` (the curves after it move up one position)."""
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        if curve in src.order:
+            self.set_order(drawing, [c for c in src.order if c != curve])
+
+    def use(self, drawing: int, curve: int, position: int | None = None) -> None:
+        """Use a left-out file curve again, at ``position`` (default: last)."""
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        if curve in src.order:
+            return
+        order = list(src.order)
+        position = len(order) if position is None else position
+        if not is_int(position) or not 0 <= position <= len(order):
+            raise IndexError(f"{quoted(src.name)}: position {position!r} is out of range (0..{len(order)})")
+        order.insert(int(position), curve)
+        self.set_order(drawing, order)
+
+    def flip(self, drawing: int, curve: int, flipped: bool | None = None) -> None:
+        """Travel file curve ``curve`` the other way (``flipped=None`` toggles)."""
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        new = (not src.flipped[curve]) if flipped is None else bool(flipped)
+        if new != src.flipped[curve]:
+            src.flipped[curve] = new
+            self._changed(arrangement=True)
+
+    def set_start(self, drawing: int, curve: int, point: int) -> None:
+        """Start closed file curve ``curve`` at its point ``point`` (an index into the file curve)."""
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        n = len(src.drawing.curves[curve])
+        if not src.drawing.closed[curve]:
+            raise ValueError(f"{quoted(src.name)}: file curve {curve} is open; only a closed curve has a start "
+                             "to choose (flip an open curve to swap its ends)")
+        if not is_int(point) or not 0 <= point < n:
+            raise IndexError(f"{quoted(src.name)}: point {point!r} is out of range (file curve {curve} has {n} "
+                             "points)")
+        if src.start[curve] != point:
+            src.start[curve] = int(point)
+            self._changed(arrangement=True)
+
+    def arranged(self, drawing: int) -> Drawing:
+        """The drawing with its curves in order, flipped and started as set (before registration)."""
+        return self._source(drawing).arranged()
+
+    def arranged_drawings(self) -> list[Drawing]:
+        """Every drawing with its curves in the chosen order, flips and starts applied."""
+        return [self.arranged(k) for k in range(len(self._sources))]
+
+    def point_of(self, drawing: int, position: int, entry) -> np.ndarray:
+        """Where an entry (point index or arc fraction) is on an arranged curve: an (x, y) array."""
+        return self._source(drawing).point_on(position, entry)
+
+    def match_first(self) -> None:
+        """Guess directions and starts from drawing 0.
+
+        Flips the curves that seem to run the other way and starts each closed curve at the
+        point nearest to where drawing 0's starts (curves compared in their own bounding boxes).
+        A guess from positions only: check it in the panel. Curves at positions beyond another
+        drawing's curve count are left as they are.
+        """
+        for k in range(len(self._sources)):
+            self._source(k)  # every drawing must be readable
+        with self.batch():
+            for k in range(1, len(self._sources)):
+                src = self._sources[k]
+                for p, (reverse, _, _) in enumerate(orientation(self._sources[0], src)):
+                    if reverse:
+                        self.flip(k, src.order[p])
+                for p, (_, nearest, _) in enumerate(orientation(self._sources[0], src)):
+                    if nearest is not None:
+                        self.set_start(k, src.order[p], nearest)
+
+    # ------------------------------------------------------------------ anchors
+    def add_anchor(self, curve: int, points: Sequence) -> int:
+        """Add an anchor on arranged curve ``curve`` (a position): one entry per drawing; returns its id.
+
+        An entry is a point index of the arranged curve (int) or a fraction of its arc length
+        in [0, 1) (float), as in :func:`sfwidgets.register`.
+        """
+        srcs = [self._source(k) for k in range(len(self._sources))]
+        if not srcs:
+            raise ImportSessionError("add_anchor: the session has no drawings")
+        points = list(points)
+        if len(points) != len(srcs):
+            raise ValueError(f"add_anchor: {len(points)} points for {plural(len(srcs), 'drawing')} "
+                             "(one point per drawing)")
+        at = {}
+        for src, entry in zip(srcs, points):
+            if not is_int(curve) or not 0 <= curve < len(src.order):
+                raise IndexError(f"add_anchor: curve {curve!r} is out of range ({quoted(src.name)} has "
+                                 f"{plural(len(src.order), 'curve')} in use)")
+            c = src.order[curve]
+            entry = src.check_entry(curve, c, entry, f"add_anchor, {quoted(src.name)}")
+            at[src.uid] = (c, src.from_arranged(c, entry))
+        return self._add_anchor(at)
+
+    def restore_anchor(self, entries: Sequence, where: str = "restore_anchor") -> int:
+        """Add an anchor as it is saved: per drawing None or ``[file curve, entry along the file curve]``.
+
+        Entries of drawings that could not be read are skipped; returns the anchor's id.
+        """
+        entries = list(entries)
+        if len(entries) != len(self._sources):
+            raise ValueError(f"{where}: {len(entries)} entries for {plural(len(self._sources), 'drawing')}")
+        at = {}
+        for src, entry in zip(self._sources, entries):
+            if entry is None or src.drawing is None:
+                continue
+            ok = isinstance(entry, list) and len(entry) == 2 and is_int(entry[0])
+            if not ok or not 0 <= entry[0] < len(src.drawing.curves):
+                raise ValueError(f"{where}: bad entry {entry!r} for {quoted(src.name)} (expected [file curve, "
+                                 "point])")
+            c = int(entry[0])
+            position = src.order.index(c) if c in src.order else c
+            at[src.uid] = (c, src.check_entry(position, c, entry[1], where))
+        return self._add_anchor(at)
+
+    def _add_anchor(self, at: dict) -> int:
+        anchor = Anchor(id=self._next_anchor, at=at)
+        self._next_anchor += 1
+        self._anchors.append(anchor)
+        self._changed()
+        return anchor.id
+
+    def _anchor(self, anchor_id) -> Anchor:
+        for a in self._anchors:
+            if a.id == anchor_id and is_int(anchor_id):
+                return a
+        raise KeyError(f"there is no anchor with id {anchor_id!r} (ids: {[a.id for a in self._anchors]})")
+
+    def move_anchor(self, anchor_id: int, drawing: int, point) -> None:
+        """Move an anchor's point in one drawing along its curve (an arranged index or arc fraction)."""
+        a = self._anchor(anchor_id)
+        src = self._source(drawing)
+        if src.uid not in a.at:
+            raise ImportSessionError(f"anchor {self.anchor_label(anchor_id)} has no point in {quoted(src.name)} "
+                                     "to move")
+        c = a.at[src.uid][0]
+        if c not in src.order:
+            raise ImportSessionError(f"anchor {self.anchor_label(anchor_id)} is on a curve that is left out of "
+                                     f"{quoted(src.name)}")
+        entry = src.check_entry(src.order.index(c), c, point, f"move_anchor, {quoted(src.name)}")
+        new = (c, src.from_arranged(c, entry))
+        if a.at[src.uid] != new:
+            a.at[src.uid] = new
+            self._changed()
+
+    def delete_anchor(self, anchor_id: int) -> None:
+        """Remove the anchor with this id."""
+        self._anchors.remove(self._anchor(anchor_id))
+        self._changed()
+
+    def clear_anchors(self) -> None:
+        """Remove every anchor."""
+        if self._anchors:
+            self._anchors = []
+            self._changed()
+
+    def anchor_label(self, anchor_id) -> int:
+        """The number an anchor is shown with (1, 2, ...: its place in the list)."""
+        for i, a in enumerate(self._anchors):
+            if a.id == anchor_id:
+                return i + 1
+        raise KeyError(f"there is no anchor with id {anchor_id!r}")
+
+    @property
+    def anchors(self) -> list[dict]:
+        """Every anchor in arranged coordinates: {"id", "label", "curve" (position or None), "points"}.
+
+        ``points`` has one entry per drawing (None where the anchor has no usable point);
+        ``curve`` is None when the points are not on one position (then the anchor is not used).
+        """
+        return anchor_views(self._anchors, self._sources)
+
+    def register_anchors(self) -> tuple[list, list[int]]:
+        """The usable anchors in :func:`sfwidgets.register`'s format, and their ids."""
+        return usable_anchors(self.anchors)
+
+    # ------------------------------------------------------------------ points per curve
+    @property
+    def points_per_curve(self):
+        """Points per curve after registration: None (the most any drawing has), an int, or one int per curve."""
+        return self._ppc
+
+    @points_per_curve.setter
+    def points_per_curve(self, value):
+        if value is None:
+            new = None
+        elif is_int(value):
+            if value < 1:
+                raise ValueError(f"points_per_curve must be a positive int, got {value}")
+            new = int(value)
+        elif isinstance(value, (list, tuple)):
+            if not value or not all(is_int(v) and v >= 1 for v in value):
+                raise ValueError(f"points_per_curve must list positive ints (one per curve), got {value!r}")
+            new = [int(v) for v in value]
+        else:
+            raise TypeError(f"points_per_curve must be None, a positive int or a list of them, got {value!r}")
+        if new != self._ppc:
+            self._ppc = new
+            self._changed()
+
+    # ------------------------------------------------------------------ report and registration
+    def report(self) -> Report:
+        """What does not match, in plain words, next to the drawing it concerns.
+
+        Includes why registration fails (anchors out of order, too few points, ...) once the
+        curves themselves match.
+        """
+        rep = check_sources(self._sources, self._anchors, self._ppc)
+        if rep.ok and self._sources:
+            error = self.preview().error
+            if error:
+                rep.general.append(Issue("error", error))
+        return rep
+
+    def preview(self) -> Preview:
+        """Registered drawings and the anchors' point indices, or the reason registration is not possible."""
+        if self._preview is not None and self._preview[0] == self.version:
+            return self._preview[1]
+        result = self._register()
+        self._preview = (self.version, result)
+        return result
+
+    def _register(self) -> Preview:
+        rep = check_sources(self._sources, self._anchors, self._ppc)
+        if rep.errors:
+            return Preview(None, {}, " ".join(rep.errors))
+        drawings = self.arranged_drawings()
+        pairs, ids = self.register_anchors()
+        try:
+            out = register(drawings, points_per_curve=self._ppc, anchors=pairs or None, align_closed=False)
+        except RegistrationError as e:
+            return Preview(None, {}, explain_registration(str(e), [self.anchor_label(i) for i in ids], self.names))
+        return Preview(out, anchor_points(self._sources, out, pairs, ids), None)
+
+    def registered(self) -> list[Drawing]:
+        """The registered drawings (same curves and point counts; anchors on common point indices).
+
+        Raises :class:`ImportSessionError` with every problem in plain words when the drawings
+        do not match yet.
+        """
+        p = self.preview()
+        if p.drawings is None:
+            raise ImportSessionError(f"cannot register the drawings: {p.error}")
+        return p.drawings
+
+    def to_family(self, **kwargs) -> Family:
+        """A new :class:`sfwidgets.Family` of the registered drawings (names: the files' names).
+
+        Keyword arguments go to ``Family`` (rendering, strategy, seed, oracle, max_level, names).
+        """
+        drawings = self.registered()
+        if len(drawings) < 2:
+            raise ImportSessionError(f"a family needs at least 2 drawings, the session has {len(drawings)}")
+        kwargs.setdefault("names", [re.sub(r"\.svg$", "", n, flags=re.I) for n in self.names])
+        return Family(drawings, **kwargs)
+
+    # ------------------------------------------------------------------ plain data and file
+    def to_dict(self) -> dict:
+        """The whole session as JSON-ready data (files as SVG text)."""
+        return state_dict(self._sources, self._anchors, self.tolerance, self._ppc)
+
+    @classmethod
+    def from_dict(cls, data: dict, where: str = "import state") -> "ImportSession":
+        """A session from :meth:`to_dict` data; raises ImportSessionError naming the bad field."""
+        session = restore_session(cls, data, where)
+        session._changed()
+        return session
+
+    def save(self, path) -> Path:
+        """Write the session beside a family file as ``<path>.import.json`` (atomic); returns that path."""
+        return write_state(self.to_dict(), path)
+
+    @classmethod
+    def load(cls, path) -> "ImportSession":
+        """Read ``<path>.import.json`` (``path`` is the family file or the sidecar itself)."""
+        data, target = read_state(path)
+        return cls.from_dict(data, where=str(target))
