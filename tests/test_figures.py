@@ -187,8 +187,8 @@ def test_complex_figure_colours_legend_and_painters_order():
     assert {"tetrahedra (1)", "triangles (1)", "edges (1)", "points (1)"} <= set(legend)
     # painter's order: whichever of the tetrahedron and the triangle is nearer is drawn later
     for view in [(24, 16), (204, -16), (120, 10), (300, 40)]:
-        basis = F._view_basis(view)
-        depth = F._project3(np.array([c([8, 1, 1, 1]), c([1, 8, 1, 1])]) @ F._TETRA, basis)[1]
+        basis = F.views.view_basis(view)
+        depth = F.views.project3(np.array([c([8, 1, 1, 1]), c([1, 8, 1, 1])]) @ F.views.TETRA, basis)[1]
         doc = list(parse(F.complex_figure(cx, view=view)).iter())
         first_face = min(doc.index(e) for e in by_class(doc[0], "polygon", "face"))
         tri_pos = doc.index(by_class(doc[0], "polygon", "triangle")[0])
@@ -212,7 +212,8 @@ def test_complex_figure_three_drawings_and_paths(hands):
     tri = fam.complex.simplex_array[fam.complex.sizes == 3, :3]
     T = fam.complex.points[tri] @ np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(0.75)]])
     area = 0.5 * np.abs(np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])).sum()
-    assert F._union_rings(T) and sum(shapely_area(r) for r in F._union_rings(T)) == pytest.approx(area, rel=1e-9)
+    rings = F.complexes.union_rings(T)
+    assert rings and sum(shapely_area(r) for r in rings) == pytest.approx(area, rel=1e-9)
     (path,) = by_class(root, "polyline", "path")
     assert path.get("stroke") == "#123456" and path.get("stroke-dasharray") == "4 2"
     assert "A" in [t.text for t in root.iter(NS + "text")]

@@ -81,9 +81,23 @@ def drawing_to_svg(drawing: Drawing, width: float | None = None, height: float |
     return f"{head}\n{title_el}{curve_elements(drawing)}\n</svg>\n"
 
 
+def svg_open_tag(width: float, height: float) -> str:
+    """The opening ``<svg>`` tag of a width x height px document whose viewBox is the same."""
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(width)} {_fmt(height)}" '
+            f'width="{_fmt(width)}" height="{_fmt(height)}">')
+
+
 def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | None = None,
               labels: Sequence[str] | None = None, viewbox=None) -> str:
     """Several drawings side by side in one SVG (a gallery or a morph strip), shared scale."""
+    width, height, elements = strip_elements(drawings, cell, columns, labels, viewbox)
+    return "\n".join([svg_open_tag(width, height), *elements, "</svg>\n"])
+
+
+def strip_elements(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | None = None,
+                   labels: Sequence[str] | None = None, viewbox=None) -> tuple[float, float, list[str]]:
+    """The width, height and elements (one ``<g>`` per drawing, its label) of `strip_svg`, for
+    figures that draw more over the strip."""
     drawings = list(drawings)
     if not drawings:
         raise ValueError("strip_svg needs at least one drawing")
@@ -94,8 +108,7 @@ def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | N
     scale = cell / max(vw, vh)
     label_h = 16.0 if labels else 0.0
     W, H = columns * cell, rows * (cell + label_h)
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(W)} {_fmt(H)}" '
-             f'width="{_fmt(W)}" height="{_fmt(H)}">']
+    parts = []
     for k, d in enumerate(drawings):
         r, c = divmod(k, columns)
         ox, oy = c * cell, r * (cell + label_h)
@@ -104,8 +117,7 @@ def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | N
         if labels:
             parts.append(f'<text x="{_fmt(ox + cell / 2)}" y="{_fmt(oy + cell + 12)}" text-anchor="middle" '
                          f'font-size="12" font-family="sans-serif">{_escape(str(labels[k]))}</text>')
-    parts.append("</svg>\n")
-    return "\n".join(parts)
+    return W, H, parts
 
 
 def _escape(text: str) -> str:
