@@ -4,6 +4,10 @@ Every element is written by `element` (attributes in the order given, values esc
 rounded to ``DECIMALS`` places), a `Canvas` collects them and wraps them in one ``<svg>``,
 and an `SVGFigure` keeps its elements, so that figures compose (`side_by_side` nests them)
 without patching SVG text. The same input gives the same bytes.
+
+A figure is shown as SVG and also given as PNG (rasterised by resvg): JupyterLab renders
+``image/svg+xml`` only in a trusted notebook (SVG can hold scripts), a PNG in any notebook,
+so a stored figure shows before its notebook is trusted.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from xml.etree import ElementTree as ET
 
 import defusedxml.ElementTree as DET
 import numpy as np
+import resvg_py
 
 from ..geometry.drawing import Drawing
 from ..geometry.svg_write import curve_elements, fitted_viewbox
@@ -120,6 +125,9 @@ class SVGFigure:
     def _repr_svg_(self) -> str:
         return self.svg
 
+    def _repr_png_(self) -> bytes:
+        return png_bytes(self.svg)
+
     def __repr__(self) -> str:
         name = f" {self.title!r}" if self.title else ""
         return f"SVGFigure{name} ({num(self.width)} x {num(self.height)} px)"
@@ -127,6 +135,11 @@ class SVGFigure:
     def save(self, path) -> None:
         """Write the SVG to a file."""
         Path(path).write_text(self.svg, encoding="utf-8")
+
+
+def png_bytes(svg: str) -> bytes:
+    """The SVG rasterised at its own size (transparent background), as PNG bytes."""
+    return bytes(resvg_py.svg_to_bytes(svg_string=svg))
 
 
 class Canvas:

@@ -33,11 +33,11 @@ guesses), `findings` (the checks behind the report), `state` (the saved file) an
 (:class:`ImportSession`, which joins them).
 """
 
-from .orientation import START_GAP
+from .orientation import START_GAP  # noqa: F401 - importable from sfwidgets.importing, as before
 from .report import ImportSessionError, Issue, Preview, Report
 from .session import ImportSession
 from .sources import CURVE_COLORS, colour_by_position
-from .state import FORMAT, MAX_STATE_BYTES, VERSION, import_state_path
+from .state import FORMAT, MAX_STATE_BYTES, VERSION, import_state_path  # noqa: F401
 
 __all__ = ["ImportSession", "ImportSessionError", "Issue", "Report", "Preview", "CURVE_COLORS",
            "colour_by_position", "import_state_path", "FORMAT", "VERSION"]

@@ -2,7 +2,8 @@
 
 `check_sources` finds the unusable files, ignored elements, left-out curves, curve counts and
 closed against open curves, the orientation notes and the anchors that are not used;
-`explain_registration` puts :func:`sfwidgets.register`'s message in the panel's words.
+`explain_registration` puts :func:`sfwidgets.register`'s message in the panel's words;
+`check_points_per_curve` checks that setting.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import re
 from typing import Sequence
 
+from ..checks import is_int
 from .anchors import Anchor, anchor_issues, anchor_views
 from .orientation import orientation_notes
 from .report import Issue, Report, ignored_text, plural, quoted
@@ -86,3 +88,18 @@ def explain_registration(message: str, labels: Sequence[int], names: Sequence[st
     if "anchor" in text:
         return f"The anchors do not fit together. {text}: move or delete one of them."
     return f"Registration failed: {text}."
+
+
+def check_points_per_curve(value):
+    """``points_per_curve`` checked: None, a positive int, or a list of positive ints (one per curve)."""
+    if value is None:
+        return None
+    if is_int(value):
+        if value < 1:
+            raise ValueError(f"points_per_curve must be a positive int, got {value}")
+        return int(value)
+    if isinstance(value, (list, tuple)):
+        if not value or not all(is_int(v) and v >= 1 for v in value):
+            raise ValueError(f"points_per_curve must list positive ints (one per curve), got {value!r}")
+        return [int(v) for v in value]
+    raise TypeError(f"points_per_curve must be None, a positive int or a list of them, got {value!r}")

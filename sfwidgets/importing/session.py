@@ -19,15 +19,13 @@ import traitlets
 
 from ..checks import check_float, is_int
 from ..family import Family
-from ..fileio import read_regular_file
 from ..geometry.drawing import Drawing
 from ..geometry.registration import RegistrationError, register
-from ..geometry.svg_read import MAX_SVG_BYTES, SVGError
 from .anchors import Anchor, anchor_points, anchor_views, usable_anchors
-from .findings import check_sources, explain_registration
+from .findings import check_points_per_curve, check_sources, explain_registration
 from .orientation import orientation
 from .report import ImportSessionError, Issue, Preview, Report, plural, quoted
-from .sources import Source, decode_svg
+from .sources import Source, svg_text, unique_name
 from .state import read_state, restore_session, state_dict, write_state
 
 
@@ -90,17 +88,6 @@ class ImportSession(traitlets.HasTraits):
         return (f"ImportSession({plural(len(self._sources), 'drawing')}: {', '.join(map(quoted, self.names))}; "
                 f"{plural(len(self._anchors), 'anchor')}; {state})")
 
-    def _unique_name(self, name: str) -> str:
-        taken = set(self.names)
-        if name not in taken:
-            return name
-        stem, dot, ext = name.rpartition(".")
-        stem, ext = (stem, dot + ext) if dot else (name, "")
-        n = 2
-        while f"{stem} ({n}){ext}" in taken:
-            n += 1
-        return f"{stem} ({n}){ext}"
-
     def add_file(self, source, name: str | None = None) -> int:
         """Read an SVG (a path, SVG text or bytes) as a new drawing; returns its index.
 
@@ -109,25 +96,10 @@ class ImportSession(traitlets.HasTraits):
         that is not a regular file (a FIFO, a device) or holds more than ``MAX_SVG_BYTES``
         raises SVGError before anything is read or added.
         """
-        if isinstance(source, (bytes, bytearray, memoryview)):
-            text, err = decode_svg(bytes(source))
-            default = f"drawing {len(self._sources) + 1}.svg"
-        elif isinstance(source, os.PathLike) or (isinstance(source, str) and "<" not in source and "\n" not in source):
-            path = Path(source)
-            try:
-                blob = read_regular_file(path, MAX_SVG_BYTES, error=SVGError)
-            except FileNotFoundError:
-                raise FileNotFoundError(f"no SVG file at {path}") from None
-            text, err = decode_svg(blob)
-            default = path.name
-        elif isinstance(source, str):
-            text, err = source.lstrip("\ufeff"), None
-            default = f"drawing {len(self._sources) + 1}.svg"
-        else:
-            raise TypeError(f"add_file: expected a path, SVG text or bytes, got {type(source).__name__}")
+        text, err, default = svg_text(source, f"drawing {len(self._sources) + 1}.svg")
         if name is not None and not isinstance(name, str):
             raise TypeError(f"name must be a str, got {type(name).__name__}")
-        src = Source(uid=self._new_uid(), name=self._unique_name(name or default), svg=text, data=None,
+        src = Source(uid=self._new_uid(), name=unique_name(name or default, self.names), svg=text, data=None,
                      drawing=None, error=err, ignored=None)
         if err is None:
             src.read(self.tolerance)
@@ -138,7 +110,7 @@ class ImportSession(traitlets.HasTraits):
         """Use a Drawing as a new source (curves in its own order); returns its index."""
         if not isinstance(drawing, Drawing):
             raise TypeError(f"add_drawing: expected a sfwidgets.Drawing, got {type(drawing).__name__}")
-        src = Source(uid=self._new_uid(), name=self._unique_name(name or f"drawing {len(self._sources) + 1}"),
+        src = Source(uid=self._new_uid(), name=unique_name(name or f"drawing {len(self._sources) + 1}", self.names),
                      svg=None, data=drawing.to_dict(), drawing=drawing, error=None, ignored=None)
         src.reset_arrangement()
         self._append(src)
@@ -451,18 +423,7 @@ class ImportSession(traitlets.HasTraits):
 
     @points_per_curve.setter
     def points_per_curve(self, value):
-        if value is None:
-            new = None
-        elif is_int(value):
-            if value < 1:
-                raise ValueError(f"points_per_curve must be a positive int, got {value}")
-            new = int(value)
-        elif isinstance(value, (list, tuple)):
-            if not value or not all(is_int(v) and v >= 1 for v in value):
-                raise ValueError(f"points_per_curve must list positive ints (one per curve), got {value!r}")
-            new = [int(v) for v in value]
-        else:
-            raise TypeError(f"points_per_curve must be None, a positive int or a list of them, got {value!r}")
+        new = check_points_per_curve(value)
         if new != self._ppc:
             self._ppc = new
             self._changed()

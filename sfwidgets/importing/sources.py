@@ -3,22 +3,26 @@
 A source is an SVG file (kept as text) or a drawing given directly, with per file curve the
 arranged order, the flips and each closed curve's start. Its methods turn entries along a
 curve (a point index or a fraction of the arc length) between file and arranged coordinates.
-Also here: reading the SVG bytes of a file (`decode_svg`) and the curve colours by position.
+Also here: the SVG text of a path, text or bytes (`svg_text`, `decode_svg`), unique names and
+the curve colours by position.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import os
 import re
 import warnings
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from ..checks import is_int
+from ..fileio import read_regular_file
 from ..geometry.drawing import Drawing
-from ..geometry.svg_read import SVGError, SVGWarning, read_svg
+from ..geometry.svg_read import MAX_SVG_BYTES, SVGError, SVGWarning, read_svg
 from .report import plural, quoted
 
 # Curve colours by position, the same in every drawing and widget (they cycle after 10).
@@ -53,6 +57,39 @@ def decode_svg(data: bytes) -> tuple[str | None, str | None]:
     if m and encoding.lower().replace("_", "-") not in ("utf-8", "utf8"):
         text = re.sub(r"^(\s*<\?xml[^>]*encoding=[\"'])[A-Za-z0-9._-]+", r"\1utf-8", text, count=1)
     return text, None
+
+
+def svg_text(source, default_name: str) -> tuple[str | None, str | None, str]:
+    """(SVG text or None, why it cannot be read or None, the default name) of a path, SVG text or bytes.
+
+    A path that does not exist raises FileNotFoundError, one that is not a regular file or holds
+    more than ``MAX_SVG_BYTES`` SVGError, before anything is read.
+    """
+    if isinstance(source, (bytes, bytearray, memoryview)):
+        return (*decode_svg(bytes(source)), default_name)
+    if isinstance(source, os.PathLike) or (isinstance(source, str) and "<" not in source and "\n" not in source):
+        path = Path(source)
+        try:
+            blob = read_regular_file(path, MAX_SVG_BYTES, error=SVGError)
+        except FileNotFoundError:
+            raise FileNotFoundError(f"no SVG file at {path}") from None
+        return (*decode_svg(blob), path.name)
+    if isinstance(source, str):
+        return source.lstrip("\ufeff"), None, default_name
+    raise TypeError(f"add_file: expected a path, SVG text or bytes, got {type(source).__name__}")
+
+
+def unique_name(name: str, taken) -> str:
+    """`name`, or ``"name (2).svg"``, ``"name (3).svg"``, ... when it is taken already."""
+    taken = set(taken)
+    if name not in taken:
+        return name
+    stem, dot, ext = name.rpartition(".")
+    stem, ext = (stem, dot + ext) if dot else (name, "")
+    n = 2
+    while f"{stem} ({n}){ext}" in taken:
+        n += 1
+    return f"{stem} ({n}){ext}"
 
 
 def strip_name(message: str) -> str:
