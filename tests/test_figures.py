@@ -1,7 +1,12 @@
 """Static SVG figures (sfwidgets.figures): valid SVG, the expected elements, colours and values."""
 
+import base64
+import json
 import math
 import re
+import struct
+import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -276,3 +281,55 @@ def test_simplex_figure_of_an_adaptive_family_shows_answers_and_open_points():
     assert len(dots) == len(ids)
     assert set(int(i) for i, _ in fam.answers) <= set(ids.tolist())  # every answer is drawn
     assert len(F.simplex_figure(fam).svg) < 100_000
+
+
+def png_size_and_pixels(png: bytes) -> tuple[tuple[int, int], bytes]:
+    """(width, height) from a PNG's header and its decompressed image data (filter bytes included)."""
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, size, data = 8, None, b""
+    while pos < len(png):
+        (length,), kind = struct.unpack(">I", png[pos:pos + 4]), png[pos + 4:pos + 8]
+        body = png[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            size = struct.unpack(">II", body[:8])
+        elif kind == b"IDAT":
+            data += body
+        pos += 12 + length
+    return size, zlib.decompress(data)
+
+
+def test_a_figure_is_also_a_png_of_its_size_for_untrusted_notebooks(hands):
+    """JupyterLab shows image/svg+xml only in a trusted notebook, image/png in any: each figure gives both."""
+    _, fam = hands
+    fig = F.complex_figure(fam, size=200)
+    size, pixels = png_size_and_pixels(fig._repr_png_())
+    assert size == (round(fig.width), round(fig.height))
+    assert any(pixels)  # something is drawn (a blank transparent canvas is all zeros)
+    ours = F.side_by_side([fig, F.subdivision_figure(2, levels=1)])
+    assert png_size_and_pixels(ours._repr_png_())[0] == (round(ours.width), round(ours.height))
+
+
+def test_side_by_side_nests_figures_made_from_text():
+    text = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 40 20" width="40" height="20">'
+            '<rect x="1" y="2" width="3" height="4" fill="red"/></svg>')
+    row = F.side_by_side([F.SVGFigure(text, 40, 20), F.subdivision_figure(2, levels=0, panel=60)])
+    root = parse(row)
+    nested = root.findall(NS + "svg")
+    assert len(nested) == 2 and nested[0].find(NS + "rect").get("fill") == "red"
+    assert float(nested[1].get("x")) == 40 + 12
+
+
+@pytest.mark.parametrize("name", ["00-quickstart", "fig1-hands", "fig2-subdivision", "fig3-diffusion",
+                                  "fig4-complexes", "fig6-operations", "glyphs", "import"])
+def test_stored_figures_show_in_an_untrusted_notebook(name):
+    """Every stored figure of the notebook carries a PNG beside its SVG (JupyterLab's rendermime marks
+    image/svg+xml unsafe: an untrusted notebook would show the figure's repr text instead)."""
+    nb = json.loads((Path(__file__).resolve().parents[1] / "notebooks" / f"{name}.ipynb").read_text("utf-8"))
+    figures = [o["data"] for c in nb["cells"] if c["cell_type"] == "code" for o in c.get("outputs", [])
+               if "".join(o.get("data", {}).get("text/plain", "")).startswith("SVGFigure")]
+    assert figures, f"{name}: no stored figure"
+    for data in figures:
+        assert "image/svg+xml" in data and "image/png" in data
+        png = base64.b64decode("".join(data["image/png"]))
+        match = re.search(r"\((\d+(?:\.\d+)?) x (\d+(?:\.\d+)?) px\)", "".join(data["text/plain"]))
+        assert png_size_and_pixels(png)[0] == (round(float(match[1])), round(float(match[2])))
