@@ -3,7 +3,7 @@
 Starts its own JupyterLab (127.0.0.1) and headless Chromium as the browser tests do
 (tests/browser/conftest.py), opens a notebook with a family of 2,000-point drawings (the
 bundled "hands" resampled to 1,000 points per outline) and a complex of >= 500 simplices, then
-drags a point with Playwright's mouse. The widget times itself (js/tug_canvas.js `stats`):
+drags a point with Playwright's mouse. The widget times itself (js/tug_canvas.js `stats`, kept by js/latency_stats.js):
 
 - event -> SVG: from the oldest pointer event a frame answers to the end of that frame's
   callback, when the tug step has run and the <path> data are set (the paint follows at once);

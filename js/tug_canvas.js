@@ -11,6 +11,8 @@ import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
+import { locateFactors as locateIn, ownersOf, tugOwners as tugOwnersOf } from "./product_tug.js";
+import { createLatencyStats, keep } from "./latency_stats.js";
 
 const SVGNS = "http://www.w3.org/2000/svg";
 const HIT_PX = 16; // press within this many screen pixels of a point to grab it
@@ -72,13 +74,9 @@ function render({ model, el: host }) {
   let playRaf = 0;
   let playStart = 0;
   let blocked = false;
-  // Timings for benchmarks/bench_browser.py (ms): pointer event -> SVG updated (in the frame's
-  // callback), -> the next frame (after the paint), the tug step alone, pointer-up -> Python's echo.
-  const stats = { frames: 0, sends: 0, latencies: [], painted: [], dispatch: [], handled: [], handledPainted: [],
-    step: [], upToEcho: [], trackPaint: false };
+  const stats = createLatencyStats(); // timings for benchmarks/bench_browser.py (latency_stats.js)
   let upTime = 0;
   let upSeq = 0;
-  const keep = (arr, v) => { arr.push(v); if (arr.length > 5000) arr.shift(); };
 
   function setBlocked(b) {
     blocked = b;
@@ -172,8 +170,7 @@ function render({ model, el: host }) {
     tug = factors[0].tug;
     if (g.factors) {
       nOwners = decodeData(g.nOwners);
-      owners = Array.from({ length: g.nPoints }, () => []);
-      factors.forEach((f, fi) => f.wholeOf.forEach((wp, j) => owners[wp].push([fi, j])));
+      owners = ownersOf(factors, g.nPoints);
     } else {
       nOwners = null;
       owners = null;
@@ -184,14 +181,9 @@ function render({ model, el: host }) {
     relocate();
   }
 
-  // Each factor's simplex and local coordinates of the weights w (and its part's points).
-  function locateFactors(w) {
-    return factors.map((f) => {
-      const found = locate(f.tug, owners ? w.subarray(f.off, f.off + f.nD) : w, 1e-7);
-      if (!found) return null;
-      return { simplex: found.simplex, local: found.local, points: owners ? renderPoints(f.tug, found.simplex, found.local) : null };
-    });
-  }
+  // The product view of the current geometry (product_tug.js); owners null for one factor.
+  const product = () => ({ factors, owners, nOwners });
+  const locateFactors = (w) => locateIn(product(), w);
 
   function relocate() {
     if (!factors.length || !cur.weights) return;
@@ -206,41 +198,8 @@ function render({ model, el: host }) {
     cur.local = factors[0].local;
   }
 
-  // The whole drawing's points from every factor's part points (a shared point at its owners' mean).
-  function composePoints(parts) {
-    const n = nOwners.length;
-    const out = new Float64Array(2 * n);
-    factors.forEach((f, fi) => {
-      const P = parts[fi];
-      const W = f.wholeOf;
-      for (let j = 0; j < W.length; j++) {
-        out[2 * W[j]] += P[2 * j];
-        out[2 * W[j] + 1] += P[2 * j + 1];
-      }
-    });
-    for (let i = 0; i < n; i++) {
-      out[2 * i] /= nOwners[i];
-      out[2 * i + 1] /= nOwners[i];
-    }
-    return out;
-  }
-
-  // Product: one tug step of every factor owning whole point `point` toward `target`, from
-  // the factor states `states` ([{simplex, local, points}]). Returns the new states, the
-  // concatenated weights, the whole drawing and whether any owner was held back.
-  function tugOwners(states, weights, point, target) {
-    const next = states.slice();
-    const w = Float64Array.from(weights);
-    let anyBlocked = false;
-    for (const [fi, j] of owners[point]) {
-      const f = factors[fi];
-      const r = tugStep(f.tug, { simplex: states[fi].simplex, local: states[fi].local }, j, target);
-      next[fi] = { simplex: r.simplex, local: r.local, points: renderPoints(f.tug, r.simplex, r.local) };
-      w.set(r.weights, f.off);
-      anyBlocked = anyBlocked || r.blocked;
-    }
-    return { states: next, weights: w, points: composePoints(next.map((st) => st.points)), blocked: anyBlocked };
-  }
+  // Product: one tug step of every factor owning whole point `point` (product_tug.js).
+  const tugOwners = (states, weights, point, target) => tugOwnersOf(product(), states, weights, point, target);
 
   function onCurrent() {
     const c = model.get("current");
