@@ -8,6 +8,10 @@
 // A single-family geometry is the product with one factor and owners null.
 import { locate, renderPoints, tugStep } from "./tug_math.js";
 
+// how far (in weight space) weights may lie outside a factor's complex and still be located in
+// it: Python's sfwidgets.widgets.tug_canvas.INSIDE_TOL (tests/test_js_constants.py)
+export const INSIDE_TOL = 1e-7;
+
 // For every whole point, its [factor index, part point] pairs.
 export function ownersOf(factors, nPoints) {
   const owners = Array.from({ length: nPoints }, () => []);
@@ -20,7 +24,7 @@ export function ownersOf(factors, nPoints) {
 export function locateFactors(product, w) {
   const { factors, owners } = product;
   return factors.map((f) => {
-    const found = locate(f.tug, owners ? w.subarray(f.off, f.off + f.nD) : w, 1e-7);
+    const found = locate(f.tug, owners ? w.subarray(f.off, f.off + f.nD) : w, INSIDE_TOL);
     if (!found) return null;
     return { simplex: found.simplex, local: found.local, points: owners ? renderPoints(f.tug, found.simplex, found.local) : null };
   });

@@ -1,18 +1,12 @@
 """js/carousel.js's progress text, run under node (no browser needed)."""
 
-import os
-import shutil
-import subprocess
-from pathlib import Path
-
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-NODE = shutil.which("node") or "/usr/bin/node"
+from node_tests import node_missing, run_node_tests
 
 
-@pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
+@pytest.mark.skipif(node_missing(), reason="node is not installed (bootstrap installs it)")
 def test_carousel_progress_text_under_node():
-    proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "carousel_progress.test.mjs")],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    run = run_node_tests("carousel_progress.test.mjs")
+    assert run.returncode == 0 and not run.failed and not run.skipped, run.explain()
+    assert len(run.passed) == 2, run.explain()

@@ -4,20 +4,16 @@ contract, run under node."""
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from node_tests import node_missing, run_node_tests
 from sfwidgets.ops import sample, tug, tug_state
 from strategies import (build_delaunay_complex, build_labelled_complex, font_complex, make_space,
                         random_drawings)
 
-ROOT = Path(__file__).resolve().parents[1]
-NODE = shutil.which("node") or "/usr/bin/node"
+pytestmark = pytest.mark.skipif(node_missing(), reason="node is not installed (bootstrap installs it)")
 
 
 def _spaces():
@@ -97,7 +93,6 @@ def _edge_cases(space, si, w, rng):
     return out
 
 
-@pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
 def test_js_matches_python(tmp_path):
     data = _cases()
     assert len(data["cases"]) >= 50
@@ -113,16 +108,14 @@ def test_js_matches_python(tmp_path):
     assert all(e["iterations"] == 0 and e["blocked"] for e in by_kind["blocked start"])
     path = tmp_path / "tug_cases.json"
     path.write_text(json.dumps(data))
-    proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "tug_math.test.mjs")],
-                          env={**os.environ, "TUG_CASES": str(path)}, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
-    assert "# pass 4" in proc.stdout, proc.stdout[-2000:]
+    run = run_node_tests("tug_math.test.mjs", env={"TUG_CASES": str(path)})
+    assert run.returncode == 0 and not run.failed and not run.skipped, run.explain()
+    assert f"Python and JS agree on {len(data['cases'])} tug cases" in run.passed, run.explain()
+    assert len(run.passed) == 4, run.explain()
 
 
-@pytest.mark.skipif(not os.path.exists(NODE) and not os.environ.get("CI"), reason="node is not installed (CI installs it)")
 def test_js_codec():
     """js/codec.js under node: round trips, odd offsets, refused sizes/dtypes/buffers (tests/js/codec.test.mjs)."""
-    proc = subprocess.run([NODE, "--test", str(ROOT / "tests" / "js" / "codec.test.mjs")], capture_output=True,
-                          text=True, timeout=120)
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
-    assert "# pass 4" in proc.stdout, proc.stdout[-2000:]
+    run = run_node_tests("codec.test.mjs")
+    assert run.returncode == 0 and not run.failed and not run.skipped, run.explain()
+    assert len(run.passed) == 4, run.explain()
