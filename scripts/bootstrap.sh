@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set up everything sfwidgets needs on a fresh Debian machine: Chromium (for the browser
-# tests), a virtual environment in .venv with the package (editable) and its test, fonts and docs extras,
-# pinned by requirements-lock.txt. Safe to run again: it skips what is already there.
+# tests), node and npm with the JS tools of package-lock.json (esbuild, biome) and the widgets'
+# JS bundle built by esbuild (sfwidgets/static), a virtual environment in .venv with the package
+# (editable) and its test, fonts and docs extras, pinned by requirements-lock.txt (ruff and mypy
+# among them). Safe to run again: it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,12 +13,19 @@ if ! command -v chromium >/dev/null 2>&1; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium >/dev/null
 fi
-if ! command -v node >/dev/null 2>&1; then
-  echo "== installing Debian's nodejs (JS unit tests)"
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  echo "== installing Debian's nodejs and npm (JS build, lint and unit tests)"
   if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq nodejs >/dev/null
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq nodejs npm >/dev/null
 fi
+# the JS tools, exactly as package-lock.json pins them (from the npm registry only)
+if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+  echo "== installing the JS tools (npm ci: esbuild, biome)"
+  npm ci --no-audit --no-fund --loglevel=error
+fi
+echo "== bundling js/ into sfwidgets/static (esbuild)"
+node scripts/build_js.mjs
 
 PY=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import logging
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +20,8 @@ from sfwidgets.family import Family
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.widgets import _assets
 from sfwidgets.widgets.serialize import NDArray, array_from_json, array_to_json, pack_message
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # ---------------------------------------------------------------------------- fixtures
 
@@ -115,31 +119,39 @@ def test_ndarray_trait_validates():
 
 def test_bundle_inlines_modules_and_has_no_outside_imports():
     text = _assets.esm("carousel.js")
-    assert "const __sfw_codec = (() =>" in text and "const __sfw_svg_render = (() =>" in text
-    assert "export default" in text
+    assert "// js/codec.js" in text and "// js/svg_render.js" in text  # esbuild's module markers
+    assert re.search(r"^export \{[^}]*\bas default\b", text, re.M)  # the anywidget front end
     lines = [ln for ln in text.splitlines() if ln.lstrip().startswith("import ")]
     assert lines == []
     urls = set(re.findall(r"https?://[^\s\"'`]+", text))
     assert urls <= {"http://www.w3.org/2000/svg"}, urls  # only the SVG namespace name
 
 
-def test_bundler_rejects_other_imports(tmp_path):
-    (tmp_path / "codec.js").write_text("export const a = 1;\n")
-    (tmp_path / "entry.js").write_text('import { a } from "./codec.js";\nimport x from "https://cdn.example/x.js";\n')
-    with pytest.raises(ValueError, match="only `import"):
-        _assets._bundle("entry.js", tmp_path)
-    (tmp_path / "entry.js").write_text('import { a as b } from "./codec.js";\nexport default { b };\n')
-    text = _assets._bundle("entry.js", tmp_path)
-    assert "const { a: b } = __sfw_codec;" in text and "return { a };" in text
-    (tmp_path / "entry.js").write_text('import { a } from "./nope.js";\n')
-    with pytest.raises(FileNotFoundError, match="nope.js"):
-        _assets._bundle("entry.js", tmp_path)
+@pytest.mark.skipif(not (ROOT / "node_modules" / "esbuild").is_dir(), reason="esbuild is not installed (npm ci)")
+def test_build_rejects_other_imports(tmp_path):
+    src = tmp_path / "js"
+    src.mkdir()
+    (src / "codec.js").write_text("export const a = 1;\n")
+    build = [shutil.which("node") or "node", str(ROOT / "scripts" / "build_js.mjs"), "--src", str(src),
+             "--out", str(tmp_path / "out")]
+    (src / "entry.js").write_text('import { a } from "./codec.js";\nimport x from "https://cdn.example/x.js";\n'
+                                  "export default { a, x };\n")
+    proc = subprocess.run(build, capture_output=True, text=True, timeout=120)
+    assert proc.returncode != 0 and "only imports of" in proc.stderr and "cdn.example" in proc.stderr
+    (src / "entry.js").write_text('import { a as b } from "./codec.js";\nexport default { b };\n')
+    subprocess.run(build, check=True, capture_output=True, text=True, timeout=120)
+    text = (tmp_path / "out" / "entry.js").read_text()
+    assert "import" not in text and "var a = 1" in text
+    assert _assets.build_stale(tmp_path / "out", src) is None
+    (src / "codec.js").write_text("export const a = 2;\n")
+    assert "codec.js" in _assets.build_stale(tmp_path / "out", src)
 
 
-def test_static_dir_points_at_the_js():
+def test_static_dir_holds_a_fresh_bundle_of_every_front_end():
     d = _assets.static_dir()
-    for name in ("codec.js", "svg_render.js", "carousel.js", "widgets.css"):
+    for name in ("carousel.js", "tug_canvas.js", "correspondence.js", "importer.js", "standalone.js", "widgets.css"):
         assert (d / name).is_file()
+    assert _assets.build_stale(d, ROOT / "js") is None
 
 
 # ---------------------------------------------------------------------------- carousel

@@ -1,134 +1,78 @@
-"""Find the widgets' JS/CSS and join each widget's ES modules into one module text.
+"""Find the widgets' JS/CSS: the ES module bundles esbuild builds from ``js/``.
 
-The JS lives in ``js/`` of the repository; the wheel carries it as ``sfwidgets/static/``
-(pyproject force-includes it). anywidget loads a widget's ``_esm`` from one blob URL, where
-relative imports cannot resolve, so :func:`esm` inlines the modules an entry imports: each
-dependency becomes a function scope returning its exports, and every
-``import { a, b as c } from "./dep.js";`` line becomes a destructuring of that object. Only
-this plain form of import/export is supported (the project's own modules are written so); any
-other import is an error, which also keeps CDN imports out.
+anywidget loads a widget's ``_esm`` from one blob URL, where relative imports cannot resolve,
+so every front end is bundled into one module by esbuild (``scripts/build_js.mjs``, run by
+``npm run build`` and by scripts/bootstrap.sh) into ``sfwidgets/static/``; the wheel ships that
+folder. In a checkout (``js/`` beside the package) the bundle's ``build.json`` must record the
+sha256 of every file now in ``js/``: a missing or stale bundle is rebuilt when esbuild is
+installed (``npm ci``), and is otherwise an error that says how to build it.
 """
 
 from __future__ import annotations
 
-import re
-from functools import lru_cache
+import hashlib
+import json
+import shutil
+import subprocess
 from pathlib import Path
 
-__all__ = ["static_dir", "asset_path", "esm", "css"]
+__all__ = ["static_dir", "asset_path", "esm", "css", "build_stale"]
 
-_IMPORT = re.compile(r"^\s*import\s*\{([^}]*)\}\s*from\s*[\"'](\./[\w.-]+\.js)[\"']\s*;?[ \t]*$", re.M)
-_ANY_IMPORT = re.compile(r"^\s*import[\s{*\"']", re.M)
-_DYNAMIC_IMPORT = re.compile(r"\bimport\s*\(")
-_EXPORT = re.compile(r"^export\s+(?:async\s+)?(function\*?|const|let|class)\s+([A-Za-z_$][\w$]*)", re.M)
-_EXPORT_DEFAULT = re.compile(r"^export\s+default\b", re.M)
+PACKAGE = Path(__file__).resolve().parent.parent
+STATIC = PACKAGE / "static"
+REPO = PACKAGE.parent
+SOURCES = REPO / "js"
+BUILD_SCRIPT = REPO / "scripts" / "build_js.mjs"
+
+
+def _in_checkout() -> bool:
+    return (SOURCES / "codec.js").is_file() and BUILD_SCRIPT.is_file()
+
+
+def build_stale(static: Path = STATIC, sources: Path = SOURCES) -> str | None:
+    """Why the bundle in ``static`` does not match the files in ``sources`` (None: it matches)."""
+    manifest = static / "build.json"
+    if not manifest.is_file():
+        return f"{manifest} is missing"
+    recorded = json.loads(manifest.read_text(encoding="utf-8")).get("sources", {})
+    now = {p.name: hashlib.sha256(p.read_bytes()).hexdigest()
+           for p in sources.iterdir() if p.suffix in (".js", ".css")}
+    changed = sorted(set(recorded) ^ set(now) | {k for k in now if recorded.get(k) != now[k]})
+    return f"js/ changed since the last build: {', '.join(changed)}" if changed else None
+
+
+def _build() -> None:
+    node = shutil.which("node")
+    if node is None or not (REPO / "node_modules" / "esbuild").is_dir():
+        raise FileNotFoundError(
+            f"sfwidgets' JS bundle is not built: {build_stale()}. Build it with `npm ci && npm run build` "
+            f"in {REPO} (scripts/bootstrap.sh does both)")
+    proc = subprocess.run([node, str(BUILD_SCRIPT)], cwd=REPO, capture_output=True, text=True, timeout=300)
+    if proc.returncode != 0:
+        raise RuntimeError(f"building sfwidgets' JS (node scripts/build_js.mjs) failed:\n{proc.stderr[-4000:]}")
 
 
 def static_dir() -> Path:
-    """The folder holding the JS: ``sfwidgets/static`` in a wheel, ``<repo>/js`` in a checkout."""
-    here = Path(__file__).resolve().parent.parent
-    for candidate in (here / "static", here.parent / "js"):
-        if (candidate / "codec.js").is_file():
-            return candidate
-    raise FileNotFoundError(
-        f"sfwidgets' JS files were not found in {here / 'static'} (wheel) or {here.parent / 'js'} "
-        "(checkout); reinstall sfwidgets")
+    """The folder holding the built JS: ``sfwidgets/static``, rebuilt first in a checkout whose ``js/`` changed."""
+    if _in_checkout():
+        if build_stale() is not None:
+            _build()
+        return STATIC
+    if (STATIC / "build.json").is_file():
+        return STATIC
+    raise FileNotFoundError(f"sfwidgets' JS bundle was not found in {STATIC}; reinstall sfwidgets")
 
 
 def asset_path(name: str) -> Path:
     p = static_dir() / name
     if not p.is_file():
-        raise FileNotFoundError(f"sfwidgets asset {name!r} is missing from {p.parent}")
+        raise FileNotFoundError(f"sfwidgets asset {name!r} is missing from {p.parent} (not a js/ entry module?)")
     return p
 
 
-def _imports(name: str, text: str) -> list[tuple[str, list[tuple[str, str]]]]:
-    found = []
-    for m in _IMPORT.finditer(text):
-        names = []
-        for part in m.group(1).split(","):
-            part = part.strip()
-            if not part:
-                continue
-            bits = part.split()
-            if len(bits) == 1:
-                names.append((bits[0], bits[0]))
-            elif len(bits) == 3 and bits[1] == "as":
-                names.append((bits[0], bits[2]))
-            else:
-                raise ValueError(f"{name}: cannot read the import item {part!r}")
-        found.append((m.group(2)[2:], names))
-    plain = _IMPORT.sub("", text)
-    stray = _ANY_IMPORT.search(plain) or _DYNAMIC_IMPORT.search(plain)
-    if stray:
-        line = plain[stray.start():].splitlines()[0]
-        raise ValueError(f"{name}: only `import {{ ... }} from \"./file.js\";` is allowed, found {line.strip()!r}")
-    return found
-
-
-def _scope_name(name: str) -> str:
-    return "__sfw_" + re.sub(r"\W", "_", name[:-3])
-
-
-def _destructure(dep: str, names: list[tuple[str, str]]) -> str:
-    items = ", ".join(a if a == b else f"{a}: {b}" for a, b in names)
-    return f"const {{ {items} }} = {_scope_name(dep)};"
-
-
-def _rewrite_imports(text: str) -> str:
-    def repl(m):
-        names = []
-        for part in m.group(1).split(","):
-            bits = part.split()
-            if bits:
-                names.append((bits[0], bits[-1]))
-        return _destructure(m.group(2)[2:], names)
-
-    return _IMPORT.sub(repl, text)
-
-
-def _bundle(entry: str, root: Path) -> str:
-    order: list[str] = []
-    texts: dict[str, str] = {}
-
-    def visit(name: str, stack: tuple[str, ...]):
-        if name in stack:
-            raise ValueError(f"JS import cycle: {' -> '.join(stack + (name,))}")
-        if name in texts:
-            return
-        path = root / name
-        if not path.is_file():
-            raise FileNotFoundError(f"{stack[-1] if stack else 'bundle'} imports {name}, missing from {root}")
-        text = path.read_text(encoding="utf-8")
-        texts[name] = text
-        for dep, _ in _imports(name, text):
-            visit(dep, stack + (name,))
-        order.append(name)
-
-    visit(entry, ())
-    parts = [f"// sfwidgets: {entry} with its modules inlined by sfwidgets/widgets/_assets.py\n"]
-    for name in order[:-1]:
-        text = texts[name]
-        if _EXPORT_DEFAULT.search(text):
-            raise ValueError(f"{name}: a module imported by another must not have a default export")
-        exports = [m.group(2) for m in _EXPORT.finditer(text)]
-        body = _EXPORT.sub(lambda m: m.group(0)[len("export "):].lstrip(), _rewrite_imports(text))
-        parts.append(f"// ---- {name}\nconst {_scope_name(name)} = (() => {{\n{body}\n"
-                     f"return {{ {', '.join(exports)} }};\n}})();\n")
-    parts.append(f"// ---- {entry}\n{_rewrite_imports(texts[entry])}")
-    return "\n".join(parts)
-
-
-@lru_cache(maxsize=None)
-def _cached(entry: str, root: str, stamp: tuple) -> str:
-    return _bundle(entry, Path(root))
-
-
 def esm(entry: str) -> str:
-    """One ES module text for ``entry`` (e.g. "carousel.js") with its imports inlined."""
-    root = static_dir()
-    stamp = tuple(sorted((p.name, p.stat().st_mtime_ns) for p in root.glob("*.js")))
-    return _cached(entry, str(root), stamp)
+    """The ES module text of front end ``entry`` (e.g. "carousel.js"), its imports inlined by esbuild."""
+    return asset_path(entry).read_text(encoding="utf-8")
 
 
 def css(name: str = "widgets.css") -> str:
