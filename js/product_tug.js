@@ -15,7 +15,11 @@ export const INSIDE_TOL = 1e-7;
 // For every whole point, its [factor index, part point] pairs.
 export function ownersOf(factors, nPoints) {
   const owners = Array.from({ length: nPoints }, () => []);
-  factors.forEach((f, fi) => f.wholeOf.forEach((wp, j) => owners[wp].push([fi, j])));
+  factors.forEach((f, fi) => {
+    f.wholeOf.forEach((wp, j) => {
+      owners[wp].push([fi, j]);
+    });
+  });
   return owners;
 }
 

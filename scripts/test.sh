@@ -1,9 +1,18 @@
 #!/usr/bin/env bash
-# The whole test suite: unit, property and browser tests, the notebooks (nbval) and the JS
-# unit tests (node --test, run from a pytest test). The notebooks run strictly: every stored
-# output must come out the same, except what notebooks/nbval-sanitize.cfg masks (memory
-# addresses, widget model ids). Extra arguments go to pytest.
+# The whole test suite: lint, format and type checks (scripts/lint.sh), then unit, property and
+# browser tests, the notebooks (nbval) and the JS unit tests (node --test, run from a pytest
+# test). The notebooks run strictly: every stored output must come out the same, except what
+# notebooks/nbval-sanitize.cfg masks (memory addresses, widget model ids). Extra arguments go
+# to pytest. The tests run even when lint fails; the exit status is then non-zero.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PYTHONHASHSEED=0
-.venv/bin/python -m pytest tests notebooks --nbval --nbval-sanitize-with notebooks/nbval-sanitize.cfg -p no:cacheprovider "$@"
+lint=0
+bash scripts/lint.sh || lint=$?
+status=0
+.venv/bin/python -m pytest tests notebooks --nbval --nbval-sanitize-with notebooks/nbval-sanitize.cfg -p no:cacheprovider "$@" || status=$?
+if [ "$lint" -ne 0 ] && [ "$status" -eq 0 ]; then
+  echo "scripts/lint.sh failed (see its output above the tests)"
+  status=$lint
+fi
+exit "$status"

@@ -209,7 +209,7 @@ class SimplicialComplex:
     def graph(self) -> nx.Graph:
         """The vertex-edge graph (nodes are vertex indices; attribute 'weights' on nodes)."""
         g = nx.Graph()
-        used = np.unique(self.simplex_array[self.simplex_array >= 0]) if len(self) else []
+        used: np.ndarray | list = np.unique(self.simplex_array[self.simplex_array >= 0]) if len(self) else []
         g.add_nodes_from(int(v) for v in used)
         g.add_edges_from((int(a), int(b)) for a, b in self.edges)
         return g

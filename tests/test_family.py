@@ -79,7 +79,6 @@ def test_same_id_twice_counts_once_and_unknown_id_errors():
 def test_default_strategy_is_adaptive_and_beats_the_paper_order_at_equal_budget():
     ex = sf.examples.load("islands")
     assert sf.Family(ex.drawings).strategy == "adaptive"
-    w = np.random.default_rng(0).dirichlet(np.ones(3), size=3000)
     scores = {}
     for strategy in ("adaptive", "paper"):
         fam = sf.Family(ex.drawings, strategy=strategy)
@@ -145,7 +144,7 @@ def test_kill_during_session_loses_no_answer(tmp_path):
             print(q.id, flush=True)
     """)
     rng = np.random.default_rng(0)
-    for trial in range(3):
+    for _trial in range(3):
         proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
         acknowledged = []
         target = int(rng.integers(5, 60))

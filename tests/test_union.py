@@ -352,7 +352,7 @@ def test_projection_is_the_best_over_the_subsets(union):
         assert got.distance == pytest.approx(brute.distance, rel=1e-9)
         np.testing.assert_allclose(got.drawing.points, brute.drawing.points, atol=1e-6)
         per_subset = []
-        for s, fam in enumerate(union.families):
+        for fam in union.families:
             space = ImageSpace(complex_at_level(fam, union.level), fam.rendering, fam.example_params)
             per_subset.append(project(space, K, method="brute").distance)
         assert got.distance == pytest.approx(min(per_subset), rel=1e-9)

@@ -32,6 +32,7 @@ class Drawing:
     """
 
     __slots__ = ("curves", "closed", "style", "_points")
+    _points: np.ndarray | None
 
     def __init__(self, curves: Sequence, closed=None, style=None):
         arrays = []
@@ -158,7 +159,7 @@ class Drawing:
             and all(np.array_equal(a, b) for a, b in zip(self.curves, other.curves))
         )
 
-    __hash__ = None
+    __hash__ = None  # type: ignore[assignment]  # mutable: equal drawings may differ later
 
 
 def check_style(style, where: str = "curve") -> dict:

@@ -67,7 +67,7 @@ def register(drawings: Sequence[Drawing], points_per_curve=None, anchors=None,
     counts = _requested_counts(points_per_curve, n_curves)
     by_curve = _parse_anchors(anchors, drawings)
 
-    out = [[None] * n_curves for _ in drawings]
+    out: list[list] = [[None] * n_curves for _ in drawings]
     for c in range(n_curves):
         curves = [d.curves[c] for d in drawings]
         closed = drawings[0].closed[c]
@@ -354,13 +354,14 @@ def _align_cyclic(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     if n != len(b) or n < 2:
         return b
     fa = np.conj(np.fft.rfft(a, axis=0))
-    best = None
+    best: tuple | None = None
     for cand in (b, _reverse_closed(b)):
         # corr[r] = sum_i a_i . cand_{i + r}; the distance is |a|^2 + |b|^2 - 2 corr[r].
         corr = np.fft.irfft(fa * np.fft.rfft(cand, axis=0), n=n, axis=0).sum(axis=1)
         r = int(np.argmax(corr))
         if best is None or corr[r] > best[0]:
             best = (corr[r], np.roll(cand, -r, axis=0))
+    assert best is not None  # both candidates were scored
     chosen = best[1]
     # FFT rounding must not move a curve that is already aligned.
     if np.sum((b - a) ** 2) <= np.sum((chosen - a) ** 2) * (1 + 1e-9) + 1e-300:

@@ -226,8 +226,9 @@ def _css_chars(elem: ET.Element, tag: str, styles: dict[str, str]) -> int:
     if not styles:
         return 0
     size = len(styles.get("*", "")) + len(styles.get(tag, ""))
-    if elem.get("id") is not None:
-        size += len(styles.get("#" + elem.get("id"), ""))
+    elem_id = elem.get("id")
+    if elem_id is not None:
+        size += len(styles.get("#" + elem_id, ""))
     for cls in (elem.get("class") or "").split(" ") if elem.get("class") is not None else ():
         size += len(styles.get("." + cls, "")) + len(styles.get(f"{tag}.{cls}", ""))
     return size

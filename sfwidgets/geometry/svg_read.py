@@ -239,7 +239,8 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
     info: list[_Element] = []
     ordinals: dict[str, int] = {}
     written = 0  # points the path and points data give at least, drawn or not
-    empty, parent_of = [], {}  # nested <svg> viewports of no area, and every element's parent
+    empty: list = []
+    parent_of: dict = {}  # (empty) nested <svg> viewports of no area, and every element's parent
     stack = [(root, False, 1)]
     while stack:
         elem, hidden, depth = stack.pop()
@@ -261,7 +262,7 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
         if e.svg_ns and tag == "path":
             if elem.get("d") is None:
                 elem.set("d", "")  # svgelements cannot take a missing d
-            e.written = _path_points_at_least(_path_data(elem.get("d"), name, e))
+            e.written = _path_points_at_least(_path_data(elem.get("d", ""), name, e))
         written += e.written
         if written > max_points:  # refused before svgelements spends time on every segment
             raise SVGError(f"{name}: {e}: the file has more than max_points={max_points} points in total; "
@@ -339,8 +340,8 @@ def _path_points_at_least(d: str) -> int:
     numbers_at = np.fromiter((m.start() for m in _NUMBER.finditer(d)), dtype=np.int64)
     group = np.searchsorted(np.array(starts), numbers_at, side="right") - 1
     counts = np.bincount(group[group >= 0], minlength=len(starts))
-    arity = np.array(arity)
-    return int(np.sum(np.where(arity > 0, counts // np.maximum(arity, 1), 0)))
+    per_command = np.array(arity)
+    return int(np.sum(np.where(per_command > 0, counts // np.maximum(per_command, 1), 0)))
 
 
 def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
@@ -421,7 +422,7 @@ def _parse_geometry(root: ET.Element, name: str, info, parse_display_none: bool)
                            on_error="raise")
     except RecursionError:
         raise SVGError(f"{name}: the elements are nested too deeply to read") from None
-    except Exception as e:
+    except Exception as e:  # noqa: BLE001 - whatever svgelements raises becomes an SVGError naming the file
         culprit = _find_bad_path(root, info)
         if culprit is not None:
             raise SVGError(f"{name}: {culprit[0]}: malformed path data {culprit[1][:60]!r}") from None
@@ -437,8 +438,8 @@ def _find_bad_path(root: ET.Element, info):
             d = elem.get("d", "")
             try:
                 se.Path(d)
-            except Exception:
-                return info[int(elem.get(_MARK))], d
+            except Exception:  # noqa: BLE001 - any parse error marks the path as the culprit
+                return info[int(elem.attrib[_MARK])], d
     return None
 
 
@@ -506,7 +507,8 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
             return np.asarray(points, dtype=np.float64).reshape(-1, 2) @ lin.T + shift
 
     subpaths = []  # (list of local (k, 2) chunks, closed, has segments)
-    chunks, has_segments = None, False
+    chunks: list[np.ndarray] | None = None  # the current subpath's (None: no subpath open)
+    has_segments = False
     raw = used  # points read so far (before dropping duplicates), a bound for the total
 
     def reserve(m: int) -> None:
@@ -518,6 +520,7 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
 
     def flush():
         if pending:
+            assert chunks is not None  # pending points belong to an open subpath
             chunks.append(np.array(pending, dtype=np.float64))
             pending.clear()
 

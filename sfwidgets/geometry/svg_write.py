@@ -73,7 +73,7 @@ def drawing_to_svg(drawing: Drawing, width: float | None = None, height: float |
         height = width * vh / vw
     elif height is not None and width is None:
         width = height * vw / vh
-    if width is not None:
+    if width is not None and height is not None:  # both or neither: one is derived from the other above
         size = f' width="{_fmt(round(width, 2))}" height="{_fmt(round(height, 2))}"'
     head = (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{_fmt(vx)} {_fmt(vy)} {_fmt(vw)} {_fmt(vh)}"'
             f'{size}>')

@@ -126,7 +126,8 @@ def running_lab(tmp: Path, env_extra: dict | None = None):
                     break
                 except (urllib.error.URLError, ConnectionError, OSError):
                     if time.monotonic() > deadline:
-                        raise RuntimeError(f"JupyterLab did not answer on {server.url}:\n{server.log_tail()}")
+                        raise RuntimeError(
+                            f"JupyterLab did not answer on {server.url}:\n{server.log_tail()}") from None
                     time.sleep(0.1)
             yield server
         finally:

@@ -55,7 +55,7 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
         got = k.value(f"[[list(u.member_question(q)), l] for q, l in {pairs!r}]")
         assert all(s == m for (s, _), _ in got), got
         member_answers = k.value(f"[[int(a), bool(b)] for a, b in u.families[{m}].answers]")
-        for (s, local), legal in got:
+        for (_, local), legal in got:
             assert [local, legal] in member_answers
 
     # undo: the union's last answer (the last one given in subset 0) comes back

@@ -69,7 +69,7 @@ def studio_server(tmp_path):
                 break
             except (urllib.error.URLError, ConnectionError, OSError):
                 if time.monotonic() > deadline:
-                    raise RuntimeError(f"studio.sh's server did not answer:\n{log.read_text()[-3000:]}")
+                    raise RuntimeError(f"studio.sh's server did not answer:\n{log.read_text()[-3000:]}") from None
                 time.sleep(0.2)
         yield url
     finally:
