@@ -41,7 +41,7 @@ from make_readme_figures import set_figure  # noqa: E402
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 CELL_TIMEOUT = 600  # seconds for one notebook cell
 
-# The layers of DESIGN.md, top down: (page, title, modules whose objects it holds, what it is).
+# The layers of CONTRIBUTING.md, top down: (page, title, modules whose objects it holds, what it is).
 # EXTRAS: types that public names return or raise, documented on their layer's page (under their
 # own module path, so that signatures and docstrings referring to them resolve).
 LAYERS = [

@@ -10,7 +10,7 @@ import traitlets
 
 log = logging.getLogger("sfwidgets.widgets")
 
-# Family traits the widgets observe (see DESIGN.md / Family).
+# Family traits the widgets observe (see sfwidgets.family.Family).
 FAMILY_TRAITS = ("version", "answers_version", "complex_version", "current", "pending")
 
 

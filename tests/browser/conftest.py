@@ -1,6 +1,6 @@
 """Real-browser fixtures: one JupyterLab server and one headless Chromium per session.
 
-Follows shared/recipes/browser-tests.md: the server runs on 127.0.0.1 with a free port,
+tests/browser/README.md explains the setup: the server runs on 127.0.0.1 with a free port,
 isolated Jupyter/IPython dirs and no token; Playwright drives Debian's /usr/bin/chromium
 (never `playwright install`). Every test gets a fresh browser context whose page errors,
 console errors and outside requests fail the test, and whose kernels are shut down at
@@ -29,7 +29,7 @@ CHROMIUM = os.environ.get("SFW_CHROMIUM", "/usr/bin/chromium")
 ALLOWED_PREFIXES = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
 # Harmless console noise (WebGL readbacks in SwiftShader; Notebook 7's known 'schema' error).
 CONSOLE_ALLOW = ("GPU stall due to ReadPixels", "Automatic fallback to software WebGL",
-                 # Notebook 7's own start-up noise (recipe, section 10; the second shows under load)
+                 # Notebook 7's own start-up noise (README.md; the second shows under load)
                  "reading 'schema'", "Command 'filebrowser:open-path' not registered")
 
 def pytest_configure(config):
@@ -89,7 +89,7 @@ class LabServer:
 
 @contextlib.contextmanager
 def running_lab(tmp: Path, env_extra: dict | None = None):
-    """Start `python -m jupyterlab` on 127.0.0.1 in `tmp` (recipe section 3); stop it on exit."""
+    """Start `python -m jupyterlab` on 127.0.0.1 in `tmp` (README.md, "The server fixture"); stop it on exit."""
     root = tmp / "nb"
     root.mkdir()
     runtime, config, data, ipy = tmp / "runtime", tmp / "config", tmp / "data", tmp / "ipython"
@@ -145,7 +145,7 @@ def running_lab(tmp: Path, env_extra: dict | None = None):
 
 @contextlib.contextmanager
 def chromium():
-    """Headless Debian Chromium through Playwright (recipe section 4)."""
+    """Headless Debian Chromium through Playwright (README.md, "Setup")."""
     from playwright.sync_api import sync_playwright
 
     if not (os.path.exists(CHROMIUM) or shutil.which(CHROMIUM)):
@@ -270,7 +270,7 @@ class LabPage:
         return self.page, self.kernel
 
     def run_all(self) -> None:
-        """Run every cell; returns once all have finished (the command's promise, recipe 5)."""
+        """Run every cell; returns once all have finished (the command's promise, README.md)."""
         ok = self.page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
         self.wait_idle()
         self.assert_no_cell_errors()
@@ -367,7 +367,7 @@ def lab(browser, lab_server, request):
     assert not outside, f"the page requested outside URLs: {outside[:5]}"
     page_errors = [e for e in page_errors if not any(a in e for a in CONSOLE_ALLOW)]
     assert not page_errors, f"page errors: {page_errors[:5]}"
-    # a broken ESM shows only here (recipe section 4), so every console error fails the test
+    # a broken ESM shows only here (README.md, "Writing a test"), so every console error fails the test
     assert not console_errors, f"console errors: {console_errors[:5]}"
 
 

@@ -12,7 +12,7 @@ def test_carousel_and_canvas_in_notebook7(lab, setup_code):
     ])
     page = lab.page
     lab.open("nb7.ipynb", app="notebook")
-    # run all through the menu, as a user would in Notebook 7 (recipe, section 5)
+    # run all through the menu, as a user would in Notebook 7 (tests/browser/README.md)
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.locator("li.lm-Menu-item[data-command='runmenu:run-all']").click()
     lab.wait_idle()
