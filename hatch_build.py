@@ -32,7 +32,10 @@ class CustomBuildHook(BuildHookInterface):
             subprocess.run([node, str(root / "scripts" / "build_js.mjs")], cwd=root, check=True)
         assets = _assets_module(root)
         static = root / "sfwidgets" / "static"
-        why = assets.build_stale(static, root / "js") if (root / "js").is_dir() else (
-            None if (static / "build.json").is_file() else f"{static / 'build.json'} is missing")
+        why = (
+            assets.build_stale(static, root / "js")
+            if (root / "js").is_dir()
+            else (None if (static / "build.json").is_file() else f"{static / 'build.json'} is missing")
+        )
         if why:
             raise RuntimeError(f"the wheel needs the JS bundle built from js/ ({why}): run `npm ci && npm run build`")

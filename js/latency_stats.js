@@ -6,8 +6,16 @@ export const KEEP_LAST = 5000;
 
 export function createLatencyStats() {
   return {
-    frames: 0, sends: 0, latencies: [], painted: [], dispatch: [], handled: [], handledPainted: [],
-    step: [], upToEcho: [], trackPaint: false,
+    frames: 0,
+    sends: 0,
+    latencies: [],
+    painted: [],
+    dispatch: [],
+    handled: [],
+    handledPainted: [],
+    step: [],
+    upToEcho: [],
+    trackPaint: false,
   };
 }
 

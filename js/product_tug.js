@@ -30,7 +30,11 @@ export function locateFactors(product, w) {
   return factors.map((f) => {
     const found = locate(f.tug, owners ? w.subarray(f.off, f.off + f.nD) : w, INSIDE_TOL);
     if (!found) return null;
-    return { simplex: found.simplex, local: found.local, points: owners ? renderPoints(f.tug, found.simplex, found.local) : null };
+    return {
+      simplex: found.simplex,
+      local: found.local,
+      points: owners ? renderPoints(f.tug, found.simplex, found.local) : null,
+    };
   });
 }
 
@@ -69,5 +73,13 @@ export function tugOwners(product, states, weights, point, target, options) {
     w.set(r.weights, f.off);
     anyBlocked = anyBlocked || r.blocked;
   }
-  return { states: next, weights: w, points: composePoints(product, next.map((st) => st.points)), blocked: anyBlocked };
+  return {
+    states: next,
+    weights: w,
+    points: composePoints(
+      product,
+      next.map((st) => st.points),
+    ),
+    blocked: anyBlocked,
+  };
 }

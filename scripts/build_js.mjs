@@ -23,7 +23,9 @@ const arg = (name, fallback) => {
 const SRC = arg("--src", join(ROOT, "js"));
 const OUT = arg("--out", join(ROOT, "sfwidgets", "static"));
 
-const sources = readdirSync(SRC).filter((f) => f.endsWith(".js") || f.endsWith(".css")).sort();
+const sources = readdirSync(SRC)
+  .filter((f) => f.endsWith(".js") || f.endsWith(".css"))
+  .sort();
 const entries = sources.filter(
   (f) => f === "standalone.js" || (f.endsWith(".js") && /^export default\b/m.test(readFileSync(join(SRC, f), "utf8"))),
 );
@@ -35,7 +37,9 @@ const localOnly = {
     build.onResolve({ filter: /.*/ }, (args) => {
       if (args.kind === "entry-point") return undefined;
       if (!/^\.\/[\w.-]+\.js$/.test(args.path)) {
-        return { errors: [{ text: `only imports of "./file.js" in js/ are allowed, found ${JSON.stringify(args.path)}` }] };
+        return {
+          errors: [{ text: `only imports of "./file.js" in js/ are allowed, found ${JSON.stringify(args.path)}` }],
+        };
       }
       return undefined;
     });
@@ -59,7 +63,10 @@ try {
     plugins: [localOnly],
   });
   for (const f of sources.filter((s) => s.endsWith(".css"))) copyFileSync(join(SRC, f), join(tmp, f));
-  const sha = (f) => createHash("sha256").update(readFileSync(join(SRC, f))).digest("hex");
+  const sha = (f) =>
+    createHash("sha256")
+      .update(readFileSync(join(SRC, f)))
+      .digest("hex");
   const manifest = { esbuild: esbuild.version, entries, sources: Object.fromEntries(sources.map((f) => [f, sha(f)])) };
   writeFileSync(join(tmp, "build.json"), `${JSON.stringify(manifest, null, 1)}\n`);
   rmSync(OUT, { recursive: true, force: true });

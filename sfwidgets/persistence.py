@@ -160,7 +160,7 @@ def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWIN
 
 def _validate(path: Path, raw) -> FamilyFile:
     from .authoring.questions import STRATEGIES
-    from .geometry.rendering import _MAPS as RENDERINGS
+    from .geometry.rendering import MAP_NAMES as RENDERINGS
 
     if not isinstance(raw, dict):
         _fail(path, "not a family file (the top level is not a JSON object)")

@@ -53,9 +53,20 @@ def run_node_tests(*files: str | Path, env: dict | None = None, timeout: float =
     with tempfile.TemporaryDirectory() as tmp:
         report = Path(tmp) / "junit.xml"
         proc = subprocess.run(
-            [NODE, "--test", "--test-reporter=spec", "--test-reporter-destination=stdout",
-             "--test-reporter=junit", f"--test-reporter-destination={report}", *paths],
-            env={**os.environ, **(env or {})}, capture_output=True, text=True, timeout=timeout)
+            [
+                NODE,
+                "--test",
+                "--test-reporter=spec",
+                "--test-reporter-destination=stdout",
+                "--test-reporter=junit",
+                f"--test-reporter-destination={report}",
+                *paths,
+            ],
+            env={**os.environ, **(env or {})},
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
         output = proc.stdout + proc.stderr
         if not report.is_file() or not report.read_text().strip():
             return NodeRun(proc.returncode, output, failed=["<node wrote no JUnit report>"])

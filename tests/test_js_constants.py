@@ -32,11 +32,15 @@ JS_ONLY: set[tuple[str, str]] = set()  # (module, name) of a deliberate JS-only 
 
 
 def _js_values() -> dict:
-    script = "const out = {};\n" + "".join(
-        f"out[{m!r}] = await import({(ROOT / 'js' / m).as_uri()!r});\n" for m in PARITY_MODULES) + (
-        "const plain = {};\nfor (const [m, mod] of Object.entries(out)) plain[m] = Object.fromEntries("
-        "Object.entries(mod).filter(([k]) => /^[A-Z][A-Z0-9_]*$/.test(k)));\n"
-        "console.log(JSON.stringify(plain));\n")
+    script = (
+        "const out = {};\n"
+        + "".join(f"out[{m!r}] = await import({(ROOT / 'js' / m).as_uri()!r});\n" for m in PARITY_MODULES)
+        + (
+            "const plain = {};\nfor (const [m, mod] of Object.entries(out)) plain[m] = Object.fromEntries("
+            "Object.entries(mod).filter(([k]) => /^[A-Z][A-Z0-9_]*$/.test(k)));\n"
+            "console.log(JSON.stringify(plain));\n"
+        )
+    )
     proc = subprocess.run([NODE, "--input-type=module", "-e", script], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)
@@ -61,5 +65,5 @@ def test_every_parity_constant_has_a_python_twin():
     for module in PARITY_MODULES:
         for name in js[module]:
             assert (module, name) in listed, (
-                f"js/{module} exports {name}: name its Python twin in tests/test_js_constants.py PAIRS")
-
+                f"js/{module} exports {name}: name its Python twin in tests/test_js_constants.py PAIRS"
+            )

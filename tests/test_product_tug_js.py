@@ -37,8 +37,14 @@ def _geometry(p) -> dict:
     factors, offset = [], 0
     for s, part in enumerate(p.parts):
         arrays = part.space.tug_arrays()
-        factors.append({"arrays": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()},
-                        "off": offset, "nD": int(arrays["nD"]), "wholeOf": p.part_point_indices(s).tolist()})
+        factors.append(
+            {
+                "arrays": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()},
+                "off": offset,
+                "nD": int(arrays["nD"]),
+                "wholeOf": p.part_point_indices(s).tolist(),
+            }
+        )
         offset += int(arrays["nD"])
     return {"factors": factors, "nPoints": int(p.template.n_points), "nOwners": p.owner_counts.tolist()}
 
@@ -47,13 +53,20 @@ def _case(p, pi, w, q, target, max_iter, kind):
     res = p.tug_result(w, q, target, max_iter=max_iter)
     starts = [tug_state(part.space, piece) for part, piece in zip(p.parts, p.split(w))]
     return {
-        "product": pi, "kind": kind, "w": np.asarray(w).tolist(), "point": int(q),
-        "target": np.asarray(target, dtype=float).tolist(), "maxIter": max_iter,
+        "product": pi,
+        "kind": kind,
+        "w": np.asarray(w).tolist(),
+        "point": int(q),
+        "target": np.asarray(target, dtype=float).tolist(),
+        "maxIter": max_iter,
         "starts": [{"simplex": int(s), "local": local.tolist()} for s, local in starts],
-        "expect": {"weights": res.weights.tolist(), "points": p.render(res.weights).points.ravel().tolist(),
-                   "blocked": any(bool(r.blocked) for r in res.parts.values()),
-                   "iterations": {str(k): int(r.iterations) for k, r in res.parts.items()},
-                   "moved": list(res.moved)},
+        "expect": {
+            "weights": res.weights.tolist(),
+            "points": p.render(res.weights).points.ravel().tolist(),
+            "blocked": any(bool(r.blocked) for r in res.parts.values()),
+            "iterations": {str(k): int(r.iterations) for k, r in res.parts.items()},
+            "moved": list(res.moved),
+        },
     }
 
 

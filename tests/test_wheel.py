@@ -22,8 +22,12 @@ HAVE_ESBUILD = (ROOT / "node_modules" / "esbuild").is_dir()
 def wheel(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("wheel")
     # hatchling is in the venv, so no isolated build environment (and no download) is needed
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-                    "-w", str(out), str(ROOT)], check=True, capture_output=True, text=True)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out), str(ROOT)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     wheels = list(out.glob("sfwidgets-*.whl"))
     assert len(wheels) == 1, wheels
     return wheels[0]
@@ -31,8 +35,9 @@ def wheel(tmp_path_factory) -> Path:
 
 def _static(wheel: Path) -> dict[str, bytes]:
     with zipfile.ZipFile(wheel) as z:
-        return {n.removeprefix("sfwidgets/static/"): z.read(n) for n in z.namelist()
-                if n.startswith("sfwidgets/static/")}
+        return {
+            n.removeprefix("sfwidgets/static/"): z.read(n) for n in z.namelist() if n.startswith("sfwidgets/static/")
+        }
 
 
 def test_wheel_contains_the_bundles(wheel):
@@ -51,8 +56,13 @@ def test_wheel_contains_the_bundles(wheel):
 @pytest.mark.skipif(not HAVE_ESBUILD, reason="esbuild is not installed (npm ci; scripts/bootstrap.sh runs it)")
 def test_wheel_js_equals_a_fresh_esbuild_build(wheel, tmp_path):
     out = tmp_path / "fresh"
-    subprocess.run([NODE, str(ROOT / "scripts" / "build_js.mjs"), "--out", str(out)], check=True,
-                   capture_output=True, text=True, timeout=300)
+    subprocess.run(
+        [NODE, str(ROOT / "scripts" / "build_js.mjs"), "--out", str(out)],
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     fresh = {p.name: p.read_bytes() for p in out.iterdir()}
     shipped = _static(wheel)
     assert sorted(shipped) == sorted(fresh)
@@ -62,8 +72,12 @@ def test_wheel_js_equals_a_fresh_esbuild_build(wheel, tmp_path):
 
 def test_installed_wheel_bundles_its_own_static_js(wheel, tmp_path):
     target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target),
-                    str(wheel)], check=True, capture_output=True, text=True)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     code = (
         "import sys; sys.path.insert(0, sys.argv[1])\n"
         "from sfwidgets.widgets import _assets\n"
@@ -71,8 +85,9 @@ def test_installed_wheel_bundles_its_own_static_js(wheel, tmp_path):
         "text = _assets.esm('tug_canvas.js'); assert 'createTugState' in text and 'as default' in text\n"
         "print(len(text))\n"
     )
-    r = subprocess.run([sys.executable, "-c", code, str(target)], capture_output=True, text=True, check=True,
-                       cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-c", code, str(target)], capture_output=True, text=True, check=True, cwd=tmp_path
+    )
     found = Path(r.stdout.splitlines()[0])
     assert found == target / "sfwidgets" / "static"
     assert int(r.stdout.splitlines()[1]) > 1000

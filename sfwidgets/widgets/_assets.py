@@ -35,8 +35,7 @@ def build_stale(static: Path = STATIC, sources: Path = SOURCES) -> str | None:
     if not manifest.is_file():
         return f"{manifest} is missing"
     recorded = json.loads(manifest.read_text(encoding="utf-8")).get("sources", {})
-    now = {p.name: hashlib.sha256(p.read_bytes()).hexdigest()
-           for p in sources.iterdir() if p.suffix in (".js", ".css")}
+    now = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sources.iterdir() if p.suffix in (".js", ".css")}
     changed = sorted(set(recorded) ^ set(now) | {k for k in now if recorded.get(k) != now[k]})
     return f"js/ changed since the last build: {', '.join(changed)}" if changed else None
 
@@ -46,7 +45,8 @@ def _build() -> None:
     if node is None or not (REPO / "node_modules" / "esbuild").is_dir():
         raise FileNotFoundError(
             f"sfwidgets' JS bundle is not built: {build_stale()}. Build it with `npm ci && npm run build` "
-            f"in {REPO} (scripts/bootstrap.sh does both)")
+            f"in {REPO} (scripts/bootstrap.sh does both)"
+        )
     proc = subprocess.run([node, str(BUILD_SCRIPT)], cwd=REPO, capture_output=True, text=True, timeout=300)
     if proc.returncode != 0:
         raise RuntimeError(f"building sfwidgets' JS (node scripts/build_js.mjs) failed:\n{proc.stderr[-4000:]}")

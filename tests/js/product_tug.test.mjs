@@ -20,8 +20,13 @@ function close(a, b, tol, what) {
 // One segment [(0,0)-(1,0)] .. [(0,1)-(1,1)] per factor: a one-dimensional family of 2-point drawings.
 function segmentFactor(y0, y1, off, wholeOf) {
   const tug = createTugState({
-    points: [1, 0, 0, 1], nD: 2, simplices: [0, 1], nMax: 2,
-    basis: [0, y0, 1, y0, 0, y1, 1, y1], coords: [1, 0, 0, 1], nPoints: 2,
+    points: [1, 0, 0, 1],
+    nD: 2,
+    simplices: [0, 1],
+    nMax: 2,
+    basis: [0, y0, 1, y0, 0, y1, 1, y1],
+    coords: [1, 0, 0, 1],
+    nPoints: 2,
   });
   return { tug, off, nD: 2, wholeOf: Int32Array.from(wholeOf) };
 }
@@ -30,9 +35,19 @@ test("owners and composed points: a shared point is drawn at its owners' mean", 
   // whole drawing: 3 points; factor 0 owns 0 and 1, factor 1 owns 1 and 2
   const factors = [segmentFactor(0, 1, 0, [0, 1]), segmentFactor(0, 1, 2, [1, 2])];
   const owners = ownersOf(factors, 3);
-  assert.deepEqual(owners, [[[0, 0]], [[0, 1], [1, 0]], [[1, 1]]]);
+  assert.deepEqual(owners, [
+    [[0, 0]],
+    [
+      [0, 1],
+      [1, 0],
+    ],
+    [[1, 1]],
+  ]);
   const product = { factors, owners, nOwners: Int32Array.from([1, 2, 1]) };
-  const points = composePoints(product, [[0, 0, 1, 0], [0, 2, 1, 2]]);
+  const points = composePoints(product, [
+    [0, 0, 1, 0],
+    [0, 2, 1, 2],
+  ]);
   close(Array.from(points), [0, 0, 0.5, 1, 1, 2], 0, "composed");
 });
 
@@ -63,7 +78,10 @@ if (path) {
   test(`Python and JS agree on ${data.cases.length} product tug cases`, () => {
     const products = data.products.map((g) => {
       const factors = g.factors.map((f) => ({
-        tug: createTugState(f.arrays), off: f.off, nD: f.nD, wholeOf: Int32Array.from(f.wholeOf),
+        tug: createTugState(f.arrays),
+        off: f.off,
+        nD: f.nD,
+        wholeOf: Int32Array.from(f.wholeOf),
       }));
       return { factors, owners: ownersOf(factors, g.nPoints), nOwners: Int32Array.from(g.nOwners) };
     });
@@ -75,8 +93,12 @@ if (path) {
       found.forEach((r, fi) => {
         const f = product.factors[fi];
         assert.ok(r, `case ${n} (${c.kind}): factor ${fi} locates w`);
-        close(Array.from(weightsOf(f.tug, r.simplex, r.local)), c.w.slice(f.off, f.off + f.nD), 1e-8,
-          `case ${n} (${c.kind}) locate factor ${fi}`);
+        close(
+          Array.from(weightsOf(f.tug, r.simplex, r.local)),
+          c.w.slice(f.off, f.off + f.nD),
+          1e-8,
+          `case ${n} (${c.kind}) locate factor ${fi}`,
+        );
       });
       const states = c.starts.map((s, fi) => ({ simplex: s.simplex, local: s.local, points: found[fi].points }));
       const r = tugOwners(product, states, w, c.point, c.target, { maxIter: c.maxIter });
