@@ -9,6 +9,7 @@ Read from the source with ``ast``, so the test needs no import of the package.
 from __future__ import annotations
 
 import ast
+from functools import cache
 from pathlib import Path
 
 import networkx as nx
@@ -110,13 +111,18 @@ def _sources():
     return sorted(PACKAGE.rglob("*.py"))
 
 
+@cache
+def _package_imports(path: Path) -> tuple:
+    return tuple(_imports(path))
+
+
 def _upward() -> set[tuple[str, str]]:
     found = set()
     for path in _sources():
         module = _module_name(path)
         if module == FACADE:
             continue
-        for target, _, _, _ in _imports(path):
+        for target, _, _, _ in _package_imports(path):
             if target != FACADE and _layer(target) > _layer(module):
                 found.add((module, target))
     return found
@@ -129,7 +135,7 @@ def _private() -> set[tuple[str, str]]:
     for path in _sources():
         module = _module_name(path)
         package = module if path.name == "__init__.py" else module.rpartition(".")[0]
-        for target, name, _, _ in _imports(path):
+        for target, name, _, _ in _package_imports(path):
             if name is not None and name.startswith("_") and not name.startswith("__"):
                 found.add((module, f"{target}.{name}"))
             leaf_pkg, _, leaf = target.rpartition(".")
@@ -144,7 +150,7 @@ def _cycles() -> set[frozenset[str]]:
     g = nx.DiGraph()
     for path in _sources():
         module = _module_name(path)
-        for target, _, _, _ in _imports(path):
+        for target, _, _, _ in _package_imports(path):
             if target != module and not module.startswith(target + ".") and target != FACADE:
                 g.add_edge(module, target)
     return {frozenset(c) for c in nx.strongly_connected_components(g) if len(c) > 1}
