@@ -68,7 +68,6 @@ cx = fam.complex
         assert max(abs(a - b) for a, b in zip(own, c["expect"])) <= 1e-6
 
     # ---- 2) a real drag: press on a point, drag it toward where it is in another example
-    p = k.value("p")
     P0, goal = k.value("P0.tolist()"), k.value("goal.tolist()")
     before = _sent(page)
     _drag(page, _screen(page, P0), _screen(page, goal), steps=15)
