@@ -10,11 +10,17 @@ installed (``npm ci``), and is otherwise an error that says how to build it.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import shutil
 import subprocess
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: concurrent rebuilds are not serialised
+    fcntl = None  # type: ignore[assignment]
 
 __all__ = ["static_dir", "asset_path", "esm", "css", "build_stale"]
 
@@ -52,11 +58,26 @@ def _build() -> None:
         raise RuntimeError(f"building sfwidgets' JS (node scripts/build_js.mjs) failed:\n{proc.stderr[-4000:]}")
 
 
+@contextlib.contextmanager
+def _build_lock():
+    """One process at a time checks and rebuilds (kernels of one checkout start together)."""
+    if fcntl is None:
+        yield
+        return
+    with open(PACKAGE / ".static.lock", "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
 def static_dir() -> Path:
     """The folder holding the built JS: ``sfwidgets/static``, rebuilt first in a checkout whose ``js/`` changed."""
     if _in_checkout():
-        if build_stale() is not None:
-            _build()
+        with _build_lock():
+            if build_stale() is not None:
+                _build()
         return STATIC
     if (STATIC / "build.json").is_file():
         return STATIC
