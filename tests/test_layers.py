@@ -24,7 +24,7 @@ LAYERS = [
     ("complex", ("sfwidgets.complex",)),
     ("authoring", ("sfwidgets.authoring",)),
     ("ops", ("sfwidgets.ops", "sfwidgets.persistence", "sfwidgets.journal")),
-    ("family", ("sfwidgets.family", "sfwidgets.importing", "sfwidgets.figures")),
+    ("family", ("sfwidgets.family", "sfwidgets.family_base", "sfwidgets.importing", "sfwidgets.figures")),
     ("composite", ("sfwidgets.composite",)),
     ("widgets", ("sfwidgets.widgets",)),
 ]
@@ -35,9 +35,7 @@ FACADE = "sfwidgets"
 UPWARD_ALLOWED: set[tuple[str, str]] = {
     ("sfwidgets.complex", "sfwidgets.authoring.subdivision"),  # subdivision moves down into geometry/
 }
-PRIVATE_ALLOWED: set[tuple[str, str]] = {
-    ("sfwidgets.composite.product", "sfwidgets.composite.union._target_points"),  # composite's own helpers
-}
+PRIVATE_ALLOWED: set[tuple[str, str]] = set()
 CYCLES_ALLOWED: set[frozenset[str]] = {
     frozenset({"sfwidgets.widgets.correspondence", "sfwidgets.widgets.importer"}),  # widget-kit splits them
     # Drawing.to_svg / Drawing.from_svg call the SVG writer and reader (imports inside the methods)
