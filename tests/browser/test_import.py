@@ -4,6 +4,7 @@ clicks, drag and delete one, make the family, and check the registered drawings 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "import"
@@ -171,3 +172,8 @@ def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
     assert result["where"] == [[result["index"]]] * 3
     assert result["index"] == 0  # a closed curve's first anchor is its start
     assert editor.locator("[data-testid='sfw-status']").inner_text().startswith("Made Family(3 drawings")
+    if os.environ.get("SFW_SCREENSHOTS"):  # pictures of both views, to look at after a change
+        shots = Path(os.environ["SFW_SCREENSHOTS"])
+        shots.mkdir(parents=True, exist_ok=True)
+        panel.screenshot(path=str(shots / "import-panel.png"))
+        editor.screenshot(path=str(shots / "correspondence-editor.png"))
