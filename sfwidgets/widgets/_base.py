@@ -102,6 +102,52 @@ class GuardsViewState:
                 self._before_view = {}
 
 
+class HandlesMessages:
+    """The browser's custom messages (``{"type": ..., ...}``) for one widget, in one place.
+
+    ``__init__`` calls ``self._listen()``; each message of a type in ``_message_types`` goes to
+    ``self._dispatch(kind, content)``. A message of another shape or type is dropped with a
+    warning, and one that fails puts its error in the ``status`` trait instead of breaking the
+    kernel's comm. With ``_echoes_seq`` the ``seq`` trait gets the message's ``seq`` once it is
+    handled (or dropped), so a view knows when Python has caught up with what it sent.
+    """
+
+    _message_types: tuple[str, ...] = ()
+    _echoes_seq = False
+
+    @property
+    def _message_owner(self) -> str:
+        """The widget's name in the log."""
+        return type(self).__name__
+
+    def _listen(self) -> None:
+        self.on_msg(self._on_msg)
+
+    def _message_error(self, e: Exception) -> str:
+        """The status text for a message that failed with ``e``."""
+        return f"Error: {e}"
+
+    def _on_msg(self, _widget, content, buffers) -> None:
+        seq = content.get("seq") if isinstance(content, dict) else None
+        try:
+            kind = content.get("type") if isinstance(content, dict) else None
+            if not isinstance(kind, str):
+                log.warning("%s: ignoring a message of unexpected shape: %r", self._message_owner, content)
+            elif kind not in self._message_types:
+                log.warning("%s: ignoring a message of unknown type %r", self._message_owner, kind)
+            else:
+                self._dispatch(kind, content)
+        except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
+            log.warning("%s: message %r failed: %s", self._message_owner, content, e)
+            self.status = self._message_error(e)
+        finally:
+            if self._echoes_seq and isinstance(seq, int) and not isinstance(seq, bool):
+                self.seq = max(self.seq, seq)
+
+    def _dispatch(self, kind: str, content: dict) -> None:
+        raise NotImplementedError(f"{type(self).__name__} handles no messages")
+
+
 class FamilyLink:
     """Observe some of a Family's traits for one widget; `unlink` drops the observers again."""
 

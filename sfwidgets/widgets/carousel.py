@@ -20,9 +20,9 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, ShowsMember, check_family, check_kwargs,
-                    checked_int, initial_member, is_composite, link_member, log, refuse_or_keep, topology,
-                    validated_member)
+from ._base import (FamilyLink, GuardsViewState, HandlesMessages, OpensWithFullState, ShowsMember, check_family,
+                    check_kwargs, checked_int, initial_member, is_composite, link_member, log, refuse_or_keep,
+                    topology, validated_member)
 from .progress_words import progress_words
 from .serialize import array_to_json
 
@@ -32,7 +32,8 @@ from .serialize import array_to_json
 MAX_CARDS = 200
 
 
-class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, ShowsMember, anywidget.AnyWidget):
+class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnapshot, ShowsMember,
+                       anywidget.AnyWidget):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -49,6 +50,7 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
     _esm = _assets.esm("carousel.js")
     _css = _assets.css()
     _view_writable = ("member", "n_cards")
+    _message_types = ("answer", "undo", "build", "refresh")
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
@@ -87,7 +89,7 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
         self.member = m
         self._retarget(m)
         self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "pending"))
-        self.on_msg(self._on_msg)
+        self._listen()
         self._ready = True
         self._refresh()
         self._open_comm()
@@ -208,18 +210,7 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
             return None
 
     # ------------------------------------------------------------------ browser -> kernel
-    def _on_msg(self, _widget, content, buffers) -> None:
-        try:
-            self._dispatch(content)
-        except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
-            log.warning("ClassifyCarousel: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
-
-    def _dispatch(self, content) -> None:
-        if not isinstance(content, dict) or not isinstance(content.get("type"), str):
-            log.warning("ClassifyCarousel: ignoring a message of unexpected shape: %r", content)
-            return
-        kind = content["type"]
+    def _dispatch(self, kind: str, content: dict) -> None:
         if kind == "answer":
             qid, legal = content.get("id"), content.get("legal")
             if isinstance(qid, bool) or not isinstance(qid, int) or not isinstance(legal, bool):
@@ -243,8 +234,6 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
             self._refresh(force=True)
         elif kind == "refresh":
             self._refresh(force=True)
-        else:
-            log.warning("ClassifyCarousel: ignoring a message of unknown type %r", kind)
 
     def apply_answer(self, qid: int, legal: bool) -> bool:
         """Apply an answer from a view if its card is current and not answered yet; True if applied."""

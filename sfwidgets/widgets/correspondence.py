@@ -22,12 +22,12 @@ import traitlets
 from ..geometry.drawing import Drawing
 from ..importing import CURVE_COLORS, ImportSession, ImportSessionError
 from . import _assets
-from ._base import OpensWithFullState, check_kwargs, log
-from .importer import IMPORT_CSS, FamilyMaker, issue_json, session_of
+from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
+from ._family_maker import FamilyMaker, issue_json, session_of
 from .serialize import array_to_json
 
 
-class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget):
+class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, anywidget.AnyWidget):
     """Anchors between drawings, a live registered preview and a 50 % blend.
 
     Parameters
@@ -40,7 +40,9 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
     """
 
     _esm = _assets.esm("correspondence.js")
-    _css = _assets.css() + IMPORT_CSS
+    _css = _assets.css() + _assets.css("import.css")
+    _message_types = ("add", "move", "delete", "points_per_curve", "family")
+    _echoes_seq = True
 
     palette = traitlets.List().tag(sync=True)
     drawings = traitlets.List().tag(sync=True)
@@ -74,7 +76,7 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
         self.size = int(size)
         self.palette = list(CURVE_COLORS)
         self._sent_arrangement = None
-        self.on_msg(self._on_msg)
+        self._listen()
         self.session.observe(self._on_session, names="version")
         self.refresh()
         self._open_comm()
@@ -134,17 +136,6 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
                 "n_points": int(p.drawings[0].n_points)}
 
     # ------------------------------------------------------------------ browser -> kernel
-    def _on_msg(self, _widget, content, buffers) -> None:
-        seq = content.get("seq") if isinstance(content, dict) else None
-        try:
-            self._dispatch(content)
-        except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
-            log.warning("CorrespondenceEditor: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
-        finally:
-            if isinstance(seq, int) and not isinstance(seq, bool):
-                self.seq = max(self.seq, seq)
-
     def _stale(self, content) -> bool:
         if content.get("arrangement") != self.session.arrangement:
             log.info("CorrespondenceEditor: ignoring %r made against arrangement %r (now %r)",
@@ -160,11 +151,7 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
             raise ImportSessionError(f"drawing id {uid!r} is not (or no longer) in the session")
         return k
 
-    def _dispatch(self, content) -> None:
-        if not isinstance(content, dict) or not isinstance(content.get("type"), str):
-            log.warning("CorrespondenceEditor: ignoring a message of unexpected shape: %r", content)
-            return
-        kind = content["type"]
+    def _dispatch(self, kind: str, content: dict) -> None:
         s = self.session
         if kind == "add":
             if self._stale(content):
@@ -206,8 +193,6 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
         elif kind == "family":
             fam = self.to_family()
             self.status = f"Made {fam!r}. It is editor.family in Python."
-        else:
-            log.warning("CorrespondenceEditor: ignoring a message of unknown type %r", kind)
 
     # ------------------------------------------------------------------ Python API
     def registered(self) -> list[Drawing]:

@@ -14,147 +14,26 @@ back in the ``seq`` trait once Python has handled it.
 
 from __future__ import annotations
 
-import warnings
-from pathlib import Path
-
 import anywidget
 import ipywidgets as widgets
 import numpy as np
 import traitlets
 
-from ..importing import CURVE_COLORS, ImportSession, ImportSessionError, import_state_path
+from ..importing import CURVE_COLORS, ImportSession
 from . import _assets
-from ._base import OpensWithFullState, check_kwargs, log
+from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
+from ._family_maker import FamilyMaker, issue_json
 from .serialize import array_to_json
-from .snapshot import StaticSnapshot
-
-# Layout of the import and correspondence views (theme variables only, as in widgets.css).
-IMPORT_CSS = """
-.sfw-import, .sfw-correspond { display: flex; flex-direction: column; gap: 8px; max-width: 100%; }
-.sfw-import-cards, .sfw-correspond-stages, .sfw-correspond-preview { display: flex; flex-wrap: wrap; gap: 10px;
-  align-items: flex-start; }
-.sfw-import-card { width: 310px; border: 1px solid var(--jp-border-color2, #ddd); border-radius: 4px; padding: 6px;
-  box-sizing: border-box; background: var(--jp-layout-color0, #fff); }
-.sfw-import-card.sfw-has-error { border-color: var(--jp-error-color1, #d32f2f); }
-.sfw-import-head { display: flex; align-items: center; gap: 6px; margin-bottom: 4px; }
-.sfw-import-name { font-weight: 600; flex: 1; overflow: hidden; text-overflow: ellipsis; white-space: nowrap; }
-.sfw-import-stage { width: 296px; height: 296px; }
-.sfw-import-stage, .sfw-correspond-stage { border: 1px solid var(--jp-border-color3, #eee);
-  background: var(--jp-layout-color0, #fff); touch-action: none; user-select: none; }
-.sfw-import-stage.sfw-picking, .sfw-correspond-stage { cursor: crosshair; }
-.sfw-curve-list { list-style: none; margin: 4px 0; padding: 0; }
-.sfw-curve-row { display: flex; align-items: center; gap: 4px; padding: 1px 0; }
-.sfw-curve-row .sfw-btn { padding: 1px 6px; margin: 0; font-size: var(--jp-ui-font-size0, 11px); }
-.sfw-curve-row select { font: inherit; font-size: var(--jp-ui-font-size0, 11px);
-  color: var(--jp-ui-font-color1, #222); background: var(--jp-layout-color1, #fff); }
-.sfw-curve-info { flex: 1; color: var(--jp-ui-font-color2, #666); font-size: var(--jp-ui-font-size0, 11px); }
-.sfw-left-out .sfw-curve-info { font-style: italic; }
-.sfw-swatch { display: inline-block; min-width: 1.6em; text-align: center; border-radius: 3px;
-  color: #fff; font-weight: 600; font-size: var(--jp-ui-font-size0, 11px); padding: 0 2px; }
-.sfw-issues { list-style: none; margin: 4px 0 0 0; padding: 0; font-size: var(--jp-ui-font-size0, 11px); }
-.sfw-issue { padding: 2px 4px; margin-top: 2px; border-left: 3px solid var(--jp-border-color1, #bbb); }
-.sfw-issue-error { border-left-color: var(--jp-error-color1, #d32f2f); color: var(--jp-error-color1, #d32f2f); }
-.sfw-issue-warning { border-left-color: var(--jp-warn-color1, #f57c00); }
-.sfw-issue-note { color: var(--jp-ui-font-color2, #666); }
-.sfw-curve-label { font-family: var(--jp-ui-font-family, sans-serif); font-weight: 700; paint-order: stroke;
-  stroke: var(--jp-layout-color0, #fff); stroke-linejoin: round; }
-.sfw-left-curve { stroke: var(--jp-ui-font-color3, #aaa); stroke-dasharray: 4 3; }
-.sfw-anchor circle { fill: var(--jp-layout-color0, #fff); stroke-width: 2; vector-effect: non-scaling-stroke;
-  cursor: grab; }
-.sfw-anchor text { font-family: var(--jp-ui-font-family, sans-serif); font-weight: 700; pointer-events: none;
-  fill: var(--jp-ui-font-color1, #222); }
-.sfw-anchor.sfw-selected circle { stroke: var(--jp-brand-color1, #1976d2); stroke-width: 3.5; }
-.sfw-anchor.sfw-pending circle { stroke-dasharray: 3 2; }
-.sfw-anchor-list { list-style: none; margin: 0; padding: 0; display: flex; flex-wrap: wrap; gap: 4px 10px; }
-.sfw-anchor-item { display: flex; align-items: center; gap: 4px; }
-.sfw-anchor-item[aria-selected="true"] .sfw-swatch { outline: 2px solid var(--jp-brand-color1, #1976d2); }
-.sfw-anchor-item.sfw-unused { opacity: 0.55; }
-.sfw-anchor-item .sfw-btn { padding: 0 6px; margin: 0; }
-.sfw-preview-card { width: 150px; height: 150px; }
-.sfw-preview-blend { width: 220px; height: 220px; }
-.sfw-preview-dot { stroke: var(--jp-layout-color0, #fff); stroke-width: 1; vector-effect: non-scaling-stroke; }
-.sfw-correspond-controls { display: flex; flex-wrap: wrap; gap: 6px 12px; align-items: center; }
-.sfw-correspond-controls input[type="number"] { width: 5em; font: inherit; color: var(--jp-ui-font-color1, #222);
-  background: var(--jp-layout-color1, #fff); }
-.sfw-correspond-controls select { font: inherit; color: var(--jp-ui-font-color1, #222);
-  background: var(--jp-layout-color1, #fff); }
-.sfw-caption { text-align: center; color: var(--jp-ui-font-color2, #666); font-size: var(--jp-ui-font-size0, 11px); }
-"""
 
 
-def issue_json(issue) -> dict:
-    return {"level": issue.level, "text": issue.text}
-
-
-def session_of(value, cls_name: str) -> ImportSession:
-    """The ImportSession behind an ImportPanel, a CorrespondenceEditor or a session itself."""
-    if isinstance(value, ImportSession):
-        return value
-    session = getattr(value, "session", None)
-    if isinstance(session, ImportSession):
-        return session
-    raise TypeError(f"{cls_name}: expected an ImportSession (or a widget holding one), got {type(value).__name__}")
-
-
-class FamilyMaker(StaticSnapshot):
-    """What both import widgets share: one call / one button to a Family, the saved state, and
-    a stable text for their notebook output. Put it first among a widget's bases.
-
-    The family made last is ``.family`` (a trait, so it can be observed).
-    """
-
-    session: ImportSession
-
-    def _summary(self) -> str:
-        made = "no family made yet" if getattr(self, "family", None) is None else "family made"
-        return f"{len(self.session)} drawings, {made}"
-
-    def to_family(self, **kwargs):
-        """A new Family of the registered drawings (kwargs go to ``Family``); also kept as ``.family``."""
-        fam = self.session.to_family(**kwargs)
-        self.family = fam
-        return fam
-
-    def save_import_state(self, path) -> Path:
-        """Write this import (files as SVG text, curve order, flips, starts, anchors, points per curve)
-        to ``<path>.import.json`` beside the family file ``path``; returns the sidecar's path."""
-        return self.session.save(path)
-
-    def save(self, path) -> Path:
-        """Save the family made last to ``path`` and the import state beside it; returns ``path``."""
-        if self.family is None:
-            raise ImportSessionError("no family to save yet: press Make family or call to_family() first")
-        path = self.family.save(path)
-        self.save_import_state(path)
-        return path
-
-    @staticmethod
-    def _load_parts(path, oracle=None):
-        """(session, family or None) from a family file and its sidecar (or the sidecar alone)."""
-        from ..family import Family
-
-        sidecar = import_state_path(path)
-        session = ImportSession.load(sidecar)
-        family_path = sidecar.with_name(sidecar.name[: -len(".import.json")])
-        family = None
-        if family_path.is_file():
-            family = Family.load(family_path, oracle=oracle)
-            p = session.preview()
-            same = p.drawings is not None and len(p.drawings) == family.n_d and all(
-                d.counts == e.counts and np.array_equal(d.points, e.points)
-                for d, e in zip(p.drawings, family.drawings))
-            if not same:
-                warnings.warn(f"{sidecar}: this import state does not give the drawings of {family_path} (the family "
-                              "was made from another import, or the import was changed after it was made)",
-                              stacklevel=3)
-        return session, family
-
-
-class _ImportView(OpensWithFullState, anywidget.AnyWidget):
+class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
     """The drawings of an ImportSession as cards (the browser part of ImportPanel)."""
 
     _esm = _assets.esm("importer.js")
-    _css = _assets.css() + IMPORT_CSS
+    _css = _assets.css() + _assets.css("import.css")
+    _message_types = ("family", "match", "remove", "place", "flip", "start", "leave_out", "use")
+    _echoes_seq = True
+    _message_owner = "ImportPanel"
 
     palette = traitlets.List().tag(sync=True)
     cards = traitlets.List().tag(sync=True)
@@ -166,7 +45,7 @@ class _ImportView(OpensWithFullState, anywidget.AnyWidget):
         super().__init__(**kwargs)
         self._panel = panel
         self.palette = list(CURVE_COLORS)
-        self.on_msg(self._on_msg)
+        self._listen()
         self.refresh()
         self._open_comm()
 
@@ -215,22 +94,7 @@ class _ImportView(OpensWithFullState, anywidget.AnyWidget):
         return card
 
     # ------------------------------------------------------------------ browser -> kernel
-    def _on_msg(self, _widget, content, buffers) -> None:
-        seq = content.get("seq") if isinstance(content, dict) else None
-        try:
-            self._dispatch(content)
-        except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
-            log.warning("ImportPanel: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
-        finally:
-            if isinstance(seq, int) and not isinstance(seq, bool):
-                self.seq = max(self.seq, seq)
-
-    def _dispatch(self, content) -> None:
-        if not isinstance(content, dict) or not isinstance(content.get("type"), str):
-            log.warning("ImportPanel: ignoring a message of unexpected shape: %r", content)
-            return
-        kind = content["type"]
+    def _dispatch(self, kind: str, content: dict) -> None:
         session = self._panel.session
         if kind == "family":
             fam = self._panel.to_family()
@@ -260,9 +124,6 @@ class _ImportView(OpensWithFullState, anywidget.AnyWidget):
             session.leave_out(k, curve)
         elif kind == "use":
             session.use(k, curve)
-        else:
-            log.warning("ImportPanel: ignoring a message of unknown type %r", kind)
-            return
         self.status = ""
 
 

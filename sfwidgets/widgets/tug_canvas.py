@@ -25,8 +25,8 @@ import traitlets
 
 from . import _assets
 from .snapshot import StaticSnapshot, drawing_figure
-from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, as_weights, check_family, check_kwargs,
-                    checked_int, log, refuse_or_keep, topology)
+from ._base import (FamilyLink, GuardsViewState, HandlesMessages, OpensWithFullState, as_weights, check_family,
+                    check_kwargs, checked_int, log, refuse_or_keep, topology)
 from .parts_words import Parts
 from .serialize import array_from_json, array_to_json
 
@@ -41,7 +41,7 @@ def _is_product(family) -> bool:
     return all(hasattr(family, a) for a in ("parts", "n_weights", "split", "join", "contains_parts"))
 
 
-class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.AnyWidget):
+class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnapshot, anywidget.AnyWidget):
     """The family's current drawing; press near a point of any curve and drag it.
 
     Buttons: Sample (a random legal drawing), Morph (to a sampled drawing or an example, with a
@@ -52,6 +52,7 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
     _esm = _assets.esm("tug_canvas.js")
     _css = _assets.css()
     _view_writable = ("weights",)
+    _message_types = ("sample", "reset", "morph")
 
     topology = traitlets.Dict().tag(sync=True)
     examples = traitlets.List().tag(sync=True)
@@ -100,7 +101,7 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
         # a part built on its own (not through the product) sends its new geometry too
         self._part_links = [FamilyLink(part, self._on_part_built, ("complex_version",))
                             for part in (family.parts if self._product else [])]
-        self.on_msg(self._on_msg)
+        self._listen()
         self._send_geometry()
         self._send_current()
         self._open_comm()
@@ -277,19 +278,10 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
             self._send_current(blocked=blocked)
         return w
 
-    def _on_msg(self, _widget, content, buffers) -> None:
-        try:
-            self._dispatch(content)
-        except Exception as e:  # noqa: BLE001
-            log.warning("TugCanvas: message %r failed: %s", content, e)
-            self.status = str(e) if isinstance(e, ValueError) else f"Something went wrong: {e}"
+    def _message_error(self, e: Exception) -> str:
+        return str(e) if isinstance(e, ValueError) else f"Something went wrong: {e}"
 
-    def _dispatch(self, content) -> None:
-        if not isinstance(content, dict) or not isinstance(content.get("type"), str):
-            log.warning("TugCanvas: ignoring a message of unexpected shape: %r", content)
-            return
-        kind = content["type"]
-        fam = self._family
+    def _dispatch(self, kind: str, content: dict) -> None:
         if kind == "sample":
             self.sample()
         elif kind == "reset":
@@ -306,8 +298,6 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
                 log.warning("TugCanvas: ignoring morph to %r", to)
                 return
             self.morph(to)
-        else:
-            log.warning("TugCanvas: ignoring a message of unknown type %r", kind)
 
     # ------------------------------------------------------------------ the buttons
     def _need_complex(self) -> bool:
