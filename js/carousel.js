@@ -3,6 +3,7 @@
 // custom messages; Python replies with the next cards (trait "cards") at once.
 import { el, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decodeData } from "./codec.js";
+import { widgetKit } from "./kit.js";
 import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
 
@@ -55,6 +56,7 @@ function render({ model, el: host }) {
   root.append(memberBox, main, side);
   host.appendChild(root);
 
+  const kit = widgetKit(model, root);
   const offline = markOffline(model, [bLegal, bIllegal, bUndo, bBuild]);
   const sayOffline = () => { status.textContent = OFFLINE_WHY; };
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
@@ -180,7 +182,7 @@ function render({ model, el: host }) {
     const c = activeCard();
     if (!c) return;
     sent.add(c.id);
-    model.send({ type: "answer", id: c.id, legal });
+    kit.send({ type: "answer", id: c.id, legal });
     activeId = null; // the next open card shows at once; Python's next cards follow
     drawCards();
   }
@@ -189,14 +191,14 @@ function render({ model, el: host }) {
     if (offline) { sayOffline(); return; }
     const p = model.get("progress") || {};
     // a composite's undo is its own (any member's last answer): name the answers_version seen
-    if (typeof p.answers_version === "number") model.send({ type: "undo", version: p.answers_version + sent.size });
-    else model.send({ type: "undo", answered: (p.answered || 0) + sent.size });
+    if (typeof p.answers_version === "number") kit.send({ type: "undo", version: p.answers_version + sent.size });
+    else kit.send({ type: "undo", answered: (p.answered || 0) + sent.size });
   }
 
   function build() {
     if (offline) { sayOffline(); return; }
     status.textContent = "Building...";
-    model.send({ type: "build" });
+    kit.send({ type: "build" });
   }
 
   const onLegal = () => answer(true);
@@ -222,23 +224,23 @@ function render({ model, el: host }) {
     }
   }
 
-  bLegal.addEventListener("click", onLegal);
-  bIllegal.addEventListener("click", onIllegal);
-  bUndo.addEventListener("click", undo);
-  bBuild.addEventListener("click", build);
-  strip.addEventListener("click", onStrip);
-  root.addEventListener("keydown", onKey);
-  memberSelect.addEventListener("change", onMemberSelect);
+  kit.on(bLegal, "click", onLegal);
+  kit.on(bIllegal, "click", onIllegal);
+  kit.on(bUndo, "click", undo);
+  kit.on(bBuild, "click", build);
+  kit.on(strip, "click", onStrip);
+  kit.on(root, "keydown", onKey);
+  kit.on(memberSelect, "change", onMemberSelect);
   const onTopo = () => { topo = topologyOf(model.get("topology")); computeViewBox(); drawExamples(); drawCards(); };
   const onExamples = () => { computeViewBox(); drawExamples(); drawCards(); };
-  model.on("change:cards", onCards);
-  model.on("change:progress", drawProgress);
-  model.on("change:status", drawStatus);
-  model.on("change:topology", onTopo);
-  model.on("change:examples", onExamples);
-  model.on("change:member", drawMembers);
-  model.on("change:member_labels", drawMembers);
-  model.on("change:names", drawCards);
+  kit.watch("change:cards", onCards);
+  kit.watch("change:progress", drawProgress);
+  kit.watch("change:status", drawStatus);
+  kit.watch("change:topology", onTopo);
+  kit.watch("change:examples", onExamples);
+  kit.watch("change:member", drawMembers);
+  kit.watch("change:member_labels", drawMembers);
+  kit.watch("change:names", drawCards);
 
   drawMembers();
   computeViewBox();
@@ -248,24 +250,7 @@ function render({ model, el: host }) {
   drawStatus();
   root.dataset.ready = "1";
 
-  return () => {
-    bLegal.removeEventListener("click", onLegal);
-    bIllegal.removeEventListener("click", onIllegal);
-    bUndo.removeEventListener("click", undo);
-    bBuild.removeEventListener("click", build);
-    strip.removeEventListener("click", onStrip);
-    root.removeEventListener("keydown", onKey);
-    memberSelect.removeEventListener("change", onMemberSelect);
-    model.off("change:member", drawMembers);
-    model.off("change:member_labels", drawMembers);
-    model.off("change:names", drawCards);
-    model.off("change:cards", onCards);
-    model.off("change:progress", drawProgress);
-    model.off("change:status", drawStatus);
-    model.off("change:topology", onTopo);
-    model.off("change:examples", onExamples);
-    root.remove();
-  };
+  return kit.dispose;
 }
 
 export default { render };

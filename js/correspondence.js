@@ -7,7 +7,10 @@
 // `arrangement` they were made against (Python drops them if the curves changed meanwhile).
 import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
-import { decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
+import { fmt as fmtTo, toDrawing, toScreen } from "./coords.js";
+import { curveOffsets, entryAt } from "./curves.js";
+import { widgetKit } from "./kit.js";
+import { coloredCurvesMarkup, decimalsFor, escapeAttr, fitViewBox } from "./svg_render.js";
 
 const SNAP_PX = 7;
 const HIT_PX = 14;
@@ -16,80 +19,7 @@ const PREVIEW_PX = 150;
 const BLEND_PX = 220;
 
 
-function fmt(v) {
-  return Number.isFinite(v) ? String(Math.round(v * 1e6) / 1e6) : "0";
-}
-
-/** Nearest point of one curve (points[2*off ...], n points) to (x, y): segment i, parameter t, point, distance. */
-export function nearestOnCurve(points, off, n, closed, x, y) {
-  const px = (i) => points[2 * (off + i)], py = (i) => points[2 * (off + i) + 1];
-  let best = { i: 0, t: 0, x: px(0), y: py(0), d: Math.hypot(px(0) - x, py(0) - y) };
-  const segs = closed && n > 2 ? n : n - 1;
-  for (let s = 0; s < segs; s++) {
-    const a = s, b = (s + 1) % n;
-    const ax = px(a), ay = py(a), dx = px(b) - ax, dy = py(b) - ay;
-    const len2 = dx * dx + dy * dy;
-    const t = len2 > 0 ? Math.max(0, Math.min(1, ((x - ax) * dx + (y - ay) * dy) / len2)) : 0;
-    const qx = ax + t * dx, qy = ay + t * dy;
-    const d = Math.hypot(qx - x, qy - y);
-    if (d < best.d) best = { i: s, t, x: qx, y: qy, d };
-  }
-  return best;
-}
-
-/** Arc length at every vertex of a curve (closed: plus the way back to vertex 0). */
-export function arcTable(points, off, n, closed) {
-  const m = closed && n > 1 ? n + 1 : n;
-  const cum = new Float64Array(m);
-  for (let i = 1; i < m; i++) {
-    const a = off + i - 1, b = off + (i % n);
-    cum[i] = cum[i - 1] + Math.hypot(points[2 * b] - points[2 * a], points[2 * b + 1] - points[2 * a + 1]);
-  }
-  return cum;
-}
-
-/**
- * The anchor entry for the pointer at (x, y) on one curve: the nearest vertex if it is within
- * `snap` drawing units of the pointer (an int), else the arc-length fraction of the nearest
- * point of the curve (a float in (0, 1)). Returns {point, x, y, d}.
- */
-export function entryAt(points, off, n, closed, x, y, snap) {
-  let vi = 0, vd = Infinity;
-  for (let i = 0; i < n; i++) {
-    const d = Math.hypot(points[2 * (off + i)] - x, points[2 * (off + i) + 1] - y);
-    if (d < vd) { vd = d; vi = i; }
-  }
-  const hit = nearestOnCurve(points, off, n, closed, x, y);
-  const vx = points[2 * (off + vi)], vy = points[2 * (off + vi) + 1];
-  if (vd <= snap || n === 1) return { point: vi, x: vx, y: vy, d: hit.d };
-  const cum = arcTable(points, off, n, closed);
-  const total = cum[cum.length - 1];
-  const seg = cum[hit.i + 1] - cum[hit.i];
-  const f = total > 0 ? (cum[hit.i] + hit.t * seg) / total : 0;
-  if (!(f > 0)) return { point: 0, x: points[2 * off], y: points[2 * off + 1], d: hit.d };
-  if (f >= 1) {
-    const last = closed ? 0 : n - 1;
-    return { point: last, x: points[2 * (off + last)], y: points[2 * (off + last) + 1], d: hit.d };
-  }
-  return { point: f, x: hit.x, y: hit.y, d: hit.d };
-}
-
-function curveOffsets(counts) {
-  const off = [0];
-  for (const c of counts) off.push(off[off.length - 1] + c);
-  return off;
-}
-
-function curvesMarkup(points, counts, closed, palette, dec, width = 2) {
-  const off = curveOffsets(counts);
-  let out = "";
-  for (let c = 0; c < counts.length; c++) {
-    out += `<path data-curve="${c}" d="${pathData(points, off[c], counts[c], !!closed[c], dec)}" fill="none" ` +
-      `stroke="${escapeAttr(palette[c % palette.length])}" stroke-width="${width}" stroke-linejoin="round" ` +
-      `stroke-linecap="round" vector-effect="non-scaling-stroke"/>`;
-  }
-  return out;
-}
+const fmt = (v) => fmtTo(v, 6);
 
 function render({ model, el: host }) {
   const root = el("div", {
@@ -122,7 +52,8 @@ function render({ model, el: host }) {
     previewBox, issuesBox, status);
   host.appendChild(root);
 
-  let sentSeq = 0;
+  const kit = widgetKit(model, root, { seq: true });
+  const send = kit.send;
   let selected = null; // anchor id
   let pending = null; // {curve, picks: Map uid -> {point, x, y}}
   let drag = null; // {pointerId, id, uid, k, curve, x0, y0, moved, point, x, y}
@@ -133,17 +64,6 @@ function render({ model, el: host }) {
 
   const palette = () => model.get("palette") || ["currentColor"];
   const size = () => model.get("size") || 286;
-
-  function syncSeq() {
-    root.dataset.sentSeq = String(sentSeq);
-    root.dataset.echoSeq = String(model.get("seq") || 0);
-  }
-
-  function send(msg) {
-    sentSeq = Math.max(sentSeq, model.get("seq") || 0) + 1;
-    model.send({ ...msg, seq: sentSeq });
-    syncSeq();
-  }
 
   // ---------------------------------------------------------------- drawings
   function drawStages() {
@@ -169,7 +89,7 @@ function render({ model, el: host }) {
       const dec = decimalsFor(Math.max(vb[2], vb[3]));
       stage.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
         `preserveAspectRatio="xMidYMid meet" role="img" aria-label="${escapeAttr(d.name)}">` +
-        `<g>${curvesMarkup(points, d.counts, d.closed, palette(), dec)}</g><g class="sfw-marks"></g></svg>`;
+        `<g>${coloredCurvesMarkup(points, d.counts, d.closed, palette(), dec)}</g><g class="sfw-marks"></g></svg>`;
       const svg = stage.firstChild;
       stages.push({ uid: d.uid, name: d.name, k, stage, svg, marks: svg.lastChild, points, counts: d.counts,
         closed: d.closed, off: curveOffsets(d.counts), vb, upp: Math.max(vb[2], vb[3]) / px });
@@ -279,7 +199,7 @@ function render({ model, el: host }) {
       const box = el("div", { class: "sfw-correspond-figure" });
       const card = el("div", { class: `sfw-card ${cls}`, "data-testid": testid });
       card.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
-        `preserveAspectRatio="xMidYMid meet">${curvesMarkup(pts, p.counts, p.closed, palette(), dec, 1.5)}${dots(pts, px)}</svg>`;
+        `preserveAspectRatio="xMidYMid meet">${coloredCurvesMarkup(pts, p.counts, p.closed, palette(), dec, 1.5)}${dots(pts, px)}</svg>`;
       box.append(card, el("div", { class: "sfw-caption" }, label));
       previewBox.appendChild(box);
     };
@@ -313,9 +233,8 @@ function render({ model, el: host }) {
 
   // ---------------------------------------------------------------- pointer
   function toUser(s, e) {
-    const m = s.svg.getScreenCTM();
-    if (!m) return null;
-    return new DOMPoint(e.clientX, e.clientY).matrixTransform(m.inverse());
+    const q = toDrawing(s.svg, e.clientX, e.clientY);
+    return q && { x: q[0], y: q[1] };
   }
 
   function stageAt(target) {
@@ -486,27 +405,26 @@ function render({ model, el: host }) {
   };
   const onAnchors = () => { drawList(); drawMarks(); drawPreview(); };
 
-  stagesBox.addEventListener("pointerdown", onPointerDown);
-  stagesBox.addEventListener("pointermove", onPointerMove);
-  stagesBox.addEventListener("pointerup", onPointerUp);
-  stagesBox.addEventListener("pointercancel", onPointerCancel);
-  anchorList.addEventListener("click", onListClick);
-  root.addEventListener("keydown", onKey);
-  ppc.addEventListener("change", onPpc);
-  ppc.addEventListener("keydown", onPpcKey);
-  blendA.addEventListener("change", onBlend);
-  blendB.addEventListener("change", onBlend);
-  bCancel.addEventListener("click", cancelPending);
-  bDelete.addEventListener("click", onDeleteButton);
-  bFamily.addEventListener("click", onFamily);
-  model.on("change:drawings", onDrawings);
-  model.on("change:anchors", onAnchors);
-  model.on("change:preview", drawPreview);
-  model.on("change:issues", drawIssues);
-  model.on("change:points_per_curve", drawPpc);
-  model.on("change:status", onStatus);
-  model.on("change:seq", syncSeq);
-  model.on("change:size", onDrawings);
+  kit.on(stagesBox, "pointerdown", onPointerDown);
+  kit.on(stagesBox, "pointermove", onPointerMove);
+  kit.on(stagesBox, "pointerup", onPointerUp);
+  kit.on(stagesBox, "pointercancel", onPointerCancel);
+  kit.on(anchorList, "click", onListClick);
+  kit.on(root, "keydown", onKey);
+  kit.on(ppc, "change", onPpc);
+  kit.on(ppc, "keydown", onPpcKey);
+  kit.on(blendA, "change", onBlend);
+  kit.on(blendB, "change", onBlend);
+  kit.on(bCancel, "click", cancelPending);
+  kit.on(bDelete, "click", onDeleteButton);
+  kit.on(bFamily, "click", onFamily);
+  kit.watch("change:drawings", onDrawings);
+  kit.watch("change:anchors", onAnchors);
+  kit.watch("change:preview", drawPreview);
+  kit.watch("change:issues", drawIssues);
+  kit.watch("change:points_per_curve", drawPpc);
+  kit.watch("change:status", onStatus);
+  kit.watch("change:size", onDrawings);
 
   drawStages();
   fillBlendSelects();
@@ -517,45 +435,17 @@ function render({ model, el: host }) {
   drawIssues();
   drawPpc();
   onStatus();
-  syncSeq();
   // For tests: drawing coordinates of a stage (by drawing uid) -> client (screen) pixels.
   root.sfw = {
     toScreen(uid, x, y) {
       const s = stageOf(uid);
-      const m = s && s.svg.getScreenCTM();
-      if (!m) return null;
-      const p = new DOMPoint(x, y).matrixTransform(m);
-      return [p.x, p.y];
+      return s ? toScreen(s.svg, x, y) : null;
     },
     get pending() { return pending && { curve: pending.curve, picks: [...pending.picks.entries()] }; },
   };
   root.dataset.ready = "1";
 
-  return () => {
-    stagesBox.removeEventListener("pointerdown", onPointerDown);
-    stagesBox.removeEventListener("pointermove", onPointerMove);
-    stagesBox.removeEventListener("pointerup", onPointerUp);
-    stagesBox.removeEventListener("pointercancel", onPointerCancel);
-    anchorList.removeEventListener("click", onListClick);
-    root.removeEventListener("keydown", onKey);
-    ppc.removeEventListener("change", onPpc);
-    ppc.removeEventListener("keydown", onPpcKey);
-    blendA.removeEventListener("change", onBlend);
-    blendB.removeEventListener("change", onBlend);
-    bCancel.removeEventListener("click", cancelPending);
-    bDelete.removeEventListener("click", onDeleteButton);
-    bFamily.removeEventListener("click", onFamily);
-    model.off("change:drawings", onDrawings);
-    model.off("change:anchors", onAnchors);
-    model.off("change:preview", drawPreview);
-    model.off("change:issues", drawIssues);
-    model.off("change:points_per_curve", drawPpc);
-    model.off("change:status", onStatus);
-    model.off("change:seq", syncSeq);
-    model.off("change:size", onDrawings);
-    delete root.sfw;
-    root.remove();
-  };
+  return kit.dispose;
 }
 
 export default { render };

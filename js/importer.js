@@ -6,62 +6,27 @@
 // index in its file, which do not change when other curves move; Python echoes `seq`.
 import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
-import { decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
+import { fmt as fmtTo, toDrawing, toScreen } from "./coords.js";
+import { closedLoop, curveOffsets, filePoint, nearestVertex, pointAlong, polylineLength } from "./curves.js";
+import { widgetKit } from "./kit.js";
+import { coloredCurvesMarkup, decimalsFor, escapeAttr, fitViewBox, pathData } from "./svg_render.js";
 
 const STAGE_PX = 296;
 
 
-function fmt(v) {
-  return Number.isFinite(v) ? String(Math.round(v * 1e4) / 1e4) : "0";
-}
-
-/** The point at arc length `dist` from a curve's first point and the unit tangent there. */
-export function pointAlong(points, start, count, dist) {
-  let left = dist;
-  for (let i = 0; i + 1 < count; i++) {
-    const x0 = points[2 * (start + i)], y0 = points[2 * (start + i) + 1];
-    const x1 = points[2 * (start + i + 1)], y1 = points[2 * (start + i + 1) + 1];
-    const len = Math.hypot(x1 - x0, y1 - y0);
-    if (len === 0) continue;
-    if (left <= len || i + 2 === count) {
-      const t = Math.min(1, left / len);
-      return { x: x0 + t * (x1 - x0), y: y0 + t * (y1 - y0), dx: (x1 - x0) / len, dy: (y1 - y0) / len };
-    }
-    left -= len;
-  }
-  return null;
-}
-
-/** The index (within the curve) of the curve's vertex nearest to (x, y). */
-export function nearestVertex(points, start, count, x, y) {
-  let best = 0, bestD = Infinity;
-  for (let i = 0; i < count; i++) {
-    const d = (points[2 * (start + i)] - x) ** 2 + (points[2 * (start + i) + 1] - y) ** 2;
-    if (d < bestD) { bestD = d; best = i; }
-  }
-  return best;
-}
-
-/** A file curve's point index for point j of its arranged (started, maybe flipped) closed curve. */
-export function filePoint(j, n, start, flipped) {
-  return flipped ? ((start - j) % n + n) % n : (start + j) % n;
-}
+const fmt = (v) => fmtTo(v, 4);
 
 function curveMarkup(points, counts, closed, palette, upp, dec) {
-  let paths = "", marks = "", labels = "";
+  let marks = "", labels = "";
   let off = 0;
   for (let p = 0; p < counts.length; p++) {
     const n = counts[p];
     const color = palette[p % palette.length];
-    const d = pathData(points, off, n, !!closed[p], dec);
-    paths += `<path data-curve="${p}" d="${d}" fill="none" stroke="${escapeAttr(color)}" stroke-width="2" ` +
-      `stroke-linejoin="round" stroke-linecap="round" vector-effect="non-scaling-stroke"/>`;
     const x0 = points[2 * off], y0 = points[2 * off + 1];
     marks += `<circle data-start="${p}" cx="${fmt(x0)}" cy="${fmt(y0)}" r="${fmt(3.2 * upp)}" fill="${escapeAttr(color)}" ` +
       `stroke="var(--jp-layout-color0, #fff)" stroke-width="1" vector-effect="non-scaling-stroke"/>`;
     // arrowhead 16 px along the curve: the direction of travel
-    let span = 0;
-    for (let i = 0; i + 1 < n; i++) span += Math.hypot(points[2 * (off + i + 1)] - points[2 * (off + i)], points[2 * (off + i + 1) + 1] - points[2 * (off + i) + 1]);
+    const span = polylineLength(points, off, n);
     const at = pointAlong(closed[p] ? closedLoop(points, off, n) : points, closed[p] ? 0 : off, closed[p] ? n + 1 : n, Math.min(16 * upp, 0.45 * span));
     if (at) {
       const s = 6 * upp, w = 3.5 * upp;
@@ -91,15 +56,7 @@ function curveMarkup(points, counts, closed, palette, upp, dec) {
       `font-size="${fmt(12 * upp)}" stroke-width="${fmt(3 * upp)}" fill="${escapeAttr(color)}">${p + 1}</text>`;
     off += n;
   }
-  return paths + marks + labels;
-}
-
-function closedLoop(points, off, n) {
-  const out = new Float64Array(2 * (n + 1));
-  out.set(points.subarray(2 * off, 2 * (off + n)));
-  out[2 * n] = points[2 * off];
-  out[2 * n + 1] = points[2 * off + 1];
-  return out;
+  return coloredCurvesMarkup(points, counts, closed, palette, dec) + marks + labels;
 }
 
 function leftMarkup(points, counts, closed, dec) {
@@ -142,20 +99,10 @@ function render({ model, el: host }) {
   root.append(hint, cardsBox, summary, general, footer, famText, status);
   host.appendChild(root);
 
-  let sentSeq = 0;
+  const kit = widgetKit(model, root, { seq: true });
+  const send = kit.send;
   let picking = null; // {uid, file, position}: the next click on that card sets the curve's start
   const stages = new Map(); // uid -> {svg, card}
-
-  function syncSeq() {
-    root.dataset.sentSeq = String(sentSeq);
-    root.dataset.echoSeq = String(model.get("seq") || 0);
-  }
-
-  function send(msg) {
-    sentSeq = Math.max(sentSeq, model.get("seq") || 0) + 1;
-    model.send({ ...msg, seq: sentSeq });
-    syncSeq();
-  }
 
   function drawCard(card, palette) {
     const box = el("div", {
@@ -274,14 +221,12 @@ function render({ model, el: host }) {
       const svg = e.target.closest("svg");
       const entry = svg && stages.get(picking.uid);
       if (!entry || entry.svg !== svg) return;
-      const m = svg.getScreenCTM();
-      if (!m) return;
-      const q = new DOMPoint(e.clientX, e.clientY).matrixTransform(m.inverse());
+      const q = toDrawing(svg, e.clientX, e.clientY);
+      if (!q) return;
       const { card, points } = entry;
-      let off = 0;
-      for (let p = 0; p < picking.position; p++) off += card.counts[p];
+      const off = curveOffsets(card.counts)[picking.position];
       const c = card.curves[picking.position];
-      const j = nearestVertex(points, off, card.counts[picking.position], q.x, q.y);
+      const j = nearestVertex(points, off, card.counts[picking.position], q[0], q[1]);
       send({ type: "start", uid: card.uid, curve: c.file, point: filePoint(j, c.n, c.start, c.flipped) });
       picking = null;
       draw();
@@ -310,46 +255,28 @@ function render({ model, el: host }) {
     send({ type: "family" });
   };
   const onStatus = () => { status.textContent = model.get("status") || ""; };
-  root.addEventListener("click", onClick);
-  root.addEventListener("change", onChange);
-  root.addEventListener("keydown", onKey);
-  bMatch.addEventListener("click", onMatch);
-  bFamily.addEventListener("click", onFamily);
-  model.on("change:cards", draw);
-  model.on("change:summary", draw);
-  model.on("change:palette", draw);
-  model.on("change:status", onStatus);
-  model.on("change:seq", syncSeq);
+  kit.on(root, "click", onClick);
+  kit.on(root, "change", onChange);
+  kit.on(root, "keydown", onKey);
+  kit.on(bMatch, "click", onMatch);
+  kit.on(bFamily, "click", onFamily);
+  kit.watch("change:cards", draw);
+  kit.watch("change:summary", draw);
+  kit.watch("change:palette", draw);
+  kit.watch("change:status", onStatus);
 
   draw();
   onStatus();
-  syncSeq();
   // For tests: drawing coordinates of a card (by uid) -> client (screen) pixels.
   root.sfw = {
     toScreen(uid, x, y) {
       const entry = stages.get(uid);
-      const m = entry && entry.svg.getScreenCTM();
-      if (!m) return null;
-      const p = new DOMPoint(x, y).matrixTransform(m);
-      return [p.x, p.y];
+      return entry ? toScreen(entry.svg, x, y) : null;
     },
   };
   root.dataset.ready = "1";
 
-  return () => {
-    root.removeEventListener("click", onClick);
-    root.removeEventListener("change", onChange);
-    root.removeEventListener("keydown", onKey);
-    bMatch.removeEventListener("click", onMatch);
-    bFamily.removeEventListener("click", onFamily);
-    model.off("change:cards", draw);
-    model.off("change:summary", draw);
-    model.off("change:palette", draw);
-    model.off("change:status", onStatus);
-    model.off("change:seq", syncSeq);
-    delete root.sfw;
-    root.remove();
-  };
+  return kit.dispose;
 }
 
 export default { render };

@@ -2,6 +2,7 @@
 // No DOM access here; the widgets put the strings into <path d> attributes or innerHTML.
 // Points are a flat array [x0, y0, x1, y1, ...] with the curves concatenated in order, as in
 // Drawing.points of the Python side; `counts` gives each curve's point count.
+import { fmt } from "./coords.js";
 
 // The SVG presentation attributes a curve's style may set (as in geometry/svg_write.py).
 const STYLE_KEYS = [
@@ -31,17 +32,6 @@ export function decimalsFor(size) {
   return Math.max(0, Math.min(8, 4 - Math.floor(Math.log10(size))));
 }
 
-const SCALES = Array.from({ length: 9 }, (_, k) => 10 ** k);
-
-function fmt(v, decimals) {
-  // Rounding to a multiple of 10^-decimals and printing the shortest form of that double gives
-  // the same short text as toFixed without trailing zeros, at a fraction of the cost (the path
-  // of a 2,000-point drawing is rebuilt every frame of a drag). -0 prints as 0.
-  const m = SCALES[decimals];
-  const r = Math.round(v * m) / m;
-  return r === 0 ? "0" : String(r);
-}
-
 /** The path data of one curve: points[2*start ...] for `count` points, closed with Z. */
 export function pathData(points, start, count, closed, decimals = 3) {
   if (count <= 0) return "";
@@ -61,6 +51,22 @@ export function drawingPaths(points, counts, closed, decimals = 3) {
   let start = 0;
   for (let c = 0; c < counts.length; c++) {
     out[c] = pathData(points, start, counts[c], !!closed[c], decimals);
+    start += counts[c];
+  }
+  return out;
+}
+
+/**
+ * <path> markup of every curve, curve c stroked in palette[c] (modulo its length) at `width`
+ * screen pixels: the import and correspondence views colour curves by position, not by style.
+ */
+export function coloredCurvesMarkup(points, counts, closed, palette, decimals, width = 2) {
+  let out = "";
+  let start = 0;
+  for (let c = 0; c < counts.length; c++) {
+    out += `<path data-curve="${c}" d="${pathData(points, start, counts[c], !!closed[c], decimals)}" fill="none" ` +
+      `stroke="${escapeAttr(palette[c % palette.length])}" stroke-width="${width}" stroke-linejoin="round" ` +
+      `stroke-linecap="round" vector-effect="non-scaling-stroke"/>`;
     start += counts[c];
   }
   return out;
