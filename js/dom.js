@@ -8,6 +8,13 @@ export function el(tag, attrs = {}, text = "") {
   return e;
 }
 
+/** An SVG element with attributes. */
+export function svgEl(tag, attrs = {}) {
+  const e = document.createElementNS("http://www.w3.org/2000/svg", tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  return e;
+}
+
 /** The words for a button that needs Python, in a page exported without a kernel. */
 export const OFFLINE_WHY = "Needs a running Jupyter kernel: this page is a static export. "
   + "Open the notebook in Jupyter to use it.";

@@ -7,23 +7,19 @@
 // point of every part point) and every whole point's owner count: dragging a point tugs every
 // factor owning it, shared points are drawn at their owners' mean, and the weights sent are
 // the factors' concatenated.
-import { el, markOffline, OFFLINE_WHY } from "./dom.js";
+import { el, markOffline, OFFLINE_WHY, svgEl } from "./dom.js";
 import { decode, decodeData, encode } from "./codec.js";
+import { toDrawing as toUser, toScreen } from "./coords.js";
+import { widgetKit } from "./kit.js";
+import { fillTargets, tugToolbar } from "./tug_toolbar.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
 import { locateFactors as locateIn, ownersOf, tugOwners as tugOwnersOf } from "./product_tug.js";
 import { createLatencyStats, keep } from "./latency_stats.js";
 
-const SVGNS = "http://www.w3.org/2000/svg";
 const HIT_PX = 16; // press within this many screen pixels of a point to grab it
 const MORPH_FPS = 30;
 
-
-function svgEl(tag, attrs = {}) {
-  const e = document.createElementNS(SVGNS, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  return e;
-}
 
 function render({ model, el: host }) {
   const root = el("div", { class: "sfw-widget sfw-tug", "data-testid": "sfw-tug", "data-sent-seq": "0", "data-echo-seq": "0" });
@@ -38,20 +34,13 @@ function render({ model, el: host }) {
   svg.append(ghostG, curG, target, handle);
   stage.appendChild(svg);
 
-  const toolbar = el("div", { class: "sfw-toolbar" });
-  const bSample = el("button", { type: "button", class: "sfw-btn" }, "Sample");
-  const morphTo = el("select", { "aria-label": "Morph to" });
-  const bMorph = el("button", { type: "button", class: "sfw-btn" }, "Morph");
-  const bPlay = el("button", { type: "button", class: "sfw-btn", "aria-label": "Play", disabled: "" }, "\u25b6");
-  const scrub = el("input", { type: "range", min: "0", max: "0", value: "0", step: "1", "aria-label": "Morph position", disabled: "" });
-  const resetTo = el("select", { "aria-label": "Reset to" });
-  const bReset = el("button", { type: "button", class: "sfw-btn" }, "Reset");
-  const blockedNote = el("span", { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" }, "held back by the family's boundary");
-  toolbar.append(bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote);
+  const tools = tugToolbar();
+  const { toolbar, bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote } = tools;
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
   const parts = el("div", { class: "sfw-hint", "data-testid": "sfw-parts" });
   root.append(stage, toolbar, status, parts);
   host.appendChild(root);
+  const kit = widgetKit(model, root);
 
   // ---------------------------------------------------------------- state
   let topo = topologyOf(model.get("topology"));
@@ -241,23 +230,8 @@ function render({ model, el: host }) {
   }
 
   function fillSelects() {
-    const names = model.get("names") || [];
-    const [keepMorph, keepReset] = [morphTo.value, resetTo.value];
-    morphTo.textContent = "";
-    morphTo.appendChild(el("option", { value: "sample" }, "to a sample"));
-    // an example in another part of the legal region: marked, and not chosen (Python says why)
-    const reach = model.get("reachable") || [];
-    names.forEach((n, i) => {
-      const away = reach[i] === false;
-      const opt = el("option", { value: String(i) }, away ? `to ${n} (other part)` : `to ${n}`);
-      if (away) opt.dataset.unreachable = "1";
-      morphTo.appendChild(opt);
-    });
+    fillTargets(tools, model.get("names") || [], model.get("reachable") || []);
     parts.textContent = model.get("parts_text") || "";
-    resetTo.textContent = "";
-    names.forEach((n, i) => resetTo.appendChild(el("option", { value: String(i) }, n)));
-    if (keepMorph && morphTo.querySelector(`option[value="${keepMorph}"]`)) morphTo.value = keepMorph;
-    if (keepReset && resetTo.querySelector(`option[value="${keepReset}"]`)) resetTo.value = keepReset;
   }
 
   function onStatus() {
@@ -265,12 +239,7 @@ function render({ model, el: host }) {
   }
 
   // ---------------------------------------------------------------- dragging
-  function toDrawing(ev) {
-    const m = svg.getScreenCTM();
-    if (!m) return null;
-    const p = new DOMPoint(ev.clientX, ev.clientY).matrixTransform(m.inverse());
-    return [p.x, p.y];
-  }
+  const toDrawing = (ev) => toUser(svg, ev.clientX, ev.clientY);
 
   function tugFrame() {
     raf = 0;
@@ -441,35 +410,35 @@ function render({ model, el: host }) {
   // Sample, Morph and Reset ask Python; in an exported page they say so instead
   const offline = markOffline(model, [bSample, bMorph, bReset]);
   const sayOffline = () => { status.textContent = OFFLINE_WHY; };
-  const onSample = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "sample" }); };
+  const onSample = () => { if (offline) return sayOffline(); stopPlay(); kit.send({ type: "sample" }); };
   const onMorph = () => {
     if (offline) return sayOffline();
     const v = morphTo.value;
-    model.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
+    kit.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
   };
-  const onReset = () => { if (offline) return sayOffline(); stopPlay(); model.send({ type: "reset", index: Number(resetTo.value || 0) }); };
+  const onReset = () => { if (offline) return sayOffline(); stopPlay(); kit.send({ type: "reset", index: Number(resetTo.value || 0) }); };
   const onTopology = () => { topo = topologyOf(model.get("topology")); buildPaths(); drawGhosts(); drawCurrent(); };
   const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
 
-  stage.addEventListener("pointerdown", onPointerDown);
-  stage.addEventListener("pointermove", onPointerMove);
-  stage.addEventListener("pointerup", endDrag);
-  stage.addEventListener("pointercancel", endDrag);
-  bSample.addEventListener("click", onSample);
-  bMorph.addEventListener("click", onMorph);
-  bPlay.addEventListener("click", onPlay);
-  scrub.addEventListener("input", onScrub);
-  scrub.addEventListener("change", onScrubEnd);
-  bReset.addEventListener("click", onReset);
-  model.on("change:geometry", onGeometry);
-  model.on("change:current", onCurrent);
-  model.on("change:morph_path", onMorphPath);
-  model.on("change:status", onStatus);
-  model.on("change:topology", onTopology);
-  model.on("change:examples", onExamples);
-  model.on("change:ghosts", drawGhosts);
-  model.on("change:names", fillSelects);
-  model.on("change:reachable change:parts_text", fillSelects);
+  kit.on(stage, "pointerdown", onPointerDown);
+  kit.on(stage, "pointermove", onPointerMove);
+  kit.on(stage, "pointerup", endDrag);
+  kit.on(stage, "pointercancel", endDrag);
+  kit.on(bSample, "click", onSample);
+  kit.on(bMorph, "click", onMorph);
+  kit.on(bPlay, "click", onPlay);
+  kit.on(scrub, "input", onScrub);
+  kit.on(scrub, "change", onScrubEnd);
+  kit.on(bReset, "click", onReset);
+  kit.watch("change:geometry", onGeometry);
+  kit.watch("change:current", onCurrent);
+  kit.watch("change:morph_path", onMorphPath);
+  kit.watch("change:status", onStatus);
+  kit.watch("change:topology", onTopology);
+  kit.watch("change:examples", onExamples);
+  kit.watch("change:ghosts", drawGhosts);
+  kit.watch("change:names", fillSelects);
+  kit.watch("change:reachable change:parts_text", fillSelects);
 
   // ---------------------------------------------------------------- first render
   const c0 = model.get("current");
@@ -508,40 +477,16 @@ function render({ model, el: host }) {
       return { weights: Array.from(r.weights), points: Array.from(r.points), blocked: r.blocked };
     },
     stats,
-    toScreen(x, y) {
-      const m = svg.getScreenCTM();
-      const p = new DOMPoint(x, y).matrixTransform(m);
-      return [p.x, p.y];
-    },
+    toScreen: (x, y) => toScreen(svg, x, y),
   };
   root.dataset.ready = "1";
 
   return () => {
     if (raf) cancelAnimationFrame(raf);
     if (scrubRaf) cancelAnimationFrame(scrubRaf);
-    stopPlay();
-    stage.removeEventListener("pointerdown", onPointerDown);
-    stage.removeEventListener("pointermove", onPointerMove);
     if (frameUsed) cancelAnimationFrame(frameUsed);
-    stage.removeEventListener("pointerup", endDrag);
-    stage.removeEventListener("pointercancel", endDrag);
-    bSample.removeEventListener("click", onSample);
-    bMorph.removeEventListener("click", onMorph);
-    bPlay.removeEventListener("click", onPlay);
-    scrub.removeEventListener("input", onScrub);
-    scrub.removeEventListener("change", onScrubEnd);
-    bReset.removeEventListener("click", onReset);
-    model.off("change:geometry", onGeometry);
-    model.off("change:current", onCurrent);
-    model.off("change:morph_path", onMorphPath);
-    model.off("change:status", onStatus);
-    model.off("change:topology", onTopology);
-    model.off("change:examples", onExamples);
-    model.off("change:ghosts", drawGhosts);
-    model.off("change:names", fillSelects);
-    model.off("change:reachable change:parts_text", fillSelects);
-    delete root.sfw;
-    root.remove();
+    stopPlay();
+    kit.dispose();
   };
 }
 
