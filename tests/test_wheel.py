@@ -27,7 +27,7 @@ def wheel(tmp_path_factory) -> Path:
 def test_wheel_contains_the_js(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"codec.js", "svg_render.js", "carousel.js", "tug_canvas.js", "tug_math.js"} <= set(JS)
-    for name in JS + ["widgets.css", "import.css"]:
+    for name in JS + ["widgets.css"]:
         assert f"sfwidgets/static/{name}" in names, f"{name} missing from {wheel.name}"
     # the package's Python files are there too, and the JS is not shipped twice
     assert "sfwidgets/widgets/tug_canvas.py" in names

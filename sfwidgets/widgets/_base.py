@@ -123,14 +123,14 @@ class HandlesMessages:
     def _listen(self) -> None:
         self.on_msg(self._on_msg)
 
-    def _message_error(self, e: Exception) -> str:
-        """The status text for a message that failed with ``e``."""
+    def _message_error(self, e: Exception, kind: str) -> str:
+        """The status text for a message of type ``kind`` that failed with ``e``."""
         return f"Error: {e}"
 
     def _on_msg(self, _widget, content, buffers) -> None:
         seq = content.get("seq") if isinstance(content, dict) else None
+        kind = content.get("type") if isinstance(content, dict) else None
         try:
-            kind = content.get("type") if isinstance(content, dict) else None
             if not isinstance(kind, str):
                 log.warning("%s: ignoring a message of unexpected shape: %r", self._message_owner, content)
             elif kind not in self._message_types:
@@ -139,7 +139,7 @@ class HandlesMessages:
                 self._dispatch(kind, content)
         except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
             log.warning("%s: message %r failed: %s", self._message_owner, content, e)
-            self.status = self._message_error(e)
+            self.status = self._message_error(e, kind)
         finally:
             if self._echoes_seq and isinstance(seq, int) and not isinstance(seq, bool):
                 self.seq = max(self.seq, seq)

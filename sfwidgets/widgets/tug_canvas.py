@@ -278,7 +278,7 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
             self._send_current(blocked=blocked)
         return w
 
-    def _message_error(self, e: Exception) -> str:
+    def _message_error(self, e: Exception, kind: str) -> str:
         return str(e) if isinstance(e, ValueError) else f"Something went wrong: {e}"
 
     def _dispatch(self, kind: str, content: dict) -> None:
