@@ -37,7 +37,6 @@ UPWARD_ALLOWED: set[tuple[str, str]] = {
 }
 PRIVATE_ALLOWED: set[tuple[str, str]] = set()
 CYCLES_ALLOWED: set[frozenset[str]] = {
-    frozenset({"sfwidgets.widgets.correspondence", "sfwidgets.widgets.importer"}),  # widget-kit splits them
     # Drawing.to_svg / Drawing.from_svg call the SVG writer and reader (imports inside the methods)
     frozenset({"sfwidgets.geometry.drawing", "sfwidgets.geometry.svg_read", "sfwidgets.geometry.svg_write"}),
 }
