@@ -618,7 +618,9 @@ def read_or_svgerror(text: str, **kwargs):
         try:
             result = read_svg(source, **kwargs)
         except SVGError as exc:
-            assert str(exc).startswith(("<svg text>: ", "<svg text>")), exc
+            # a str with no '<' and no newline is a path (e.g. "/", a folder): the error names it
+            names = ("<svg text>",) if isinstance(source, bytes) or "<" in text or "\n" in text else ("<svg text>", text)
+            assert str(exc).startswith(names), exc
             result = exc
         except OSError:  # str input that names no file: only text without '<' is treated as a path
             assert "<" not in text and "\n" not in text
