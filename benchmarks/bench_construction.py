@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sfwidgets.authoring import subdivision as sub
+from sfwidgets.geometry import subdivision as sub
 from sfwidgets.authoring.diffusion import diffuse, neighbour_operator
 from sfwidgets.authoring.reconstruction import reconstruct
 

@@ -17,15 +17,19 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
 from .checks import check_weights
 from .geometry.simplex import simplex_volumes
+from .geometry.subdivision import leaf_index, subdivision_level
 
 DEFAULT_TOL = 1e-9
 
 
 @dataclass(frozen=True)
 class Hierarchy:
-    """Where a complex came from in the Freudenthal subdivision (see authoring.subdivision).
+    """Where a complex came from in the Freudenthal subdivision (see geometry.subdivision).
 
     dim: d = n_d - 1; level: the leaf level; leaf_of_simplex: (S,) the leaf each maximal
     simplex is a face of; grid_vertex: (m,) the level's point index of every complex vertex;
@@ -45,7 +49,6 @@ class Hierarchy:
 
     def level_data(self, level: int | None = None):
         """The subdivision level (points, leaves) this complex was built on, or another ``level`` of it."""
-        from .authoring.subdivision import subdivision_level
 
         return subdivision_level(self.dim, self.level if level is None else level)
 
@@ -238,8 +241,6 @@ class SimplicialComplex:
         S = len(self)
         if not S:
             return np.zeros(0, dtype=np.int64)
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
 
         # simplices and vertices as one bipartite graph: a simplex is joined to its vertices
         sa = self.simplex_array
@@ -338,7 +339,6 @@ class SimplicialComplex:
         return found, local
 
     def _locate_grid(self, w: np.ndarray, tol: float):
-        from .authoring.subdivision import leaf_index
 
         h = self.hierarchy
         level = h.level_data()
@@ -376,7 +376,6 @@ class SimplicialComplex:
         return indptr, order, np.linalg.inv(verts)
 
     def _locate_cells(self, w: np.ndarray, tol: float):
-        from .authoring.subdivision import leaf_index
 
         h = self.hierarchy
         indptr, order, inv = self._cell_index

@@ -29,6 +29,7 @@ from shapely.geometry import Polygon
 from .checks import check_int, check_weights, is_int
 from .complex import TET_FACES, TET_OPPOSITE, SimplicialComplex, boundary_face_mask
 from .geometry.drawing import Drawing
+from .geometry.subdivision import subdivision_level
 from .geometry.svg_write import curve_elements, fitted_viewbox, strip_svg
 
 __all__ = ["SVGFigure", "simplex_figure", "subdivision_figure", "diffusion_figure", "complex_figure", "strip",
@@ -556,8 +557,6 @@ def subdivision_figure(d: int, levels=3, samples: bool = True, panel: float = 19
     degrees), nearer edges darker, points left out for clarity as in the paper.
     levels: an int L (levels 0..L) or a list of levels.
     """
-    from .authoring.subdivision import subdivision_level
-
     if d not in (2, 3):
         raise ValueError(f"subdivision_figure draws a triangle (d=2) or a tetrahedron (d=3), got d={d}")
     lv_list = _level_list(levels)
@@ -631,7 +630,6 @@ def diffusion_figure(source, level: int | None = None, iterations: int = 4, d: i
     values: print each unknown point's value beside it.
     """
     from .authoring.diffusion import diffuse
-    from .authoring.subdivision import subdivision_level
 
     pending = None
     if hasattr(source, "sample_points"):

@@ -20,7 +20,7 @@ import numpy as np
 from hypothesis import strategies as st
 from scipy.spatial import Delaunay
 
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import Hierarchy, SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.geometry.rendering import rendering_map

@@ -5,7 +5,7 @@ import pytest
 
 from sfwidgets.authoring.diffusion import diffuse, neighbour_operator
 from sfwidgets.authoring.questions import AuthoringState
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 
 
 def test_diffusion_matches_equation_one_by_hand():
@@ -152,7 +152,7 @@ def test_sample_point_ids_are_stable_first_appearance_numbers(n_d, level):
     """Ids number the points level by level in the order each level lists them, first
     appearance wins (so saved answers keep their meaning); a plain dict is the reference."""
     from sfwidgets.authoring.questions import SamplePointIndex
-    from sfwidgets.authoring.subdivision import subdivision_level
+    from sfwidgets.geometry.subdivision import subdivision_level
 
     index = SamplePointIndex(n_d, level)
     reference: dict[bytes, int] = {}

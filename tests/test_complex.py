@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sfwidgets.authoring.reconstruction import reconstruct
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.simplex import regular_simplex_embedding
 

@@ -10,7 +10,7 @@ from shapely.geometry import Polygon
 
 import sfwidgets as sf
 from sfwidgets import figures as F
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 
 NS = "{http://www.w3.org/2000/svg}"

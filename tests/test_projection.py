@@ -203,7 +203,7 @@ def test_mixed_dimension_and_lone_vertex():
 def test_refined_mesh_is_conforming(d, level, refine):
     """Refining a complex that fills the simplex: boundary facets (in one simplex only) must add up
     to the simplex's boundary, which fails if neighbours split a shared face differently."""
-    from sfwidgets.authoring.subdivision import subdivision_level
+    from sfwidgets.geometry.subdivision import subdivision_level
     from sfwidgets.geometry.simplex import simplex_volumes
     from sfwidgets.ops import refine_complex
     from strategies import complex_from_labels

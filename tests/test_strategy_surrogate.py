@@ -6,7 +6,7 @@ import pytest
 import sfwidgets as sf
 from sfwidgets.authoring import surrogate as S
 from sfwidgets.authoring.questions import AuthoringState
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 
 
 def disc_rule(w):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from sfwidgets.authoring.subdivision import (child_scheme, expected_counts, leaf_index, staircase_to_weights,
+from sfwidgets.geometry.subdivision import (child_scheme, expected_counts, leaf_index, staircase_to_weights,
                                              subdivision_level, weights_to_staircase)
 from sfwidgets.geometry.simplex import simplex_volumes
 

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.ops import project_point_to_simplex, sample, tug, tug_state

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import sfwidgets as sf
 from sfwidgets.authoring.reconstruction import reconstruct
-from sfwidgets.authoring.subdivision import subdivision_level
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.composite import UnionFamily, complex_at_level, merge_complexes, propose_subsets
 from sfwidgets.examples.oracles import CurveRule
 from sfwidgets.ops import ImageSpace, project

@@ -12,7 +12,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sp
 
-from .subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 
 DEFAULT_ITERATIONS = 4
 

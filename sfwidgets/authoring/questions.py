@@ -36,11 +36,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..checks import check_int, check_seed
+from ..geometry.subdivision import KEY_BITS, expected_counts, subdivision_level
 from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .cutting import cut_complex
 from .reconstruction import reconstruct
 from .refinement import ID_BITS, RefinedMesh, decode_points, point_codes, refine_boundary
-from .subdivision import KEY_BITS, subdivision_level
 from .surrogate import Surrogate, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
@@ -258,8 +258,6 @@ class AuthoringState:
         self.iterations = iterations
         self.max_level = default_max_level(n_d, strategy) if max_level is None else \
             check_int("max_level", max_level, minimum=1, maximum=12)
-        from .subdivision import expected_counts
-
         n_points = expected_counts(self.d, self.max_level)[0]
         if n_points > MAX_SAMPLE_POINTS:
             raise ValueError(f"max_level {self.max_level} with {n_d} drawings means {n_points:,} sample points; "

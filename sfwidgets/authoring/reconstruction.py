@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..complex import Hierarchy, SimplicialComplex
-from .subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 
 PAIR_CHUNK = 400_000  # (face, candidate leaf) pairs per batch of the containment test: bounds its memory
 

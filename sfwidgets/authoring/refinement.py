@@ -23,12 +23,13 @@ the same code however it was reached, so the mesh is a deterministic function of
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
-from .subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 
 #: numerator bits of refined points per dimension d: codes stay below 2**51 (exact in a JSON
 #: number and in JavaScript), so the deepest uniform-equivalent level is 16 / 12 / 10
@@ -203,8 +204,6 @@ class RefinedMesh:
         """(L,) d-volume of each leaf in staircase coordinates (the simplex has volume 1/d!)."""
         y = np.cumsum(self.weights[self.leaves][:, :, ::-1], axis=2)[:, :, ::-1][:, :, 1:]  # (L, n, d)
         e = y[:, 1:, :] - y[:, :1, :]
-        import math
-
         return np.abs(np.linalg.det(e)) / math.factorial(self.d)
 
 

@@ -34,7 +34,7 @@ import traitlets
 
 from ..authoring.questions import default_uniform_level
 from ..authoring.reconstruction import reconstruct
-from ..authoring.subdivision import KEY_BITS
+from ..geometry.subdivision import KEY_BITS
 from ..checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentIndexError, ArgumentTypeError, check_bool_label,
                       check_coordinates, check_drawing_budget, check_int, check_seed, check_weights, is_int)
 from ..complex import DEFAULT_TOL, SimplicialComplex

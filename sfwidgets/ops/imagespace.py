@@ -24,6 +24,7 @@ import numpy as np
 from ..checks import check_coordinates
 from ..complex import SimplicialComplex
 from ..geometry.drawing import Drawing
+from ..geometry.subdivision import child_scheme
 
 __all__ = ["ImageSpace", "refine_complex"]
 
@@ -35,8 +36,6 @@ def refine_complex(cx: SimplicialComplex, levels: int) -> tuple[SimplicialComple
     Each simplex's vertices are put in increasing global index before it is split, so two
     simplices sharing a face split it the same way (the refined complex is conforming).
     """
-    from ..authoring.subdivision import child_scheme
-
     if levels < 0:
         raise ValueError(f"refine must be >= 0, got {levels}")
     points = np.array(cx.points)
