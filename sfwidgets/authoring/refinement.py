@@ -136,15 +136,17 @@ class RefinedMesh:
         is the mean of its ends' codes, defined where the ends agree in every numerator's parity."""
         leaves = self.leaves if rows is None else self.leaves[rows]
         pairs = _edge_pairs(self.n)
-        parity = ((self.numerators & 1) << np.arange(self.n)).sum(axis=1)
-        a, b = leaves[:, pairs[:, 0]], leaves[:, pairs[:, 1]]
-        return np.where(parity[a] == parity[b], (self.codes[a] + self.codes[b]) >> 1, -1)
+        parity = ((self.numerators[leaves] & 1) << np.arange(self.n)).sum(axis=2)  # (L, n)
+        codes = self.codes[leaves]
+        a, b = pairs[:, 0], pairs[:, 1]
+        return np.where(parity[:, a] == parity[:, b], (codes[:, a] + codes[:, b]) >> 1, -1)
 
     # ------------------------------------------------------------------ bisection
     def bisect(self, rows: np.ndarray) -> np.ndarray:
         """Bisect the leaves `rows` (Maubach's rule); children replace each leaf in place and at
         the end. Returns the vertices of the leaves bisected."""
         rows = np.unique(np.asarray(rows, dtype=np.int64))
+        self.last_new = np.zeros(0, dtype=np.int64)
         if not len(rows):
             return np.zeros(0, dtype=np.int64)
         leaves, tag = self.leaves[rows], self.tag[rows]
@@ -154,7 +156,9 @@ class RefinedMesh:
         s = self.numerators[x0] + self.numerators[xk]
         if (s & 1).any():
             raise ValueError(f"refinement is at its finest resolution (2^-{self.bits}); no deeper bisection")
+        before = len(self.codes)
         z = self._add_points(s >> 1)
+        self.last_new = self.codes[before:]  # codes of the points this bisection added
         n = self.n
         col = np.arange(n)[None, :]
         t = tag[:, None]
@@ -173,32 +177,55 @@ class RefinedMesh:
         self.generation = np.concatenate([self.generation, self.generation[rows]])
         return np.unique(leaves)
 
-    def hanging(self, near: np.ndarray | None = None) -> np.ndarray:
-        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming);
-        with `near` (vertex indices), only leaves with one of those vertices are looked at."""
+    def hanging(self, near: np.ndarray | None = None, suspects: np.ndarray | None = None) -> np.ndarray:
+        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming).
+
+        near (vertex indices): only leaves with one of those vertices are looked at; suspects
+        (point codes): only those points are looked for (all of the mesh's when None)."""
+        return self._hanging(near, suspects)[0]
+
+    def _hanging(self, near, suspects) -> tuple[np.ndarray, np.ndarray]:
+        """(hanging leaves, codes of the vertices hanging on them)."""
         rows = None
         if near is not None:
-            rows = np.flatnonzero(np.isin(self.leaves, near).any(axis=1))
+            mark = np.zeros(len(self.codes), dtype=bool)
+            mark[near] = True
+            rows = np.flatnonzero(mark[self.leaves].any(axis=1))
         mids = self.edge_midpoints(rows)
-        found = self.find(np.maximum(mids.reshape(-1), 0)).reshape(mids.shape)
-        bad = ((found >= 0) & (mids >= 0)).any(axis=1)
-        return np.flatnonzero(bad) if rows is None else rows[bad]
+        if suspects is None:
+            hit = self.find(np.maximum(mids.reshape(-1), 0)).reshape(mids.shape) >= 0
+        else:
+            suspects = np.unique(suspects)
+            if not len(suspects):
+                return np.zeros(0, dtype=np.int64), suspects
+            pos = np.minimum(np.searchsorted(suspects, mids), len(suspects) - 1)
+            hit = suspects[pos] == mids
+        hit &= mids >= 0
+        bad = hit.any(axis=1)
+        return (np.flatnonzero(bad) if rows is None else rows[bad]), np.unique(mids[hit])
 
-    def conform(self, near: np.ndarray | None = None) -> int:
+    def conform(self, near: np.ndarray | None = None, suspects: np.ndarray | None = None) -> int:
         """Bisect leaves with hanging vertices until there are none; returns the rounds taken.
+
         `near`: the vertices of the leaves bisected last (a hanging vertex can only sit on a
-        leaf holding both ends of the edge it halves, which were vertices of a bisected leaf)."""
+        leaf holding both ends of the edge it halves, which were vertices of a bisected leaf).
+        `suspects`: codes of the points that can hang (the points the last bisection added, on a
+        mesh conforming before it). Only those can hang afterwards, and after each round only
+        the ones still found hanging and the round's new points: a point that hung on no leaf
+        hangs on none of their children, which lie inside their parents."""
         for rounds in range(MAX_CLOSURE_ROUNDS):
-            bad = self.hanging(near)
+            bad, hung = self._hanging(near, suspects)
             if not len(bad):
                 return rounds
             near = self.bisect(bad)
+            if suspects is not None:
+                suspects = np.concatenate([hung, self.last_new])
         raise RuntimeError(f"refinement closure did not end in {MAX_CLOSURE_ROUNDS} rounds")
 
     def refine(self, rows: np.ndarray) -> None:
-        """Bisect `rows`, then restore conformity."""
-        self.conform(self.bisect(rows))
-
+        """Bisect `rows` of a conforming mesh, then restore conformity."""
+        near = self.bisect(rows)
+        self.conform(near, self.last_new)
     # ------------------------------------------------------------------ checks
     def volumes(self) -> np.ndarray:
         """(L,) d-volume of each leaf in staircase coordinates (the simplex has volume 1/d!)."""
