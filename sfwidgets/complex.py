@@ -197,7 +197,9 @@ class SimplicialComplex:
             out.append(np.sort(arr[:, pairs].reshape(-1, 2), axis=1))
         if not out:
             return np.zeros((0, 2), dtype=np.int64)
-        return np.unique(np.concatenate(out), axis=0)
+        e = np.concatenate(out)
+        m = int(e.max()) + 1  # one int64 code per edge (a row-wise unique sorts slow void scalars)
+        return np.stack(np.divmod(np.unique(e[:, 0] * m + e[:, 1]), m), axis=1)
 
     @cached_property
     def vertex_simplices(self) -> list[np.ndarray]:

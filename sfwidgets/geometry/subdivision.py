@@ -112,9 +112,11 @@ def _simplex_edges(simplices: np.ndarray) -> np.ndarray:
     pairs = np.array(list(itertools.combinations(range(n), 2)), dtype=np.int64)
     if len(pairs) == 0:
         return np.zeros((0, 2), dtype=np.int64)
-    e = simplices[:, pairs].reshape(-1, 2)
-    e = np.sort(e, axis=1)
-    return np.unique(e, axis=0)
+    e = np.sort(simplices[:, pairs].reshape(-1, 2), axis=1)
+    if not len(e):
+        return e
+    m = int(e.max()) + 1  # one int64 code per edge: np.unique(axis=0) sorts rows as slow void scalars
+    return np.stack(np.divmod(np.unique(e[:, 0] * m + e[:, 1]), m), axis=1)
 
 
 def _perm_code(perm: np.ndarray, d: int) -> np.ndarray:
@@ -204,7 +206,10 @@ def subdivision_level(d: int, level: int) -> SubdivisionLevel:
     verts = _leaf_vertices(base, perm, d)  # (c, d+1, d)
     num = _staircase_int_to_numerators(verts, s)  # (c, d+1, n)
     flat = num.reshape(-1, d + 1)
-    points, inverse = np.unique(flat, axis=0, return_inverse=True)
+    # rows in lexicographic order, as np.unique(flat, axis=0) gives them, through one int64 code per
+    # row (numerators lie in 0..s, so the mixed-radix code sorts like the row)
+    _, first, inverse = np.unique(_codes(flat, s + 1), return_index=True, return_inverse=True)
+    points = flat[first]
     simplices = inverse.reshape(len(base), d + 1).astype(np.int64)
     if level == 0 or d == 0:
         parent = np.full(len(base), -1, dtype=np.int64)
