@@ -275,6 +275,7 @@ class AuthoringState:
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
         self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
+        self._extra_sorted: tuple[np.ndarray, np.ndarray] | None = None  # its ids sorted, and their status
         self._mesh: dict[int, tuple[RefinedMesh, np.ndarray, np.ndarray]] = {}  # by leaf budget
 
     # ------------------------------------------------------------------ answers
@@ -313,6 +314,7 @@ class AuthoringState:
         return int(self.status[pid]) if pid < len(self.status) else self._extra_status.get(pid, 0)
 
     def _set_status(self, pid: int, value: int) -> None:
+        self._extra_sorted = None
         if pid < len(self.status):
             self.status[pid] = value
         elif value:
@@ -327,7 +329,13 @@ class AuthoringState:
         inner = ids < len(self.status)
         out[inner] = self.status[ids[inner]]
         if self._extra_status and (~inner).any():
-            out[~inner] = [self._extra_status.get(int(p), 0) for p in ids[~inner]]
+            if self._extra_sorted is None:
+                keys = np.array(sorted(self._extra_status), dtype=np.int64)
+                self._extra_sorted = (keys, np.array([self._extra_status[k] for k in keys], dtype=np.int8))
+            keys, values = self._extra_sorted
+            outer = ids[~inner]
+            pos = np.minimum(np.searchsorted(keys, outer), len(keys) - 1)
+            out[~inner] = np.where(keys[pos] == outer, values[pos], 0)
         return out
 
     def answered_ids(self) -> np.ndarray:

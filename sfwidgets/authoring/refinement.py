@@ -34,6 +34,8 @@ from ..geometry.subdivision import subdivision_level
 #: numerator bits of refined points per dimension d: codes stay below 2**51 (exact in a JSON
 #: number and in JavaScript), so the deepest uniform-equivalent level is 16 / 12 / 10
 ID_BITS = {1: 24, 2: 24, 3: 16, 4: 12, 5: 10}
+#: the closure's prefilter of suspect points (a power of two)
+BITMAP_SIZE = 1 << 18
 #: at most this many closure rounds per bisection (Maubach's closure needs about d per level)
 MAX_CLOSURE_ROUNDS = 200
 
@@ -130,13 +132,22 @@ class RefinedMesh:
         self.codes = np.concatenate([self.codes, uniq[new]])
         return idx[inverse.reshape(-1)]
 
+    def _parity(self) -> np.ndarray:
+        """(p,) each point's numerators' parities as bits (cached, extended as points are added)."""
+        cache = self.__dict__.get("_parity_cache")
+        if cache is None or len(cache) != len(self.codes):
+            start = 0 if cache is None else len(cache)
+            new = ((self.numerators[start:] & 1) << np.arange(self.n)).sum(axis=1)
+            cache = self.__dict__["_parity_cache"] = new if cache is None else np.concatenate([cache, new])
+        return cache
+
     def edge_midpoints(self, rows: np.ndarray | None = None) -> np.ndarray:
         """(L, E) codes of the midpoints of every edge of the leaves (E = n (n-1) / 2); -1 for an
         edge at the finest resolution. Codes are linear in the numerators, so a midpoint's code
         is the mean of its ends' codes, defined where the ends agree in every numerator's parity."""
         leaves = self.leaves if rows is None else self.leaves[rows]
         pairs = _edge_pairs(self.n)
-        parity = ((self.numerators[leaves] & 1) << np.arange(self.n)).sum(axis=2)  # (L, n)
+        parity = self._parity()[leaves]  # (L, n)
         codes = self.codes[leaves]
         a, b = pairs[:, 0], pairs[:, 1]
         return np.where(parity[:, a] == parity[:, b], (codes[:, a] + codes[:, b]) >> 1, -1)
@@ -198,8 +209,13 @@ class RefinedMesh:
             suspects = np.unique(suspects)
             if not len(suspects):
                 return np.zeros(0, dtype=np.int64), suspects
-            pos = np.minimum(np.searchsorted(suspects, mids), len(suspects) - 1)
-            hit = suspects[pos] == mids
+            # a bitmap of the suspects' low bits rules out almost every midpoint without a search
+            bitmap = np.zeros(BITMAP_SIZE, dtype=bool)
+            bitmap[suspects & (BITMAP_SIZE - 1)] = True
+            hit = bitmap[mids & (BITMAP_SIZE - 1)]
+            maybe = np.flatnonzero(hit)
+            pos = np.minimum(np.searchsorted(suspects, mids.flat[maybe]), len(suspects) - 1)
+            hit.flat[maybe] = suspects[pos] == mids.flat[maybe]
         hit &= mids >= 0
         bad = hit.any(axis=1)
         return (np.flatnonzero(bad) if rows is None else rows[bad]), np.unique(mids[hit])
