@@ -41,6 +41,7 @@ MODULES=(
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
   "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
+  "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a

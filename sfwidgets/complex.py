@@ -16,7 +16,6 @@ from functools import cached_property
 
 import networkx as nx
 import numpy as np
-
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 

@@ -1,9 +1,6 @@
 """Which sample point to ask about next, and the bookkeeping of the answers.
 
-Sample points get stable integer ids: level 0 (the example drawings) first, then the
-new points of level 1, 2, ... each level in the order of their exact weights. Ids depend
-only on the number of drawings, so a saved list of (id, legal) answers means the same
-thing when loaded again.
+Sample point ids: `sample_points.py`.
 
 Strategy "paper" (Kovar & Gleicher, Eq. 1): every point of level L is asked before any
 point of level L+1; within a level the unknown point with the smallest |v| after a few
@@ -31,147 +28,20 @@ Strategy "random": level by level, in a seeded random order (a baseline).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..checks import check_int, check_seed
-from ..geometry.subdivision import KEY_BITS, expected_counts, subdivision_level
-from .diffusion import DEFAULT_ITERATIONS, diffuse
+from ..geometry.subdivision import expected_counts, subdivision_level
 from .cutting import cut_complex
+from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
-from .refinement import ID_BITS, RefinedMesh, decode_points, point_codes, refine_boundary
+from .refinement import RefinedMesh, refine_boundary
+from .sample_points import EXTENDED_ID, SamplePointIndex
 from .surrogate import Surrogate, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
 MAX_SAMPLE_POINTS = 1_000_000
-#: ids of points deeper than the index's levels (refined meshes): this offset plus the point's
-#: code (`refinement.point_codes`); below 2**53, so ids stay exact in JSON and JavaScript
-EXTENDED_ID = 1 << 52
-
-
-@dataclass(frozen=True)
-class SamplePoint:
-    id: int
-    level: int
-    weights: np.ndarray
-
-
-class SamplePointIndex:
-    """Stable ids for the sample points of levels 0..max_level of the (n-1)-simplex."""
-
-    def __init__(self, n_d: int, max_level: int):
-        self.n_d = n_d
-        self.d = n_d - 1
-        self.max_level = max_level
-        self._level_of_id = np.zeros(0, dtype=np.int8)
-        self._sorted_keys: np.ndarray | None = None  # every key so far (one void scalar per row), sorted
-        self._sorted_ids = np.zeros(0, dtype=np.int64)
-        self._ids_of_level: list[np.ndarray] = []  # per level: id of every point of that level's grid
-        self._level_start: list[int] = []
-        self._all_weights: np.ndarray | None = None
-        for level in range(max_level + 1):
-            self._add_level(level)
-
-    def _add_level(self, level: int) -> None:
-        keys = np.ascontiguousarray(subdivision_level(self.d, level).keys)
-        rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * keys.shape[1]))).ravel()
-        start = len(self._level_of_id)
-        self._level_start.append(start)
-        ids = np.empty(len(rows), dtype=np.int64)
-        found = np.zeros(len(rows), dtype=bool)
-        if self._sorted_keys is not None and len(self._sorted_keys):
-            pos = np.minimum(np.searchsorted(self._sorted_keys, rows), len(self._sorted_keys) - 1)
-            found = self._sorted_keys[pos] == rows
-            ids[found] = self._sorted_ids[pos[found]]
-        new = ~found  # new points take the next ids in the order the level lists them
-        ids[new] = start + np.arange(int(new.sum()))
-        self._level_of_id = np.concatenate([self._level_of_id, np.full(int(new.sum()), level, dtype=np.int8)])
-        all_rows = rows[new] if self._sorted_keys is None else np.concatenate([self._sorted_keys, rows[new]])
-        all_ids = ids[new] if self._sorted_keys is None else np.concatenate([self._sorted_ids, ids[new]])
-        order = np.argsort(all_rows, kind="stable")
-        self._sorted_keys, self._sorted_ids = all_rows[order], all_ids[order]
-        self._ids_of_level.append(ids)
-
-    @property
-    def n_points(self) -> int:
-        return len(self._level_of_id)
-
-    def level_of(self, pid: int) -> int:
-        return int(self.level_of_ids([pid])[0])
-
-    def ids_of_level(self, level: int) -> np.ndarray:
-        """Ids of every point of level `level`'s grid, aligned with subdivision_level(d, level)."""
-        return self._ids_of_level[level]
-
-    def new_ids(self, level: int) -> np.ndarray:
-        """Ids of the points born at `level` (not present at coarser levels)."""
-        start = self._level_start[level]
-        end = self._level_start[level + 1] if level + 1 < len(self._level_start) else self.n_points
-        return np.arange(start, end, dtype=np.int64)
-
-    @property
-    def bits(self) -> int:
-        """Numerator bits of extended ids (points of refined meshes)."""
-        return ID_BITS[self.d]
-
-    def is_id(self, pid: int) -> bool:
-        """Is `pid` a sample point: one of the index's levels or an extended id of a point of the simplex."""
-        pid = int(pid)
-        if 0 <= pid < self.n_points:
-            return True
-        if not EXTENDED_ID <= pid < 2 * EXTENDED_ID or self.d < 1:
-            return False
-        num = decode_points(np.array([pid - EXTENDED_ID]), self.n_d, self.bits)[0]
-        radix = (1 << self.bits) + 1
-        return bool(num.min() >= 0 and pid - EXTENDED_ID < radix ** self.d)
-
-    def ids_of_numerators(self, num: np.ndarray) -> np.ndarray:
-        """Ids of points given as (k, n_d) numerators over 2**bits: the index's id where the point
-        is on one of its levels, else the extended id."""
-        num = np.asarray(num, dtype=np.int64)
-        shift = self.bits - self.max_level
-        on_grid = ~((num & ((1 << shift) - 1)).any(axis=1)) if shift > 0 else np.ones(len(num), dtype=bool)
-        ids = EXTENDED_ID + point_codes(num, self.bits)
-        if on_grid.any():
-            keys = np.ascontiguousarray(num[on_grid] << (KEY_BITS - self.bits))
-            rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * keys.shape[1]))).ravel()
-            pos = np.searchsorted(self._sorted_keys, rows)
-            ids[on_grid] = self._sorted_ids[pos]
-        return ids
-
-    def level_of_ids(self, ids) -> np.ndarray:
-        """The coarsest uniform level holding each point (extended ids included)."""
-        ids = np.atleast_1d(np.asarray(ids, dtype=np.int64))
-        out = np.zeros(len(ids), dtype=np.int64)
-        inner = ids < EXTENDED_ID
-        out[inner] = self._level_of_id[ids[inner]]
-        if (~inner).any():
-            num = decode_points(ids[~inner] - EXTENDED_ID, self.n_d, self.bits)
-            level = np.zeros(len(num), dtype=np.int64)
-            for lev in range(self.bits, 0, -1):
-                level = np.where(((num >> (self.bits - lev)) & 1).any(axis=1) & (level == 0), lev, level)
-            out[~inner] = level
-        return out
-
-    def weights(self, pid) -> np.ndarray:
-        """Weights of one id ((n_d,)) or of an array of ids ((k, n_d)); extended ids included."""
-        arr = np.asarray(pid, dtype=np.int64)
-        if (arr >= EXTENDED_ID).any():
-            flat = arr.reshape(-1)
-            out = np.empty((len(flat), self.n_d))
-            ext = flat >= EXTENDED_ID
-            out[~ext] = self.weights(flat[~ext])
-            out[ext] = decode_points(flat[ext] - EXTENDED_ID, self.n_d, self.bits) / float(1 << self.bits)
-            return out.reshape(arr.shape + (self.n_d,))
-        if self._all_weights is None:
-            out = np.empty((self.n_points, self.n_d))
-            for level in range(self.max_level + 1):
-                out[self._ids_of_level[level]] = subdivision_level(self.d, level).weights
-            out.setflags(write=False)
-            self._all_weights = out
-        return self._all_weights[pid]
 
 
 def default_max_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
@@ -418,8 +288,14 @@ class AuthoringState:
         budget = MAX_LEAVES[self.n_d] if max_leaves is None else int(max_leaves)
         if budget not in self._mesh:
             sur = self.surrogate()
-            mesh = RefinedMesh.uniform(self.d, BASE_LEVEL[self.n_d])
-            ids_parts, f_parts = [], []
+            # a smaller budget's mesh is a stage of this one's refinement: go on from it
+            smaller = [b for b in self._mesh if b < budget]
+            if smaller:
+                start, start_ids, start_f = self._mesh[max(smaller)]
+                mesh, ids_parts, f_parts = start.copy(), [start_ids], [start_f]
+                labels = start_f > 0
+            else:
+                mesh, ids_parts, f_parts, labels = RefinedMesh.uniform(self.d, BASE_LEVEL[self.n_d]), [], [], None
 
             def label_of(idx):
                 num = mesh.numerators[idx]
@@ -431,7 +307,7 @@ class AuthoringState:
                 f_parts.append(f)
                 return f > 0
 
-            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d])
+            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d], labels)
             self._mesh[budget] = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
         return self._mesh[budget]
 
@@ -586,8 +462,3 @@ class AuthoringState:
             return cut_complex(mesh, values)
         level = self.build_level()
         return reconstruct(self.extended_labels(level), self.d, level)
-
-
-def key_of_weights(w: np.ndarray) -> np.ndarray:
-    """Exact integer keys of weights that are dyadic (multiples of 2**-KEY_BITS)."""
-    return np.rint(np.asarray(w) * (1 << KEY_BITS)).astype(np.int64)

@@ -107,6 +107,12 @@ class RefinedMesh:
                    tag=np.full(n_leaves, d, dtype=np.int64), base=np.arange(n_leaves, dtype=np.int64),
                    generation=np.zeros(n_leaves, dtype=np.int64))
 
+    def copy(self) -> "RefinedMesh":
+        """An independent copy (bisection writes the leaf arrays in place)."""
+        return RefinedMesh(d=self.d, bits=self.bits, base_level=self.base_level, numerators=self.numerators,
+                           codes=self.codes, leaves=self.leaves.copy(), tag=self.tag.copy(), base=self.base,
+                           generation=self.generation.copy())
+
     # ------------------------------------------------------------------ lookups
     def _sorted(self):
         cache = self.__dict__.get("_sorted_cache")
@@ -250,15 +256,21 @@ class RefinedMesh:
         return np.abs(np.linalg.det(e)) / math.factorial(self.d)
 
 
-def refine_boundary(mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int) -> RefinedMesh:
+def refine_boundary(mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int,
+                    labels: np.ndarray | None = None) -> RefinedMesh:
     """Bisect the leaves whose vertices' labels disagree, generation by generation, while the mesh
     stays under `max_leaves` leaves and the leaves under `max_generation` bisections.
 
     label_of(indices) -> bool labels of mesh points (asked only for points not labelled yet).
     Each round bisects every mixed leaf of the coarsest generation present among them once (a
     front that deepens evenly), then closes; it stops before a round that would pass max_leaves.
+    labels: the labels of the mesh's points when known (a copy of a mesh this refined with a
+    smaller budget: the rounds go on from where that one stopped, with the same result as
+    starting afresh).
     """
-    labels = np.asarray(label_of(np.arange(len(mesh.codes))), dtype=bool)
+    if labels is None:
+        labels = label_of(np.arange(len(mesh.codes)))
+    labels = np.asarray(labels, dtype=bool)
     while True:
         lab = labels[mesh.leaves]
         mixed = lab.any(axis=1) & ~lab.all(axis=1) & (mesh.generation < max_generation)
