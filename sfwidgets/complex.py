@@ -37,6 +37,9 @@ class Hierarchy:
     cells: True when the simplices are not faces of the level's leaves but lie inside them
     (a refined and cut mesh, `authoring.cutting`): point location then tests the simplices of
     the point's leaf (grid_vertex and leaf_simplex are unused).
+    refined_depth: refined meshes, (S,) the bisections below its base leaf of the leaf each
+    simplex lies in (deepest along the boundary, graded away from it); what the 3-D view colours
+    to show where the boundary is being refined. None otherwise.
     """
 
     dim: int
@@ -45,6 +48,7 @@ class Hierarchy:
     grid_vertex: np.ndarray
     leaf_simplex: np.ndarray
     cells: bool = False
+    refined_depth: np.ndarray | None = None
 
     def level_data(self, level: int | None = None):
         """The subdivision level (points, leaves) this complex was built on, or another ``level`` of it."""

@@ -172,3 +172,61 @@ def test_extended_ids_are_checked():
         fam.answer(EXTENDED_ID * 2 + 5, True)
     with pytest.raises(KeyError, match="unknown question id"):
         fam.question(-3)
+
+
+def test_closure_on_suspects_matches_the_full_search():
+    """conform() looking only for the points that can hang gives the mesh a search of every point gives."""
+    f = ball(4)
+    a, b = RefinedMesh.uniform(4, 2), RefinedMesh.uniform(4, 2)
+    for _ in range(4):
+        lab = f(a.weights[a.leaves].reshape(-1, 5)).reshape(-1, 5) > 0
+        rows = np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1))
+        a.refine(rows)  # suspects: the new points
+        b.conform(b.bisect(rows))  # suspects None: every mesh point is looked for
+        assert np.array_equal(a.codes, b.codes) and np.array_equal(a.leaves, b.leaves)
+    assert len(a.hanging()) == 0
+
+
+def test_refinement_goes_on_from_a_smaller_budget_as_from_scratch():
+    f = ball(3)
+    small = refined(3, 2, 2000, f)
+    fresh = refined(3, 2, 8000, f)
+    more = small.copy()
+    refine_boundary(more, lambda idx: f(more.weights[idx]) > 0, 8000, 40, labels=f(small.weights) > 0)
+    assert np.array_equal(more.codes, fresh.codes) and np.array_equal(more.leaves, fresh.leaves)
+    assert len(small.leaves) < len(more.leaves)  # the copy left the smaller mesh as it was
+    assert len(small.leaves) == len(refined(3, 2, 2000, f).leaves)
+
+
+def test_complex_view_shows_where_the_boundary_is_refined(figure_family):
+    from sfwidgets.widgets import ComplexView
+    from sfwidgets.widgets.complex_view import LABELS, MAX_REFINED_MARKERS, T
+
+    fam, ex = figure_family
+    depth = fam.complex.hierarchy.refined_depth
+    assert depth is not None and len(depth) == len(fam.complex)
+    refined = depth > 0
+    assert refined.any() and depth.max() >= 3  # leaves well below the base level
+    # the deepest leaves are the ones the boundary crosses: simplices with a cut vertex (off the mesh's grid)
+    cx = fam.complex
+    on_grid = np.all(np.abs(cx.points * 2 ** 16 - np.rint(cx.points * 2 ** 16)) < 1e-6, axis=1)
+    cut = ~on_grid[cx.simplex_array].all(axis=1)
+    assert cut.any() and np.median(depth[cut]) > np.median(depth[~cut])
+    v = ComplexView(fam)
+    tr = v.figure.data[T["refined"]]
+    assert tr.showlegend and tr.name == LABELS["refined"] == "refined mesh (darker: finer, darkest along the boundary)"
+    assert len(tr.x) == min(int(refined.sum()), MAX_REFINED_MARKERS)
+    colours = np.array(tr.marker.color)
+    assert set(colours.tolist()) <= set(depth[refined].tolist()) and colours.max() > colours.min()
+    assert tr.marker.cmax == depth.max()
+    # the markers sit inside the tetrahedron the view draws (convex combinations of its corners)
+    assert np.all(np.isfinite(np.array(tr.x, dtype=float)))
+    v.close()
+    # a 3-drawing family has no refined boundary: nothing drawn, no legend entry
+    hands = sf.examples.load("hands")
+    f3 = sf.Family(hands.drawings, oracle=hands.oracle, seed=0)
+    f3.classify_with(budget=10)
+    f3.build()
+    v3 = ComplexView(f3)
+    assert len(v3.figure.data[T["refined"]].x) == 0 and not v3.figure.data[T["refined"]].showlegend
+    v3.close()

@@ -34,16 +34,17 @@ from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwa
 
 # Trace order (indices into figure.data); names are the legend entries.
 TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
-          "unclassified", "current", "examples", "outline")
+          "unclassified", "current", "examples", "outline", "refined")
 T = {name: i for i, name in enumerate(TRACES)}
 COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
           "vertices": "#555555", "legal": "#2ca02c", "illegal": "#d62728", "unclassified": "#9a9a9a",
-          "current": "#ff9f1a", "outline": "#9a9a9a"}
+          "current": "#ff9f1a", "outline": "#9a9a9a", "refined": "#8c510a"}
 #: the legend's words for the traces (a trace is listed only while it has something to show)
 LABELS = {"tetrahedra": "legal region (tetrahedra)", "triangles": "legal region (triangles)",
           "edges": "legal region (edges)", "points": "isolated legal points", "vertices": "complex vertices",
           "legal": "answered legal", "illegal": "answered illegal", "unclassified": "not asked",
-          "current": "current drawing", "examples": "examples", "outline": "interpolation space"}
+          "current": "current drawing", "examples": "examples", "outline": "interpolation space",
+          "refined": "refined mesh (darker: finer, darkest along the boundary)"}
 NAME_OF = {label: name for name, label in LABELS.items()}
 #: traces hidden until their legend entry is clicked: thousands of markers would hide the fill
 ON_DEMAND = ("vertices", "unclassified")
@@ -54,6 +55,10 @@ PART_COLORS = ("#2ca02c", "#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 FILL_OPACITY = 0.99
 #: flat colour, no shading: a flat region shows exactly its legend colour
 FLAT_LIGHT = dict(ambient=1.0, diffuse=0.0, specular=0.0, roughness=1.0, fresnel=0.0)
+#: refined meshes (4 to 6 drawings): at most this many of the simplices below the base level get a marker
+MAX_REFINED_MARKERS = 3000
+#: its markers' colours by refinement depth, pale (coarse) to dark (fine)
+REFINED_SCALE = [[0.0, "#f6e8c3"], [0.5, "#d8b365"], [1.0, "#8c510a"]]
 # What to redraw after a change of each Family trait.
 _DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"},
           "current": {"current"}}
@@ -308,6 +313,9 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                          marker=dict(size=3, color="#888"), hoverinfo="text", showlegend=False),
             go.Scatter3d(name=LABELS["outline"], mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
                          hoverinfo="skip", showlegend=False),
+            go.Scatter3d(name=LABELS["refined"], mode="markers", **empty,
+                         marker=dict(size=2, color=COLORS["refined"], colorscale=REFINED_SCALE, opacity=0.6),
+                         hoverinfo="skip", showlegend=False),
         ]
 
     def _listed(self, name: str, present: bool) -> None:
@@ -359,6 +367,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                 data[T[name]].update(x=[], y=[], z=[])
             for name in ("tetrahedra", "triangles", "edges", "points", "vertices"):
                 self._listed(name, False)
+            self._update_refined(None, None)
             return
         x, y, z = self._xyz(cx.points)
         sa, sizes = cx.simplex_array, cx.sizes
@@ -388,6 +397,25 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         data[T["vertices"]].update(x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(),
                                    customdata=used.tolist())
         self._listed("vertices", bool(len(used)))
+        self._update_refined(cx, P)
+
+    def _update_refined(self, cx, P) -> None:
+        """A marker at the centre of each simplex whose leaf was bisected below the base level,
+        coloured by that depth (at most MAX_REFINED_MARKERS, evenly spread)."""
+        depth = getattr(cx.hierarchy, "refined_depth", None) if cx is not None else None
+        rows = np.flatnonzero(depth > 0) if depth is not None else np.zeros(0, dtype=np.int64)
+        rows = rows[np.linspace(0, len(rows) - 1, MAX_REFINED_MARKERS).astype(np.int64)] \
+            if len(rows) > MAX_REFINED_MARKERS else rows
+        tr = self.figure.data[T["refined"]]
+        if len(rows):
+            sa, k = cx.simplex_array[rows], cx.sizes[rows]
+            centre = np.where(sa >= 0, 1.0, 0.0)[:, :, None] * P[np.maximum(sa, 0)]
+            c = centre.sum(axis=1) / k[:, None]
+            tr.update(x=c[:, 0].tolist(), y=c[:, 1].tolist(), z=c[:, 2].tolist(),
+                      marker=dict(color=depth[rows].tolist(), cmin=1, cmax=max(2, int(depth.max()))))
+        else:
+            tr.update(x=[], y=[], z=[])
+        self._listed("refined", bool(len(rows)))
 
     def _update_complex_now(self) -> None:
         with self.figure.batch_update():
