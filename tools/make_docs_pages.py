@@ -63,7 +63,8 @@ LAYERS = [
     ("complex", "Simplicial complex", ("sfwidgets.complex",),
      "The legal region: simplices over barycentric weights, point location, graphs, volumes."),
     ("geometry", "Geometry", ("sfwidgets.geometry",),
-     "Drawings, SVG input and output, registration (corresponding points) and rendering maps."),
+     "Drawings, SVG input and output, registration (corresponding points), rendering maps and the "
+     "Freudenthal subdivision of the simplex of weights."),
     ("examples", "Example sets and fonts", ("sfwidgets.examples", "sfwidgets.fonts"),
      "The bundled example sets with their automatic oracles, and glyph families from "
      "variable fonts."),
