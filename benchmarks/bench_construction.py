@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import time
 import tracemalloc
@@ -29,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sfwidgets.geometry import subdivision as sub
 from sfwidgets.authoring.diffusion import diffuse, neighbour_operator
 from sfwidgets.authoring.reconstruction import reconstruct
+from sfwidgets.geometry import subdivision as sub
 
 LEVELS = {3: 6, 4: 4, 5: 3, 6: 3}
 
@@ -88,14 +89,18 @@ def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 
     return rows
 
 
-def first_state_seconds(n_d: int) -> float:
-    """Seconds to the first AuthoringState of n_d drawings in a fresh process (imports excluded)."""
+def first_state_seconds(n_d: int) -> tuple[float, float]:
+    """(wall, CPU) seconds to the first AuthoringState of n_d drawings and its first question in a
+    fresh process (imports excluded). CPU seconds are what the work costs on an idle core; on a
+    shared machine the wall time is that times the wait for a core."""
     import subprocess
     import sys
 
     code = ("import time; from sfwidgets.authoring.questions import AuthoringState; t = time.perf_counter(); "
-            f"st = AuthoringState({n_d}); st.next_ids(1); print(time.perf_counter() - t)")
-    return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+            f"c = time.process_time(); st = AuthoringState({n_d}); st.next_ids(1); "
+            "print(time.perf_counter() - t, time.process_time() - c)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1])
 
 
 def refined_times(n_d: int, counts=(10, 50, 100, 200, 300), repeats: int = 2) -> list[dict]:
@@ -108,18 +113,20 @@ def refined_times(n_d: int, counts=(10, 50, 100, 200, 300), repeats: int = 2) ->
         while len(st.answers) < count:
             q = int(st.next_ids(1)[0])
             st.answer(q, bool(rule(st.index.weights([q]))[0]))
-        ask = build = np.inf
+        ask = build = ask_cpu = build_cpu = np.inf
         for _ in range(repeats):
             st._changed()
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             st.next_ids(1)
-            t1 = time.perf_counter()
+            c1, t1 = time.process_time(), time.perf_counter()
             cx = st.build()
-            t2 = time.perf_counter()
+            c2, t2 = time.process_time(), time.perf_counter()
             ask, build = min(ask, t1 - t0), min(build, t2 - t1)
+            ask_cpu, build_cpu = min(ask_cpu, c1 - c0), min(build_cpu, c2 - c1)
         rows.append({"n_d": n_d, "answers": count, "candidates": len(st._refined_candidates()) + 1,
                      "leaves": len(st.refined_mesh()[0].leaves), "simplices": len(cx),
-                     "next_question_s": ask, "build_s": build})
+                     "next_question_s": ask, "build_s": build, "next_question_cpu_s": ask_cpu,
+                     "build_cpu_s": build_cpu, "load_average": os.getloadavg()[0]})
     return rows
 
 
@@ -156,14 +163,16 @@ def main() -> None:
 def print_refined(json_path) -> dict:
     first = {n_d: first_state_seconds(n_d) for n_d in (4, 5, 6)}
     print("\n# adaptive, 4-6 drawings (refined meshes): first AuthoringState + first question in a fresh process")
-    print("  ".join(f"n_d={n}: {t:.2f} s" for n, t in first.items()))
+    print("  ".join(f"n_d={n}: {t:.2f} s wall, {c:.2f} s CPU" for n, (t, c) in first.items()))
     rows = [r for n_d in (4, 5, 6) for r in refined_times(n_d)]
-    print("# next question (candidate mesh, surrogate, ranking) and build() (full mesh, cut), best of 2")
-    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'leaves':>7} {'simplices':>9} {'next question ms':>17} "
-          f"{'build s':>8}")
+    print("# next question (candidate mesh, surrogate, ranking) and build() (full mesh, cut), best of 2;")
+    print("# wall and CPU (the process's own seconds: the cost on an idle core), load average at the row")
+    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'leaves':>7} {'simplices':>9} {'next ms':>8} "
+          f"{'CPU ms':>7} {'build s':>8} {'CPU s':>6} {'load':>5}")
     for r in rows:
         print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {r['leaves']:>7} {r['simplices']:>9} "
-              f"{1000 * r['next_question_s']:>17.1f} {r['build_s']:>8.2f}")
+              f"{1000 * r['next_question_s']:>8.1f} {1000 * r['next_question_cpu_s']:>7.1f} {r['build_s']:>8.2f} "
+              f"{r['build_cpu_s']:>6.2f} {r['load_average']:>5.1f}")
     result = {"first_state_s": first, "times": rows}
     if json_path is not None:
         out = Path(json_path).with_name("construction_refined.json")
