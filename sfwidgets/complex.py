@@ -16,16 +16,19 @@ from functools import cached_property
 
 import networkx as nx
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .checks import check_weights
 from .geometry.simplex import simplex_volumes
+from .geometry.subdivision import leaf_index, subdivision_level
 
 DEFAULT_TOL = 1e-9
 
 
 @dataclass(frozen=True)
 class Hierarchy:
-    """Where a complex came from in the Freudenthal subdivision (see authoring.subdivision).
+    """Where a complex came from in the Freudenthal subdivision (see geometry.subdivision).
 
     dim: d = n_d - 1; level: the leaf level; leaf_of_simplex: (S,) the leaf each maximal
     simplex is a face of; grid_vertex: (m,) the level's point index of every complex vertex;
@@ -34,6 +37,9 @@ class Hierarchy:
     cells: True when the simplices are not faces of the level's leaves but lie inside them
     (a refined and cut mesh, `authoring.cutting`): point location then tests the simplices of
     the point's leaf (grid_vertex and leaf_simplex are unused).
+    refined_depth: refined meshes, (S,) the bisections below its base leaf of the leaf each
+    simplex lies in (deepest along the boundary, graded away from it); what the 3-D view colours
+    to show where the boundary is being refined. None otherwise.
     """
 
     dim: int
@@ -42,10 +48,10 @@ class Hierarchy:
     grid_vertex: np.ndarray
     leaf_simplex: np.ndarray
     cells: bool = False
+    refined_depth: np.ndarray | None = None
 
     def level_data(self, level: int | None = None):
         """The subdivision level (points, leaves) this complex was built on, or another ``level`` of it."""
-        from .authoring.subdivision import subdivision_level
 
         return subdivision_level(self.dim, self.level if level is None else level)
 
@@ -194,7 +200,9 @@ class SimplicialComplex:
             out.append(np.sort(arr[:, pairs].reshape(-1, 2), axis=1))
         if not out:
             return np.zeros((0, 2), dtype=np.int64)
-        return np.unique(np.concatenate(out), axis=0)
+        e = np.concatenate(out)
+        m = int(e.max()) + 1  # one int64 code per edge (a row-wise unique sorts slow void scalars)
+        return np.stack(np.divmod(np.unique(e[:, 0] * m + e[:, 1]), m), axis=1)
 
     @cached_property
     def vertex_simplices(self) -> list[np.ndarray]:
@@ -238,8 +246,6 @@ class SimplicialComplex:
         S = len(self)
         if not S:
             return np.zeros(0, dtype=np.int64)
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
 
         # simplices and vertices as one bipartite graph: a simplex is joined to its vertices
         sa = self.simplex_array
@@ -338,7 +344,6 @@ class SimplicialComplex:
         return found, local
 
     def _locate_grid(self, w: np.ndarray, tol: float):
-        from .authoring.subdivision import leaf_index
 
         h = self.hierarchy
         level = h.level_data()
@@ -376,7 +381,6 @@ class SimplicialComplex:
         return indptr, order, np.linalg.inv(verts)
 
     def _locate_cells(self, w: np.ndarray, tol: float):
-        from .authoring.subdivision import leaf_index
 
         h = self.hierarchy
         indptr, order, inv = self._cell_index

@@ -30,11 +30,9 @@ LAYERS = [
 ]
 FACADE = "sfwidgets"
 
-# Today's exceptions, each being removed by other work in progress; delete an entry once its
-# import is gone (the tests below fail on an entry that no longer matches anything).
-UPWARD_ALLOWED: set[tuple[str, str]] = {
-    ("sfwidgets.complex", "sfwidgets.authoring.subdivision"),  # subdivision moves down into geometry/
-}
+# Known exceptions, each with its reason; delete an entry once its import is gone (the tests below
+# fail on an entry that no longer matches anything).
+UPWARD_ALLOWED: set[tuple[str, str]] = set()
 PRIVATE_ALLOWED: set[tuple[str, str]] = set()
 CYCLES_ALLOWED: set[frozenset[str]] = {
     # Drawing.to_svg / Drawing.from_svg call the SVG writer and reader (imports inside the methods)

@@ -23,16 +23,19 @@ the same code however it was reached, so the mesh is a deterministic function of
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
-from .subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 
 #: numerator bits of refined points per dimension d: codes stay below 2**51 (exact in a JSON
 #: number and in JavaScript), so the deepest uniform-equivalent level is 16 / 12 / 10
 ID_BITS = {1: 24, 2: 24, 3: 16, 4: 12, 5: 10}
+#: the closure's prefilter of suspect points (a power of two)
+BITMAP_SIZE = 1 << 18
 #: at most this many closure rounds per bisection (Maubach's closure needs about d per level)
 MAX_CLOSURE_ROUNDS = 200
 
@@ -104,6 +107,12 @@ class RefinedMesh:
                    tag=np.full(n_leaves, d, dtype=np.int64), base=np.arange(n_leaves, dtype=np.int64),
                    generation=np.zeros(n_leaves, dtype=np.int64))
 
+    def copy(self) -> "RefinedMesh":
+        """An independent copy (bisection writes the leaf arrays in place)."""
+        return RefinedMesh(d=self.d, bits=self.bits, base_level=self.base_level, numerators=self.numerators,
+                           codes=self.codes, leaves=self.leaves.copy(), tag=self.tag.copy(), base=self.base,
+                           generation=self.generation.copy())
+
     # ------------------------------------------------------------------ lookups
     def _sorted(self):
         cache = self.__dict__.get("_sorted_cache")
@@ -129,21 +138,32 @@ class RefinedMesh:
         self.codes = np.concatenate([self.codes, uniq[new]])
         return idx[inverse.reshape(-1)]
 
+    def _parity(self) -> np.ndarray:
+        """(p,) each point's numerators' parities as bits (cached, extended as points are added)."""
+        cache = self.__dict__.get("_parity_cache")
+        if cache is None or len(cache) != len(self.codes):
+            start = 0 if cache is None else len(cache)
+            new = ((self.numerators[start:] & 1) << np.arange(self.n)).sum(axis=1)
+            cache = self.__dict__["_parity_cache"] = new if cache is None else np.concatenate([cache, new])
+        return cache
+
     def edge_midpoints(self, rows: np.ndarray | None = None) -> np.ndarray:
         """(L, E) codes of the midpoints of every edge of the leaves (E = n (n-1) / 2); -1 for an
         edge at the finest resolution. Codes are linear in the numerators, so a midpoint's code
         is the mean of its ends' codes, defined where the ends agree in every numerator's parity."""
         leaves = self.leaves if rows is None else self.leaves[rows]
         pairs = _edge_pairs(self.n)
-        parity = ((self.numerators & 1) << np.arange(self.n)).sum(axis=1)
-        a, b = leaves[:, pairs[:, 0]], leaves[:, pairs[:, 1]]
-        return np.where(parity[a] == parity[b], (self.codes[a] + self.codes[b]) >> 1, -1)
+        parity = self._parity()[leaves]  # (L, n)
+        codes = self.codes[leaves]
+        a, b = pairs[:, 0], pairs[:, 1]
+        return np.where(parity[:, a] == parity[:, b], (codes[:, a] + codes[:, b]) >> 1, -1)
 
     # ------------------------------------------------------------------ bisection
     def bisect(self, rows: np.ndarray) -> np.ndarray:
         """Bisect the leaves `rows` (Maubach's rule); children replace each leaf in place and at
         the end. Returns the vertices of the leaves bisected."""
         rows = np.unique(np.asarray(rows, dtype=np.int64))
+        self.last_new = np.zeros(0, dtype=np.int64)
         if not len(rows):
             return np.zeros(0, dtype=np.int64)
         leaves, tag = self.leaves[rows], self.tag[rows]
@@ -153,7 +173,9 @@ class RefinedMesh:
         s = self.numerators[x0] + self.numerators[xk]
         if (s & 1).any():
             raise ValueError(f"refinement is at its finest resolution (2^-{self.bits}); no deeper bisection")
+        before = len(self.codes)
         z = self._add_points(s >> 1)
+        self.last_new = self.codes[before:]  # codes of the points this bisection added
         n = self.n
         col = np.arange(n)[None, :]
         t = tag[:, None]
@@ -172,51 +194,83 @@ class RefinedMesh:
         self.generation = np.concatenate([self.generation, self.generation[rows]])
         return np.unique(leaves)
 
-    def hanging(self, near: np.ndarray | None = None) -> np.ndarray:
-        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming);
-        with `near` (vertex indices), only leaves with one of those vertices are looked at."""
+    def hanging(self, near: np.ndarray | None = None, suspects: np.ndarray | None = None) -> np.ndarray:
+        """Leaves with a mesh vertex at the midpoint of one of their edges (not conforming).
+
+        near (vertex indices): only leaves with one of those vertices are looked at; suspects
+        (point codes): only those points are looked for (all of the mesh's when None)."""
+        return self._hanging(near, suspects)[0]
+
+    def _hanging(self, near, suspects) -> tuple[np.ndarray, np.ndarray]:
+        """(hanging leaves, codes of the vertices hanging on them)."""
         rows = None
         if near is not None:
-            rows = np.flatnonzero(np.isin(self.leaves, near).any(axis=1))
+            mark = np.zeros(len(self.codes), dtype=bool)
+            mark[near] = True
+            rows = np.flatnonzero(mark[self.leaves].any(axis=1))
         mids = self.edge_midpoints(rows)
-        found = self.find(np.maximum(mids.reshape(-1), 0)).reshape(mids.shape)
-        bad = ((found >= 0) & (mids >= 0)).any(axis=1)
-        return np.flatnonzero(bad) if rows is None else rows[bad]
+        if suspects is None:
+            hit = self.find(np.maximum(mids.reshape(-1), 0)).reshape(mids.shape) >= 0
+        else:
+            suspects = np.unique(suspects)
+            if not len(suspects):
+                return np.zeros(0, dtype=np.int64), suspects
+            # a bitmap of the suspects' low bits rules out almost every midpoint without a search
+            bitmap = np.zeros(BITMAP_SIZE, dtype=bool)
+            bitmap[suspects & (BITMAP_SIZE - 1)] = True
+            hit = bitmap[mids & (BITMAP_SIZE - 1)]
+            maybe = np.flatnonzero(hit)
+            pos = np.minimum(np.searchsorted(suspects, mids.flat[maybe]), len(suspects) - 1)
+            hit.flat[maybe] = suspects[pos] == mids.flat[maybe]
+        hit &= mids >= 0
+        bad = hit.any(axis=1)
+        return (np.flatnonzero(bad) if rows is None else rows[bad]), np.unique(mids[hit])
 
-    def conform(self, near: np.ndarray | None = None) -> int:
+    def conform(self, near: np.ndarray | None = None, suspects: np.ndarray | None = None) -> int:
         """Bisect leaves with hanging vertices until there are none; returns the rounds taken.
+
         `near`: the vertices of the leaves bisected last (a hanging vertex can only sit on a
-        leaf holding both ends of the edge it halves, which were vertices of a bisected leaf)."""
+        leaf holding both ends of the edge it halves, which were vertices of a bisected leaf).
+        `suspects`: codes of the points that can hang (the points the last bisection added, on a
+        mesh conforming before it). Only those can hang afterwards, and after each round only
+        the ones still found hanging and the round's new points: a point that hung on no leaf
+        hangs on none of their children, which lie inside their parents."""
         for rounds in range(MAX_CLOSURE_ROUNDS):
-            bad = self.hanging(near)
+            bad, hung = self._hanging(near, suspects)
             if not len(bad):
                 return rounds
             near = self.bisect(bad)
+            if suspects is not None:
+                suspects = np.concatenate([hung, self.last_new])
         raise RuntimeError(f"refinement closure did not end in {MAX_CLOSURE_ROUNDS} rounds")
 
     def refine(self, rows: np.ndarray) -> None:
-        """Bisect `rows`, then restore conformity."""
-        self.conform(self.bisect(rows))
-
+        """Bisect `rows` of a conforming mesh, then restore conformity."""
+        near = self.bisect(rows)
+        self.conform(near, self.last_new)
     # ------------------------------------------------------------------ checks
     def volumes(self) -> np.ndarray:
         """(L,) d-volume of each leaf in staircase coordinates (the simplex has volume 1/d!)."""
         y = np.cumsum(self.weights[self.leaves][:, :, ::-1], axis=2)[:, :, ::-1][:, :, 1:]  # (L, n, d)
         e = y[:, 1:, :] - y[:, :1, :]
-        import math
-
         return np.abs(np.linalg.det(e)) / math.factorial(self.d)
 
 
-def refine_boundary(mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int) -> RefinedMesh:
+def refine_boundary(mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int,
+                    labels: np.ndarray | None = None) -> RefinedMesh:
     """Bisect the leaves whose vertices' labels disagree, generation by generation, while the mesh
     stays under `max_leaves` leaves and the leaves under `max_generation` bisections.
 
     label_of(indices) -> bool labels of mesh points (asked only for points not labelled yet).
     Each round bisects every mixed leaf of the coarsest generation present among them once (a
     front that deepens evenly), then closes; it stops before a round that would pass max_leaves.
+    labels: the labels of the mesh's points when known (a copy of a mesh this refined with a
+    smaller budget: the rounds go on from where that one stopped, with the same result as
+    starting afresh).
     """
-    labels = np.asarray(label_of(np.arange(len(mesh.codes))), dtype=bool)
+    if labels is None:
+        labels = label_of(np.arange(len(mesh.codes)))
+    labels = np.asarray(labels, dtype=bool)
     while True:
         lab = labels[mesh.leaves]
         mixed = lab.any(axis=1) & ~lab.all(axis=1) & (mesh.generation < max_generation)

@@ -16,7 +16,7 @@ from typing import Sequence
 import numpy as np
 import scipy.sparse as sparse
 
-from ..authoring.subdivision import KEY_BITS
+from ..geometry.subdivision import KEY_BITS
 from ..complex import DEFAULT_TOL, SimplicialComplex
 
 __all__ = ["MergedComplex", "UnionComplex", "merge_complexes", "exact_keys", "KEY_SCALE"]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..authoring.diffusion import diffuse
-from ..authoring.subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 from .marks import COLORS
 from .svg import Canvas, SVGFigure, element, num, segments_data
 from .views import TRIANGLE, Frame

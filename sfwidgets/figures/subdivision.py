@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..authoring.subdivision import subdivision_level
+from ..geometry.subdivision import subdivision_level
 from ..checks import check_int, is_int
 from .marks import COLORS
 from .svg import Canvas, SVGFigure, element, segments_data
