@@ -1,7 +1,7 @@
 // ClassifyCarousel: the pending question large, the next ones as small cards, the examples
 // for reference; Legal / Illegal / Undo / Build buttons and y n u keys. Answers go to Python as
 // custom messages; Python replies with the next cards (trait "cards") at once.
-import { el, markOffline, OFFLINE_WHY } from "./dom.js";
+import { el, FAILED, markOffline, OFFLINE_WHY } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
@@ -165,7 +165,7 @@ function render({ model, el: host }) {
   function drawStatus() {
     const s = model.get("status") || "";
     status.textContent = s;
-    if (s.startsWith("Error")) sent.clear();
+    if (s.startsWith(FAILED)) sent.clear(); // an action failed: the cards it sent are open again
   }
 
   function onCards() {

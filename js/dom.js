@@ -12,6 +12,9 @@ export function el(tag, attrs = {}, text = "") {
 export const OFFLINE_WHY = "Needs a running Jupyter kernel: this page is a static export. "
   + "Open the notebook in Jupyter to use it.";
 
+/** How every failure text of the widgets starts (sfwidgets/widgets/messages.py FAILED_PREFIX). */
+export const FAILED = "Could not ";
+
 /** In an exported page (the static model says so), mark `buttons` unavailable with the reason
  * on hover; returns true there, so the click handlers show the reason instead of sending. */
 export function markOffline(model, buttons) {

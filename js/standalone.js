@@ -64,8 +64,7 @@ class StaticModel {
   }
   save_changes() {}
   send(content) {
-    const what = content && typeof content.type === "string" ? `"${content.type}"` : "this action";
-    notify(`${what} ${NO_KERNEL}: this page is a static export.`);
+    notify(`That ${NO_KERNEL}: this page is a static export. Open the notebook in Jupyter to use it.`);
   }
   on(event, cb) {
     for (const name of event.split(/\s+/)) {
@@ -112,7 +111,8 @@ class StaticManager {
       await draw(model, box, this);
     } catch (err) {
       box.classList.add("sfw-static-error");
-      box.textContent = `could not show ${model.name}: ${err && err.message ? err.message : err}`;
+      box.textContent = `Could not show this ${widgetWord(model.name)} in this page (${err && err.message ? err.message : err}). `
+        + "Open the notebook in Jupyter to see it.";
       console.error(err);
     }
     return box;
@@ -171,7 +171,7 @@ function box(direction) {
   };
 }
 
-function disabled(el, title = NO_KERNEL) {
+function disabled(el, title = `Needs a running Jupyter kernel: this page is a static export.`) {
   el.disabled = true;
   el.title = title;
   return el;
@@ -221,9 +221,15 @@ function renderToggles(model, el) {
   el.appendChild(group);
 }
 
+/** "AnyModel" -> "widget", "DropdownModel" -> "dropdown": a model's kind in words. */
+function widgetWord(name) {
+  const kind = String(name || "").replace(/Model$/, "");
+  return kind === "" || kind === "Any" ? "widget" : kind.replace(/([a-z])([A-Z])/g, "$1 $2").toLowerCase();
+}
+
 function renderUnsupported(model, el) {
   el.classList.add("sfw-static-note");
-  el.textContent = `(${model.name.replace(/Model$/, "")}: ${NO_KERNEL})`;
+  el.textContent = `(a ${widgetWord(model.name)}: it ${NO_KERNEL} to show)`;
 }
 
 const RENDERERS = {

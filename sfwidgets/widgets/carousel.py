@@ -25,6 +25,7 @@ from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, ShowsMember
                     validated_member)
 from .progress_words import progress_words
 from .serialize import array_to_json
+from .messages import problem_text
 
 
 #: the most upcoming questions the carousel shows (each card is a drawing sent to the browser;
@@ -213,7 +214,7 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, StaticSnapshot, Show
             self._dispatch(content)
         except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
             log.warning("ClassifyCarousel: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
+            self.status = problem_text(e, content.get("type") if isinstance(content, dict) else None)
 
     def _dispatch(self, content) -> None:
         if not isinstance(content, dict) or not isinstance(content.get("type"), str):

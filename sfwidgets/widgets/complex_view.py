@@ -15,6 +15,7 @@ subset). A click makes the clicked point the member's part of the composite's cu
 from __future__ import annotations
 
 import asyncio
+import html
 import itertools
 import time
 
@@ -27,6 +28,7 @@ from ..figures import DEFAULT_VIEW, corner_positions, view_direction
 from ..geometry.simplex import regular_simplex_embedding
 import traitlets
 
+from .messages import problem_text
 from .parts_words import Parts
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
 from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
@@ -93,15 +95,19 @@ def first_camera(n_d: int) -> dict:
                 center=dict(x=0.0, y=0.0, z=0.0))
 
 
-def boundary_faces(tets: np.ndarray) -> np.ndarray:
+def boundary_faces(tets: np.ndarray, owners: bool = False):
     """(F, 3) triangles on the boundary of a union of tetrahedra (faces of exactly one of them).
 
     Inner faces are hidden inside the translucent solid and would multiply the mesh size by up
-    to four, so only the outer surface (including the walls of holes) is drawn.
+    to four, so only the outer surface (including the walls of holes) is drawn. With
+    ``owners``, also the (F,) row of ``tets`` each face belongs to (to colour it by its part).
     """
     tets = np.asarray(tets, dtype=np.int64).reshape(-1, 4)
-    faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)[boundary_face_mask(tets)]
-    return faces[np.lexsort(faces.T[::-1])] if len(faces) else np.zeros((0, 3), dtype=np.int64)
+    faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)
+    keep = np.flatnonzero(boundary_face_mask(tets))
+    keep = keep[np.lexsort(faces[keep].T[::-1])] if len(keep) else keep
+    faces = faces[keep] if len(keep) else np.zeros((0, 3), dtype=np.int64)
+    return (faces, keep // len(TET_FACES)) if owners else faces
 
 
 def _kernel_loop():
@@ -350,7 +356,7 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     def _update_complex(self) -> None:
         cx = self._target.complex
         data = self.figure.data
-        self._update_parts(cx, cx.simplex_array[cx.sizes == 3] if cx is not None and len(cx) else [])
+        by_part = self._update_parts(cx)
         if cx is None or len(cx) == 0:
             self._vertex_w = np.zeros((0, self._target.n_d))
             for name in ("tetrahedra", "triangles"):
@@ -363,14 +369,17 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         x, y, z = self._xyz(cx.points)
         sa, sizes = cx.simplex_array, cx.sizes
         tets = sa[sizes == 4, :4]
-        faces = boundary_faces(tets)
+        faces, owner = boundary_faces(tets, owners=True)
         tris = sa[sizes == 3, :3] if sa.shape[1] >= 3 else np.zeros((0, 3), dtype=np.int64)
+        # the simplex each drawn face comes from (its part colours the face)
+        of_face = {"tetrahedra": np.flatnonzero(sizes == 4)[owner], "triangles": np.flatnonzero(sizes == 3)}
         for name, f in (("tetrahedra", faces), ("triangles", tris)):
             self._listed(name, bool(len(f)))
             if len(f):
                 data[T[name]].update(x=x, y=y, z=z, i=f[:, 0].tolist(), j=f[:, 1].tolist(), k=f[:, 2].tolist())
             else:
                 data[T[name]].update(x=[], y=[], z=[], i=[], j=[], k=[])
+            self._colour_by_part(data[T[name]], cx, of_face[name] if by_part and len(f) else None)
         edges = sa[sizes == 2, :2] if sa.shape[1] >= 2 else np.zeros((0, 2), dtype=np.int64)
         P = cx.points @ self._E
         if len(edges):
@@ -393,20 +402,28 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         with self.figure.batch_update():
             self._update_complex()
 
-    def _update_parts(self, cx, tris) -> None:
-        """Name the parts under the plot; colour the triangles by part when asked."""
+    def _update_parts(self, cx) -> bool:
+        """Name the parts under the plot; True when the fill is to be coloured by part."""
         n_d = self._target.n_d
         parts = Parts(cx, np.eye(n_d), [self._label(i) for i in range(n_d)]) if cx is not None and len(cx) else None
         text = parts.summary() if parts is not None else ""
         self.parts_note.value = f"<small>{text}</small>" if text else ""
         several = parts is not None and parts.n_regions > 1
         self.color_parts.layout.display = "" if several else "none"
-        tr = self.figure.data[T["triangles"]]
-        if several and self.color_parts.value and len(tris):
-            part = cx.component_of[np.flatnonzero(cx.sizes == 3)]
-            tr.facecolor = [PART_COLORS[int(p) % len(PART_COLORS)] for p in part]
-        elif tr.facecolor is not None:
-            tr.facecolor = None
+        if not several or not self.color_parts.value:
+            for name in ("tetrahedra", "triangles"):
+                self._colour_by_part(self.figure.data[T[name]], cx, None)
+        return several and bool(self.color_parts.value)
+
+    @staticmethod
+    def _colour_by_part(trace, cx, simplices) -> None:
+        """Give each face of a mesh trace the colour of its simplex's part (None: one colour)."""
+        if simplices is None:
+            if trace.facecolor is not None:
+                trace.facecolor = None
+            return
+        palette = np.array(PART_COLORS)
+        trace.facecolor = palette[cx.component_of[simplices] % len(PART_COLORS)].tolist()
 
     def _update_current(self) -> None:
         cur = self._current_weights()
@@ -415,11 +432,11 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         if cur is None:
             tr.x, tr.y, tr.z = [], [], []
             if self._composite and self._family.current is not None:
-                self.status.value = (f"<small>the current drawing is not in this {self._family.member_word}: "
-                                     "choose another one or click a point here</small>")
+                self.status.value = (f"<small>The current drawing is not in this {self._family.member_word}: "
+                                     "choose another one above, or click a point here.</small>")
         else:
             tr.x, tr.y, tr.z = self._xyz(cur)
-            if self.status.value.startswith("<small>the current drawing is not in"):
+            if self.status.value.startswith("<small>The current drawing is not in"):
                 self.status.value = ""
 
     def _on_family(self, change) -> None:
@@ -459,13 +476,14 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                     self._update_current()
         except Exception as e:  # noqa: BLE001 - a redraw error must not break the other widgets
             log.warning("ComplexView: update of %s failed: %s", sorted(dirty), e)
-            self.status.value = f"<small>view not updated: {e}</small>"
+            self.status.value = f"<small>{html.escape(problem_text(e, 'update the 3-D view'))}</small>"
         self._last_flush = time.monotonic()
 
     def _on_corners(self, change) -> None:
         chosen = list(change["new"])
         if len(chosen) != 4:
-            self.status.value = f"<small>choose exactly 4 drawings to span the view ({len(chosen)} chosen)</small>"
+            self.status.value = (f"<small>Choose exactly 4 drawings to span the view ({len(chosen)} chosen); "
+                                 "the view keeps its corners until then.</small>")
             return
         self.status.value = ""
         self._corners = chosen
@@ -500,14 +518,15 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         cx = self._target.complex
         if cx is not None and len(cx) and not bool(cx.contains(w[None], tol=1e-7)[0]):
             log.warning("ComplexView: %s is outside the complex; not made current", np.round(w, 4).tolist())
-            self.status.value = "<small>that point is outside the family (illegal): not selected</small>"
+            self.status.value = ("<small>That point is an illegal drawing, outside the legal region, so it was not "
+                                 "selected: click a point inside the coloured region.</small>")
             return
         try:
             self._family.current = self._family.with_member(self.member, w) if self._composite else w
             self.status.value = ""
         except Exception as e:  # noqa: BLE001 - e.g. an illegal sample point outside the complex
             log.warning("ComplexView: cannot make %s current: %s", np.round(w, 4).tolist(), e)
-            self.status.value = f"<small>not selectable: {e}</small>"
+            self.status.value = f"<small>{html.escape(problem_text(e, 'select that point'))}</small>"
 
     def close(self) -> None:
         """Close the widget and its figure, and stop following the family."""

@@ -25,6 +25,7 @@ from . import _assets
 from ._base import OpensWithFullState, check_kwargs, log
 from .importer import IMPORT_CSS, FamilyMaker, issue_json, session_of
 from .serialize import array_to_json
+from .messages import problem_text
 
 
 class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget):
@@ -140,7 +141,7 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
             self._dispatch(content)
         except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
             log.warning("CorrespondenceEditor: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
+            self.status = problem_text(e, content.get("type") if isinstance(content, dict) else None)
         finally:
             if isinstance(seq, int) and not isinstance(seq, bool):
                 self.seq = max(self.seq, seq)

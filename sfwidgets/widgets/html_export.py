@@ -21,11 +21,12 @@ from ipywidgets.embed import dependency_state
 
 from . import _assets
 
-__all__ = ["to_html", "widget_state", "STATE_MIME", "VIEW_MIME"]
+__all__ = ["to_html", "notebook_to_html", "widget_state", "STATE_MIME", "VIEW_MIME"]
 
 STATE_MIME = "application/vnd.jupyter.widget-state+json"
 VIEW_MIME = "application/vnd.jupyter.widget-view+json"
 
+#: the page of to_html: JupyterLab's theme variables the widgets use, light and dark
 PAGE_CSS = """
 :root { color-scheme: light dark;
   --jp-layout-color0: #ffffff; --jp-layout-color1: #ffffff; --jp-layout-color2: #eeeeee;
@@ -42,6 +43,9 @@ PAGE_CSS = """
   --jp-brand-color1: #64b5f6; } }
 body { margin: 16px; background: var(--jp-layout-color0); color: var(--jp-ui-font-color1);
   font-family: var(--jp-ui-font-family); font-size: var(--jp-ui-font-size1); }
+"""
+#: the renderer's own elements (also on a notebook page, whose theme comes from nbconvert)
+RENDERER_CSS = """
 .sfw-static-banner { font-size: var(--jp-ui-font-size0); color: var(--jp-ui-font-color2); margin: 0 0 10px; }
 .sfw-static-box { gap: 4px; }
 .sfw-static-widget { box-sizing: border-box; min-width: 0; }
@@ -118,6 +122,26 @@ def _script_json(value) -> str:
     return json.dumps(value, separators=(",", ":"), allow_nan=False).replace("<", "\\u003c")
 
 
+def _renderer_script() -> str:
+    """js/standalone.js as an inline module script that renders the page's widget views."""
+    loader = _assets.asset_path("standalone.js").read_text(encoding="utf-8")
+    return "\n".join([
+        '<script type="module">',
+        loader.replace("export async function renderPage", "async function renderPage"),
+        "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
+        "console.error(err); });",
+        "</script>",
+    ])
+
+
+def _write_page(page: str, path, what: str) -> None:
+    path = Path(path)
+    try:
+        path.write_text(page, encoding="utf-8")
+    except OSError as exc:
+        raise OSError(f"could not write the {what} to {path}: {exc.strerror or exc}") from exc
+
+
 def to_html(widget, path=None, title: str = "sfwidgets") -> str:
     """One self-contained HTML page showing ``widget`` as it is now; written to ``path`` if given.
 
@@ -126,7 +150,6 @@ def to_html(widget, path=None, title: str = "sfwidgets") -> str:
     state = widget_state(widget)
     payload = {"version_major": 2, "version_minor": 0, "state": state}
     view = {"version_major": 2, "version_minor": 0, "model_id": widget.model_id}
-    loader = _assets.asset_path("standalone.js").read_text(encoding="utf-8")
     page = "\n".join([
         "<!DOCTYPE html>",
         '<html lang="en">',
@@ -135,7 +158,7 @@ def to_html(widget, path=None, title: str = "sfwidgets") -> str:
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         '<meta name="generator" content="sfwidgets">',
         f"<title>{html.escape(title)}</title>",
-        f"<style>{PAGE_CSS}</style>",
+        f"<style>{PAGE_CSS}{RENDERER_CSS}</style>",
         "</head>",
         "<body>",
         f'<p class="sfw-static-banner">{html.escape(title)}: a static export of sfwidgets widgets. Dragging a '
@@ -143,19 +166,62 @@ def to_html(widget, path=None, title: str = "sfwidgets") -> str:
         f'<script type="{STATE_MIME}">{_script_json(payload)}</script>',
         f'<script type="{VIEW_MIME}">{_script_json(view)}</script>',
         f'<script type="{LINKS_MIME}">{_script_json(marker_links(widget))}</script>',
-        '<script type="module">',
-        loader.replace("export async function renderPage", "async function renderPage"),
-        "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
-        "console.error(err); });",
-        "</script>",
+        _renderer_script(),
         "</body>",
         "</html>",
         "",
     ])
     if path is not None:
-        path = Path(path)
-        try:
-            path.write_text(page, encoding="utf-8")
-        except OSError as exc:
-            raise OSError(f"could not write the HTML export to {path}: {exc.strerror or exc}") from exc
+        _write_page(page, path, "HTML export")
     return page
+
+
+#: nbconvert's "lab" page with every remote script taken out: require.js, the CDN widget
+#: manager, MathJax and mermaid; the widget views are rendered by js/standalone.js, inline
+_NOTEBOOK_TEMPLATE = """{%- extends 'index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{%- block jupyter_widgets -%}{%- endblock jupyter_widgets -%}
+{%- block html_head_js_mathjax -%}{%- endblock html_head_js_mathjax -%}
+{%- block html_head_js_mermaidjs -%}{%- endblock html_head_js_mermaidjs -%}
+{% block extra_css %}<style>{{ resources.sfw_css }}</style>{% endblock extra_css %}
+{% block body_footer %}
+{%- if resources.sfw_renderer %}{{ resources.sfw_renderer }}{% endif %}
+</main>
+</body>
+{% endblock body_footer %}
+"""
+
+
+def notebook_to_html(notebook, path=None) -> str:
+    """An executed notebook as one HTML page that shows its widgets with no kernel and no network.
+
+    ``notebook`` is a path or an ``nbformat`` notebook; its widget state is the one nbconvert's
+    ``--ExecutePreprocessor.store_widget_state=True`` keeps in ``metadata.widgets``. The page is
+    nbconvert's JupyterLab-style HTML, but its widgets are drawn by the offline renderer of
+    :func:`to_html` instead of a widget manager from a CDN, and nothing else is fetched either
+    (no require.js, no MathJax: formulas stay in their TeX source). Written to ``path`` if given.
+    """
+    import nbformat
+    from jinja2 import DictLoader
+    from nbconvert import HTMLExporter
+
+    if isinstance(notebook, (str, Path)):
+        try:
+            notebook = nbformat.read(notebook, as_version=4)
+        except OSError as exc:
+            raise OSError(f"could not read the notebook {notebook}: {exc.strerror or exc}") from exc
+    if not isinstance(notebook, nbformat.NotebookNode):
+        raise TypeError(f"notebook_to_html() takes a notebook or its path, got {type(notebook).__name__}")
+    has_views = any(VIEW_MIME in out.get("data", {}) for cell in notebook.cells for out in cell.get("outputs", []))
+    if has_views and STATE_MIME not in notebook.metadata.get("widgets", {}):
+        raise ValueError("the notebook shows widgets but holds no widget state: execute it with "
+                         "--ExecutePreprocessor.store_widget_state=True first")
+    exporter = HTMLExporter(template_name="lab", extra_loaders=[DictLoader({"sfw_offline.html.j2": _NOTEBOOK_TEMPLATE})],
+                            template_file="sfw_offline.html.j2")
+    resources = {"sfw_css": RENDERER_CSS,
+                 "sfw_renderer": _renderer_script() if has_views else ""}
+    page, _ = exporter.from_notebook_node(notebook, resources=resources)
+    if path is not None:
+        _write_page(page, path, "notebook page")
+    return page
+

@@ -27,6 +27,7 @@ from . import _assets
 from ._base import OpensWithFullState, check_kwargs, log
 from .serialize import array_to_json
 from .snapshot import StaticSnapshot
+from .messages import problem_text
 
 # Layout of the import and correspondence views (theme variables only, as in widgets.css).
 IMPORT_CSS = """
@@ -221,7 +222,7 @@ class _ImportView(OpensWithFullState, anywidget.AnyWidget):
             self._dispatch(content)
         except Exception as e:  # noqa: BLE001 - a message must never break the kernel's comm
             log.warning("ImportPanel: message %r failed: %s", content, e)
-            self.status = f"Error: {e}"
+            self.status = problem_text(e, content.get("type") if isinstance(content, dict) else None)
         finally:
             if isinstance(seq, int) and not isinstance(seq, bool):
                 self.seq = max(self.seq, seq)

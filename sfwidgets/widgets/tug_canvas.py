@@ -29,6 +29,7 @@ from ._base import (FamilyLink, GuardsViewState, OpensWithFullState, as_weights,
                     checked_int, log, refuse_or_keep, topology)
 from .parts_words import Parts
 from .serialize import array_from_json, array_to_json
+from .messages import problem_text
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
 INSIDE_TOL = 1e-7
@@ -282,7 +283,7 @@ class TugCanvas(OpensWithFullState, GuardsViewState, StaticSnapshot, anywidget.A
             self._dispatch(content)
         except Exception as e:  # noqa: BLE001
             log.warning("TugCanvas: message %r failed: %s", content, e)
-            self.status = str(e) if isinstance(e, ValueError) else f"Something went wrong: {e}"
+            self.status = problem_text(e, content.get("type") if isinstance(content, dict) else None)
 
     def _dispatch(self, content) -> None:
         if not isinstance(content, dict) or not isinstance(content.get("type"), str):
