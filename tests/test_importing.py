@@ -372,7 +372,8 @@ def test_panel_messages_change_the_session_and_echo_seq():
     assert view.status == "That drawing was removed; nothing changed."
     # a bad value gives an error status, not an exception
     send(view, {"type": "place", "uid": uid_b, "curve": 9, "position": 0, "seq": 16})
-    assert view.status.startswith("Error: ") and "file curve 9 is out of range" in view.status and view.seq == 16
+    assert view.status.startswith("Could not move that curve: ") and "file curve 9 is out of range" in view.status
+    assert view.seq == 16
     send(view, {"type": "family", "seq": 17})
     assert isinstance(panel.family, Family) and panel.family.n_d == 2
     assert view.summary["family"].startswith("Family(2 drawings")
@@ -442,7 +443,7 @@ def test_editor_messages_add_move_delete_and_stale_clicks():
     # picks on different curves are refused
     send(ed, {**add, "arrangement": ed.arrangement, "seq": 3,
               "picks": [{"uid": u, "curve": c, "point": 1} for u, c in zip(uids, [0, 0, 1])]})
-    assert ed.status.startswith("Error: an anchor's points must be on the same curve")
+    assert ed.status.startswith("Could not add that anchor: an anchor's points must be on the same curve")
     send(ed, {"type": "move", "id": a["id"], "uid": uids[2], "point": 0.5, "arrangement": ed.arrangement, "seq": 4})
     assert ed.anchors[0]["points"][2] == pytest.approx(0.5)
     send(ed, {"type": "points_per_curve", "value": 24, "seq": 5})

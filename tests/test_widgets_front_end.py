@@ -184,7 +184,7 @@ def test_morph_between_parts_says_which_examples_are_where(built):
     assert away and t.reachable == [bool(p == here) for p in parts.of_example]
     t._handle_custom_msg({"type": "morph", "to": away[0]}, [])
     msg = t.status
-    assert msg.startswith(f"No legal morph reaches {t.names[away[0]]}")
+    assert msg.startswith(f"Could not play that morph. No legal morph reaches {t.names[away[0]]}")
     assert "simplices" not in msg and "component" not in msg and "Reset to" in msg
     assert "separate parts" in t.parts_text and t.names[away[0]] in t.parts_text
     t._handle_custom_msg({"type": "morph", "to": "sample"}, [])
@@ -205,3 +205,33 @@ def test_view_names_and_colours_the_parts(built):
     assert colours == set(PART_COLORS[:2])
     v.color_parts.value = False
     assert v.figure.data[T["triangles"]].facecolor is None
+
+
+def test_view_colours_the_parts_of_a_solid():
+    """4 drawings: the tetrahedra's outer faces take the colour of their tetrahedron's part."""
+    from sfwidgets.complex import SimplicialComplex
+    from sfwidgets.widgets import ComplexView
+    from sfwidgets.widgets.complex_view import PART_COLORS, T
+
+    t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    fam = Family([sf.Drawing([np.c_[np.cos(t) * (1 + a), np.sin(t) * (1 + b)]], closed=[True])
+                  for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4)]])
+    eye = np.eye(4)
+    # two tetrahedra at corners 0 and 1 (the one at corner 0 split in two): two parts, 2 + 1 simplices
+    near = lambda c: [eye[c]] + [0.7 * eye[c] + 0.3 * eye[o] for o in range(4) if o != c]  # noqa: E731
+    pts = np.array(near(0) + near(1) + [0.7 * eye[0] + 0.15 * (eye[1] + eye[2])])
+    fam.complex = SimplicialComplex(pts, [(0, 1, 2, 8), (0, 2, 3, 8), (4, 5, 6, 7)])
+    v = ComplexView(fam)
+    assert "2 separate parts" in v.parts_note.value and v.color_parts.layout.display == ""
+    tet = v.figure.data[T["tetrahedra"]]
+    assert tet.facecolor is None and len(tet.i) == 6 + 4  # the outer faces: the split one has 6
+    v.color_parts.value = True
+    faces = np.c_[tet.i, tet.j, tet.k]
+    colours = np.array(tet.facecolor)
+    assert len(colours) == len(faces)
+    in_first = (faces < 4).all(axis=1) | (faces == 8).any(axis=1)
+    part_of_first = fam.complex.component_of[0]
+    assert set(colours[in_first]) == {PART_COLORS[part_of_first]}
+    assert set(colours[~in_first]) == {PART_COLORS[1 - part_of_first]}
+    v.color_parts.value = False
+    assert v.figure.data[T["tetrahedra"]].facecolor is None

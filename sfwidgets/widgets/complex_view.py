@@ -34,9 +34,11 @@ from .snapshot import StaticSnapshot, complex_snapshot, family_summary
 from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
                     link_member, log, validated_member)
 
-# Trace order (indices into figure.data); names are the legend entries.
-TRACES = ("tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
-          "unclassified", "current", "examples", "outline")
+# Trace order (indices into figure.data); names are the legend entries. The outline comes first:
+# plotly's WebGL pick draws the traces in this order and a later one wins where two meet, so a
+# point on the simplex's outer edge is picked (clicked) rather than the outline under it.
+TRACES = ("outline", "tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
+          "unclassified", "current", "examples")
 T = {name: i for i, name in enumerate(TRACES)}
 COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
           "vertices": "#555555", "legal": "#2ca02c", "illegal": "#d62728", "unclassified": "#9a9a9a",
@@ -291,6 +293,8 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                                 marker=dict(size=size, color=COLORS[name]))
 
         return [
+            go.Scatter3d(name=LABELS["outline"], mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
+                         hoverinfo="skip", showlegend=False),
             go.Mesh3d(name=LABELS["tetrahedra"], **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
                       flatshading=True, showlegend=False, hoverinfo="skip"),
             go.Mesh3d(name=LABELS["triangles"], **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=FILL_OPACITY,
@@ -312,8 +316,6 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
                                      line=dict(color="#000", width=1)), hoverinfo="skip", showlegend=False),
             go.Scatter3d(name=LABELS["examples"], mode="markers+text", **empty, text=[], textposition="top center",
                          marker=dict(size=3, color="#888"), hoverinfo="text", showlegend=False),
-            go.Scatter3d(name=LABELS["outline"], mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
-                         hoverinfo="skip", showlegend=False),
         ]
 
     def _listed(self, name: str, present: bool) -> None:

@@ -206,7 +206,8 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, anywidget.AnyWidget)
             self.status = ""
         elif kind == "family":
             fam = self.to_family()
-            self.status = f"Made {fam!r}. It is editor.family in Python."
+            self.status = (f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
+                           f"it is editor.family in Python.")
         else:
             log.warning("CorrespondenceEditor: ignoring a message of unknown type %r", kind)
 

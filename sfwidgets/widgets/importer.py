@@ -235,7 +235,8 @@ class _ImportView(OpensWithFullState, anywidget.AnyWidget):
         session = self._panel.session
         if kind == "family":
             fam = self._panel.to_family()
-            self.status = f"Made {fam!r}. It is panel.family in Python."
+            self.status = (f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
+                           f"it is panel.family in Python.")
             return
         if kind == "match":
             session.match_first()

@@ -3,13 +3,20 @@
 One rule for every widget: say what could not be done, why in the user's terms, and what to do
 next; never an exception's class name, a traceback word or "Error:". A ``ValueError`` (bad
 input, a point outside the family, a file that does not read) carries a sentence written for
-the user and is shown; anything else is a fault of sfwidgets, so the status line says so and
-the details go to the log (``logging.getLogger("sfwidgets")``).
+the user and is shown (so do an IndexError, an OSError and a TraitError); anything else is a
+fault of sfwidgets, so the status line says so and the details go to the log
+(``logging.getLogger("sfwidgets")``).
 """
 
 from __future__ import annotations
 
-__all__ = ["FAILED_PREFIX", "problem_text", "ACTIONS"]
+import traitlets
+
+__all__ = ["FAILED_PREFIX", "problem_text", "ACTIONS", "USER_ERRORS"]
+
+#: exceptions that say what was wrong with what the user asked (bad values, an index out of
+#: range, a file that does not read or write): their message is shown
+USER_ERRORS = (ValueError, IndexError, OSError, traitlets.TraitError)
 
 #: every failure text starts so (the carousel's front end un-greys the cards it sent on one)
 FAILED_PREFIX = "Could not "
@@ -31,16 +38,21 @@ ACTIONS = {
 }
 
 
-def _sentence(text: str) -> str:
-    text = " ".join(str(text).split()).rstrip(".")
-    return text[:1].lower() + text[1:] if text[:2] != text[:2].upper() else text
+def _written_for_people(text: str) -> bool:
+    """A message that is whole sentences (a capital first, a full stop last): it says what to do."""
+    return text[:1].isupper() and text.endswith((".", "!", "?"))
 
 
 def problem_text(exc: BaseException, action: str | None = None) -> str:
     """The status text for ``exc`` raised while doing ``action`` (a browser message type, or
-    words): ``"Could not <action>: <why>. Nothing was changed; <what next>"``."""
+    words): ``"Could not <action>. <the message>"`` for a message written as sentences,
+    ``"Could not <action>: <the message>. Nothing was changed."`` for a short one, and a
+    plain "something went wrong" for any other exception (a fault, logged, not the user's)."""
     doing = ACTIONS.get(action, action) if action else "do that"
-    if isinstance(exc, ValueError) and str(exc).strip():
-        return f"{FAILED_PREFIX}{doing}: {_sentence(exc)}. Nothing was changed; change that and try again."
+    text = " ".join(str(exc).split()) if isinstance(exc, USER_ERRORS) else ""
+    if text and _written_for_people(text):
+        return f"{FAILED_PREFIX}{doing}. {text}"
+    if text:
+        return f"{FAILED_PREFIX}{doing}: {text.rstrip('.')}. Nothing was changed."
     return (f"{FAILED_PREFIX}{doing}: something went wrong inside sfwidgets. Nothing was changed; try "
             "again, and if it happens again, the log (logger \"sfwidgets\") has the details to report.")

@@ -170,4 +170,4 @@ def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
     assert result["at_index"] == result["clicked"]
     assert result["where"] == [[result["index"]]] * 3
     assert result["index"] == 0  # a closed curve's first anchor is its start
-    assert editor.locator("[data-testid='sfw-status']").inner_text().startswith("Made Family(3 drawings")
+    assert editor.locator("[data-testid='sfw-status']").inner_text().startswith("Made a family of 3 drawings")

@@ -1,19 +1,27 @@
 """Clicking a point of the ComplexView's 3-D scene makes it the family's current point, and the
 TugCanvas beside it shows that drawing (the card's "clicking a point in the 3D view makes it
-the canvas's current drawing"), with a real mouse on plotly's WebGL scene in JupyterLab."""
+the canvas's current drawing"), with a real mouse on plotly's WebGL scene in JupyterLab.
+
+The point clicked lies on the outer edge of the interpolation triangle, and the complex's
+vertices and the points not asked are first shown from the legend (they start hidden): there,
+plotly's pick once gave the outline under the point and the click selected nothing (issue #16)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from sfwidgets.widgets.complex_view import T
+from sfwidgets.widgets.complex_view import LABELS, T
 
 PLOT = "document.querySelector('.jp-OutputArea-output .js-plotly-plot')"
 TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
 CLICKABLE = ("legal", "unclassified", "vertices")  # (a click on an illegal point is refused)
-# Points away from the simplex's outer edges: once vertices or not-asked points are shown from the
-# legend (they start hidden), plotly's pick on the outer edge gives the outline, drawn earlier, and
-# the click selects nothing there (README, limitations; issue #16).
+# Screen position of scene points (x, y, z), as plotly's gl3d scene projects them.
+PROJECT = f"""(pts) => {{ const gd = {PLOT}; const sc = gd._fullLayout.scene._scene;
+  const cp = sc.glplot.cameraParams, ds = sc.dataScale, r = gd.querySelector('canvas').getBoundingClientRect();
+  const mul = (M, v) => [0, 1, 2, 3].map((j) => M[j] * v[0] + M[4 + j] * v[1] + M[8 + j] * v[2] + M[12 + j] * v[3]);
+  return pts.map((p) => {{ let q = [p[0] * ds[0], p[1] * ds[1], p[2] * ds[2], 1];
+    q = mul(cp.projection, mul(cp.view, mul(cp.model, q)));
+    return [r.x + (q[0] / q[3] + 1) / 2 * r.width, r.y + (1 - q[1] / q[3]) / 2 * r.height]; }}); }}"""
 
 
 def _hover_at(page, x, y):
@@ -32,37 +40,45 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
         "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam, height=460)\nv",
         "t = TugCanvas(fam, size=300)\nt",
     ])
-    page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === 11", timeout=60_000)
+    page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)
     lab.widget("sfw-tug")
     page.evaluate(f"""() => {{ {PLOT}.on('plotly_hover', (e) => {{
         const p = e.points[0]; window.__sfwHover = {{ curve: p.curveNumber, point: p.pointNumber }}; }}); }}""")
     plot = page.locator(".jp-OutputArea-output .js-plotly-plot").first
     plot.scroll_into_view_if_needed()
-    # the complex's vertices and the points not asked are drawn on demand: show them
-    k.run(f"v.figure.data[{T['vertices']}].visible = True\nv.figure.data[{T['unclassified']}].visible = True")
+    # the complex's vertices and the points not asked are drawn on demand: show them from the legend
     for name in ("vertices", "unclassified"):
+        item = plot.locator("g.legend g.traces").filter(has_text=LABELS[name])
+        item.locator("rect.legendtoggle").click()
         page.wait_for_function(f"() => {PLOT}.data[{T[name]}].visible === true", timeout=10_000)
-    box = plot.bounding_box()
+    page.wait_for_timeout(500)  # the new traces' first frames
     wanted = {T[name] for name in CLICKABLE}
+    k.run("import numpy as np")
+    # candidates: legal points (inside the complex) on the triangle's outer edge, not the current one
+    edge = k.value("""[[n, i, w.tolist()] for n, W in (("vertices", v._vertex_w), ("unclassified", v._sample_w["unclassified"]),
+                      ("legal", v._sample_w["legal"])) for i, w in enumerate(W)
+                     if w.min() < 1e-9 and w.max() < 1 - 1e-9 and fam.complex.contains(w[None])[0]
+                     and not np.allclose(w, fam.current)][:400:7]""")
+    assert len(edge) >= 5, f"only {len(edge)} legal points on the outer edge to click"
+    E = np.array(k.value("v._E.tolist()"))
+    screen = page.evaluate(PROJECT, [(np.array(w) @ E).tolist() for _, _, w in edge])
 
     def weights_of(h):
         name = next(n for n in CLICKABLE if T[n] == h["curve"])
         expr = f"v._vertex_w[{h['point']}]" if name == "vertices" else f"v._sample_w[{name!r}][{h['point']}]"
-        return k.value(f"[{expr}.tolist(), bool(fam.complex.contains({expr}[None])[0])]")
+        return k.value(f"{expr}.tolist()")
 
-    hit = None
-    for fy in np.linspace(0.15, 0.85, 12):
-        for fx in np.linspace(0.15, 0.85, 16):
-            x, y = box["x"] + fx * box["width"], box["y"] + fy * box["height"]
-            h = _hover_at(page, x, y)
-            if h and h["curve"] in wanted:
-                want, inside = weights_of(h)
-                if inside and min(want) > 0.02 and not np.allclose(want, k.value("fam.current.tolist()")):
-                    hit = (x, y, want)
-                    break
-        if hit:
-            break
-    assert hit, "no legal point (inside the complex) found under the pointer in a 16 x 12 scan of the scene"
+    hit, missed = None, 0
+    for (x, y), (_, _, w) in zip(screen, edge):
+        h = _hover_at(page, x, y)
+        if h and h["curve"] in wanted:
+            got = weights_of(h)
+            if np.allclose(got, w, atol=1e-9):  # the point under the pointer, not a neighbour
+                hit = (x, y, got)
+                break
+        missed += 1
+    assert hit, f"none of {len(edge)} legal points on the outer edge is picked under the pointer"
+    assert missed <= 2, f"{missed} outer-edge points before one was picked (plotly's pick gives the outline?)"
     x, y, want = hit
     # a press that lasts a few frames, as a hand's click does (plotly's scene ignores a
     # down/up within one frame)
