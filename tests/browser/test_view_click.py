@@ -9,6 +9,7 @@ plotly's pick once gave the outline under the point and the click selected nothi
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from sfwidgets.widgets.complex_view import LABELS, T
 
@@ -43,7 +44,8 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)
     lab.widget("sfw-tug")
     page.evaluate(f"""() => {{ {PLOT}.on('plotly_hover', (e) => {{
-        const p = e.points[0]; window.__sfwHover = {{ curve: p.curveNumber, point: p.pointNumber }}; }}); }}""")
+        const p = e.points[0]; window.__sfwHover = {{ curve: p.curveNumber, point: p.pointNumber, xyz: [p.x, p.y, p.z] }};
+        }}); }}""")
     plot = page.locator(".jp-OutputArea-output .js-plotly-plot").first
     plot.scroll_into_view_if_needed()
     # the complex's vertices and the points not asked are drawn on demand: show them from the legend
@@ -63,34 +65,35 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     E = np.array(k.value("v._E.tolist()"))
     screen = page.evaluate(PROJECT, [(np.array(w) @ E).tolist() for _, _, w in edge])
 
-    def weights_of(h):
-        name = next(n for n in CLICKABLE if T[n] == h["curve"])
-        expr = f"v._vertex_w[{h['point']}]" if name == "vertices" else f"v._sample_w[{name!r}][{h['point']}]"
-        return k.value(f"{expr}.tolist()")
+    # the point under the pointer (or its neighbour on the edge, a pixel away) is picked: plotly's
+    # pick gave the outline for about 40 % of them before the outline became the first trace
+    to_weights = np.linalg.inv(np.vstack([E[:, :2].T, np.ones(3)]))
 
-    hit, missed = None, 0
-    for (x, y), (_, _, w) in zip(screen, edge):
+    def on_edge(h):
+        w = to_weights @ np.array([h["xyz"][0], h["xyz"][1], 1.0])
+        return w if h["curve"] in wanted and w.min() < 1e-9 else None
+
+    tried = list(zip(screen, edge))[:12]
+    picked = []
+    for (x, y), (_, _, w) in tried:
         h = _hover_at(page, x, y)
-        if h and h["curve"] in wanted:
-            got = weights_of(h)
-            if np.allclose(got, w, atol=1e-9):  # the point under the pointer, not a neighbour
-                hit = (x, y, got)
-                break
-        missed += 1
-    assert hit, f"none of {len(edge)} legal points on the outer edge is picked under the pointer"
-    assert missed <= 2, f"{missed} outer-edge points before one was picked (plotly's pick gives the outline?)"
-    x, y, want = hit
+        if h and on_edge(h) is not None and np.linalg.norm(np.array(h["xyz"]) - np.array(w) @ E) < 0.02:
+            picked.append((x, y, on_edge(h)))
+    assert len(picked) >= len(tried) - 1, (f"only {len(picked)} of {len(tried)} legal points on the outer edge "
+                                           "are picked under the pointer")
+    x, y, want = picked[0]
+    assert on_edge(_hover_at(page, x, y)) == pytest.approx(want, abs=1e-12)
     # a press that lasts a few frames, as a hand's click does (plotly's scene ignores a
     # down/up within one frame)
     page.mouse.down()
     page.evaluate("() => new Promise((r) => { let n = 0; const f = () => (++n > 3 ? r() : requestAnimationFrame(f)); f(); })")
     page.mouse.up()
     for _ in range(100):
-        if np.allclose(k.value("fam.current.tolist()"), want, atol=1e-12):
+        if np.allclose(k.value("fam.current.tolist()"), want, atol=1e-9):
             break
         page.wait_for_timeout(50)
     now = np.array(k.value("fam.current.tolist()"))
-    np.testing.assert_allclose(now, want, atol=1e-12)  # the clicked point is the current drawing
+    np.testing.assert_allclose(now, want, atol=1e-9)  # the clicked point is the current drawing
     # the canvas (browser side) shows that drawing
     try:
         page.wait_for_function(
