@@ -218,7 +218,10 @@ def test_view_colours_the_parts_of_a_solid():
                   for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4)]])
     eye = np.eye(4)
     # two tetrahedra at corners 0 and 1 (the one at corner 0 split in two): two parts, 2 + 1 simplices
-    near = lambda c: [eye[c]] + [0.7 * eye[c] + 0.3 * eye[o] for o in range(4) if o != c]  # noqa: E731
+
+    def near(c):
+        return [eye[c]] + [0.7 * eye[c] + 0.3 * eye[o] for o in range(4) if o != c]
+
     pts = np.array(near(0) + near(1) + [0.7 * eye[0] + 0.15 * (eye[1] + eye[2])])
     fam.complex = SimplicialComplex(pts, [(0, 1, 2, 8), (0, 2, 3, 8), (4, 5, 6, 7)])
     v = ComplexView(fam)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import traitlets
 
-__all__ = ["FAILED_PREFIX", "problem_text", "ACTIONS", "USER_ERRORS"]
+__all__ = ["ACTIONS", "FAILED_PREFIX", "USER_ERRORS", "problem_text"]
 
 #: exceptions that say what was wrong with what the user asked (bad values, an index out of
 #: range, a file that does not read or write): their message is shown

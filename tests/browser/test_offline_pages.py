@@ -34,7 +34,7 @@ def written():
     env = dict(os.environ, VENV=sys.prefix, PYTHONHASHSEED="0",
                PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep))
     run = subprocess.run(["bash", str(REPO / "scripts" / "studio.sh"), "--no-server"], env=env,
-                         capture_output=True, text=True, timeout=900)
+                         capture_output=True, text=True, timeout=900, check=False)
     assert run.returncode == 0, f"studio.sh --no-server failed:\n{run.stdout[-2000:]}\n{run.stderr[-3000:]}"
     pages = sorted(p for p in BUILD.glob("**/*.html") if p.stat().st_mtime >= start)
     assert {p.name for p in pages} >= {"studio.html", "hands-studio.html"}, pages

@@ -9,7 +9,6 @@ plotly's pick once gave the outline under the point and the click selected nothi
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from sfwidgets.widgets.complex_view import LABELS, T
 
