@@ -64,7 +64,7 @@ def test_a_failing_message_goes_to_the_status_line_not_the_comm(caplog):
     w = Echoing()
     with caplog.at_level(logging.WARNING, logger=_base.log.name):
         w.deliver({"type": "boom", "seq": 9})
-    assert w.status == "Error: that point is outside the family"
+    assert w.status == "Could not boom: that point is outside the family. Nothing was changed."
     assert w.seq == 9
     assert "Echoing: message {'type': 'boom', 'seq': 9} failed" in caplog.text
 

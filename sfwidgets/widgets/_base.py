@@ -8,6 +8,8 @@ import logging
 import numpy as np
 import traitlets
 
+from .messages import problem_text
+
 log = logging.getLogger("sfwidgets.widgets")
 
 # Family traits the widgets observe (see sfwidgets.family.Family).
@@ -123,9 +125,10 @@ class HandlesMessages:
     def _listen(self) -> None:
         self.on_msg(self._on_msg)
 
-    def _message_error(self, e: Exception, kind: str) -> str:
-        """The status text for a message of type ``kind`` that failed with ``e``."""
-        return f"Error: {e}"
+    def _message_error(self, e: Exception, kind: str | None) -> str:
+        """The status text for a message of type ``kind`` that failed with ``e``: in words, what
+        could not be done and why (``messages.problem_text``)."""
+        return problem_text(e, kind)
 
     def _on_msg(self, _widget, content, buffers) -> None:
         seq = content.get("seq") if isinstance(content, dict) else None

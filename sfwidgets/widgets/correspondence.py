@@ -192,7 +192,8 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
             self.status = ""
         elif kind == "family":
             fam = self.to_family()
-            self.status = f"Made {fam!r}. It is editor.family in Python."
+            self.status = (f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
+                           f"it is editor.family in Python.")
 
     # ------------------------------------------------------------------ Python API
     def registered(self) -> list[Drawing]:
