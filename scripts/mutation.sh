@@ -39,8 +39,12 @@ MODULES=(
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
-  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py"
+  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
+  "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
+  "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
+  "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py"
+  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a
