@@ -59,7 +59,7 @@ def copies(wc):  # each owner's own copy of whole point q, as its part renders i
 
     # a real drag of the shared point toward the goal
     P0, goal = k.value("P0.tolist()"), k.value("goal.tolist()")
-    screen = lambda xy: page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", list(xy))  # noqa: E731
+    screen = lambda xy: page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", list(xy))
     before = int(w.get_attribute("data-sent-seq"))
     page.mouse.move(*screen(P0))
     page.mouse.down()
