@@ -14,6 +14,11 @@
 # judged are not run again (delete build/mutation/<module>/ to start over).
 # Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run; tests
 # marked slow (the long kill and fuzz loops) and SUBPROCESS_TESTS are left out.
+#
+#   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
+# runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
+# 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
+# mutants even when already judged. The report counts the mutants not run apart.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -33,7 +38,7 @@ MODULES=(
   "tug_scalar|sfwidgets/ops/tug_scalar.py|tests/test_tugging.py tests/test_tug_js.py"
   "drawing|sfwidgets/geometry/drawing.py|tests/test_svg_read.py tests/test_rendering.py tests/test_family.py"
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
-  "projection|sfwidgets/ops/projection.py|tests/test_projection.py"
+  "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py"
   "subdivision|sfwidgets/authoring/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
@@ -73,7 +78,8 @@ run_module() {
     for t in $tests; do echo "    $t"; done
   } >"$dir/setup.cfg"
   echo "== $name ($file): $(date +%H:%M:%S)"
-  (cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" \
+  # set -f: the sample's globs go to mutmut unexpanded
+  (set -f; cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" ${MUTATION_SAMPLE:-} \
      >"$dir/run.log" 2>&1) || echo "   mutmut exited with $? (see $dir/run.log)"
   (cd "$dir" && env -u PYTHONPATH "$PY" "$ROOT/tools/mutation_report.py" "$name" "$file") >"$OUT/$name.txt"; head -1 "$OUT/$name.txt"
 }

@@ -1,0 +1,43 @@
+"""Projection behaviour that mutation testing found unchecked (scripts/mutation.sh projection):
+the shape check of `project_point_to_simplex` and branch and bound's pruning."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from sfwidgets.ops import project, project_point_to_simplex
+from strategies import build_labelled_complex, make_space, random_drawings
+from test_projection import target_for
+
+
+@pytest.mark.parametrize(("G", "b", "shapes"), [
+    (np.zeros((2, 3)), np.zeros(2), "(2, 3) and (2,)"),  # G not square (b fits its rows)
+    (np.zeros(3), np.zeros(3), "(3,) and (3,)"),  # G not a matrix
+    (np.eye(2), np.zeros(3), "(2, 2) and (3,)"),  # b of another size
+])
+def test_project_point_to_simplex_names_mismatched_shapes(G, b, shapes):
+    with pytest.raises(ValueError, match="^" + re.escape(f"expected G (k, k) and b (k,), got {shapes}") + "$"):
+        project_point_to_simplex(G, b, 0.0)
+
+
+def test_project_point_to_simplex_takes_integer_input():
+    lam, dist = project_point_to_simplex(np.array([[1, 0], [0, 1]]), np.array([0, 0]), 1)
+    np.testing.assert_allclose(lam, [0.5, 0.5])
+    assert dist == pytest.approx(np.sqrt(1.5))  # |(0.5, 0.5) - K|^2 = 0.5 - 0 + 1
+
+
+def test_branch_and_bound_prunes_cells():
+    """bnb finds brute force's answer while projecting fewer cells and simplices than the mesh has
+    (the point of the bound): a bound slack that lets every cell through evaluates them all."""
+    rng = np.random.default_rng(7)
+    cx = build_labelled_complex(rng, 3, 3, 0.6)
+    space = make_space(cx, random_drawings(rng, 4, 30))
+    for _ in range(5):
+        K = target_for(space, rng)
+        bnb, brute = project(space, K, "bnb"), project(space, K, "brute")
+        assert bnb.distance == pytest.approx(brute.distance, rel=1e-9)
+        assert brute.evaluated == len(space.mesh)
+        assert bnb.evaluated < brute.evaluated, (bnb.evaluated, brute.evaluated)
