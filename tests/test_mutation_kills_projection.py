@@ -7,10 +7,10 @@ import re
 
 import numpy as np
 import pytest
-
-from sfwidgets.ops import project, project_point_to_simplex
 from strategies import build_labelled_complex, make_space, random_drawings
 from test_projection import target_for
+
+from sfwidgets.ops import project, project_point_to_simplex
 
 
 @pytest.mark.parametrize(("G", "b", "shapes"), [

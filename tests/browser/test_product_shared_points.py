@@ -87,8 +87,11 @@ def copies(wc):  # each owner's own copy of whole point q, as its part renders i
     expect = k.value("p.render(p.current).points.ravel().tolist()")
     assert max(abs(a - b) for a, b in zip(drawn, expect)) < 1e-6
 
-    # one whole-drawing tug step of the shared point, browser against Python (both owners move)
-    case = k.value("dict(w=w0.tolist(), q=int(q), target=goal.tolist(), expect=p.tug(w0, int(q), goal).tolist())")
+    # one whole-drawing tug step of the shared point (what a drag frame computes and draws),
+    # browser against Python: both owners move, and the drawing has the point at their mean
+    case = k.value("""(lambda w1: dict(w=w0.tolist(), q=int(q), target=goal.tolist(), expect=w1.tolist(),
+        points=p.render(w1).points.ravel().tolist()))(p.tug(w0, int(q), goal))""")
     got = page.evaluate(f"(c) => {TUG}.sfw.tugWhole(c.w, c.q, c.target)", case)
     assert got is not None
     assert max(abs(a - b) for a, b in zip(got["weights"], case["expect"])) <= 1e-9, (case, got)
+    assert max(abs(a - b) for a, b in zip(got["points"], case["points"])) <= 1e-6
