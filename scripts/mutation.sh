@@ -44,9 +44,9 @@ MODULES=(
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
-  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
-  "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
-  "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py"
+  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py"
+  "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
+  "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
   "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py"
   "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
@@ -55,7 +55,8 @@ MODULES=(
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a
 # mutant, and they take minutes
 SUBPROCESS_TESTS="tests/test_reliability_files.py::test_kill_during_a_loop_of_saves_always_leaves_a_loadable_file
-tests/test_family.py::test_kill_during_session_loses_no_answer"
+tests/test_family.py::test_kill_during_session_loses_no_answer
+tests/test_composite_files.py::test_sigkilled_union_loses_no_acknowledged_answer"
 
 list() { for m in "${MODULES[@]}"; do IFS='|' read -r name file tests <<<"$m"; echo "$name: $file <- $tests"; done; }
 if [ "${1:-}" = "--list" ]; then list; exit 0; fi

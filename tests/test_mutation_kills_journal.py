@@ -1,0 +1,55 @@
+"""Journal and save behaviour that mutation testing found unchecked (scripts/mutation.sh journal
+fileio): temporary files only in the family's own folder, none left when a write fails."""
+
+from __future__ import annotations
+
+import errno
+import tempfile
+
+import pytest
+from test_family import oracle, triangle_family
+
+import sfwidgets as sf
+import sfwidgets.fileio
+import sfwidgets.journal
+from sfwidgets.persistence import journal_path
+
+
+def test_saving_and_journalling_need_no_system_temporary_folder(tmp_path, monkeypatch):
+    """The new file and journal are written next to the family and renamed into place (a rename is
+    atomic only within one file system): a missing system temporary folder (TMPDIR) is no obstacle."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "no-such-tmp"))
+    folder = tmp_path / "work"
+    folder.mkdir()
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(folder / "fam.json")
+    fam.classify_with(oracle, budget=2)
+    fam.save(path)  # a second save replaces both the file and its journal
+    fam.classify_with(oracle, budget=1)
+    assert sorted(p.name for p in folder.iterdir()) == ["fam.json", "fam.json.journal"]
+    assert sf.Family.load(path).answers == fam.answers
+    assert not (tmp_path / "no-such-tmp").exists()
+
+
+@pytest.mark.parametrize("module", [sfwidgets.journal, sfwidgets.fileio])
+def test_a_full_disk_during_a_save_leaves_no_temporary_file(tmp_path, monkeypatch, module):
+    """The disk fills up while the new journal's base line (journal) or the file itself (fileio) is
+    written: the save fails with the OSError, no temporary file is left in the folder and later
+    answers are still journalled."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(tmp_path / "fam.json")
+    before = sorted(p.name for p in tmp_path.iterdir())
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(module, "write_all", full)
+    with pytest.raises(OSError, match="No space left"):
+        fam.save(path)
+    monkeypatch.undo()
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert journal_path(path).exists()
+    fam.classify_with(oracle, budget=1)  # the old journal still takes the answers after the failed save
+    assert sf.Family.load(path).answers == fam.answers
