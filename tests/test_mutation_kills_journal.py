@@ -4,10 +4,12 @@ fileio): temporary files only in the family's own folder, none left when a write
 from __future__ import annotations
 
 import errno
+import gc
 import tempfile
 
 import pytest
 from test_family import oracle, triangle_family
+from test_reliability_data import fill_disk, small_tmpfs
 
 import sfwidgets as sf
 import sfwidgets.fileio
@@ -53,3 +55,37 @@ def test_a_full_disk_during_a_save_leaves_no_temporary_file(tmp_path, monkeypatc
     assert journal_path(path).exists()
     fam.classify_with(oracle, budget=1)  # the old journal still takes the answers after the failed save
     assert sf.Family.load(path).answers == fam.answers
+
+
+def test_a_journal_that_cannot_be_started_warns_at_the_users_load(tmp_path):
+    """Loading on a full disk where the journal must be started afresh: loaded read-only, with a
+    warning that points at the caller's line (not at sfwidgets' internals)."""
+    with small_tmpfs("256k") as mnt:
+        fam = triangle_family(seed=2)
+        fam.classify_with(oracle, budget=4)
+        path = fam.save(mnt / "fam.json")
+        expected = fam.answers
+        del fam
+        gc.collect()
+        journal_path(path).unlink()  # so the load must write a new journal's base line
+        fill_disk(mnt)
+        with pytest.warns(UserWarning, match="cannot write its journal") as caught:
+            loaded = sf.Family.load(path)
+        assert caught[0].filename == __file__
+        assert loaded.read_only and loaded.answers == expected
+        del loaded
+
+
+def test_a_new_family_saved_over_a_file_another_one_journals_takes_it_over(tmp_path):
+    """Family b (never saved) saves over the file family a journals: b journals there from then on,
+    a refuses answers instead of writing into b's journal."""
+    a = triangle_family(seed=2)
+    a.classify_with(oracle, budget=4)
+    path = a.save(tmp_path / "fam.json")
+    b = triangle_family(seed=3)
+    b.classify_with(oracle, budget=2)
+    b.save(path)
+    b.classify_with(oracle, budget=1)
+    with pytest.raises(sf.JournalError, match="another Family object in this process"):
+        a.answer(a.pending.id, True)
+    assert sf.Family.load(path).answers == b.answers
