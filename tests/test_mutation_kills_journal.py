@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import errno
 import gc
+import re
+import subprocess
 import tempfile
 
 import pytest
@@ -14,7 +16,7 @@ from test_reliability_data import fill_disk, small_tmpfs
 import sfwidgets as sf
 import sfwidgets.fileio
 import sfwidgets.journal
-from sfwidgets.persistence import journal_path
+from sfwidgets.persistence import FamilyFileError, journal_path
 
 
 def test_saving_and_journalling_need_no_system_temporary_folder(tmp_path, monkeypatch):
@@ -89,3 +91,35 @@ def test_a_new_family_saved_over_a_file_another_one_journals_takes_it_over(tmp_p
     with pytest.raises(sf.JournalError, match="another Family object in this process"):
         a.answer(a.pending.id, True)
     assert sf.Family.load(path).answers == b.answers
+
+
+def test_loading_through_a_link_is_refused_unless_read_only(tmp_path):
+    """A load would journal (write) beside the file, so a link is refused as a save refuses it,
+    with the real path to use; read-only, nothing is written and the link is followed."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(tmp_path / "fam.json")
+    expected = fam.answers
+    del fam
+    gc.collect()
+    link = tmp_path / "link.json"
+    link.symlink_to(path)
+    with pytest.raises(FamilyFileError, match=rf"link\.json: is a symbolic link .*save to the real path \({re.escape(str(path))}\)"):
+        sf.Family.load(link)
+    assert sf.Family.load(link, read_only=True).answers == expected
+
+
+def test_loading_from_a_read_only_place_warns_at_the_users_load():
+    with small_tmpfs("1m") as mnt:
+        fam = triangle_family(seed=2)
+        fam.classify_with(oracle, budget=4)
+        path = fam.save(mnt / "fam.json")
+        del fam
+        gc.collect()
+        got = subprocess.run(["mount", "-o", "remount,ro", str(mnt)], capture_output=True, text=True, check=False)
+        if got.returncode != 0:
+            pytest.skip(f"cannot remount read-only ({got.stderr.strip()})")
+        with pytest.warns(UserWarning, match="loaded read-only") as caught:
+            loaded = sf.Family.load(path)
+        assert caught[0].filename == __file__ and loaded.read_only
+        del loaded
