@@ -65,7 +65,8 @@ run_module() {
   local name=$1 file=$2 tests=$3 dir="$OUT/$1"
   mkdir -p "$dir"
   rm -rf "$dir/sfwidgets" "$dir/tests"
-  cp -a "$ROOT/sfwidgets" "$ROOT/tests" "$dir/"  # -a keeps mtimes: mutmut reuses unchanged results
+  rm -rf "$dir/js"
+  cp -a "$ROOT/sfwidgets" "$ROOT/tests" "$ROOT/js" "$dir/"  # -a keeps mtimes: mutmut reuses unchanged results
   rm -rf "$dir/tests/browser"
   # no [tool.mutmut] in this copy's pyproject.toml, so mutmut reads setup.cfg
   sed '/^\[tool.mutmut\]/,$d' "$ROOT/pyproject.toml" >"$dir/pyproject.toml"
@@ -73,6 +74,7 @@ run_module() {
     echo "[mutmut]"
     echo "source_paths = sfwidgets"
     echo "only_mutate = $file"
+    echo "also_copy = js"  # the node tests of test_tug_js.py import js/tug_math.js
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
     for t in $SUBPROCESS_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
