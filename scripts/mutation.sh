@@ -58,6 +58,14 @@ SUBPROCESS_TESTS="tests/test_reliability_files.py::test_kill_during_a_loop_of_sa
 tests/test_family.py::test_kill_during_session_loses_no_answer
 tests/test_composite_files.py::test_sigkilled_union_loses_no_acknowledged_answer"
 
+# tests that check a warning's stack level (it points at the caller's line): under mutmut every
+# mutated function is called through a trampoline, one frame more, so they fail on the clean code
+# and mutmut stops. They are left out; a stacklevel mutant then survives and is checked by hand.
+STACKLEVEL_TESTS="tests/test_reliability_files.py::test_torn_last_line_is_dropped_and_later_answers_are_not_glued_to_it
+tests/test_reliability_files.py::test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice
+tests/test_mutation_kills_journal.py::test_a_journal_that_cannot_be_started_warns_at_the_users_load
+tests/test_mutation_kills_journal.py::test_loading_from_a_read_only_place_warns_at_the_users_load"
+
 list() { for m in "${MODULES[@]}"; do IFS='|' read -r name file tests <<<"$m"; echo "$name: $file <- $tests"; done; }
 if [ "${1:-}" = "--list" ]; then list; exit 0; fi
 
@@ -76,7 +84,7 @@ run_module() {
     echo "only_mutate = $file"
     echo "also_copy = js"  # the node tests of test_tug_js.py import js/tug_math.js
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
-    for t in $SUBPROCESS_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
+    for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
     for t in $tests; do echo "    $t"; done
   } >"$dir/setup.cfg"
