@@ -42,7 +42,7 @@ MODULES=(
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py"
   "subdivision|sfwidgets/authoring/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
-  "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py"
+  "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
   "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py"
   "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"

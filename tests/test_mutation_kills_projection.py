@@ -41,3 +41,21 @@ def test_branch_and_bound_prunes_cells():
         assert bnb.distance == pytest.approx(brute.distance, rel=1e-9)
         assert brute.evaluated == len(space.mesh)
         assert bnb.evaluated < brute.evaluated, (bnb.evaluated, brute.evaluated)
+
+
+def test_image_space_names_example_parameters_of_the_wrong_shape():
+    """One row of rendering parameters per example drawing: a row missing or too many, or a row of
+    the wrong length, is refused naming both shapes (not a crash later inside a projection)."""
+    from sfwidgets.geometry.rendering import rendering_map
+    from sfwidgets.ops import ImageSpace
+
+    rng = np.random.default_rng(1)
+    cx = build_labelled_complex(rng, 3, 2, 0.8)
+    drawings = random_drawings(rng, cx.n_d, 6)
+    rmap = rendering_map("linear", drawings[0])
+    P = rmap.params_batch(drawings)
+    ImageSpace(cx, rmap, P)  # the right shape
+    for bad in (P[:2], np.vstack([P, P[:1]]), P[:, :-1], P[0]):
+        with pytest.raises(ValueError, match=re.escape(f"example_params must have shape ({cx.n_d}, {P.shape[1]}) "
+                                                       f"(one row per example drawing), got {bad.shape}")):
+            ImageSpace(cx, rmap, bad)
