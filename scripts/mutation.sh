@@ -14,6 +14,11 @@
 # judged are not run again (delete build/mutation/<module>/ to start over).
 # Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run; tests
 # marked slow (the long kill and fuzz loops) and SUBPROCESS_TESTS are left out.
+#
+#   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
+# runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
+# 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
+# mutants even when already judged. The report counts the mutants not run apart.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -33,21 +38,34 @@ MODULES=(
   "tug_scalar|sfwidgets/ops/tug_scalar.py|tests/test_tugging.py tests/test_tug_js.py"
   "drawing|sfwidgets/geometry/drawing.py|tests/test_svg_read.py tests/test_rendering.py tests/test_family.py"
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
-  "projection|sfwidgets/ops/projection.py|tests/test_projection.py"
+  "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py"
   "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
-  "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py"
+  "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
-  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py"
+  "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py"
+  "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
+  "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py"
   "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py"
+  "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py"
+  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a
 # mutant, and they take minutes
 SUBPROCESS_TESTS="tests/test_reliability_files.py::test_kill_during_a_loop_of_saves_always_leaves_a_loadable_file
-tests/test_family.py::test_kill_during_session_loses_no_answer"
+tests/test_family.py::test_kill_during_session_loses_no_answer
+tests/test_composite_files.py::test_sigkilled_union_loses_no_acknowledged_answer"
+
+# tests that check a warning's stack level (it points at the caller's line): under mutmut every
+# mutated function is called through a trampoline, one frame more, so they fail on the clean code
+# and mutmut stops. They are left out; a stacklevel mutant then survives and is checked by hand.
+STACKLEVEL_TESTS="tests/test_reliability_files.py::test_torn_last_line_is_dropped_and_later_answers_are_not_glued_to_it
+tests/test_reliability_files.py::test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice
+tests/test_mutation_kills_journal.py::test_a_journal_that_cannot_be_started_warns_at_the_users_load
+tests/test_mutation_kills_journal.py::test_loading_from_a_read_only_place_warns_at_the_users_load"
 
 list() { for m in "${MODULES[@]}"; do IFS='|' read -r name file tests <<<"$m"; echo "$name: $file <- $tests"; done; }
 if [ "${1:-}" = "--list" ]; then list; exit 0; fi
@@ -56,7 +74,8 @@ run_module() {
   local name=$1 file=$2 tests=$3 dir="$OUT/$1"
   mkdir -p "$dir"
   rm -rf "$dir/sfwidgets" "$dir/tests"
-  cp -a "$ROOT/sfwidgets" "$ROOT/tests" "$dir/"  # -a keeps mtimes: mutmut reuses unchanged results
+  rm -rf "$dir/js"
+  cp -a "$ROOT/sfwidgets" "$ROOT/tests" "$ROOT/js" "$dir/"  # -a keeps mtimes: mutmut reuses unchanged results
   rm -rf "$dir/tests/browser"
   # no [tool.mutmut] in this copy's pyproject.toml, so mutmut reads setup.cfg
   sed '/^\[tool.mutmut\]/,$d' "$ROOT/pyproject.toml" >"$dir/pyproject.toml"
@@ -64,13 +83,15 @@ run_module() {
     echo "[mutmut]"
     echo "source_paths = sfwidgets"
     echo "only_mutate = $file"
+    echo "also_copy = js"  # the node tests of test_tug_js.py import js/tug_math.js
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
-    for t in $SUBPROCESS_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
+    for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
     for t in $tests; do echo "    $t"; done
   } >"$dir/setup.cfg"
   echo "== $name ($file): $(date +%H:%M:%S)"
-  (cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" \
+  # set -f: the sample's globs go to mutmut unexpanded
+  (set -f; cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" ${MUTATION_SAMPLE:-} \
      >"$dir/run.log" 2>&1) || echo "   mutmut exited with $? (see $dir/run.log)"
   (cd "$dir" && env -u PYTHONPATH "$PY" "$ROOT/tools/mutation_report.py" "$name" "$file") >"$OUT/$name.txt"; head -1 "$OUT/$name.txt"
 }

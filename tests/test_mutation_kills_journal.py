@@ -1,0 +1,125 @@
+"""Journal and save behaviour that mutation testing found unchecked (scripts/mutation.sh journal
+fileio): temporary files only in the family's own folder, none left when a write fails."""
+
+from __future__ import annotations
+
+import errno
+import gc
+import re
+import subprocess
+import tempfile
+
+import pytest
+from test_family import oracle, triangle_family
+from test_reliability_data import fill_disk, small_tmpfs
+
+import sfwidgets as sf
+import sfwidgets.fileio
+import sfwidgets.journal
+from sfwidgets.persistence import FamilyFileError, journal_path
+
+
+def test_saving_and_journalling_need_no_system_temporary_folder(tmp_path, monkeypatch):
+    """The new file and journal are written next to the family and renamed into place (a rename is
+    atomic only within one file system): a missing system temporary folder (TMPDIR) is no obstacle."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "no-such-tmp"))
+    folder = tmp_path / "work"
+    folder.mkdir()
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(folder / "fam.json")
+    fam.classify_with(oracle, budget=2)
+    fam.save(path)  # a second save replaces both the file and its journal
+    fam.classify_with(oracle, budget=1)
+    assert sorted(p.name for p in folder.iterdir()) == ["fam.json", "fam.json.journal"]
+    assert sf.Family.load(path).answers == fam.answers
+    assert not (tmp_path / "no-such-tmp").exists()
+
+
+@pytest.mark.parametrize("module", [sfwidgets.journal, sfwidgets.fileio])
+def test_a_full_disk_during_a_save_leaves_no_temporary_file(tmp_path, monkeypatch, module):
+    """The disk fills up while the new journal's base line (journal) or the file itself (fileio) is
+    written: the save fails with the OSError, no temporary file is left in the folder and later
+    answers are still journalled."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(tmp_path / "fam.json")
+    before = sorted(p.name for p in tmp_path.iterdir())
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(module, "write_all", full)
+    with pytest.raises(OSError, match="No space left"):
+        fam.save(path)
+    monkeypatch.undo()
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert journal_path(path).exists()
+    fam.classify_with(oracle, budget=1)  # the old journal still takes the answers after the failed save
+    assert sf.Family.load(path).answers == fam.answers
+
+
+def test_a_journal_that_cannot_be_started_warns_at_the_users_load(tmp_path):
+    """Loading on a full disk where the journal must be started afresh: loaded read-only, with a
+    warning that points at the caller's line (not at sfwidgets' internals)."""
+    with small_tmpfs("256k") as mnt:
+        fam = triangle_family(seed=2)
+        fam.classify_with(oracle, budget=4)
+        path = fam.save(mnt / "fam.json")
+        expected = fam.answers
+        del fam
+        gc.collect()
+        journal_path(path).unlink()  # so the load must write a new journal's base line
+        fill_disk(mnt)
+        with pytest.warns(UserWarning, match="cannot write its journal") as caught:
+            loaded = sf.Family.load(path)
+        assert caught[0].filename == __file__
+        assert loaded.read_only and loaded.answers == expected
+        del loaded
+
+
+def test_a_new_family_saved_over_a_file_another_one_journals_takes_it_over(tmp_path):
+    """Family b (never saved) saves over the file family a journals: b journals there from then on,
+    a refuses answers instead of writing into b's journal."""
+    a = triangle_family(seed=2)
+    a.classify_with(oracle, budget=4)
+    path = a.save(tmp_path / "fam.json")
+    b = triangle_family(seed=3)
+    b.classify_with(oracle, budget=2)
+    b.save(path)
+    b.classify_with(oracle, budget=1)
+    with pytest.raises(sf.JournalError, match="another Family object in this process"):
+        a.answer(a.pending.id, True)
+    assert sf.Family.load(path).answers == b.answers
+
+
+def test_loading_through_a_link_is_refused_unless_read_only(tmp_path):
+    """A load would journal (write) beside the file, so a link is refused as a save refuses it,
+    with the real path to use; read-only, nothing is written and the link is followed."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(tmp_path / "fam.json")
+    expected = fam.answers
+    del fam
+    gc.collect()
+    link = tmp_path / "link.json"
+    link.symlink_to(path)
+    with pytest.raises(FamilyFileError, match=rf"link\.json: is a symbolic link .*save to the real path \({re.escape(str(path))}\)"):
+        sf.Family.load(link)
+    assert sf.Family.load(link, read_only=True).answers == expected
+
+
+def test_loading_from_a_read_only_place_warns_at_the_users_load():
+    with small_tmpfs("1m") as mnt:
+        fam = triangle_family(seed=2)
+        fam.classify_with(oracle, budget=4)
+        path = fam.save(mnt / "fam.json")
+        del fam
+        gc.collect()
+        got = subprocess.run(["mount", "-o", "remount,ro", str(mnt)], capture_output=True, text=True, check=False)
+        if got.returncode != 0:
+            pytest.skip(f"cannot remount read-only ({got.stderr.strip()})")
+        with pytest.warns(UserWarning, match="loaded read-only") as caught:
+            loaded = sf.Family.load(path)
+        assert caught[0].filename == __file__ and loaded.read_only
+        del loaded
