@@ -34,11 +34,20 @@ def agreement_curve(name: str, strategy: str, seed: int, budgets: list[int], n_t
         asked += fam.classify_with(ex.oracle, budget=budget - asked)
         cx = fam.build()
         scores = score_labels(cx.contains(w), truth)
-        rows.append({"set": name, "strategy": strategy, "seed": seed, "budget": budget, "asked": asked,
-                     "agreement": scores.agreement, "balanced_accuracy": scores.balanced_accuracy,
-                     "simplices": len(cx),
-                     "level": cx.hierarchy.level if cx.hierarchy else None,
-                     "seconds": time.perf_counter() - t0})
+        rows.append(
+            {
+                "set": name,
+                "strategy": strategy,
+                "seed": seed,
+                "budget": budget,
+                "asked": asked,
+                "agreement": scores.agreement,
+                "balanced_accuracy": scores.balanced_accuracy,
+                "simplices": len(cx),
+                "level": cx.hierarchy.level if cx.hierarchy else None,
+                "seconds": time.perf_counter() - t0,
+            }
+        )
     return rows
 
 
@@ -57,7 +66,9 @@ def main() -> None:
                 rows += agreement_curve(name, strategy, seed, sorted(args.budgets))
     for measure in ("agreement", "balanced_accuracy"):
         print(f"\n{measure.replace('_', ' ')}")
-        print(f"{'set':<22} {'strategy':<8} {'seed':>4} " + " ".join(f"{'@' + str(b):>7}" for b in sorted(args.budgets)))
+        print(
+            f"{'set':<22} {'strategy':<8} {'seed':>4} " + " ".join(f"{'@' + str(b):>7}" for b in sorted(args.budgets))
+        )
         for name in args.sets:
             for strategy in args.strategies:
                 for seed in args.seeds:

@@ -84,7 +84,9 @@ def main() -> int:
         errors = []
         page.on("pageerror", lambda e: errors.append(str(e)))
         lab = fx.LabPage(page, server)
-        server.write_notebook("bench.ipynb", [SETUP, "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam, size=520)\nt"])
+        server.write_notebook(
+            "bench.ipynb", [SETUP, "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam, size=520)\nt"]
+        )
         lab.open("bench.ipynb")
         lab.run_all()
         info = page.locator(".jp-OutputArea-output").first.inner_text().split()
@@ -108,28 +110,40 @@ def main() -> int:
             moves += args.steps
             page.wait_for_function(
                 f"() => Number({TUG}.dataset.sentSeq) > {sent} && {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq",
-                timeout=30_000)
+                timeout=30_000,
+            )
         wall = time.perf_counter() - t_start
-        st = page.evaluate(f"() => {{ const s = {TUG}.sfw.stats; return {{frames: s.frames, sends: s.sends,"
-                           f" latencies: s.latencies, painted: s.painted, dispatch: s.dispatch, handled: s.handled,"
-                           f" handledPainted: s.handledPainted,"
-                           f" step: s.step, upToEcho: s.upToEcho}}; }}")
+        st = page.evaluate(
+            f"() => {{ const s = {TUG}.sfw.stats; return {{frames: s.frames, sends: s.sends,"
+            f" latencies: s.latencies, painted: s.painted, dispatch: s.dispatch, handled: s.handled,"
+            f" handledPainted: s.handledPainted,"
+            f" step: s.step, upToEcho: s.upToEcho}}; }}"
+        )
         inside = k.value("bool(fam.complex.contains(fam.current[None])[0])")
         server.shutdown_sessions()
     if errors:
         print("page errors:", errors[:3])
         return 1
     n_points, n_simplices = int(info[info.index("N") + 1]), int(info[info.index("simplices") + 1])
-    print(f"drawing: {n_points} points; complex: {n_simplices} simplices; {args.drags} drags, {moves} pointer moves, "
-          f"{st['frames']} tug frames, {st['sends']} weight updates sent ({wall:.1f} s wall)")
-    rows = [("event -> SVG updated", st["latencies"]), ("event -> next frame", st["painted"]),
-            ("event -> handler (browser)", st["dispatch"]), ("handler -> SVG updated", st["handled"]),
-            ("handler -> next frame", st["handledPainted"]),
-            ("tug step (tugStep)", st["step"]), ("pointer-up -> Python echo", st["upToEcho"])]
+    print(
+        f"drawing: {n_points} points; complex: {n_simplices} simplices; {args.drags} drags, {moves} pointer moves, "
+        f"{st['frames']} tug frames, {st['sends']} weight updates sent ({wall:.1f} s wall)"
+    )
+    rows = [
+        ("event -> SVG updated", st["latencies"]),
+        ("event -> next frame", st["painted"]),
+        ("event -> handler (browser)", st["dispatch"]),
+        ("handler -> SVG updated", st["handled"]),
+        ("handler -> next frame", st["handledPainted"]),
+        ("tug step (tugStep)", st["step"]),
+        ("pointer-up -> Python echo", st["upToEcho"]),
+    ]
     print(f"{'ms':28s} {'n':>5s} {'median':>8s} {'p95':>8s} {'max':>8s}")
     for name, v in rows:
-        print(f"{name:28s} {len(v):5d} {statistics.median(v) if v else float('nan'):8.2f} {pct(v, 0.95):8.2f} "
-              f"{max(v) if v else float('nan'):8.2f}")
+        print(
+            f"{name:28s} {len(v):5d} {statistics.median(v) if v else float('nan'):8.2f} {pct(v, 0.95):8.2f} "
+            f"{max(v) if v else float('nan'):8.2f}"
+        )
     print(f"final weights inside the complex: {inside}")
     return 0
 

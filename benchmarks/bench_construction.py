@@ -60,9 +60,19 @@ def measure(n_d: int, level: int) -> dict:
     t3 = time.perf_counter()
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return {"n_d": n_d, "level": level, "points": len(lv.weights), "leaves": len(lv.simplices),
-            "simplices": len(cx), "subdivide_s": t1 - t0, "order_s": t2 - t1, "reconstruct_s": t3 - t2,
-            "total_s": t3 - t0, "peak_MiB": peak / 2 ** 20, "order_len": int(len(order))}
+    return {
+        "n_d": n_d,
+        "level": level,
+        "points": len(lv.weights),
+        "leaves": len(lv.simplices),
+        "simplices": len(cx),
+        "subdivide_s": t1 - t0,
+        "order_s": t2 - t1,
+        "reconstruct_s": t3 - t2,
+        "total_s": t3 - t0,
+        "peak_MiB": peak / 2**20,
+        "order_len": int(len(order)),
+    }
 
 
 def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 3) -> list[dict]:
@@ -84,8 +94,15 @@ def question_times(n_d: int, counts=(10, 25, 50, 100, 200, 400), repeats: int = 
                 t0 = time.perf_counter()
                 st.next_ids(1)
                 best[retune] = min(best[retune], time.perf_counter() - t0)
-        rows.append({"n_d": n_d, "answers": count, "candidates": len(st.index.ids_of_level(st.candidate_level)),
-                     "next_question_s": best[False], "with_tuning_s": best[True]})
+        rows.append(
+            {
+                "n_d": n_d,
+                "answers": count,
+                "candidates": len(st.index.ids_of_level(st.candidate_level)),
+                "next_question_s": best[False],
+                "with_tuning_s": best[True],
+            }
+        )
     return rows
 
 
@@ -96,9 +113,11 @@ def first_state_seconds(n_d: int) -> tuple[float, float]:
     import subprocess
     import sys
 
-    code = ("import time; from sfwidgets.authoring.questions import AuthoringState; t = time.perf_counter(); "
-            f"c = time.process_time(); st = AuthoringState({n_d}); st.next_ids(1); "
-            "print(time.perf_counter() - t, time.process_time() - c)")
+    code = (
+        "import time; from sfwidgets.authoring.questions import AuthoringState; t = time.perf_counter(); "
+        f"c = time.process_time(); st = AuthoringState({n_d}); st.next_ids(1); "
+        "print(time.perf_counter() - t, time.process_time() - c)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     return float(out[0]), float(out[1])
 
@@ -123,10 +142,20 @@ def refined_times(n_d: int, counts=(10, 50, 100, 200, 300), repeats: int = 2) ->
             c2, t2 = time.process_time(), time.perf_counter()
             ask, build = min(ask, t1 - t0), min(build, t2 - t1)
             ask_cpu, build_cpu = min(ask_cpu, c1 - c0), min(build_cpu, c2 - c1)
-        rows.append({"n_d": n_d, "answers": count, "candidates": len(st._refined_candidates()) + 1,
-                     "leaves": len(st.refined_mesh()[0].leaves), "simplices": len(cx),
-                     "next_question_s": ask, "build_s": build, "next_question_cpu_s": ask_cpu,
-                     "build_cpu_s": build_cpu, "load_average": os.getloadavg()[0]})
+        rows.append(
+            {
+                "n_d": n_d,
+                "answers": count,
+                "candidates": len(st._refined_candidates()) + 1,
+                "leaves": len(st.refined_mesh()[0].leaves),
+                "simplices": len(cx),
+                "next_question_s": ask,
+                "build_s": build,
+                "next_question_cpu_s": ask_cpu,
+                "build_cpu_s": build_cpu,
+                "load_average": os.getloadavg()[0],
+            }
+        )
     return rows
 
 
@@ -138,22 +167,30 @@ def main() -> None:
     if args.refined_only:
         return print_refined(args.json)
     rows = [measure(n_d, level) for n_d, top in LEVELS.items() for level in range(1, top + 1)]
-    head = f"{'n_d':>3} {'lvl':>3} {'points':>7} {'leaves':>7} {'cx':>6} {'subdiv s':>9} {'order s':>8} " \
-           f"{'recon s':>8} {'total s':>8} {'peak MiB':>9}"
-    print(f"# construction on {platform.node()} ({platform.processor() or platform.machine()}), "
-          f"python {platform.python_version()}, numpy {np.__version__}")
+    head = (
+        f"{'n_d':>3} {'lvl':>3} {'points':>7} {'leaves':>7} {'cx':>6} {'subdiv s':>9} {'order s':>8} "
+        f"{'recon s':>8} {'total s':>8} {'peak MiB':>9}"
+    )
+    print(
+        f"# construction on {platform.node()} ({platform.processor() or platform.machine()}), "
+        f"python {platform.python_version()}, numpy {np.__version__}"
+    )
     print(head)
     for r in rows:
-        print(f"{r['n_d']:>3} {r['level']:>3} {r['points']:>7} {r['leaves']:>7} {r['simplices']:>6} "
-              f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
-              f"{r['peak_MiB']:>9.1f}")
+        print(
+            f"{r['n_d']:>3} {r['level']:>3} {r['points']:>7} {r['leaves']:>7} {r['simplices']:>6} "
+            f"{r['subdivide_s']:>9.3f} {r['order_s']:>8.3f} {r['reconstruct_s']:>8.3f} {r['total_s']:>8.3f} "
+            f"{r['peak_MiB']:>9.1f}"
+        )
     questions = [r for n_d in (3,) for r in question_times(n_d)]
     print("\n# adaptive: time to choose the next question (best of 3, surrogate refit each time;")
     print("# with tuning: also the length-scale search, run on every answer up to 30, then every 10th)")
     print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'next question ms':>17} {'with tuning ms':>15}")
     for r in questions:
-        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f} "
-              f"{1000 * r['with_tuning_s']:>15.1f}")
+        print(
+            f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {1000 * r['next_question_s']:>17.1f} "
+            f"{1000 * r['with_tuning_s']:>15.1f}"
+        )
     refined = print_refined(None)
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -167,12 +204,16 @@ def print_refined(json_path) -> dict:
     rows = [r for n_d in (4, 5, 6) for r in refined_times(n_d)]
     print("# next question (candidate mesh, surrogate, ranking) and build() (full mesh, cut), best of 2;")
     print("# wall and CPU (the process's own seconds: the cost on an idle core), load average at the row")
-    print(f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'leaves':>7} {'simplices':>9} {'next ms':>8} "
-          f"{'CPU ms':>7} {'build s':>8} {'CPU s':>6} {'load':>5}")
+    print(
+        f"{'n_d':>3} {'answers':>7} {'candidates':>10} {'leaves':>7} {'simplices':>9} {'next ms':>8} "
+        f"{'CPU ms':>7} {'build s':>8} {'CPU s':>6} {'load':>5}"
+    )
     for r in rows:
-        print(f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {r['leaves']:>7} {r['simplices']:>9} "
-              f"{1000 * r['next_question_s']:>8.1f} {1000 * r['next_question_cpu_s']:>7.1f} {r['build_s']:>8.2f} "
-              f"{r['build_cpu_s']:>6.2f} {r['load_average']:>5.1f}")
+        print(
+            f"{r['n_d']:>3} {r['answers']:>7} {r['candidates']:>10} {r['leaves']:>7} {r['simplices']:>9} "
+            f"{1000 * r['next_question_s']:>8.1f} {1000 * r['next_question_cpu_s']:>7.1f} {r['build_s']:>8.2f} "
+            f"{r['build_cpu_s']:>6.2f} {r['load_average']:>5.1f}"
+        )
     result = {"first_state_s": first, "times": rows}
     if json_path is not None:
         out = Path(json_path).with_name("construction_refined.json")

@@ -22,8 +22,9 @@ def main(label: str) -> None:
     ring = np.column_stack([np.cos(t), np.sin(t)])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        fam = sf.Family([sf.Drawing([ring * (1 + k) + [3 * k, k]], closed=[True]) for k in range(3)],
-                        strategy="paper", max_level=3)
+        fam = sf.Family(
+            [sf.Drawing([ring * (1 + k) + [3 * k, k]], closed=[True]) for k in range(3)], strategy="paper", max_level=3
+        )
         for q in range(20):
             fam.answer(fam.pending.id, q % 3 != 0)
         folder = pathlib.Path(tempfile.mkdtemp())
@@ -40,8 +41,10 @@ def main(label: str) -> None:
                 fam.answer(fam.pending.id, True)
                 fam.undo()
             answers.append((time.perf_counter() - t0) / 20)
-    print(f"{label}: save median {np.median(saves):.3f} s, load median {np.median(loads):.3f} s, "
-          f"journaled answer/undo median {1000 * np.median(answers):.2f} ms")
+    print(
+        f"{label}: save median {np.median(saves):.3f} s, load median {np.median(loads):.3f} s, "
+        f"journaled answer/undo median {1000 * np.median(answers):.2f} ms"
+    )
 
 
 if __name__ == "__main__":

@@ -38,7 +38,7 @@ import math  # noqa: E402
 import platform  # noqa: E402
 import time  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
-from functools import lru_cache  # noqa: E402
+from functools import cache  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -54,7 +54,7 @@ N_TEST = 4000
 COLOURS = {"paper": "#1f77b4", "random": "#7f7f7f", "svm": "#ff7f0e", "adaptive": "#2ca02c"}
 
 
-@lru_cache(maxsize=None)
+@cache
 def held_out(name: str, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """The 4,000 uniform test weights of a set and seed, and the oracle's verdict on each."""
     ex = sf.examples.load(name)
@@ -77,9 +77,22 @@ def complex_session(name: str, strategy: str, seed: int, budgets) -> list[dict]:
         cx = fam.build()
         inside = cx.contains(w)
         t2 = time.perf_counter()
-        rows.append(_row(name, strategy, seed, budget, asked, inside, truth, t_ask, t2 - t1,
-                         level=cx.hierarchy.level if cx.hierarchy else None, simplices=len(cx),
-                         valid=_valid(cx)))
+        rows.append(
+            _row(
+                name,
+                strategy,
+                seed,
+                budget,
+                asked,
+                inside,
+                truth,
+                t_ask,
+                t2 - t1,
+                level=cx.hierarchy.level if cx.hierarchy else None,
+                simplices=len(cx),
+                valid=_valid(cx),
+            )
+        )
     return rows
 
 
@@ -91,7 +104,7 @@ def _valid(cx) -> bool:
     by_size = sorted(sets, key=len)
     # spot-check maximality on the smaller simplices (the full check is quadratic)
     small = [s for s in by_size if len(s) < cx.n_d][:200]
-    big = by_size[len(by_size) - 2000:]
+    big = by_size[len(by_size) - 2000 :]
     if any(s < t for s in small for t in big):
         return False
     return bool(np.all(cx.points >= -1e-12) and np.allclose(cx.points.sum(axis=1), 1.0))
@@ -128,11 +141,21 @@ def svm_session(name: str, seed: int, budgets, n_seed: int = 10, pool: int = 200
 def _row(name, strategy, seed, budget, asked, inside, truth, t_ask, t_build, **extra) -> dict:
     inside = np.asarray(inside, dtype=bool)
     scores = score_labels(inside, truth)
-    return {"set": name, "strategy": strategy, "seed": seed, "budget": budget, "asked": int(asked),
-            "agreement": scores.agreement, "balanced_accuracy": scores.balanced_accuracy,
-            # share of the held-out weights the model calls legal that are illegal (and legal ones it misses)
-            "false_legal": float(np.mean(inside & ~truth)), "missed_legal": float(np.mean(~inside & truth)),
-            "ask_seconds": round(t_ask, 3), "build_seconds": round(t_build, 3), **extra}
+    return {
+        "set": name,
+        "strategy": strategy,
+        "seed": seed,
+        "budget": budget,
+        "asked": int(asked),
+        "agreement": scores.agreement,
+        "balanced_accuracy": scores.balanced_accuracy,
+        # share of the held-out weights the model calls legal that are illegal (and legal ones it misses)
+        "false_legal": float(np.mean(inside & ~truth)),
+        "missed_legal": float(np.mean(~inside & truth)),
+        "ask_seconds": round(t_ask, 3),
+        "build_seconds": round(t_build, 3),
+        **extra,
+    }
 
 
 def run_task(task) -> list[dict]:
@@ -171,15 +194,34 @@ def summarise_measure(rows: list[dict], sets, strategies, seeds, budgets, measur
             for seed in seeds:
                 sel = [r for r in rows if r["set"] == name and r["strategy"] == strategy and r["seed"] == seed]
                 need[(name, strategy, seed)] = {t: questions_to(sel, t, measure) for t in TARGETS}
-    per_set = {name: {s: {str(t): median([need[(name, s, seed)][t] for seed in seeds]) for t in TARGETS}
-                      for s in strategies} for name in sets}
-    overall = {s: {str(t): median([need[(name, s, seed)][t] for name in sets for seed in seeds]) for t in TARGETS}
-               for s in strategies}
-    curves = {name: {s: [float(np.median([r[measure] for r in rows if r["set"] == name and r["strategy"] == s
-                                          and r["budget"] == b])) for b in budgets] for s in strategies}
-              for name in sets}
-    return {"questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
-            "median_per_set": per_set, "median_overall": overall, "median_curves": curves}
+    per_set = {
+        name: {s: {str(t): median([need[(name, s, seed)][t] for seed in seeds]) for t in TARGETS} for s in strategies}
+        for name in sets
+    }
+    overall = {
+        s: {str(t): median([need[(name, s, seed)][t] for name in sets for seed in seeds]) for t in TARGETS}
+        for s in strategies
+    }
+    curves = {
+        name: {
+            s: [
+                float(
+                    np.median(
+                        [r[measure] for r in rows if r["set"] == name and r["strategy"] == s and r["budget"] == b]
+                    )
+                )
+                for b in budgets
+            ]
+            for s in strategies
+        }
+        for name in sets
+    }
+    return {
+        "questions_needed": {f"{k[0]}|{k[1]}|{k[2]}": v for k, v in need.items()},
+        "median_per_set": per_set,
+        "median_overall": overall,
+        "median_curves": curves,
+    }
 
 
 def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
@@ -197,12 +239,14 @@ def summarise(rows: list[dict], sets, strategies, seeds, budgets) -> dict:
             for t, suffix in (("0.95", ""), ("0.9", "_at_0.90")):
                 verdict[f"fewer_than_{rival}_every_set{suffix}"] = all(
                     math.isfinite(per_set[n]["adaptive"][t]) and per_set[n]["adaptive"][t] < per_set[n][rival][t]
-                    for n in sets)
+                    for n in sets
+                )
     if "adaptive" in strategies and 300 in budgets:
         i = sorted(budgets).index(300)
         for key, part in (("agreement", summary), ("balanced_accuracy", summary["balanced"])):
             verdict[f"adaptive_{key}_at_300_ge_0.95_every_set"] = all(
-                part["median_curves"][n]["adaptive"][i] >= 0.95 for n in sets)
+                part["median_curves"][n]["adaptive"][i] >= 0.95 for n in sets
+            )
     verdict["adaptive_complex_always_valid"] = all(r.get("valid", True) for r in rows if r["strategy"] == "adaptive")
     summary["verdict"] = verdict
     return summary
@@ -226,10 +270,14 @@ def print_tables(summary: dict, sets, strategies, budgets) -> None:
             print(f"\nQuestions to reach {t:.2f} {title} (median over seeds; >{cap}: not within {cap})")
             print(f"{'set':<22}" + "".join(f"{s:>10}" for s in strategies))
             for name in sets:
-                print(f"{name:<22}" + "".join(f"{fmt(part['median_per_set'][name][s][str(t)], cap):>10}"
-                                              for s in strategies))
-            print(f"{'median (sets x seeds)':<22}" + "".join(f"{fmt(part['median_overall'][s][str(t)], cap):>10}"
-                                                         for s in strategies))
+                print(
+                    f"{name:<22}"
+                    + "".join(f"{fmt(part['median_per_set'][name][s][str(t)], cap):>10}" for s in strategies)
+                )
+            print(
+                f"{'median (sets x seeds)':<22}"
+                + "".join(f"{fmt(part['median_overall'][s][str(t)], cap):>10}" for s in strategies)
+            )
     print("\nTarget:", json.dumps(summary["verdict"]))
 
 
@@ -241,9 +289,11 @@ def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
     rows_ = math.ceil(len(sets) / cols)
     width, height = cols * pw, rows_ * ph + 40
     lo, hi, xmax = 0.5, 1.0, max(budgets)
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-           f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="10">',
-           f'<rect width="{width}" height="{height}" fill="white"/>']
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="10">',
+        f'<rect width="{width}" height="{height}" fill="white"/>',
+    ]
     for i, name in enumerate(sets):
         ox, oy = (i % cols) * pw, (i // cols) * ph
 
@@ -254,13 +304,15 @@ def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
 
         x0, y0 = xy(0, lo)
         x1, y1 = xy(xmax, hi)
-        out.append(f'<rect x="{x0:.1f}" y="{y1:.1f}" width="{x1 - x0:.1f}" height="{y0 - y1:.1f}" '
-                   'fill="none" stroke="#999"/>')
+        out.append(
+            f'<rect x="{x0:.1f}" y="{y1:.1f}" width="{x1 - x0:.1f}" height="{y0 - y1:.1f}" fill="none" stroke="#999"/>'
+        )
         out.append(f'<text x="{ox + m}" y="{oy + 14}" font-size="12">{name}</text>')
         for t in TARGETS:
             _, yt = xy(0, t)
-            out.append(f'<line x1="{x0:.1f}" y1="{yt:.1f}" x2="{x1:.1f}" y2="{yt:.1f}" stroke="#bbb" '
-                       'stroke-dasharray="3 3"/>')
+            out.append(
+                f'<line x1="{x0:.1f}" y1="{yt:.1f}" x2="{x1:.1f}" y2="{yt:.1f}" stroke="#bbb" stroke-dasharray="3 3"/>'
+            )
             out.append(f'<text x="{x0 - 3:.1f}" y="{yt + 3:.1f}" text-anchor="end">{t:.2f}</text>')
         _, yl = xy(0, lo)
         out.append(f'<text x="{x0 - 3:.1f}" y="{yl:.1f}" text-anchor="end">{lo:.2f}</text>')
@@ -269,21 +321,31 @@ def write_svg(path: Path, summary: dict, sets, strategies, budgets) -> None:
                 xb, _ = xy(b, lo)
                 out.append(f'<text x="{xb:.1f}" y="{y0 + 12:.1f}" text-anchor="middle">{b}</text>')
         for s in strategies:
-            pts = " ".join("%.1f,%.1f" % xy(b, a) for b, a in zip(budgets, summary["median_curves"][name][s]))
+            pts = " ".join(
+                "{:.1f},{:.1f}".format(*xy(b, a)) for b, a in zip(budgets, summary["median_curves"][name][s])
+            )
             out.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" stroke-width="1.6"/>')
             if "balanced" in summary:  # balanced accuracy: the same colour, dashed
-                pts = " ".join("%.1f,%.1f" % xy(b, a)
-                               for b, a in zip(budgets, summary["balanced"]["median_curves"][name][s]))
-                out.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" '
-                           'stroke-width="1" stroke-dasharray="4 2"/>')
+                pts = " ".join(
+                    "{:.1f},{:.1f}".format(*xy(b, a))
+                    for b, a in zip(budgets, summary["balanced"]["median_curves"][name][s])
+                )
+                out.append(
+                    f'<polyline points="{pts}" fill="none" stroke="{COLOURS.get(s, "#000")}" '
+                    'stroke-width="1" stroke-dasharray="4 2"/>'
+                )
     lx = 10
     for s in strategies:
-        out.append(f'<line x1="{lx}" y1="{height - 15}" x2="{lx + 20}" y2="{height - 15}" '
-                   f'stroke="{COLOURS.get(s, "#000")}" stroke-width="2"/>')
+        out.append(
+            f'<line x1="{lx}" y1="{height - 15}" x2="{lx + 20}" y2="{height - 15}" '
+            f'stroke="{COLOURS.get(s, "#000")}" stroke-width="2"/>'
+        )
         out.append(f'<text x="{lx + 24}" y="{height - 11}">{s}</text>')
         lx += 90
-    out.append(f'<text x="{lx + 10}" y="{height - 11}">median agreement (solid) and balanced accuracy (dashed) '
-               'over seeds against questions asked (4,000 held-out uniform weights)</text>')
+    out.append(
+        f'<text x="{lx + 10}" y="{height - 11}">median agreement (solid) and balanced accuracy (dashed) '
+        "over seeds against questions asked (4,000 held-out uniform weights)</text>"
+    )
     out.append("</svg>")
     path.write_text("\n".join(out) + "\n")
 
@@ -302,13 +364,20 @@ def _finite(v):
 def machine() -> dict:
     cpu = ""
     try:
-        cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "")
+        cpu = next(
+            (line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), ""
+        )
     except OSError:
         pass
     import sklearn
 
-    return {"nproc": os.cpu_count(), "cpu": cpu, "python": platform.python_version(), "numpy": np.__version__,
-            "sklearn": sklearn.__version__}
+    return {
+        "nproc": os.cpu_count(),
+        "cpu": cpu,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "sklearn": sklearn.__version__,
+    }
 
 
 def tables_of(path: Path, budgets=None) -> None:
@@ -332,14 +401,23 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="1 seed, 3 sets, budgets 10..100")
     ap.add_argument("--seeds", type=int, default=5, help="number of seeds (0..n-1)")
     ap.add_argument("--sets", nargs="+", default=None)
-    ap.add_argument("--drawings", type=int, nargs="+", default=None,
-                    help="only the bundled sets with these numbers of drawings (e.g. 4 5 6)")
+    ap.add_argument(
+        "--drawings",
+        type=int,
+        nargs="+",
+        default=None,
+        help="only the bundled sets with these numbers of drawings (e.g. 4 5 6)",
+    )
     ap.add_argument("--strategies", nargs="+", default=list(STRATEGIES), choices=STRATEGIES)
     ap.add_argument("--budgets", type=int, nargs="+", default=None)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default="benchmarks/results/labelling.json")
-    ap.add_argument("--tables-of", metavar="JSON", default=None,
-                    help="print the tables of an earlier run's rows (restricted to --budgets) without running")
+    ap.add_argument(
+        "--tables-of",
+        metavar="JSON",
+        default=None,
+        help="print the tables of an earlier run's rows (restricted to --budgets) without running",
+    )
     args = ap.parse_args()
     if args.tables_of:
         tables_of(Path(args.tables_of), args.budgets)
@@ -363,10 +441,22 @@ def main() -> None:
     print(f"\n{len(tasks)} sessions in {wall:.0f} s wall on {args.jobs} processes")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    payload = {"machine": machine(), "wall_seconds": round(wall, 1), "jobs": args.jobs,
-               "config": {"sets": sets, "strategies": args.strategies, "seeds": seeds, "budgets": budgets,
-                          "n_test": N_TEST, "targets": TARGETS, "quick": args.quick},
-               "summary": summary, "rows": rows}
+    payload = {
+        "machine": machine(),
+        "wall_seconds": round(wall, 1),
+        "jobs": args.jobs,
+        "config": {
+            "sets": sets,
+            "strategies": args.strategies,
+            "seeds": seeds,
+            "budgets": budgets,
+            "n_test": N_TEST,
+            "targets": TARGETS,
+            "quick": args.quick,
+        },
+        "summary": summary,
+        "rows": rows,
+    }
     out.write_text(json.dumps(_finite(payload), indent=1))
     svg = out.with_suffix(".svg")
     write_svg(svg, summary, sets, args.strategies, budgets)

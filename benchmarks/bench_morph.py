@@ -35,8 +35,10 @@ def main() -> None:
                 continue
             ms = 1e3 * (time.perf_counter() - t)
             inside = cx.contains(res.weights).mean()
-            print(f"{name:<22} {a + 1}-{b + 1:<4} {res.dijkstra_length:>10.1f} {res.shortened_length:>10.1f} "
-                  f"{res.shortened_length / res.dijkstra_length:>6.3f} {inside:>8.0%} {ms:>7.0f}")
+            print(
+                f"{name:<22} {a + 1}-{b + 1:<4} {res.dijkstra_length:>10.1f} {res.shortened_length:>10.1f} "
+                f"{res.shortened_length / res.dijkstra_length:>6.3f} {inside:>8.0%} {ms:>7.0f}"
+            )
 
 
 if __name__ == "__main__":

@@ -24,10 +24,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from strategies import build_labelled_complex, font_complex, make_space, random_drawings  # noqa: E402
-
 from sfwidgets.ops import project, sample, tug, tug_state  # noqa: E402
 from sfwidgets.ops.projection import _project_mesh  # noqa: E402
+from strategies import build_labelled_complex, font_complex, make_space, random_drawings  # noqa: E402
 
 
 def timed(fn, repeat=1):
@@ -73,14 +72,35 @@ def bench_projection(results):
             ev.append(a.evaluated)
             agree += abs(a.distance - b.distance) <= 1e-9 * max(b.distance, 1e-300)
         S = len(space.mesh)
-        rec = dict(case=name, simplices=S, points=space.n_points, targets=len(targets),
-                   bnb_ms_p50=1e3 * float(np.median(tb)), brute_ms_p50=1e3 * float(np.median(tbf)),
-                   bnb_evaluated_mean=float(np.mean(ev)), brute_evaluated=S, agree=int(agree))
+        rec = dict(
+            case=name,
+            simplices=S,
+            points=space.n_points,
+            targets=len(targets),
+            bnb_ms_p50=1e3 * float(np.median(tb)),
+            brute_ms_p50=1e3 * float(np.median(tbf)),
+            bnb_evaluated_mean=float(np.mean(ev)),
+            brute_evaluated=S,
+            agree=int(agree),
+        )
         out.append(rec)
-        rows.append([name, S, space.n_points, f"{rec['bnb_ms_p50']:.2f}", f"{rec['brute_ms_p50']:.2f}",
-                     f"{rec['bnb_evaluated_mean']:.0f}", S, f"{agree}/{len(targets)}"])
-    table("Projection: branch and bound vs brute force (p50 per query)",
-          ["complex", "simplices", "N", "bnb ms", "brute ms", "bnb solves", "brute solves", "agree"], rows)
+        rows.append(
+            [
+                name,
+                S,
+                space.n_points,
+                f"{rec['bnb_ms_p50']:.2f}",
+                f"{rec['brute_ms_p50']:.2f}",
+                f"{rec['bnb_evaluated_mean']:.0f}",
+                S,
+                f"{agree}/{len(targets)}",
+            ]
+        )
+    table(
+        "Projection: branch and bound vs brute force (p50 per query)",
+        ["complex", "simplices", "N", "bnb ms", "brute ms", "bnb solves", "brute solves", "agree"],
+        rows,
+    )
     results["projection"] = out
 
 
@@ -108,10 +128,11 @@ def bench_gram(results):
             for k in np.unique(mesh.sizes):
                 sel = np.flatnonzero(mesh.sizes == k)
                 for start in range(0, len(sel), 64):
-                    j = sel[start:start + 64]
+                    j = sel[start : start + 64]
                     Vs = V[mesh.simplex_array[j, :k]]
                     grams[j, :k, :k] = Vs @ np.swapaxes(Vs, 1, 2)
             from sfwidgets.ops.projection import project_simplices
+
             res = []
             for k in np.unique(mesh.sizes):
                 sel = np.flatnonzero(mesh.sizes == k)
@@ -123,8 +144,11 @@ def bench_gram(results):
         rec = dict(points=N, simplices=len(cx), gram_ms=1e3 * tg, direct_ms=1e3 * td)
         out.append(rec)
         rows.append([N, len(cx), f"{rec['gram_ms']:.2f}", f"{rec['direct_ms']:.1f}", f"{td / tg:.0f}x"])
-    table("Gram trick vs direct products (projection into every simplex, per query)",
-          ["N points", "simplices", "Gram ms", "direct ms", "speed-up"], rows)
+    table(
+        "Gram trick vs direct products (projection into every simplex, per query)",
+        ["N points", "simplices", "Gram ms", "direct ms", "speed-up"],
+        rows,
+    )
     results["gram"] = out
 
 
@@ -162,16 +186,25 @@ def bench_tug(results):
         blocked += res.blocked
         js_cases.append({"start": {"simplex": s, "local": local.tolist()}, "point": p, "target": target.tolist()})
     t_ms = 1e3 * np.array(times)
-    rec = dict(simplices=len(cx), points=space.n_points, calls=len(cases), py_p50_ms=float(np.percentile(t_ms, 50)),
-               py_p95_ms=float(np.percentile(t_ms, 95)), iterations_mean=float(np.mean(iters)), blocked=int(blocked))
+    rec = dict(
+        simplices=len(cx),
+        points=space.n_points,
+        calls=len(cases),
+        py_p50_ms=float(np.percentile(t_ms, 50)),
+        py_p95_ms=float(np.percentile(t_ms, 95)),
+        iterations_mean=float(np.mean(iters)),
+        blocked=int(blocked),
+    )
     node = shutil.which("node")
     if node:
         arrays = space.tug_arrays()
-        payload = {"space": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()},
-                   "cases": js_cases}
+        payload = {
+            "space": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()},
+            "cases": js_cases,
+        }
         script = """
 import { readFileSync } from "node:fs";
-import { createTugState, tugStep, renderPoints } from "%s";
+import { createTugState, tugStep, renderPoints } from "TUG_MATH_URL";
 const data = JSON.parse(readFileSync(process.argv[2], "utf8"));
 const state = createTugState(data.space);
 const tug = [], render = [];
@@ -183,14 +216,21 @@ for (let rep = 0; rep < 2; rep++) for (const c of data.cases) {
   const t2 = performance.now();
   if (rep === 1) { tug.push(t1 - t); render.push(t2 - t1); }
 }
-const q = (a, p) => { const s = [...a].sort((x, y) => x - y); return s[Math.min(s.length - 1, Math.floor(p * s.length))]; };
+const q = (a, p) => {
+  const s = [...a].sort((x, y) => x - y);
+  return s[Math.min(s.length - 1, Math.floor(p * s.length))];
+};
 console.log(JSON.stringify({p50: q(tug, 0.5), p95: q(tug, 0.95), render_p50: q(render, 0.5)}));
-""" % (ROOT / "js" / "tug_math.js").as_uri()
+""".replace("TUG_MATH_URL", (ROOT / "js" / "tug_math.js").as_uri())
         with tempfile.TemporaryDirectory() as tmp:
             (Path(tmp) / "cases.json").write_text(json.dumps(payload))
             (Path(tmp) / "bench.mjs").write_text(script)
-            proc = subprocess.run([node, str(Path(tmp) / "bench.mjs"), str(Path(tmp) / "cases.json")],
-                                  capture_output=True, text=True, timeout=600)
+            proc = subprocess.run(
+                [node, str(Path(tmp) / "bench.mjs"), str(Path(tmp) / "cases.json")],
+                capture_output=True,
+                text=True,
+                timeout=600,
+            )
         if proc.returncode == 0:
             js = json.loads(proc.stdout.strip().splitlines()[-1])
             rec.update(js_p50_ms=js["p50"], js_p95_ms=js["p95"], js_render_p50_ms=js["render_p50"])
@@ -200,8 +240,12 @@ console.log(JSON.stringify({p50: q(tug, 0.5), p95: q(tug, 0.95), render_p50: q(r
     if "js_p50_ms" in rec:
         rows.append(["js tugStep()", f"{rec['js_p50_ms']:.3f}", f"{rec['js_p95_ms']:.3f}"])
         rows.append(["js renderPoints()", f"{rec['js_render_p50_ms']:.3f}", ""])
-    table(f"Tug step: {len(cx)} simplices, {space.n_points}-point drawings, {len(cases)} pointer moves "
-          f"(mean {rec['iterations_mean']:.1f} iterations, {blocked} blocked)", ["", "p50 ms", "p95 ms"], rows)
+    table(
+        f"Tug step: {len(cx)} simplices, {space.n_points}-point drawings, {len(cases)} pointer moves "
+        f"(mean {rec['iterations_mean']:.1f} iterations, {blocked} blocked)",
+        ["", "p50 ms", "p95 ms"],
+        rows,
+    )
     results["tug"] = rec
 
 
@@ -211,8 +255,10 @@ def bench_sampling(results):
     n = 1_000_000
     t, W = timed(lambda: sample(cx, n, rng))
     tn, _ = timed(lambda: sample(cx, 100_000, rng, near=W[0], spread=0.1))
-    rows = [["sample()", len(cx), f"{n / t:,.0f} weights/s"],
-            ["sample(near=, spread=0.1)", len(cx), f"{100_000 / tn:,.0f} weights/s"]]
+    rows = [
+        ["sample()", len(cx), f"{n / t:,.0f} weights/s"],
+        ["sample(near=, spread=0.1)", len(cx), f"{100_000 / tn:,.0f} weights/s"],
+    ]
     rec = dict(simplices=len(cx), weights_per_s=n / t, near_weights_per_s=1e5 / tn)
     for rendering in ("linear", "intrinsic"):
         space = make_space(cx, random_drawings(rng, 4, 2000), rendering=rendering)
@@ -230,16 +276,21 @@ def bench_intrinsic_error(results):
     spaces = {r: make_space(cx, drawings, rendering="intrinsic", refine=r) for r in (0, 1, 2, 4)}
     rng = np.random.default_rng(4)
     size = float(np.ptp(drawings[0].points, axis=0).max())
-    targets = [spaces[0].render_weights(rng.dirichlet(np.ones(3)))[0] + rng.normal(size=(105, 2)) * 0.02 * size
-               for _ in range(60)]
+    targets = [
+        spaces[0].render_weights(rng.dirichlet(np.ones(3)))[0] + rng.normal(size=(105, 2)) * 0.02 * size
+        for _ in range(60)
+    ]
     ref = [project(spaces[4], K).distance for K in targets]
     rows, rec = [], {"glyph_size": size, "targets": len(targets), "reference_refine": 4}
     for r in (0, 1, 2):
         err = np.array([project(spaces[r], K).distance - d for K, d in zip(targets, ref)]) / size
         rec[f"refine_{r}"] = dict(mean=float(err.mean()), max=float(err.max()), simplices=len(spaces[r].mesh))
         rows.append([r, len(spaces[r].mesh), f"{err.mean():.1e}", f"{err.max():.1e}"])
-    table("Intrinsic projection: excess distance over refine=4 reference, / glyph size (Roboto 'y', 60 targets)",
-          ["refine", "mesh simplices", "mean", "max"], rows)
+    table(
+        "Intrinsic projection: excess distance over refine=4 reference, / glyph size (Roboto 'y', 60 targets)",
+        ["refine", "mesh simplices", "mean", "max"],
+        rows,
+    )
     results["intrinsic_projection_error"] = rec
 
 

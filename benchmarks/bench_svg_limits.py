@@ -29,7 +29,8 @@ def svg(body: str, attrs: str = "") -> str:
 
 def _doubling(href: str, ids: str, n: int = 18) -> str:
     chain = f'<g id="{ids}0">{P}</g>' + "".join(
-        f'<g id="{ids}{k}"><use href="{href}{k - 1}"/><use href="{href}{k - 1}"/></g>' for k in range(1, n))
+        f'<g id="{ids}{k}"><use href="{href}{k - 1}"/><use href="{href}{k - 1}"/></g>' for k in range(1, n)
+    )
     return svg("<defs>" + chain + f'</defs><use href="{href}{n - 1}"/>')
 
 
@@ -38,14 +39,24 @@ INPUTS = {
     "use_space_hash": lambda: _doubling(" #a", "#a"),
     "empty_groups_12.5M": lambda: svg(P + "<g/>" * 12_500_000),  # item 11
     "defs_rects_48MB": lambda: svg(P + "<defs>" + '<rect width="1" height="1"/>' * 1_700_000 + "</defs>"),
-    "use_of_1000pt_path_x1000": lambda: svg('<defs><path id="p" d="M0 0 ' + " ".join(
-        f"L{i} {i % 3}" for i in range(1000)) + '"/></defs>' + '<use href="#p"/>' * 1000),
+    "use_of_1000pt_path_x1000": lambda: svg(
+        '<defs><path id="p" d="M0 0 '
+        + " ".join(f"L{i} {i % 3}" for i in range(1000))
+        + '"/></defs>'
+        + '<use href="#p"/>' * 1000
+    ),
     "inherited_attrs_1000x5000": lambda: svg(
-        "<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>"),
+        "<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>"
+    ),
     "inherited_transform_1000x2000": lambda: svg('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>"),
     "css_star_110kB_x2000": lambda: svg("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000),
-    "image_data_1MB_x1000": lambda: svg('<defs><image id="i" width="1" height="1" href="data:image/png;base64,'
-                                        + "QUFB" * 250_000 + '"/></defs>' + '<use href="#i"/>' * 1000 + P),
+    "image_data_1MB_x1000": lambda: svg(
+        '<defs><image id="i" width="1" height="1" href="data:image/png;base64,'
+        + "QUFB" * 250_000
+        + '"/></defs>'
+        + '<use href="#i"/>' * 1000
+        + P
+    ),
     "css_no_braces_40kB": lambda: svg(P + "<style>" + "a" * 40_000 + "</style>"),
     "css_no_braces_400kB": lambda: svg(P + "<style>" + "a" * 400_000 + "</style>"),
     "css_open_comments_400kB": lambda: svg(P + "<style>" + "/*" * 200_000 + "</style>"),
@@ -80,8 +91,14 @@ def run(path: Path, code: str, cpu: int, mem: int):
     env = dict(os.environ, PYTHONPATH=code, PYTHONHASHSEED="0")
     # cwd: `python -c` puts the working folder first on sys.path, before PYTHONPATH
     try:
-        proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)], env=env,
-                              cwd=path.parent, capture_output=True, text=True, timeout=cpu * 10 + 120)
+        proc = subprocess.run(
+            [sys.executable, "-c", CHILD, str(path), str(cpu), str(mem)],
+            env=env,
+            cwd=path.parent,
+            capture_output=True,
+            text=True,
+            timeout=cpu * 10 + 120,
+        )
     except subprocess.TimeoutExpired:
         return f"wall-clock timeout ({cpu * 10 + 120} s; CPU limit {cpu} s not reached: paging?)", None, None, None
     if not proc.stdout.strip():
@@ -91,8 +108,9 @@ def run(path: Path, code: str, cpu: int, mem: int):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--code", default=str(Path(__file__).resolve().parents[1]),
-                    help="checkout to import sfwidgets from")
+    ap.add_argument(
+        "--code", default=str(Path(__file__).resolve().parents[1]), help="checkout to import sfwidgets from"
+    )
     ap.add_argument("--cpu", type=int, default=60, help="CPU seconds allowed per input")
     ap.add_argument("--mem", type=int, default=2048, help="address space allowed per input, MiB")
     ap.add_argument("--only", nargs="*", help="input names")

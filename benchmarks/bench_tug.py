@@ -41,10 +41,13 @@ def main() -> None:
         cases = [(tug_state(space, w)[0], w, p, t) for w, p, t in B._drag_cases(space, rng)]
         for engine in ("auto", "numpy"):
             ms, it = timed(space, cases, engine)
-            print(f"{len(cx)} simplices, {space.n_points} points, {len(cases)} moves, engine {engine}: per move p50 "
-                  f"{np.percentile(ms, 50):.2f} / p95 {np.percentile(ms, 95):.2f} ms; mean {it.mean():.1f} "
-                  f"iterations; per iteration p50 {np.percentile(ms / it, 50):.2f} / p95 "
-                  f"{np.percentile(ms / it, 95):.2f} ms")
+            print(
+                f"{len(cx)} simplices, {space.n_points} points, {len(cases)} moves, engine {engine}: per move p50 "
+                f"{np.percentile(ms, 50):.2f} / p95 {np.percentile(ms, 95):.2f} ms; mean {it.mean():.1f} "
+                f"iterations; per iteration p50 {np.percentile(ms / it, 50):.2f} / p95 "
+                f"{np.percentile(ms / it, 95):.2f} ms"
+            )
+
 
 if __name__ == "__main__":
     main()

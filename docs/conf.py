@@ -32,12 +32,18 @@ source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-n
 # intersphinx inventories), so only they are let through; every sfwidgets one must resolve.
 nitpicky = True
 nitpick_ignore_regex = [
-    (r"py:.*", r"(numpy|np|scipy|shapely|networkx|nx|traitlets|ipywidgets|anywidget|plotly|pathlib|os|typing"
-               r"|t|collections|fontTools|svgelements|dataclasses|enum|abc|concurrent)(\..*)?"),
-    (r"py:.*", r"(int|float|str|bool|bytes|dict|list|tuple|set|frozenset|object|type|callable|Callable|None"
-               r"|Exception|ValueError|TypeError|KeyError|OSError|RuntimeError|Warning|UserWarning"
-               r"|Sequence|Iterable|Iterator|Mapping|Any|Optional|Union|Literal|Path|PathLike|ndarray"
-               r"|ArrayLike|NDArray|array_like|array|sequence|iterable|optional)"),
+    (
+        r"py:.*",
+        r"(numpy|np|scipy|shapely|networkx|nx|traitlets|ipywidgets|anywidget|plotly|pathlib|os|typing"
+        r"|t|collections|fontTools|svgelements|dataclasses|enum|abc|concurrent)(\..*)?",
+    ),
+    (
+        r"py:.*",
+        r"(int|float|str|bool|bytes|dict|list|tuple|set|frozenset|object|type|callable|Callable|None"
+        r"|Exception|ValueError|TypeError|KeyError|OSError|RuntimeError|Warning|UserWarning"
+        r"|Sequence|Iterable|Iterator|Mapping|Any|Optional|Union|Literal|Path|PathLike|ndarray"
+        r"|ArrayLike|NDArray|array_like|array|sequence|iterable|optional)",
+    ),
 ]
 
 autodoc_inherit_docstrings = False  # a member documents itself (sfw_docs checks it has a docstring)

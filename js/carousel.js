@@ -6,7 +6,6 @@ import { decodeData } from "./codec.js";
 import { widgetKit } from "./kit.js";
 import { fitViewBox, svgMarkup, topologyOf } from "./svg_render.js";
 
-
 function pct(x) {
   return `${Math.round(100 * x)}%`;
 }
@@ -15,7 +14,8 @@ function pct(x) {
 export function progressText(p) {
   if (!p || p.answered === undefined) return "";
   const parts = [`${p.answered} answered`];
-  if (p.level !== undefined && p.level !== null) parts.push(p.max_level ? `level ${p.level}/${p.max_level}` : `level ${p.level}`);
+  if (p.level !== undefined && p.level !== null)
+    parts.push(p.max_level ? `level ${p.level}/${p.max_level}` : `level ${p.level}`);
   if (typeof p.settled === "number" && p.settled >= 0 && p.settled <= 1) parts.push(`${pct(p.settled)} settled`);
   if (p.done) parts.push("done");
   if (typeof p.agreement === "number") parts.push(`agreement ${pct(p.agreement)}`);
@@ -26,8 +26,12 @@ export function progressText(p) {
 
 function render({ model, el: host }) {
   const root = el("div", {
-    class: "sfw-widget sfw-carousel", "data-testid": "sfw-carousel", tabindex: "0",
-    "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Classify drawings",
+    class: "sfw-widget sfw-carousel",
+    "data-testid": "sfw-carousel",
+    tabindex: "0",
+    "data-lm-suppress-shortcuts": "true",
+    role: "group",
+    "aria-label": "Classify drawings",
   });
   // composites (UnionFamily / ProductFamily): which subset or part this view authors
   const memberBox = el("div", { class: "sfw-member", style: "grid-column: 1 / -1; margin-bottom: 6px;" });
@@ -42,7 +46,11 @@ function render({ model, el: host }) {
   const bUndo = el("button", { type: "button", class: "sfw-btn" }, "Undo");
   const bBuild = el("button", { type: "button", class: "sfw-btn sfw-build" }, "Build");
   actions.append(bLegal, bIllegal, bUndo, bBuild);
-  const keysHelp = el("div", { class: "sfw-hint" }, "keys: y / \u2192 legal \u00b7 n / \u2190 illegal \u00b7 u / \u232b undo");
+  const keysHelp = el(
+    "div",
+    { class: "sfw-hint" },
+    "keys: y / \u2192 legal \u00b7 n / \u2190 illegal \u00b7 u / \u232b undo",
+  );
   main.append(prompt, big, actions, keysHelp);
   const strip = el("div", { class: "sfw-strip", "data-testid": "sfw-strip" });
   const exWrap = el("div", { class: "sfw-examples" });
@@ -52,13 +60,21 @@ function render({ model, el: host }) {
   const progress = el("div", { class: "sfw-progress", "data-testid": "sfw-progress", "aria-live": "polite" });
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status" });
   const side = el("div", { class: "sfw-carousel-side" });
-  side.append(el("div", { class: "sfw-hint" }, "next questions (click one to answer it)"), strip, exWrap, progress, status);
+  side.append(
+    el("div", { class: "sfw-hint" }, "next questions (click one to answer it)"),
+    strip,
+    exWrap,
+    progress,
+    status,
+  );
   root.append(memberBox, main, side);
   host.appendChild(root);
 
   const kit = widgetKit(model, root);
   const offline = markOffline(model, [bLegal, bIllegal, bUndo, bBuild]);
-  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
+  const sayOffline = () => {
+    status.textContent = OFFLINE_WHY;
+  };
   const sent = new Set(); // ids answered from this view, not yet gone from Python's cards
   let activeId = null; // a card picked in the strip; otherwise the first open card (the pending one)
   let viewBox = null;
@@ -92,8 +108,11 @@ function render({ model, el: host }) {
   const weightWords = (c) => `${(c.weights || []).map((w) => Math.round(100 * w)).join(" \u00b7 ")} %`;
   function blendWords(c) {
     const names = model.get("names") || [];
-    return (c.weights || []).map((w, i) => [w, names[i] || `drawing ${i + 1}`])
-      .filter(([w]) => w >= 0.005).map(([w, n]) => `${Math.round(100 * w)} % ${n}`).join(", ");
+    return (c.weights || [])
+      .map((w, i) => [w, names[i] || `drawing ${i + 1}`])
+      .filter(([w]) => w >= 0.005)
+      .map(([w, n]) => `${Math.round(100 * w)} % ${n}`)
+      .join(", ");
   }
 
   function drawCards() {
@@ -112,10 +131,16 @@ function render({ model, el: host }) {
     strip.textContent = "";
     for (const c of cards()) {
       const b = el("button", {
-        type: "button", class: "sfw-card sfw-card-small", "data-qid": String(c.id),
-        "aria-label": `Question ${c.id}`, "aria-pressed": String(!!act && c.id === act.id),
+        type: "button",
+        class: "sfw-card sfw-card-small",
+        "data-qid": String(c.id),
+        "aria-label": `Question ${c.id}`,
+        "aria-pressed": String(!!act && c.id === act.id),
       });
-      if (sent.has(c.id)) { b.disabled = true; b.classList.add("sfw-sent"); }
+      if (sent.has(c.id)) {
+        b.disabled = true;
+        b.classList.add("sfw-sent");
+      }
       const pts = cardPoints(c);
       b.title = `a blend of ${blendWords(c)}`;
       b.innerHTML = svgMarkup(pts, topo, { viewBox: fitViewBox([pts], 0.06), strokeScale: 0.6 });
@@ -126,7 +151,9 @@ function render({ model, el: host }) {
     bLegal.disabled = none;
     bIllegal.disabled = none;
     root.dataset.active = act ? String(act.id) : "";
-    root.dataset.cards = cards().map((c) => c.id).join(",");
+    root.dataset.cards = cards()
+      .map((c) => c.id)
+      .join(",");
   }
 
   function drawProgress() {
@@ -149,7 +176,9 @@ function render({ model, el: host }) {
     memberBox.hidden = labels.length === 0;
     memberSelect.setAttribute("aria-label", word);
     memberSelect.textContent = "";
-    labels.forEach((label, i) => memberSelect.appendChild(el("option", { value: String(i) }, label)));
+    labels.forEach((label, i) => {
+      memberSelect.appendChild(el("option", { value: String(i) }, label));
+    });
     const m = model.get("member") || 0;
     memberSelect.value = String(m);
     root.dataset.member = labels.length ? String(m) : "";
@@ -178,7 +207,10 @@ function render({ model, el: host }) {
   }
 
   function answer(legal) {
-    if (offline) { sayOffline(); return; }
+    if (offline) {
+      sayOffline();
+      return;
+    }
     const c = activeCard();
     if (!c) return;
     sent.add(c.id);
@@ -188,7 +220,10 @@ function render({ model, el: host }) {
   }
 
   function undo() {
-    if (offline) { sayOffline(); return; }
+    if (offline) {
+      sayOffline();
+      return;
+    }
     const p = model.get("progress") || {};
     // a composite's undo is its own (any member's last answer): name the answers_version seen
     if (typeof p.answers_version === "number") kit.send({ type: "undo", version: p.answers_version + sent.size });
@@ -196,7 +231,10 @@ function render({ model, el: host }) {
   }
 
   function build() {
-    if (offline) { sayOffline(); return; }
+    if (offline) {
+      sayOffline();
+      return;
+    }
     status.textContent = "Building...";
     kit.send({ type: "build" });
   }
@@ -231,8 +269,17 @@ function render({ model, el: host }) {
   kit.on(strip, "click", onStrip);
   kit.on(root, "keydown", onKey);
   kit.on(memberSelect, "change", onMemberSelect);
-  const onTopo = () => { topo = topologyOf(model.get("topology")); computeViewBox(); drawExamples(); drawCards(); };
-  const onExamples = () => { computeViewBox(); drawExamples(); drawCards(); };
+  const onTopo = () => {
+    topo = topologyOf(model.get("topology"));
+    computeViewBox();
+    drawExamples();
+    drawCards();
+  };
+  const onExamples = () => {
+    computeViewBox();
+    drawExamples();
+    drawCards();
+  };
   kit.watch("change:cards", onCards);
   kit.watch("change:progress", drawProgress);
   kit.watch("change:status", drawStatus);

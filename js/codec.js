@@ -4,8 +4,14 @@
 // little-endian, C order; float64 stays bit-exact.
 
 const TYPES = {
-  float64: Float64Array, float32: Float32Array, int32: Int32Array, uint32: Uint32Array,
-  int16: Int16Array, uint16: Uint16Array, int8: Int8Array, uint8: Uint8Array,
+  float64: Float64Array,
+  float32: Float32Array,
+  int32: Int32Array,
+  uint32: Uint32Array,
+  int16: Int16Array,
+  uint16: Uint16Array,
+  int8: Int8Array,
+  uint8: Uint8Array,
 };
 
 const LITTLE = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;

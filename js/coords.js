@@ -26,8 +26,12 @@ export function invertMatrix(m) {
   const det = m.a * m.d - m.b * m.c;
   if (!det || !Number.isFinite(det)) return null;
   return {
-    a: m.d / det, b: -m.b / det, c: -m.c / det, d: m.a / det,
-    e: (m.c * m.f - m.d * m.e) / det, f: (m.b * m.e - m.a * m.f) / det,
+    a: m.d / det,
+    b: -m.b / det,
+    c: -m.c / det,
+    d: m.a / det,
+    e: (m.c * m.f - m.d * m.e) / det,
+    f: (m.b * m.e - m.a * m.f) / det,
   };
 }
 

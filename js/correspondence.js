@@ -18,38 +18,68 @@ const DRAG_PX = 3;
 const PREVIEW_PX = 150;
 const BLEND_PX = 220;
 
-
 const fmt = (v) => fmtTo(v, 6);
 
 function render({ model, el: host }) {
   const root = el("div", {
-    class: "sfw-widget sfw-correspond", "data-testid": "sfw-correspond", "data-sent-seq": "0", "data-echo-seq": "0",
-    tabindex: "0", "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Point correspondences",
+    class: "sfw-widget sfw-correspond",
+    "data-testid": "sfw-correspond",
+    "data-sent-seq": "0",
+    "data-echo-seq": "0",
+    tabindex: "0",
+    "data-lm-suppress-shortcuts": "true",
+    role: "group",
+    "aria-label": "Point correspondences",
   });
   const hint = el("div", { class: "sfw-hint", "data-testid": "sfw-pending", "aria-live": "polite" });
-  const bCancel = el("button", { type: "button", class: "sfw-btn", "data-testid": "sfw-cancel-anchor" }, "Cancel anchor");
+  const bCancel = el(
+    "button",
+    { type: "button", class: "sfw-btn", "data-testid": "sfw-cancel-anchor" },
+    "Cancel anchor",
+  );
   const hintRow = el("div", { class: "sfw-toolbar" });
   hintRow.append(hint, bCancel);
   const stagesBox = el("div", { class: "sfw-correspond-stages", "data-testid": "sfw-correspond-stages" });
   const anchorList = el("ul", { class: "sfw-anchor-list", "data-testid": "sfw-anchor-list" });
   const controls = el("div", { class: "sfw-correspond-controls" });
   const ppcLabel = el("label", {}, "points per curve ");
-  const ppc = el("input", { type: "number", min: "2", step: "1", placeholder: "auto", "data-testid": "sfw-ppc",
-    "aria-label": "Points per curve (empty: automatic)" });
+  const ppc = el("input", {
+    type: "number",
+    min: "2",
+    step: "1",
+    placeholder: "auto",
+    "data-testid": "sfw-ppc",
+    "aria-label": "Points per curve (empty: automatic)",
+  });
   ppcLabel.appendChild(ppc);
   const blendLabel = el("label", {}, "blend ");
   const blendA = el("select", { "data-testid": "sfw-blend-a", "aria-label": "First drawing of the blend" });
   const blendB = el("select", { "data-testid": "sfw-blend-b", "aria-label": "Second drawing of the blend" });
   blendLabel.append(blendA, document.createTextNode(" + "), blendB);
-  const bDelete = el("button", { type: "button", class: "sfw-btn", "data-testid": "sfw-delete-anchor" }, "Delete anchor");
-  const bFamily = el("button", { type: "button", class: "sfw-btn sfw-build", "data-testid": "sfw-correspond-make-family" },
-    "Make family");
+  const bDelete = el(
+    "button",
+    { type: "button", class: "sfw-btn", "data-testid": "sfw-delete-anchor" },
+    "Delete anchor",
+  );
+  const bFamily = el(
+    "button",
+    { type: "button", class: "sfw-btn sfw-build", "data-testid": "sfw-correspond-make-family" },
+    "Make family",
+  );
   controls.append(ppcLabel, blendLabel, bDelete, bFamily);
   const previewBox = el("div", { class: "sfw-correspond-preview", "data-testid": "sfw-preview" });
   const issuesBox = el("ul", { class: "sfw-issues", "data-testid": "sfw-correspond-report" });
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status", role: "status" });
-  root.append(hintRow, stagesBox, anchorList, controls, el("div", { class: "sfw-hint" }, "registered drawings and the 50 % blend"),
-    previewBox, issuesBox, status);
+  root.append(
+    hintRow,
+    stagesBox,
+    anchorList,
+    controls,
+    el("div", { class: "sfw-hint" }, "registered drawings and the 50 % blend"),
+    previewBox,
+    issuesBox,
+    status,
+  );
   host.appendChild(root);
 
   const kit = widgetKit(model, root, { seq: true });
@@ -74,8 +104,12 @@ function render({ model, el: host }) {
     ds.forEach((d, k) => {
       const fig = el("div", { class: "sfw-correspond-figure" });
       fig.appendChild(el("div", { class: "sfw-caption" }, d.name));
-      const stage = el("div", { class: "sfw-correspond-stage", "data-testid": "sfw-correspond-stage",
-        "data-uid": String(d.uid), "data-index": String(k) });
+      const stage = el("div", {
+        class: "sfw-correspond-stage",
+        "data-testid": "sfw-correspond-stage",
+        "data-uid": String(d.uid),
+        "data-index": String(k),
+      });
       stage.style.width = `${px}px`;
       stage.style.height = `${px}px`;
       fig.appendChild(stage);
@@ -87,12 +121,25 @@ function render({ model, el: host }) {
       const points = decodeData(d.points);
       const vb = fitViewBox([points], 0.08);
       const dec = decimalsFor(Math.max(vb[2], vb[3]));
-      stage.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
+      stage.innerHTML =
+        `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
         `preserveAspectRatio="xMidYMid meet" role="img" aria-label="${escapeAttr(d.name)}">` +
         `<g>${coloredCurvesMarkup(points, d.counts, d.closed, palette(), dec)}</g><g class="sfw-marks"></g></svg>`;
       const svg = stage.firstChild;
-      stages.push({ uid: d.uid, name: d.name, k, stage, svg, marks: svg.lastChild, points, counts: d.counts,
-        closed: d.closed, off: curveOffsets(d.counts), vb, upp: Math.max(vb[2], vb[3]) / px });
+      stages.push({
+        uid: d.uid,
+        name: d.name,
+        k,
+        stage,
+        svg,
+        marks: svg.lastChild,
+        points,
+        counts: d.counts,
+        closed: d.closed,
+        off: curveOffsets(d.counts),
+        vb,
+        upp: Math.max(vb[2], vb[3]) / px,
+      });
     });
     root.dataset.drawings = String(ds.length);
   }
@@ -105,9 +152,12 @@ function render({ model, el: host }) {
     const r = 7 * s.upp;
     const color = palette()[(curve ?? 0) % palette().length];
     const idAttr = id === null ? "" : ` data-anchor="${id}"`;
-    return `<g class="sfw-anchor${cls}"${idAttr} data-drawing="${s.k}" transform="translate(${fmt(x)} ${fmt(y)})">` +
+    return (
+      `<g class="sfw-anchor${cls}"${idAttr} data-drawing="${s.k}" transform="translate(${fmt(x)} ${fmt(y)})">` +
       `<circle r="${fmt(r)}" stroke="${escapeAttr(color)}"/>` +
-      `<text y="${fmt(3.6 * s.upp)}" font-size="${fmt(10 * s.upp)}" text-anchor="middle">${escapeAttr(label)}</text></g>`;
+      `<text y="${fmt(3.6 * s.upp)}" font-size="${fmt(10 * s.upp)}" text-anchor="middle">` +
+      `${escapeAttr(label)}</text></g>`
+    );
   }
 
   function drawMarks() {
@@ -119,8 +169,14 @@ function render({ model, el: host }) {
         if (drag && drag.id === a.id && drag.k === s.k && drag.moved) xy = [drag.x, drag.y];
         if (!xy) continue;
         const curve = a.curve ?? a.positions[s.k];
-        out += marker(s, { id: a.id, label: String(a.label), curve, x: xy[0], y: xy[1],
-          cls: (a.id === selected ? " sfw-selected" : "") + (a.used ? "" : " sfw-unused") });
+        out += marker(s, {
+          id: a.id,
+          label: String(a.label),
+          curve,
+          x: xy[0],
+          y: xy[1],
+          cls: (a.id === selected ? " sfw-selected" : "") + (a.used ? "" : " sfw-unused"),
+        });
       }
       const p = pending && pending.picks.get(s.uid);
       if (p) out += marker(s, { label: "+", curve: pending.curve, x: p.x, y: p.y, cls: " sfw-pending" });
@@ -133,12 +189,22 @@ function render({ model, el: host }) {
     anchorList.textContent = "";
     if (selected !== null && !anchors.some((a) => a.id === selected)) selected = null;
     for (const a of anchors) {
-      const li = el("li", { class: "sfw-anchor-item" + (a.used ? "" : " sfw-unused"), "data-anchor": String(a.id),
-        "aria-selected": String(a.id === selected) });
+      const li = el("li", {
+        class: "sfw-anchor-item" + (a.used ? "" : " sfw-unused"),
+        "data-anchor": String(a.id),
+        "aria-selected": String(a.id === selected),
+      });
       const sw = el("span", { class: "sfw-swatch" }, String(a.label));
       sw.style.background = palette()[(a.curve ?? 0) % palette().length];
-      li.append(sw, el("span", {}, a.curve === null ? "not used" : `curve ${a.curve + 1}`),
-        el("button", { type: "button", class: "sfw-btn", "data-action": "delete", "aria-label": `Delete anchor ${a.label}` }, "\u00d7"));
+      li.append(
+        sw,
+        el("span", {}, a.curve === null ? "not used" : `curve ${a.curve + 1}`),
+        el(
+          "button",
+          { type: "button", class: "sfw-btn", "data-action": "delete", "aria-label": `Delete anchor ${a.label}` },
+          "\u00d7",
+        ),
+      );
       anchorList.appendChild(li);
     }
     bDelete.disabled = selected === null;
@@ -150,16 +216,18 @@ function render({ model, el: host }) {
     const ds = model.get("drawings") || [];
     bCancel.disabled = !pending;
     if (!pending) {
-      hint.textContent = ds.length < 2
-        ? "Add at least two drawings to place anchors."
-        : "Click a point on a curve in one drawing, then the same point in each of the others. Drag a marker " +
-          "along its curve; select it and press Delete to remove it.";
+      hint.textContent =
+        ds.length < 2
+          ? "Add at least two drawings to place anchors."
+          : "Click a point on a curve in one drawing, then the same point in each of the others. Drag a marker " +
+            "along its curve; select it and press Delete to remove it.";
       root.dataset.pending = "0";
       return;
     }
     const done = ds.filter((d) => pending.picks.has(d.uid)).map((d) => d.name);
     const todo = ds.filter((d) => !pending.picks.has(d.uid)).map((d) => d.name);
-    hint.textContent = `New anchor on curve ${pending.curve + 1}: picked in ${done.join(", ")}; now click it in ` +
+    hint.textContent =
+      `New anchor on curve ${pending.curve + 1}: picked in ${done.join(", ")}; now click it in ` +
       `${todo.join(", ")} (Esc: cancel).`;
     root.dataset.pending = String(pending.picks.size);
   }
@@ -168,9 +236,14 @@ function render({ model, el: host }) {
   function fillBlendSelects() {
     const ds = model.get("drawings") || [];
     if (!blendChosen || blend.some((k) => k >= ds.length)) blend = [0, Math.min(1, Math.max(0, ds.length - 1))];
-    for (const [i, sel] of [[0, blendA], [1, blendB]]) {
+    for (const [i, sel] of [
+      [0, blendA],
+      [1, blendB],
+    ]) {
       sel.textContent = "";
-      ds.forEach((d, k) => sel.appendChild(el("option", { value: String(k) }, d.name)));
+      ds.forEach((d, k) => {
+        sel.appendChild(el("option", { value: String(k) }, d.name));
+      });
       sel.value = String(blend[i]);
     }
   }
@@ -181,8 +254,13 @@ function render({ model, el: host }) {
     bFamily.disabled = !!(p.error || !p.points) || (model.get("drawings") || []).length < 2;
     if (p.error || !p.points) {
       // the problems themselves are listed below (the session's report)
-      previewBox.appendChild(el("div", { class: "sfw-hint", "data-testid": "sfw-preview-error", title: p.error || "" },
-        p.error ? "No preview until the problems below are fixed." : "Nothing to register yet."));
+      previewBox.appendChild(
+        el(
+          "div",
+          { class: "sfw-hint", "data-testid": "sfw-preview-error", title: p.error || "" },
+          p.error ? "No preview until the problems below are fixed." : "Nothing to register yet.",
+        ),
+      );
       root.dataset.previewPoints = "";
       return;
     }
@@ -192,18 +270,30 @@ function render({ model, el: host }) {
     const anchors = model.get("anchors") || [];
     const curveOf = new Map(anchors.map((a) => [a.id, a.curve]));
     const names = (model.get("drawings") || []).map((d) => d.name);
-    const dots = (pts, px) => (p.anchors || []).map(([id, j]) =>
-      `<circle class="sfw-preview-dot" data-anchor-point="${j}" cx="${fmt(pts[2 * j])}" cy="${fmt(pts[2 * j + 1])}" ` +
-      `r="${fmt(3.5 * Math.max(vb[2], vb[3]) / px)}" fill="${escapeAttr(palette()[(curveOf.get(id) ?? 0) % palette().length])}"/>`).join("");
+    const dots = (pts, px) =>
+      (p.anchors || [])
+        .map(([id, j]) => {
+          const colour = palette()[(curveOf.get(id) ?? 0) % palette().length];
+          return (
+            `<circle class="sfw-preview-dot" data-anchor-point="${j}" ` +
+            `cx="${fmt(pts[2 * j])}" cy="${fmt(pts[2 * j + 1])}" ` +
+            `r="${fmt((3.5 * Math.max(vb[2], vb[3])) / px)}" fill="${escapeAttr(colour)}"/>`
+          );
+        })
+        .join("");
     const figure = (pts, px, label, cls, testid) => {
       const box = el("div", { class: "sfw-correspond-figure" });
       const card = el("div", { class: `sfw-card ${cls}`, "data-testid": testid });
-      card.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
-        `preserveAspectRatio="xMidYMid meet">${coloredCurvesMarkup(pts, p.counts, p.closed, palette(), dec, 1.5)}${dots(pts, px)}</svg>`;
+      card.innerHTML =
+        `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
+        `preserveAspectRatio="xMidYMid meet">` +
+        `${coloredCurvesMarkup(pts, p.counts, p.closed, palette(), dec, 1.5)}${dots(pts, px)}</svg>`;
       box.append(card, el("div", { class: "sfw-caption" }, label));
       previewBox.appendChild(box);
     };
-    arrays.forEach((pts, k) => figure(pts, PREVIEW_PX, names[k] || `drawing ${k + 1}`, "sfw-preview-card", "sfw-preview-drawing"));
+    arrays.forEach((pts, k) => {
+      figure(pts, PREVIEW_PX, names[k] || `drawing ${k + 1}`, "sfw-preview-card", "sfw-preview-drawing");
+    });
     if (arrays.length >= 2) {
       const [a, b] = [Math.min(blend[0], arrays.length - 1), Math.min(blend[1], arrays.length - 1)];
       const mid = new Float64Array(arrays[a].length);
@@ -254,8 +344,20 @@ function render({ model, el: host }) {
       const id = Number(mark.dataset.anchor);
       const a = (model.get("anchors") || []).find((x) => x.id === id);
       if (!a) return;
-      drag = { pointerId: e.pointerId, id, uid: s.uid, k: s.k, curve: a.positions[s.k], s, x0: e.clientX, y0: e.clientY,
-        moved: false, point: a.points[s.k], x: q.x, y: q.y };
+      drag = {
+        pointerId: e.pointerId,
+        id,
+        uid: s.uid,
+        k: s.k,
+        curve: a.positions[s.k],
+        s,
+        x0: e.clientX,
+        y0: e.clientY,
+        moved: false,
+        point: a.points[s.k],
+        x: q.x,
+        y: q.y,
+      };
     } else {
       press = { pointerId: e.pointerId, s, x0: e.clientX, y0: e.clientY };
     }
@@ -294,7 +396,10 @@ function render({ model, el: host }) {
     if (!press || e.pointerId !== press.pointerId) return;
     const s = press.s;
     press = null;
-    if (selected !== null) { selected = null; drawList(); }
+    if (selected !== null) {
+      selected = null;
+      drawList();
+    }
     const q = toUser(s, e);
     if (!q) return;
     pick(s, q.x, q.y);
@@ -313,7 +418,10 @@ function render({ model, el: host }) {
       // the first pick: the nearest curve, if the pointer is on (near) one
       for (let c = 0; c < s.counts.length; c++) {
         const h = entryAt(s.points, s.off[c], s.counts[c], !!s.closed[c], x, y, SNAP_PX * s.upp);
-        if (!hit || h.d < hit.d) { hit = h; curve = c; }
+        if (!hit || h.d < hit.d) {
+          hit = h;
+          curve = c;
+        }
       }
       if (!hit || hit.d > HIT_PX * s.upp) {
         status.textContent = "Click on a curve to start an anchor.";
@@ -322,7 +430,10 @@ function render({ model, el: host }) {
       }
       pending = { curve, picks: new Map() };
     } else {
-      if (curve >= s.counts.length) { status.textContent = `${s.name} has no curve ${curve + 1}.`; return; }
+      if (curve >= s.counts.length) {
+        status.textContent = `${s.name} has no curve ${curve + 1}.`;
+        return;
+      }
       hit = entryAt(s.points, s.off[curve], s.counts[curve], !!s.closed[curve], x, y, SNAP_PX * s.upp);
     }
     status.textContent = "";
@@ -357,14 +468,22 @@ function render({ model, el: host }) {
     if (!li) return;
     const id = Number(li.dataset.anchor);
     if (b) deleteAnchor(id);
-    else { selected = selected === id ? null : id; drawList(); drawMarks(); }
+    else {
+      selected = selected === id ? null : id;
+      drawList();
+      drawMarks();
+    }
   }
 
   function onKey(e) {
     if (e.target === ppc) return;
     if ((e.key === "Delete" || e.key === "Backspace") && selected !== null) deleteAnchor(selected);
-    else if (e.key === "Escape") { cancelPending(); selected = null; drawList(); drawMarks(); }
-    else return;
+    else if (e.key === "Escape") {
+      cancelPending();
+      selected = null;
+      drawList();
+      drawMarks();
+    } else return;
     e.preventDefault();
     e.stopPropagation();
   }
@@ -396,14 +515,27 @@ function render({ model, el: host }) {
   }
 
   const onDeleteButton = () => deleteAnchor(selected);
-  const onFamily = () => { status.textContent = "Making the family..."; send({ type: "family" }); };
-  const onStatus = () => { status.textContent = model.get("status") || ""; };
+  const onFamily = () => {
+    status.textContent = "Making the family...";
+    send({ type: "family" });
+  };
+  const onStatus = () => {
+    status.textContent = model.get("status") || "";
+  };
   const onDrawings = () => {
     // picks made against the old curves would mean other points now
     pending = null;
-    drawStages(); fillBlendSelects(); drawMarks(); drawHint(); drawPreview();
+    drawStages();
+    fillBlendSelects();
+    drawMarks();
+    drawHint();
+    drawPreview();
   };
-  const onAnchors = () => { drawList(); drawMarks(); drawPreview(); };
+  const onAnchors = () => {
+    drawList();
+    drawMarks();
+    drawPreview();
+  };
 
   kit.on(stagesBox, "pointerdown", onPointerDown);
   kit.on(stagesBox, "pointermove", onPointerMove);
@@ -441,7 +573,9 @@ function render({ model, el: host }) {
       const s = stageOf(uid);
       return s ? toScreen(s.svg, x, y) : null;
     },
-    get pending() { return pending && { curve: pending.curve, picks: [...pending.picks.entries()] }; },
+    get pending() {
+      return pending && { curve: pending.curve, picks: [...pending.picks.entries()] };
+    },
   };
   root.dataset.ready = "1";
 

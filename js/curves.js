@@ -4,15 +4,21 @@
 
 /** Nearest point of one curve (points[2*off ...], n points) to (x, y): segment i, parameter t, point, distance. */
 export function nearestOnCurve(points, off, n, closed, x, y) {
-  const px = (i) => points[2 * (off + i)], py = (i) => points[2 * (off + i) + 1];
+  const px = (i) => points[2 * (off + i)],
+    py = (i) => points[2 * (off + i) + 1];
   let best = { i: 0, t: 0, x: px(0), y: py(0), d: Math.hypot(px(0) - x, py(0) - y) };
   const segs = closed && n > 2 ? n : n - 1;
   for (let s = 0; s < segs; s++) {
-    const a = s, b = (s + 1) % n;
-    const ax = px(a), ay = py(a), dx = px(b) - ax, dy = py(b) - ay;
+    const a = s,
+      b = (s + 1) % n;
+    const ax = px(a),
+      ay = py(a),
+      dx = px(b) - ax,
+      dy = py(b) - ay;
     const len2 = dx * dx + dy * dy;
     const t = len2 > 0 ? Math.max(0, Math.min(1, ((x - ax) * dx + (y - ay) * dy) / len2)) : 0;
-    const qx = ax + t * dx, qy = ay + t * dy;
+    const qx = ax + t * dx,
+      qy = ay + t * dy;
     const d = Math.hypot(qx - x, qy - y);
     if (d < best.d) best = { i: s, t, x: qx, y: qy, d };
   }
@@ -24,7 +30,8 @@ export function arcTable(points, off, n, closed) {
   const m = closed && n > 1 ? n + 1 : n;
   const cum = new Float64Array(m);
   for (let i = 1; i < m; i++) {
-    const a = off + i - 1, b = off + (i % n);
+    const a = off + i - 1,
+      b = off + (i % n);
     cum[i] = cum[i - 1] + Math.hypot(points[2 * b] - points[2 * a], points[2 * b + 1] - points[2 * a + 1]);
   }
   return cum;
@@ -36,13 +43,18 @@ export function arcTable(points, off, n, closed) {
  * point of the curve (a float in (0, 1)). Returns {point, x, y, d}.
  */
 export function entryAt(points, off, n, closed, x, y, snap) {
-  let vi = 0, vd = Infinity;
+  let vi = 0,
+    vd = Infinity;
   for (let i = 0; i < n; i++) {
     const d = Math.hypot(points[2 * (off + i)] - x, points[2 * (off + i) + 1] - y);
-    if (d < vd) { vd = d; vi = i; }
+    if (d < vd) {
+      vd = d;
+      vi = i;
+    }
   }
   const hit = nearestOnCurve(points, off, n, closed, x, y);
-  const vx = points[2 * (off + vi)], vy = points[2 * (off + vi) + 1];
+  const vx = points[2 * (off + vi)],
+    vy = points[2 * (off + vi) + 1];
   if (vd <= snap || n === 1) return { point: vi, x: vx, y: vy, d: hit.d };
   const cum = arcTable(points, off, n, closed);
   const total = cum[cum.length - 1];
@@ -67,8 +79,10 @@ export function curveOffsets(counts) {
 export function pointAlong(points, start, count, dist) {
   let left = dist;
   for (let i = 0; i + 1 < count; i++) {
-    const x0 = points[2 * (start + i)], y0 = points[2 * (start + i) + 1];
-    const x1 = points[2 * (start + i + 1)], y1 = points[2 * (start + i + 1) + 1];
+    const x0 = points[2 * (start + i)],
+      y0 = points[2 * (start + i) + 1];
+    const x1 = points[2 * (start + i + 1)],
+      y1 = points[2 * (start + i + 1) + 1];
     const len = Math.hypot(x1 - x0, y1 - y0);
     if (len === 0) continue;
     if (left <= len || i + 2 === count) {
@@ -82,17 +96,21 @@ export function pointAlong(points, start, count, dist) {
 
 /** The index (within the curve) of the curve's vertex nearest to (x, y). */
 export function nearestVertex(points, start, count, x, y) {
-  let best = 0, bestD = Infinity;
+  let best = 0,
+    bestD = Infinity;
   for (let i = 0; i < count; i++) {
     const d = (points[2 * (start + i)] - x) ** 2 + (points[2 * (start + i) + 1] - y) ** 2;
-    if (d < bestD) { bestD = d; best = i; }
+    if (d < bestD) {
+      bestD = d;
+      best = i;
+    }
   }
   return best;
 }
 
 /** A file curve's point index for point j of its arranged (started, maybe flipped) closed curve. */
 export function filePoint(j, n, start, flipped) {
-  return flipped ? ((start - j) % n + n) % n : (start + j) % n;
+  return flipped ? (((start - j) % n) + n) % n : (start + j) % n;
 }
 
 /** A closed curve's points with its first point again at the end (the way back as a segment). */
@@ -108,7 +126,10 @@ export function closedLoop(points, off, n) {
 export function polylineLength(points, off, n) {
   let len = 0;
   for (let i = 0; i + 1 < n; i++) {
-    len += Math.hypot(points[2 * (off + i + 1)] - points[2 * (off + i)], points[2 * (off + i + 1) + 1] - points[2 * (off + i) + 1]);
+    len += Math.hypot(
+      points[2 * (off + i + 1)] - points[2 * (off + i)],
+      points[2 * (off + i + 1) + 1] - points[2 * (off + i) + 1],
+    );
   }
   return len;
 }

@@ -16,8 +16,8 @@ export function svgEl(tag, attrs = {}) {
 }
 
 /** The words for a button that needs Python, in a page exported without a kernel. */
-export const OFFLINE_WHY = "Needs a running Jupyter kernel: this page is a static export. "
-  + "Open the notebook in Jupyter to use it.";
+export const OFFLINE_WHY =
+  "Needs a running Jupyter kernel: this page is a static export. " + "Open the notebook in Jupyter to use it.";
 
 /** How every failure text of the widgets starts (sfwidgets/widgets/messages.py FAILED_PREFIX). */
 export const FAILED = "Could not ";

@@ -13,46 +13,65 @@ import { coloredCurvesMarkup, decimalsFor, escapeAttr, fitViewBox, pathData } fr
 
 const STAGE_PX = 296;
 
-
 const fmt = (v) => fmtTo(v, 4);
 
 function curveMarkup(points, counts, closed, palette, upp, dec) {
-  let marks = "", labels = "";
+  let marks = "",
+    labels = "";
   let off = 0;
   for (let p = 0; p < counts.length; p++) {
     const n = counts[p];
     const color = palette[p % palette.length];
-    const x0 = points[2 * off], y0 = points[2 * off + 1];
-    marks += `<circle data-start="${p}" cx="${fmt(x0)}" cy="${fmt(y0)}" r="${fmt(3.2 * upp)}" fill="${escapeAttr(color)}" ` +
+    const x0 = points[2 * off],
+      y0 = points[2 * off + 1];
+    marks +=
+      `<circle data-start="${p}" cx="${fmt(x0)}" cy="${fmt(y0)}" r="${fmt(3.2 * upp)}" fill="${escapeAttr(color)}" ` +
       `stroke="var(--jp-layout-color0, #fff)" stroke-width="1" vector-effect="non-scaling-stroke"/>`;
     // arrowhead 16 px along the curve: the direction of travel
     const span = polylineLength(points, off, n);
-    const at = pointAlong(closed[p] ? closedLoop(points, off, n) : points, closed[p] ? 0 : off, closed[p] ? n + 1 : n, Math.min(16 * upp, 0.45 * span));
+    const at = pointAlong(
+      closed[p] ? closedLoop(points, off, n) : points,
+      closed[p] ? 0 : off,
+      closed[p] ? n + 1 : n,
+      Math.min(16 * upp, 0.45 * span),
+    );
     if (at) {
-      const s = 6 * upp, w = 3.5 * upp;
+      const s = 6 * upp,
+        w = 3.5 * upp;
       const tip = [at.x + at.dx * s * 0.5, at.y + at.dy * s * 0.5];
       const b1 = [at.x - at.dx * s * 0.5 - at.dy * w, at.y - at.dy * s * 0.5 + at.dx * w];
       const b2 = [at.x - at.dx * s * 0.5 + at.dy * w, at.y - at.dy * s * 0.5 - at.dx * w];
-      marks += `<polygon data-arrow="${p}" points="${[tip, b1, b2].map((q) => q.map(fmt).join(",")).join(" ")}" ` +
+      marks +=
+        `<polygon data-arrow="${p}" points="${[tip, b1, b2].map((q) => q.map(fmt).join(",")).join(" ")}" ` +
         `fill="${escapeAttr(color)}"/>`;
     }
     // the number: closed curves at their top-left point, pushed outwards; open ones above the middle
-    let li = Math.floor(n / 2), ox = 0, oy = -11 * upp;
+    let li = Math.floor(n / 2),
+      ox = 0,
+      oy = -11 * upp;
     if (closed[p] && n > 2) {
-      let best = Infinity, cx = 0, cy = 0;
+      let best = Infinity,
+        cx = 0,
+        cy = 0;
       for (let i = 0; i < n; i++) {
         const s = points[2 * (off + i)] + points[2 * (off + i) + 1];
         cx += points[2 * (off + i)] / n;
         cy += points[2 * (off + i) + 1] / n;
-        if (s < best) { best = s; li = i; }
+        if (s < best) {
+          best = s;
+          li = i;
+        }
       }
-      const vx = points[2 * (off + li)] - cx, vy = points[2 * (off + li) + 1] - cy;
+      const vx = points[2 * (off + li)] - cx,
+        vy = points[2 * (off + li) + 1] - cy;
       const len = Math.hypot(vx, vy) || 1;
       ox = (vx / len) * 10 * upp;
       oy = (vy / len) * 10 * upp;
     }
-    const lx = points[2 * (off + li)] + ox, ly = points[2 * (off + li) + 1] + oy + 4 * upp;
-    labels += `<text class="sfw-curve-label" data-label="${p}" x="${fmt(lx)}" y="${fmt(ly)}" text-anchor="middle" ` +
+    const lx = points[2 * (off + li)] + ox,
+      ly = points[2 * (off + li) + 1] + oy + 4 * upp;
+    labels +=
+      `<text class="sfw-curve-label" data-label="${p}" x="${fmt(lx)}" y="${fmt(ly)}" text-anchor="middle" ` +
       `font-size="${fmt(12 * upp)}" stroke-width="${fmt(3 * upp)}" fill="${escapeAttr(color)}">${p + 1}</text>`;
     off += n;
   }
@@ -60,9 +79,12 @@ function curveMarkup(points, counts, closed, palette, upp, dec) {
 }
 
 function leftMarkup(points, counts, closed, dec) {
-  let out = "", off = 0;
+  let out = "",
+    off = 0;
   for (let i = 0; i < counts.length; i++) {
-    out += `<path class="sfw-left-curve" data-left="${i}" d="${pathData(points, off, counts[i], !!closed[i], dec)}" fill="none" ` +
+    out +=
+      `<path class="sfw-left-curve" data-left="${i}" ` +
+      `d="${pathData(points, off, counts[i], !!closed[i], dec)}" fill="none" ` +
       `stroke-width="1.5" vector-effect="non-scaling-stroke"/>`;
     off += counts[i];
   }
@@ -79,20 +101,35 @@ function issuesList(issues) {
 
 function render({ model, el: host }) {
   const root = el("div", {
-    class: "sfw-widget sfw-import", "data-testid": "sfw-import", "data-sent-seq": "0", "data-echo-seq": "0",
-    tabindex: "0", "data-lm-suppress-shortcuts": "true", role: "group", "aria-label": "Import drawings",
+    class: "sfw-widget sfw-import",
+    "data-testid": "sfw-import",
+    "data-sent-seq": "0",
+    "data-echo-seq": "0",
+    tabindex: "0",
+    "data-lm-suppress-shortcuts": "true",
+    role: "group",
+    "aria-label": "Import drawings",
   });
-  const hint = el("div", { class: "sfw-hint" },
+  const hint = el(
+    "div",
+    { class: "sfw-hint" },
     "Upload two or more SVG files of the same thing. Give matching curves the same number (colour), flip curves " +
-    "whose arrow points the other way, and give closed curves matching starts (Start, then click the curve).");
+      "whose arrow points the other way, and give closed curves matching starts (Start, then click the curve).",
+  );
   const cardsBox = el("div", { class: "sfw-import-cards", "data-testid": "sfw-import-cards" });
   const footer = el("div", { class: "sfw-toolbar" });
   const summary = el("div", { class: "sfw-progress", "data-testid": "sfw-import-summary", "aria-live": "polite" });
   const general = el("div");
-  const bMatch = el("button", { type: "button", class: "sfw-btn", "data-testid": "sfw-import-match" },
-    "Match directions and starts to the first drawing");
-  const bFamily = el("button", { type: "button", class: "sfw-btn sfw-build", "data-testid": "sfw-import-make-family" },
-    "Make family");
+  const bMatch = el(
+    "button",
+    { type: "button", class: "sfw-btn", "data-testid": "sfw-import-match" },
+    "Match directions and starts to the first drawing",
+  );
+  const bFamily = el(
+    "button",
+    { type: "button", class: "sfw-btn sfw-build", "data-testid": "sfw-import-make-family" },
+    "Make family",
+  );
   const famText = el("div", { class: "sfw-hint", "data-testid": "sfw-import-family" });
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status", role: "status" });
   footer.append(bMatch, bFamily);
@@ -106,12 +143,20 @@ function render({ model, el: host }) {
 
   function drawCard(card, palette) {
     const box = el("div", {
-      class: "sfw-import-card" + (card.error ? " sfw-has-error" : ""), "data-testid": "sfw-import-card",
-      "data-uid": String(card.uid), "data-name": card.name,
+      class: "sfw-import-card" + (card.error ? " sfw-has-error" : ""),
+      "data-testid": "sfw-import-card",
+      "data-uid": String(card.uid),
+      "data-name": card.name,
     });
     const head = el("div", { class: "sfw-import-head" });
-    head.append(el("span", { class: "sfw-import-name", title: card.name }, card.name),
-      el("button", { type: "button", class: "sfw-btn", "data-action": "remove", "aria-label": `Remove ${card.name}` }, "Remove"));
+    head.append(
+      el("span", { class: "sfw-import-name", title: card.name }, card.name),
+      el(
+        "button",
+        { type: "button", class: "sfw-btn", "data-action": "remove", "aria-label": `Remove ${card.name}` },
+        "Remove",
+      ),
+    );
     box.appendChild(head);
     if (!card.readable) {
       box.appendChild(issuesList(card.issues));
@@ -126,12 +171,15 @@ function render({ model, el: host }) {
     const dec = decimalsFor(Math.max(vb[2], vb[3]));
     const isPicking = picking && picking.uid === card.uid;
     const stage = el("div", {
-      class: "sfw-import-stage" + (isPicking ? " sfw-picking" : ""), "data-testid": "sfw-import-stage",
+      class: "sfw-import-stage" + (isPicking ? " sfw-picking" : ""),
+      "data-testid": "sfw-import-stage",
     });
-    stage.innerHTML = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
+    stage.innerHTML =
+      `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(fmt).join(" ")}" ` +
       `preserveAspectRatio="xMidYMid meet" role="img" aria-label="${escapeAttr(card.name)}">` +
       (leftPoints ? leftMarkup(leftPoints, card.left_counts, card.left_closed || [], dec) : "") +
-      curveMarkup(points, card.counts, card.closed, palette, upp, dec) + "</svg>";
+      curveMarkup(points, card.counts, card.closed, palette, upp, dec) +
+      "</svg>";
     box.appendChild(stage);
     stages.set(card.uid, { svg: stage.firstChild, card, points });
 
@@ -142,34 +190,87 @@ function render({ model, el: host }) {
       const row = el("li", { class: "sfw-curve-row", "data-position": String(p), "data-file-curve": String(c.file) });
       const sw = el("span", { class: "sfw-swatch", title: `file curve ${c.file}` }, String(p + 1));
       sw.style.background = palette[p % palette.length];
-      const sel = el("select", { "aria-label": `Position of ${label}`, "data-action": "place", "data-file-curve": String(c.file) });
+      const sel = el("select", {
+        "aria-label": `Position of ${label}`,
+        "data-action": "place",
+        "data-file-curve": String(c.file),
+      });
       for (let q = 0; q < n; q++) {
         const o = el("option", { value: String(q + 1) }, String(q + 1)); // value = label: position + 1
         if (q === p) o.selected = true;
         sel.appendChild(o);
       }
-      row.append(sw, el("span", { class: "sfw-curve-info", title: `file curve ${c.file}: ${c.n} points` },
-        `${c.closed ? "closed" : "open"} \u00b7 ${c.n}`), sel,
-        el("button", { type: "button", class: "sfw-btn", "data-action": "flip", "aria-pressed": String(c.flipped),
-          "aria-label": `Flip ${label}` }, "Flip"));
+      row.append(
+        sw,
+        el(
+          "span",
+          { class: "sfw-curve-info", title: `file curve ${c.file}: ${c.n} points` },
+          `${c.closed ? "closed" : "open"} \u00b7 ${c.n}`,
+        ),
+        sel,
+        el(
+          "button",
+          {
+            type: "button",
+            class: "sfw-btn",
+            "data-action": "flip",
+            "aria-pressed": String(c.flipped),
+            "aria-label": `Flip ${label}`,
+          },
+          "Flip",
+        ),
+      );
       if (c.closed) {
-        row.appendChild(el("button", { type: "button", class: "sfw-btn", "data-action": "start",
-          "aria-pressed": String(!!(isPicking && picking.file === c.file)), "aria-label": `Set the start of ${label}` }, "Start"));
+        row.appendChild(
+          el(
+            "button",
+            {
+              type: "button",
+              class: "sfw-btn",
+              "data-action": "start",
+              "aria-pressed": String(!!(isPicking && picking.file === c.file)),
+              "aria-label": `Set the start of ${label}`,
+            },
+            "Start",
+          ),
+        );
       }
-      row.appendChild(el("button", { type: "button", class: "sfw-btn", "data-action": "leave_out",
-        "aria-label": `Leave out ${label}` }, "Leave out"));
+      row.appendChild(
+        el(
+          "button",
+          { type: "button", class: "sfw-btn", "data-action": "leave_out", "aria-label": `Leave out ${label}` },
+          "Leave out",
+        ),
+      );
       list.appendChild(row);
     });
     (card.left || []).forEach((c) => {
       const row = el("li", { class: "sfw-curve-row sfw-left-out", "data-file-curve": String(c.file) });
-      row.append(el("span", { class: "sfw-swatch" }, "\u2013"),
-        el("span", { class: "sfw-curve-info" }, `left out \u00b7 file curve ${c.file} \u00b7 ${c.closed ? "closed" : "open"} \u00b7 ${c.n} pts`),
-        el("button", { type: "button", class: "sfw-btn", "data-action": "use",
-          "aria-label": `Use file curve ${c.file} of ${card.name} again` }, "Use"));
+      row.append(
+        el("span", { class: "sfw-swatch" }, "\u2013"),
+        el(
+          "span",
+          { class: "sfw-curve-info" },
+          `left out \u00b7 file curve ${c.file} \u00b7 ${c.closed ? "closed" : "open"} \u00b7 ${c.n} pts`,
+        ),
+        el(
+          "button",
+          {
+            type: "button",
+            class: "sfw-btn",
+            "data-action": "use",
+            "aria-label": `Use file curve ${c.file} of ${card.name} again`,
+          },
+          "Use",
+        ),
+      );
       list.appendChild(row);
     });
     box.appendChild(list);
-    if (isPicking) box.appendChild(el("div", { class: "sfw-hint" }, `Click curve ${picking.position + 1} where it should start (Esc: cancel).`));
+    if (isPicking)
+      box.appendChild(
+        el("div", { class: "sfw-hint" }, `Click curve ${picking.position + 1} where it should start (Esc: cancel).`),
+      );
     box.appendChild(issuesList(card.issues));
     return box;
   }
@@ -209,7 +310,8 @@ function render({ model, el: host }) {
       const act = b.dataset.action;
       if (act === "start") {
         const position = Number(row.dataset.position);
-        picking = picking && picking.uid === card.uid && picking.file === file ? null : { uid: card.uid, file, position };
+        picking =
+          picking && picking.uid === card.uid && picking.file === file ? null : { uid: card.uid, file, position };
         draw();
         return;
       }
@@ -237,7 +339,8 @@ function render({ model, el: host }) {
     const sel = e.target.closest("select[data-action='place']");
     if (!sel) return;
     const card = cardOf(sel);
-    if (card) send({ type: "place", uid: card.uid, curve: Number(sel.dataset.fileCurve), position: Number(sel.value) - 1 });
+    if (card)
+      send({ type: "place", uid: card.uid, curve: Number(sel.dataset.fileCurve), position: Number(sel.value) - 1 });
   }
 
   function onKey(e) {
@@ -254,7 +357,9 @@ function render({ model, el: host }) {
     status.textContent = "Making the family...";
     send({ type: "family" });
   };
-  const onStatus = () => { status.textContent = model.get("status") || ""; };
+  const onStatus = () => {
+    status.textContent = model.get("status") || "";
+  };
   kit.on(root, "click", onClick);
   kit.on(root, "change", onChange);
   kit.on(root, "keydown", onKey);

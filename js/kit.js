@@ -52,5 +52,14 @@ export function widgetKit(model, root, { seq = false } = {}) {
     watch("change:seq", syncSeq);
     syncSeq();
   }
-  return { on, watch, send, syncSeq, dispose, get sentSeq() { return sent; } };
+  return {
+    on,
+    watch,
+    send,
+    syncSeq,
+    dispose,
+    get sentSeq() {
+      return sent;
+    },
+  };
 }

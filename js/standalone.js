@@ -28,7 +28,9 @@ function notify(text) {
   notice.textContent = text;
   notice.hidden = false;
   clearTimeout(noticeTimer);
-  noticeTimer = setTimeout(() => { notice.hidden = true; }, 4000);
+  noticeTimer = setTimeout(() => {
+    notice.hidden = true;
+  }, 4000);
 }
 
 function base64ToDataView(text) {
@@ -55,15 +57,19 @@ class StaticModel {
     this.handlers = new Map();
   }
   /** Widgets ask this to show kernel-only buttons as unavailable, with the reason. */
-  get sfwStatic() { return true; }
-  get(name) { return this.attrs[name]; }
+  get sfwStatic() {
+    return true;
+  }
+  get(name) {
+    return this.attrs[name];
+  }
   set(name, value) {
     const old = this.attrs[name];
     this.attrs[name] = value;
     if (old !== value) this.emit(`change:${name}`, value);
   }
   save_changes() {}
-  send(content) {
+  send(_content) {
     notify(`That ${NO_KERNEL}: this page is a static export. Open the notebook in Jupyter to use it.`);
   }
   on(event, cb) {
@@ -73,7 +79,10 @@ class StaticModel {
     }
   }
   off(event, cb) {
-    if (event == null) { this.handlers.clear(); return; }
+    if (event == null) {
+      this.handlers.clear();
+      return;
+    }
     for (const name of event.split(/\s+/)) {
       if (cb == null) this.handlers.delete(name);
       else this.handlers.get(name)?.delete(cb);
@@ -98,7 +107,9 @@ class StaticManager {
     if (!m) throw new Error(`widget state has no model ${id}`);
     return m;
   }
-  async get_model(id) { return this.model(id); }
+  async get_model(id) {
+    return this.model(id);
+  }
 
   async render(ref, el) {
     const model = this.model(ref);
@@ -111,8 +122,9 @@ class StaticManager {
       await draw(model, box, this);
     } catch (err) {
       box.classList.add("sfw-static-error");
-      box.textContent = `Could not show this ${widgetWord(model.name)} in this page (${err && err.message ? err.message : err}). `
-        + "Open the notebook in Jupyter to see it.";
+      box.textContent =
+        `Could not show this ${widgetWord(model.name)} in this page (${err && err.message ? err.message : err}). ` +
+        "Open the notebook in Jupyter to see it.";
       console.error(err);
     }
     return box;
@@ -129,11 +141,14 @@ class StaticManager {
     const src = model.get("_esm");
     if (!this.modules.has(src)) {
       const url = URL.createObjectURL(new Blob([src], { type: "text/javascript" }));
-      this.modules.set(src, import(url).then(async (mod) => {
-        let widget = mod.default ?? mod;
-        if (typeof widget === "function") widget = await widget();
-        return widget;
-      }));
+      this.modules.set(
+        src,
+        import(url).then(async (mod) => {
+          let widget = mod.default ?? mod;
+          if (typeof widget === "function") widget = await widget();
+          return widget;
+        }),
+      );
     }
     const widget = await this.modules.get(src);
     const experimental = { invoke: () => Promise.reject(new Error(NO_KERNEL)) };
@@ -145,8 +160,15 @@ class StaticManager {
   }
 }
 
-const LAYOUT_SKIP = new Set(["_model_module", "_model_module_version", "_model_name", "_view_count",
-  "_view_module", "_view_module_version", "_view_name"]);
+const LAYOUT_SKIP = new Set([
+  "_model_module",
+  "_model_module_version",
+  "_model_name",
+  "_view_count",
+  "_view_module",
+  "_view_module_version",
+  "_view_name",
+]);
 
 function applyLayout(el, model, manager) {
   const ref = model.get("layout");
@@ -241,9 +263,15 @@ const RENDERERS = {
     el.style.display = "grid";
     await renderChildren(model, el, manager);
   },
-  HTMLModel: (model, el) => { el.innerHTML = model.get("value") || ""; },
-  HTMLMathModel: (model, el) => { el.innerHTML = model.get("value") || ""; },
-  LabelModel: (model, el) => { el.textContent = model.get("value") || ""; },
+  HTMLModel: (model, el) => {
+    el.innerHTML = model.get("value") || "";
+  },
+  HTMLMathModel: (model, el) => {
+    el.innerHTML = model.get("value") || "";
+  },
+  LabelModel: (model, el) => {
+    el.textContent = model.get("value") || "";
+  },
   ButtonModel: (model, el) => {
     const b = document.createElement("button");
     b.textContent = model.get("description") || "";
@@ -271,11 +299,16 @@ function linkMarkers(root, manager) {
       const v = tug.get("weights");
       const buf = v && v.weights && v.weights.buffer;
       if (!buf) return;
-      const w = ArrayBuffer.isView(buf) ? new Float64Array(buf.buffer, buf.byteOffset, buf.byteLength / 8)
+      const w = ArrayBuffer.isView(buf)
+        ? new Float64Array(buf.buffer, buf.byteOffset, buf.byteLength / 8)
         : new Float64Array(buf);
       const xyz = [0, 1, 2].map((c) => link.embedding.reduce((s, row, i) => s + (w[i] || 0) * row[c], 0));
-      fig.set("_py2js_restyle", { restyle_data: { x: [[xyz[0]]], y: [[xyz[1]]], z: [[xyz[2]]] },
-        restyle_traces: [link.trace], trace_edit_id: ++edit, source_view_id: null });
+      fig.set("_py2js_restyle", {
+        restyle_data: { x: [[xyz[0]]], y: [[xyz[1]]], z: [[xyz[2]]] },
+        restyle_traces: [link.trace],
+        trace_edit_id: ++edit,
+        source_view_id: null,
+      });
       document.documentElement.dataset.sfwMarker = xyz.map((c) => c.toFixed(6)).join(",");
     });
   }

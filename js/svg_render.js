@@ -6,8 +6,16 @@ import { fmt } from "./coords.js";
 
 // The SVG presentation attributes a curve's style may set (as in geometry/svg_write.py).
 const STYLE_KEYS = [
-  "stroke", "fill", "stroke-width", "opacity", "fill-opacity", "stroke-opacity",
-  "stroke-linejoin", "stroke-linecap", "stroke-dasharray", "fill-rule",
+  "stroke",
+  "fill",
+  "stroke-width",
+  "opacity",
+  "fill-opacity",
+  "stroke-opacity",
+  "stroke-linejoin",
+  "stroke-linecap",
+  "stroke-dasharray",
+  "fill-rule",
 ];
 const DEFAULTS = { stroke: "currentColor", fill: "none", "stroke-width": 2 };
 
@@ -22,13 +30,17 @@ export function topologyOf(value) {
 
 /** Text safe inside a double-quoted XML attribute. */
 export function escapeAttr(value) {
-  return String(value).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;")
-    .replace(/"/g, "&quot;").replace(/'/g, "&#39;");
+  return String(value)
+    .replace(/&/g, "&amp;")
+    .replace(/</g, "&lt;")
+    .replace(/>/g, "&gt;")
+    .replace(/"/g, "&quot;")
+    .replace(/'/g, "&#39;");
 }
 
 /** Decimals to write so that a coordinate is exact to about 1/10,000 of `size`. */
 export function decimalsFor(size) {
-  if (!(size > 0) || !isFinite(size)) return 3;
+  if (!(size > 0) || !Number.isFinite(Number(size))) return 3;
   return Math.max(0, Math.min(8, 4 - Math.floor(Math.log10(size))));
 }
 
@@ -64,7 +76,8 @@ export function coloredCurvesMarkup(points, counts, closed, palette, decimals, w
   let out = "";
   let start = 0;
   for (let c = 0; c < counts.length; c++) {
-    out += `<path data-curve="${c}" d="${pathData(points, start, counts[c], !!closed[c], decimals)}" fill="none" ` +
+    out +=
+      `<path data-curve="${c}" d="${pathData(points, start, counts[c], !!closed[c], decimals)}" fill="none" ` +
       `stroke="${escapeAttr(palette[c % palette.length])}" stroke-width="${width}" stroke-linejoin="round" ` +
       `stroke-linecap="round" vector-effect="non-scaling-stroke"/>`;
     start += counts[c];
@@ -74,10 +87,14 @@ export function coloredCurvesMarkup(points, counts, closed, palette, decimals, w
 
 /** [x, y, width, height] around all the given flat point arrays, with a relative margin. */
 export function fitViewBox(pointArrays, margin = 0.05) {
-  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity;
   for (const p of pointArrays) {
     for (let i = 0; i + 1 < p.length; i += 2) {
-      const x = p[i], y = p[i + 1];
+      const x = p[i],
+        y = p[i + 1];
       if (x < x0) x0 = x;
       if (x > x1) x1 = x;
       if (y < y0) y0 = y;
@@ -85,7 +102,8 @@ export function fitViewBox(pointArrays, margin = 0.05) {
     }
   }
   if (!(x1 >= x0)) return [0, 0, 1, 1];
-  const w = Math.max(x1 - x0, 1e-9), h = Math.max(y1 - y0, 1e-9);
+  const w = Math.max(x1 - x0, 1e-9),
+    h = Math.max(y1 - y0, 1e-9);
   const pad = margin * Math.max(w, h);
   return [x0 - pad, y0 - pad, w + 2 * pad, h + 2 * pad];
 }
@@ -103,7 +121,7 @@ export function styleAttributes(style, strokeScale = 1) {
     let v = merged[k];
     if (k === "stroke-width") {
       const w = parseFloat(v);
-      v = isFinite(w) ? Math.min(8, Math.max(0.75, w * strokeScale)) : 2;
+      v = Number.isFinite(w) ? Math.min(8, Math.max(0.75, w * strokeScale)) : 2;
     }
     out.push([k, String(v)]);
   }
@@ -118,7 +136,8 @@ export function drawingMarkup(points, topo, { decimals = 3, strokeScale = 1, cls
   let out = "";
   for (let c = 0; c < ds.length; c++) {
     const attrs = styleAttributes(styles[c], strokeScale)
-      .map(([k, v]) => `${k}="${escapeAttr(v)}"`).join(" ");
+      .map(([k, v]) => `${k}="${escapeAttr(v)}"`)
+      .join(" ");
     const klass = cls ? ` class="${escapeAttr(cls)}"` : "";
     out += `<path data-curve="${c}"${klass} d="${ds[c]}" ${attrs}/>`;
   }
@@ -126,12 +145,19 @@ export function drawingMarkup(points, topo, { decimals = 3, strokeScale = 1, cls
 }
 
 /** A whole <svg> element's markup for one drawing, fitted to viewBox (or the drawing). */
-export function svgMarkup(points, topo, { viewBox = null, width = null, height = null, strokeScale = 1, title = "" } = {}) {
+export function svgMarkup(
+  points,
+  topo,
+  { viewBox = null, width = null, height = null, strokeScale = 1, title = "" } = {},
+) {
   const vb = viewBox || fitViewBox([points]);
   const dec = decimalsFor(Math.max(vb[2], vb[3]));
   const size = (width ? ` width="${width}"` : "") + (height ? ` height="${height}"` : "");
   const t = title ? `<title>${escapeAttr(title)}</title>` : "";
-  return `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map(v => fmt(v, dec)).join(" ")}"` +
+  return (
+    `<svg xmlns="http://www.w3.org/2000/svg" viewBox="${vb.map((v) => fmt(v, dec)).join(" ")}"` +
     `${size} preserveAspectRatio="xMidYMid meet">${t}` +
-    drawingMarkup(points, topo, { decimals: dec, strokeScale }) + `</svg>`;
+    drawingMarkup(points, topo, { decimals: dec, strokeScale }) +
+    `</svg>`
+  );
 }

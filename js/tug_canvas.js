@@ -20,9 +20,13 @@ import { createLatencyStats, keep } from "./latency_stats.js";
 const HIT_PX = 16; // press within this many screen pixels of a point to grab it
 const MORPH_FPS = 30;
 
-
 function render({ model, el: host }) {
-  const root = el("div", { class: "sfw-widget sfw-tug", "data-testid": "sfw-tug", "data-sent-seq": "0", "data-echo-seq": "0" });
+  const root = el("div", {
+    class: "sfw-widget sfw-tug",
+    "data-testid": "sfw-tug",
+    "data-sent-seq": "0",
+    "data-echo-seq": "0",
+  });
   const stage = el("div", { class: "sfw-tug-stage", "data-testid": "sfw-tug-stage" });
   const size = model.get("size") || 480;
   stage.style.maxWidth = `${size}px`; // as wide as the widget gets, square, at most `size` px
@@ -51,7 +55,7 @@ function render({ model, el: host }) {
   let factors = []; // [{tug, off, nD, wholeOf: Int32Array | null, simplex, local, points}]
   let nOwners = null; // product: owner count of every whole point (null: one factor, no map)
   let owners = null; // product: for every whole point, its [factor, part point] pairs
-  let cur = { weights: null, points: null, simplex: -1, local: null };
+  const cur = { weights: null, points: null, simplex: -1, local: null };
   let drag = null; // {pointerId, point, tx, ty, lastEvent}
   let raf = 0;
   let frameUsed = 0; // rAF id that ends the frame in which a tug step already ran
@@ -94,7 +98,9 @@ function render({ model, el: host }) {
 
   function drawGhosts() {
     ghostG.innerHTML = model.get("ghosts")
-      ? (model.get("examples") || []).map((e) => drawingMarkup(decodeData(e), topo, { decimals, strokeScale: 0.6 })).join("")
+      ? (model.get("examples") || [])
+          .map((e) => drawingMarkup(decodeData(e), topo, { decimals, strokeScale: 0.6 }))
+          .join("")
       : "";
   }
 
@@ -150,11 +156,20 @@ function render({ model, el: host }) {
     const specs = g.factors || [g];
     factors = specs.map((f) => ({
       tug: createTugState({
-        points: decodeData(f.points), nD: f.nD, simplices: decodeData(f.simplices), nMax: f.nMax,
-        basis: decodeData(f.basis), coords: f.coords ? decodeData(f.coords) : null, nPoints: f.nPoints,
+        points: decodeData(f.points),
+        nD: f.nD,
+        simplices: decodeData(f.simplices),
+        nMax: f.nMax,
+        basis: decodeData(f.basis),
+        coords: f.coords ? decodeData(f.coords) : null,
+        nPoints: f.nPoints,
       }),
-      off: f.offset || 0, nD: f.nD, wholeOf: f.wholeOf ? decodeData(f.wholeOf) : null,
-      simplex: -1, local: null, points: null,
+      off: f.offset || 0,
+      nD: f.nD,
+      wholeOf: f.wholeOf ? decodeData(f.wholeOf) : null,
+      simplex: -1,
+      local: null,
+      points: null,
     }));
     tug = factors[0].tug;
     if (g.factors) {
@@ -248,7 +263,9 @@ function render({ model, el: host }) {
     if (owners) {
       const r = tugOwners(factors, cur.weights, drag.point, [drag.tx, drag.ty]);
       keep(stats.step, performance.now() - t0);
-      r.states.forEach((st, fi) => Object.assign(factors[fi], st));
+      r.states.forEach((st, fi) => {
+        Object.assign(factors[fi], st);
+      });
       cur.simplex = factors[0].simplex;
       cur.local = factors[0].local;
       cur.weights = r.weights;
@@ -321,7 +338,9 @@ function render({ model, el: host }) {
     if (!frameUsed) {
       // the first move of a frame is answered at once; later ones in the same frame wait for
       // the next one, so there is still at most one tug step (and one sync) per frame
-      frameUsed = requestAnimationFrame(() => { frameUsed = 0; });
+      frameUsed = requestAnimationFrame(() => {
+        frameUsed = 0;
+      });
       tugFrame();
     } else {
       raf = requestAnimationFrame(tugFrame);
@@ -399,26 +418,53 @@ function render({ model, el: host }) {
     }
   }
 
-  const onPlay = () => (playing ? (stopPlay(), sendWeights(true)) : startPlay());
+  const onPlay = () => {
+    if (!playing) return startPlay();
+    stopPlay();
+    sendWeights(true);
+  };
   let scrubRaf = 0;
   const onScrub = () => {
     stopPlay();
     showMorphFrame(Number(scrub.value));
-    if (!scrubRaf) scrubRaf = requestAnimationFrame(() => { scrubRaf = 0; sendWeights(false); });
+    if (!scrubRaf)
+      scrubRaf = requestAnimationFrame(() => {
+        scrubRaf = 0;
+        sendWeights(false);
+      });
   };
   const onScrubEnd = () => sendWeights(true);
   // Sample, Morph and Reset ask Python; in an exported page they say so instead
   const offline = markOffline(model, [bSample, bMorph, bReset]);
-  const sayOffline = () => { status.textContent = OFFLINE_WHY; };
-  const onSample = () => { if (offline) return sayOffline(); stopPlay(); kit.send({ type: "sample" }); };
+  const sayOffline = () => {
+    status.textContent = OFFLINE_WHY;
+  };
+  const onSample = () => {
+    if (offline) return sayOffline();
+    stopPlay();
+    kit.send({ type: "sample" });
+  };
   const onMorph = () => {
     if (offline) return sayOffline();
     const v = morphTo.value;
     kit.send({ type: "morph", to: v === "sample" ? "sample" : Number(v) });
   };
-  const onReset = () => { if (offline) return sayOffline(); stopPlay(); kit.send({ type: "reset", index: Number(resetTo.value || 0) }); };
-  const onTopology = () => { topo = topologyOf(model.get("topology")); buildPaths(); drawGhosts(); drawCurrent(); };
-  const onExamples = () => { fitView(); drawGhosts(); drawCurrent(); };
+  const onReset = () => {
+    if (offline) return sayOffline();
+    stopPlay();
+    kit.send({ type: "reset", index: Number(resetTo.value || 0) });
+  };
+  const onTopology = () => {
+    topo = topologyOf(model.get("topology"));
+    buildPaths();
+    drawGhosts();
+    drawCurrent();
+  };
+  const onExamples = () => {
+    fitView();
+    drawGhosts();
+    drawCurrent();
+  };
 
   kit.on(stage, "pointerdown", onPointerDown);
   kit.on(stage, "pointermove", onPointerMove);
@@ -460,9 +506,15 @@ function render({ model, el: host }) {
   // For tests and benchmarks: the tug math and this view's state, read from the page.
   root.sfw = {
     tugMath: { createTugState, locate, tugStep, renderPoints, nearestPoint },
-    get state() { return tug; },
-    get states() { return factors.map((f) => f.tug); },
-    get current() { return cur; },
+    get state() {
+      return tug;
+    },
+    get states() {
+      return factors.map((f) => f.tug);
+    },
+    get current() {
+      return cur;
+    },
     // One tug step of the whole drawing from weights w (what a drag frame does), without
     // changing the view: {weights, points, blocked}; null where w is outside a factor.
     tugWhole(w, point, target) {
@@ -471,7 +523,11 @@ function render({ model, el: host }) {
       if (!found.every((r) => r)) return null;
       if (!owners) {
         const r = tugStep(tug, found[0], point, target);
-        return { weights: Array.from(r.weights), points: Array.from(renderPoints(tug, r.simplex, r.local)), blocked: r.blocked };
+        return {
+          weights: Array.from(r.weights),
+          points: Array.from(renderPoints(tug, r.simplex, r.local)),
+          blocked: r.blocked,
+        };
       }
       const r = tugOwners(found, W, point, target);
       return { weights: Array.from(r.weights), points: Array.from(r.points), blocked: r.blocked };

@@ -23,18 +23,22 @@ export function createTugState({ points, nD, simplices, nMax, basis, coords = nu
   points = f64(points, "points");
   basis = f64(basis, "basis");
   const sim = simplices instanceof Int32Array ? simplices : Int32Array.from(simplices);
-  if (!(nD > 0) || points.length % nD !== 0) throw new Error(`createTugState: points length ${points.length} is not a multiple of nD=${nD}`);
-  if (!(nMax > 0) || sim.length % nMax !== 0) throw new Error(`createTugState: simplices length ${sim.length} is not a multiple of nMax=${nMax}`);
+  if (!(nD > 0) || points.length % nD !== 0)
+    throw new Error(`createTugState: points length ${points.length} is not a multiple of nD=${nD}`);
+  if (!(nMax > 0) || sim.length % nMax !== 0)
+    throw new Error(`createTugState: simplices length ${sim.length} is not a multiple of nMax=${nMax}`);
   const m = points.length / nD;
   const S = sim.length / nMax;
   const width = 2 * nPoints;
   let nb = m;
   if (coords != null) {
     coords = f64(coords, "coords");
-    if (coords.length % m !== 0) throw new Error(`createTugState: coords length ${coords.length} is not a multiple of ${m} vertices`);
+    if (coords.length % m !== 0)
+      throw new Error(`createTugState: coords length ${coords.length} is not a multiple of ${m} vertices`);
     nb = coords.length / m;
   }
-  if (basis.length !== nb * width) throw new Error(`createTugState: basis has ${basis.length} numbers, expected ${nb} x ${width}`);
+  if (basis.length !== nb * width)
+    throw new Error(`createTugState: basis has ${basis.length} numbers, expected ${nb} x ${width}`);
   const sizes = new Int32Array(S);
   const lists = Array.from({ length: m }, () => []);
   for (let j = 0; j < S; j++) {
@@ -54,7 +58,8 @@ export function createTugState({ points, nD, simplices, nMax, basis, coords = nu
 
 export function handlePositions(state, pointIndex) {
   const { m, nb, coords, basis, width, nPoints } = state;
-  if (!(pointIndex >= 0 && pointIndex < nPoints)) throw new Error(`point index ${pointIndex} is out of range 0..${nPoints - 1}`);
+  if (!(pointIndex >= 0 && pointIndex < nPoints))
+    throw new Error(`point index ${pointIndex} is out of range 0..${nPoints - 1}`);
   const H = new Float64Array(2 * m);
   const cx = 2 * pointIndex;
   for (let v = 0; v < m; v++) {
@@ -131,11 +136,13 @@ export function locate(state, w, tol = 1e-9) {
       const r = new Float64Array(n);
       for (let a = 0; a < n; a++) {
         const va = simplices[j * nMax + a + 1];
-        for (let d = 0; d < nD; d++) r[a] += (points[va * nD + d] - points[base * nD + d]) * (w[d] - points[base * nD + d]);
+        for (let d = 0; d < nD; d++)
+          r[a] += (points[va * nD + d] - points[base * nD + d]) * (w[d] - points[base * nD + d]);
         for (let b = 0; b < n; b++) {
           const vb = simplices[j * nMax + b + 1];
           let s = 0;
-          for (let d = 0; d < nD; d++) s += (points[va * nD + d] - points[base * nD + d]) * (points[vb * nD + d] - points[base * nD + d]);
+          for (let d = 0; d < nD; d++)
+            s += (points[va * nD + d] - points[base * nD + d]) * (points[vb * nD + d] - points[base * nD + d]);
           M[a * n + b] = s;
         }
       }
@@ -274,7 +281,8 @@ export function tugStep(state, start, pointIndex, target, { maxIter = 64, tol = 
   const ty = target[1];
   let s = start.simplex;
   if (!(s >= 0 && s < state.S)) throw new Error(`tugStep: simplex ${s} is not a simplex of the mesh`);
-  if (start.local.length > nMax) throw new Error(`tugStep: local has ${start.local.length} entries, more than nMax=${nMax}`);
+  if (start.local.length > nMax)
+    throw new Error(`tugStep: local has ${start.local.length} entries, more than nMax=${nMax}`);
   let lam = new Float64Array(nMax);
   lam.set(start.local);
   let [px, py] = positionOf(state, H, s, lam);
@@ -392,7 +400,7 @@ export function renderPoints(state, simplex, local) {
 }
 
 // Index of the drawing point (pts: Float64Array 2N) nearest to (x, y).
-export function nearestPoint(state, pts, x, y) {
+export function nearestPoint(_state, pts, x, y) {
   let best = -1;
   let bestD = Infinity;
   for (let i = 0; i < pts.length / 2; i++) {

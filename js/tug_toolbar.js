@@ -9,10 +9,22 @@ export function tugToolbar() {
   const morphTo = el("select", { "aria-label": "Morph to" });
   const bMorph = el("button", { type: "button", class: "sfw-btn" }, "Morph");
   const bPlay = el("button", { type: "button", class: "sfw-btn", "aria-label": "Play", disabled: "" }, "\u25b6");
-  const scrub = el("input", { type: "range", min: "0", max: "0", value: "0", step: "1", "aria-label": "Morph position", disabled: "" });
+  const scrub = el("input", {
+    type: "range",
+    min: "0",
+    max: "0",
+    value: "0",
+    step: "1",
+    "aria-label": "Morph position",
+    disabled: "",
+  });
   const resetTo = el("select", { "aria-label": "Reset to" });
   const bReset = el("button", { type: "button", class: "sfw-btn" }, "Reset");
-  const blockedNote = el("span", { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" }, "held back by the family's boundary");
+  const blockedNote = el(
+    "span",
+    { class: "sfw-blocked-note", "data-testid": "sfw-blocked", role: "status" },
+    "held back by the family's boundary",
+  );
   toolbar.append(bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote);
   return { toolbar, bSample, morphTo, bMorph, bPlay, scrub, resetTo, bReset, blockedNote };
 }
@@ -33,7 +45,9 @@ export function fillTargets({ morphTo, resetTo }, names, reachable) {
     morphTo.appendChild(opt);
   });
   resetTo.textContent = "";
-  names.forEach((n, i) => resetTo.appendChild(el("option", { value: String(i) }, n)));
+  names.forEach((n, i) => {
+    resetTo.appendChild(el("option", { value: String(i) }, n));
+  });
   if (keepMorph && morphTo.querySelector(`option[value="${keepMorph}"]`)) morphTo.value = keepMorph;
   if (keepReset && resetTo.querySelector(`option[value="${keepReset}"]`)) resetTo.value = keepReset;
 }

@@ -93,8 +93,9 @@ def check_seed(name: str, value, allow_none: bool = False):
     return check_int(name, value, minimum=0)
 
 
-def check_float(name: str, value, minimum: float | None = None, maximum: float | None = None, *,
-                open_min: bool = False) -> float:
+def check_float(
+    name: str, value, minimum: float | None = None, maximum: float | None = None, *, open_min: bool = False
+) -> float:
     """value as a finite float (bools and non-numbers refused) in [minimum, maximum]
     ((minimum, maximum] with open_min)."""
     rng = _range_text(minimum, maximum, open_min)
@@ -102,8 +103,11 @@ def check_float(name: str, value, minimum: float | None = None, maximum: float |
     if not isinstance(value, numbers.Real) or isinstance(value, (bool, np.bool_)):
         raise ArgumentTypeError(f"{name} must be {what}, got {value!r}")
     v = float(value)
-    if not math.isfinite(v) or (minimum is not None and (v <= minimum if open_min else v < minimum)) \
-            or (maximum is not None and v > maximum):
+    if (
+        not math.isfinite(v)
+        or (minimum is not None and (v <= minimum if open_min else v < minimum))
+        or (maximum is not None and v > maximum)
+    ):
         raise ArgumentError(f"{name} must be {what}, got {v!r}")
     return v
 
@@ -115,8 +119,7 @@ def check_bool_label(name: str, value) -> bool:
         return bool(value)
     if is_int(value) and int(value) in (0, 1):
         return bool(value)
-    raise ArgumentTypeError(f"{name} must be True or False (or 1 / 0), got {value!r} of type "
-                            f"{type(value).__name__}")
+    raise ArgumentTypeError(f"{name} must be True or False (or 1 / 0), got {value!r} of type {type(value).__name__}")
 
 
 def check_weights(name: str, w, n_d: int, rows: bool = False, normalise: bool = False) -> np.ndarray:
@@ -136,13 +139,17 @@ def check_weights(name: str, w, n_d: int, rows: bool = False, normalise: bool = 
         got = f"got shape {a.shape}: {w!r}" if a.size <= 12 else f"got shape {a.shape}"
         raise ArgumentError(f"{name} must have {n_d} weights (convex, shape {shape}), {got}")
     A = a.reshape(-1, n_d)
-    bad = ~np.isfinite(A).all(axis=1) | (A.min(axis=1, initial=0.0) < -WEIGHT_TOL) \
+    bad = (
+        ~np.isfinite(A).all(axis=1)
+        | (A.min(axis=1, initial=0.0) < -WEIGHT_TOL)
         | (np.abs(A.sum(axis=1) - 1.0) > WEIGHT_TOL)
+    )
     if bad.any():
         r = int(np.argmax(bad))
         where = f" (row {r})" if rows else ""
-        raise ArgumentError(f"{name}{where} must be convex weights (finite, >= 0, sum 1 within {WEIGHT_TOL:g}), "
-                            f"got {A[r].tolist()}")
+        raise ArgumentError(
+            f"{name}{where} must be convex weights (finite, >= 0, sum 1 within {WEIGHT_TOL:g}), got {A[r].tolist()}"
+        )
     if normalise:
         A = np.clip(A, 0.0, None)
         A /= A.sum(axis=1, keepdims=True)
@@ -164,8 +171,10 @@ def check_coordinates(name: str, points) -> np.ndarray:
         if not finite.all():
             raise ArgumentError(f"{name}: point {int(np.argmin(finite))} has a NaN or infinite coordinate")
         i = int(np.argmax(np.abs(a).max(axis=1)))
-        raise ArgumentError(f"{name}: point {i} = {a[i].tolist()} has a coordinate beyond +-{MAX_COORDINATE:g} "
-                            "(the largest sfwidgets computes with exactly; rescale the drawing)")
+        raise ArgumentError(
+            f"{name}: point {i} = {a[i].tolist()} has a coordinate beyond +-{MAX_COORDINATE:g} "
+            "(the largest sfwidgets computes with exactly; rescale the drawing)"
+        )
     return a
 
 
@@ -173,9 +182,13 @@ def check_drawing_budget(what: str, k: int, n_points: int) -> None:
     """Refuse a call that would render more than MAX_DRAWINGS drawings or MAX_DRAWN_POINTS
     points in all (k drawings of n_points)."""
     if k > MAX_DRAWINGS:
-        raise ArgumentError(f"{what}: {k:,} drawings are more than the {MAX_DRAWINGS:,} one call renders "
-                            "(sfwidgets.checks.MAX_DRAWINGS); ask for fewer, or in batches")
+        raise ArgumentError(
+            f"{what}: {k:,} drawings are more than the {MAX_DRAWINGS:,} one call renders "
+            "(sfwidgets.checks.MAX_DRAWINGS); ask for fewer, or in batches"
+        )
     if k * n_points > MAX_DRAWN_POINTS:
-        raise ArgumentError(f"{what}: {k:,} drawings of {n_points:,} points are {k * n_points:,} points, more than "
-                            f"the {MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); "
-                            "ask for fewer, or in batches")
+        raise ArgumentError(
+            f"{what}: {k:,} drawings of {n_points:,} points are {k * n_points:,} points, more than "
+            f"the {MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); "
+            "ask for fewer, or in batches"
+        )

@@ -73,8 +73,9 @@ def boundary_face_mask(tets) -> np.ndarray:
     faces = np.sort(tets[:, TET_FACES].reshape(-1, 3), axis=1)
     m = int(faces.max()) + 1
     if m < 1 << 21:  # three ids fit one int64
-        _, inverse, counts = np.unique((faces[:, 0] * m + faces[:, 1]) * m + faces[:, 2],
-                                       return_inverse=True, return_counts=True)
+        _, inverse, counts = np.unique(
+            (faces[:, 0] * m + faces[:, 1]) * m + faces[:, 2], return_inverse=True, return_counts=True
+        )
     else:
         _, inverse, counts = np.unique(faces, axis=0, return_inverse=True, return_counts=True)
     return counts[inverse.ravel()] == 1
@@ -104,8 +105,10 @@ class SimplicialComplex:
                 raise ValueError("simplex 0 is empty")
             bad = np.flatnonzero((srt[:, 1:] == srt[:, :-1]).any(axis=1) | (srt[:, 0] < 0) | (srt[:, -1] >= len(pts)))
             if len(bad):
-                raise ValueError(f"simplex {bad[0]} repeats a vertex or refers to one outside 0..{len(pts) - 1}: "
-                                 f"{tuple(arr[bad[0]].tolist())}")
+                raise ValueError(
+                    f"simplex {bad[0]} repeats a vertex or refers to one outside 0..{len(pts) - 1}: "
+                    f"{tuple(arr[bad[0]].tolist())}"
+                )
             pts.setflags(write=False)
             self.points = pts
             self.hierarchy = hierarchy  # `simplices` (tuples) is made from the array when first read
@@ -288,8 +291,11 @@ class SimplicialComplex:
         w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
         if w.shape[1] != self.n_d:
             raise ValueError(f"weights must have {self.n_d} columns (one per drawing), got {w.shape[1]}")
-        in_simplex = np.all(np.isfinite(w), axis=1) & (w.min(axis=1) >= -tol) \
+        in_simplex = (
+            np.all(np.isfinite(w), axis=1)
+            & (w.min(axis=1) >= -tol)
             & (np.abs(w.sum(axis=1) - 1.0) <= max(tol, 1e-12) * self.n_d)
+        )
         found = np.full(len(w), -1, dtype=np.int64)
         local = np.full((len(w), self.simplex_array.shape[1]), np.nan)
         rows = np.flatnonzero(in_simplex)
@@ -322,7 +328,7 @@ class SimplicialComplex:
                 dpinv = np.linalg.pinv(dmat)  # (s, size-1, n_d)
             step = max(1, chunk // max(1, len(idx) * self.n_d * size))
             for start in range(0, k, step):
-                todo = np.flatnonzero(found[start:start + step] < 0) + start
+                todo = np.flatnonzero(found[start : start + step] < 0) + start
                 if len(todo) == 0:
                     continue
                 diff = w[todo][:, None, :] - p0[None, :, :]  # (q, s, n_d)
@@ -415,6 +421,6 @@ class SimplicialComplex:
         return {"points": self.points.tolist(), "simplices": [list(s) for s in self.simplices]}
 
     @classmethod
-    def from_dict(cls, data: dict) -> "SimplicialComplex":
+    def from_dict(cls, data: dict) -> SimplicialComplex:
         """The complex that `to_dict` wrote (family files store it this way)."""
         return cls(data["points"], [tuple(s) for s in data["simplices"]])

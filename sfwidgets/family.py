@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import logging
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -19,8 +19,14 @@ from .authoring.questions import AuthoringState
 from .authoring.reconstruction import reconstruct
 from .checks import check_bool_label, check_drawing_budget, check_int
 from .complex import SimplicialComplex
-from .family_base import WeightsTrait  # noqa: F401 (its old home: sfwidgets.family.WeightsTrait)
-from .family_base import FamilyBase, check_example_drawings, check_kwargs, check_oracle, target_points
+from .family_base import (
+    FamilyBase,
+    WeightsTrait,  # noqa: F401 (its old home: sfwidgets.family.WeightsTrait)
+    check_example_drawings,
+    check_kwargs,
+    check_oracle,
+    target_points,
+)
 from .geometry.drawing import Drawing
 from .geometry.rendering import rendering_map
 from .journal import Journal, lock_family, release_lock, resume_journal, save_family
@@ -63,11 +69,17 @@ def _warn_if_degenerate(points: np.ndarray) -> None:
     if rank >= len(points) - 1:
         return
     same = [(i, j) for i in range(len(flat)) for j in range(i + 1, len(flat)) if np.allclose(flat[i], flat[j])]
-    why = (f"drawings {', '.join(f'{i} and {j}' for i, j in same)} are identical" if same
-           else "a drawing is a blend of the others")
-    warnings.warn(f"degenerate simplex: the example drawings span only {rank} dimensions, not {len(points) - 1}: {why}; "
-                  "different weights can give the same drawing (projection and tugging still work)",
-                  DegenerateSimplexWarning, stacklevel=3)
+    why = (
+        f"drawings {', '.join(f'{i} and {j}' for i, j in same)} are identical"
+        if same
+        else "a drawing is a blend of the others"
+    )
+    warnings.warn(
+        f"degenerate simplex: the example drawings span only {rank} dimensions, not {len(points) - 1}: {why}; "
+        "different weights can give the same drawing (projection and tugging still work)",
+        DegenerateSimplexWarning,
+        stacklevel=3,
+    )
 
 
 class Family(FamilyBase):
@@ -87,16 +99,27 @@ class Family(FamilyBase):
     max_level : deepest subdivision level offered (default depends on the number of drawings).
     """
 
-    def __init__(self, drawings: Sequence[Drawing], rendering="linear", strategy: str = "adaptive", seed: int = 0,
-                 oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
-                 names: Sequence[str] | None = None, **kwargs):
+    def __init__(
+        self,
+        drawings: Sequence[Drawing],
+        rendering="linear",
+        strategy: str = "adaptive",
+        seed: int = 0,
+        oracle: Callable[[Drawing], bool] | None = None,
+        max_level: int | None = None,
+        names: Sequence[str] | None = None,
+        **kwargs,
+    ):
         check_kwargs("Family", kwargs, "rendering, strategy, seed, oracle, max_level, names")
         super().__init__()
         drawings, self._points = check_example_drawings(drawings)
         self.drawings = drawings
         self.template = drawings[0]
-        self.names = (check_names(names, len(drawings)) if names is not None
-                      else [f"drawing {i + 1}" for i in range(len(drawings))])
+        self.names = (
+            check_names(names, len(drawings))
+            if names is not None
+            else [f"drawing {i + 1}" for i in range(len(drawings))]
+        )
         self.rendering = rendering_map(rendering, self.template)
         self.example_params = self.rendering.params_batch(self._points)
         _warn_if_degenerate(self._points)
@@ -138,8 +161,10 @@ class Family(FamilyBase):
     def __repr__(self) -> str:
         p = self.progress()
         cx = "not built" if self.complex is None else repr(self.complex)
-        return (f"Family({self.n_d} drawings, {self.template.n_points} points each, rendering={self.rendering.name!r}, "
-                f"strategy={self.strategy!r}; {p['answered']} answers, level {p['level']}; complex {cx})")
+        return (
+            f"Family({self.n_d} drawings, {self.template.n_points} points each, rendering={self.rendering.name!r}, "
+            f"strategy={self.strategy!r}; {p['answered']} answers, level {p['level']}; complex {cx})"
+        )
 
     # ------------------------------------------------------------------ authoring
     def _question(self, pid: int) -> Question:
@@ -203,8 +228,12 @@ class Family(FamilyBase):
         """answered, level, settled (share of the level's unknown points with ``|v| > 0.5``), ..."""
         return self._state.progress()
 
-    def classify_with(self, oracle: Callable[[Drawing], bool] | None = None, budget: int = 200,
-                      on_progress: Callable[[int, int], None] | None = None) -> int:
+    def classify_with(
+        self,
+        oracle: Callable[[Drawing], bool] | None = None,
+        budget: int = 200,
+        on_progress: Callable[[int, int], None] | None = None,
+    ) -> int:
         """Answer up to `budget` more questions with an automatic oracle; returns how many were asked."""
         oracle = oracle if oracle is not None else self.oracle
         if oracle is None:
@@ -244,8 +273,9 @@ class Family(FamilyBase):
 
     def diffusion_values(self, level: int | None = None) -> np.ndarray:
         """Eq. 1 values of the points of a level (aligned with `sample_points(level)`)."""
-        return self._state.values(None if level is None else check_int("level", level, minimum=0,
-                                                                         maximum=self.max_level))
+        return self._state.values(
+            None if level is None else check_int("level", level, minimum=0, maximum=self.max_level)
+        )
 
     # ------------------------------------------------------------------ the complex
     def build(self) -> SimplicialComplex:
@@ -276,8 +306,13 @@ class Family(FamilyBase):
         `build` does."""
         cx, state = self.complex, self._state
         # a refined family's own complex has cut points off every grid: unions merge uniform levels
-        if cx is not None and not self.is_stale and cx.hierarchy is not None and cx.hierarchy.level == level \
-                and not state.refined:
+        if (
+            cx is not None
+            and not self.is_stale
+            and cx.hierarchy is not None
+            and cx.hierarchy.level == level
+            and not state.refined
+        ):
             return cx
         level = check_int("level", level)
         if not 1 <= level <= state.max_level:
@@ -302,7 +337,8 @@ class Family(FamilyBase):
                         f"project(): the drawing has {len(drawing.curves)} curves with point counts {drawing.counts} "
                         f"(closed {drawing.closed}) but the family's drawings have {len(self.template.curves)} curves "
                         f"with {self.template.counts} (closed {self.template.closed}); pass register=True to resample "
-                        "it onto the family's topology first")
+                        "it onto the family's topology first"
+                    )
                 from .geometry.registration import register as register_drawings
 
                 drawing = register_drawings([self.template, drawing], points_per_curve=self.template.counts)[1]
@@ -339,8 +375,10 @@ class Family(FamilyBase):
         path = Path(path)
         owner = getattr(self._journal, "composite", None)
         if owner is not None and owner.path is not None:
-            raise ValueError(f"this family is a member of a composite saved at {owner.path}, which journals its "
-                             "answers; save the composite instead (a file of its own would leave its journal)")
+            raise ValueError(
+                f"this family is a member of a composite saved at {owner.path}, which journals its "
+                "answers; save the composite instead (a file of its own would leave its journal)"
+            )
         self._journal = save_family(path, self.to_file_data(), self._journal)
         self.path = path
         return path
@@ -359,7 +397,7 @@ class Family(FamilyBase):
         return self._journal is not None and not self._journal.writable
 
     @classmethod
-    def load(cls, path, oracle=None, read_only: bool = False) -> "Family":
+    def load(cls, path, oracle=None, read_only: bool = False) -> Family:
         """Read a family saved with `save` and replay its journal: same answers, same next question.
 
         The loaded family journals its answers beside the file and holds its lock (see `save`).
@@ -388,8 +426,11 @@ class Family(FamilyBase):
                 elif ev["op"] == "undo":
                     undone = self._state.undo()
                     if undone is None or undone[0] != ev["id"]:
-                        last = ("there is no answer to undo" if undone is None
-                                else f"the last answer is to question {undone[0]}")
+                        last = (
+                            "there is no answer to undo"
+                            if undone is None
+                            else f"the last answer is to question {undone[0]}"
+                        )
                         raise FamilyFileError(f"{where}: an undo of question {ev['id']} does not match: {last}")
         except (KeyError, ValueError) as exc:
             if isinstance(exc, FamilyFileError):
@@ -401,17 +442,25 @@ class Family(FamilyBase):
                 self._changed(answers=True)
 
     @classmethod
-    def _from_file(cls, path: Path, oracle) -> "Family":
+    def _from_file(cls, path: Path, oracle) -> Family:
         data, journal_events = read_family_file(path)
         try:
             drawings = [Drawing.from_dict(d) for d in data.drawings]
-            fam = cls(drawings, rendering=data.rendering, strategy=data.strategy, seed=data.seed,
-                      max_level=data.max_level, oracle=oracle, names=data.names)
+            fam = cls(
+                drawings,
+                rendering=data.rendering,
+                strategy=data.strategy,
+                seed=data.seed,
+                max_level=data.max_level,
+                oracle=oracle,
+                names=data.names,
+            )
         except (ValueError, TypeError) as exc:
             raise FamilyFileError(f"{path}: {exc}") from None
 
-        fam.replay([{"op": "answer", "id": pid, "legal": legal} for pid, legal in data.events], str(path),
-                   refresh=False)
+        fam.replay(
+            [{"op": "answer", "id": pid, "legal": legal} for pid, legal in data.events], str(path), refresh=False
+        )
         fam.replay(journal_events, f"{path}.journal")
         if data.current is not None:
             fam.current = data.current

@@ -14,14 +14,24 @@ The widgets ask the model rather than its type: `ready`, `outside_parts`, `neare
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 import traitlets
 
-from .checks import (MAX_MORPH_STEPS, MAX_SAMPLES, ArgumentError, check_coordinates, check_drawing_budget,
-                     check_float, check_int, check_seed, check_weights)
+from .checks import (
+    MAX_MORPH_STEPS,
+    MAX_SAMPLES,
+    ArgumentError,
+    check_coordinates,
+    check_drawing_budget,
+    check_float,
+    check_int,
+    check_seed,
+    check_weights,
+)
 from .complex import DEFAULT_TOL, SimplicialComplex
 from .geometry.drawing import Drawing, stack_points
 from .ops.morphing import morph
@@ -29,8 +39,17 @@ from .ops.sampling import sample
 from .ops.tugging import tug
 from .scores import Scores, oracle_labels, score_labels
 
-__all__ = ["FamilyBase", "TugFactor", "WeightsTrait", "check_example_drawings", "check_oracle", "check_kwargs",
-           "nearest_vertex", "target_points", "DEFAULT_DENSITY_SCALE"]
+__all__ = [
+    "FamilyBase",
+    "TugFactor",
+    "WeightsTrait",
+    "check_example_drawings",
+    "check_oracle",
+    "check_kwargs",
+    "nearest_vertex",
+    "target_points",
+    "DEFAULT_DENSITY_SCALE",
+]
 
 #: `sample(density=None)` means rho = DEFAULT_DENSITY_SCALE / h, h = 2^-level the leaf size of
 #: the complex's subdivision: a top-dimensional leaf outweighs an edge or an isolated point by
@@ -59,8 +78,9 @@ class TugFactor:
 def check_kwargs(what: str, kwargs: dict, accepted: str) -> None:
     """TypeError for keyword arguments a constructor does not take (naming the accepted ones)."""
     if kwargs:
-        raise TypeError(f"{what}() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; "
-                        f"accepted: {accepted}")
+        raise TypeError(
+            f"{what}() got unexpected keyword argument(s) {', '.join(sorted(kwargs))}; accepted: {accepted}"
+        )
 
 
 def check_example_drawings(drawings) -> tuple[list[Drawing], np.ndarray]:
@@ -85,8 +105,10 @@ def target_points(drawing, template: Drawing, what: str) -> np.ndarray:
     """(N, 2) points of a target: a Drawing of `template`'s topology, or N finite (x, y) points."""
     if isinstance(drawing, Drawing):
         if not drawing.same_topology(template):
-            raise ValueError(f"{what}: the drawing has point counts {drawing.counts} (closed {drawing.closed}) but the "
-                             f"family's drawings have {template.counts} (closed {template.closed}); register it first")
+            raise ValueError(
+                f"{what}: the drawing has point counts {drawing.counts} (closed {drawing.closed}) but the "
+                f"family's drawings have {template.counts} (closed {template.closed}); register it first"
+            )
         return drawing.points
     pts = check_coordinates(f"{what}: the points", np.asarray(drawing, dtype=np.float64).reshape(-1, 2))
     if len(pts) != template.n_points:
@@ -156,8 +178,9 @@ class FamilyBase(traitlets.HasTraits):
             try:
                 out.append(check_weights(what, piece, len(piece), normalise=True))
             except ArgumentError:
-                raise ArgumentError(f"{what}{self.piece_label(p)} are not convex (>= 0, sum 1): "
-                                    f"{piece.tolist()}") from None
+                raise ArgumentError(
+                    f"{what}{self.piece_label(p)} are not convex (>= 0, sum 1): {piece.tolist()}"
+                ) from None
         return self.from_pieces(out)
 
     @traitlets.validate("current")
@@ -281,8 +304,7 @@ class FamilyBase(traitlets.HasTraits):
         """The subdivision level of the complex's leaves (h = 2^-level), for the default density."""
         return self._require_complex().hierarchy.level
 
-    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
-               spread: float = 0.1) -> np.ndarray:
+    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None, spread: float = 0.1) -> np.ndarray:
         """(k, n_weights) random configurations inside the complex.
 
         A simplex is chosen with probability volume x density^(vertices - 1) (the paper's
@@ -297,8 +319,9 @@ class FamilyBase(traitlets.HasTraits):
         self._require_complex()
         if density is None:
             density = DEFAULT_DENSITY_SCALE * 2.0 ** self._leaf_level()
-        return sample(self._require_complex(), k, np.random.default_rng(seed), density=density, near=near,
-                      spread=spread)
+        return sample(
+            self._require_complex(), k, np.random.default_rng(seed), density=density, near=near, spread=spread
+        )
 
     def sample_drawings(self, k: int, **kwargs) -> list[Drawing]:
         """``k`` drawings at weights from `sample` (the same keywords)."""
@@ -321,14 +344,12 @@ class FamilyBase(traitlets.HasTraits):
         check_drawing_budget("morph_drawings()", steps, self.template.n_points)
         return self.render_drawings(self.morph(w_from, w_to, steps=steps, **kwargs))
 
-    def morph_svg(self, w_from, w_to, steps: int = 50, duration: float = 2.0, bounce: bool = True,
-                  **kwargs) -> str:
+    def morph_svg(self, w_from, w_to, steps: int = 50, duration: float = 2.0, bounce: bool = True, **kwargs) -> str:
         """A morph as one animated SVG (SMIL; plays on GitHub and in any browser)."""
         from .geometry.svg_write import animated_svg
 
         check_float("duration", duration, minimum=0.0, open_min=True)  # before the morph's work
-        return animated_svg(self.morph_drawings(w_from, w_to, steps=steps, **kwargs), duration=duration,
-                            bounce=bounce)
+        return animated_svg(self.morph_drawings(w_from, w_to, steps=steps, **kwargs), duration=duration, bounce=bounce)
 
     def morph_strip(self, w_from, w_to, frames: int = 6, cell: float = 140.0, **kwargs) -> str:
         """A morph as a strip of `frames` drawings side by side (SVG)."""

@@ -26,8 +26,14 @@ try:
 except ImportError:  # pragma: no cover - not POSIX: nothing is locked (see docs/reliability.md)
     fcntl = None  # type: ignore[assignment]
 
-_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
-          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"), (stat.S_ISLNK, "a symbolic link"))
+_KINDS = (
+    (stat.S_ISDIR, "a folder"),
+    (stat.S_ISFIFO, "a FIFO (named pipe)"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISLNK, "a symbolic link"),
+)
 
 
 def file_kind(mode: int) -> str:
@@ -90,8 +96,10 @@ def check_write_target(path, error: type[Exception] = ValueError) -> None:
     except FileNotFoundError:
         return
     if stat.S_ISLNK(st.st_mode):
-        raise error(f"{path}: is a symbolic link (to {os.readlink(path)}); sfwidgets does not write through links: "
-                    f"save to the real path ({os.path.realpath(path)}) if that is what you mean")
+        raise error(
+            f"{path}: is a symbolic link (to {os.readlink(path)}); sfwidgets does not write through links: "
+            f"save to the real path ({os.path.realpath(path)}) if that is what you mean"
+        )
     if not stat.S_ISREG(st.st_mode):
         raise error(f"{path}: is {file_kind(st.st_mode)}, not a regular file; sfwidgets writes only regular files")
 
@@ -147,7 +155,7 @@ def write_all(fd: int, data: bytes, offset: int | None = None) -> None:
     may write less than it is given."""
     done = 0
     while done < len(data):
-        done += (os.write(fd, data[done:]) if offset is None else os.pwrite(fd, data[done:], offset + done))
+        done += os.write(fd, data[done:]) if offset is None else os.pwrite(fd, data[done:], offset + done)
     os.fsync(fd)
 
 

@@ -12,8 +12,8 @@ Coordinates stay in font units with y up, as in the font and the packaged data.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -71,7 +71,7 @@ def flatten_contour(points: np.ndarray, on_curve: np.ndarray, samples_per_segmen
     t = np.arange(samples_per_segment) / samples_per_segment
     a, b, c = (1 - t) ** 2, 2 * (1 - t) * t, t**2
     quad = a[None, :, None] * p0[:, None] + b[None, :, None] * p1[:, None] + c[None, :, None] * p2[:, None]
-    out = [quad[i] if is_quad[i] else p0[i:i + 1] for i in range(len(idx_on))]
+    out = [quad[i] if is_quad[i] else p0[i : i + 1] for i in range(len(idx_on))]
     return np.concatenate(out, axis=0)
 
 
@@ -120,8 +120,13 @@ def _control_points(font, name, location, pen_cls):
     return contours
 
 
-def glyph_masters(font_path, glyph: str, locations: Sequence[Mapping[str, float]],
-                  samples_per_segment: int = 8, style: dict | None = None) -> list[Drawing]:
+def glyph_masters(
+    font_path,
+    glyph: str,
+    locations: Sequence[Mapping[str, float]],
+    samples_per_segment: int = 8,
+    style: dict | None = None,
+) -> list[Drawing]:
     """Point-compatible closed outlines of one glyph at several variable-font locations.
 
     ``glyph`` is a glyph name ("uni0079") or a character ("y"); ``locations`` are dicts
@@ -135,8 +140,10 @@ def glyph_masters(font_path, glyph: str, locations: Sequence[Mapping[str, float]
         contours = _control_points(font, name, loc, pen_cls)
         curves = [flatten_contour(p, on, samples_per_segment) for p, on in contours]
         if drawings and [len(c) for c in curves] != drawings[0].counts:
-            raise ValueError(f"glyph {name!r} at location {m} has contour sizes {[len(c) for c in curves]}, "
-                             f"location 0 has {drawings[0].counts}: the outlines are not point-compatible")
+            raise ValueError(
+                f"glyph {name!r} at location {m} has contour sizes {[len(c) for c in curves]}, "
+                f"location 0 has {drawings[0].counts}: the outlines are not point-compatible"
+            )
         n = len(curves)
         drawings.append(Drawing(curves, closed=[True] * n, style=[dict(style or GLYPH_STYLE) for _ in range(n)]))
     return drawings
@@ -161,8 +168,7 @@ def load_glyph_family(set_id: str) -> tuple[list[Drawing], dict]:
             if a.ndim != 2 or a.shape[1] != 2 or len(a) < 3:
                 raise ValueError(f"{path.name}: master {m} contour {c} is not a list of at least 3 [x, y] points")
             curves.append(a)
-        drawings.append(Drawing(curves, closed=[True] * len(curves),
-                                style=[dict(GLYPH_STYLE) for _ in curves]))
+        drawings.append(Drawing(curves, closed=[True] * len(curves), style=[dict(GLYPH_STYLE) for _ in curves]))
     return drawings, meta
 
 

@@ -2,9 +2,9 @@
 
 - One writer per family file: the family holds an advisory ``fcntl.flock`` on the file itself
   for as long as it journals there (a save locks the new file before renaming it into place,
-  and a lock taken on a file that was replaced meanwhile is dropped and taken again). Another process gets `FamilyLockedError`
-  naming the file; it can open the family read-only. Within one process the family loaded or
-  saved last takes the lock over, and the earlier object stops journaling (its answers are
+  and a lock taken on a file that was replaced meanwhile is dropped and taken again). Another
+  process gets `FamilyLockedError` naming the file; it can open the family read-only. Within one
+  process the family loaded or saved last takes the lock over, and the earlier object stops journaling (its answers are
   refused with `JournalError`), so two objects never interleave one journal.
 - Every journal line is written unbuffered at a known offset and fsync'd before `append`
   returns. A write or fsync that fails (disk full, I/O error) is cut back off the file, so a
@@ -28,8 +28,16 @@ import weakref
 from pathlib import Path
 
 from .fileio import check_regular_file, check_write_target, flock_exclusive, fsync_dir, write_all
-from .persistence import (FamilyFile, FamilyFileError, base_digest, events_digest, file_digest, journal_lines,
-                          journal_path, write_family_file)
+from .persistence import (
+    FamilyFile,
+    FamilyFileError,
+    base_digest,
+    events_digest,
+    file_digest,
+    journal_lines,
+    journal_path,
+    write_family_file,
+)
 
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
 
@@ -53,7 +61,7 @@ class _Lock:
         self.fd = fd
 
     @classmethod
-    def acquire(cls, path: Path) -> "_Lock":
+    def acquire(cls, path: Path) -> _Lock:
         """Lock the file now at `path`; FamilyLockedError if another process holds it."""
         for _ in range(100):
             fd = os.open(path, os.O_RDONLY | _NOFOLLOW)
@@ -61,7 +69,8 @@ class _Lock:
                 os.close(fd)
                 raise FamilyLockedError(
                     f"{path}: is open for writing in another process (it holds a lock on the file); close it there "
-                    "first, or open it read-only here with Family.load(path, read_only=True)")
+                    "first, or open it read-only here with Family.load(path, read_only=True)"
+                )
             try:
                 now = os.stat(path)
             except FileNotFoundError:
@@ -84,10 +93,10 @@ class _Lock:
             pass
 
 
-_WRITERS: "weakref.WeakValueDictionary[str, Journal]" = weakref.WeakValueDictionary()
+_WRITERS: weakref.WeakValueDictionary[str, Journal] = weakref.WeakValueDictionary()
 
 
-def _lock_for(path: Path) -> tuple[_Lock, "Journal | None"]:
+def _lock_for(path: Path) -> tuple[_Lock, Journal | None]:
     """The lock of the file at `path`: the one an earlier writer of this process holds (returned
     beside it, to be taken over once the new writer is set up), or a new one."""
     holder = _WRITERS.get(_key(path))
@@ -96,13 +105,15 @@ def _lock_for(path: Path) -> tuple[_Lock, "Journal | None"]:
     return _Lock.acquire(path), None
 
 
-def _take_over(holder: "Journal | None", new: "Journal") -> None:
+def _take_over(holder: Journal | None, new: Journal) -> None:
     """Make `new` the writer of its file; an earlier writer of this process stops journaling."""
     if holder is not None and holder is not new:
         if holder.lock is new.lock:
             holder.lock = None  # handed over, not released
-        holder.refuse(f"{holder.family_path}: was loaded or saved again by another Family object in this process, "
-                      "which journals there now; this one no longer records answers (so none is lost silently)")
+        holder.refuse(
+            f"{holder.family_path}: was loaded or saved again by another Family object in this process, "
+            "which journals there now; this one no longer records answers (so none is lost silently)"
+        )
     _WRITERS[_key(new.family_path)] = new
 
 
@@ -136,8 +147,10 @@ class Journal:
                 os.ftruncate(self._fd, self._size)
                 os.fsync(self._fd)
             except OSError as cut:
-                self.refuse(f"{self.path}: a failed write ({exc.strerror}) could not be cut back ({cut.strerror}); "
-                            "answers are refused so the journal is not damaged: free the space and save again")
+                self.refuse(
+                    f"{self.path}: a failed write ({exc.strerror}) could not be cut back ({cut.strerror}); "
+                    "answers are refused so the journal is not damaged: free the space and save again"
+                )
             raise
         self._size += len(line)
 
@@ -162,8 +175,14 @@ class Journal:
 
 
 def read_only_journal(path: Path, why: str) -> Journal:
-    return Journal(path, None, 0, None, refusal=f"{path}: {why}; answers here are not recorded, so they are refused "
-                                                f"(save(path) to a writable file to go on answering)")
+    return Journal(
+        path,
+        None,
+        0,
+        None,
+        refusal=f"{path}: {why}; answers here are not recorded, so they are refused "
+        f"(save(path) to a writable file to go on answering)",
+    )
 
 
 def _new_journal_file(path: Path, digest: str) -> tuple[int, str, int]:
@@ -208,8 +227,11 @@ def lock_family(path: Path, read_only: bool = False):
     try:
         return _lock_for(path)
     except OSError as exc:  # no lock file can be made: read-only folder, full disk, /proc
-        warnings.warn(f"{path}: cannot write beside the file ({exc.strerror}); loaded read-only: answers are refused "
-                      "until you save to a writable place", stacklevel=3)
+        warnings.warn(
+            f"{path}: cannot write beside the file ({exc.strerror}); loaded read-only: answers are refused "
+            "until you save to a writable place",
+            stacklevel=3,
+        )
         return None
 
 
@@ -238,8 +260,11 @@ def resume_journal(path: Path, locked) -> Journal:
             journal = Journal(path, fd, size, lock)
     except OSError as exc:
         release_lock(locked)
-        warnings.warn(f"{path}: cannot write its journal ({exc.strerror}); loaded read-only: answers are refused "
-                      "until you save to a writable place", stacklevel=3)
+        warnings.warn(
+            f"{path}: cannot write its journal ({exc.strerror}); loaded read-only: answers are refused "
+            "until you save to a writable place",
+            stacklevel=3,
+        )
         return read_only_journal(path, f"its journal cannot be written ({exc.strerror})")
     _take_over(holder, journal)
     return journal
@@ -297,8 +322,10 @@ def save_file(path: Path, digest: str, write, previous: Journal | None) -> Journ
     except BaseException as exc:
         lock.release()
         for stale in {id(j): j for j in (previous, holder) if j is not None}.values():
-            stale.refuse(f"{path}: saved, but its journal could not be started ({exc}); answers are refused "
-                         "until a save succeeds")
+            stale.refuse(
+                f"{path}: saved, but its journal could not be started ({exc}); answers are refused "
+                "until a save succeeds"
+            )
         raise
     journal = Journal(path, fd, size, lock)
     _take_over(holder, journal)

@@ -100,7 +100,6 @@ def _fail(path: Path, msg: str):
     raise FamilyFileError(f"{path}: {msg}")
 
 
-
 def require_fields(path: Path, raw: dict, fields: dict) -> None:
     """FamilyFileError unless every key of `fields` is in the JSON object `raw` with the type
     it maps to (an int field takes an int, never a bool)."""
@@ -117,7 +116,7 @@ def _is_number(v) -> bool:
 
 def _sample_points(n_d: int, max_level: int) -> int:
     """Sample points of every level up to max_level: the grid of the finest level, C(2^L + d, d)."""
-    return math.comb(2 ** max_level + n_d - 1, n_d - 1)
+    return math.comb(2**max_level + n_d - 1, n_d - 1)
 
 
 def _curve_array(path: Path, where: str, curve) -> np.ndarray:
@@ -138,8 +137,11 @@ def _curve_array(path: Path, where: str, curve) -> np.ndarray:
 def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWINGS) -> None:
     """Registered drawings as a file holds them (dicts of curves, closed flags, styles), or FamilyFileError."""
     if not isinstance(drawings, list) or not 2 <= len(drawings) <= max_drawings:
-        _fail(path, f"a family needs 2 to {max_drawings} drawings, the file has "
-                    f"{len(drawings) if isinstance(drawings, list) else type(drawings).__name__}")
+        _fail(
+            path,
+            f"a family needs 2 to {max_drawings} drawings, the file has "
+            f"{len(drawings) if isinstance(drawings, list) else type(drawings).__name__}",
+        )
     counts0 = closed0 = None
     for i, d in enumerate(drawings):
         if not isinstance(d, dict) or not isinstance(d.get("curves"), list) or not d["curves"]:
@@ -164,8 +166,11 @@ def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWIN
             _fail(path, f"drawing {i} has point counts {counts}, drawing 0 has {counts0} (not registered)")
         elif closed != closed0:
             c = next(c for c, (a, b) in enumerate(zip(closed, closed0)) if a != b)
-            _fail(path, f"drawing {i} curve {c} is {'closed' if closed[c] else 'open'}, in drawing 0 it is "
-                        f"{'closed' if closed0[c] else 'open'} (not registered)")
+            _fail(
+                path,
+                f"drawing {i} curve {c} is {'closed' if closed[c] else 'open'}, in drawing 0 it is "
+                f"{'closed' if closed0[c] else 'open'} (not registered)",
+            )
 
 
 def _validate(path: Path, raw) -> FamilyFile:
@@ -177,13 +182,25 @@ def _validate(path: Path, raw) -> FamilyFile:
     if raw.get("format") != FORMAT:
         _fail(path, f"not a family file (format is {str(raw.get('format'))[:60]!r}, expected {FORMAT!r})")
     if raw.get("version") != VERSION or not is_int(raw.get("version")):
-        _fail(path, f"unsupported family file version {str(raw.get('version'))[:20]}; this sfwidgets reads "
-                    f"version {VERSION}")
-    required = {"drawings": list, "names": list, "rendering": dict, "strategy": str, "seed": int,
-                "max_level": int, "events": list, "n_events": int}
+        _fail(
+            path,
+            f"unsupported family file version {str(raw.get('version'))[:20]}; this sfwidgets reads version {VERSION}",
+        )
+    required = {
+        "drawings": list,
+        "names": list,
+        "rendering": dict,
+        "strategy": str,
+        "seed": int,
+        "max_level": int,
+        "events": list,
+        "n_events": int,
+    }
     require_fields(path, raw, required)
     if raw["n_events"] != len(raw["events"]):
-        _fail(path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)")
+        _fail(
+            path, f"n_events says {raw['n_events']} but the file holds {len(raw['events'])} events (damaged or edited)"
+        )
     drawings = raw["drawings"]
     validate_drawings(path, drawings)
     n_d = len(drawings)
@@ -192,8 +209,10 @@ def _validate(path: Path, raw) -> FamilyFile:
     except ValueError as exc:
         _fail(path, str(exc))
     if not isinstance(raw["rendering"].get("name"), str) or raw["rendering"]["name"] not in RENDERINGS:
-        _fail(path, f"unknown rendering map {str(raw['rendering'].get('name'))[:40]!r}; "
-                    f"expected one of {sorted(RENDERINGS)}")
+        _fail(
+            path,
+            f"unknown rendering map {str(raw['rendering'].get('name'))[:40]!r}; expected one of {sorted(RENDERINGS)}",
+        )
     if raw["strategy"] not in STRATEGIES:
         _fail(path, f"unknown strategy {raw['strategy'][:40]!r}; expected one of {', '.join(STRATEGIES)}")
     if raw["seed"] < 0:
@@ -202,8 +221,11 @@ def _validate(path: Path, raw) -> FamilyFile:
     if not 1 <= level <= MAX_LEVEL:
         _fail(path, f"max_level must be between 1 and {MAX_LEVEL}, got {level}")
     if _sample_points(n_d, level) > MAX_SAMPLE_POINTS:
-        _fail(path, f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
-                    f"more than the {MAX_SAMPLE_POINTS} allowed")
+        _fail(
+            path,
+            f"max_level {level} with {n_d} drawings means {_sample_points(n_d, level)} sample points, "
+            f"more than the {MAX_SAMPLE_POINTS} allowed",
+        )
     check_events(path, raw["events"])
     current = raw.get("current")
     if current is not None:
@@ -213,9 +235,16 @@ def _validate(path: Path, raw) -> FamilyFile:
             check_weights("current", current, n_d)
         except ValueError:
             _fail(path, f"current weights {current} are outside the interpolation simplex")
-    return FamilyFile(drawings=drawings, names=raw["names"], rendering=raw["rendering"], strategy=raw["strategy"],
-                      seed=raw["seed"], max_level=raw["max_level"], events=[(e[0], e[1]) for e in raw["events"]],
-                      current=current)
+    return FamilyFile(
+        drawings=drawings,
+        names=raw["names"],
+        rendering=raw["rendering"],
+        strategy=raw["strategy"],
+        seed=raw["seed"],
+        max_level=raw["max_level"],
+        events=[(e[0], e[1]) for e in raw["events"]],
+        current=current,
+    )
 
 
 def check_names(names, n_d: int) -> list[str]:
@@ -322,8 +351,12 @@ def journal_lines(jp: Path) -> tuple[list[bytes], int, int]:
 
 
 def _is_family_event(ev) -> bool:
-    return isinstance(ev, dict) and ev.get("op") in ("answer", "undo") and is_int(ev.get("id")) \
+    return (
+        isinstance(ev, dict)
+        and ev.get("op") in ("answer", "undo")
+        and is_int(ev.get("id"))
         and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
+    )
 
 
 def read_journal(path: Path, file_digest: str | None = None, check=_is_family_event) -> list[dict]:
@@ -346,15 +379,20 @@ def read_journal(path: Path, file_digest: str | None = None, check=_is_family_ev
         try:
             ev = json.loads(line.decode("utf-8"), parse_constant=_reject_constant)
         except (UnicodeDecodeError, ValueError, RecursionError):
-            raise FamilyFileError(f"{jp}: line {n + 1} is not valid JSON; the journal is damaged (move it away "
-                                  "to load the family as last saved)") from None
+            raise FamilyFileError(
+                f"{jp}: line {n + 1} is not valid JSON; the journal is damaged (move it away "
+                "to load the family as last saved)"
+            ) from None
         if n == 0 and isinstance(ev, dict) and ev.get("op") == "base":
             base = base_digest(line)
             if base is None:
                 raise FamilyFileError(f"{jp}: line 1 is a base line without an events_sha256 hash")
             if file_digest is not None and base != file_digest:
-                warnings.warn(f"{jp}: continues an earlier version of {Path(path).name} (a save was interrupted); "
-                              "its answers are already in the file, so it is not replayed", stacklevel=5)
+                warnings.warn(
+                    f"{jp}: continues an earlier version of {Path(path).name} (a save was interrupted); "
+                    "its answers are already in the file, so it is not replayed",
+                    stacklevel=5,
+                )
                 return []
             continue
         if not check(ev):

@@ -38,9 +38,14 @@ def score_labels(inside, legal) -> Scores:
     legal_recall = float(np.mean(inside[legal])) if n_legal else float("nan")
     illegal_recall = float(np.mean(~inside[~legal])) if n_illegal else float("nan")
     recalls = [r for r in (legal_recall, illegal_recall) if not np.isnan(r)]
-    return Scores(agreement=float(np.mean(inside == legal)) if legal.size else float("nan"),
-                  balanced_accuracy=float(np.mean(recalls)) if recalls else float("nan"),
-                  legal_recall=legal_recall, illegal_recall=illegal_recall, n_legal=n_legal, n_illegal=n_illegal)
+    return Scores(
+        agreement=float(np.mean(inside == legal)) if legal.size else float("nan"),
+        balanced_accuracy=float(np.mean(recalls)) if recalls else float("nan"),
+        legal_recall=legal_recall,
+        illegal_recall=illegal_recall,
+        n_legal=n_legal,
+        n_illegal=n_illegal,
+    )
 
 
 def oracle_labels(family, w: np.ndarray, oracle=None, batch=None) -> np.ndarray:

@@ -26,8 +26,14 @@ def docs_site():
     """Build the documentation site once per session with ``bash scripts/docs.sh`` (warnings are
     errors there) and return ``build/site``; tests/test_docs.py and the browser test share it."""
     start = time.perf_counter()
-    proc = subprocess.run(["bash", "scripts/docs.sh"], cwd=ROOT, env=dict(os.environ, PY=sys.executable),
-                          capture_output=True, text=True, timeout=1800)
+    proc = subprocess.run(
+        ["bash", "scripts/docs.sh"],
+        cwd=ROOT,
+        env=dict(os.environ, PY=sys.executable),
+        capture_output=True,
+        text=True,
+        timeout=1800,
+    )
     if proc.returncode != 0:
         pytest.fail(f"scripts/docs.sh failed (exit {proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
     print(f"\ndocs site built in {time.perf_counter() - start:.0f} s")

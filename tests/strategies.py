@@ -20,11 +20,11 @@ import numpy as np
 from hypothesis import strategies as st
 from scipy.spatial import Delaunay
 
-from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import Hierarchy, SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
 from sfwidgets.geometry.rendering import rendering_map
 from sfwidgets.geometry.simplex import regular_simplex_embedding
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.ops import ImageSpace
 
 FONTS = Path(__file__).resolve().parents[1] / "sfwidgets" / "data" / "fonts"
@@ -45,13 +45,14 @@ def maximal(faces) -> list[tuple[int, ...]]:
     return out
 
 
-def build_delaunay_complex(rng: np.random.Generator, n_d: int, n_points: int = 10, keep: float = 0.6,
-                           faces: float = 0.3) -> SimplicialComplex:
+def build_delaunay_complex(
+    rng: np.random.Generator, n_d: int, n_points: int = 10, keep: float = 0.6, faces: float = 0.3
+) -> SimplicialComplex:
     """Random Delaunay complex over n_d drawings (see module docstring)."""
     pts = np.vstack([np.eye(n_d), rng.dirichlet(np.ones(n_d), size=n_points)])
     if n_d == 2:
         order = np.argsort(pts[:, 0])
-        tri = [tuple(int(v) for v in order[i:i + 2]) for i in range(len(order) - 1)]
+        tri = [tuple(int(v) for v in order[i : i + 2]) for i in range(len(order) - 1)]
     else:
         emb = pts @ regular_simplex_embedding(n_d)
         tri = [tuple(int(v) for v in s) for s in Delaunay(emb).simplices]
@@ -94,8 +95,9 @@ def complex_from_labels(d: int, level: int, legal: np.ndarray) -> SimplicialComp
         else:
             leaf_of_simplex[j] = leaf if leaf_of_simplex[j] < 0 else leaf_of_simplex[j]
         leaf_simplex[leaf] = j
-    h = Hierarchy(dim=d, level=level, leaf_of_simplex=leaf_of_simplex, grid_vertex=grid_vertex,
-                  leaf_simplex=leaf_simplex)
+    h = Hierarchy(
+        dim=d, level=level, leaf_of_simplex=leaf_of_simplex, grid_vertex=grid_vertex, leaf_simplex=leaf_simplex
+    )
     return SimplicialComplex(lev.weights[grid_vertex], [tuple(vid[v] for v in s) for s in simp], hierarchy=h)
 
 
@@ -115,7 +117,7 @@ def random_drawings(rng: np.random.Generator, n_d: int, n_points: int) -> list[D
     for _ in range(n_d):
         p = base + rng.normal(size=base.shape) * 4.0
         curves = [p[:cut], p[cut:]] if n_points > 1 else [p]
-        out.append(Drawing(curves, closed=[False, True][:len(curves)]))
+        out.append(Drawing(curves, closed=[False, True][: len(curves)]))
     return out
 
 
@@ -135,11 +137,11 @@ def glyph_legal(drawings: list[Drawing], W: np.ndarray) -> np.ndarray:
 
     pts = np.tensordot(W, np.stack([d.points for d in drawings]), axes=1)  # (k, N, 2)
     off = drawings[0].offsets
-    first = [shapely.LinearRing(drawings[0].points[off[c]:off[c + 1]]) for c in range(len(off) - 1)]
+    first = [shapely.LinearRing(drawings[0].points[off[c] : off[c + 1]]) for c in range(len(off) - 1)]
     apart = [(a, b) for a, b in itertools.combinations(range(len(first)), 2) if not first[a].intersects(first[b])]
     out = np.ones(len(W), dtype=bool)
     for i, p in enumerate(pts):
-        rings = [shapely.LinearRing(p[off[c]:off[c + 1]]) for c in range(len(off) - 1)]
+        rings = [shapely.LinearRing(p[off[c] : off[c + 1]]) for c in range(len(off) - 1)]
         ok = all(r.is_simple and abs(shapely.Polygon(r).area) > 1e-6 for r in rings)
         ok = ok and not any(rings[a].intersects(rings[b]) for a, b in apart)
         out[i] = ok
@@ -194,15 +196,21 @@ MAX_COORDINATE = 1e15  # sfwidgets.checks.MAX_COORDINATE
 not_integers = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
     st.floats(-1e6, 1e6).map(lambda x: np.float64(x)),
-    st.booleans(), st.just(np.True_), st.just(np.False_),
-    st.text(max_size=3), st.none(), st.lists(st.integers(0, 3), max_size=2),
+    st.booleans(),
+    st.just(np.True_),
+    st.just(np.False_),
+    st.text(max_size=3),
+    st.none(),
+    st.lists(st.integers(0, 3), max_size=2),
 )
 
 #: labels that are not True/False/1/0: text ("no" is truthy), None, other numbers, containers
 bad_labels = st.one_of(
-    st.text(max_size=4), st.none(),
+    st.text(max_size=4),
+    st.none(),
     st.integers().filter(lambda v: v not in (0, 1)),
-    st.floats(allow_nan=True), st.lists(st.booleans(), max_size=2),
+    st.floats(allow_nan=True),
+    st.lists(st.booleans(), max_size=2),
 )
 good_labels = st.one_of(st.booleans(), st.sampled_from([np.True_, np.False_, 0, 1, np.int64(1), np.int8(0)]))
 
@@ -242,4 +250,5 @@ def bad_weights(draw, n_d: int):
 
 #: a coordinate beyond the largest the library computes with (finite)
 huge_coordinates = st.floats(min_value=MAX_COORDINATE * 1.0001, max_value=1e308).map(
-    lambda x: x if x > MAX_COORDINATE else 2 * MAX_COORDINATE)
+    lambda x: x if x > MAX_COORDINATE else 2 * MAX_COORDINATE
+)

@@ -5,7 +5,6 @@ import pytest
 
 import sfwidgets as sf
 
-
 # figure6 (6 drawings) stays below 0.90 after 300 questions even on the boundary-following
 # complex (0.885 at seed 0, benchmarks/README.md "Refined meshes for 4 to 6 drawings"; the SVM
 # baseline reaches 0.903). Strict: once it passes, the mark must go.
@@ -14,8 +13,9 @@ MANY_DRAWINGS = pytest.mark.xfail(strict=True, reason="issue #15: figure6 is bel
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [pytest.param(n, marks=MANY_DRAWINGS) if n in BELOW_090 else n
-                                  for n in sf.examples.names()])
+@pytest.mark.parametrize(
+    "name", [pytest.param(n, marks=MANY_DRAWINGS) if n in BELOW_090 else n for n in sf.examples.names()]
+)
 def test_budget_300_reaches_090_agreement(name):
     ex = sf.examples.load(name)
     fam = sf.Family(ex.drawings, rendering=ex.rendering)  # default strategy

@@ -72,7 +72,7 @@ def test_answer_replace_undo_and_errors():
     assert st.answers == []
     assert st.undo() is None
     with pytest.raises(KeyError, match="unknown question id"):
-        st.answer(10 ** 6, True)
+        st.answer(10**6, True)
     with pytest.raises(ValueError, match="example"):
         st.answer(0, False)
     with pytest.raises(ValueError, match="strategy"):
@@ -139,12 +139,12 @@ def test_adaptive_builds_on_max_level_from_the_surrogate():
     for pid in st.index.new_ids(1):
         st.answer(pid, True)
     cx = st.build()  # every answer legal: the surrogate calls the whole triangle legal
-    assert cx.hierarchy.level == 5 and cx.counts_by_dim() == {2: 4 ** 5}
+    assert cx.hierarchy.level == 5 and cx.counts_by_dim() == {2: 4**5}
     q = int(st.next_ids(1)[0])
     st.answer(q, False)
     cx = st.build()
     assert not cx.contains(st.index.weights(q)[None])[0]
-    assert cx.counts_by_dim()[2] < 4 ** 5
+    assert cx.counts_by_dim()[2] < 4**5
 
 
 @pytest.mark.parametrize("n_d, level", [(2, 6), (3, 4), (4, 3), (6, 2)])

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from sfwidgets.authoring.reconstruction import reconstruct
-from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.simplex import regular_simplex_embedding
+from sfwidgets.geometry.subdivision import subdivision_level
 
 CENTRE = np.full(3, 1 / 3)
 

@@ -29,20 +29,28 @@ TESTS = Path(__file__).resolve().parent
 
 
 def union_session():
-    return UnionFamily(DRAWINGS, subsets=SUBSETS, max_level=LEVEL, oracle=RULE.check, names=[f"fish {i}" for i in
-                                                                                              range(9)])
+    return UnionFamily(
+        DRAWINGS, subsets=SUBSETS, max_level=LEVEL, oracle=RULE.check, names=[f"fish {i}" for i in range(9)]
+    )
 
 
 def product_session():
-    return ProductFamily([sf.Family(EYES, oracle=EYE_RULE.check, max_level=3),
-                          sf.Family(MOUTHS, oracle=MOUTH_RULE.check, max_level=3)], names=["eyes", "mouth"])
+    return ProductFamily(
+        [sf.Family(EYES, oracle=EYE_RULE.check, max_level=3), sf.Family(MOUTHS, oracle=MOUTH_RULE.check, max_level=3)],
+        names=["eyes", "mouth"],
+    )
 
 
 def state(c) -> tuple:
     """Everything a session's future depends on: every member's full history, the composite's
     history (what undo takes back), whose turn it is, the next question."""
-    return ([[tuple(e) for e in f.to_file_data().events] for f in c.families], [list(g) for g in c._history],
-            c._turn, c.pending and c.pending.id, c.answers)
+    return (
+        [[tuple(e) for e in f.to_file_data().events] for f in c.families],
+        [list(g) for g in c._history],
+        c._turn,
+        c.pending and c.pending.id,
+        c.answers,
+    )
 
 
 def steps(c, n: int, seed: int) -> None:
@@ -112,33 +120,41 @@ def test_composite_files_are_validated(tmp_path, make, cls):
     path = c.save(tmp_path / "c.json")
     raw = json.loads(path.read_text())
     del c
-    edits = [(lambda r: r.update(format="sfwidgets.family"), "not a sfwidgets"),
-             (lambda r: r.update(version=2), "unsupported"),
-             (lambda r: r.pop("history"), "missing field 'history'"),
-             (lambda r: r.update(turn=True), "field 'turn' should be a int"),
-             (lambda r: r.update(turn=99), "turn should be a member index"),
-             (lambda r: r["history"].append([[99, 0]]), "history entry"),
-             (lambda r: r.update(history_sha256="0" * 64), "history_sha256 does not match"),
-             (lambda r: r.update(current=[2.0] + r["current"][1:]), "current"),
-             ]
+    edits = [
+        (lambda r: r.update(format="sfwidgets.family"), "not a sfwidgets"),
+        (lambda r: r.update(version=2), "unsupported"),
+        (lambda r: r.pop("history"), "missing field 'history'"),
+        (lambda r: r.update(turn=True), "field 'turn' should be a int"),
+        (lambda r: r.update(turn=99), "turn should be a member index"),
+        (lambda r: r["history"].append([[99, 0]]), "history entry"),
+        (lambda r: r.update(history_sha256="0" * 64), "history_sha256 does not match"),
+        (lambda r: r.update(current=[2.0] + r["current"][1:]), "current"),
+    ]
     if cls is UnionFamily:
-        edits += [(lambda r: r["members"][0]["events"].append([10 ** 9, True]), "member 0: an event names a question"),
-                  (lambda r: r["members"].append(r["members"][0]), "members has 5 entries for 4 members"),
-                  (lambda r: r["members"][1]["events"].append(["x", True]), "subset 1: event"),
-                  (lambda r: r["subsets"].__setitem__(0, [0, 99]), "subset 0 should list drawings 0..8"),
-                  (lambda r: r["drawings"][3]["style"][0].update(fill=None), "drawing 3 curve 0: style"),
-                  (lambda r: r.update(max_level=13), "subset 0: max_level must be between 1 and 12"),
-                  (lambda r: r.update(strategy="greedy"), "unknown strategy")]
+        edits += [
+            (lambda r: r["members"][0]["events"].append([10**9, True]), "member 0: an event names a question"),
+            (lambda r: r["members"].append(r["members"][0]), "members has 5 entries for 4 members"),
+            (lambda r: r["members"][1]["events"].append(["x", True]), "subset 1: event"),
+            (lambda r: r["subsets"].__setitem__(0, [0, 99]), "subset 0 should list drawings 0..8"),
+            (lambda r: r["drawings"][3]["style"][0].update(fill=None), "drawing 3 curve 0: style"),
+            (lambda r: r.update(max_level=13), "subset 0: max_level must be between 1 and 12"),
+            (lambda r: r.update(strategy="greedy"), "unknown strategy"),
+        ]
     else:
-        edits += [(lambda r: r["parts"][1].update(events=r["parts"][1]["events"] + [[10 ** 9, True]],
-                                                  n_events=r["parts"][1]["n_events"] + 1),
-                   "member 1: an event names a question"),
-                  (lambda r: r["parts"][1]["events"].append([1, True]), "part 1: n_events says"),
-                  (lambda r: r["parts"].append(r["parts"][0]), "names has 2 entries for 3 parts"),
-                  (lambda r: r["parts"][0].update(rendering={"name": "magic"}), "part 0: unknown rendering map"),
-                  (lambda r: r["parts"][1]["drawings"][0]["curves"][0].append([0, "x"]), "part 1: drawing 0 curve 0"),
-                  (lambda r: r["point_map"].pop(), "point_map has"),
-                  (lambda r: r["template"].update(curves=[]), "drawing 0 has no list of curves")]
+        edits += [
+            (
+                lambda r: r["parts"][1].update(
+                    events=r["parts"][1]["events"] + [[10**9, True]], n_events=r["parts"][1]["n_events"] + 1
+                ),
+                "member 1: an event names a question",
+            ),
+            (lambda r: r["parts"][1]["events"].append([1, True]), "part 1: n_events says"),
+            (lambda r: r["parts"].append(r["parts"][0]), "names has 2 entries for 3 parts"),
+            (lambda r: r["parts"][0].update(rendering={"name": "magic"}), "part 0: unknown rendering map"),
+            (lambda r: r["parts"][1]["drawings"][0]["curves"][0].append([0, "x"]), "part 1: drawing 0 curve 0"),
+            (lambda r: r["point_map"].pop(), "point_map has"),
+            (lambda r: r["template"].update(curves=[]), "drawing 0 has no list of curves"),
+        ]
     for edit, message in edits:
         broken = json.loads(json.dumps(raw))
         edit(broken)
@@ -200,8 +216,11 @@ def test_sigkilled_union_loses_no_acknowledged_answer(tmp_path):
     rng = np.random.default_rng(5)
     for trial in range(3):
         start = sf_state(path)  # where this run starts (before it writes anything)
-        proc = subprocess.Popen([sys.executable, "-c", UNION_LOOP.format(tests=str(TESTS), path=str(path))],
-                                stdout=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(
+            [sys.executable, "-c", UNION_LOOP.format(tests=str(TESTS), path=str(path))],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         assert proc.stdout.readline().strip() == "ready"
         target, last = int(rng.integers(3, 15)), 0
         for line in proc.stdout:

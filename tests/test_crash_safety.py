@@ -143,12 +143,15 @@ def kill_kernels(path: Path, kills: int, seed: int) -> list[tuple[int, int]]:
     for k in range(kills):
         kernel = Kernel()
         try:
-            setup = (f"import sys; sys.path.insert(0, {str(TESTS)!r})\n"
-                     "import sfwidgets as sf\n"
-                     "from test_crash_safety import session_family, run_steps\n"
-                     + ("fam = session_family()\nfam.save({p!r})\n" if k == 0 else "fam = sf.Family.load({p!r})\n")
-                     .format(p=str(path))
-                     + "print(sys.executable)")
+            setup = (
+                f"import sys; sys.path.insert(0, {str(TESTS)!r})\n"
+                "import sfwidgets as sf\n"
+                "from test_crash_safety import session_family, run_steps\n"
+                + ("fam = session_family()\nfam.save({p!r})\n" if k == 0 else "fam = sf.Family.load({p!r})\n").format(
+                    p=str(path)
+                )
+                + "print(sys.executable)"
+            )
             out, finished = kernel.run(setup)
             assert finished and Path(out[-1]).resolve() == Path(sys.executable).resolve(), out
             # after a random number of steps, kill at a random moment of the next few cells

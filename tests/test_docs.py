@@ -24,7 +24,9 @@ import make_docs_pages  # noqa: E402
 
 STATE_TAG = re.compile(r'<script type="application/vnd\.jupyter\.widget-state\+json">(.*?)</script>', re.S)
 VIEW_TAG = re.compile(r'<script type="application/vnd\.jupyter\.widget-view\+json">(.*?)</script>', re.S)
-REMOTE = re.compile(r"""<(?:script|link|img|iframe|source|video|audio)\b[^>]*\b(?:src|href)=["']?(?:https?:)?//""", re.I)
+REMOTE = re.compile(
+    r"""<(?:script|link|img|iframe|source|video|audio)\b[^>]*\b(?:src|href)=["']?(?:https?:)?//""", re.I
+)
 
 
 def read(site: Path, page: str) -> str:
@@ -33,8 +35,15 @@ def read(site: Path, page: str) -> str:
 
 @pytest.mark.slow
 def test_every_page_is_built(docs_site):
-    for page in ("index.html", "getting-started.html", "gallery.html", "benchmarks.html", "reliability.html",
-                 "api/index.html", "notebooks/index.html"):
+    for page in (
+        "index.html",
+        "getting-started.html",
+        "gallery.html",
+        "benchmarks.html",
+        "reliability.html",
+        "api/index.html",
+        "notebooks/index.html",
+    ):
         assert (docs_site / page).is_file(), page
     for page, *_ in make_docs_pages.LAYERS:
         assert (docs_site / "api" / f"{page}.html").is_file(), page
@@ -72,8 +81,12 @@ def test_the_gallery_shows_every_example_set_with_the_readme_share(docs_site):
     for name in sf.examples.names():
         # the set's own section (figure's must not count figure5's picture), one picture in it
         slug = name.replace("_", "-")  # docutils' section id
-        found = [(s, m) for s in sections if s.startswith(f'id="{slug}"')
-                 for m in re.finditer(r'src="(_images/[^"]+\.svg)"', s)]
+        found = [
+            (s, m)
+            for s in sections
+            if s.startswith(f'id="{slug}"')
+            for m in re.finditer(r'src="(_images/[^"]+\.svg)"', s)
+        ]
         assert len(found) == 1, f"{name}: {len(found)} figures in its gallery section"
         section, image = found[0]
         assert (docs_site / image.group(1)).read_text(encoding="utf-8").startswith("<svg")
@@ -143,8 +156,26 @@ def tiny_site(tmp_path: Path, page: str, other_doc: str = '"""Documented too."""
     (src / name).write_text(body, encoding="utf-8")
     (tmp_path / "sfwidgets_docs_probe.py").write_text(PROBE.format(other_doc=other_doc or "pass"), encoding="utf-8")
     env = {"PYTHONPATH": f"{tmp_path}:{ROOT}", "PATH": "/usr/bin:/bin"}
-    return subprocess.run([sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going", "-n", "-q", "-E",
-                           str(src), str(tmp_path / "out")], capture_output=True, text=True, env=env, timeout=300)
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sphinx",
+            "-b",
+            "html",
+            "-W",
+            "--keep-going",
+            "-n",
+            "-q",
+            "-E",
+            str(src),
+            str(tmp_path / "out"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
 
 
 API_PAGE = ("probe.rst", "Probe\n=====\n\n.. autoclass:: sfwidgets_docs_probe.Thing\n   :members:\n")
@@ -172,10 +203,13 @@ def test_a_broken_reference_fails_the_build(tmp_path):
 
 @pytest.mark.slow
 def test_a_public_name_spelled_the_short_way_resolves(tmp_path):
-    page = ("probe.rst", "Probe\n=====\n\n.. autoclass:: sfwidgets.geometry.drawing.Drawing\n   :members: to_svg\n\n"
-                         ".. autofunction:: sfwidgets.geometry.registration.register\n\n"
-                         "See :py:class:`sfwidgets.Drawing`, :py:meth:`sfwidgets.Drawing.to_svg` and "
-                         ":py:func:`sfwidgets.register`.\n")
+    page = (
+        "probe.rst",
+        "Probe\n=====\n\n.. autoclass:: sfwidgets.geometry.drawing.Drawing\n   :members: to_svg\n\n"
+        ".. autofunction:: sfwidgets.geometry.registration.register\n\n"
+        "See :py:class:`sfwidgets.Drawing`, :py:meth:`sfwidgets.Drawing.to_svg` and "
+        ":py:func:`sfwidgets.register`.\n",
+    )
     proc = tiny_site(tmp_path, page)
     assert proc.returncode == 0, proc.stderr
 
@@ -186,10 +220,25 @@ def test_a_widget_output_without_saved_state_fails_the_build(tmp_path):
 
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    nb.cells = [nbformat.v4.new_markdown_cell("# Probe"), nbformat.v4.new_code_cell("w", outputs=[
-        nbformat.v4.new_output("display_data", data={
-            "application/vnd.jupyter.widget-view+json": {"version_major": 2, "version_minor": 0, "model_id": "abc123"},
-            "text/plain": "w"})])]
+    nb.cells = [
+        nbformat.v4.new_markdown_cell("# Probe"),
+        nbformat.v4.new_code_cell(
+            "w",
+            outputs=[
+                nbformat.v4.new_output(
+                    "display_data",
+                    data={
+                        "application/vnd.jupyter.widget-view+json": {
+                            "version_major": 2,
+                            "version_minor": 0,
+                            "model_id": "abc123",
+                        },
+                        "text/plain": "w",
+                    },
+                )
+            ],
+        ),
+    ]
     proc = tiny_site(tmp_path, ("probe.ipynb", nbformat.writes(nb)))
     assert proc.returncode != 0
     assert "widget outputs have no saved widget state" in proc.stderr

@@ -19,27 +19,53 @@ from sfwidgets.geometry.drawing import stack_points
 from sfwidgets.geometry.simplex import uniform_simplex_weights
 
 ROOT = Path(__file__).resolve().parents[1]
-NAMES = ["hands", "islands", "palm", "flowers", "figure", "glyph_y", "glyph_guillemotright",
-         "figure5", "figure6", "glyph_s5", "glyph_guillemotright6"]
+NAMES = [
+    "hands",
+    "islands",
+    "palm",
+    "flowers",
+    "figure",
+    "glyph_y",
+    "glyph_guillemotright",
+    "figure5",
+    "figure6",
+    "glyph_s5",
+    "glyph_guillemotright6",
+]
 DRAWN = ["hands", "islands", "palm", "flowers", "figure", "figure5", "figure6"]
-COUNTS = {"hands": 3, "islands": 3, "palm": 4, "flowers": 4, "figure": 4, "glyph_y": 3, "glyph_guillemotright": 3,
-          "figure5": 5, "figure6": 6, "glyph_s5": 5, "glyph_guillemotright6": 6}
+COUNTS = {
+    "hands": 3,
+    "islands": 3,
+    "palm": 4,
+    "flowers": 4,
+    "figure": 4,
+    "glyph_y": 3,
+    "glyph_guillemotright": 3,
+    "figure5": 5,
+    "figure6": 6,
+    "glyph_s5": 5,
+    "glyph_guillemotright6": 6,
+}
 # Blends checked by hand (pictures) and numerically (a neighbourhood of them is illegal too).
 TANGLED = {
-    "hands": [0.5, 0.5, 0.0],                      # the hands pass through each other
-    "islands": [1 / 3, 1 / 3, 1 / 3],              # island A's coastline folds over itself
-    "palm": [0.55, 0.45, 0.0, 0.0],                # opposite curls: frond 5 scribbles over itself
-    "flowers": [0.0, 0.0, 0.5, 0.5],               # petals pulled onto the centre
-    "figure": [0.2, 0.0, 0.8, 0.0],                # the right arm sweeps through the head
-    "glyph_y": [0.0, 0.35, 0.65],                  # the y's outline crosses itself
-    "glyph_guillemotright": [0.5, 0.0, 0.5],       # the two chevrons touch
-    "figure5": [0.5, 0.0, 0.0, 0.0, 0.5],          # the right arm swings through the head
-    "figure6": [0.0, 0.0, 0.5, 0.0, 0.0, 0.5],     # the left arm sweeps through the head
-    "glyph_s5": [0.0, 0.0, 0.0, 0.3, 0.7],         # the s's outline crosses itself
+    "hands": [0.5, 0.5, 0.0],  # the hands pass through each other
+    "islands": [1 / 3, 1 / 3, 1 / 3],  # island A's coastline folds over itself
+    "palm": [0.55, 0.45, 0.0, 0.0],  # opposite curls: frond 5 scribbles over itself
+    "flowers": [0.0, 0.0, 0.5, 0.5],  # petals pulled onto the centre
+    "figure": [0.2, 0.0, 0.8, 0.0],  # the right arm sweeps through the head
+    "glyph_y": [0.0, 0.35, 0.65],  # the y's outline crosses itself
+    "glyph_guillemotright": [0.5, 0.0, 0.5],  # the two chevrons touch
+    "figure5": [0.5, 0.0, 0.0, 0.0, 0.5],  # the right arm swings through the head
+    "figure6": [0.0, 0.0, 0.5, 0.0, 0.0, 0.5],  # the left arm sweeps through the head
+    "glyph_s5": [0.0, 0.0, 0.0, 0.3, 0.7],  # the s's outline crosses itself
     "glyph_guillemotright6": [0.0, 0.5, 0.0, 0.0, 0.0, 0.5],  # the two chevrons touch
 }
-GLYPH_FILES = {"glyph_y": "robotoflex_y_3masters", "glyph_guillemotright": "robotoflex_guillemotright_3masters",
-               "glyph_s5": "robotoflex_s_5masters", "glyph_guillemotright6": "robotoflex_guillemotright_6masters"}
+GLYPH_FILES = {
+    "glyph_y": "robotoflex_y_3masters",
+    "glyph_guillemotright": "robotoflex_guillemotright_3masters",
+    "glyph_s5": "robotoflex_s_5masters",
+    "glyph_guillemotright6": "robotoflex_guillemotright_6masters",
+}
 # the sets with more drawings than one complex of the paper's method handles easily (issue #15)
 MANY = [name for name in NAMES if COUNTS[name] >= 5]
 
@@ -261,10 +287,10 @@ def rule_for(d, **kw):
 @pytest.mark.parametrize(
     "b, region, boundary",
     [
-        (square(3, 0), True, True),              # apart
-        (square(0.5, 0.5), False, False),        # outlines cross
-        (square(1, 1), False, False),            # touch at a corner
-        (square(1, 0), False, False),            # share an edge
+        (square(3, 0), True, True),  # apart
+        (square(0.5, 0.5), False, False),  # outlines cross
+        (square(1, 1), False, False),  # touch at a corner
+        (square(1, 0), False, False),  # share an edge
         (square(0.25, 0.25, 0.5), False, True),  # nested: regions overlap, outlines do not
     ],
 )
@@ -310,8 +336,9 @@ def test_rule_batch_mixes_samples_correctly():
     touching = two(square(0, 0), square(1, 0)).points
     d = two(square(0, 0), square(3, 0))
     r = rule_for(d, apart=((0, 1),))
-    np.testing.assert_array_equal(r.check_batch(np.stack([apart, crossing, apart, touching])),
-                                  [True, False, True, False])
+    np.testing.assert_array_equal(
+        r.check_batch(np.stack([apart, crossing, apart, touching])), [True, False, True, False]
+    )
     assert r.check_batch(np.zeros((0, 8, 2))).shape == (0,)
 
 

@@ -19,8 +19,10 @@ def triangle_family(**kwargs):
     sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
     stick = np.array([[0, 2], [0.5, 2.5], [1, 2]], dtype=float)
     shifts = [(0, 0), (4, 0), (0, 4)]
-    drawings = [sf.Drawing([sq + s, stick + s], closed=[True, False],
-                           style=[{"fill": "#cc8844"}, {"stroke": "#224488"}]) for s in shifts]
+    drawings = [
+        sf.Drawing([sq + s, stick + s], closed=[True, False], style=[{"fill": "#cc8844"}, {"stroke": "#224488"}])
+        for s in shifts
+    ]
     kwargs.setdefault("strategy", "paper")  # asks every point: long sessions for these tests
     return sf.Family(drawings, **kwargs)
 
@@ -44,15 +46,18 @@ def test_contract_flow():
     assert cx is fam.complex and cx.points.shape[1] == 3
     assert fam.agreement(oracle, n=2000) > 0.9
     d = fam.render(np.array([0.2, 0.3, 0.5]))
-    assert np.allclose(d.points, 0.2 * fam.drawings[0].points + 0.3 * fam.drawings[1].points
-                       + 0.5 * fam.drawings[2].points)
+    assert np.allclose(
+        d.points, 0.2 * fam.drawings[0].points + 0.3 * fam.drawings[1].points + 0.5 * fam.drawings[2].points
+    )
 
 
 def test_traits_signal_changes():
     fam = triangle_family()
     seen = []
-    fam.observe(lambda ch: seen.append(ch["name"]), names=["version", "answers_version", "complex_version",
-                                                             "pending", "current"])
+    fam.observe(
+        lambda ch: seen.append(ch["name"]),
+        names=["version", "answers_version", "complex_version", "pending", "current"],
+    )
     q = fam.next_question()
     fam.answer(q.id, True)
     assert "answers_version" in seen and "pending" in seen and "version" in seen
@@ -109,15 +114,18 @@ def test_save_load_restores_answers_complex_and_next_question(tmp_path):
     assert raw["format"] == "sfwidgets.family" and raw["version"] == 1
 
 
-@pytest.mark.parametrize("edit,match", [
-    (lambda r: r.update(version=99), "version"),
-    (lambda r: r.pop("drawings"), "missing field 'drawings'"),
-    (lambda r: r.update(n_events=r["n_events"] + 1), "n_events"),
-    (lambda r: r["drawings"][1]["curves"][0].pop(), "not registered"),
-    (lambda r: r.update(current=[0.9, 0.9, -0.8]), "outside the interpolation simplex"),
-    (lambda r: r["events"].append([10 ** 7, True]) or r.update(n_events=len(r["events"])), "does not exist"),
-    (lambda r: r["drawings"][0]["curves"][0].__setitem__(0, [0, 0, 0]), "curve 0"),
-])
+@pytest.mark.parametrize(
+    "edit,match",
+    [
+        (lambda r: r.update(version=99), "version"),
+        (lambda r: r.pop("drawings"), "missing field 'drawings'"),
+        (lambda r: r.update(n_events=r["n_events"] + 1), "n_events"),
+        (lambda r: r["drawings"][1]["curves"][0].pop(), "not registered"),
+        (lambda r: r.update(current=[0.9, 0.9, -0.8]), "outside the interpolation simplex"),
+        (lambda r: r["events"].append([10**7, True]) or r.update(n_events=len(r["events"])), "does not exist"),
+        (lambda r: r["drawings"][0]["curves"][0].__setitem__(0, [0, 0, 0]), "curve 0"),
+    ],
+)
 def test_damaged_files_get_clear_errors(tmp_path, edit, match):
     fam = triangle_family()
     fam.classify_with(oracle, budget=5)
@@ -208,7 +216,9 @@ def test_family_scores_are_agreement_and_balanced_accuracy_on_the_same_weights()
     assert got.agreement == pytest.approx(np.mean(inside == truth))
     recalls = (np.mean(inside[truth]), np.mean(~inside[~truth]))
     assert got.balanced_accuracy == pytest.approx(np.mean(recalls))
-    assert got.agreement != pytest.approx(got.balanced_accuracy, abs=1e-3)  # they differ here: the check means something
+    assert got.agreement != pytest.approx(
+        got.balanced_accuracy, abs=1e-3
+    )  # they differ here: the check means something
     assert fam.agreement(n=1500, seed=3, batch=ex.oracle_batch) == got.agreement
     assert fam.balanced_accuracy(n=1500, seed=3, batch=ex.oracle_batch) == got.balanced_accuracy
     # the scalar oracle (the family's own) gives the same scores

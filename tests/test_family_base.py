@@ -26,12 +26,17 @@ def make(kind: str):
     if kind == "family":
         fam = sf.Family(DRAWINGS[:3], oracle=RULE.check, max_level=3, strategy="paper")
     elif kind == "union":
-        fam = UnionFamily(DRAWINGS[:5], subsets=[(0, 1, 2), (2, 3, 4)], oracle=RULE.check, max_level=3,
-                          strategy="paper")
+        fam = UnionFamily(
+            DRAWINGS[:5], subsets=[(0, 1, 2), (2, 3, 4)], oracle=RULE.check, max_level=3, strategy="paper"
+        )
     else:
-        fam = ProductFamily([sf.Family(EYES[:3], oracle=EYE_RULE.check, max_level=3, strategy="paper"),
-                             sf.Family(MOUTHS[:3], oracle=MOUTH_RULE.check, max_level=3, strategy="paper")],
-                            names=["eyes", "mouth"])
+        fam = ProductFamily(
+            [
+                sf.Family(EYES[:3], oracle=EYE_RULE.check, max_level=3, strategy="paper"),
+                sf.Family(MOUTHS[:3], oracle=MOUTH_RULE.check, max_level=3, strategy="paper"),
+            ],
+            names=["eyes", "mouth"],
+        )
     fam.classify_with(budget=40)
     fam.build()
     return fam
@@ -47,12 +52,30 @@ def test_every_family_is_a_family_base(fam):
     assert fam.ready and fam.n_weights == len(fam.current)
 
 
-@pytest.mark.parametrize("method", ["sample", "sample_drawings", "morph", "morph_drawings", "morph_svg", "morph_strip",
-                                    "scores", "agreement", "balanced_accuracy", "render", "render_batch",
-                                    "render_drawings", "check_config", "convex_configuration"])
+@pytest.mark.parametrize(
+    "method",
+    [
+        "sample",
+        "sample_drawings",
+        "morph",
+        "morph_drawings",
+        "morph_svg",
+        "morph_strip",
+        "scores",
+        "agreement",
+        "balanced_accuracy",
+        "render",
+        "render_batch",
+        "render_drawings",
+        "check_config",
+        "convex_configuration",
+    ],
+)
 def test_the_shared_methods_have_one_signature(method):
-    sigs = {k: inspect.signature(getattr(cls, method)) for k, cls in
-            (("family", sf.Family), ("union", UnionFamily), ("product", ProductFamily))}
+    sigs = {
+        k: inspect.signature(getattr(cls, method))
+        for k, cls in (("family", sf.Family), ("union", UnionFamily), ("product", ProductFamily))
+    }
     assert sigs["family"] == sigs["union"] == sigs["product"], sigs
 
 
@@ -70,7 +93,7 @@ def test_sample_defaults_to_the_scaled_density_everywhere(fam):
                 np.testing.assert_array_equal(block, part.sample(60, seed=s, density=density))
         return
     level = fam.level if isinstance(fam, UnionFamily) else fam.complex.hierarchy.level
-    want = sample_complex(fam.complex, 60, np.random.default_rng(4), density=DEFAULT_DENSITY_SCALE * 2.0 ** level)
+    want = sample_complex(fam.complex, 60, np.random.default_rng(4), density=DEFAULT_DENSITY_SCALE * 2.0**level)
     np.testing.assert_array_equal(fam.sample(60, seed=4), want)
     want1 = sample_complex(fam.complex, 60, np.random.default_rng(4), density=1.0)
     np.testing.assert_array_equal(fam.sample(60, seed=4, density=1.0), want1)
@@ -87,9 +110,9 @@ def test_render_render_batch_and_render_drawings_agree(fam):
     np.testing.assert_allclose(fam.render_batch(W[0]), P[:1], rtol=0, atol=1e-12)  # one row: a batch of one
 
 
-def error_of(call):
+def error_of(call, *args):
     try:
-        call()
+        call(*args)
     except Exception as exc:  # noqa: BLE001 - the point is comparing what each family raises
         return type(exc), str(exc)
     raise AssertionError("no error raised")
@@ -98,9 +121,11 @@ def error_of(call):
 def test_bad_shapes_raise_the_same_error_everywhere():
     for kind in KINDS:
         f, n = FAMS[kind], FAMS[kind].n_weights
-        assert error_of(lambda: f.render(np.ones(1))) == (ValueError, f"render() needs {n} weights, got shape (1,)")
-        assert error_of(lambda: f.render_batch(np.ones((2, 1)))) == (
-            ValueError, f"render_batch() needs weights of shape (k, {n}), got (2, 1)")
+        assert error_of(f.render, np.ones(1)) == (ValueError, f"render() needs {n} weights, got shape (1,)")
+        assert error_of(f.render_batch, np.ones((2, 1))) == (
+            ValueError,
+            f"render_batch() needs weights of shape (k, {n}), got (2, 1)",
+        )
 
 
 BAD_CALLS = {
@@ -121,7 +146,7 @@ BAD_CALLS = {
 
 @pytest.mark.parametrize("what", sorted(BAD_CALLS))
 def test_bad_arguments_raise_the_same_error_everywhere(what):
-    got = {kind: error_of(lambda: BAD_CALLS[what](FAMS[kind])) for kind in KINDS}
+    got = {kind: error_of(BAD_CALLS[what], FAMS[kind]) for kind in KINDS}
     assert got["family"] == got["union"] == got["product"], got
     assert issubclass(got["family"][0], (ArgumentError, ArgumentTypeError))
 
@@ -130,15 +155,18 @@ def test_bad_arguments_raise_the_same_error_everywhere(what):
 def test_bad_weights_raise_argument_errors_everywhere(bad):
     for kind in KINDS:
         f = FAMS[kind]
-        for call in (lambda: f.tug_result(bad, 0, (0.0, 0.0)), lambda: f.morph(bad, f.current),
-                     lambda: f.check_config("w", bad)):
+        for call, args in (
+            (f.tug_result, (bad, 0, (0.0, 0.0))),
+            (f.morph, (bad, f.current)),
+            (f.check_config, ("w", bad)),
+        ):
             with pytest.raises(ArgumentError):
-                call()
+                call(*args)
     for kind in KINDS:  # not convex: the same message form, naming the piece for a product
         f = FAMS[kind]
         w = np.array(f.current, dtype=np.float64)
         w[0] += 0.5
-        t, m = error_of(lambda: f.convex_configuration(w))
+        t, m = error_of(f.convex_configuration, w)
         assert t is ArgumentError and "are not convex (>= 0, sum 1)" in m
         assert ("of part 0 (eyes)" in m) == (kind == "product")
 

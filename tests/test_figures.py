@@ -15,8 +15,8 @@ from shapely.geometry import Polygon
 
 import sfwidgets as sf
 from sfwidgets import figures as F
-from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
+from sfwidgets.geometry.subdivision import subdivision_level
 
 NS = "{http://www.w3.org/2000/svg}"
 
@@ -65,8 +65,11 @@ def test_simplex_figure_samples_region_and_inbetweens(hands):
 
 def _path_area(d: str) -> float:
     """Area of an even-odd filled path of closed rings: rings nested an odd number of times are holes."""
-    rings = [np.array([[float(v) for v in p.split(",")] for p in re.findall(r"-?[\d.]+,-?[\d.]+", ring)])
-             for ring in d.split("Z") if ring.strip()]
+    rings = [
+        np.array([[float(v) for v in p.split(",")] for p in re.findall(r"-?[\d.]+,-?[\d.]+", ring)])
+        for ring in d.split("Z")
+        if ring.strip()
+    ]
     polys = [Polygon(r) for r in rings]
     area = 0.0
     for i, p in enumerate(polys):
@@ -131,8 +134,10 @@ def _level1_status():
 def test_diffusion_figure_values_by_hand():
     num, status = _level1_status()
     root = parse(F.diffusion_figure(status, d=2, level=1, iterations=2))
-    vals = {(int(c.get("data-iteration")), int(c.get("data-point"))): float(c.get("data-value"))
-            for c in by_class(root, "circle", "value")}
+    vals = {
+        (int(c.get("data-iteration")), int(c.get("data-point"))): float(c.get("data-value"))
+        for c in by_class(root, "circle", "value")
+    }
     m01 = int(np.flatnonzero((num[:, 0] == 1) & (num[:, 1] == 1))[0])
     m02 = int(np.flatnonzero((num[:, 0] == 1) & (num[:, 2] == 1))[0])
     # every midpoint of level 1 has 4 neighbours: two corners and the other two midpoints
@@ -173,9 +178,17 @@ def test_complex_figure_front_faces_of_opposite_views_add_up():
 def test_complex_figure_colours_legend_and_painters_order():
     # a small tetrahedron near drawing 1, a triangle near drawing 2, an edge, a lone point
     c = lambda w: np.asarray(w, float) / np.sum(w)  # noqa: E731
-    extra = [c([8, 1, 1, 1]), c([6, 3, 1, 1]), c([6, 1, 3, 1]), c([6, 1, 1, 3]),
-             c([1, 8, 1, 1]), c([1, 6, 3, 1]), c([1, 6, 1, 3]),
-             c([1, 1, 8, 1]), c([1, 1, 1, 8])]
+    extra = [
+        c([8, 1, 1, 1]),
+        c([6, 3, 1, 1]),
+        c([6, 1, 3, 1]),
+        c([6, 1, 1, 3]),
+        c([1, 8, 1, 1]),
+        c([1, 6, 3, 1]),
+        c([1, 6, 1, 3]),
+        c([1, 1, 8, 1]),
+        c([1, 1, 1, 8]),
+    ]
     cx = _tet_complex([(4, 5, 6, 7), (8, 9, 10), (11, 12), (3,)], extra)
     fig = F.complex_figure(cx, view=(24, 16))
     root = parse(fig)
@@ -231,8 +244,13 @@ def test_strip_frames_handles_arrows_and_rounding():
     ds = ex.drawings
     W = np.array([[0.3, 0.3, 0.2, 0.2]])
     odd = ds[0].with_points(np.einsum("kd,dnc->knc", W, ex.points)[0] + 1e-7)
-    fig = F.strip(ds + [odd], labels=list("abcde"), legal=[True, False, None, True, None],
-                  handles=[(200, 200), None, None, None, None], arrows=[((200, 200), (150, 250)), None, None, None, None])
+    fig = F.strip(
+        ds + [odd],
+        labels=list("abcde"),
+        legal=[True, False, None, True, None],
+        handles=[(200, 200), None, None, None, None],
+        arrows=[((200, 200), (150, 250)), None, None, None, None],
+    )
     root = parse(fig)
     curves = [e for e in root.iter() if e.tag in (NS + "polygon", NS + "polyline") and e.get("data-curve")]
     assert len(curves) == 5 * len(ds[0].curves)
@@ -288,8 +306,8 @@ def png_size_and_pixels(png: bytes) -> tuple[tuple[int, int], bytes]:
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     pos, size, data = 8, None, b""
     while pos < len(png):
-        (length,), kind = struct.unpack(">I", png[pos:pos + 4]), png[pos + 4:pos + 8]
-        body = png[pos + 8:pos + 8 + length]
+        (length,), kind = struct.unpack(">I", png[pos : pos + 4]), png[pos + 4 : pos + 8]
+        body = png[pos + 8 : pos + 8 + length]
         if kind == b"IHDR":
             size = struct.unpack(">II", body[:8])
         elif kind == b"IDAT":
@@ -310,8 +328,10 @@ def test_a_figure_is_also_a_png_of_its_size_for_untrusted_notebooks(hands):
 
 
 def test_side_by_side_nests_figures_made_from_text():
-    text = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 40 20" width="40" height="20">'
-            '<rect x="1" y="2" width="3" height="4" fill="red"/></svg>')
+    text = (
+        '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 40 20" width="40" height="20">'
+        '<rect x="1" y="2" width="3" height="4" fill="red"/></svg>'
+    )
     row = F.side_by_side([F.SVGFigure(text, 40, 20), F.subdivision_figure(2, levels=0, panel=60)])
     root = parse(row)
     nested = root.findall(NS + "svg")
@@ -319,14 +339,30 @@ def test_side_by_side_nests_figures_made_from_text():
     assert float(nested[1].get("x")) == 40 + 12
 
 
-@pytest.mark.parametrize("name", ["00-quickstart", "fig1-hands", "fig2-subdivision", "fig3-diffusion",
-                                  "fig4-complexes", "fig6-operations", "glyphs", "import"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "00-quickstart",
+        "fig1-hands",
+        "fig2-subdivision",
+        "fig3-diffusion",
+        "fig4-complexes",
+        "fig6-operations",
+        "glyphs",
+        "import",
+    ],
+)
 def test_stored_figures_show_in_an_untrusted_notebook(name):
     """Every stored figure of the notebook carries a PNG beside its SVG (JupyterLab's rendermime marks
     image/svg+xml unsafe: an untrusted notebook would show the figure's repr text instead)."""
     nb = json.loads((Path(__file__).resolve().parents[1] / "notebooks" / f"{name}.ipynb").read_text("utf-8"))
-    figures = [o["data"] for c in nb["cells"] if c["cell_type"] == "code" for o in c.get("outputs", [])
-               if "".join(o.get("data", {}).get("text/plain", "")).startswith("SVGFigure")]
+    figures = [
+        o["data"]
+        for c in nb["cells"]
+        if c["cell_type"] == "code"
+        for o in c.get("outputs", [])
+        if "".join(o.get("data", {}).get("text/plain", "")).startswith("SVGFigure")
+    ]
     assert figures, f"{name}: no stored figure"
     for data in figures:
         assert "image/svg+xml" in data and "image/png" in data

@@ -6,12 +6,22 @@ import sys
 import numpy as np
 import pytest
 
-from sfwidgets.fonts import (FONT_DATA, flatten_contour, glyph_control_points, glyph_families, glyph_masters,
-                             load_glyph_family)
+from sfwidgets.fonts import (
+    FONT_DATA,
+    flatten_contour,
+    glyph_control_points,
+    glyph_families,
+    glyph_masters,
+    load_glyph_family,
+)
 
 FONT = FONT_DATA / "RobotoFlex-latin-full.woff2"
-SETS = ["robotoflex_guillemotright_3masters", "robotoflex_guillemotright_6masters", "robotoflex_s_5masters",
-        "robotoflex_y_3masters"]
+SETS = [
+    "robotoflex_guillemotright_3masters",
+    "robotoflex_guillemotright_6masters",
+    "robotoflex_s_5masters",
+    "robotoflex_y_3masters",
+]
 
 
 def meta_of(set_id):
@@ -121,8 +131,9 @@ def test_missing_fonttools_names_the_extra(monkeypatch):
 # ---------------------------------------------------------------------- packaged families
 def test_packaged_files():
     assert glyph_families() == SETS
-    for name in ["OFL.txt", "README.md", FONT.name] + [f"{s}{x}" for s in SETS
-                                                        for x in (".json", "_labels.csv", "_labels_detail.csv")]:
+    for name in ["OFL.txt", "README.md", FONT.name] + [
+        f"{s}{x}" for s in SETS for x in (".json", "_labels.csv", "_labels_detail.csv")
+    ]:
         assert (FONT_DATA / name).is_file(), name
 
 

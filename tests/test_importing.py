@@ -44,8 +44,14 @@ def send(widget, content):
     widget._handle_custom_msg(content, [])
 
 
-EXTRA_CURVE = (DATA / "face-a.svg").read_text().replace(
-    "</g>\n</svg>", '<circle id="freckle" cx="80" cy="70" r="1.5" style="fill:none;stroke:#000000"/>\n  </g>\n</svg>')
+EXTRA_CURVE = (
+    (DATA / "face-a.svg")
+    .read_text()
+    .replace(
+        "</g>\n</svg>",
+        '<circle id="freckle" cx="80" cy="70" r="1.5" style="fill:none;stroke:#000000"/>\n  </g>\n</svg>',
+    )
+)
 
 
 # ---------------------------------------------------------------------------- reading and reports
@@ -80,8 +86,10 @@ def test_curve_count_mismatch_and_leaving_a_curve_out():
     s = ImportSession([FACES[0]])
     s.add_file(EXTRA_CURVE, name="freckled.svg")
     errors = [i for i in s.report().drawings[1] if i.level == "error"]
-    assert texts(errors) == ["It has 6 curves in use, \u201cface-a.svg\u201d has 5. Every drawing needs the same "
-                             "curves: leave out the extra curves."]
+    assert texts(errors) == [
+        "It has 6 curves in use, \u201cface-a.svg\u201d has 5. Every drawing needs the same "
+        "curves: leave out the extra curves."
+    ]
     s.leave_out(1, 5)
     assert s.left_out(1) == [5] and s.order(1) == [0, 1, 2, 3, 4]
     rep = s.report()
@@ -179,7 +187,8 @@ def test_entries_map_between_file_and_arranged_curves_both_ways():
             for entry in [0, 1, n - 1, int(rng.integers(n)), 0.0, 0.25, float(rng.random())]:
                 arranged = src.to_arranged(c, entry)
                 assert src.from_arranged(c, arranged) == pytest.approx(entry, abs=1e-12) or (
-                    entry == 0.0 and src.from_arranged(c, arranged) in (0, n - 1))
+                    entry == 0.0 and src.from_arranged(c, arranged) in (0, n - 1)
+                )
                 # the same place: an int is the file point itself
                 if isinstance(entry, int):
                     assert np.array_equal(s.point_of(1, position, arranged), src.drawing.curves[c][entry])
@@ -209,12 +218,14 @@ def test_reordering_after_an_anchor_is_reported_and_the_anchor_unused():
     assert s.register_anchors() == ([], [])
     warn = [i for i in s.report().general if i.level == "warning"]
     assert len(warn) == 1 and warn[0].text.startswith(
-        "Anchor 1 is on curve 4 in \u201cface-a.svg\u201d but on curve 5 in \u201cface-b.svg\u201d")
+        "Anchor 1 is on curve 4 in \u201cface-a.svg\u201d but on curve 5 in \u201cface-b.svg\u201d"
+    )
     s.place(1, 4, NOSE)
     assert s.register_anchors()[0] == [(NOSE, [1, 1, 1])]
     s.leave_out(2, 4)
     assert "left out of \u201cface-c.svg\u201d" in s.report().general[-1].text or any(
-        "left out of \u201cface-c.svg\u201d" in i.text for i in s.report().general)
+        "left out of \u201cface-c.svg\u201d" in i.text for i in s.report().general
+    )
 
 
 # ---------------------------------------------------------------------------- registration
@@ -269,8 +280,10 @@ def test_registration_errors_speak_of_anchors_and_files():
         s.registered()
     msg = str(err.value)
     assert "anchors[" not in msg and "drawing 1" not in msg
-    assert "The anchors do not fit together. Curve 5, \u201cface-b.svg\u201d: anchors are out of order along the " \
-           "curve (anchor 2 is not after anchor 1 there, but it is in \u201cface-a.svg\u201d)" in msg
+    assert (
+        "The anchors do not fit together. Curve 5, \u201cface-b.svg\u201d: anchors are out of order along the "
+        "curve (anchor 2 is not after anchor 1 there, but it is in \u201cface-a.svg\u201d)" in msg
+    )
     assert any("out of order" in e for e in s.report().errors)
 
 
@@ -324,16 +337,21 @@ def test_drawings_given_directly_are_saved_as_drawings(tmp_path):
     assert back.names == ["round", "wide"] and back.to_dict()["sources"][1]["drawing"] == ds[1].to_dict()
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda d: d.update(format="other"), "not an import state"),
-    (lambda d: d.update(version=9), "unsupported version 9"),
-    (lambda d: d["sources"][1].update(order=[0, 0]),
-     r"sources\[1\] \(\u201cface-b.svg\u201d\): .*lists file curve 0 twice"),
-    (lambda d: d["sources"][1].update(start=[0, 99, 0, 0, 0]), r"sources\[1\].*point 99 is out of range"),
-    (lambda d: d["sources"][0].update(flipped=[1, 0, 0, 0, 0]), r"flipped should be 5 true/false values"),
-    (lambda d: d["anchors"].append([[0, 1]]), r"anchors\[1\] should have one entry per source"),
-    (lambda d: d["anchors"][0].__setitem__(0, [9, 1]), r"anchors\[0\]: bad entry \[9, 1\]"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda d: d.update(format="other"), "not an import state"),
+        (lambda d: d.update(version=9), "unsupported version 9"),
+        (
+            lambda d: d["sources"][1].update(order=[0, 0]),
+            r"sources\[1\] \(\u201cface-b.svg\u201d\): .*lists file curve 0 twice",
+        ),
+        (lambda d: d["sources"][1].update(start=[0, 99, 0, 0, 0]), r"sources\[1\].*point 99 is out of range"),
+        (lambda d: d["sources"][0].update(flipped=[1, 0, 0, 0, 0]), r"flipped should be 5 true/false values"),
+        (lambda d: d["anchors"].append([[0, 1]]), r"anchors\[1\] should have one entry per source"),
+        (lambda d: d["anchors"][0].__setitem__(0, [9, 1]), r"anchors\[0\]: bad entry \[9, 1\]"),
+    ],
+)
 def test_a_damaged_state_is_refused_naming_the_field(edit, message):
     s = fixed_session()
     s.add_anchor(HEAD, [1, 1, 1])
@@ -382,10 +400,16 @@ def test_panel_messages_change_the_session_and_echo_seq():
 def test_upload_adds_files_to_the_session():
     panel = ImportPanel()
     assert "No drawings yet" in panel.view.summary["issues"][0]["text"]
-    panel.upload.value = tuple({"name": p.name, "type": "image/svg+xml", "size": p.stat().st_size,
-                                "content": memoryview(p.read_bytes()),
-                                "last_modified": datetime.datetime(2024, 5, 1, tzinfo=datetime.timezone.utc)}
-                               for p in FACES[:2])
+    panel.upload.value = tuple(
+        {
+            "name": p.name,
+            "type": "image/svg+xml",
+            "size": p.stat().st_size,
+            "content": memoryview(p.read_bytes()),
+            "last_modified": datetime.datetime(2024, 5, 1, tzinfo=datetime.timezone.utc),
+        }
+        for p in FACES[:2]
+    )
     assert panel.session.names == ["face-a.svg", "face-b.svg"]
     assert panel.upload.value == () and panel.view.status == "Added face-a.svg, face-b.svg."
     assert len(panel.view.cards) == 2
@@ -427,8 +451,7 @@ def test_editor_messages_add_move_delete_and_stale_clicks():
     ed = CorrespondenceEditor(s)
     uids = [d["uid"] for d in ed.drawings]
     arr = ed.arrangement
-    add = {"type": "add", "arrangement": arr, "seq": 1,
-           "picks": [{"uid": u, "curve": NOSE, "point": 1} for u in uids]}
+    add = {"type": "add", "arrangement": arr, "seq": 1, "picks": [{"uid": u, "curve": NOSE, "point": 1} for u in uids]}
     send(ed, add)
     assert ed.status == "Added anchor 1." and ed.seq == 1
     [a] = ed.anchors
@@ -441,8 +464,15 @@ def test_editor_messages_add_move_delete_and_stale_clicks():
     assert len(ed.anchors) == 1 and ed.status.startswith("The drawings changed") and ed.seq == 2
     assert ed.arrangement == s.arrangement != arr
     # picks on different curves are refused
-    send(ed, {**add, "arrangement": ed.arrangement, "seq": 3,
-              "picks": [{"uid": u, "curve": c, "point": 1} for u, c in zip(uids, [0, 0, 1])]})
+    send(
+        ed,
+        {
+            **add,
+            "arrangement": ed.arrangement,
+            "seq": 3,
+            "picks": [{"uid": u, "curve": c, "point": 1} for u, c in zip(uids, [0, 0, 1])],
+        },
+    )
     assert ed.status.startswith("Could not add that anchor: an anchor's points must be on the same curve")
     send(ed, {"type": "move", "id": a["id"], "uid": uids[2], "point": 0.5, "arrangement": ed.arrangement, "seq": 4})
     assert ed.anchors[0]["points"][2] == pytest.approx(0.5)

@@ -6,18 +6,20 @@ import networkx as nx
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-
-from sfwidgets.geometry.subdivision import subdivision_level
-from sfwidgets.complex import SimplicialComplex
-from sfwidgets.geometry.drawing import Drawing
-from sfwidgets.ops import morph, sample
-from sfwidgets.ops.morphing import segments_inside
 from hypothesis import strategies as st
 
+from sfwidgets.complex import SimplicialComplex
+from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.geometry.subdivision import subdivision_level
+from sfwidgets.ops import morph, sample
+from sfwidgets.ops.morphing import segments_inside
 from strategies import bad_weights, complex_from_labels, font_complex, make_space, not_integers, seeds, spaces
 
-CORNERS = [Drawing([np.array([[0.0, 0.0]])]), Drawing([np.array([[1.0, 0.0]])]),
-           Drawing([np.array([[0.5, np.sqrt(0.75)]])])]  # 1-point drawings: image space = the triangle
+CORNERS = [
+    Drawing([np.array([[0.0, 0.0]])]),
+    Drawing([np.array([[1.0, 0.0]])]),
+    Drawing([np.array([[0.5, np.sqrt(0.75)]])]),
+]  # 1-point drawings: image space = the triangle
 
 
 def u_space(level: int = 4):
@@ -52,8 +54,13 @@ def test_rows_inside_and_shortening_never_lengthens(space_rng, seed):
     res = morph(space, a, b, steps=20)
     check_rows(space, res, a, b, 20)
     assert res.dijkstra_length == pytest.approx(
-        float(space.image_distance(np.vstack([a, space.mesh.points[res.path_vertices]]),
-                                   np.vstack([space.mesh.points[res.path_vertices], b])).sum()))
+        float(
+            space.image_distance(
+                np.vstack([a, space.mesh.points[res.path_vertices]]),
+                np.vstack([space.mesh.points[res.path_vertices], b]),
+            ).sum()
+        )
+    )
     plain = morph(space, a, b, steps=20, shorten=False)
     check_rows(space, plain, a, b, 20)
     assert plain.shortened_length == plain.dijkstra_length
@@ -126,8 +133,12 @@ def test_glyph_morph_intrinsic():
     W = sample(cx, 40, np.random.default_rng(4))
     comp = {j: i for i, c in enumerate(nx.connected_components(cx.adjacency)) for j in c}
     s = cx.locate(W)[0]
-    pair = next((i, j) for i in range(40) for j in range(i + 1, 40) if comp[s[i]] == comp[s[j]]
-                and np.linalg.norm(W[i] - W[j]) > 0.3)
+    pair = next(
+        (i, j)
+        for i in range(40)
+        for j in range(i + 1, 40)
+        if comp[s[i]] == comp[s[j]] and np.linalg.norm(W[i] - W[j]) > 0.3
+    )
     a, b = W[pair[0]], W[pair[1]]
     res = morph(space, a, b, steps=30)
     check_rows(space, res, a, b, 30)

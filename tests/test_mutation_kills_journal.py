@@ -10,13 +10,13 @@ import subprocess
 import tempfile
 
 import pytest
-from test_family import oracle, triangle_family
-from test_reliability_data import fill_disk, small_tmpfs
 
 import sfwidgets as sf
 import sfwidgets.fileio
 import sfwidgets.journal
 from sfwidgets.persistence import FamilyFileError, journal_path
+from test_family import oracle, triangle_family
+from test_reliability_data import fill_disk, small_tmpfs
 
 
 def test_saving_and_journalling_need_no_system_temporary_folder(tmp_path, monkeypatch):
@@ -104,7 +104,9 @@ def test_loading_through_a_link_is_refused_unless_read_only(tmp_path):
     gc.collect()
     link = tmp_path / "link.json"
     link.symlink_to(path)
-    with pytest.raises(FamilyFileError, match=rf"link\.json: is a symbolic link .*save to the real path \({re.escape(str(path))}\)"):
+    with pytest.raises(
+        FamilyFileError, match=rf"link\.json: is a symbolic link .*save to the real path \({re.escape(str(path))}\)"
+    ):
         sf.Family.load(link)
     assert sf.Family.load(link, read_only=True).answers == expected
 

@@ -7,17 +7,20 @@ import re
 
 import numpy as np
 import pytest
+
+from sfwidgets.ops import project, project_point_to_simplex
 from strategies import build_labelled_complex, make_space, random_drawings
 from test_projection import target_for
 
-from sfwidgets.ops import project, project_point_to_simplex
 
-
-@pytest.mark.parametrize(("G", "b", "shapes"), [
-    (np.zeros((2, 3)), np.zeros(2), "(2, 3) and (2,)"),  # G not square (b fits its rows)
-    (np.zeros(3), np.zeros(3), "(3,) and (3,)"),  # G not a matrix
-    (np.eye(2), np.zeros(3), "(2, 2) and (3,)"),  # b of another size
-])
+@pytest.mark.parametrize(
+    ("G", "b", "shapes"),
+    [
+        (np.zeros((2, 3)), np.zeros(2), "(2, 3) and (2,)"),  # G not square (b fits its rows)
+        (np.zeros(3), np.zeros(3), "(3,) and (3,)"),  # G not a matrix
+        (np.eye(2), np.zeros(3), "(2, 2) and (3,)"),  # b of another size
+    ],
+)
 def test_project_point_to_simplex_names_mismatched_shapes(G, b, shapes):
     with pytest.raises(ValueError, match="^" + re.escape(f"expected G (k, k) and b (k,), got {shapes}") + "$"):
         project_point_to_simplex(G, b, 0.0)
@@ -56,6 +59,11 @@ def test_image_space_names_example_parameters_of_the_wrong_shape():
     P = rmap.params_batch(drawings)
     ImageSpace(cx, rmap, P)  # the right shape
     for bad in (P[:2], np.vstack([P, P[:1]]), P[:, :-1], P[0]):
-        with pytest.raises(ValueError, match=re.escape(f"example_params must have shape ({cx.n_d}, {P.shape[1]}) "
-                                                       f"(one row per example drawing), got {bad.shape}")):
+        with pytest.raises(
+            ValueError,
+            match=re.escape(
+                f"example_params must have shape ({cx.n_d}, {P.shape[1]}) "
+                f"(one row per example drawing), got {bad.shape}"
+            ),
+        ):
             ImageSpace(cx, rmap, bad)

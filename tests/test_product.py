@@ -25,9 +25,12 @@ def ring(cx, cy, rx, ry, n):
 def eye(cx, kind):
     a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
     x = 0.55 * np.cos(a)
-    y = {"open": 0.38 * np.sin(a), "squint": 0.07 * np.sin(a),
-         # happy: a closed arc with the lids swapped, so blends with an open eye pass through a flat eye
-         "happy": -0.5 * (1 - (x / 0.55) ** 2) + 0.25 - 0.09 * np.sin(a)}[kind]
+    y = {
+        "open": 0.38 * np.sin(a),
+        "squint": 0.07 * np.sin(a),
+        # happy: a closed arc with the lids swapped, so blends with an open eye pass through a flat eye
+        "happy": -0.5 * (1 - (x / 0.55) ** 2) + 0.25 - 0.09 * np.sin(a),
+    }[kind]
     return np.c_[cx + x, -0.8 + y]
 
 
@@ -36,15 +39,19 @@ def mouth(kind):
     x, s = 1.1 * np.cos(a), np.sin(a)
     if kind == "open":
         return np.c_[0.55 * np.cos(a), 1.3 + 0.5 * s]
-    y = {"smile": 1.1 + 0.45 * (1 - (x / 1.1) ** 2) + 0.12 * s,
-         "frown": 1.5 - 0.45 * (1 - (x / 1.1) ** 2) + 0.12 * s,
-         "smirk": 1.3 - 0.35 * (x / 1.1) - 0.15 * s}[kind]  # drawn the other way round
+    y = {
+        "smile": 1.1 + 0.45 * (1 - (x / 1.1) ** 2) + 0.12 * s,
+        "frown": 1.5 - 0.45 * (1 - (x / 1.1) ** 2) + 0.12 * s,
+        "smirk": 1.3 - 0.35 * (x / 1.1) - 0.15 * s,
+    }[kind]  # drawn the other way round
     return np.c_[x, y]
 
 
 OUTLINE = S * ring(0, 0, 2.6, 3.0, 20)
-EYES = [sf.Drawing([OUTLINE, S * eye(-1.1, a), S * eye(1.1, b)], closed=True, style=[FACE, EYE, EYE])
-        for a, b in [("open", "open"), ("squint", "squint"), ("happy", "happy"), ("open", "squint")]]
+EYES = [
+    sf.Drawing([OUTLINE, S * eye(-1.1, a), S * eye(1.1, b)], closed=True, style=[FACE, EYE, EYE])
+    for a, b in [("open", "open"), ("squint", "squint"), ("happy", "happy"), ("open", "squint")]
+]
 MOUTHS = [sf.Drawing([S * mouth(k)], closed=True, style=[LIPS]) for k in ("smile", "frown", "open", "smirk")]
 EYE_RULE = CurveRule(counts=(20, 8, 8), closed=(True,) * 3, simple=(1, 2), apart=((1, 2),), min_abs_area=0.02 * S * S)
 MOUTH_RULE = CurveRule(counts=(12,), closed=(True,), simple=(0,), min_abs_area=0.15 * S * S)
@@ -96,7 +103,7 @@ def test_projection_is_the_per_part_projection(face):
         got = face.project(K)
         pe, pm = eyes.project(K[:N_EYES]), mouth.project(K[N_EYES:])
         np.testing.assert_array_equal(got.weights, np.concatenate([pe.weights, pm.weights]))
-        assert got.distance ** 2 == pytest.approx(pe.distance ** 2 + pm.distance ** 2, rel=1e-9)
+        assert got.distance**2 == pytest.approx(pe.distance**2 + pm.distance**2, rel=1e-9)
         assert face.contains(got.weights[None])[0]
         W = face.sample(500, seed=int(rng.integers(1000)))
         assert got.distance <= np.linalg.norm(face.render_batch(W) - K, axis=(1, 2)).min() + 1e-9
@@ -169,8 +176,9 @@ def test_split_drawing_and_shared_points():
     np.testing.assert_array_equal(parts[1].points, faces[1].points[N_EYES:])
     owners = curve_point_map(faces[0], [[0, 1, 2], [0, 3]])  # the outline belongs to both parts
     assert owners[0] == [(0, 0), (1, 0)] and owners[N_EYES] == [(1, 20)] and owners[21] == [(0, 21)]
-    prod = ProductFamily.from_drawings(faces, [[0, 1, 2], [0, 3]], oracles=[lambda d: True, lambda d: True],
-                                       max_level=2)
+    prod = ProductFamily.from_drawings(
+        faces, [[0, 1, 2], [0, 3]], oracles=[lambda d: True, lambda d: True], max_level=2
+    )
     assert prod.has_shared_points and prod.sizes == [4, 4]
     np.testing.assert_allclose(prod.render(prod.join([np.eye(4)[2], np.eye(4)[2]])).points, faces[2].points)
     with pytest.raises(ValueError, match=r"curves \[2\] are in no group"):
@@ -181,8 +189,9 @@ def test_split_drawing_and_shared_points():
 
 def shared_pair():
     """Two one-segment parts; the whole drawing is a 3-point polyline whose middle point both own."""
-    a = sf.Family([sf.Drawing([[[0, 0], [1, 0]]]), sf.Drawing([[[0, 1], [1, 1]]]), sf.Drawing([[[1, 0], [2, 0]]])],
-                  max_level=2)
+    a = sf.Family(
+        [sf.Drawing([[[0, 0], [1, 0]]]), sf.Drawing([[[0, 1], [1, 1]]]), sf.Drawing([[[1, 0], [2, 0]]])], max_level=2
+    )
     b = sf.Family([sf.Drawing([[[1, 0], [2, 0]]]), sf.Drawing([[[1, -1], [2, -1]]])], max_level=2)
     for f in (a, b):
         f.classify_with(lambda d: True, budget=100)
@@ -230,14 +239,19 @@ def test_bad_input():
         ProductFamily([eyes, mouth], point_map=[(0, i) for i in range(36)], template=template)
     short = sf.Drawing(EYES[0].curves + [MOUTHS[0].curves[0][:11]], closed=True)
     with pytest.raises(ValueError, match=r"points \[11\] of part 1 are used by no whole-drawing point"):
-        ProductFamily([eyes, mouth], point_map=[(0, i) for i in range(36)] + [(1, i) for i in range(11)],
-                      template=short)
+        ProductFamily(
+            [eyes, mouth], point_map=[(0, i) for i in range(36)] + [(1, i) for i in range(11)], template=short
+        )
     with pytest.raises(ValueError, match="used by whole points 0 and 47"):
-        ProductFamily([eyes, mouth], point_map=[(0, i) for i in range(36)] + [(1, i) for i in range(11)] + [(0, 0)],
-                      template=template)
+        ProductFamily(
+            [eyes, mouth],
+            point_map=[(0, i) for i in range(36)] + [(1, i) for i in range(11)] + [(0, 0)],
+            template=template,
+        )
     with pytest.raises(ValueError, match="names point 12 of part 1"):
-        ProductFamily([eyes, mouth], point_map=[(0, i) for i in range(36)] + [(1, i + 1) for i in range(12)],
-                      template=template)
+        ProductFamily(
+            [eyes, mouth], point_map=[(0, i) for i in range(36)] + [(1, i + 1) for i in range(12)], template=template
+        )
     with pytest.raises(TypeError, match="not a family"):
         ProductFamily([eyes, "mouth"])
     prod = ProductFamily([eyes, mouth])

@@ -148,9 +148,14 @@ def test_single_simplex_matches_slsqp(seed, k):
     lam, dist = project_point_to_simplex(V @ V.T, V @ K, K @ K)
     assert lam.min() >= 0 and lam.sum() == pytest.approx(1.0, abs=1e-12)
     assert dist == pytest.approx(np.linalg.norm(lam @ V - K), rel=1e-6, abs=1e-6)
-    res = minimize(lambda x: np.sum((x @ V - K) ** 2), np.full(k, 1 / k), method="SLSQP",
-                   bounds=[(0, 1)] * k, constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1}],
-                   options={"ftol": 1e-14, "maxiter": 500})
+    res = minimize(
+        lambda x: np.sum((x @ V - K) ** 2),
+        np.full(k, 1 / k),
+        method="SLSQP",
+        bounds=[(0, 1)] * k,
+        constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1}],
+        options={"ftol": 1e-14, "maxiter": 500},
+    )
     assert dist <= np.sqrt(max(res.fun, 0)) + 1e-6
 
 
@@ -171,15 +176,19 @@ def test_ties_go_to_the_smaller_face_so_weights_are_sparse():
     assert np.sqrt(d2).max() < 1e-6
     np.testing.assert_allclose(lam, lam_true, atol=1e-9)
     off = np.abs(np.where(on_face, 0.0, lam))
-    assert np.count_nonzero(off) == 0, f"{np.count_nonzero(off.any(axis=1))} of {n} targets on a face got " \
-                                       f"weight up to {off.max():.1e} off it"
+    assert np.count_nonzero(off) == 0, (
+        f"{np.count_nonzero(off.any(axis=1))} of {n} targets on a face got weight up to {off.max():.1e} off it"
+    )
 
 
-@pytest.mark.parametrize("points", [
-    [[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]],      # two identical drawings
-    [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]],      # collinear drawings
-    [[3.0, 1.0], [3.0, 1.0], [3.0, 1.0]],      # all identical
-])
+@pytest.mark.parametrize(
+    "points",
+    [
+        [[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]],  # two identical drawings
+        [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]],  # collinear drawings
+        [[3.0, 1.0], [3.0, 1.0], [3.0, 1.0]],  # all identical
+    ],
+)
 def test_degenerate_drawings(points):
     space = point_space(points, [(0, 1, 2)])
     for K in ([5.0, -2.0], [1.0, 1.0], [0.5, 0.6], [-4.0, 0.0]):
@@ -203,8 +212,8 @@ def test_mixed_dimension_and_lone_vertex():
 def test_refined_mesh_is_conforming(d, level, refine):
     """Refining a complex that fills the simplex: boundary facets (in one simplex only) must add up
     to the simplex's boundary, which fails if neighbours split a shared face differently."""
-    from sfwidgets.geometry.subdivision import subdivision_level
     from sfwidgets.geometry.simplex import simplex_volumes
+    from sfwidgets.geometry.subdivision import subdivision_level
     from sfwidgets.ops import refine_complex
     from strategies import complex_from_labels
 

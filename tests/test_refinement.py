@@ -149,8 +149,9 @@ def test_operations_stay_inside_the_refined_complex(figure_family):
     from sfwidgets.ops.projection import project
 
     space = ImageSpace(cx, fam.rendering, fam.example_params)
-    assert project(space, target, "bnb").distance == pytest.approx(project(space, target, "brute").distance,
-                                                                   rel=1e-9, abs=1e-9)
+    assert project(space, target, "bnb").distance == pytest.approx(
+        project(space, target, "brute").distance, rel=1e-9, abs=1e-9
+    )
     w = fam.tug(s[0], 0, ex.drawings[0].points[0] + 5.0)
     assert cx.contains(w[None], tol=1e-7).all()
 
@@ -209,7 +210,7 @@ def test_complex_view_shows_where_the_boundary_is_refined(figure_family):
     assert refined.any() and depth.max() >= 3  # leaves well below the base level
     # the deepest leaves are the ones the boundary crosses: simplices with a cut vertex (off the mesh's grid)
     cx = fam.complex
-    on_grid = np.all(np.abs(cx.points * 2 ** 16 - np.rint(cx.points * 2 ** 16)) < 1e-6, axis=1)
+    on_grid = np.all(np.abs(cx.points * 2**16 - np.rint(cx.points * 2**16)) < 1e-6, axis=1)
     cut = ~on_grid[cx.simplex_array].all(axis=1)
     assert cut.any() and np.median(depth[cut]) > np.median(depth[~cut])
     v = ComplexView(fam)

@@ -22,8 +22,11 @@ def square_position(p, side=4.0):
     """Arc-length position of points on the boundary of [0, side]^2 travelled (0,0) -> (side,0) -> ..."""
     x, y = p[:, 0], p[:, 1]
     on = lambda a, b: np.isclose(a, b, atol=1e-9)  # noqa: E731
-    return np.select([on(y, 0) & ~on(x, 0), on(x, side) & ~on(y, 0), on(y, side) & ~on(x, side), on(x, 0)],
-                     [x, side + y, 3 * side - x, 4 * side - y], default=0.0) % (4 * side)
+    return np.select(
+        [on(y, 0) & ~on(x, 0), on(x, side) & ~on(y, 0), on(y, side) & ~on(x, side), on(x, 0)],
+        [x, side + y, 3 * side - x, 4 * side - y],
+        default=0.0,
+    ) % (4 * side)
 
 
 # ---------------------------------------------------------------------------- topology errors
@@ -70,22 +73,31 @@ def test_closed_curves_include_the_closing_segment():
     np.testing.assert_allclose(np.diff(np.concatenate([s, [16]])), 1.6, atol=1e-9)
     # the triangle's perimeter is 8 + 4 sqrt 2; spacing is a tenth of it, the closing edge included
     tri = np.vstack([out[1].curves[0], out[1].curves[0][:1]])
-    np.testing.assert_allclose(np.linalg.norm(np.diff(tri, axis=0), axis=1)[[0, 1, 7, 8]],
-                               (8 + 4 * np.sqrt(2)) / 10, atol=1e-9)
+    np.testing.assert_allclose(
+        np.linalg.norm(np.diff(tri, axis=0), axis=1)[[0, 1, 7, 8]], (8 + 4 * np.sqrt(2)) / 10, atol=1e-9
+    )
 
 
 def test_default_count_is_the_largest_per_curve():
-    ds = [Drawing([ELL, SQUARE], closed=[False, True]),
-          Drawing([np.array([[0, 0], [1, 0], [2, 0], [3, 0], [4, 0]]), SQUARE[:3]], closed=[False, True])]
+    ds = [
+        Drawing([ELL, SQUARE], closed=[False, True]),
+        Drawing([np.array([[0, 0], [1, 0], [2, 0], [3, 0], [4, 0]]), SQUARE[:3]], closed=[False, True]),
+    ]
     out = register(ds)
     assert [d.counts for d in out] == [[5, 4], [5, 4]]
     np.testing.assert_array_equal(out[0].curves[1], SQUARE)  # curve 1 of drawing 0 already had 4 points
 
 
-@pytest.mark.parametrize("bad, message", [
-    (0, "positive int"), (-3, "positive int"), (2.5, "positive int"), ([5], "1 entries for 2 curves"),
-    ([5, True], r"points_per_curve\[1\] must be a positive int"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (0, "positive int"),
+        (-3, "positive int"),
+        (2.5, "positive int"),
+        ([5], "1 entries for 2 curves"),
+        ([5, True], r"points_per_curve\[1\] must be a positive int"),
+    ],
+)
 def test_bad_point_counts(bad, message):
     ds = [Drawing([ELL, ELL]), Drawing([ELL, ELL])]
     with pytest.raises(RegistrationError, match=message):
@@ -120,10 +132,12 @@ def test_anchored_segments_share_points_by_mean_arc_length():
     ds = [Drawing([line]), Drawing([line * 2])]
     out = register(ds, points_per_curve=11, anchors=[(0, [quarter, three_quarters])])
     # mean share of the first piece: (0.25 + 0.75) / 2 = 0.5, so 5 of the 10 intervals each side
-    np.testing.assert_allclose(out[0].curves[0][:, 0], np.concatenate([np.linspace(0, 2.5, 6)[:-1],
-                                                                      np.linspace(2.5, 10, 6)]))
-    np.testing.assert_allclose(out[1].curves[0][:, 0], np.concatenate([np.linspace(0, 15, 6)[:-1],
-                                                                      np.linspace(15, 20, 6)]))
+    np.testing.assert_allclose(
+        out[0].curves[0][:, 0], np.concatenate([np.linspace(0, 2.5, 6)[:-1], np.linspace(2.5, 10, 6)])
+    )
+    np.testing.assert_allclose(
+        out[1].curves[0][:, 0], np.concatenate([np.linspace(0, 15, 6)[:-1], np.linspace(15, 20, 6)])
+    )
     # spacing is even within each piece
     for d in out:
         gaps = np.diff(d.curves[0][:, 0])
@@ -152,18 +166,24 @@ def test_open_end_points_are_implicit_anchors():
     np.testing.assert_allclose(out[1].curves[0], out[0].curves[0] * 3, atol=1e-12)
 
 
-@pytest.mark.parametrize("anchors, message", [
-    ([(0, [1])], r"anchors\[0\] \(curve 0\) has 1 entries for 2 drawings"),
-    ([(3, [1, 1])], r"anchors\[0\]: curve index 3 is out of range"),
-    ([(0, [1, 9])], r"anchors\[0\] \(curve 0\), drawing 1: point index 9 is out of range \(the curve has 3"),
-    ([(0, [1, -1])], "point index -1 is out of range"),
-    ([(0, [0.5, 1.0])], r"arc-length fraction 1.0 is outside \[0, 1\)"),
-    ([(0, [0.5, "x"])], "expected a point index or an arc-length fraction"),
-    ([(0, [0.5, True])], "expected a point index or an arc-length fraction"),
-    ([(0, [0.2, 0.7]), (0, [0.6, 0.3])], r"curve 0, drawing 1: anchors are out of order.*anchors\[1\].*anchors\[0\]"),
-    ([(0, [1, 1]), (0, [1, 2])], r"anchors\[0\] and anchors\[1\] are at the same place in drawing 0"),
-    ([7], r"anchors\[0\] must be a pair"),
-])
+@pytest.mark.parametrize(
+    "anchors, message",
+    [
+        ([(0, [1])], r"anchors\[0\] \(curve 0\) has 1 entries for 2 drawings"),
+        ([(3, [1, 1])], r"anchors\[0\]: curve index 3 is out of range"),
+        ([(0, [1, 9])], r"anchors\[0\] \(curve 0\), drawing 1: point index 9 is out of range \(the curve has 3"),
+        ([(0, [1, -1])], "point index -1 is out of range"),
+        ([(0, [0.5, 1.0])], r"arc-length fraction 1.0 is outside \[0, 1\)"),
+        ([(0, [0.5, "x"])], "expected a point index or an arc-length fraction"),
+        ([(0, [0.5, True])], "expected a point index or an arc-length fraction"),
+        (
+            [(0, [0.2, 0.7]), (0, [0.6, 0.3])],
+            r"curve 0, drawing 1: anchors are out of order.*anchors\[1\].*anchors\[0\]",
+        ),
+        ([(0, [1, 1]), (0, [1, 2])], r"anchors\[0\] and anchors\[1\] are at the same place in drawing 0"),
+        ([7], r"anchors\[0\] must be a pair"),
+    ],
+)
 def test_bad_anchors(anchors, message):
     ds = [Drawing([ELL]), Drawing([ELL])]
     with pytest.raises(RegistrationError, match=message):
@@ -188,11 +208,13 @@ def test_too_few_points_for_the_anchors():
 # ---------------------------------------------------------------------------- closed-curve alignment
 def test_rotated_and_reversed_closed_curve_is_aligned_back():
     rng = np.random.default_rng(3)
-    blob = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)),
-                            np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))]) * rng.uniform(1, 2, (40, 1))
+    blob = np.column_stack(
+        [np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)), np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))]
+    ) * rng.uniform(1, 2, (40, 1))
     turned = np.roll(blob[::-1], 13, axis=0)
-    out = register([Drawing([blob], closed=True), Drawing([turned], closed=True, style=[{"stroke": "#ff0000"}])],
-                   align_closed=True)
+    out = register(
+        [Drawing([blob], closed=True), Drawing([turned], closed=True, style=[{"stroke": "#ff0000"}])], align_closed=True
+    )
     kept = register([Drawing([blob], closed=True), Drawing([turned], closed=True)])  # default: artist's order
     assert np.array_equal(kept[1].curves[0], turned)
     np.testing.assert_array_equal(out[1].curves[0], blob)
@@ -220,8 +242,10 @@ def test_resampled_closed_curves_are_aligned_too():
 # ---------------------------------------------------------------------------- idempotence
 def test_registered_input_is_unchanged_and_register_is_idempotent():
     wobbly = np.array([[0, 0], [1, 0.1], [5, 0], [5.5, 2]])  # uneven spacing: a resample would move points
-    ds = [Drawing([wobbly, SQUARE], closed=[False, True], style=[{"stroke": "#010203"}, {}]),
-          Drawing([wobbly * 2, SQUARE + 1], closed=[False, True])]
+    ds = [
+        Drawing([wobbly, SQUARE], closed=[False, True], style=[{"stroke": "#010203"}, {}]),
+        Drawing([wobbly * 2, SQUARE + 1], closed=[False, True]),
+    ]
     out = register(ds)
     for a, b in zip(out, ds):
         assert a == b and a is not b
@@ -262,8 +286,11 @@ def test_register_random_sets(ds, data):
             a, b = p[:-1], p[1:]
             q = d_out.curves[k]
             ab = b - a
-            t = np.clip(np.einsum("qsk,sk->qs", q[:, None] - a[None], ab)
-                        / np.maximum(np.einsum("sk,sk->s", ab, ab), 1e-300), 0, 1)
+            t = np.clip(
+                np.einsum("qsk,sk->qs", q[:, None] - a[None], ab) / np.maximum(np.einsum("sk,sk->s", ab, ab), 1e-300),
+                0,
+                1,
+            )
             dist = np.linalg.norm(q[:, None] - (a[None] + t[..., None] * ab[None]), axis=2).min(axis=1)
             assert dist.max() <= 1e-9 * (1 + np.abs(p).max())
 
@@ -285,8 +312,7 @@ def test_random_point_index_anchors_are_exact(ds, data):
         assert "same place" in str(e) or "out of order" in str(e)
         return
     for anchor in (firsts, seconds):
-        hits = [set(np.flatnonzero(np.all(o.curves[c] == d.curves[c][i], axis=1)))
-                for o, d, i in zip(out, ds, anchor)]
+        hits = [set(np.flatnonzero(np.all(o.curves[c] == d.curves[c][i], axis=1))) for o, d, i in zip(out, ds, anchor)]
         assert set.intersection(*hits), "an anchor is not at one common index, exactly"
     if closed:
         for o, d, i in zip(out, ds, firsts):

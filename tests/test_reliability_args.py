@@ -42,7 +42,7 @@ def fresh(kind: str):
     return sf.ProductFamily.from_drawings(drawings(), curve_groups=[[0], [1]], **kw)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def built(kind: str):
     """The family of `fresh(kind)` with every point answered legal and the complex built."""
     fam = fresh(kind)
@@ -116,14 +116,24 @@ def _calls(kind):
         "tug(max_iter=3.5)": (lambda: fam.tug(a, 1, target, max_iter=3.5), "max_iter must be an integer"),
         "question(1.7)": (lambda: fam.question(1.7), "question id must be an integer"),
         "upcoming(2.5)": (lambda: fam.upcoming(2.5), "k must be an integer"),
-        "classify_with(budget=2.5)": (lambda: fam.classify_with(lambda d: True, budget=2.5),
-                                      "budget must be an integer"),
+        "classify_with(budget=2.5)": (
+            lambda: fam.classify_with(lambda d: True, budget=2.5),
+            "budget must be an integer",
+        ),
     }
 
 
 CALLS = [
-    "sample(2.5)", "sample(k=True)", "morph(steps=2.5)", "tug(point_index=1.7)", "tug(pinned=1.5)",
-    "tug(max_iter=3.5)", "question(1.7)", "upcoming(2.5)", "classify_with(budget=2.5)"]
+    "sample(2.5)",
+    "sample(k=True)",
+    "morph(steps=2.5)",
+    "tug(point_index=1.7)",
+    "tug(pinned=1.5)",
+    "tug(max_iter=3.5)",
+    "question(1.7)",
+    "upcoming(2.5)",
+    "classify_with(budget=2.5)",
+]
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -219,8 +229,7 @@ def test_drawing_without_curves_is_refused():
 def test_points_of_a_tiny_drawing_do_not_collapse():
     """A drawing a few 1e-11 units across keeps its points (an absolute 1e-10 merge tolerance
     used to collapse it to one point)."""
-    svg = ('<svg xmlns="http://www.w3.org/2000/svg"><polyline points="0,0 3e-11,0 3e-11,3e-11 0,3e-11 0,6e-11"/>'
-           '</svg>')
+    svg = '<svg xmlns="http://www.w3.org/2000/svg"><polyline points="0,0 3e-11,0 3e-11,3e-11 0,3e-11 0,6e-11"/></svg>'
     d = sf.read_svg(svg)
     assert d.n_points == 5
     np.testing.assert_allclose(d.points[2], [3e-11, 3e-11], rtol=1e-9)
@@ -338,8 +347,12 @@ def test_property_bad_weights_are_refused_by_every_call(kind, w):
     with pytest.raises(traitlets.TraitError, match="current"):
         fam.current = w
     np.testing.assert_array_equal(fam.current, before)
-    for call, name in [(lambda: fam.morph(w, before), "w_from"), (lambda: fam.morph(before, w), "w_to"),
-                       (lambda: fam.tug(w, 0, [0.0, 0.0]), "w"), (lambda: fam.sample(2, near=w), "near")]:
+    for call, name in [
+        (lambda: fam.morph(w, before), "w_from"),
+        (lambda: fam.morph(before, w), "w_to"),
+        (lambda: fam.tug(w, 0, [0.0, 0.0]), "w"),
+        (lambda: fam.sample(2, near=w), "near"),
+    ]:
         with pytest.raises(ValueError, match=rf"^{name} "):
             call()
 
@@ -357,8 +370,11 @@ def test_property_weights_within_the_tolerance_are_accepted(kind, w):
 
 
 @settings(max_examples=80)
-@given(st.sampled_from(KINDS), not_integers, st.sampled_from(["sample", "steps", "point_index", "upcoming",
-                                                               "budget", "question"]))
+@given(
+    st.sampled_from(KINDS),
+    not_integers,
+    st.sampled_from(["sample", "steps", "point_index", "upcoming", "budget", "question"]),
+)
 def test_property_non_integers_are_refused_where_integers_are_meant(kind, value, where):
     assume(where != "point_index" or not isinstance(value, list))  # a list of handles is allowed
     fam = built(kind)
@@ -395,14 +411,17 @@ def test_property_huge_coordinates_are_refused(value, negative):
 
 
 @settings(max_examples=30)
-@given(st.one_of(non_finite, st.floats(max_value=-1e-300), st.just(0.0)), st.sampled_from(["cell", "density",
-                                                                                           "spread"]))
+@given(
+    st.one_of(non_finite, st.floats(max_value=-1e-300), st.just(0.0)), st.sampled_from(["cell", "density", "spread"])
+)
 def test_property_positive_floats_refuse_nonpositive_and_non_finite(value, where):
     fam = built("family")
     a, b = two_points(fam)
-    calls = {"cell": lambda: fam.morph_strip(a, b, frames=2, cell=value),
-             "density": lambda: fam.sample(2, density=value),
-             "spread": lambda: fam.sample(2, near=a, spread=value)}
+    calls = {
+        "cell": lambda: fam.morph_strip(a, b, frames=2, cell=value),
+        "density": lambda: fam.sample(2, density=value),
+        "spread": lambda: fam.sample(2, near=a, spread=value),
+    }
     with pytest.raises(ValueError, match=f"{where} must be a finite number > 0"):
         calls[where]()
     assert math.isfinite(fam.sample(1, density=2.0)[0].sum())

@@ -73,9 +73,9 @@ def fill_inodes(folder: Path, leave: int = 0) -> list[Path]:
         except OSError as exc:
             assert exc.errno == errno.ENOSPC
             break
-    for p in made[len(made) - leave:]:
+    for p in made[len(made) - leave :]:
         p.unlink()
-    return made[:len(made) - leave]
+    return made[: len(made) - leave]
 
 
 def undo_agrees_step_by_step(loaded, expected_history) -> None:
@@ -116,8 +116,9 @@ def test_disk_full_never_resurrects_a_refused_answer():
         expected = history(fam)
         loaded = sf.Family.load(path)
         same_session(loaded, fam)
-        assert history(loaded).count((refused.id, oracle(refused.drawing))) == \
-            before.count((refused.id, oracle(refused.drawing)))
+        assert history(loaded).count((refused.id, oracle(refused.drawing))) == before.count(
+            (refused.id, oracle(refused.drawing))
+        )
         undo_agrees_step_by_step(loaded, expected)
 
 
@@ -289,8 +290,13 @@ def test_loading_from_a_read_only_place_works_read_only():
 def test_families_that_construct_also_save_and_load(tmp_path):
     tri = triangle_family()
     d = tri.drawings[0]
-    for bad, where in (({"stroke": None}, "None"), ({"stroke-width": True}, "True"), ({"fill": {"a": 1}}, "'a'"),
-                       ({"opacity": float("nan")}, "nan"), ({3: "red"}, "3")):
+    for bad, where in (
+        ({"stroke": None}, "None"),
+        ({"stroke-width": True}, "True"),
+        ({"fill": {"a": 1}}, "'a'"),
+        ({"opacity": float("nan")}, "nan"),
+        ({3: "red"}, "3"),
+    ):
         with pytest.raises(ValueError, match=f"curve 0: style should map names to strings or numbers, got .*{where}"):
             sf.Drawing(d.curves, closed=d.closed, style=[bad] + d.style[1:])
     with pytest.raises(ValueError, match="names should be 3 strings, one per drawing"):
@@ -298,9 +304,14 @@ def test_families_that_construct_also_save_and_load(tmp_path):
     with pytest.raises(ValueError, match="names should be 3 strings"):
         sf.Family(tri.drawings, names=["a", "b"])
     # numpy numbers (what arithmetic on styles gives) are kept as plain numbers: they save and load
-    styled = [dd.__class__(dd.curves, closed=dd.closed, style=[{**s, "stroke-width": np.float32(1.5),
-                                                                 "opacity": np.int64(1)} for s in dd.style])
-              for dd in tri.drawings]
+    styled = [
+        dd.__class__(
+            dd.curves,
+            closed=dd.closed,
+            style=[{**s, "stroke-width": np.float32(1.5), "opacity": np.int64(1)} for s in dd.style],
+        )
+        for dd in tri.drawings
+    ]
     fam = sf.Family(styled, names=("one", "two", "three"))
     fam.save(tmp_path / "fam.json")
     loaded = sf.Family.load(tmp_path / "fam.json", read_only=True)
@@ -330,8 +341,9 @@ REFUSALS = textwrap.dedent("""
 
 def refuse_in_a_process(path, *extra) -> dict:
     try:
-        got = subprocess.run([sys.executable, "-c", REFUSALS, str(path), *extra], capture_output=True, text=True,
-                             timeout=60)
+        got = subprocess.run(
+            [sys.executable, "-c", REFUSALS, str(path), *extra], capture_output=True, text=True, timeout=60
+        )
     except subprocess.TimeoutExpired:
         pytest.fail(f"Family.load({path}) did not return within 60 s (it blocks or reads without bound)")
     assert got.returncode == 0, got.stderr[-2000:]
@@ -349,11 +361,13 @@ def test_load_reads_only_regular_files_with_a_bound(tmp_path):
     gc.collect()
     journal_path(good).unlink()
     os.mkfifo(journal_path(good))  # a FIFO where the journal should be
-    cases = [("/dev/zero", (), "is a character device, not a regular file; only regular files are read"),
-             (fifo, (), "is a FIFO (named pipe), not a regular file"),
-             (tmp_path, (), "is a folder"),
-             (good, (), "fam.json.journal: is a FIFO (named pipe), not a regular file"),
-             (good, ("read-only",), "fam.json.journal: is a FIFO (named pipe), not a regular file")]
+    cases = [
+        ("/dev/zero", (), "is a character device, not a regular file; only regular files are read"),
+        (fifo, (), "is a FIFO (named pipe), not a regular file"),
+        (tmp_path, (), "is a folder"),
+        (good, (), "fam.json.journal: is a FIFO (named pipe), not a regular file"),
+        (good, ("read-only",), "fam.json.journal: is a FIFO (named pipe), not a regular file"),
+    ]
     for path, extra, message in cases:
         got = refuse_in_a_process(path, *extra)
         assert got["out"].startswith("FamilyFileError: ") and message in got["out"], got

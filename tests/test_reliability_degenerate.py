@@ -61,10 +61,15 @@ def built(drawings, oracle=lambda d: True):
 def qp_min(V: np.ndarray, K: np.ndarray) -> float:
     """min |lam @ V - K| over the probability simplex, by SLSQP (an independent solver)."""
     k = len(V)
-    res = minimize(lambda x: float(np.sum((x @ V - K) ** 2)), np.full(k, 1.0 / k), jac=lambda x: 2 * (x @ V - K) @ V.T,
-                   method="SLSQP", bounds=[(0, 1)] * k,
-                   constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1, "jac": lambda x: np.ones(k)}],
-                   options={"ftol": 1e-15, "maxiter": 500})
+    res = minimize(
+        lambda x: float(np.sum((x @ V - K) ** 2)),
+        np.full(k, 1.0 / k),
+        jac=lambda x: 2 * (x @ V - K) @ V.T,
+        method="SLSQP",
+        bounds=[(0, 1)] * k,
+        constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1, "jac": lambda x: np.ones(k)}],
+        options={"ftol": 1e-15, "maxiter": 500},
+    )
     return float(np.sqrt(max(res.fun, 0.0)))  # convex: one start is enough
 
 
@@ -169,11 +174,17 @@ def test_registration_mismatches_name_drawing_curve_and_counts():
         check_registered([A, sf.Drawing([SQUARE], closed=[True])])
     with pytest.raises(RegistrationError, match=r"drawing 1, curve 1 is closed, in drawing 0 it is open"):
         register([A, sf.Drawing([SQUARE, STICK], closed=[True, True])])
-    with pytest.raises(ValueError, match=r"drawing 2 is not registered to drawing 0: 2 curves with point counts "
-                                         r"\[4, 2\].*against 2 curves with point counts \[4, 3\]"):
+    with pytest.raises(
+        ValueError,
+        match=r"drawing 2 is not registered to drawing 0: 2 curves with point counts "
+        r"\[4, 2\].*against 2 curves with point counts \[4, 3\]",
+    ):
         sf.Family([A, B, short])
-    with pytest.raises(RegistrationError, match=r"anchors\[0\] \(curve 1\), drawing 1: point index 9 is out of "
-                                                r"range \(the curve has 3 points\)"):
+    with pytest.raises(
+        RegistrationError,
+        match=r"anchors\[0\] \(curve 1\), drawing 1: point index 9 is out of "
+        r"range \(the curve has 3 points\)",
+    ):
         register([A, B], anchors=[(1, [0, 9])])
 
 

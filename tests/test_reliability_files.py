@@ -71,23 +71,38 @@ EDITS = [
     ("missing seed", lambda r: r.pop("seed"), "missing field 'seed'"),
     ("seed as bool", lambda r: r.update(seed=True), "field 'seed' should be a int, got bool"),
     ("strategy as list", lambda r: r.update(strategy=["paper"]), "field 'strategy' should be a str"),
-    ("point with 3 numbers", lambda r: _edit_curve(r, [0, 0, 0]),
-     "drawing 0 curve 0: point 1 should be [x, y] with two numbers, got [0, 0, 0]"),
-    ("another format", lambda r: r.update(format="other"),
-     "not a family file (format is 'other', expected 'sfwidgets.family')"),
+    (
+        "point with 3 numbers",
+        lambda r: _edit_curve(r, [0, 0, 0]),
+        "drawing 0 curve 0: point 1 should be [x, y] with two numbers, got [0, 0, 0]",
+    ),
+    (
+        "another format",
+        lambda r: r.update(format="other"),
+        "not a family file (format is 'other', expected 'sfwidgets.family')",
+    ),
     ("point as text", lambda r: _edit_curve(r, ["0", 1]), "drawing 0 curve 0: point 1 should be [x, y]"),
     ("point as bools", lambda r: _edit_curve(r, [True, False]), "drawing 0 curve 0: point 1 should be [x, y]"),
-    ("curve not a list", lambda r: r["drawings"][1]["curves"].__setitem__(0, {"x": 1}),
-     "drawing 1 curve 0: expected a non-empty list of [x, y] points, got dict"),
+    (
+        "curve not a list",
+        lambda r: r["drawings"][1]["curves"].__setitem__(0, {"x": 1}),
+        "drawing 1 curve 0: expected a non-empty list of [x, y] points, got dict",
+    ),
     ("empty curve", lambda r: r["drawings"][1]["curves"].__setitem__(1, []), "drawing 1 curve 1: expected a non-empty"),
     ("no curves", lambda r: r["drawings"][2].update(curves=[]), "drawing 2 has no list of curves"),
     ("huge coordinate", lambda r: _edit_curve(r, [1e308 * 10, 0]), "not valid JSON"),  # Infinity is not JSON
     ("point counts differ", lambda r: r["drawings"][2]["curves"][1].pop(), "drawing 2 has point counts [4, 2]"),
-    ("closed flags differ", lambda r: r["drawings"][1]["closed"].__setitem__(1, True),
-     "drawing 1 curve 1 is closed, in drawing 0 it is open"),
+    (
+        "closed flags differ",
+        lambda r: r["drawings"][1]["closed"].__setitem__(1, True),
+        "drawing 1 curve 1 is closed, in drawing 0 it is open",
+    ),
     ("closed not bools", lambda r: r["drawings"][0].update(closed=[1, 0]), "drawing 0: 'closed' must be a list"),
-    ("style not dicts", lambda r: r["drawings"][0]["style"].__setitem__(0, ["fill", "red"]),
-     "drawing 0 curve 0: style should map"),
+    (
+        "style not dicts",
+        lambda r: r["drawings"][0]["style"].__setitem__(0, ["fill", "red"]),
+        "drawing 0 curve 0: style should map",
+    ),
     ("style nested", lambda r: r["drawings"][0]["style"][0].update(fill={"a": 1}), "drawing 0 curve 0: style should"),
     ("one drawing", lambda r: r.update(drawings=r["drawings"][:1], names=r["names"][:1]), "needs 2 to 6 drawings"),
     ("seven drawings", lambda r: r.update(drawings=r["drawings"] * 3), "needs 2 to 6 drawings, the file has 9"),
@@ -97,13 +112,19 @@ EDITS = [
     ("unknown strategy", lambda r: r.update(strategy="greedy"), "unknown strategy 'greedy'"),
     ("negative seed", lambda r: r.update(seed=-4), "seed must be >= 0"),
     ("max_level 0", lambda r: r.update(max_level=0), "max_level must be between 1 and 12"),
-    ("max_level huge work", lambda r: r.update(max_level=11),
-     "max_level 11 with 3 drawings means 2100225 sample points, more than the 1000000 allowed"),  # C(2^11 + 2, 2)
+    (
+        "max_level huge work",
+        lambda r: r.update(max_level=11),
+        "max_level 11 with 3 drawings means 2100225 sample points, more than the 1000000 allowed",
+    ),  # C(2^11 + 2, 2)
     ("tampered count", lambda r: r.update(n_events=r["n_events"] - 1), "n_events says"),
     ("event shape", lambda r: r["events"].__setitem__(0, [r["events"][0][0], 1]), "event 0 should be [question id"),
     ("event id bool", lambda r: r["events"].__setitem__(1, [True, True]), "event 1 should be [question id"),
-    ("unknown event id", lambda r: r["events"].__setitem__(2, [10**9, True]), "an event names a question that does "
-                                                                            "not exist"),
+    (
+        "unknown event id",
+        lambda r: r["events"].__setitem__(2, [10**9, True]),
+        "an event names a question that does not exist",
+    ),
     ("event on an example", lambda r: r["events"].__setitem__(2, [1, True]), "example drawing 1"),
     ("current outside", lambda r: r.update(current=[0.6, 0.6, -0.2]), "outside the interpolation simplex"),
     ("current sum", lambda r: r.update(current=[0.5, 0.5, 1e-6]), "outside the interpolation simplex"),
@@ -127,16 +148,19 @@ def test_damaged_file_is_refused_with_a_clear_error(tmp_path, what, edit, messag
     assert message in str(info.value), str(info.value)
 
 
-@pytest.mark.parametrize("what, text", [
-    ("empty", b""),
-    ("truncated", None),
-    ("binary", bytes(range(256)) * 4),
-    ("utf-16", "{}".encode("utf-16")),
-    ("NaN constant", b'{"format": "sfwidgets.family", "version": NaN}'),
-    ("deep nesting", b"[" * 100_000 + b"]" * 100_000),
-    ("5000-digit number", b'{"version": ' + b"9" * 5000 + b"}"),
-    ("top-level list", b"[1, 2, 3]"),
-])
+@pytest.mark.parametrize(
+    "what, text",
+    [
+        ("empty", b""),
+        ("truncated", None),
+        ("binary", bytes(range(256)) * 4),
+        ("utf-16", "{}".encode("utf-16")),
+        ("NaN constant", b'{"format": "sfwidgets.family", "version": NaN}'),
+        ("deep nesting", b"[" * 100_000 + b"]" * 100_000),
+        ("5000-digit number", b'{"version": ' + b"9" * 5000 + b"}"),
+        ("top-level list", b"[1, 2, 3]"),
+    ],
+)
 def test_not_json_is_refused(tmp_path, what, text):
     _, path = saved_family(tmp_path)
     path.write_bytes(path.read_bytes()[:200] if text is None else text)
@@ -209,11 +233,13 @@ def test_damaged_journal_lines_are_refused_naming_the_line(tmp_path):
     _, path = saved_family(tmp_path)
     jp = journal_path(path)
     lines = jp.read_text().splitlines()
-    for bad, message in ((b"garbage", "line 3 is not valid JSON"),
-                         (b'{"op": "answer", "id": 5, "legal": true, "x": NaN}', "line 3 is not valid JSON"),
-                         (b'{"op": "answer", "id": 5, "legal": 1}', "line 3 is not an answer or undo event"),
-                         (b'{"op": "rm -rf", "id": 5}', "line 3 is not an answer or undo event"),
-                         (b'{"op": "answer", "id": "5", "legal": true}', "line 3 is not an answer or undo event")):
+    for bad, message in (
+        (b"garbage", "line 3 is not valid JSON"),
+        (b'{"op": "answer", "id": 5, "legal": true, "x": NaN}', "line 3 is not valid JSON"),
+        (b'{"op": "answer", "id": 5, "legal": 1}', "line 3 is not an answer or undo event"),
+        (b'{"op": "rm -rf", "id": 5}', "line 3 is not an answer or undo event"),
+        (b'{"op": "answer", "id": "5", "legal": true}', "line 3 is not an answer or undo event"),
+    ):
         jp.write_bytes(("\n".join(lines[:2]) + "\n").encode() + bad + b"\n" + (lines[3] + "\n").encode())
         with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: {message}")):
             sf.Family.load(path)
@@ -241,8 +267,10 @@ def test_journal_undo_of_another_question_is_refused_with_its_own_message(tmp_pa
     jp = journal_path(path)
     with open(jp, "a") as fh:
         fh.write(json.dumps({"op": "undo", "id": other}) + "\n")  # the last answer is `last`
-    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: an undo of question {other} does not match: the last "
-                                                        f"answer is to question {last}")):
+    with pytest.raises(
+        FamilyFileError,
+        match=re.escape(f"{jp}: an undo of question {other} does not match: the last answer is to question {last}"),
+    ):
         sf.Family.load(path)
     jp.write_text(jp.read_text().splitlines()[0] + "\n" + json.dumps({"op": "undo", "id": other}) + "\n")
     with pytest.raises(FamilyFileError, match="does not match: the last answer is to question"):
@@ -254,8 +282,13 @@ def test_damaged_journal_messages_say_what_to_do(tmp_path):
     jp = journal_path(path)
     lines = jp.read_text().splitlines()
     jp.write_text("\n".join(lines[:2] + ["garbage"] + lines[2:]) + "\n")
-    with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 3 is not valid JSON; the journal is damaged "
-                                                        "(move it away to load the family as last saved)") + "$"):
+    with pytest.raises(
+        FamilyFileError,
+        match=re.escape(
+            f"{jp}: line 3 is not valid JSON; the journal is damaged (move it away to load the family as last saved)"
+        )
+        + "$",
+    ):
         sf.Family.load(path)
     jp.write_text('{"op": "base"}\n' + "\n".join(lines[1:]) + "\n")
     with pytest.raises(FamilyFileError, match=re.escape(f"{jp}: line 1 is a base line without an events_sha256 hash")):
@@ -297,8 +330,10 @@ def test_kill_between_the_rename_and_the_new_journal_does_not_replay_twice(tmp_p
     with pytest.warns(UserWarning, match="a save was interrupted") as caught:
         loaded = sf.Family.load(path)
     assert caught[0].filename == __file__
-    assert str(caught[0].message) == (f"{journal_path(path)}: continues an earlier version of fam.json (a save was "
-                                      "interrupted); its answers are already in the file, so it is not replayed")
+    assert str(caught[0].message) == (
+        f"{journal_path(path)}: continues an earlier version of fam.json (a save was "
+        "interrupted); its answers are already in the file, so it is not replayed"
+    )
     same_session(loaded, fam)
     # and the stale journal is started afresh, so answers after this load are kept
     loaded.classify_with(oracle, budget=2)
@@ -383,9 +418,11 @@ def kill_save_loop(folder: Path, trials: int, seed: int) -> int:
     states = expected_states(100)
     strays = 0
     for trial in range(trials):
-        proc = subprocess.Popen([sys.executable, "-c", SAVE_LOOP.format(tests=str(Path(__file__).parent),
-                                                                       path=str(path))],
-                                stdout=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(
+            [sys.executable, "-c", SAVE_LOOP.format(tests=str(Path(__file__).parent), path=str(path))],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         assert proc.stdout.readline().strip() == "ready"
         target = int(rng.integers(1, 10))
         last = 0
@@ -428,11 +465,18 @@ def test_no_pickle_eval_or_allow_pickle_in_the_package_source():
     sources = sorted(p for p in (ROOT / "sfwidgets").rglob("*") if p.suffix in (".py", ".js", ".mjs"))
     sources += sorted((ROOT / "js").rglob("*.js")) if (ROOT / "js").exists() else []
     assert len(sources) > 20
-    banned = {"pickle": re.compile(r"pickle", re.I), "eval(": re.compile(r"\beval\s*\("),
-              "allow_pickle=True": re.compile(r"allow_pickle\s*=\s*True"),
-              "new Function(": re.compile(r"new\s+Function\(")}
-    py_banned = {"exec(": re.compile(r"(?<![.\w])exec\s*\("), "marshal": re.compile(r"\bmarshal\b"),
-                 "shelve": re.compile(r"\bshelve\b"), "yaml.load": re.compile(r"yaml\.(unsafe_)?load\(")}
+    banned = {
+        "pickle": re.compile(r"pickle", re.I),
+        "eval(": re.compile(r"\beval\s*\("),
+        "allow_pickle=True": re.compile(r"allow_pickle\s*=\s*True"),
+        "new Function(": re.compile(r"new\s+Function\("),
+    }
+    py_banned = {
+        "exec(": re.compile(r"(?<![.\w])exec\s*\("),
+        "marshal": re.compile(r"\bmarshal\b"),
+        "shelve": re.compile(r"\bshelve\b"),
+        "yaml.load": re.compile(r"yaml\.(unsafe_)?load\("),
+    }
     found = []
     for p in sources:
         text = p.read_text(encoding="utf-8", errors="replace")
@@ -459,12 +503,20 @@ def fuzz_base() -> tuple[Path, dict, bytes]:
     return folder, json.loads(path.read_text()), journal_path(path).read_bytes()
 
 
-json_leaf = st.one_of(st.none(), st.booleans(), st.sampled_from([-1, 0, 1, 2, 3, 4, 7, 13, 2**31, 2**63, 10**30]),
-                      st.floats(allow_nan=False, allow_infinity=False), st.sampled_from(["", "x", "linear", "paper",
-                                                                                         "intrinsic", "adaptive"]))
-json_value = st.recursive(json_leaf, lambda kids: st.one_of(st.lists(kids, max_size=3),
-                                                            st.dictionaries(st.sampled_from(["name", "x", "curves"]),
-                                                                            kids, max_size=2)), max_leaves=6)
+json_leaf = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.sampled_from([-1, 0, 1, 2, 3, 4, 7, 13, 2**31, 2**63, 10**30]),
+    st.floats(allow_nan=False, allow_infinity=False),
+    st.sampled_from(["", "x", "linear", "paper", "intrinsic", "adaptive"]),
+)
+json_value = st.recursive(
+    json_leaf,
+    lambda kids: st.one_of(
+        st.lists(kids, max_size=3), st.dictionaries(st.sampled_from(["name", "x", "curves"]), kids, max_size=2)
+    ),
+    max_leaves=6,
+)
 
 
 def _paths(node, prefix=()):
@@ -506,14 +558,14 @@ def mutated_files(draw):
     text = json.dumps(raw).encode()
     if draw(st.integers(0, 4)) == 0:  # byte-level damage as well
         at = draw(st.integers(0, len(text)))
-        text = text[:at] + draw(st.binary(max_size=4)) + text[at + draw(st.integers(0, 8)):]
+        text = text[:at] + draw(st.binary(max_size=4)) + text[at + draw(st.integers(0, 8)) :]
     journal = draw(st.sampled_from(["keep", "drop", "cut", "garbage", "bad event"]))
     if journal == "keep":
         jtext = base_journal
     elif journal == "drop":
         jtext = None
     elif journal == "cut":
-        jtext = base_journal[:draw(st.integers(0, len(base_journal)))]
+        jtext = base_journal[: draw(st.integers(0, len(base_journal)))]
     elif journal == "garbage":
         jtext = base_journal + draw(st.binary(max_size=20))
     else:
@@ -540,9 +592,11 @@ def load_or_family_file_error(text: bytes, jtext: bytes | None):
             assert str(exc).startswith(str(path)), exc
             return "error"
     # allowed: journal warnings, and the degenerate-simplex warning for mutated coordinates
-    assert all((issubclass(w.category, UserWarning) and "journal" in str(w.message))
-               or issubclass(w.category, sf.DegenerateSimplexWarning) for w in caught), \
-        [str(w.message) for w in caught]
+    assert all(
+        (issubclass(w.category, UserWarning) and "journal" in str(w.message))
+        or issubclass(w.category, sf.DegenerateSimplexWarning)
+        for w in caught
+    ), [str(w.message) for w in caught]
     again = folder / "fuzz-again.json"
     fam.save(again)
     same_session(sf.Family.load(again), fam)
@@ -566,8 +620,13 @@ def test_fuzz_family_load_long_run(case):
 def test_fuzz_reaches_both_outcomes():
     outcomes: dict[str, int] = {}
 
-    @settings(max_examples=200, deadline=None, database=None, derandomize=True,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @settings(
+        max_examples=200,
+        deadline=None,
+        database=None,
+        derandomize=True,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
     @given(mutated_files())
     def collect(case):
         kind = load_or_family_file_error(*case)
@@ -581,11 +640,21 @@ def test_fuzz_reaches_both_outcomes():
 # ---------------------------------------------------------------------------- the validator's edges
 def _minimal_file(path: Path, n_drawings: int, **drawing_fields) -> Path:
     """A valid family file of n one-curve drawings written by write_family_file, then edited as JSON."""
-    drawings = [{"curves": [[[float(i), 0.0], [0.0, 1.0]]], "closed": [False], "style": [{}]}
-                for i in range(n_drawings)]
-    write_family_file(path, FamilyFile(drawings=drawings, names=[f"d{i}" for i in range(n_drawings)],
-                                       rendering={"name": "linear"}, strategy="paper", seed=0, max_level=2,
-                                       events=[]))
+    drawings = [
+        {"curves": [[[float(i), 0.0], [0.0, 1.0]]], "closed": [False], "style": [{}]} for i in range(n_drawings)
+    ]
+    write_family_file(
+        path,
+        FamilyFile(
+            drawings=drawings,
+            names=[f"d{i}" for i in range(n_drawings)],
+            rendering={"name": "linear"},
+            strategy="paper",
+            seed=0,
+            max_level=2,
+            events=[],
+        ),
+    )
     raw = json.loads(path.read_text())
     for d in raw["drawings"]:
         for key, value in drawing_fields.items():
@@ -615,15 +684,22 @@ def test_closed_and_style_may_be_left_out_and_styles_hold_strings_or_numbers(tmp
     with pytest.raises(FamilyFileError, match=re.escape(message)):
         read_family_file(path)
     path = _minimal_file(tmp_path / "d.json", 3, style=[{"stroke": [1, 2]}])
-    with pytest.raises(FamilyFileError, match=re.escape("drawing 0 curve 0: style should map names to strings or "
-                                                        "numbers, got 'stroke': [1, 2] in {'stroke': [1, 2]}")):
+    with pytest.raises(
+        FamilyFileError,
+        match=re.escape(
+            "drawing 0 curve 0: style should map names to strings or "
+            "numbers, got 'stroke': [1, 2] in {'stroke': [1, 2]}"
+        ),
+    ):
         read_family_file(path)
 
 
 def test_closed_flags_that_differ_and_a_top_level_list_are_named(tmp_path):
     path = _minimal_file(tmp_path / "a.json", 3)
-    for flags, message in (([True, False, False], "drawing 1 curve 0 is open, in drawing 0 it is closed"),
-                           ([False, True, False], "drawing 1 curve 0 is closed, in drawing 0 it is open")):
+    for flags, message in (
+        ([True, False, False], "drawing 1 curve 0 is open, in drawing 0 it is closed"),
+        ([False, True, False], "drawing 1 curve 0 is closed, in drawing 0 it is open"),
+    ):
         raw = json.loads(path.read_text())
         for d, flag in zip(raw["drawings"], flags):
             d["closed"] = [flag]
@@ -631,8 +707,9 @@ def test_closed_flags_that_differ_and_a_top_level_list_are_named(tmp_path):
         with pytest.raises(FamilyFileError, match=re.escape(f"{path}: {message} (not registered)") + "$"):
             read_family_file(path)
     path.write_text("[1, 2, 3]")
-    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: not a family file (the top level is not a JSON "
-                                                        "object)") + "$"):
+    with pytest.raises(
+        FamilyFileError, match=re.escape(f"{path}: not a family file (the top level is not a JSON object)") + "$"
+    ):
         read_family_file(path)
 
 
@@ -641,6 +718,7 @@ def test_a_number_too_large_for_a_float_is_named(tmp_path):
     text = path.read_text()
     assert text.count("[[[1.0, 0.0], [0.0, 1.0]]]") == 1
     path.write_text(text.replace("[[[1.0, 0.0], [0.0, 1.0]]]", "[[[1.0, 0.0], [1e999, 1.0]]]"))  # json reads inf
-    with pytest.raises(FamilyFileError, match=re.escape(f"{path}: drawing 1 curve 0: point 1 has a non-finite "
-                                                        "coordinate") + "$"):
+    with pytest.raises(
+        FamilyFileError, match=re.escape(f"{path}: drawing 1 curve 0: point 1 has a non-finite coordinate") + "$"
+    ):
         read_family_file(path)

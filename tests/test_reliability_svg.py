@@ -33,10 +33,15 @@ def svg(body: str, attrs: str = "") -> str:
 
 
 # Quadratic blowup: one 100 kB entity referenced 10,000 times would expand to 1 GB.
-QUADRATIC = ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY a "' + "x" * 100_000 + '">]>'
-             + svg('<path d="M0 0 L1 1"/><text>' + "&a;" * 10_000 + "</text>"))
-PARAMETER_ENTITY = ('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY % ext SYSTEM "file:///etc/passwd"> %ext;]>'
-                    + svg('<path d="M0 0 L1 1"/>'))
+QUADRATIC = (
+    '<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY a "'
+    + "x" * 100_000
+    + '">]>'
+    + svg('<path d="M0 0 L1 1"/><text>' + "&a;" * 10_000 + "</text>")
+)
+PARAMETER_ENTITY = '<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY % ext SYSTEM "file:///etc/passwd"> %ext;]>' + svg(
+    '<path d="M0 0 L1 1"/>'
+)
 BOMBS = {
     "billion laughs": (DATA / "billion_laughs.svg").read_bytes(),
     "external entity (file:///etc/passwd)": (DATA / "external_entity.svg").read_bytes(),
@@ -67,8 +72,11 @@ def test_entity_bombs_are_refused_in_bounded_memory():
         tracemalloc.stop()
     # The biggest input is the 0.1 MB quadratic file; expanding any bomb would need >= 1 GB.
     assert peak < 20 * 2**20, f"peak Python allocation {peak / 2**20:.1f} MiB"
-    print("\nentity bombs refused:", ", ".join(f"{n} {t * 1000:.1f} ms" for n, t in times),
-          f"; tracemalloc peak {peak / 2**20:.2f} MiB")
+    print(
+        "\nentity bombs refused:",
+        ", ".join(f"{n} {t * 1000:.1f} ms" for n, t in times),
+        f"; tracemalloc peak {peak / 2**20:.2f} MiB",
+    )
 
 
 @pytest.mark.timeout(120)
@@ -100,53 +108,67 @@ def test_entity_bombs_peak_rss_in_a_fresh_process():
         assert "root:" not in result[1]  # no content of /etc/passwd leaks into the message
     grown = (report["after_kib"] - report["before_kib"]) / 1024
     assert grown < 100, f"peak RSS grew by {grown:.1f} MiB"
-    print(f"\npeak RSS growth {grown:.1f} MiB; times (s):",
-          {n: round(r[0], 4) for n, r in report["results"].items()})
+    print(f"\npeak RSS growth {grown:.1f} MiB; times (s):", {n: round(r[0], 4) for n, r in report["results"].items()})
 
 
 def test_external_dtd_and_xinclude_are_never_fetched(tmp_path):
     """A DOCTYPE naming an external DTD is allowed but not loaded: its entities stay undefined."""
     dtd = tmp_path / "evil.dtd"
     dtd.write_text('<!ENTITY stolen "from the external dtd">')
-    text = (f'<?xml version="1.0"?><!DOCTYPE svg SYSTEM "{dtd.as_uri()}">'
-            + svg('<path d="M0 0 L1 1"/><text>&stolen;</text>'))
+    text = f'<?xml version="1.0"?><!DOCTYPE svg SYSTEM "{dtd.as_uri()}">' + svg(
+        '<path d="M0 0 L1 1"/><text>&stolen;</text>'
+    )
     with pytest.raises(SVGError, match="not well-formed XML: undefined entity"):
         read_svg(text)
     # XInclude is not processed (ElementTree does not do it): the include is an ignored foreign element.
-    d = read_svg(svg('<xi:include xmlns:xi="http://www.w3.org/2001/XInclude" href="file:///etc/passwd" '
-                     'parse="text"/><path d="M0 0 L1 1"/>'))
+    d = read_svg(
+        svg(
+            '<xi:include xmlns:xi="http://www.w3.org/2001/XInclude" href="file:///etc/passwd" '
+            'parse="text"/><path d="M0 0 L1 1"/>'
+        )
+    )
     assert d.counts == [2]
     # Stylesheet processing instructions and CSS @import are not followed either.
-    d = read_svg('<?xml-stylesheet href="http://127.0.0.1:9/x.css"?>'
-                 + svg('<style>@import url(http://127.0.0.1:9/y.css); path {stroke: #ff0000}</style>'
-                       '<path d="M0 0 L1 1"/>'))
+    d = read_svg(
+        '<?xml-stylesheet href="http://127.0.0.1:9/x.css"?>'
+        + svg('<style>@import url(http://127.0.0.1:9/y.css); path {stroke: #ff0000}</style><path d="M0 0 L1 1"/>')
+    )
     assert d.counts == [2]
 
 
 # ---------------------------------------------------------------------------- numbers and geometry
-@pytest.mark.parametrize("body, expected", [
-    ('<rect id="r" x="nan" width="1" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in x='nan'"),
-    ('<rect id="r" width="inf" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in width='inf'"),
-    ('<circle id="c" cx="NaN" r="1"/>', "<circle id=\"c\">: NaN or infinite coordinate in cx='NaN'"),
-    ('<ellipse id="e" rx="-Infinity" ry="1"/>', "<ellipse id=\"e\">: NaN or infinite coordinate in rx"),
-    ('<line id="l" x1="0" y1="0" x2="nan" y2="1"/>', "<line id=\"l\">: NaN or infinite coordinate in x2"),
-    ('<circle id="c" r="1e999"/>', '<circle id="c">: NaN or infinite coordinate'),
-    ('<rect id="r" width="12 px wide" height="1"/>', "<rect id=\"r\">: malformed width value '12 px wide'"),
-    ('<path id="p" transform="translate(nan, 0)" d="M0 0 L1 1"/>', '<path id="p">: NaN or infinite number in '
-                                                                  "transform"),
-    ('<g id="g" transform="rotate(inf)"><path d="M0 0 L1 1"/></g>', '<g id="g">: NaN or infinite number in '
-                                                                   "transform"),
-    ('<path id="p" transform="scale(1e300) scale(1e300)" d="M0 0 L1 1"/>', '<path id="p">: the transform has a '
-                                                                          "NaN or infinite entry"),
-    ('<path id="p" d="M 0 0 L 1e400 0"/>', '<path id="p">: NaN or infinite coordinate'),
-    ('<path id="p" d="M 0 0 C 1e308 0 -1e308 0 1 1"/>', '<path id="p">: '),
-    ('<path id="p" d="M 0 0 A 1e300 1e300 0 0 1 1e300 1"/>', '<path id="p">: NaN or infinite coordinate'),
-    ('<polygon id="q" points="0,0 nan,1 2,2"/>', '<polygon id="q">: malformed points data'),
-    ('<polyline id="q" points="0,0 Infinity,1"/>', '<polyline id="q">: malformed points data'),
-    ('<path id="p" d="M 0 0 L 1 1 Q"/>', '<path id="p">: malformed path data'),
-    ('<path id="p" d="M 0 0 L 1 1 X 3 3"/>', '<path id="p">: malformed path data'),
-    ('<path id="p" d="0 0 L 1 1"/>', '<path id="p">: malformed path data'),
-])
+@pytest.mark.parametrize(
+    "body, expected",
+    [
+        ('<rect id="r" x="nan" width="1" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in x='nan'"),
+        ('<rect id="r" width="inf" height="1"/>', "<rect id=\"r\">: NaN or infinite coordinate in width='inf'"),
+        ('<circle id="c" cx="NaN" r="1"/>', "<circle id=\"c\">: NaN or infinite coordinate in cx='NaN'"),
+        ('<ellipse id="e" rx="-Infinity" ry="1"/>', '<ellipse id="e">: NaN or infinite coordinate in rx'),
+        ('<line id="l" x1="0" y1="0" x2="nan" y2="1"/>', '<line id="l">: NaN or infinite coordinate in x2'),
+        ('<circle id="c" r="1e999"/>', '<circle id="c">: NaN or infinite coordinate'),
+        ('<rect id="r" width="12 px wide" height="1"/>', "<rect id=\"r\">: malformed width value '12 px wide'"),
+        (
+            '<path id="p" transform="translate(nan, 0)" d="M0 0 L1 1"/>',
+            '<path id="p">: NaN or infinite number in transform',
+        ),
+        (
+            '<g id="g" transform="rotate(inf)"><path d="M0 0 L1 1"/></g>',
+            '<g id="g">: NaN or infinite number in transform',
+        ),
+        (
+            '<path id="p" transform="scale(1e300) scale(1e300)" d="M0 0 L1 1"/>',
+            '<path id="p">: the transform has a NaN or infinite entry',
+        ),
+        ('<path id="p" d="M 0 0 L 1e400 0"/>', '<path id="p">: NaN or infinite coordinate'),
+        ('<path id="p" d="M 0 0 C 1e308 0 -1e308 0 1 1"/>', '<path id="p">: '),
+        ('<path id="p" d="M 0 0 A 1e300 1e300 0 0 1 1e300 1"/>', '<path id="p">: NaN or infinite coordinate'),
+        ('<polygon id="q" points="0,0 nan,1 2,2"/>', '<polygon id="q">: malformed points data'),
+        ('<polyline id="q" points="0,0 Infinity,1"/>', '<polyline id="q">: malformed points data'),
+        ('<path id="p" d="M 0 0 L 1 1 Q"/>', '<path id="p">: malformed path data'),
+        ('<path id="p" d="M 0 0 L 1 1 X 3 3"/>', '<path id="p">: malformed path data'),
+        ('<path id="p" d="0 0 L 1 1"/>', '<path id="p">: malformed path data'),
+    ],
+)
 def test_bad_numbers_and_path_data_name_the_element(body, expected):
     with pytest.raises(SVGError) as info:
         read_svg(svg('<path d="M5 5 L6 6"/>' + body))
@@ -154,20 +176,27 @@ def test_bad_numbers_and_path_data_name_the_element(body, expected):
 
 
 def test_percentages_units_and_auto_are_still_read():
-    d = read_svg(svg('<rect x="1px" y=" 2 " width="10%" height="4" rx="auto"/><circle cx="+.5" cy="1e1" r="2."/>',
-                     'width="100" height="100"'))
+    d = read_svg(
+        svg(
+            '<rect x="1px" y=" 2 " width="10%" height="4" rx="auto"/><circle cx="+.5" cy="1e1" r="2."/>',
+            'width="100" height="100"',
+        )
+    )
     np.testing.assert_allclose(d.curves[0][0], [1, 2])
     np.testing.assert_allclose(d.curves[0][1], [11, 2])  # 10% of the 100 wide viewport
     np.testing.assert_allclose(np.linalg.norm(d.curves[1] - [0.5, 10], axis=1), 2.0)
 
 
-@pytest.mark.parametrize("body, expected", [
-    ('<path id="p" d=""/>', '<path id="p">: the element has no points'),
-    ('<path id="p" d="   "/>', '<path id="p">: the element has no points'),
-    ('<polyline id="p" points=""/>', '<polyline id="p">: the element has no points'),
-    ('<rect id="r" width="0" height="5"/>', '<rect id="r">: the element has no points'),
-    ('<ellipse id="e" rx="3" ry="0"/>', '<ellipse id="e">: the element has no points'),
-])
+@pytest.mark.parametrize(
+    "body, expected",
+    [
+        ('<path id="p" d=""/>', '<path id="p">: the element has no points'),
+        ('<path id="p" d="   "/>', '<path id="p">: the element has no points'),
+        ('<polyline id="p" points=""/>', '<polyline id="p">: the element has no points'),
+        ('<rect id="r" width="0" height="5"/>', '<rect id="r">: the element has no points'),
+        ('<ellipse id="e" rx="3" ry="0"/>', '<ellipse id="e">: the element has no points'),
+    ],
+)
 def test_empty_curves_name_the_element(body, expected):
     with pytest.raises(SVGError) as info:
         read_svg(svg('<path d="M5 5 L6 6"/>' + body))
@@ -189,9 +218,13 @@ def test_files_without_curves_and_empty_sources():
 
 def test_unsupported_elements_are_named_in_one_warning():
     with pytest.warns(SVGWarning) as record:
-        d = read_svg(svg('<text id="t">hi</text><image id="im" href="x.png"/><video/><foo id="bar"/>'
-                         '<mesh/><path d="M0 0 L1 1"/><text>again</text>'
-                         '<x:thing xmlns:x="urn:other"/>'))  # other namespaces are silently ignored
+        d = read_svg(
+            svg(
+                '<text id="t">hi</text><image id="im" href="x.png"/><video/><foo id="bar"/>'
+                '<mesh/><path d="M0 0 L1 1"/><text>again</text>'
+                '<x:thing xmlns:x="urn:other"/>'
+            )
+        )  # other namespaces are silently ignored
     assert len(record) == 1
     msg = str(record[0].message)
     for part in ('<text id="t">', '<image id="im">', "<video> #1", '<foo id="bar">', "<mesh> #1", "<text> #2"):
@@ -210,6 +243,7 @@ def test_nesting_depth_is_limited_with_a_clear_error():
 
 def test_use_chains_that_nest_too_deeply_are_refused():
     """Each nest is under MAX_DEPTH, but <use> stacks them: the expanded tree is ~2000 deep."""
+
     def nest(k, inner):
         return f'<g id="n{k}">' + "<g>" * 450 + inner + "</g>" * 451
 
@@ -228,8 +262,7 @@ def test_max_points_default_is_a_million_and_counts_written_points():
     with pytest.raises(SVGError, match=r'<path id="p">: the file has more than max_points=1000 points'):
         read_svg(svg(f'<path id="p" d="{implicit}"/>'), max_points=1000)
     assert read_svg(svg(f'<path d="{implicit}"/>'), max_points=1001).n_points == 1001
-    assert svg_read._path_points_at_least("M0 0 L1 1 2 2 Z h 5 v 6 C 1 2 3 4 5 6 7 8 9 10 11 12 "
-                                          "A 1 1 0 0 1 5 5") == 8
+    assert svg_read._path_points_at_least("M0 0 L1 1 2 2 Z h 5 v 6 C 1 2 3 4 5 6 7 8 9 10 11 12 A 1 1 0 0 1 5 5") == 8
 
 
 @pytest.mark.slow
@@ -237,10 +270,15 @@ def test_max_points_default_is_a_million_and_counts_written_points():
 def test_a_million_points_read_and_one_more_refused():
     pts = " ".join(f"{i},{i % 7}" for i in range(1_000_000))
     assert read_svg(svg(f'<polyline points="{pts}"/>')).n_points == 1_000_000
-    for body in (f'<polyline id="big" points="{pts} 5,5"/>',
-                 '<path id="big" d="M0 0 ' + " ".join(f"L{i} {i % 7}" for i in range(1_000_000)) + '"/>'):
-        with pytest.raises(SVGError, match=r'<(polyline|path) id="big">: the file has more than '
-                                           r'max_points=1000000 points'):
+    for body in (
+        f'<polyline id="big" points="{pts} 5,5"/>',
+        '<path id="big" d="M0 0 ' + " ".join(f"L{i} {i % 7}" for i in range(1_000_000)) + '"/>',
+    ):
+        with pytest.raises(
+            SVGError,
+            match=r'<(polyline|path) id="big">: the file has more than '
+            r"max_points=1000000 points",
+        ):
             read_svg(svg(body))
 
 
@@ -293,13 +331,22 @@ P = '<path d="M0 0 L1 1"/>'
 def test_use_references_without_hash_are_not_followed():
     """href="xp" or href=" #p" named no element, but svgelements looked up href[1:] ("p", "#p") anyway,
     dodging the expansion and cycle checks: a 1 kB file of such doubling references ran > 90 s and 4 GB."""
-    d = read_svg(svg('<defs><path id="p" d="M5 5 L6 6"/><path id="#q" d="M7 7 L8 8"/></defs>' + P
-                     + '<use href="xp"/><use href=" #q"/><use xlink:href="#p" href="other.svg#p"/>'))
+    d = read_svg(
+        svg(
+            '<defs><path id="p" d="M5 5 L6 6"/><path id="#q" d="M7 7 L8 8"/></defs>'
+            + P
+            + '<use href="xp"/><use href=" #q"/><use xlink:href="#p" href="other.svg#p"/>'
+        )
+    )
     assert d.counts == [2]  # only the path itself: none of the three references is a same-document #id
     assert read_svg(svg('<defs><path id="p" d="M5 5 L6 6"/></defs><use href="#p"/>')).counts == [2]
     # the doubling chain from the issue (2**17 instances if followed) gives no drawing at once
-    chain = ('<g id="a0">' + P + "</g>" + "".join(f'<g id="a{k}"><use href="xa{k - 1}"/><use href="xa{k - 1}"/></g>'
-                                                  for k in range(1, 18)))
+    chain = (
+        '<g id="a0">'
+        + P
+        + "</g>"
+        + "".join(f'<g id="a{k}"><use href="xa{k - 1}"/><use href="xa{k - 1}"/></g>' for k in range(1, 18))
+    )
     with pytest.raises(SVGError, match="no usable curves"):
         read_svg(svg("<defs>" + chain + '</defs><use href="xa17"/>'))
 
@@ -330,32 +377,48 @@ def test_element_count_is_bounded_while_parsing(tmp_path):
     assert out.startswith("SVGError") and "more than max_elements=100000 elements" in out, out
 
 
-@pytest.mark.parametrize("body, expected", [
-    # svgelements copies every inherited attribute into each descendant: 1,000 x 5,000 = 5 million entries
-    ("<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>",
-     r"<g> #1: reading the file needs more than max_elements=100000 element-equivalents of work \(5001 element "
-     r"instances counting each <use> copy, 50\d{5} inherited attribute entries"),
-    # ... and re-parses the transforms it inherits: 1,000 translates x 2,000 paths took 18.7 s
-    ('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>", r"characters of inherited transforms"),
-    # ... and joins and splits the CSS each element matches: 110 kB of '*' rules x 2,000 paths
-    ("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000, r"characters of matched CSS"),
-    # ... and decodes an embedded image again for every <use> copy: 1 MB used 1,000 times took 770 MiB
-    ('<defs><image id="i" width="1" height="1" href="data:image/png;base64,' + "QUFB" * 62_500 + '"/></defs>'
-     + '<use href="#i"/>' * 1000 + P, r"250272022 characters of embedded image data"),
-])
+@pytest.mark.parametrize(
+    "body, expected",
+    [
+        # svgelements copies every inherited attribute into each descendant: 1,000 x 5,000 = 5 million entries
+        (
+            "<g " + " ".join(f'data-a{i}="1"' for i in range(1000)) + ">" + P * 5000 + "</g>",
+            r"<g> #1: reading the file needs more than max_elements=100000 element-equivalents of work \(5001 element "
+            r"instances counting each <use> copy, 50\d{5} inherited attribute entries",
+        ),
+        # ... and re-parses the transforms it inherits: 1,000 translates x 2,000 paths took 18.7 s
+        ('<g transform="' + "translate(1) " * 1000 + '">' + P * 2000 + "</g>", r"characters of inherited transforms"),
+        # ... and joins and splits the CSS each element matches: 110 kB of '*' rules x 2,000 paths
+        ("<style>* {" + "stroke:red;" * 10_000 + "}</style>" + P * 2000, r"characters of matched CSS"),
+        # ... and decodes an embedded image again for every <use> copy: 1 MB used 1,000 times took 770 MiB
+        (
+            '<defs><image id="i" width="1" height="1" href="data:image/png;base64,'
+            + "QUFB" * 62_500
+            + '"/></defs>'
+            + '<use href="#i"/>' * 1000
+            + P,
+            r"250272022 characters of embedded image data",
+        ),
+    ],
+)
 def test_inherited_work_is_bounded(body, expected):
     with pytest.raises(SVGError, match=expected):
         read_svg(svg(body))
 
 
-@pytest.mark.parametrize("body, expected", [
-    (f'<path id="p" clip-path="{"url(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed clip-path value'),
-    (f'<path id="p" transform="{"translate(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed transform value'),
-    (f'<path id="p" style="fill:red;transform:{"rotate(" * 100}" d="M0 0 L1 1"/>',
-     '<path id="p">: malformed transform value'),
-    ('<path id="p" transform="translate(translate(1))" d="M0 0 L1 1"/>', "its parentheses do not pair up"),
-    ("<style>.c { clip-path: " + "url(" * 100 + "}</style>" + P, r"malformed CSS \.c \{clip-path\} value"),
-])
+@pytest.mark.parametrize(
+    "body, expected",
+    [
+        (f'<path id="p" clip-path="{"url(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed clip-path value'),
+        (f'<path id="p" transform="{"translate(" * 100}" d="M0 0 L1 1"/>', '<path id="p">: malformed transform value'),
+        (
+            f'<path id="p" style="fill:red;transform:{"rotate(" * 100}" d="M0 0 L1 1"/>',
+            '<path id="p">: malformed transform value',
+        ),
+        ('<path id="p" transform="translate(translate(1))" d="M0 0 L1 1"/>', "its parentheses do not pair up"),
+        ("<style>.c { clip-path: " + "url(" * 100 + "}</style>" + P, r"malformed CSS \.c \{clip-path\} value"),
+    ],
+)
 def test_unpaired_parentheses_in_transforms_and_clip_paths_are_refused(body, expected):
     """svgelements' transform and url() regexes rescan an unclosed 'name(' to the end of the value from every
     occurrence: 200 kB of 'translate(' ran for minutes, 160 kB of 'url(' in clip-path > 20 s."""
@@ -366,8 +429,13 @@ def test_unpaired_parentheses_in_transforms_and_clip_paths_are_refused(body, exp
 def test_css_is_read_in_linear_time(tmp_path):
     """svgelements' CSS regexes are quadratic on malformed text (40 kB of '<style>aaa...' took 17 s) and its
     per-rule appends on repeated selectors; the rules are now merged per selector before it sees them."""
-    cases = {"no_braces": "a" * 400_000, "open_comments": "/*" * 200_000, "open_brace": "a{" + "b" * 400_000,
-             "empty_bodies": "a" * 400_000 + "{}", "repeated": "path{stroke:red}" * 50_000}
+    cases = {
+        "no_braces": "a" * 400_000,
+        "open_comments": "/*" * 200_000,
+        "open_brace": "a{" + "b" * 400_000,
+        "empty_bodies": "a" * 400_000 + "{}",
+        "repeated": "path{stroke:red}" * 50_000,
+    }
     for label, css in cases.items():
         path = tmp_path / f"css_{label}.svg"
         path.write_text(svg(P + "<style>" + css + "</style>"))
@@ -377,23 +445,37 @@ def test_css_is_read_in_linear_time(tmp_path):
 
 def test_css_applies_to_the_whole_document_as_in_browsers():
     """svgelements applied a <style> only to elements after it, and one inside <use>d content once per copy."""
-    d = read_svg(svg('<path d="M0 0 L1 1"/><style>path { stroke: #ff0000 } .b, .c { fill: #00ff00 }'
-                     '/* a comment */ .b { stroke-width: 3 }</style><path class="b" d="M2 2 L3 3"/>'))
+    d = read_svg(
+        svg(
+            '<path d="M0 0 L1 1"/><style>path { stroke: #ff0000 } .b, .c { fill: #00ff00 }'
+            '/* a comment */ .b { stroke-width: 3 }</style><path class="b" d="M2 2 L3 3"/>'
+        )
+    )
     assert d.style[0]["stroke"] == "#ff0000" and d.style[1]["stroke"] == "#ff0000"
     assert d.style[1]["fill"] == "#00ff00" and d.style[1]["stroke-width"] == 3
     # the merge reproduces svgelements' own reading of odd CSS: junk is skipped, the next rule is kept
     from sfwidgets.geometry import svg_budget  # (imported here so that this test runs, and fails, without it)
 
-    assert svg_budget.parse_css(["a{} b{fill:red} c{ } d{x:1;y:2} d{z:3} e,f{w:4} g{"]) == \
-        {"} b": "fill:red", "c": "", "d": "x:1;y:2;z:3", "e": "w:4", "f": "w:4"}
+    assert svg_budget.parse_css(["a{} b{fill:red} c{ } d{x:1;y:2} d{z:3} e,f{w:4} g{"]) == {
+        "} b": "fill:red",
+        "c": "",
+        "d": "x:1;y:2;z:3",
+        "e": "w:4",
+        "f": "w:4",
+    }
 
 
 def test_a_nested_viewport_of_no_area_draws_nothing_and_the_rest_is_read():
     """svgelements stopped reading the whole file at <svg viewBox="0 0 0 0">: the shapes after it were lost
     and reported as having no points."""
-    d = read_svg(svg('<svg viewBox="0 0 0 0"><path d="M5 5 L6 6"/></svg>' + P
-                     + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg>'
-                     + '<path d="M2 2 L3 3"/>'))
+    d = read_svg(
+        svg(
+            '<svg viewBox="0 0 0 0"><path d="M5 5 L6 6"/></svg>'
+            + P
+            + '<svg viewBox="0 0 10 10" width="0" height="5"><path d="M5 5 L6 6"/></svg>'
+            + '<path d="M2 2 L3 3"/>'
+        )
+    )
     assert d.counts == [2, 2]
     np.testing.assert_allclose(d.curves[1], [[2, 2], [3, 3]])
 
@@ -452,16 +534,107 @@ class Genome:
         return self.pick(one_in) == one_in - 1
 
 
-ODD_NUMBERS = ["nan", "inf", "-inf", "1e999", "-1e-320", ".5", "1.", "+3", "1e", "0x10", "", "--1", "1.2.3", "1e308",
-               "-0", "1E+2", "١"]
-GARBAGE = ["", " ", "<", ">", '"', "'", "&", "&amp;", "&#0;", "&#xD800;", "]]>", "<!--", "/>", "\x00", "\x7f", "\ufffd",
-           "é", "😀", "\u202e", "%", ";", "url(", ")", "#", "\\", "\n", "\t", "{", "}", "*", "@import", "%s%n"]
+ODD_NUMBERS = [
+    "nan",
+    "inf",
+    "-inf",
+    "1e999",
+    "-1e-320",
+    ".5",
+    "1.",
+    "+3",
+    "1e",
+    "0x10",
+    "",
+    "--1",
+    "1.2.3",
+    "1e308",
+    "-0",
+    "1E+2",
+    "١",
+]
+GARBAGE = [
+    "",
+    " ",
+    "<",
+    ">",
+    '"',
+    "'",
+    "&",
+    "&amp;",
+    "&#0;",
+    "&#xD800;",
+    "]]>",
+    "<!--",
+    "/>",
+    "\x00",
+    "\x7f",
+    "\ufffd",
+    "é",
+    "😀",
+    "\u202e",
+    "%",
+    ";",
+    "url(",
+    ")",
+    "#",
+    "\\",
+    "\n",
+    "\t",
+    "{",
+    "}",
+    "*",
+    "@import",
+    "%s%n",
+]
 ARITY = {"M": 2, "L": 2, "T": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "A": 7, "Z": 0}
-TAGS = ["path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "g", "use", "defs", "symbol", "svg", "text",
-        "image", "style", "title", "foreignObject", "clipPath", "mask", "marker", "a", "switch", "linearGradient",
-        "stop", "video", "x:foo", "tspan", "pattern", "desc"]
-COLOURS = ["red", "none", "#123", "#12345", "currentColor", "url(#g)", "url(#g", "rgb(1,2,", "rgba(300,0,0,2)",
-           "inherit", "transparent", "hsl(1,2%,3%)", "#gggggg", "url(#a) blue"]
+TAGS = [
+    "path",
+    "rect",
+    "circle",
+    "ellipse",
+    "line",
+    "polyline",
+    "polygon",
+    "g",
+    "use",
+    "defs",
+    "symbol",
+    "svg",
+    "text",
+    "image",
+    "style",
+    "title",
+    "foreignObject",
+    "clipPath",
+    "mask",
+    "marker",
+    "a",
+    "switch",
+    "linearGradient",
+    "stop",
+    "video",
+    "x:foo",
+    "tspan",
+    "pattern",
+    "desc",
+]
+COLOURS = [
+    "red",
+    "none",
+    "#123",
+    "#12345",
+    "currentColor",
+    "url(#g)",
+    "url(#g",
+    "rgb(1,2,",
+    "rgba(300,0,0,2)",
+    "inherit",
+    "transparent",
+    "hsl(1,2%,3%)",
+    "#gggggg",
+    "url(#a) blue",
+]
 IDS = ["a", "b", "c", "g"]
 
 
@@ -524,8 +697,22 @@ def g_attribute(g: Genome) -> tuple[str, str]:
 
 
 CSS_SELECTORS = ["path", "*", ".a", "#a", "rect.b", "path, rect", "", "a{", "}", "@media x"]
-CSS_BITS = ["stroke:red", "fill:#00f", "stroke-width:3", "transform:rotate(5)", "transform:rotate(", "clip-path:url(",
-            "display:none", "", ";", "/*", "*/", "//", "{", "}"]
+CSS_BITS = [
+    "stroke:red",
+    "fill:#00f",
+    "stroke-width:3",
+    "transform:rotate(5)",
+    "transform:rotate(",
+    "clip-path:url(",
+    "display:none",
+    "",
+    ";",
+    "/*",
+    "*/",
+    "//",
+    "{",
+    "}",
+]
 
 
 def g_css(g: Genome) -> str:
@@ -571,13 +758,30 @@ def g_element(g: Genome, depth: int) -> str:
     return f"<{tag} {text}>{''.join(kids)}</{tag}>" if kids else f"<{tag} {text}/>"
 
 
-PROLOGS = ["", '<?xml version="1.0"?>', '<?xml version="1.0" encoding="ISO-8859-1"?>', "<!-- c -->",
-           '<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">',
-           '<!DOCTYPE svg [<!ENTITY e "M 0 0 L 1 1">]>', '<!DOCTYPE svg [<!ENTITY x SYSTEM "file:///etc/passwd">]>',
-           '<!DOCTYPE svg [<!ELEMENT svg ANY>]>', "\ufeff", "<?pi data?>", '<?xml version="1.0" encoding="SO-8859"?>',
-           '<?xml version="1.0" encoding="UTF-16"?>']
-ROOT_ATTRS = ['width="10"', 'height="1e400"', 'viewBox="0 0 10 10"', 'viewBox="0 0 0 1"', 'viewBox="a b"',
-              'width="50%"', 'x:y="z"', 'xmlns:x="urn:x"']
+PROLOGS = [
+    "",
+    '<?xml version="1.0"?>',
+    '<?xml version="1.0" encoding="ISO-8859-1"?>',
+    "<!-- c -->",
+    '<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">',
+    '<!DOCTYPE svg [<!ENTITY e "M 0 0 L 1 1">]>',
+    '<!DOCTYPE svg [<!ENTITY x SYSTEM "file:///etc/passwd">]>',
+    "<!DOCTYPE svg [<!ELEMENT svg ANY>]>",
+    "\ufeff",
+    "<?pi data?>",
+    '<?xml version="1.0" encoding="SO-8859"?>',
+    '<?xml version="1.0" encoding="UTF-16"?>',
+]
+ROOT_ATTRS = [
+    'width="10"',
+    'height="1e400"',
+    'viewBox="0 0 10 10"',
+    'viewBox="0 0 0 1"',
+    'viewBox="a b"',
+    'width="50%"',
+    'x:y="z"',
+    'xmlns:x="urn:x"',
+]
 EXTRAS = ["&e;", "&x;", "&amp;", "<![CDATA[<path d='M0 0 L1 1'/>]]>", "&#0;", "&#x41;", "<!-- -- -->", "<?pi?>"]
 REAL_FILES = sorted(p.read_text(encoding="utf-8") for p in DATA.glob("*.svg"))
 
@@ -599,9 +803,9 @@ def g_document(g: Genome) -> str:
         if kind == 0:
             text = text[:at] + g.choice(GARBAGE + ["<path d='M0 0 L1 1'>", "<svg>", "</svg>"]) + text[at:]
         elif kind == 1:
-            text = text[:at] + text[at + 1 + g.pick(20):]
+            text = text[:at] + text[at + 1 + g.pick(20) :]
         elif kind == 2:
-            text = text[:at] + g.choice(GARBAGE) + text[at + 1:]
+            text = text[:at] + g.choice(GARBAGE) + text[at + 1 :]
         else:
             text = text[:at]
     return text
@@ -619,7 +823,9 @@ def read_or_svgerror(text: str, **kwargs):
             result = read_svg(source, **kwargs)
         except SVGError as exc:
             # a str with no '<' and no newline is a path (e.g. "/", a folder): the error names it
-            names = ("<svg text>",) if isinstance(source, bytes) or "<" in text or "\n" in text else ("<svg text>", text)
+            names = (
+                ("<svg text>",) if isinstance(source, bytes) or "<" in text or "\n" in text else ("<svg text>", text)
+            )
             assert str(exc).startswith(names), exc
             result = exc
         except OSError:  # str input that names no file: only text without '<' is treated as a path
@@ -633,9 +839,13 @@ def read_or_svgerror(text: str, **kwargs):
     return result, caught
 
 
-FUZZ_ARGS = dict(genome=genomes, as_bytes=st.booleans(), max_points=st.integers(1, 5000),
-                 max_elements=st.sampled_from([100_000, 100_000, 30, 5]),
-                 tolerance=st.sampled_from([1e-3, 0.1, 10.0]))
+FUZZ_ARGS = dict(
+    genome=genomes,
+    as_bytes=st.booleans(),
+    max_points=st.integers(1, 5000),
+    max_elements=st.sampled_from([100_000, 100_000, 30, 5]),
+    tolerance=st.sampled_from([1e-3, 0.1, 10.0]),
+)
 
 
 @pytest.mark.timeout(900)  # hang guard only
@@ -661,8 +871,13 @@ def test_fuzz_grammar_reaches_both_outcomes():
     """The generator is not vacuous: its documents give drawings, errors and warnings."""
     outcomes: dict[str, int] = {}
 
-    @settings(max_examples=300, deadline=None, database=None, derandomize=True,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @settings(
+        max_examples=300,
+        deadline=None,
+        database=None,
+        derandomize=True,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
     @given(genomes)
     def collect(genome):
         result, caught = read_or_svgerror(g_document(Genome(genome)), as_bytes=True)

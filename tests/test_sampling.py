@@ -12,8 +12,15 @@ from scipy.stats import chisquare
 
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.ops import sample
-from strategies import (bad_weights, build_labelled_complex, delaunay_complexes, labelled_complexes, non_finite,
-                        not_integers, seeds)
+from strategies import (
+    bad_weights,
+    build_labelled_complex,
+    delaunay_complexes,
+    labelled_complexes,
+    non_finite,
+    not_integers,
+    seeds,
+)
 
 
 @settings(max_examples=40, deadline=None)
@@ -27,8 +34,18 @@ def test_samples_are_inside(cx, seed, density):
 
 def mixed_complex() -> SimplicialComplex:
     """Two triangles of different areas, a hanging edge and a lone vertex."""
-    pts = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0.5, 0], [0.5, 0, 0.5], [0.2, 0.4, 0.4],
-                    [0.1, 0.1, 0.8], [0.4, 0.1, 0.5]])
+    pts = np.array(
+        [
+            [1, 0, 0],
+            [0, 1, 0],
+            [0, 0, 1],
+            [0.5, 0.5, 0],
+            [0.5, 0, 0.5],
+            [0.2, 0.4, 0.4],
+            [0.1, 0.1, 0.8],
+            [0.4, 0.1, 0.5],
+        ]
+    )
     return SimplicialComplex(pts, [(0, 3, 4), (3, 1, 5), (2, 6), (7,)])
 
 
@@ -173,6 +190,9 @@ def test_near_outside_the_complex_gathers_at_its_closest_point():
 def test_near_sampling_gives_up_with_a_clear_error(monkeypatch):
     monkeypatch.setattr("sfwidgets.ops.sampling.MAX_PROPOSALS", 1_500_000)  # more than one batch (1e6) holds
     cx = SimplicialComplex(np.eye(3), [(0, 1, 2)])
-    with pytest.raises(ValueError, match=r"^near-sampling accepted only \d+ of 50 samples in \d+ proposals: "
-                                         r"spread=1e-06 is too small for this complex; use a larger spread$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^near-sampling accepted only \d+ of 50 samples in \d+ proposals: "
+        r"spread=1e-06 is too small for this complex; use a larger spread$",
+    ):
         sample(cx, 50, 0, near=[0.2, 0.3, 0.5], spread=1e-6)

@@ -18,9 +18,15 @@ def test_volumes_in_any_embedding_dimension():
     seg = np.array([[[1.0, 1.0], [4.0, 5.0]], [[0.0, 0.0], [0.0, 0.0]]])
     np.testing.assert_allclose(simplex_volumes(seg), [5.0, 0.0])  # a point-like segment has no length
     np.testing.assert_array_equal(simplex_volumes(np.zeros((2, 1, 4))), [1.0, 1.0])  # a vertex counts once
-    flat = np.array([[[0.1257302210933933, -0.1321048632913019, 0.6404226504432821],  # collinear: the Gram
-                      [0.230630338246433, -0.6677742364524129, 1.0020177053527668],  # determinant rounds
-                      [0.2625199785951138, -0.8306177500682229, 1.1119426183640846]]])  # to -6e-17
+    flat = np.array(
+        [
+            [
+                [0.1257302210933933, -0.1321048632913019, 0.6404226504432821],  # collinear: the Gram
+                [0.230630338246433, -0.6677742364524129, 1.0020177053527668],  # determinant rounds
+                [0.2625199785951138, -0.8306177500682229, 1.1119426183640846],
+            ]
+        ]
+    )  # to -6e-17
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert simplex_volumes(flat)[0] == 0.0

@@ -33,7 +33,7 @@ def test_leave_one_out_shortcut_matches_refitting():
             for i in range(len(y)):
                 keep = np.arange(len(y)) != i
                 k = S.rbf(x[keep], x[keep], h) + r * np.eye(len(y) - 1)
-                pred = S.rbf(x[i:i + 1], x[keep], h) @ np.linalg.solve(k, y[keep])
+                pred = S.rbf(x[i : i + 1], x[keep], h) @ np.linalg.solve(k, y[keep])
                 err += float((y[i] - pred[0]) ** 2)
             scores.append((err, h, r))
     low = min(e for e, _, _ in scores)
@@ -171,8 +171,9 @@ def test_progress_and_values():
 
 
 # seed 0 reaches 0.969, 0.958 and 0.960 here; the floors leave room for other BLAS builds
-@pytest.mark.parametrize("name, budget, floor", [("glyph_y", 30, 0.95), ("glyph_guillemotright", 20, 0.94),
-                                                 ("hands", 40, 0.94)])
+@pytest.mark.parametrize(
+    "name, budget, floor", [("glyph_y", 30, 0.95), ("glyph_guillemotright", 20, 0.94), ("hands", 40, 0.94)]
+)
 def test_agreement_floor_on_bundled_sets(name, budget, floor):
     ex = sf.examples.load(name)
     fam = sf.Family(ex.drawings, rendering=ex.rendering, seed=0)

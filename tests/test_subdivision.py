@@ -6,9 +6,15 @@ import math
 import numpy as np
 import pytest
 
-from sfwidgets.geometry.subdivision import (child_scheme, expected_counts, leaf_index, staircase_to_weights,
-                                             subdivision_level, weights_to_staircase)
 from sfwidgets.geometry.simplex import simplex_volumes
+from sfwidgets.geometry.subdivision import (
+    child_scheme,
+    expected_counts,
+    leaf_index,
+    staircase_to_weights,
+    subdivision_level,
+    weights_to_staircase,
+)
 
 CASES = [(d, level) for d in range(1, 6) for level in range(0, 4) if not (d == 5 and level == 3)]
 
@@ -32,7 +38,7 @@ def test_children_fill_their_parent(d, level):
     lv = subdivision_level(d, level)
     coarse = subdivision_level(d, level - 1)
     counts = np.bincount(lv.parent, minlength=len(coarse.simplices))
-    assert np.all(counts == 2 ** d)
+    assert np.all(counts == 2**d)
     vols = simplex_volumes(lv.cell_weights())
     parent_vols = simplex_volumes(coarse.cell_weights())
     sums = np.bincount(lv.parent, weights=vols, minlength=len(coarse.simplices))
@@ -96,7 +102,7 @@ def test_child_scheme_is_cached_and_uses_midpoints():
     for d in range(1, 6):
         scheme = child_scheme(d)
         assert scheme is child_scheme(d)
-        assert len(scheme) == 2 ** d
+        assert len(scheme) == 2**d
         for child in scheme:
             assert len(child) == d + 1
             for i, j in child:
@@ -112,4 +118,4 @@ def test_staircase_round_trip():
 def test_level_limits():
     with pytest.raises(ValueError, match="level"):
         subdivision_level(2, -1)
-    assert expected_counts(5, 3) == (math.comb(13, 5), 8 ** 5)
+    assert expected_counts(5, 3) == (math.comb(13, 5), 8**5)

@@ -45,7 +45,7 @@ def bezier(ctrl, t) -> np.ndarray:
     ctrl = np.asarray(ctrl, dtype=float)
     n = len(ctrl) - 1
     t = np.asarray(t)[:, None]
-    return sum(math.comb(n, i) * (1 - t) ** (n - i) * t ** i * ctrl[i] for i in range(n + 1))
+    return sum(math.comb(n, i) * (1 - t) ** (n - i) * t**i * ctrl[i] for i in range(n + 1))
 
 
 def rot(deg):
@@ -78,21 +78,27 @@ def test_inkscape_nested_group_transforms_match_hand_computed_coordinates():
 
 
 def test_root_viewport_is_not_applied_but_nested_svg_viewport_is():
-    text = ('<svg xmlns="http://www.w3.org/2000/svg" width="500mm" height="10in" viewBox="-50 -50 100 100" '
-            'preserveAspectRatio="xMinYMax meet">'
-            '<path d="M -40 -40 L 40 40"/>'
-            '<svg x="10" y="20" width="20" height="20" viewBox="0 0 10 10"><path d="M 0 0 L 10 5"/></svg>'
-            '</svg>')
+    text = (
+        '<svg xmlns="http://www.w3.org/2000/svg" width="500mm" height="10in" viewBox="-50 -50 100 100" '
+        'preserveAspectRatio="xMinYMax meet">'
+        '<path d="M -40 -40 L 40 40"/>'
+        '<svg x="10" y="20" width="20" height="20" viewBox="0 0 10 10"><path d="M 0 0 L 10 5"/></svg>'
+        "</svg>"
+    )
     d = read_quietly(text)
     np.testing.assert_allclose(d.curves[0], [[-40, -40], [40, 40]])
     np.testing.assert_allclose(d.curves[1], [[10, 20], [30, 30]])  # scale 2, offset (10, 20)
 
 
 def test_use_instances_symbols_and_display_none():
-    d = read_quietly(svg('<symbol id="s"><path d="M 0 0 L 1 1"/></symbol>'
-                         '<g transform="translate(100,0)"><use href="#s" x="5" y="1"/></g>'
-                         '<g display="none"><path d="M 9 9 L 8 8"/></g>'
-                         '<path d="M 3 3 L 4 4" style="display:none"/>'))
+    d = read_quietly(
+        svg(
+            '<symbol id="s"><path d="M 0 0 L 1 1"/></symbol>'
+            '<g transform="translate(100,0)"><use href="#s" x="5" y="1"/></g>'
+            '<g display="none"><path d="M 9 9 L 8 8"/></g>'
+            '<path d="M 3 3 L 4 4" style="display:none"/>'
+        )
+    )
     assert len(d.curves) == 1
     np.testing.assert_allclose(d.curves[0], [[105, 1], [106, 2]])
 
@@ -120,9 +126,13 @@ def test_basic_shapes_with_doctype_css_and_use():
 
 
 def test_subpaths_closing_and_duplicate_points():
-    d = read_quietly(svg('<path d="M 0 0 L 0 0 L 5 0 L 5 5 L 0 0 Z M 20 0 L 30 0 M 40 40"/>'
-                         '<path d="M 0 0 L 5 0 L 5 5 Z L 0 5"/>'
-                         '<polyline points="7,7"/>'))
+    d = read_quietly(
+        svg(
+            '<path d="M 0 0 L 0 0 L 5 0 L 5 5 L 0 0 Z M 20 0 L 30 0 M 40 40"/>'
+            '<path d="M 0 0 L 5 0 L 5 5 Z L 0 5"/>'
+            '<polyline points="7,7"/>'
+        )
+    )
     assert d.closed == [True, False, True, False, False]
     np.testing.assert_allclose(d.curves[0], [[0, 0], [5, 0], [5, 5]])
     np.testing.assert_allclose(d.curves[1], [[20, 0], [30, 0]])  # the lone "M 40 40" is dropped
@@ -132,13 +142,22 @@ def test_subpaths_closing_and_duplicate_points():
 
 
 def test_styles_opacity_and_scaled_stroke_width():
-    d = read_quietly(svg('<g opacity="0.5" stroke-linecap="round">'
-                         '<path d="M 0 0 L 1 0" stroke="rgba(255,0,0,0.5)" stroke-opacity="0.5" '
-                         'fill="url(#missing) #00ff00" transform="scale(4,1)" stroke-width="2"/></g>'
-                         '<path d="M 0 0 L 1 1" stroke="currentColor" color="#336699"/>'))
-    assert d.style[0] == {"stroke": "#ff0000", "fill": "#00ff00", "stroke-width": 4.0,  # 2 * sqrt(4 * 1)
-                          "stroke-opacity": pytest.approx(0.25, abs=0.003), "opacity": 0.5,
-                          "stroke-linecap": "round"}
+    d = read_quietly(
+        svg(
+            '<g opacity="0.5" stroke-linecap="round">'
+            '<path d="M 0 0 L 1 0" stroke="rgba(255,0,0,0.5)" stroke-opacity="0.5" '
+            'fill="url(#missing) #00ff00" transform="scale(4,1)" stroke-width="2"/></g>'
+            '<path d="M 0 0 L 1 1" stroke="currentColor" color="#336699"/>'
+        )
+    )
+    assert d.style[0] == {
+        "stroke": "#ff0000",
+        "fill": "#00ff00",
+        "stroke-width": 4.0,  # 2 * sqrt(4 * 1)
+        "stroke-opacity": pytest.approx(0.25, abs=0.003),
+        "opacity": 0.5,
+        "stroke-linecap": "round",
+    }
     assert d.style[1] == {"stroke": "#336699", "fill": "#000000", "stroke-width": 1.0}
 
 
@@ -181,19 +200,22 @@ def test_arcs_lie_on_the_circle_within_tolerance(tol):
 def test_beziers_match_the_exact_curve_within_tolerance(tol):
     curves = flattened_by_id(DATA / "curves.svg", tol)
     t = np.linspace(0, 1, 1500)
-    cubic = np.vstack([bezier([(0, 0), (10, 30), (40, -20), (50, 10)], t),
-                       bezier([(50, 10), (60, 40), (90, 40), (100, 0)], t)])  # S reflects to (60,40)
+    cubic = np.vstack(
+        [bezier([(0, 0), (10, 30), (40, -20), (50, 10)], t), bezier([(50, 10), (60, 40), (90, 40), (100, 0)], t)]
+    )  # S reflects to (60,40)
     pts, closed = curves["cubic"]
     assert not closed
     assert_within(cubic, pts, False, tol)
-    quad = np.vstack([bezier([(0, 50), (25, 0), (50, 50)], t),
-                      bezier([(50, 50), (75, 100), (100, 50)], t)])  # T reflects to (75,100)
+    quad = np.vstack(
+        [bezier([(0, 50), (25, 0), (50, 50)], t), bezier([(50, 50), (75, 100), (100, 50)], t)]
+    )  # T reflects to (75,100)
     assert_within(quad, curves["quad"][0], False, tol)
     # relative c/q commands under translate(0,100) scale(3,1) rotate(10)
     lin = np.diag([3.0, 1.0]) @ rot(10)
     tf = lambda p: np.asarray(p, dtype=float) @ lin.T + [0, 100]  # noqa: E731
-    rel = np.vstack([bezier(tf([(0, 0), (10, 30), (40, -20), (50, 10)]), t),
-                     bezier(tf([(50, 10), (75, -40), (100, 10)]), t)])
+    rel = np.vstack(
+        [bezier(tf([(0, 0), (10, 30), (40, -20), (50, 10)]), t), bezier(tf([(50, 10), (75, -40), (100, 10)]), t)]
+    )
     assert_within(rel, curves["relative"][0], False, tol)
 
 
@@ -219,16 +241,19 @@ def test_text_image_and_foreign_object_give_one_warning():
 
 
 # ---------------------------------------------------------------------------- errors
-@pytest.mark.parametrize("name, expected", [
-    ("bad_path.svg", ['<path id="broken">', "malformed path data"]),
-    ("not_xml.svg", ["not well-formed XML"]),
-    ("billion_laughs.svg", ["entities", "refused for safety"]),
-    ("external_entity.svg", ["entities", "refused for safety"]),
-    ("infinite.svg", ['<polygon id="huge">', "infinite"]),
-    ("zero_size.svg", ['<rect id="flat">', "no points"]),
-    ("no_curves.svg", ["no usable curves", '<text id="only-text">']),
-    ("use_cycle.svg", ['<use id="again">', "cycle"]),
-])
+@pytest.mark.parametrize(
+    "name, expected",
+    [
+        ("bad_path.svg", ['<path id="broken">', "malformed path data"]),
+        ("not_xml.svg", ["not well-formed XML"]),
+        ("billion_laughs.svg", ["entities", "refused for safety"]),
+        ("external_entity.svg", ["entities", "refused for safety"]),
+        ("infinite.svg", ['<polygon id="huge">', "infinite"]),
+        ("zero_size.svg", ['<rect id="flat">', "no points"]),
+        ("no_curves.svg", ["no usable curves", '<text id="only-text">']),
+        ("use_cycle.svg", ['<use id="again">', "cycle"]),
+    ],
+)
 def test_bad_files_raise_svgerror_naming_file_and_element(name, expected):
     with pytest.raises(SVGError) as info:
         read_svg(str(DATA / name))
@@ -247,8 +272,10 @@ def test_entity_bombs_are_refused_before_expansion():
             read_svg(data)
     # the same with a parameter entity pulling an external DTD
     with pytest.raises(SVGError, match="refused for safety"):
-        read_svg('<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY % x SYSTEM "http://example.com/x.dtd"> %x;]>'
-                 + svg('<path d="M0 0 L1 1"/>'))
+        read_svg(
+            '<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY % x SYSTEM "http://example.com/x.dtd"> %x;]>'
+            + svg('<path d="M0 0 L1 1"/>')
+        )
 
 
 @pytest.mark.timeout(30)
@@ -257,22 +284,28 @@ def test_use_bomb_is_refused_before_expansion():
     for k in range(1, 9):  # 10**8 instances if expanded
         uses = "".join(f'<use href="#u{k - 1}"/>' for _ in range(10))
         levels.append(f'<g id="u{k}">{uses}</g>')
-    with pytest.raises(SVGError, match=r"more than max_elements=100000 element-equivalents of work "
-                                        r"\(222221 element instances counting each <use> copy"):
+    with pytest.raises(
+        SVGError,
+        match=r"more than max_elements=100000 element-equivalents of work "
+        r"\(222221 element instances counting each <use> copy",
+    ):
         read_svg(svg("<defs>" + "".join(levels) + '</defs><use href="#u8"/>'))
 
 
-@pytest.mark.parametrize("body, expected", [
-    ('<path d="M 0 0 L 1 1"/><path/>', "<path> #2: the element has no points"),
-    ('<path id="e" d=""/>', '<path id="e">: the element has no points'),
-    ('<path id="n" d="M 0 0 L nan 0"/>', '<path id="n">: malformed path data'),
-    ('<path id="w" d="hello"/>', '<path id="w">: malformed path data'),
-    ('<path id="i" d="M 0 0 L 1e999 0"/>', '<path id="i">: NaN or infinite'),
-    ('<polygon id="o" points="0,0 1,1 2"/>', '<polygon id="o">: malformed points data (odd'),
-    ('<polyline id="t" points="0,0 1,x"/>', '<polyline id="t">: malformed points data'),
-    ('<circle id="z" cx="1" cy="1" r="0"/>', '<circle id="z">: the element has no points'),
-    ('<polygon id="p" points=" "/>', '<polygon id="p">: the element has no points'),
-])
+@pytest.mark.parametrize(
+    "body, expected",
+    [
+        ('<path d="M 0 0 L 1 1"/><path/>', "<path> #2: the element has no points"),
+        ('<path id="e" d=""/>', '<path id="e">: the element has no points'),
+        ('<path id="n" d="M 0 0 L nan 0"/>', '<path id="n">: malformed path data'),
+        ('<path id="w" d="hello"/>', '<path id="w">: malformed path data'),
+        ('<path id="i" d="M 0 0 L 1e999 0"/>', '<path id="i">: NaN or infinite'),
+        ('<polygon id="o" points="0,0 1,1 2"/>', '<polygon id="o">: malformed points data (odd'),
+        ('<polyline id="t" points="0,0 1,x"/>', '<polyline id="t">: malformed points data'),
+        ('<circle id="z" cx="1" cy="1" r="0"/>', '<circle id="z">: the element has no points'),
+        ('<polygon id="p" points=" "/>', '<polygon id="p">: the element has no points'),
+    ],
+)
 def test_inline_errors_name_the_element(body, expected):
     with pytest.raises(SVGError) as info:
         read_svg(svg(body))
@@ -299,8 +332,9 @@ def test_max_points_limits_the_total():
         read_svg(DATA / "inkscape_layers.svg", max_points=21)
 
 
-@pytest.mark.parametrize("kwargs", [{"tolerance": 0}, {"tolerance": -1}, {"tolerance": float("nan")},
-                                    {"max_points": 0}, {"max_points": 2.5}])
+@pytest.mark.parametrize(
+    "kwargs", [{"tolerance": 0}, {"tolerance": -1}, {"tolerance": float("nan")}, {"max_points": 0}, {"max_points": 2.5}]
+)
 def test_bad_arguments(kwargs):
     with pytest.raises(ValueError):
         read_svg(svg('<path d="M0 0 L1 1"/>'), **kwargs)
@@ -316,7 +350,10 @@ def test_sources_text_bytes_and_paths():
         read_svg(str(DATA / "missing.svg"))
     with pytest.raises(TypeError):
         read_svg(42)
-    latin = '<?xml version="1.0" encoding="ISO-8859-1"?><svg xmlns="http://www.w3.org/2000/svg"><path id="caf\xe9" d="M0 0 L1 1"/></svg>'
+    latin = (
+        '<?xml version="1.0" encoding="ISO-8859-1"?>'
+        '<svg xmlns="http://www.w3.org/2000/svg"><path id="caf\xe9" d="M0 0 L1 1"/></svg>'
+    )
     assert read_quietly(latin.encode("latin-1")).n_points == 2
 
 
@@ -336,12 +373,16 @@ def assert_round_trip(d: Drawing):
 
 
 def test_round_trip_of_a_drawing():
-    d = Drawing([[[0, 0], [10, 0], [10, 10]], [[1.5, -2.25], [3.125, 4.0]], [[5, 5]], [[0.1, 0.2], [0.3, 0.1]]],
-                closed=[True, False, False, True],
-                style=[{"stroke": "#112233", "fill": "#abcdef", "stroke-width": 3.5, "opacity": 0.5},
-                       {"stroke": "none", "fill": "#ff0000", "stroke-width": 1.0, "fill-opacity": 0.25},
-                       {"stroke": "#000000", "fill": "none", "stroke-width": 0.125},
-                       {"stroke": "#00ff00", "fill": "none", "stroke-width": 2, "stroke-opacity": 0.75}])
+    d = Drawing(
+        [[[0, 0], [10, 0], [10, 10]], [[1.5, -2.25], [3.125, 4.0]], [[5, 5]], [[0.1, 0.2], [0.3, 0.1]]],
+        closed=[True, False, False, True],
+        style=[
+            {"stroke": "#112233", "fill": "#abcdef", "stroke-width": 3.5, "opacity": 0.5},
+            {"stroke": "none", "fill": "#ff0000", "stroke-width": 1.0, "fill-opacity": 0.25},
+            {"stroke": "#000000", "fill": "none", "stroke-width": 0.125},
+            {"stroke": "#00ff00", "fill": "none", "stroke-width": 2, "stroke-opacity": 0.75},
+        ],
+    )
     assert_round_trip(d)
 
 
@@ -362,8 +403,9 @@ def drawings(draw):
             pts = pts[:-1]
         curves.append(pts)
         closed.append(is_closed)
-        styles.append({"stroke": draw(colors), "fill": draw(colors),
-                       "stroke-width": draw(st.floats(0.01, 50, allow_nan=False))})
+        styles.append(
+            {"stroke": draw(colors), "fill": draw(colors), "stroke-width": draw(st.floats(0.01, 50, allow_nan=False))}
+        )
     return Drawing(curves, closed=closed, style=styles)
 
 

@@ -10,8 +10,7 @@ import pytest
 
 from node_tests import node_missing, run_node_tests
 from sfwidgets.ops import sample, tug, tug_state
-from strategies import (build_delaunay_complex, build_labelled_complex, font_complex, make_space,
-                        random_drawings)
+from strategies import build_delaunay_complex, build_labelled_complex, font_complex, make_space, random_drawings
 
 pytestmark = pytest.mark.skipif(node_missing(), reason="node is not installed (bootstrap installs it)")
 
@@ -54,13 +53,22 @@ def _cases():
             target = here + rng.normal(size=2) * spread * rng.choice([0.05, 0.3, 2.0])
             res = tug(space, w, p, target, simplex=s)
             pts = _at(space, res.simplex, res.local, space.vertex_images)  # the mesh's image of the end state
-            cases.append({
-                "space": si, "point": p, "target": target.tolist(), "maxIter": 64,
-                "start": {"simplex": s, "local": local.tolist()},
-                "handles": H.ravel().tolist(),
-                "expect": {"weights": res.weights.tolist(), "blocked": bool(res.blocked),
-                           "iterations": int(res.iterations), "points": np.ravel(pts).tolist()},
-            })
+            cases.append(
+                {
+                    "space": si,
+                    "point": p,
+                    "target": target.tolist(),
+                    "maxIter": 64,
+                    "start": {"simplex": s, "local": local.tolist()},
+                    "handles": H.ravel().tolist(),
+                    "expect": {
+                        "weights": res.weights.tolist(),
+                        "blocked": bool(res.blocked),
+                        "iterations": int(res.iterations),
+                        "points": np.ravel(pts).tolist(),
+                    },
+                }
+            )
         cases += _edge_cases(space, si, W[0], rng)
     return {"spaces": payload, "cases": cases}
 
@@ -70,11 +78,19 @@ def _case(space, si, w, p, target, max_iter, kind):
     res = tug(space, w, p, target, simplex=s, max_iter=max_iter)
     pts = _at(space, res.simplex, res.local, space.vertex_images)
     return {
-        "space": si, "point": p, "target": np.asarray(target, dtype=float).tolist(), "maxIter": max_iter,
-        "kind": kind, "start": {"simplex": s, "local": local.tolist()},
+        "space": si,
+        "point": p,
+        "target": np.asarray(target, dtype=float).tolist(),
+        "maxIter": max_iter,
+        "kind": kind,
+        "start": {"simplex": s, "local": local.tolist()},
         "handles": space.handle_positions(p).ravel().tolist(),
-        "expect": {"weights": res.weights.tolist(), "blocked": bool(res.blocked),
-                   "iterations": int(res.iterations), "points": np.ravel(pts).tolist()},
+        "expect": {
+            "weights": res.weights.tolist(),
+            "blocked": bool(res.blocked),
+            "iterations": int(res.iterations),
+            "points": np.ravel(pts).tolist(),
+        },
     }
 
 

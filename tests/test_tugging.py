@@ -7,15 +7,23 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.ops import project_point_to_simplex, sample, tug, tug_state
-from strategies import (complex_from_labels, font_complex, huge_coordinates, make_space, non_finite, not_integers,
-                        seeds, spaces)
+from strategies import (
+    complex_from_labels,
+    font_complex,
+    huge_coordinates,
+    make_space,
+    non_finite,
+    not_integers,
+    seeds,
+    spaces,
+)
 
 TRI = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(0.75)]])
-CORNERS = [Drawing([TRI[i:i + 1]]) for i in range(3)]
+CORNERS = [Drawing([TRI[i : i + 1]]) for i in range(3)]
 
 
 def handle_position(space, res, p):
@@ -48,8 +56,9 @@ def test_tug_stays_inside_and_never_moves_away(space_rng, seed, reach):
     assert np.all(np.diff(d) <= 1e-12 * (d[0] + 1.0))
     assert res.distance == pytest.approx(np.linalg.norm(handle_position(space, res, p) - target))
     # the handle's linear-map position is the rendered point
-    np.testing.assert_allclose(space.render_weights(res.weights)[0, p], handle_position(space, res, p),
-                               atol=1e-9 * (np.abs(H).max() + 1))
+    np.testing.assert_allclose(
+        space.render_weights(res.weights)[0, p], handle_position(space, res, p), atol=1e-9 * (np.abs(H).max() + 1)
+    )
 
 
 def test_reaches_a_target_inside_and_projects_a_target_outside():
@@ -92,7 +101,7 @@ def test_iteration_limit_zero_length_drag_and_blocked_start(engine):
     for k in (1, 2):
         res = tug(space, w, 0, goal, max_iter=k, engine=engine)
         assert res.iterations == k and len(res.distances) == k + 1
-        np.testing.assert_array_equal(res.distances, full.distances[:k + 1])
+        np.testing.assert_array_equal(res.distances, full.distances[: k + 1])
     here = tug(space, w, 0, w @ TRI, engine=engine)  # the point is already at the target
     assert here.iterations == 0 and not here.blocked and here.distance < 1e-12
     far = np.array([3.0, -2.0])
@@ -107,11 +116,14 @@ def test_tiny_and_vertical_drawings_tug_like_unit_ones(engine):
     """The pseudo-inverse's cutoff and the tolerances are relative to the drawing's size, and a
     family that only moves vertically (images on one vertical line) still moves."""
     for size in (1.0, 1e-10):
-        tri = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), [Drawing([size * TRI[i:i + 1]]) for i in range(3)])
+        tri = make_space(
+            SimplicialComplex(np.eye(3), [(0, 1, 2)]), [Drawing([size * TRI[i : i + 1]]) for i in range(3)]
+        )
         res = tug(tri, [0.8, 0.1, 0.1], 0, size * np.array([0.5, 0.3]), engine=engine)
         assert res.iterations == 1 and not res.blocked, size
-        np.testing.assert_allclose(res.weights, np.linalg.solve(np.vstack([TRI.T, np.ones(3)]), [0.5, 0.3, 1.0]),
-                                   atol=1e-9)  # the target's barycentric coordinates
+        np.testing.assert_allclose(
+            res.weights, np.linalg.solve(np.vstack([TRI.T, np.ones(3)]), [0.5, 0.3, 1.0]), atol=1e-9
+        )  # the target's barycentric coordinates
         seg = make_space(SimplicialComplex(np.eye(2), [(0, 1)]), [Drawing([[[0.0, 0.0]]]), Drawing([[[0.0, size]]])])
         res = tug(seg, [1.0, 0.0], 0, [0.0, 0.25 * size], engine=engine)
         assert res.iterations == 1, size
@@ -258,8 +270,11 @@ def test_bad_tug_arguments_are_refused_by_name(space_rng, seed, data):
     IndexError), and targets beyond 1e15 (1e77 gave a TypeError) are refused by name."""
     space, w, p, H, target = random_drag(space_rng, seed, 0.5)
     n = space.n_points
-    bad_index = data.draw(st.one_of(not_integers.filter(lambda v: not isinstance(v, list)),
-                                    st.integers(max_value=-1), st.integers(min_value=n)))
+    bad_index = data.draw(
+        st.one_of(
+            not_integers.filter(lambda v: not isinstance(v, list)), st.integers(max_value=-1), st.integers(min_value=n)
+        )
+    )
     with pytest.raises(ValueError, match="point_index"):
         tug(space, w, bad_index, target)
     if n > 1:
@@ -268,8 +283,13 @@ def test_bad_tug_arguments_are_refused_by_name(space_rng, seed, data):
     with pytest.raises(ValueError, match="tol must be a finite number >= 0"):
         tug(space, w, p, target, tol=data.draw(st.one_of(non_finite, st.floats(max_value=-1e-300))))
     with pytest.raises(ValueError, match="pin_weight"):
-        tug(space, w, p, target, pin_weight=data.draw(st.one_of(non_finite, st.floats(min_value=1.0000001e6),
-                                                                st.floats(max_value=-1e-300))))
+        tug(
+            space,
+            w,
+            p,
+            target,
+            pin_weight=data.draw(st.one_of(non_finite, st.floats(min_value=1.0000001e6), st.floats(max_value=-1e-300))),
+        )
     far = np.array(target, dtype=float)
     far[data.draw(st.integers(0, 1))] = data.draw(huge_coordinates)
     with pytest.raises(ValueError, match="target_xy"):

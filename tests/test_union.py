@@ -10,15 +10,30 @@ from hypothesis import strategies as st
 
 import sfwidgets as sf
 from sfwidgets.authoring.reconstruction import reconstruct
-from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.composite import UnionFamily, complex_at_level, merge_complexes, propose_subsets
 from sfwidgets.examples.oracles import CurveRule
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.ops import ImageSpace, project
 from sfwidgets.ops import sample as sample_complex
 
 SUBSETS = [(0, 1, 2, 3), (2, 3, 4, 5), (4, 5, 6, 7), (0, 6, 7, 8)]
-FISH = np.array([[0, 2.2], [0.7, 1.0], [0.8, -0.4], [0.4, -1.3], [0.9, -2.2], [0, -1.7], [-0.9, -2.2],
-                 [-0.4, -1.3], [-0.8, -0.4], [-0.7, 1.0]]) * 12.0
+FISH = (
+    np.array(
+        [
+            [0, 2.2],
+            [0.7, 1.0],
+            [0.8, -0.4],
+            [0.4, -1.3],
+            [0.9, -2.2],
+            [0, -1.7],
+            [-0.9, -2.2],
+            [-0.4, -1.3],
+            [-0.8, -0.4],
+            [-0.7, 1.0],
+        ]
+    )
+    * 12.0
+)
 TAIL = [4, 5, 6]
 
 
@@ -32,9 +47,13 @@ def fish_ring(n: int = 9, radius: float = 100.0, rock: float = 66.0) -> list[sf.
         body = FISH.copy()
         body[TAIL, 0] += 6.0 * np.cos(2.2 * i)
         rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
-        out.append(sf.Drawing([rk, (body + [radius, 0.0]) @ rot.T], closed=[True, True],
-                              style=[{"fill": "#9aa5b1", "stroke": "#56606b"},
-                                     {"fill": "#f4a340", "stroke": "#8a4b00"}]))
+        out.append(
+            sf.Drawing(
+                [rk, (body + [radius, 0.0]) @ rot.T],
+                closed=[True, True],
+                style=[{"fill": "#9aa5b1", "stroke": "#56606b"}, {"fill": "#f4a340", "stroke": "#8a4b00"}],
+            )
+        )
     return out
 
 
@@ -71,7 +90,7 @@ def carriers(cx, W, tol=1e-9, simplices=None):
         Ap = np.linalg.pinv(A)  # (s, k, n+1)
         step = max(1, 2_000_000 // (len(idx) * A.shape[1] * k))
         for start in range(0, len(W), step):
-            Q = Wa[start:start + step]
+            Q = Wa[start : start + step]
             lam = np.einsum("skn,qn->qsk", Ap, Q)
             resid = np.abs(np.einsum("snk,qsk->qsn", A, lam) - Q[:, None, :]).max(axis=2)
             hit = (lam.min(axis=2) >= -tol) & (resid <= tol)
@@ -106,7 +125,7 @@ def face_checks(cx, subsets, rng, per=2, limit=400):
 def assert_valid_union(merged, subsets, rng, interior=50):
     cx = merged.complex
     assert len(np.unique(merged.keys, axis=0)) == cx.n_vertices
-    np.testing.assert_array_equal(merged.keys / 2.0 ** 24, cx.points)
+    np.testing.assert_array_equal(merged.keys / 2.0**24, cx.points)
     sets = [frozenset(s) for s in cx.simplices]
     assert len(set(sets)) == len(sets)
     by_vertex = {}
@@ -264,8 +283,10 @@ def labelled_subsets(draw):
     n = draw(st.integers(4, 7))
     level = draw(st.integers(1, 2))
     k = draw(st.integers(2, 4))
-    subsets = [tuple(sorted(draw(st.sets(st.integers(0, n - 1), min_size=2, max_size=k)))) for _ in range(
-        draw(st.integers(2, 4)))]
+    subsets = [
+        tuple(sorted(draw(st.sets(st.integers(0, n - 1), min_size=2, max_size=k))))
+        for _ in range(draw(st.integers(2, 4)))
+    ]
     labels = []
     for s in subsets:
         lv = subdivision_level(len(s) - 1, level)
@@ -286,8 +307,11 @@ def test_merge_of_random_subset_complexes_is_a_valid_complex_equal_to_their_unio
     cx = merged.complex
     for s, part in zip(subsets, parts):
         W = np.zeros((60, n))
-        W[:, list(s)] = sample_complex(part, 60, rng) if part.volumes.max() > 0 else part.points[
-            rng.integers(part.n_vertices, size=60)]
+        W[:, list(s)] = (
+            sample_complex(part, 60, rng)
+            if part.volumes.max() > 0
+            else part.points[rng.integers(part.n_vertices, size=60)]
+        )
         assert cx.contains(W).all()
     # point location through the subsets' grids agrees with a search over every simplex
     plain = sf.SimplicialComplex(cx.points, cx.simplices)
@@ -296,14 +320,17 @@ def test_merge_of_random_subset_complexes_is_a_valid_complex_equal_to_their_unio
     # (local leaf coordinates against weight-space distance) legitimately differ
     W = np.where(W < 1e-7, 0.0, W)
     W /= W.sum(axis=1, keepdims=True)
-    W = np.concatenate([W, cx.points, np.stack([rng.dirichlet(np.ones(k)) @ cx.simplex_points(j)
-                                                for j, k in enumerate(cx.sizes)])])
+    W = np.concatenate(
+        [W, cx.points, np.stack([rng.dirichlet(np.ones(k)) @ cx.simplex_points(j) for j, k in enumerate(cx.sizes)])]
+    )
     found, local = cx.locate(W)
     np.testing.assert_array_equal(found >= 0, plain.contains(W))
     hit = found >= 0
-    recon = np.einsum("qk,qkn->qn", np.nan_to_num(local[hit]),
-                      np.where((cx.simplex_array[found[hit]] >= 0)[..., None], cx.points[cx.simplex_array[found[hit]]],
-                               0.0))
+    recon = np.einsum(
+        "qk,qkn->qn",
+        np.nan_to_num(local[hit]),
+        np.where((cx.simplex_array[found[hit]] >= 0)[..., None], cx.points[cx.simplex_array[found[hit]]], 0.0),
+    )
     np.testing.assert_allclose(recon, W[hit], atol=1e-9)
     for j in rng.integers(len(cx), size=min(len(cx), 20)):
         w = rng.dirichlet(np.ones(cx.sizes[j])) @ cx.simplex_points(j)
@@ -432,8 +459,12 @@ def test_bad_input():
 def _connected(subsets, need=1) -> bool:
     g = nx.Graph()
     g.add_nodes_from(range(len(subsets)))
-    g.add_edges_from((i, j) for i in range(len(subsets)) for j in range(i + 1, len(subsets))
-                     if len(set(subsets[i]) & set(subsets[j])) >= need)
+    g.add_edges_from(
+        (i, j)
+        for i in range(len(subsets))
+        for j in range(i + 1, len(subsets))
+        if len(set(subsets[i]) & set(subsets[j])) >= need
+    )
     return nx.is_connected(g)
 
 

@@ -52,16 +52,22 @@ def test_the_status_texts_in_the_sources_are_words():
         assert "Error: {" not in path.read_text(encoding="utf-8"), path.name
 
 
-@pytest.mark.parametrize("exc", [
-    ValueError("No legal morph reaches hands 3: it is in part 2. Morph to hands 1 instead."),
-    ValueError("w must have 3 entries (one per drawing), got 2"),
-    ImportSessionError("an anchor's points must be on the same curve, one in every drawing"),
-    IndexError("face-b.svg: file curve 9 is out of range (the file has 3)"),
-    traitlets.TraitError("size must be an integer from 120 to 2000, got 5"),
-    OSError("could not write the HTML export to /x.html: Permission denied"),
-    KeyError("cards"), RuntimeError("boom"), AttributeError("'NoneType' object has no attribute 'points'"),
-    ZeroDivisionError("float division by zero"), TypeError("unsupported operand type(s) for +: 'int' and 'str'"),
-])
+@pytest.mark.parametrize(
+    "exc",
+    [
+        ValueError("No legal morph reaches hands 3: it is in part 2. Morph to hands 1 instead."),
+        ValueError("w must have 3 entries (one per drawing), got 2"),
+        ImportSessionError("an anchor's points must be on the same curve, one in every drawing"),
+        IndexError("face-b.svg: file curve 9 is out of range (the file has 3)"),
+        traitlets.TraitError("size must be an integer from 120 to 2000, got 5"),
+        OSError("could not write the HTML export to /x.html: Permission denied"),
+        KeyError("cards"),
+        RuntimeError("boom"),
+        AttributeError("'NoneType' object has no attribute 'points'"),
+        ZeroDivisionError("float division by zero"),
+        TypeError("unsupported operand type(s) for +: 'int' and 'str'"),
+    ],
+)
 @pytest.mark.parametrize("action", [None, "morph", "build", "place", "add"])
 def test_failures_say_what_could_not_be_done_and_what_next(exc, action):
     text = problem_text(exc, action)

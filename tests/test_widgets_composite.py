@@ -34,8 +34,10 @@ def js_weights(w, seq, **extra):
 
 
 def click(view, trace, i):
-    view.figure._js2py_pointsCallback = {"event_type": "plotly_click", "points": {
-        "xs": [0.0], "ys": [0.0], "point_indexes": [i], "trace_indexes": [T[trace]]}}
+    view.figure._js2py_pointsCallback = {
+        "event_type": "plotly_click",
+        "points": {"xs": [0.0], "ys": [0.0], "point_indexes": [i], "trace_indexes": [T[trace]]},
+    }
 
 
 def new_union(**kwargs):
@@ -66,11 +68,16 @@ def built_face():
 
 # ---------------------------------------------------------------------------- the composites' member API
 
+
 def test_member_labels_weights_and_errors():
     u = new_union()
     assert u.member_word == "subset"
-    assert u.member_labels() == ["Subset 1: drawings 0, 1, 2, 3", "Subset 2: drawings 2, 3, 4, 5",
-                                 "Subset 3: drawings 4, 5, 6, 7", "Subset 4: drawings 0, 6, 7, 8"]
+    assert u.member_labels() == [
+        "Subset 1: drawings 0, 1, 2, 3",
+        "Subset 2: drawings 2, 3, 4, 5",
+        "Subset 3: drawings 4, 5, 6, 7",
+        "Subset 4: drawings 0, 6, 7, 8",
+    ]
     w = 0.25 * E[2] + 0.75 * E[3]  # on the edge subsets 0 and 1 share
     np.testing.assert_array_equal(u.member_weights(0, w), [0, 0, 0.25, 0.75])
     np.testing.assert_array_equal(u.member_weights(1, w), [0.25, 0.75, 0, 0])
@@ -113,6 +120,7 @@ def test_the_members_current_follows_the_composites():
 
 
 # ---------------------------------------------------------------------------- carousel
+
 
 def test_carousel_authors_one_subset_at_a_time():
     u = new_union()
@@ -222,6 +230,7 @@ def test_carousel_member_errors():
 
 # ---------------------------------------------------------------------------- 3-D view
 
+
 def test_complex_view_shows_one_subset_and_switches(built_union):
     u = built_union
     v = ComplexView(u, member=1)
@@ -230,15 +239,19 @@ def test_complex_view_shows_one_subset_and_switches(built_union):
     fam = u.families[1]
     ids, W, status = fam.sample_points()
     assert len(v.figure.data[T["legal"]].customdata) == int((status == 1).sum())
-    assert list(v.figure.data[T["vertices"]].customdata) == np.unique(fam.complex.simplex_array[
-        fam.complex.simplex_array >= 0]).tolist()
+    assert (
+        list(v.figure.data[T["vertices"]].customdata)
+        == np.unique(fam.complex.simplex_array[fam.complex.simplex_array >= 0]).tolist()
+    )
     assert "Subset 2: drawings 2, 3, 4, 5" in v.figure.layout.title.text
     # the dropdown re-targets the same figure (no new widget)
     fig = v.figure
     v.member_select.value = 3
     assert v.member == 3 and v.target is u.families[3] and v.figure is fig
-    assert list(v.figure.data[T["legal"]].customdata) == u.families[3].sample_points()[0][
-        u.families[3].sample_points()[2] == 1].tolist()
+    assert (
+        list(v.figure.data[T["legal"]].customdata)
+        == u.families[3].sample_points()[0][u.families[3].sample_points()[2] == 1].tolist()
+    )
     assert v.figure.data[T["examples"]].text == ("drawing 1", "drawing 7", "drawing 8", "drawing 9")
 
 
@@ -302,6 +315,7 @@ def test_complex_view_on_a_six_drawing_subset_has_corners():
 
 
 # ---------------------------------------------------------------------------- tug canvas on the whole drawing
+
 
 def test_tug_canvas_on_a_union_sends_the_merged_complex(built_union):
     u = built_union
@@ -411,6 +425,7 @@ def test_product_rebuild_sends_the_canvas_geometry_once():
 
 # ---------------------------------------------------------------------------- studio
 
+
 def test_studio_on_a_union_shares_the_member_and_the_current_point(built_union):
     u = built_union
     s = Studio(u, member=1)
@@ -442,10 +457,14 @@ def test_composite_widgets_have_snapshots_and_stable_text(built_union, built_fac
         b = w._repr_mimebundle_()
         return b[0] if isinstance(b, tuple) else b
 
-    assert repr(ClassifyCarousel(new_face())) == "ClassifyCarousel(2 parts, 0 answers, not built yet; showing Part: eyes)"
+    assert (
+        repr(ClassifyCarousel(new_face())) == "ClassifyCarousel(2 parts, 0 answers, not built yet; showing Part: eyes)"
+    )
     sizes = " x ".join(str(len(p.complex)) for p in built_face.parts)
     canvas = bundle(TugCanvas(built_face))
-    assert canvas["text/plain"] == f"TugCanvas(2 parts, {len(built_face.answers)} answers, complexes of {sizes} simplices)"
+    assert (
+        canvas["text/plain"] == f"TugCanvas(2 parts, {len(built_face.answers)} answers, complexes of {sizes} simplices)"
+    )
     assert "current drawing" in canvas["image/svg+xml"]
     union_view = bundle(ComplexView(built_union, member=1))
     assert union_view["text/plain"].startswith(f"ComplexView({built_union.families[1].n_d} drawings")

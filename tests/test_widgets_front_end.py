@@ -82,11 +82,11 @@ def test_complex_view_negative_point_index_selects_nothing(built):
     before = np.array(built.current)
     legal = v.figure.data[T["legal"]]
     assert len(legal.x) > 1
-    v._on_click(legal, Points(point_inds=[-1], xs=[], ys=[], trace_name=legal.name, trace_index=T["legal"]),
-                None)
+    v._on_click(legal, Points(point_inds=[-1], xs=[], ys=[], trace_name=legal.name, trace_index=T["legal"]), None)
     np.testing.assert_array_equal(built.current, before)
-    v._on_click(legal, Points(point_inds=[len(legal.x)], xs=[], ys=[], trace_name=legal.name,
-                              trace_index=T["legal"]), None)
+    v._on_click(
+        legal, Points(point_inds=[len(legal.x)], xs=[], ys=[], trace_name=legal.name, trace_index=T["legal"]), None
+    )
     np.testing.assert_array_equal(built.current, before)
 
 
@@ -214,8 +214,12 @@ def test_view_colours_the_parts_of_a_solid():
     from sfwidgets.widgets.complex_view import PART_COLORS, T
 
     t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
-    fam = Family([sf.Drawing([np.c_[np.cos(t) * (1 + a), np.sin(t) * (1 + b)]], closed=[True])
-                  for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4)]])
+    fam = Family(
+        [
+            sf.Drawing([np.c_[np.cos(t) * (1 + a), np.sin(t) * (1 + b)]], closed=[True])
+            for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4)]
+        ]
+    )
     eye = np.eye(4)
     # two tetrahedra at corners 0 and 1 (the one at corner 0 split in two): two parts, 2 + 1 simplices
 

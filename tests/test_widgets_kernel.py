@@ -132,10 +132,17 @@ def test_build_rejects_other_imports(tmp_path):
     src = tmp_path / "js"
     src.mkdir()
     (src / "codec.js").write_text("export const a = 1;\n")
-    build = [shutil.which("node") or "node", str(ROOT / "scripts" / "build_js.mjs"), "--src", str(src),
-             "--out", str(tmp_path / "out")]
-    (src / "entry.js").write_text('import { a } from "./codec.js";\nimport x from "https://cdn.example/x.js";\n'
-                                  "export default { a, x };\n")
+    build = [
+        shutil.which("node") or "node",
+        str(ROOT / "scripts" / "build_js.mjs"),
+        "--src",
+        str(src),
+        "--out",
+        str(tmp_path / "out"),
+    ]
+    (src / "entry.js").write_text(
+        'import { a } from "./codec.js";\nimport x from "https://cdn.example/x.js";\nexport default { a, x };\n'
+    )
     proc = subprocess.run(build, capture_output=True, text=True, timeout=120)
     assert proc.returncode != 0 and "only imports of" in proc.stderr and "cdn.example" in proc.stderr
     (src / "entry.js").write_text('import { a as b } from "./codec.js";\nexport default { b };\n')
@@ -239,11 +246,22 @@ def test_carousel_undo_and_stale_undo(fam):
     assert fam.answers == []
 
 
-@pytest.mark.parametrize("msg", [
-    "answer", 42, None, [1, 2], {"id": 3}, {"type": 7}, {"type": "answer"},
-    {"type": "answer", "id": "3", "legal": True}, {"type": "answer", "id": 3, "legal": "yes"},
-    {"type": "answer", "id": True, "legal": True}, {"type": "explode"},
-])
+@pytest.mark.parametrize(
+    "msg",
+    [
+        "answer",
+        42,
+        None,
+        [1, 2],
+        {"id": 3},
+        {"type": 7},
+        {"type": "answer"},
+        {"type": "answer", "id": "3", "legal": True},
+        {"type": "answer", "id": 3, "legal": "yes"},
+        {"type": "answer", "id": True, "legal": True},
+        {"type": "explode"},
+    ],
+)
 def test_carousel_ignores_malformed_messages_with_a_warning(fam, caplog, msg):
     from sfwidgets.widgets import ClassifyCarousel
 
@@ -266,7 +284,8 @@ def test_carousel_build_message_builds_and_reports_agreement(fam):
     # balanced accuracy beside it, measured on the same samples
     scores = fam.scores(n=c.agreement_samples, batch=getattr(fam, "oracle_batch", None))
     assert (c.progress["agreement"], c.progress["balanced_accuracy"]) == pytest.approx(
-        (scores.agreement, scores.balanced_accuracy))
+        (scores.agreement, scores.balanced_accuracy)
+    )
     assert c.progress["complex_version"] == fam.complex_version
 
 
@@ -398,8 +417,14 @@ def test_tug_canvas_buttons(built, caplog):
     pts = array_from_json(t.morph_path["points"])
     assert pts.shape == (12, built.template.n_points, 2) and pts.dtype == np.float32
     with caplog.at_level(logging.WARNING, logger="sfwidgets.widgets"):
-        for bad in ({"type": "reset", "index": 9}, {"type": "reset"}, {"type": "morph", "to": "x"},
-                    {"type": "fly"}, "sample", None):
+        for bad in (
+            {"type": "reset", "index": 9},
+            {"type": "reset"},
+            {"type": "morph", "to": "x"},
+            {"type": "fly"},
+            "sample",
+            None,
+        ):
             send(t, bad)
     assert caplog.text.count("ignoring") == 6
 
@@ -416,8 +441,9 @@ def _updates(fig):
             msg = change["new"]
             sent.append((change["name"], msg.get("style_traces", msg.get("restyle_traces"))))
 
-    fig.observe(on, names=["_py2js_update", "_py2js_restyle", "_py2js_addTraces", "_py2js_deleteTraces",
-                           "_py2js_moveTraces"])
+    fig.observe(
+        on, names=["_py2js_update", "_py2js_restyle", "_py2js_addTraces", "_py2js_deleteTraces", "_py2js_moveTraces"]
+    )
     return sent
 
 
@@ -463,8 +489,10 @@ def test_complex_view_click_sets_current(built, caplog):
     v = ComplexView(built)
 
     def click(trace, i):
-        v.figure._js2py_pointsCallback = {"event_type": "plotly_click", "points": {
-            "xs": [0.0], "ys": [0.0], "point_indexes": [i], "trace_indexes": [T[trace]]}}
+        v.figure._js2py_pointsCallback = {
+            "event_type": "plotly_click",
+            "points": {"xs": [0.0], "ys": [0.0], "point_indexes": [i], "trace_indexes": [T[trace]]},
+        }
 
     vid = v.figure.data[T["vertices"]].customdata[3]
     click("vertices", 3)
@@ -489,14 +517,20 @@ def test_boundary_faces_of_tetrahedra():
     f = boundary_faces(np.array([[0, 1, 2, 3], [4, 3, 2, 1]]))
     assert len(f) == 6 and [1, 2, 3] not in f.tolist()
     assert sorted(map(tuple, boundary_faces(np.array([[3, 0, 2, 1]])).tolist())) == [
-        (0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)]
+        (0, 1, 2),
+        (0, 1, 3),
+        (0, 2, 3),
+        (1, 2, 3),
+    ]
     assert boundary_faces(np.zeros((0, 4), dtype=int)).shape == (0, 3)
 
 
 def five_drawings():
     t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
-    return [Drawing([np.c_[np.cos(t) * (1 + a), np.sin(t) * (1 + b)]], closed=[True])
-            for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4), (0.8, 0.1)]]
+    return [
+        Drawing([np.c_[np.cos(t) * (1 + a), np.sin(t) * (1 + b)]], closed=[True])
+        for a, b in [(0, 0), (0.5, 0), (0, 0.5), (0.4, 0.4), (0.8, 0.1)]
+    ]
 
 
 def test_complex_view_five_drawings_choose_the_spanning_four(caplog):
@@ -593,13 +627,17 @@ def test_anywidgets_send_their_whole_first_state_in_comm_open(fam, recording_com
     faces = [Path(__file__).parent / "data" / "import" / f"face-{c}.svg" for c in "ab"]
     panel = ImportPanel(faces)
     editor = CorrespondenceEditor(panel.session)
-    for widget, keys in [(canvas, ("geometry", "current", "topology", "examples", "names")),
-                         (carousel, ("cards", "topology", "examples", "progress")),
-                         (panel.view, ("cards", "summary", "palette")),
-                         (editor, ("drawings", "arrangement", "palette"))]:
+    for widget, keys in [
+        (canvas, ("geometry", "current", "topology", "examples", "names")),
+        (carousel, ("cards", "topology", "examples", "progress")),
+        (panel.view, ("cards", "summary", "palette")),
+        (editor, ("drawings", "arrangement", "palette")),
+    ]:
         c = _comm_of(widget, recording_comms)
         updates = [m for m in c.sent if m and m.get("method") == "update"]
-        assert not updates, f"{type(widget).__name__} sent updates right after comm_open: {[sorted(m['state']) for m in updates]}"
+        assert not updates, (
+            f"{type(widget).__name__} sent updates right after comm_open: {[sorted(m['state']) for m in updates]}"
+        )
         state = c.open_data["state"]
         for key in keys:
             assert key in state, f"{type(widget).__name__}: {key} missing from comm_open"

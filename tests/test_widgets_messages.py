@@ -78,8 +78,15 @@ def test_without_echo_there_is_no_seq_trait_to_touch():
     assert w.seq == 0 and len(w.handled) == 1
 
 
-@pytest.mark.parametrize("path, cls", [("carousel", "ClassifyCarousel"), ("tug_canvas", "TugCanvas"),
-                                       ("importer", "_ImportView"), ("correspondence", "CorrespondenceEditor")])
+@pytest.mark.parametrize(
+    "path, cls",
+    [
+        ("carousel", "ClassifyCarousel"),
+        ("tug_canvas", "TugCanvas"),
+        ("importer", "_ImportView"),
+        ("correspondence", "CorrespondenceEditor"),
+    ],
+)
 def test_every_anywidget_shell_takes_its_messages_through_the_mixin(path, cls):
     import importlib
 

@@ -37,7 +37,9 @@ def test_each_widget_adds_a_snapshot_and_a_stable_text(family):
         assert not re.search(r"0x[0-9a-f]{6,}", text), text
         n = family.complex.n_components()  # this family's region has 2 parts, no stray point
         assert n == 2 and len(family.complex.part_sizes()) == 2
-        assert text == f"{type(w).__name__}(3 drawings, 30 answers, complex of {len(family.complex)} simplices in 2 parts)"
+        assert (
+            text == f"{type(w).__name__}(3 drawings, 30 answers, complex of {len(family.complex)} simplices in 2 parts)"
+        )
     # the carousel shows the pending question, the canvas the current drawing
     q = family.pending
     assert f"question {q.id}" in bundle_of(studio.carousel)["image/svg+xml"]
@@ -55,9 +57,11 @@ def test_no_complex_snapshot_before_a_build_or_beyond_four_drawings():
     # five drawings (the hands, plus two of their blends): the 3-D view is a projection, no snapshot
     d0 = ex.drawings[0]
     with pytest.warns(sf.DegenerateSimplexWarning):
-        five = sf.Family(list(ex.drawings) + [d0.with_points(ex.blend([0.5, 0.5, 0.0])[0]),
-                                              d0.with_points(ex.blend([0.0, 0.5, 0.5])[0])],
-                         strategy="paper")
+        five = sf.Family(
+            list(ex.drawings)
+            + [d0.with_points(ex.blend([0.5, 0.5, 0.0])[0]), d0.with_points(ex.blend([0.0, 0.5, 0.5])[0])],
+            strategy="paper",
+        )
     five.classify_with(lambda d: True, budget=10)
     five.build()
     assert "image/svg+xml" not in bundle_of(sf.ComplexView(five))
@@ -81,4 +85,3 @@ def test_import_widgets_have_stable_text():
     assert bundle_of(editor)["text/plain"] == "CorrespondenceEditor(3 drawings, no family made yet)"
     editor.to_family()
     assert repr(editor) == "CorrespondenceEditor(3 drawings, family made)"
-

@@ -24,43 +24,92 @@ NODE = shutil.which("node") or "/usr/bin/node"
 
 # (file, text, replacement, what the bug does)
 BUGS = [
-    ("tug_math.js", "while (it < maxIter && dist >= stopTol)", "while (it <= maxIter && dist >= stopTol)",
-     "one iteration past maxIter"),
-    ("tug_math.js", "        choice = r;\n        break;", "        choice = r;",
-     "tie-break: the last tied candidate instead of the lowest simplex index"),
-    ("tug_math.js", "      if (step[i] <= ZERO) step[i] = 0;\n", "",
-     "step clamp: tiny coordinates are not set to 0"),
-
-    ("tug_math.js", "const t = Math.min(1.0, tmin);", "const t = Math.min(2.0, tmin);",
-     "the walk overshoots the least-squares step"),
-    ("tug_math.js", "if (dist - choice.obj <= IMPROVE_RTOL * scale)", "if (dist - choice.obj <= 0)",
-     "blocked only when nothing improves at all (no relative tolerance)"),
-
+    (
+        "tug_math.js",
+        "while (it < maxIter && dist >= stopTol)",
+        "while (it <= maxIter && dist >= stopTol)",
+        "one iteration past maxIter",
+    ),
+    (
+        "tug_math.js",
+        "        choice = r;\n        break;",
+        "        choice = r;",
+        "tie-break: the last tied candidate instead of the lowest simplex index",
+    ),
+    ("tug_math.js", "      if (step[i] <= ZERO) step[i] = 0;\n", "", "step clamp: tiny coordinates are not set to 0"),
+    (
+        "tug_math.js",
+        "const t = Math.min(1.0, tmin);",
+        "const t = Math.min(2.0, tmin);",
+        "the walk overshoots the least-squares step",
+    ),
+    (
+        "tug_math.js",
+        "if (dist - choice.obj <= IMPROVE_RTOL * scale)",
+        "if (dist - choice.obj <= 0)",
+        "blocked only when nothing improves at all (no relative tolerance)",
+    ),
     ("tug_math.js", "if (l2 > PINV_RCOND * l1)", "if (l2 > 0)", "no eigenvalue cutoff in the 2x2 pseudo-inverse"),
-    ("tug_math.js", "if (!fixed[i] && lam[i] <= ZERO && dlam[i] < 0)", "if (!fixed[i] && lam[i] < 0 && dlam[i] < 0)",
-     "coordinates at 0 are not fixed when they would go negative (no sliding along a face)"),
-    ("tug_math.js", "if (lam[i] < -tol) ok = false;", "if (lam[i] < -1) ok = false;",
-     "locate accepts points outside the simplex"),
-    ("tug_math.js", "      y = y + c * basis[b * width + cx + 1];", "      y = y + c * basis[b * width + cx];",
-     "handle positions: y read from the x column"),
-    ("tug_math.js", "  const scale = Math.max(xmax - xmin, ymax - ymin) || 1.0;", "  const scale = xmax - xmin || 1.0;",
-     "the tolerance scale ignores the y extent"),
-    ("codec.js", "if (len !== n * T.BYTES_PER_ELEMENT)", "if (len < n * T.BYTES_PER_ELEMENT)",
-     "a buffer longer than the shape is accepted"),
-    ("codec.js", "const data = off % T.BYTES_PER_ELEMENT === 0 ?", "const data = true ?",
-     "an odd byte offset is not copied (RangeError)"),
-    ("codec.js", "buf < 0 || buf >= buffers.length", "buf < 0 || buf > buffers.length",
-     "a buffer index one past the end is accepted"),
-    ("codec.js", "typed.byteOffset === 0 && typed.byteLength === typed.buffer.byteLength ? typed : new T(typed)",
-     "typed.byteOffset === 0 ? typed : new T(typed)", "encode sends a view's whole underlying buffer"),
+    (
+        "tug_math.js",
+        "if (!fixed[i] && lam[i] <= ZERO && dlam[i] < 0)",
+        "if (!fixed[i] && lam[i] < 0 && dlam[i] < 0)",
+        "coordinates at 0 are not fixed when they would go negative (no sliding along a face)",
+    ),
+    (
+        "tug_math.js",
+        "if (lam[i] < -tol) ok = false;",
+        "if (lam[i] < -1) ok = false;",
+        "locate accepts points outside the simplex",
+    ),
+    (
+        "tug_math.js",
+        "      y = y + c * basis[b * width + cx + 1];",
+        "      y = y + c * basis[b * width + cx];",
+        "handle positions: y read from the x column",
+    ),
+    (
+        "tug_math.js",
+        "  const scale = Math.max(xmax - xmin, ymax - ymin) || 1.0;",
+        "  const scale = xmax - xmin || 1.0;",
+        "the tolerance scale ignores the y extent",
+    ),
+    (
+        "codec.js",
+        "if (len !== n * T.BYTES_PER_ELEMENT)",
+        "if (len < n * T.BYTES_PER_ELEMENT)",
+        "a buffer longer than the shape is accepted",
+    ),
+    (
+        "codec.js",
+        "const data = off % T.BYTES_PER_ELEMENT === 0 ?",
+        "const data = true ?",
+        "an odd byte offset is not copied (RangeError)",
+    ),
+    (
+        "codec.js",
+        "buf < 0 || buf >= buffers.length",
+        "buf < 0 || buf > buffers.length",
+        "a buffer index one past the end is accepted",
+    ),
+    (
+        "codec.js",
+        "typed.byteOffset === 0 && typed.byteLength === typed.buffer.byteLength ? typed : new T(typed)",
+        "typed.byteOffset === 0 ? typed : new T(typed)",
+        "encode sends a view's whole underlying buffer",
+    ),
 ]
 
 # Changes that cannot alter a result (not run; kept so that nobody plants them again as a test gap)
 EQUIVALENT = [
-    ("tug_math.js: `if (choice.dlam[i] < 0 && choice.ti[i] <= choice.t) step[i] = 0;` removed",
-     "lam + (lam / -dlam) * dlam is within 2.2e-16 * lam of 0, so the next line (<= ZERO -> 0) zeroes it anyway"),
-    ("tug_math.js: `nf >= 2` -> `nf >= 1` in direction()",
-     "with one free coordinate its centred column is Hx - Hx = 0 exactly, so its dlam is 0 either way"),
+    (
+        "tug_math.js: `if (choice.dlam[i] < 0 && choice.ti[i] <= choice.t) step[i] = 0;` removed",
+        "lam + (lam / -dlam) * dlam is within 2.2e-16 * lam of 0, so the next line (<= ZERO -> 0) zeroes it anyway",
+    ),
+    (
+        "tug_math.js: `nf >= 2` -> `nf >= 1` in direction()",
+        "with one free coordinate its centred column is Hx - Hx = 0 exactly, so its dlam is 0 either way",
+    ),
 ]
 
 
@@ -76,8 +125,13 @@ def run_node(folder: Path, cases: Path) -> bool:
     """True when every node test passes in `folder`."""
     ok = True
     for name in ("tug_math.test.mjs", "codec.test.mjs"):
-        proc = subprocess.run([NODE, "--test", str(folder / "tests" / "js" / name)], capture_output=True, text=True,
-                              env={**os.environ, "TUG_CASES": str(cases)}, timeout=300)
+        proc = subprocess.run(
+            [NODE, "--test", str(folder / "tests" / "js" / name)],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "TUG_CASES": str(cases)},
+            timeout=300,
+        )
         ok = ok and proc.returncode == 0
     return ok
 

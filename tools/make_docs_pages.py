@@ -35,8 +35,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
-import sfwidgets as sf  # noqa: E402
 from make_readme_figures import set_figure  # noqa: E402
+
+import sfwidgets as sf  # noqa: E402
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 CELL_TIMEOUT = 600  # seconds for one notebook cell
@@ -45,37 +46,74 @@ CELL_TIMEOUT = 600  # seconds for one notebook cell
 # EXTRAS: types that public names return or raise, documented on their layer's page (under their
 # own module path, so that signatures and docstrings referring to them resolve).
 LAYERS = [
-    ("widgets", "Widgets", ("sfwidgets.widgets",),
-     "Thin Jupyter widgets (anywidget) over one shared model: the carousel that asks the "
-     "questions, the 3-D view of the complex, the tug canvas, the studio that joins them, the "
-     "SVG import panel and the correspondence editor, and the offline HTML export. No math "
-     "lives here."),
-    ("composite", "Composite families", ("sfwidgets.composite",),
-     "More than six drawings (a union of subsets, each at most six) and drawings of several "
-     "parts (a product of families, one per part), with the Family's operations."),
-    ("family", "Family", ("sfwidgets.family", "sfwidgets.family_base", "sfwidgets.persistence", "sfwidgets.journal", "sfwidgets.fileio",
-                          "sfwidgets.scores", "sfwidgets.checks", "sfwidgets.importing"),
-     "The one shared model (traitlets): drawings, rendering map, authoring state, complex and "
-     "the current drawing; sampling, morphing, projection and tugging (``sfwidgets/ops``, "
-     "``sfwidgets/authoring``) are its methods; its file, answer journal and writer's lock; its "
-     "scores against an oracle (agreement, balanced accuracy); the argument checks of the public "
-     "methods; the SVG import session behind the import panel."),
-    ("complex", "Simplicial complex", ("sfwidgets.complex",),
-     "The legal region: simplices over barycentric weights, point location, graphs, volumes."),
-    ("geometry", "Geometry", ("sfwidgets.geometry",),
-     "Drawings, SVG input and output, registration (corresponding points), rendering maps and the "
-     "Freudenthal subdivision of the simplex of weights."),
-    ("examples", "Example sets and fonts", ("sfwidgets.examples", "sfwidgets.fonts"),
-     "The bundled example sets with their automatic oracles, and glyph families from "
-     "variable fonts."),
+    (
+        "widgets",
+        "Widgets",
+        ("sfwidgets.widgets",),
+        "Thin Jupyter widgets (anywidget) over one shared model: the carousel that asks the "
+        "questions, the 3-D view of the complex, the tug canvas, the studio that joins them, the "
+        "SVG import panel and the correspondence editor, and the offline HTML export. No math "
+        "lives here.",
+    ),
+    (
+        "composite",
+        "Composite families",
+        ("sfwidgets.composite",),
+        "More than six drawings (a union of subsets, each at most six) and drawings of several "
+        "parts (a product of families, one per part), with the Family's operations.",
+    ),
+    (
+        "family",
+        "Family",
+        (
+            "sfwidgets.family",
+            "sfwidgets.family_base",
+            "sfwidgets.persistence",
+            "sfwidgets.journal",
+            "sfwidgets.fileio",
+            "sfwidgets.scores",
+            "sfwidgets.checks",
+            "sfwidgets.importing",
+        ),
+        "The one shared model (traitlets): drawings, rendering map, authoring state, complex and "
+        "the current drawing; sampling, morphing, projection and tugging (``sfwidgets/ops``, "
+        "``sfwidgets/authoring``) are its methods; its file, answer journal and writer's lock; its "
+        "scores against an oracle (agreement, balanced accuracy); the argument checks of the public "
+        "methods; the SVG import session behind the import panel.",
+    ),
+    (
+        "complex",
+        "Simplicial complex",
+        ("sfwidgets.complex",),
+        "The legal region: simplices over barycentric weights, point location, graphs, volumes.",
+    ),
+    (
+        "geometry",
+        "Geometry",
+        ("sfwidgets.geometry",),
+        "Drawings, SVG input and output, registration (corresponding points), rendering maps and the "
+        "Freudenthal subdivision of the simplex of weights.",
+    ),
+    (
+        "examples",
+        "Example sets and fonts",
+        ("sfwidgets.examples", "sfwidgets.fonts"),
+        "The bundled example sets with their automatic oracles, and glyph families from variable fonts.",
+    ),
 ]
 
 EXTRAS = {
     "widgets": ("sfwidgets.widgets.snapshot.StaticSnapshot", "sfwidgets.widgets.parts_words.Parts"),
     "composite": ("sfwidgets.composite.product.ProductTug", "sfwidgets.composite.product.ProductProjection"),
-    "family": ("sfwidgets.importing.Report", "sfwidgets.importing.Issue", "sfwidgets.importing.Preview",
-               "sfwidgets.importing.ImportSessionError", "sfwidgets.persistence.FamilyFile",
-               "sfwidgets.family_base.FamilyBase", "sfwidgets.family_base.TugFactor"),
+    "family": (
+        "sfwidgets.importing.Report",
+        "sfwidgets.importing.Issue",
+        "sfwidgets.importing.Preview",
+        "sfwidgets.importing.ImportSessionError",
+        "sfwidgets.persistence.FamilyFile",
+        "sfwidgets.family_base.FamilyBase",
+        "sfwidgets.family_base.TugFactor",
+    ),
     "complex": ("sfwidgets.complex.Hierarchy",),
     "geometry": ("sfwidgets.geometry.rendering.RenderingMap", "sfwidgets.geometry.svg_read.SVGWarning"),
 }
@@ -87,11 +125,12 @@ def owner_module(obj) -> str:
 
 def layer_of(name: str) -> str:
     module = owner_module(getattr(sf, name))
-    pages = [page for page, _, modules, _ in LAYERS
-             if any(module == m or module.startswith(m + ".") for m in modules)]
+    pages = [page for page, _, modules, _ in LAYERS if any(module == m or module.startswith(m + ".") for m in modules)]
     if len(pages) != 1:
-        raise SystemExit(f"make_docs_pages: sfwidgets.{name} (module {module}) belongs to "
-                         f"{len(pages)} layers of LAYERS, it must belong to exactly one")
+        raise SystemExit(
+            f"make_docs_pages: sfwidgets.{name} (module {module}) belongs to "
+            f"{len(pages)} layers of LAYERS, it must belong to exactly one"
+        )
     return pages[0]
 
 
@@ -119,13 +158,18 @@ def api_pages(out: Path) -> list[str]:
     top_level = set(sf.__all__)
     documented = []
     for page, title, modules, blurb in LAYERS:
-        lines = [title, "=" * len(title), "", blurb, "",
-                 "Modules: " + ", ".join(f"``{m}``" for m in modules) + ".", ""]
+        lines = [title, "=" * len(title), "", blurb, "", "Modules: " + ", ".join(f"``{m}``" for m in modules) + ".", ""]
         for name in by_layer[page]:
             obj = getattr(sf, name)
             if inspect.ismodule(obj):
-                lines += [f"``sf.{name}``", "-" * (len(name) + 7), "",
-                          f".. automodule:: sfwidgets.{name}", "   :no-members:", ""]
+                lines += [
+                    f"``sf.{name}``",
+                    "-" * (len(name) + 7),
+                    "",
+                    f".. automodule:: sfwidgets.{name}",
+                    "   :no-members:",
+                    "",
+                ]
                 for member in getattr(obj, "__all__", []):
                     value = getattr(obj, member)
                     if member in top_level:  # documented under its top-level name
@@ -143,15 +187,22 @@ def api_pages(out: Path) -> list[str]:
                 lines.append(autodoc(qualified, getattr(importlib.import_module(module), attr)))
                 documented.append(qualified)
         (api / f"{page}.rst").write_text("\n".join(lines) + "\n", encoding="utf-8")
-    index = ["API reference", "=============", "",
-             "Everything in ``sfwidgets.__all__`` (``import sfwidgets as sf``), generated from the "
-             "docstrings, one page per layer of the architecture, from the widgets down to the "
-             "geometry. Imports point down the layers only: everything below the widgets runs "
-             "without ipywidgets, anywidget or plotly. Each entry is headed by the name to use "
-             "(``sf.Family``) and documented where it is defined (``sfwidgets.family.Family``). "
-             "The widgets' traits synced to the front end are their drawing state and are not "
-             "listed.", "",
-             ".. toctree::", "   :maxdepth: 2", ""]
+    index = [
+        "API reference",
+        "=============",
+        "",
+        "Everything in ``sfwidgets.__all__`` (``import sfwidgets as sf``), generated from the "
+        "docstrings, one page per layer of the architecture, from the widgets down to the "
+        "geometry. Imports point down the layers only: everything below the widgets runs "
+        "without ipywidgets, anywidget or plotly. Each entry is headed by the name to use "
+        "(``sf.Family``) and documented where it is defined (``sfwidgets.family.Family``). "
+        "The widgets' traits synced to the front end are their drawing state and are not "
+        "listed.",
+        "",
+        ".. toctree::",
+        "   :maxdepth: 2",
+        "",
+    ]
     index += [f"   {page}" for page, *_ in LAYERS]
     (api / "index.rst").write_text("\n".join(index) + "\n", encoding="utf-8")
     return documented
@@ -164,7 +215,7 @@ def readme_example_table(readme: str) -> dict[str, dict[str, str]]:
         cols = [c.strip() for c in line.strip().strip("|").split("|")]
         if cols[:1] == ["set"] and "illegal share" in cols and "legal iff" in cols:
             rows = {}
-            for row in lines[i + 2:]:
+            for row in lines[i + 2 :]:
                 if not row.startswith("|"):
                     break
                 cells = [c.strip() for c in row.strip().strip("|").split("|")]
@@ -177,28 +228,42 @@ def gallery_page(out: Path) -> None:
     table = readme_example_table((ROOT / "README.md").read_text(encoding="utf-8"))
     img = out / "gallery"
     img.mkdir(parents=True, exist_ok=True)
-    lines = ["# Gallery", "",
-             "Every bundled example set (`sf.examples.names()`), drawn by this project and registered, "
-             "with its automatic legality oracle. Each strip shows the set's drawings, then one legal "
-             "and one illegal blend of them. The illegal share is the share of uniformly random convex "
-             "weights whose drawing is illegal, measured on 4,000 samples by "
-             "`.venv/bin/python tools/make_examples.py --measure` (the README's table).", ""]
+    lines = [
+        "# Gallery",
+        "",
+        "Every bundled example set (`sf.examples.names()`), drawn by this project and registered, "
+        "with its automatic legality oracle. Each strip shows the set's drawings, then one legal "
+        "and one illegal blend of them. The illegal share is the share of uniformly random convex "
+        "weights whose drawing is illegal, measured on 4,000 samples by "
+        "`.venv/bin/python tools/make_examples.py --measure` (the README's table).",
+        "",
+    ]
     for name in sf.examples.names():
         if name not in table:
-            raise SystemExit(f"make_docs_pages: the example set {name!r} is missing from README.md's "
-                             "table of bundled sets; add its row (measure it with "
-                             "`tools/make_examples.py --measure`)")
+            raise SystemExit(
+                f"make_docs_pages: the example set {name!r} is missing from README.md's "
+                "table of bundled sets; add its row (measure it with "
+                "`tools/make_examples.py --measure`)"
+            )
         row = table[name]
         ex = sf.examples.load(name)
         (img / f"{name}.svg").write_text(set_figure(name), encoding="utf-8")
-        lines += [f"## `{name}`", "",
-                  f"![{name}: the example drawings, a legal and an illegal blend](gallery/{name}.svg)", "",
-                  f"- **Legal iff:** {row['legal iff']}",
-                  f"- **Illegal share:** {row['illegal share']}",
-                  f"- **Drawings:** {len(ex.drawings)}, **points:** {ex.drawings[0].n_points}, "
-                  f"**rendering:** `{ex.rendering}`",
-                  f"- {ex.description}", "",
-                  "```python", f'ex = sf.examples.load("{name}")', "```", ""]
+        lines += [
+            f"## `{name}`",
+            "",
+            f"![{name}: the example drawings, a legal and an illegal blend](gallery/{name}.svg)",
+            "",
+            f"- **Legal iff:** {row['legal iff']}",
+            f"- **Illegal share:** {row['illegal share']}",
+            f"- **Drawings:** {len(ex.drawings)}, **points:** {ex.drawings[0].n_points}, "
+            f"**rendering:** `{ex.rendering}`",
+            f"- {ex.description}",
+            "",
+            "```python",
+            f'ex = sf.examples.load("{name}")',
+            "```",
+            "",
+        ]
     (out / "gallery.md").write_text("\n".join(lines), encoding="utf-8")
 
 
@@ -209,8 +274,7 @@ def benchmarks_page(out: Path) -> None:
         raise SystemExit("make_docs_pages: benchmarks/README.md has no '## Labelling' section for the plot")
     end = text.find("\n\n", heading.end() + 1)  # after the section's first paragraph
     end = len(text) if end < 0 else end
-    plot = ("\n\n![Agreement against questions asked, per set and strategy (bench_labelling.py)]"
-            "(img/labelling.svg)")
+    plot = "\n\n![Agreement against questions asked, per set and strategy (bench_labelling.py)](img/labelling.svg)"
     (out / "benchmarks.md").write_text(text[:end] + plot + text[end:], encoding="utf-8")
 
 
@@ -223,11 +287,16 @@ def widget_script(path: Path) -> None:
     text = text.replace("export async function renderPage", "async function renderPage")
     if re.search(r"^\s*(import|export)\b", text, re.M):
         raise SystemExit("make_docs_pages: js/standalone.js has an import or export renderPage() does not cover")
-    runner = ("\ndocument.addEventListener('DOMContentLoaded', () => {\n"
-              "  renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
-              "console.error(err); });\n});\n")
-    path.write_text("// js/standalone.js, run on a documentation page (tools/make_docs_pages.py)\n"
-                    "(() => {\n" + text + runner + "})();\n", encoding="utf-8")
+    runner = (
+        "\ndocument.addEventListener('DOMContentLoaded', () => {\n"
+        "  renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
+        "console.error(err); });\n});\n"
+    )
+    path.write_text(
+        "// js/standalone.js, run on a documentation page (tools/make_docs_pages.py)\n"
+        "(() => {\n" + text + runner + "})();\n",
+        encoding="utf-8",
+    )
 
 
 NBVAL_MARKER = re.compile(r"^# NBVAL_\w+[ \t]*\n?", re.M)
@@ -255,19 +324,35 @@ def notebook_pages(out: Path) -> None:
         nb = nbformat.read(path, as_version=4)
         if has_widgets(nb):
             start = time.perf_counter()
-            NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3", store_widget_state=True,
-                           resources={"metadata": {"path": str(path.parent)}}).execute()
-            print(f"make_docs_pages: executed {path.name} for its widget state "
-                  f"({time.perf_counter() - start:.0f} s)", flush=True)
+            NotebookClient(
+                nb,
+                timeout=CELL_TIMEOUT,
+                kernel_name="python3",
+                store_widget_state=True,
+                resources={"metadata": {"path": str(path.parent)}},
+            ).execute()
+            print(
+                f"make_docs_pages: executed {path.name} for its widget state ({time.perf_counter() - start:.0f} s)",
+                flush=True,
+            )
         strip_test_markers(nb)
         nbformat.write(nb, dest / path.name)
         names.append(path.stem)
-    index = ["# Notebooks", "",
-             "Every notebook of the repository's `notebooks/` folder, with its outputs. The figures are "
-             "static SVG; the widgets carry their saved state and run in the page without a kernel: "
-             "drag a point of the tug canvas, rotate the 3-D view. Answering, building and sampling "
-             "need a running kernel (open the notebook in JupyterLab).", "",
-             "```{toctree}", ":maxdepth: 1", "", *names, "```", ""]
+    index = [
+        "# Notebooks",
+        "",
+        "Every notebook of the repository's `notebooks/` folder, with its outputs. The figures are "
+        "static SVG; the widgets carry their saved state and run in the page without a kernel: "
+        "drag a point of the tug canvas, rotate the 3-D view. Answering, building and sampling "
+        "need a running kernel (open the notebook in JupyterLab).",
+        "",
+        "```{toctree}",
+        ":maxdepth: 1",
+        "",
+        *names,
+        "```",
+        "",
+    ]
     (dest / "index.md").write_text("\n".join(index), encoding="utf-8")
 
 

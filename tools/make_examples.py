@@ -154,12 +154,29 @@ def coastline(center, radius, harmonics, phase=0.0, stretch=1.0, tilt=0.0, n=80)
 
 
 ISLAND_COASTS = [
-    [(-2, 0.07, 20), (3, 0.042, 50), (5, 0.021, 10), (-4, 0.028, 70), (8, 0.0084, 0), (11, 0.005, 30),
-     (-9, 0.0042, 80), (14, 0.0028, 20), (17, 0.0021, 50)],
-    [(2, 0.06, 0), (-3, 0.07, 90), (6, 0.02, 40), (9, 0.01, 10), (-7, 0.01, 30), (13, 0.006, 70),
-     (11, 0.008, 0), (-15, 0.004, 50), (19, 0.003, 10)],
-    [(-2, 0.12, 40), (4, 0.05, 0), (7, 0.015, 60), (-6, 0.012, 10), (10, 0.006, 45), (13, 0.006, 20),
-     (-11, 0.005, 0)],
+    [
+        (-2, 0.07, 20),
+        (3, 0.042, 50),
+        (5, 0.021, 10),
+        (-4, 0.028, 70),
+        (8, 0.0084, 0),
+        (11, 0.005, 30),
+        (-9, 0.0042, 80),
+        (14, 0.0028, 20),
+        (17, 0.0021, 50),
+    ],
+    [
+        (2, 0.06, 0),
+        (-3, 0.07, 90),
+        (6, 0.02, 40),
+        (9, 0.01, 10),
+        (-7, 0.01, 30),
+        (13, 0.006, 70),
+        (11, 0.008, 0),
+        (-15, 0.004, 50),
+        (19, 0.003, 10),
+    ],
+    [(-2, 0.12, 40), (4, 0.05, 0), (7, 0.015, 60), (-6, 0.012, 10), (10, 0.006, 45), (13, 0.006, 20), (-11, 0.005, 0)],
 ]
 
 
@@ -198,9 +215,12 @@ def frond(crown, heading0, heading1, length, curl=0.0, n=32, leaf=9.0) -> np.nda
     """A frond: a drooping spine (heading0 -> heading1) that may curl at the end, drawn
     as a zigzag of leaflets that narrows to nothing at the tip."""
     n_main, n_tip = n - 10, 9
-    spine = stroke_path(np.asarray(crown, float) + 5.0 * unit(heading0),
-                        [heading0, heading1, heading1 + curl],
-                        [0.7 * length, 0.3 * length], [n_main, n_tip])
+    spine = stroke_path(
+        np.asarray(crown, float) + 5.0 * unit(heading0),
+        [heading0, heading1, heading1 + curl],
+        [0.7 * length, 0.3 * length],
+        [n_main, n_tip],
+    )
     tangent = np.gradient(spine, axis=0)
     normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
@@ -216,14 +236,26 @@ def make_palm() -> list[Drawing]:
     in the last drawing, so blends towards it make the two cross."""
     # per drawing: trunk lean, crown offset, then per frond (heading0, heading1, length, curl)
     poses = [
-        (8, (0, 0), [(-100, -160, 120, 0), (-45, -115, 115, 0), (5, 50, 105, 0), (55, 120, 115, 0),
-                     (100, 150, 125, 320)]),
-        (-10, (-15, 5), [(-110, -150, 110, 0), (-60, -125, 120, 0), (-10, -60, 105, 0), (50, 100, 125, 0),
-                         (95, 140, 130, -320)]),
-        (15, (20, 0), [(-95, -140, 125, 0), (-35, -90, 110, 0), (20, 80, 110, 0), (70, 130, 115, 0),
-                       (110, 175, 120, 0)]),
-        (0, (5, -10), [(-120, -175, 115, 0), (-70, -100, 125, 0), (60, 125, 115, 0), (25, 60, 110, 0),
-                       (90, 130, 135, 150)]),
+        (
+            8,
+            (0, 0),
+            [(-100, -160, 120, 0), (-45, -115, 115, 0), (5, 50, 105, 0), (55, 120, 115, 0), (100, 150, 125, 320)],
+        ),
+        (
+            -10,
+            (-15, 5),
+            [(-110, -150, 110, 0), (-60, -125, 120, 0), (-10, -60, 105, 0), (50, 100, 125, 0), (95, 140, 130, -320)],
+        ),
+        (
+            15,
+            (20, 0),
+            [(-95, -140, 125, 0), (-35, -90, 110, 0), (20, 80, 110, 0), (70, 130, 115, 0), (110, 175, 120, 0)],
+        ),
+        (
+            0,
+            (5, -10),
+            [(-120, -175, 115, 0), (-70, -100, 125, 0), (60, 125, 115, 0), (25, 60, 110, 0), (90, 130, 135, 150)],
+        ),
     ]
     drawings = []
     for lean, (dx, dy), fronds in poses:
@@ -232,8 +264,15 @@ def make_palm() -> list[Drawing]:
         styles = [{"stroke": "#5a3a1a", "fill": "#9c6b3c", "stroke-width": 1.5, "stroke-linejoin": "round"}]
         for h0, h1, length, curl in fronds:
             curves.append(frond(top, h0, h1, length, curl))
-            styles.append({"stroke": "#2e7d32", "fill": "none", "stroke-width": 2.5,
-                           "stroke-linejoin": "round", "stroke-linecap": "round"})
+            styles.append(
+                {
+                    "stroke": "#2e7d32",
+                    "fill": "none",
+                    "stroke-width": 2.5,
+                    "stroke-linejoin": "round",
+                    "stroke-linecap": "round",
+                }
+            )
         for a in (-150, 180, 150):
             curves.append(arc(top + 13.0 * unit(a), 6.5, 0, 360, 12, endpoint=False))
             styles.append({"stroke": "#3b2410", "fill": "#6b4423", "stroke-width": 1.0})
@@ -255,8 +294,9 @@ def petal(center, heading, gap, length, width, tilt=0.0, bend=0.0, lean=0.0, n_s
     """
     u = np.linspace(0.0, 1.0, n_side)
     half = 0.5 * width * np.sin(np.pi * u ** (1.0 + lean)) ** 0.8
-    axis = stroke_path(np.asarray(center, float) + gap * unit(heading), [heading + tilt, heading + tilt + bend],
-                       [length], [n_side - 1])
+    axis = stroke_path(
+        np.asarray(center, float) + gap * unit(heading), [heading + tilt, heading + tilt + bend], [length], [n_side - 1]
+    )
     tangent = np.gradient(axis, axis=0)
     normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
@@ -291,8 +331,9 @@ def make_flowers() -> list[Drawing]:
         styles = [{"stroke": "#2e7d32", "fill": "none", "stroke-width": 4.0, "stroke-linecap": "round"}]
         for i in range(6):
             curves.append(petal(c, h0 + 60 * i, gap, length, width, tilt, bend, lean))
-            styles.append({"stroke": "#ad1457", "fill": PETAL_COLOURS[i], "stroke-width": 1.5,
-                           "stroke-linejoin": "round"})
+            styles.append(
+                {"stroke": "#ad1457", "fill": PETAL_COLOURS[i], "stroke-width": 1.5, "stroke-linejoin": "round"}
+            )
         curves.append(flower_centre(c, rc))
         styles.append({"stroke": "#e65100", "fill": "#ffca28", "stroke-width": 1.5})
         drawings.append(drawing(curves, closed=[False] + [True] * 7, style=styles))
@@ -321,14 +362,30 @@ def limb(start, headings, lengths, n_per) -> np.ndarray:
 # per drawing: lean, head offset, then per limb the (upper, lower, end) headings of the
 # screen-left limb and of the screen-right limb; hands and feet are the short last bone.
 FIGURE_POSES = [
-    dict(lean=0, head=(0, 0),  # standing, arms hanging
-         arms=((203, 190, 185), (157, 170, 175)), legs=((185, 180, 270), (175, 180, 90))),
-    dict(lean=-4, head=(-3, -2),  # cheering, legs apart
-         arms=((320, 20, 60), (40, 340, 300)), legs=((210, 195, 250), (150, 165, 110))),
-    dict(lean=6, head=(6, 2),  # hand on hip, reaching over, kicking out
-         arms=((230, 145, 110), (20, 320, 270)), legs=((250, 205, 275), (178, 180, 90))),
-    dict(lean=-6, head=(-6, 2),  # reaching over, pointing, squatting
-         arms=((340, 40, 100), (90, 95, 100)), legs=((220, 130, 95), (140, 215, 268))),
+    dict(
+        lean=0,
+        head=(0, 0),  # standing, arms hanging
+        arms=((203, 190, 185), (157, 170, 175)),
+        legs=((185, 180, 270), (175, 180, 90)),
+    ),
+    dict(
+        lean=-4,
+        head=(-3, -2),  # cheering, legs apart
+        arms=((320, 20, 60), (40, 340, 300)),
+        legs=((210, 195, 250), (150, 165, 110)),
+    ),
+    dict(
+        lean=6,
+        head=(6, 2),  # hand on hip, reaching over, kicking out
+        arms=((230, 145, 110), (20, 320, 270)),
+        legs=((250, 205, 275), (178, 180, 90)),
+    ),
+    dict(
+        lean=-6,
+        head=(-6, 2),  # reaching over, pointing, squatting
+        arms=((340, 40, 100), (90, 95, 100)),
+        legs=((220, 130, 95), (140, 215, 268)),
+    ),
 ]
 
 
@@ -336,10 +393,18 @@ FIGURE_POSES = [
 # figure6 = all six): each kicks a leg out sideways and reaches over its head the other way
 # from the existing poses, so blends wind those arms through the head.
 FIGURE_MORE_POSES = [
-    dict(lean=-8, head=(-4, 1),  # screen-left arm held out low, screen-right arm over the head, right leg kicked out
-         arms=((220, 210, 200), (12, 305, 250)), legs=((195, 185, 270), (95, 70, 40))),
-    dict(lean=8, head=(4, 1),  # screen-left arm over the head, screen-right arm held out low, left leg kicked out
-         arms=((345, 50, 110), (140, 150, 160)), legs=((265, 290, 320), (165, 175, 90))),
+    dict(
+        lean=-8,
+        head=(-4, 1),  # screen-left arm held out low, screen-right arm over the head, right leg kicked out
+        arms=((220, 210, 200), (12, 305, 250)),
+        legs=((195, 185, 270), (95, 70, 40)),
+    ),
+    dict(
+        lean=8,
+        head=(4, 1),  # screen-left arm over the head, screen-right arm held out low, left leg kicked out
+        arms=((345, 50, 110), (140, 150, 160)),
+        legs=((265, 290, 320), (165, 175, 90)),
+    ),
 ]
 
 
@@ -359,12 +424,28 @@ def make_figure(poses=None) -> list[Drawing]:
             curves.append(limb(start, [(h1, h1), (h2, h2), (h2, h3)], [46.0, 42.0, 12.0], [9, 9, 4]))
         for start, (h1, h2, h3) in zip(hips, pose["legs"]):
             curves.append(limb(start, [(h1, h1), (h2, h2), (h3, h3)], [48.0, 46.0, 16.0], [9, 9, 4]))
-        styles = [{"stroke": "#1565c0", "fill": "#64b5f6", "stroke-width": 2.0},
-                  {"stroke": "#8d5524", "fill": "#ffdbac", "stroke-width": 2.0}]
-        styles += [{"stroke": "#8d5524", "fill": "none", "stroke-width": 5.0, "stroke-linecap": "round",
-                    "stroke-linejoin": "round"}] * 2
-        styles += [{"stroke": "#37474f", "fill": "none", "stroke-width": 6.0, "stroke-linecap": "round",
-                    "stroke-linejoin": "round"}] * 2
+        styles = [
+            {"stroke": "#1565c0", "fill": "#64b5f6", "stroke-width": 2.0},
+            {"stroke": "#8d5524", "fill": "#ffdbac", "stroke-width": 2.0},
+        ]
+        styles += [
+            {
+                "stroke": "#8d5524",
+                "fill": "none",
+                "stroke-width": 5.0,
+                "stroke-linecap": "round",
+                "stroke-linejoin": "round",
+            }
+        ] * 2
+        styles += [
+            {
+                "stroke": "#37474f",
+                "fill": "none",
+                "stroke-width": 6.0,
+                "stroke-linecap": "round",
+                "stroke-linejoin": "round",
+            }
+        ] * 2
         drawings.append(drawing(curves, closed=[True, True, False, False, False, False], style=styles))
     return drawings
 
@@ -397,8 +478,10 @@ def measure(n: int = 4000, seed: int = 0) -> None:
         start = time.perf_counter()
         legal = ex.oracle_batch(points)
         seconds = time.perf_counter() - start
-        print(f"{name:22s} {len(ex.drawings)} drawings {ex.drawings[0].n_points:4d} points  "
-              f"illegal {1.0 - legal.mean():.3f}  oracle_batch({n}) {seconds:.2f} s")
+        print(
+            f"{name:22s} {len(ex.drawings)} drawings {ex.drawings[0].n_points:4d} points  "
+            f"illegal {1.0 - legal.mean():.3f}  oracle_batch({n}) {seconds:.2f} s"
+        )
 
 
 def main(argv=None) -> int:

@@ -37,19 +37,36 @@ DECIMALS = 4
 
 # set id -> (glyph, the masters' non-default axis values); master 0 decides which contour pairs are checked
 FAMILIES: dict[str, tuple[str, list[dict[str, float]]]] = {
-    "robotoflex_s_5masters": ("s", [{"wght": 100.0, "YTLC": 416.0}, {"slnt": -10.0}, {"wght": 100.0, "XTRA": 603.0},
-                                    {"slnt": -10.0, "XTRA": 603.0}, {"wght": 100.0, "YTLC": 570.0}]),
-    "robotoflex_guillemotright_6masters": ("\u00bb", [{"GRAD": 150.0, "wdth": 151.0}, {"wdth": 25.0, "XOPQ": 175.0},
-                                                     {"wdth": 25.0, "YOPQ": 25.0}, {"wght": 100.0, "wdth": 25.0},
-                                                     {"GRAD": -200.0, "wdth": 151.0},
-                                                     {"wght": 1000.0, "GRAD": -200.0}]),
+    "robotoflex_s_5masters": (
+        "s",
+        [
+            {"wght": 100.0, "YTLC": 416.0},
+            {"slnt": -10.0},
+            {"wght": 100.0, "XTRA": 603.0},
+            {"slnt": -10.0, "XTRA": 603.0},
+            {"wght": 100.0, "YTLC": 570.0},
+        ],
+    ),
+    "robotoflex_guillemotright_6masters": (
+        "\u00bb",
+        [
+            {"GRAD": 150.0, "wdth": 151.0},
+            {"wdth": 25.0, "XOPQ": 175.0},
+            {"wdth": 25.0, "YOPQ": 25.0},
+            {"wght": 100.0, "wdth": 25.0},
+            {"GRAD": -200.0, "wdth": 151.0},
+            {"wght": 1000.0, "GRAD": -200.0},
+        ],
+    ),
 }
 
-RULE = ("legal=1 unless (a) some contour's closed polyline is not simple (shapely LinearRing.is_simple is "
-        "False, i.e. it crosses or touches itself) or has |signed area| <= 1e-6, or (b) two contours whose "
-        "rings do NOT intersect in master 0 (the first master) intersect (shapely.intersects of the two "
-        "LinearRings: crossing or touching) in the interpolation. Interpolation = sum_k w_k * master_k applied "
-        "to the flattened 'contours' arrays exactly as stored in the JSON.")
+RULE = (
+    "legal=1 unless (a) some contour's closed polyline is not simple (shapely LinearRing.is_simple is "
+    "False, i.e. it crosses or touches itself) or has |signed area| <= 1e-6, or (b) two contours whose "
+    "rings do NOT intersect in master 0 (the first master) intersect (shapely.intersects of the two "
+    "LinearRings: crossing or touching) in the interpolation. Interpolation = sum_k w_k * master_k applied "
+    "to the flattened 'contours' arrays exactly as stored in the JSON."
+)
 
 
 def barycentric_grid(n: int, resolution: int) -> np.ndarray:
@@ -68,8 +85,14 @@ def family_rule(contours0: list[np.ndarray]) -> CurveRule:
     rings = [LinearRing(c) for c in contours0]
     apart = tuple((i, j) for i, j in all_pairs(range(len(rings))) if not rings[i].intersects(rings[j]))
     n = len(contours0)
-    return CurveRule(tuple(len(c) for c in contours0), (True,) * n, simple=tuple(range(n)), apart=apart,
-                     mode="boundary", min_abs_area=1e-6)
+    return CurveRule(
+        tuple(len(c) for c in contours0),
+        (True,) * n,
+        simple=tuple(range(n)),
+        apart=apart,
+        mode="boundary",
+        min_abs_area=1e-6,
+    )
 
 
 def build(set_id: str) -> dict[str, str]:
@@ -99,31 +122,52 @@ def build(set_id: str) -> dict[str, str]:
     payload = {
         "source": meta["source"],
         "source_details": meta["source_details"],
-        "set_id": set_id, "glyph": glyph, "glyph_name": name, "unicode": f"U+{ord(glyph):04X}",
-        "num_masters": len(masters), "locations": locations, "locations_nondefault": nondefault,
-        "num_contours": len(contours[0]), "points_per_contour": [len(c) for c in contours[0]], "closed": True,
+        "set_id": set_id,
+        "glyph": glyph,
+        "glyph_name": name,
+        "unicode": f"U+{ord(glyph):04X}",
+        "num_masters": len(masters),
+        "locations": locations,
+        "locations_nondefault": nondefault,
+        "num_contours": len(contours[0]),
+        "points_per_contour": [len(c) for c in contours[0]],
+        "closed": True,
         "coordinates": "font units (unitsPerEm 2048), y up; each contour is closed, its last point is NOT repeated",
         "contours": [[c.tolist() for c in m] for m in contours],
         "control_points": [[np.column_stack([p, on.astype(float)]).tolist() for p, on in cs] for cs in control],
         "control_points_per_contour": [len(p) for p, _ in control[0]],
-        "flattening": {"samples_per_quadratic_segment": SAMPLES,
-                       "description": "sfwidgets.fonts.glyph_masters(font, glyph, locations, samples_per_segment=8), "
-                                      "coordinates rounded to 4 decimals (tools/make_glyph_families.py)"},
-        "labels": {"file": f"{set_id}_labels.csv", "detail_file": f"{set_id}_labels_detail.csv", "columns": columns,
-                   "grid": f"all weight vectors (i_0/{RESOLUTION}, ..., i_{len(masters) - 1}/{RESOLUTION}) with "
-                           f"nonnegative integers i summing to {RESOLUTION}",
-                   "grid_resolution": RESOLUTION, "num_grid_points": len(grid), "rule": RULE,
-                   "contour_pairs_checked": [list(p) for p in rule.apart],
-                   "legal_fraction": float(legal.mean()), "num_legal": int(legal.sum()),
-                   "num_illegal_self_intersection": int(self_hit.sum()),
-                   "num_illegal_contour_intersection": int((pair_hit & ~self_hit).sum())},
+        "flattening": {
+            "samples_per_quadratic_segment": SAMPLES,
+            "description": "sfwidgets.fonts.glyph_masters(font, glyph, locations, samples_per_segment=8), "
+            "coordinates rounded to 4 decimals (tools/make_glyph_families.py)",
+        },
+        "labels": {
+            "file": f"{set_id}_labels.csv",
+            "detail_file": f"{set_id}_labels_detail.csv",
+            "columns": columns,
+            "grid": f"all weight vectors (i_0/{RESOLUTION}, ..., i_{len(masters) - 1}/{RESOLUTION}) with "
+            f"nonnegative integers i summing to {RESOLUTION}",
+            "grid_resolution": RESOLUTION,
+            "num_grid_points": len(grid),
+            "rule": RULE,
+            "contour_pairs_checked": [list(p) for p in rule.apart],
+            "legal_fraction": float(legal.mean()),
+            "num_legal": int(legal.sum()),
+            "num_illegal_self_intersection": int(self_hit.sum()),
+            "num_illegal_contour_intersection": int((pair_hit & ~self_hit).sum()),
+        },
     }
     weights = [[repr(float(x)) for x in w] for w in grid]
     labels = _csv([columns] + [w + [int(ok)] for w, ok in zip(weights, legal)])
-    detail = _csv([columns + ["self_intersection", "contour_intersection"]]
-                  + [w + [int(ok), int(a), int(b)] for w, ok, a, b in zip(weights, legal, self_hit, pair_hit)])
-    return {f"{set_id}.json": json.dumps(payload, indent=1, ensure_ascii=False) + "\n",
-            f"{set_id}_labels.csv": labels, f"{set_id}_labels_detail.csv": detail}
+    detail = _csv(
+        [columns + ["self_intersection", "contour_intersection"]]
+        + [w + [int(ok), int(a), int(b)] for w, ok, a, b in zip(weights, legal, self_hit, pair_hit)]
+    )
+    return {
+        f"{set_id}.json": json.dumps(payload, indent=1, ensure_ascii=False) + "\n",
+        f"{set_id}_labels.csv": labels,
+        f"{set_id}_labels_detail.csv": detail,
+    }
 
 
 def _csv(rows) -> str:

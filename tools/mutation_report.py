@@ -25,8 +25,10 @@ def main(name: str, file: str) -> None:
     killed = counts["killed"] + counts["timeout"]
     judged = killed + counts["survived"]
     score = f"{100 * killed / judged:.1f} %" if judged else "n/a"
-    print(f"{name} ({file}): {len(status)} mutants, {killed} killed of {judged} judged ({score}); "
-          + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())))
+    print(
+        f"{name} ({file}): {len(status)} mutants, {killed} killed of {judged} judged ({score}); "
+        + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+    )
     for key in sorted(k for k, v in status.items() if v in ("survived", "no tests")):
         print()
         print(subprocess.run([MUTMUT, "show", key], capture_output=True, text=True).stdout.rstrip())

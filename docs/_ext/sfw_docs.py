@@ -17,8 +17,8 @@ import inspect
 import json
 import re
 
-from sphinx.pycode import ModuleAnalyzer
 from sphinx.errors import PycodeError
+from sphinx.pycode import ModuleAnalyzer
 from sphinx.util import inspect as sphinx_inspect
 from sphinx.util import logging
 
@@ -78,8 +78,12 @@ def _where(obj, name: str) -> str:
 
 
 def _is_code_member(obj) -> bool:
-    return (inspect.isfunction(obj) or inspect.ismethod(obj) or isinstance(obj, (property, functools.cached_property))
-            or isinstance(obj, _trait_type()))
+    return (
+        inspect.isfunction(obj)
+        or inspect.ismethod(obj)
+        or isinstance(obj, (property, functools.cached_property))
+        or isinstance(obj, _trait_type())
+    )
 
 
 def skip_member(app, what, name, obj, skip, options):
@@ -91,8 +95,11 @@ def skip_member(app, what, name, obj, skip, options):
     module = getattr(getattr(obj, "fget", None) or getattr(obj, "func", None) or obj, "__module__", "") or ""
     if isinstance(obj, _trait_type()) or module.startswith("sfwidgets"):
         if not _own_doc(obj):
-            logger.warning(f"public member {_where(obj, name)} has no docstring (add one in the source: what and why)",
-                           type="sfw", subtype="docstring")
+            logger.warning(
+                f"public member {_where(obj, name)} has no docstring (add one in the source: what and why)",
+                type="sfw",
+                subtype="docstring",
+            )
             return None
         return False
     return None
@@ -123,7 +130,7 @@ def parameter_fields(lines: list[str]) -> list[str]:
         while i < len(lines):
             cur = lines[i]
             if not cur.strip():
-                nxt = next((ln for ln in lines[i + 1:] if ln.strip()), None)
+                nxt = next((ln for ln in lines[i + 1 :] if ln.strip()), None)
                 if nxt is None or _indent(nxt) < base or (_indent(nxt) == base and not PARAM_ENTRY.match(nxt.strip())):
                     break
                 i += 1
@@ -157,8 +164,10 @@ def class_signature(app, what, name, obj, options, signature, return_annotation)
         return None
     sig = sphinx_inspect.signature(obj.__init__, bound_method=True)
     short = app.config.autodoc_typehints_format == "short"
-    return (sphinx_inspect.stringify_signature(sig, show_return_annotation=False, unqualified_typehints=short),
-            return_annotation)
+    return (
+        sphinx_inspect.stringify_signature(sig, show_return_annotation=False, unqualified_typehints=short),
+        return_annotation,
+    )
 
 
 def process_docstring(app, what, name, obj, options, lines):
@@ -167,8 +176,9 @@ def process_docstring(app, what, name, obj, options, lines):
     if isinstance(obj, _trait_type()):
         lines[:] = [_own_doc(obj)] if _own_doc(obj) else []
     if what in ("module", "class", "exception", "function") and not _own_doc(obj):
-        logger.warning(f"{what} {name} has no docstring (add one in the source: what and why)",
-                       type="sfw", subtype="docstring")
+        logger.warning(
+            f"{what} {name} has no docstring (add one in the source: what and why)", type="sfw", subtype="docstring"
+        )
     if what in ("module", "class", "exception", "function", "method") and lines:
         lines[:] = parameter_fields(lines)
 
@@ -186,9 +196,12 @@ def check_widget_state(app, pagename, templatename, context, doctree):
             state = json.loads(attrs["body"])["state"]
     missing = [v for v in views if state is None or v not in state]
     if missing:
-        logger.warning(f"{pagename}: {len(missing)} of {len(views)} widget outputs have no saved widget state "
-                       f"(model {missing[0]}); run the notebook with its widget state stored",
-                       type="sfw", subtype="widgets")
+        logger.warning(
+            f"{pagename}: {len(missing)} of {len(views)} widget outputs have no saved widget state "
+            f"(model {missing[0]}); run the notebook with its widget state stored",
+            type="sfw",
+            subtype="widgets",
+        )
 
 
 def _canonical_target(target: str) -> str | None:
@@ -206,9 +219,9 @@ def _canonical_target(target: str) -> str | None:
         if obj is None:
             return None
         if inspect.ismodule(obj):
-            real, rest = obj.__name__, parts[i + 1:]
+            real, rest = obj.__name__, parts[i + 1 :]
         elif inspect.isclass(obj) or inspect.isfunction(obj):
-            real, rest = f"{obj.__module__}.{obj.__qualname__}", parts[i + 1:]
+            real, rest = f"{obj.__module__}.{obj.__qualname__}", parts[i + 1 :]
     if real is None:
         return None
     canonical = ".".join([real, *rest])

@@ -5,5 +5,12 @@ from .diffusion import diffuse
 from .questions import AuthoringState, SamplePointIndex
 from .reconstruction import reconstruct
 
-__all__ = ["AuthoringState", "SamplePointIndex", "child_scheme", "diffuse", "leaf_index", "reconstruct",
-           "subdivision_level"]
+__all__ = [
+    "AuthoringState",
+    "SamplePointIndex",
+    "child_scheme",
+    "diffuse",
+    "leaf_index",
+    "reconstruct",
+    "subdivision_level",
+]

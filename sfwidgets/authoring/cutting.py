@@ -93,8 +93,13 @@ def cut_complex(mesh: RefinedMesh, values: np.ndarray) -> SimplicialComplex:
     all_ids = np.concatenate([used_mesh, cuts])
     points = np.concatenate([weights[used_mesh], cut_w]) if len(all_ids) else np.zeros((0, n))
     new = np.searchsorted(all_ids, simp)
-    hierarchy = Hierarchy(dim=mesh.d, level=mesh.base_level, leaf_of_simplex=mesh.base[owner],
-                          grid_vertex=np.zeros(0, dtype=np.int64), leaf_simplex=np.zeros(0, dtype=np.int64),
-                          cells=True, refined_depth=mesh.generation[owner])
+    hierarchy = Hierarchy(
+        dim=mesh.d,
+        level=mesh.base_level,
+        leaf_of_simplex=mesh.base[owner],
+        grid_vertex=np.zeros(0, dtype=np.int64),
+        leaf_simplex=np.zeros(0, dtype=np.int64),
+        cells=True,
+        refined_depth=mesh.generation[owner],
+    )
     return SimplicialComplex(points, np.sort(new, axis=1), hierarchy=hierarchy)
-

@@ -31,8 +31,7 @@ def neighbour_operator(d: int, level: int) -> sp.csr_matrix:
     return sp.diags(1.0 / deg) @ adj
 
 
-def diffuse(status: np.ndarray, d: int, level: int, iterations: int = DEFAULT_ITERATIONS,
-            history: bool = False):
+def diffuse(status: np.ndarray, d: int, level: int, iterations: int = DEFAULT_ITERATIONS, history: bool = False):
     """Diffusion values for a level's points.
 
     status: (p,) +1 legal, -1 illegal, 0 unknown, aligned with `subdivision_level(d, level)`.

@@ -112,13 +112,21 @@ class AuthoringState:
     taken as legal: the artist drew them.
     """
 
-    def __init__(self, n_d: int, strategy: str = DEFAULT_STRATEGY, seed: int = 0, max_level: int | None = None,
-                 iterations: int = DEFAULT_ITERATIONS):
+    def __init__(
+        self,
+        n_d: int,
+        strategy: str = DEFAULT_STRATEGY,
+        seed: int = 0,
+        max_level: int | None = None,
+        iterations: int = DEFAULT_ITERATIONS,
+    ):
         if n_d < 2:
             raise ValueError(f"a family needs at least 2 drawings, got {n_d}")
         if n_d > 6:
-            raise ValueError(f"one complex covers at most 6 drawings (the paper's limit), got {n_d}; "
-                             "author subsets of at most 6 drawings")
+            raise ValueError(
+                f"one complex covers at most 6 drawings (the paper's limit), got {n_d}; "
+                "author subsets of at most 6 drawings"
+            )
         if strategy not in STRATEGIES:
             raise ValueError(f"unknown strategy {strategy!r}; choose one of {', '.join(STRATEGIES)}")
         self.n_d = n_d
@@ -126,19 +134,26 @@ class AuthoringState:
         self.strategy = strategy
         self.seed = check_seed("seed", seed)
         self.iterations = iterations
-        self.max_level = default_max_level(n_d, strategy) if max_level is None else \
-            check_int("max_level", max_level, minimum=1, maximum=12)
+        self.max_level = (
+            default_max_level(n_d, strategy)
+            if max_level is None
+            else check_int("max_level", max_level, minimum=1, maximum=12)
+        )
         n_points = expected_counts(self.d, self.max_level)[0]
         if n_points > MAX_SAMPLE_POINTS:
-            raise ValueError(f"max_level {self.max_level} with {n_d} drawings means {n_points:,} sample points; "
-                             f"at most {MAX_SAMPLE_POINTS:,} are supported")
+            raise ValueError(
+                f"max_level {self.max_level} with {n_d} drawings means {n_points:,} sample points; "
+                f"at most {MAX_SAMPLE_POINTS:,} are supported"
+            )
         self.index = SamplePointIndex(n_d, self.max_level)
         self.status = np.zeros(self.index.n_points, dtype=np.int8)
         self.status[self.index.new_ids(0)] = 1
         self.events: list[tuple[int, bool, int]] = []  # (id, legal, previous status)
         self._order_cache: tuple[int, np.ndarray] | None = None
-        self._tiebreak = [np.random.default_rng([self.seed, level]).random(len(self.index.ids_of_level(level)))
-                          for level in range(self.max_level + 1)]
+        self._tiebreak = [
+            np.random.default_rng([self.seed, level]).random(len(self.index.ids_of_level(level)))
+            for level in range(self.max_level + 1)
+        ]
         self.candidate_level = min(CANDIDATE_LEVEL[n_d], self.max_level)
         self._surrogate: Surrogate | None = None
         self._tuned: dict[tuple, tuple[float, float]] = {}  # answer prefix -> (length scale, ridge)
@@ -152,8 +167,10 @@ class AuthoringState:
     def answer(self, pid: int, legal: bool) -> None:
         pid = int(pid)
         if not self.index.is_id(pid):
-            raise KeyError(f"unknown question id {pid}: sample point ids run from 0 to {self.index.n_points - 1}"
-                           f" (and from {EXTENDED_ID} for points of refined meshes)")
+            raise KeyError(
+                f"unknown question id {pid}: sample point ids run from 0 to {self.index.n_points - 1}"
+                f" (and from {EXTENDED_ID} for points of refined meshes)"
+            )
         if pid < self.index.n_points and self.index.level_of(pid) == 0:
             raise ValueError(f"question id {pid} is example drawing {pid}; examples are legal by definition")
         self.events.append((pid, bool(legal), self._status_one(pid)))
@@ -173,9 +190,11 @@ class AuthoringState:
         whose question ids and merged complex need every point on the index's grids)."""
         off_grid = [pid for pid, _ in self.answers if pid >= len(self.status)]
         if off_grid:
-            raise ValueError(f"{len(off_grid)} answers are at points between grid points (e.g. question id "
-                             f"{off_grid[0]}), which a union or product cannot hold: add the family "
-                             "before answering, or answer its grid questions only")
+            raise ValueError(
+                f"{len(off_grid)} answers are at points between grid points (e.g. question id "
+                f"{off_grid[0]}), which a union or product cannot hold: add the family "
+                "before answering, or answer its grid questions only"
+            )
         self.refined = False
         self.candidate_level = min(UNIFORM_CANDIDATE_LEVEL[self.n_d], self.max_level)
         self._changed()
@@ -210,8 +229,7 @@ class AuthoringState:
 
     def answered_ids(self) -> np.ndarray:
         """Every id with a status (answers and the examples), sorted."""
-        return np.union1d(np.flatnonzero(self.status != 0),
-                          np.array(sorted(self._extra_status), dtype=np.int64))
+        return np.union1d(np.flatnonzero(self.status != 0), np.array(sorted(self._extra_status), dtype=np.int64))
 
     def _changed(self) -> None:
         self._order_cache = None
@@ -236,7 +254,7 @@ class AuthoringState:
             examples = self.index.new_ids(0)
             ids = np.concatenate([examples, np.array([p for p, _ in answers], dtype=np.int64)])
             legal = np.concatenate([np.ones(len(examples), dtype=bool), np.array([v for _, v in answers], dtype=bool)])
-            prefix = tuple(answers[:retune_count(len(answers))])
+            prefix = tuple(answers[: retune_count(len(answers))])
             if prefix not in self._tuned:
                 if len(self._tuned) > 64:
                     self._tuned.clear()
@@ -275,10 +293,10 @@ class AuthoringState:
         near = by_f[:NEAR]
         post = sur.posterior(weights[near])
         short = near[:SHORTLIST]  # near is ordered by |f|: these are post's first rows
-        by_score = np.lexsort((tiebreak[short], f[short] / post.std[:len(short)]))
+        by_score = np.lexsort((tiebreak[short], f[short] / post.std[: len(short)]))
         choices = by_score[:CHOICES]
         first = choices[np.lexsort((tiebreak[near[choices]], post.expected_errors(choices)))]
-        return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short):]])]]
+        return ids[open_[np.concatenate([near[first], near[by_score[CHOICES:]], by_f[len(short) :]])]]
 
     def refined_mesh(self, max_leaves: int | None = None) -> tuple[RefinedMesh, np.ndarray, np.ndarray]:
         """4 to 6 drawings, "adaptive": (mesh, id of each mesh point, value of each mesh point) for
@@ -324,8 +342,9 @@ class AuthoringState:
         centre = np.rint(mesh.numerators[mesh.leaves].mean(axis=1)).astype(np.int64)
         centre[:, -1] = (1 << mesh.bits) - centre[:, :-1].sum(axis=1)
         centre = centre[centre[:, -1] >= 0]
-        cand = np.unique(np.concatenate([ids, self.index.ids_of_numerators(s >> 1),
-                                         self.index.ids_of_numerators(centre)]))
+        cand = np.unique(
+            np.concatenate([ids, self.index.ids_of_numerators(s >> 1), self.index.ids_of_numerators(centre)])
+        )
         return cand[self.status_of(cand) == 0]
 
     def surrogate_labels(self, level: int) -> np.ndarray:

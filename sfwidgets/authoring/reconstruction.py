@@ -53,8 +53,7 @@ def reconstruct(legal: np.ndarray, d: int, level: int) -> SimplicialComplex:
     simplices = [tuple(sorted(int(vertex_id[v]) for v in row if v >= 0)) for row in uniq]
 
     leaf_simplex = np.where(keep_leaf, rep_of_face[np.maximum(best_face[face_of_leaf], 0)], -1)
-    hierarchy = Hierarchy(dim=d, level=level, leaf_of_simplex=rep_leaves, grid_vertex=used,
-                          leaf_simplex=leaf_simplex)
+    hierarchy = Hierarchy(dim=d, level=level, leaf_of_simplex=rep_leaves, grid_vertex=used, leaf_simplex=leaf_simplex)
     return SimplicialComplex(lv.weights[used], simplices, hierarchy=hierarchy)
 
 

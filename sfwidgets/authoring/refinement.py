@@ -56,7 +56,7 @@ def decode_points(codes: np.ndarray, n: int, bits: int) -> np.ndarray:
     out = np.zeros((len(codes), n), dtype=np.int64)
     for i in range(n - 2, -1, -1):
         codes, out[:, i] = np.divmod(codes, radix)
-    out[:, n - 1] = (1 << bits) - out[:, :n - 1].sum(axis=1)
+    out[:, n - 1] = (1 << bits) - out[:, : n - 1].sum(axis=1)
     return out
 
 
@@ -94,7 +94,7 @@ class RefinedMesh:
         return self.numerators / float(1 << self.bits)
 
     @classmethod
-    def uniform(cls, d: int, level: int) -> "RefinedMesh":
+    def uniform(cls, d: int, level: int) -> RefinedMesh:
         """The Freudenthal level `level` itself (its leaf rows are already in Kuhn path order)."""
         bits = ID_BITS[d]
         if level > bits:
@@ -103,15 +103,31 @@ class RefinedMesh:
         num = lv.numerators << (bits - level)
         codes = point_codes(num, bits)
         n_leaves = len(lv.simplices)
-        return cls(d=d, bits=bits, base_level=level, numerators=num, codes=codes, leaves=lv.simplices.copy(),
-                   tag=np.full(n_leaves, d, dtype=np.int64), base=np.arange(n_leaves, dtype=np.int64),
-                   generation=np.zeros(n_leaves, dtype=np.int64))
+        return cls(
+            d=d,
+            bits=bits,
+            base_level=level,
+            numerators=num,
+            codes=codes,
+            leaves=lv.simplices.copy(),
+            tag=np.full(n_leaves, d, dtype=np.int64),
+            base=np.arange(n_leaves, dtype=np.int64),
+            generation=np.zeros(n_leaves, dtype=np.int64),
+        )
 
-    def copy(self) -> "RefinedMesh":
+    def copy(self) -> RefinedMesh:
         """An independent copy (bisection writes the leaf arrays in place)."""
-        return RefinedMesh(d=self.d, bits=self.bits, base_level=self.base_level, numerators=self.numerators,
-                           codes=self.codes, leaves=self.leaves.copy(), tag=self.tag.copy(), base=self.base,
-                           generation=self.generation.copy())
+        return RefinedMesh(
+            d=self.d,
+            bits=self.bits,
+            base_level=self.base_level,
+            numerators=self.numerators,
+            codes=self.codes,
+            leaves=self.leaves.copy(),
+            tag=self.tag.copy(),
+            base=self.base,
+            generation=self.generation.copy(),
+        )
 
     # ------------------------------------------------------------------ lookups
     def _sorted(self):
@@ -248,6 +264,7 @@ class RefinedMesh:
         """Bisect `rows` of a conforming mesh, then restore conformity."""
         near = self.bisect(rows)
         self.conform(near, self.last_new)
+
     # ------------------------------------------------------------------ checks
     def volumes(self) -> np.ndarray:
         """(L,) d-volume of each leaf in staircase coordinates (the simplex has volume 1/d!)."""
@@ -256,8 +273,9 @@ class RefinedMesh:
         return np.abs(np.linalg.det(e)) / math.factorial(self.d)
 
 
-def refine_boundary(mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int,
-                    labels: np.ndarray | None = None) -> RefinedMesh:
+def refine_boundary(
+    mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int, labels: np.ndarray | None = None
+) -> RefinedMesh:
     """Bisect the leaves whose vertices' labels disagree, generation by generation, while the mesh
     stays under `max_leaves` leaves and the leaves under `max_generation` bisections.
 

@@ -95,7 +95,7 @@ class SamplePointIndex:
             return False
         num = decode_points(np.array([pid - EXTENDED_ID]), self.n_d, self.bits)[0]
         radix = (1 << self.bits) + 1
-        return bool(num.min() >= 0 and pid - EXTENDED_ID < radix ** self.d)
+        return bool(num.min() >= 0 and pid - EXTENDED_ID < radix**self.d)
 
     def ids_of_numerators(self, num: np.ndarray) -> np.ndarray:
         """Ids of points given as (k, n_d) numerators over 2**bits: the index's id where the point

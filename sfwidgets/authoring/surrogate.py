@@ -30,10 +30,9 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg as sl
 from scipy.special import ndtr
+from threadpoolctl import ThreadpoolController
 
 from ..geometry.simplex import regular_simplex_embedding
-
-from threadpoolctl import ThreadpoolController
 
 LENGTH_SCALES = tuple(np.geomspace(0.05, 0.6, 8))  # in weight space, simplex edges of length 1
 RIDGES = (1e-3, 1e-2, 1e-1, 0.3)
@@ -76,7 +75,7 @@ def squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def rbf(a: np.ndarray, b: np.ndarray, length_scale: float) -> np.ndarray:
-    return np.exp(squared_distances(a, b) * (-0.5 / length_scale ** 2))
+    return np.exp(squared_distances(a, b) * (-0.5 / length_scale**2))
 
 
 @one_blas_thread
@@ -93,7 +92,7 @@ def tune(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     scores = []
     diag = np.diag_indices(len(y))
     for h in LENGTH_SCALES[::-1]:
-        k = np.exp(d2 * (-0.5 / h ** 2))
+        k = np.exp(d2 * (-0.5 / h**2))
         for r in RIDGES:
             a = k.copy()
             a[diag] += r
@@ -135,11 +134,14 @@ class Surrogate:
     def mean(self, weights: np.ndarray, chunk: int = 8192) -> np.ndarray:
         """f at each weight vector (legal where f > 0); chunked to bound memory."""
         w = np.atleast_2d(weights)
-        return np.concatenate([self.kernel_to(w[i:i + chunk]) @ self.alpha for i in range(0, len(w), chunk)]) \
-            if len(w) else np.zeros(0)
+        return (
+            np.concatenate([self.kernel_to(w[i : i + chunk]) @ self.alpha for i in range(0, len(w), chunk)])
+            if len(w)
+            else np.zeros(0)
+        )
 
     @one_blas_thread
-    def posterior(self, weights: np.ndarray) -> "Posterior":
+    def posterior(self, weights: np.ndarray) -> Posterior:
         """Mean, standard deviation and what rank-one updates need, at (g, n) weights."""
         x = embed(weights)
         k = rbf(x, self.x, self.length_scale)

@@ -8,9 +8,9 @@
 """
 
 from .grouping import image_distances, propose_subsets
+from .merge import MergedComplex, UnionComplex, merge_complexes
 from .product import PartQuestion, ProductFamily, ProductProjection, ProductTug
 from .splitting import curve_point_map, split_drawing
-from .merge import MergedComplex, UnionComplex, merge_complexes
 from .union import UnionFamily, UnionQuestion, complex_at_level
 
 __all__ = [

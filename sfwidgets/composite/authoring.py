@@ -7,8 +7,8 @@ member or from each in turn; an answer given here (and the copies it makes) is u
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from functools import partial
-from typing import Callable, Sequence
 
 import numpy as np
 import traitlets
@@ -70,8 +70,10 @@ class CompositeAuthoring(FamilyBase):
         if not is_int(s):
             raise ArgumentTypeError(f"a {self._member_word} index must be an int, got {s!r}")
         if not 0 <= int(s) < len(self._families):
-            raise ArgumentIndexError(f"{self._member_word} {s} does not exist: there are {len(self._families)} "
-                                     f"({self._member_word}s 0..{len(self._families) - 1})")
+            raise ArgumentIndexError(
+                f"{self._member_word} {s} does not exist: there are {len(self._families)} "
+                f"({self._member_word}s 0..{len(self._families) - 1})"
+            )
         return int(s)
 
     def question_id(self, s: int, local: int) -> int:
@@ -190,7 +192,8 @@ class CompositeAuthoring(FamilyBase):
             if not last or last[-1][0] != local:
                 raise RuntimeError(
                     f"{self._member_word} {s} was answered directly after the last answer given here; "
-                    f"undo that first on the {self._member_word} itself (families[{s}].undo())")
+                    f"undo that first on the {self._member_word} itself (families[{s}].undo())"
+                )
         self._history.pop()
         first = None
         self._busy = True
@@ -224,12 +227,14 @@ class CompositeAuthoring(FamilyBase):
         elif isinstance(oracle, (list, tuple)):
             oracle = oracle[s]
         if oracle is None:
-            raise ValueError(f"classify_with() needs an oracle (a function Drawing -> bool) for "
-                             f"{self._member_word} {s}")
+            raise ValueError(
+                f"classify_with() needs an oracle (a function Drawing -> bool) for {self._member_word} {s}"
+            )
         return oracle
 
-    def classify_with(self, oracle=None, budget: int = 200,
-                      on_progress: Callable[[int, int], None] | None = None) -> int:
+    def classify_with(
+        self, oracle=None, budget: int = 200, on_progress: Callable[[int, int], None] | None = None
+    ) -> int:
         """Answer up to `budget` more questions with an oracle; returns how many were asked.
 
         oracle: a function Drawing -> bool, a list of them (one per member), or None for each

@@ -51,8 +51,9 @@ def _nearest(D: np.ndarray, v: int, pool, k: int) -> list[int]:
     return order[:k].tolist()
 
 
-def propose_subsets(drawings, max_size: int = 4, overlap: int = 2, neighbours: int | None = None
-                    ) -> list[tuple[int, ...]]:
+def propose_subsets(
+    drawings, max_size: int = 4, overlap: int = 2, neighbours: int | None = None
+) -> list[tuple[int, ...]]:
     """Subsets (sorted index tuples of 2..max_size drawings) covering every drawing.
 
     drawings: registered Drawings, (n, N, 2) points or (n, D) image vectors. overlap: how many
@@ -99,10 +100,15 @@ def propose_subsets(drawings, max_size: int = 4, overlap: int = 2, neighbours: i
                 pick = min(ok, key=lambda s: (-len(set(s) - covered), diam[s], s))
                 break
         if pick is None:  # nothing touches the covered drawings: bridge along the spanning tree
-            a, b = min(((a, b) if a in covered else (b, a) for a, b in mst.edges if (a in covered) != (b in covered)),
-                       key=lambda e: (D[e], e))
+            a, b = min(
+                ((a, b) if a in covered else (b, a) for a, b in mst.edges if (a in covered) != (b in covered)),
+                key=lambda e: (D[e], e),
+            )
             pick = tuple(sorted([a, b] + _nearest(D, b, set(range(n)) - {a}, max_size - 2)))
         chosen.append(pick)
         covered |= set(pick)
-    return [s for i, s in enumerate(chosen)
-            if not any(j != i and set(s) <= set(t) and (len(s) < len(t) or j < i) for j, t in enumerate(chosen))]
+    return [
+        s
+        for i, s in enumerate(chosen)
+        if not any(j != i and set(s) <= set(t) and (len(s) < len(t) or j < i) for j, t in enumerate(chosen))
+    ]

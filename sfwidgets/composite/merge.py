@@ -10,14 +10,14 @@ grids instead of searching the merged simplices.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import scipy.sparse as sparse
 
-from ..geometry.subdivision import KEY_BITS
 from ..complex import DEFAULT_TOL, SimplicialComplex
+from ..geometry.subdivision import KEY_BITS
 
 __all__ = ["MergedComplex", "UnionComplex", "merge_complexes", "exact_keys", "KEY_SCALE"]
 
@@ -48,8 +48,10 @@ def exact_keys(points: np.ndarray, which: str) -> np.ndarray:
     keys = np.rint(points * KEY_SCALE).astype(np.int64)
     if not np.array_equal(keys / KEY_SCALE, points):
         bad = int(np.flatnonzero(np.any(keys / KEY_SCALE != points, axis=1))[0])
-        raise ValueError(f"{which}: vertex {bad} has weights {points[bad].tolist()} that are not multiples of "
-                         f"2**-{KEY_BITS}; only complexes built on the subdivision grid can be merged exactly")
+        raise ValueError(
+            f"{which}: vertex {bad} has weights {points[bad].tolist()} that are not multiples of "
+            f"2**-{KEY_BITS}; only complexes built on the subdivision grid can be merged exactly"
+        )
     return keys
 
 
@@ -78,8 +80,11 @@ class UnionComplex(SimplicialComplex):
         n_max = self.simplex_array.shape[1]
         found = np.full(len(w), -1, dtype=np.int64)
         local = np.full((len(w), n_max), np.nan)
-        valid = np.all(np.isfinite(w), axis=1) & (w.min(axis=1) >= -tol) \
+        valid = (
+            np.all(np.isfinite(w), axis=1)
+            & (w.min(axis=1) >= -tol)
             & (np.abs(w.sum(axis=1) - 1.0) <= max(tol, 1e-12) * self.n_d)
+        )
         if not len(self):
             return found, local
         for s, sub in enumerate(self.subsets):
@@ -107,8 +112,9 @@ class UnionComplex(SimplicialComplex):
         return found, local
 
 
-def merge_complexes(complexes: Sequence[SimplicialComplex], subsets: Sequence[Sequence[int]],
-                    n_d: int) -> MergedComplex:
+def merge_complexes(
+    complexes: Sequence[SimplicialComplex], subsets: Sequence[Sequence[int]], n_d: int
+) -> MergedComplex:
     """Merge subset complexes into one complex over n_d drawings.
 
     complexes[i] lives in the weights of drawings ``subsets[i]`` (column j is drawing
@@ -145,14 +151,14 @@ def merge_complexes(complexes: Sequence[SimplicialComplex], subsets: Sequence[Se
     points = keys / KEY_SCALE
     counts = [cx.n_vertices for cx in complexes]
     starts = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-    vertex_maps = [inverse[starts[i]:starts[i + 1]] for i in range(len(complexes))]
+    vertex_maps = [inverse[starts[i] : starts[i + 1]] for i in range(len(complexes))]
 
     n_max = max(r.shape[1] for r in simp_rows) if simp_rows else 1
     total = sum(len(r) for r in simp_rows)
     sa = np.full((total, n_max), -1, dtype=np.int64)
     row = 0
     for r in simp_rows:
-        sa[row:row + len(r), :r.shape[1]] = np.where(r >= 0, inverse[np.maximum(r, 0)], -1)
+        sa[row : row + len(r), : r.shape[1]] = np.where(r >= 0, inverse[np.maximum(r, 0)], -1)
         row += len(r)
     sizes = np.concatenate(simp_sizes) if simp_sizes else np.zeros(0, dtype=np.int64)
     origin = np.concatenate(simp_subset) if simp_subset else np.zeros(0, dtype=np.int64)
@@ -166,7 +172,7 @@ def merge_complexes(complexes: Sequence[SimplicialComplex], subsets: Sequence[Se
     new_index = np.cumsum(keep) - 1
     rep = np.where(keep, new_index, new_index[np.maximum(container, 0)])
     simp_starts = np.concatenate([[0], np.cumsum([len(r) for r in simp_rows])]).astype(np.int64)
-    part_simplex = [rep[simp_starts[i]:simp_starts[i + 1]] for i in range(len(complexes))]
+    part_simplex = [rep[simp_starts[i] : simp_starts[i + 1]] for i in range(len(complexes))]
     kept = np.flatnonzero(keep)
     simplices = [tuple(r[:k]) for r, k in zip(sa[kept].tolist(), sizes[kept].tolist())]
     cx = UnionComplex(points, simplices, complexes, subsets, vertex_maps, part_simplex)

@@ -33,8 +33,18 @@ import traitlets
 from ..checks import is_int
 from ..geometry.drawing import Drawing
 from ..journal import lock_family, release_lock, resume_journal, save_file
-from ..persistence import (FORMAT, VERSION, FamilyFileError, check_names, parse_json_file, read_journal,
-                           require_fields, validate_drawings, validate_family, write_json_file)
+from ..persistence import (
+    FORMAT,
+    VERSION,
+    FamilyFileError,
+    check_names,
+    parse_json_file,
+    read_journal,
+    require_fields,
+    validate_drawings,
+    validate_family,
+    write_json_file,
+)
 
 UNION_FORMAT = "sfwidgets.union"
 PRODUCT_FORMAT = "sfwidgets.product"
@@ -53,8 +63,13 @@ def _is_composite_event(ev) -> bool:
     if "group" in ev:
         width = 3 if ev["op"] == "answer" else 2
         return isinstance(ev["group"], list) and all(
-            isinstance(g, list) and len(g) == width and is_int(g[0]) and is_int(g[1])
-            and (width == 2 or isinstance(g[2], bool)) for g in ev["group"])
+            isinstance(g, list)
+            and len(g) == width
+            and is_int(g[0])
+            and is_int(g[1])
+            and (width == 2 or isinstance(g[2], bool))
+            for g in ev["group"]
+        )
     return is_int(ev.get("m")) and is_int(ev.get("id")) and (ev["op"] == "undo" or isinstance(ev.get("legal"), bool))
 
 
@@ -132,8 +147,11 @@ class CompositePersistence:
         if self._journal is None or not self._history:
             return super().undo()
         group = self._history[-1]
-        redo = [(s, local, self._families[s].answers[-1][1]) for s, local in group
-                if self._families[s].answers and self._families[s].answers[-1][0] == local]
+        redo = [
+            (s, local, self._families[s].answers[-1][1])
+            for s, local in group
+            if self._families[s].answers and self._families[s].answers[-1][0] == local
+        ]
         self._collect = []
         try:
             result = super().undo()
@@ -182,8 +200,7 @@ class CompositePersistence:
         every later answer beside it (as `Family.save`; a failed save leaves the journaling as it was)."""
         path = Path(path)
         payload, digest = self._payload()  # each composite's own fields (union_payload, product_payload)
-        self._attach(save_file(path, digest, lambda: write_json_file(path, payload, digest, lock=True),
-                               self._journal))
+        self._attach(save_file(path, digest, lambda: write_json_file(path, payload, digest, lock=True), self._journal))
         self.path = path
         return path
 
@@ -193,14 +210,22 @@ class CompositePersistence:
         self._busy = True
         try:
             for m, evs in enumerate(member_events):
-                self._families[m].replay([{"op": "answer", "id": p, "legal": v} for p, v in evs],
-                                         f"{path}: member {m}", refresh=False)
+                self._families[m].replay(
+                    [{"op": "answer", "id": p, "legal": v} for p, v in evs], f"{path}: member {m}", refresh=False
+                )
             for g, group in enumerate(history):
-                if not isinstance(group, list) or not group or not all(
+                if (
+                    not isinstance(group, list)
+                    or not group
+                    or not all(
                         isinstance(e, list) and len(e) == 2 and is_int(e[0]) and is_int(e[1]) and 0 <= e[0] < M
-                        for e in group):
-                    raise FamilyFileError(f"{path}: history entry {g} should be a list of [member, question id] "
-                                          f"with members 0..{M - 1}, got {str(group)[:80]}")
+                        for e in group
+                    )
+                ):
+                    raise FamilyFileError(
+                        f"{path}: history entry {g} should be a list of [member, question id] "
+                        f"with members 0..{M - 1}, got {str(group)[:80]}"
+                    )
                 self._history.append([(int(s), int(local)) for s, local in group])
             if not is_int(turn) or not 0 <= turn < M:
                 raise FamilyFileError(f"{path}: turn should be a member index 0..{M - 1}, got {str(turn)[:20]}")
@@ -220,8 +245,10 @@ class CompositePersistence:
                 else:
                     last = self._history.pop() if self._history else None
                     if last is None or [list(e) for e in reversed(last)] != ev["group"]:
-                        raise FamilyFileError(f"{where}: an undo of {ev['group']} does not match the last answer "
-                                              f"given through the composite ({last})")
+                        raise FamilyFileError(
+                            f"{where}: an undo of {ev['group']} does not match the last answer "
+                            f"given through the composite ({last})"
+                        )
                     for m, pid in ev["group"]:
                         self._families[m].replay([{"op": "undo", "id": pid}], where, refresh=False)
         finally:
@@ -238,16 +265,28 @@ def check_composite(path: Path, raw, fmt: str) -> None:
     if raw.get("format") != fmt:
         raise FamilyFileError(f"{path}: not a {fmt} file (format is {str(raw.get('format'))[:60]!r})")
     if raw.get("version") != VERSION or not is_int(raw.get("version")):
-        raise FamilyFileError(f"{path}: unsupported {fmt} file version {str(raw.get('version'))[:20]}; this sfwidgets "
-                              f"reads version {VERSION}")
+        raise FamilyFileError(
+            f"{path}: unsupported {fmt} file version {str(raw.get('version'))[:20]}; this sfwidgets "
+            f"reads version {VERSION}"
+        )
     require_fields(path, raw, {"names": list, "order": str, "history": list, "turn": int, "history_sha256": str})
 
 
 def member_file(raw: dict, drawings, names, events) -> dict:
     """One member as a family file's fields (validated by `validate_family`)."""
-    return {"format": FORMAT, "version": VERSION, "drawings": drawings, "names": names, "rendering": raw["rendering"],
-            "strategy": raw["strategy"], "seed": raw["seed"], "max_level": raw["max_level"], "events": events,
-            "n_events": len(events) if isinstance(events, list) else 0, "current": None}
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "drawings": drawings,
+        "names": names,
+        "rendering": raw["rendering"],
+        "strategy": raw["strategy"],
+        "seed": raw["seed"],
+        "max_level": raw["max_level"],
+        "events": events,
+        "n_events": len(events) if isinstance(events, list) else 0,
+        "current": None,
+    }
 
 
 def load_composite(cls, path, read_only: bool, build):
@@ -309,17 +348,42 @@ def union_payload(u) -> tuple[dict, str]:
     st = u._state_fields()
     fam0 = u.families[0]
     digest = history_digest(st["member_events"], st["history"])
-    payload = {"format": UNION_FORMAT, "version": VERSION, "drawings": [d.to_dict() for d in u.drawings],
-               "names": list(u.names), "subsets": [list(s) for s in u.subsets], "rendering": u.rendering.to_dict(),
-               "strategy": fam0.strategy, "seed": fam0.seed, "max_level": fam0.max_level, "order": u.order,
-               "share_answers": u.share_answers, "members": [{"events": e} for e in st["member_events"]],
-               "history": st["history"], "turn": st["turn"], "current": u.current.tolist(), "history_sha256": digest}
+    payload = {
+        "format": UNION_FORMAT,
+        "version": VERSION,
+        "drawings": [d.to_dict() for d in u.drawings],
+        "names": list(u.names),
+        "subsets": [list(s) for s in u.subsets],
+        "rendering": u.rendering.to_dict(),
+        "strategy": fam0.strategy,
+        "seed": fam0.seed,
+        "max_level": fam0.max_level,
+        "order": u.order,
+        "share_answers": u.share_answers,
+        "members": [{"events": e} for e in st["member_events"]],
+        "history": st["history"],
+        "turn": st["turn"],
+        "current": u.current.tolist(),
+        "history_sha256": digest,
+    }
     return payload, digest
 
 
 def build_union(cls, oracle, path: Path, raw: dict):
-    require_fields(path, raw, {"drawings": list, "subsets": list, "rendering": dict, "strategy": str, "seed": int,
-                         "max_level": int, "share_answers": bool, "members": list})
+    require_fields(
+        path,
+        raw,
+        {
+            "drawings": list,
+            "subsets": list,
+            "rendering": dict,
+            "strategy": str,
+            "seed": int,
+            "max_level": int,
+            "share_answers": bool,
+            "members": list,
+        },
+    )
     validate_drawings(path, raw["drawings"], MAX_UNION_DRAWINGS)
     n = len(raw["drawings"])
     try:
@@ -333,11 +397,26 @@ def build_union(cls, oracle, path: Path, raw: dict):
             raise FamilyFileError(f"{path}: subset {s} should list drawings 0..{n - 1}, got {str(sub)[:60]}")
         if not isinstance(members[s], dict):
             raise FamilyFileError(f"{path}: member {s} should be an object with its events")
-        validate_member(path, s, "subset", member_file(raw, [raw["drawings"][i] for i in sub],
-                                                        [raw["names"][i] for i in sub], members[s].get("events")))
-    obj = cls(drawings_of(raw["drawings"]), subsets=subsets, rendering=raw["rendering"], strategy=raw["strategy"],
-              seed=raw["seed"], oracle=oracle, max_level=raw["max_level"], names=raw["names"], order=raw["order"],
-              share_answers=raw["share_answers"])
+        validate_member(
+            path,
+            s,
+            "subset",
+            member_file(
+                raw, [raw["drawings"][i] for i in sub], [raw["names"][i] for i in sub], members[s].get("events")
+            ),
+        )
+    obj = cls(
+        drawings_of(raw["drawings"]),
+        subsets=subsets,
+        rendering=raw["rendering"],
+        strategy=raw["strategy"],
+        seed=raw["seed"],
+        oracle=oracle,
+        max_level=raw["max_level"],
+        names=raw["names"],
+        order=raw["order"],
+        share_answers=raw["share_answers"],
+    )
     return obj, [m["events"] for m in members]
 
 
@@ -347,21 +426,43 @@ def product_payload(p) -> tuple[dict, str]:
 
     for i, part in enumerate(p.parts):
         if not isinstance(part, Family):
-            raise TypeError(f"save(): part {i} is a {type(part).__name__}; a product saves parts that are Family "
-                            "objects (save a composite part on its own)")
+            raise TypeError(
+                f"save(): part {i} is a {type(part).__name__}; a product saves parts that are Family "
+                "objects (save a composite part on its own)"
+            )
     st = p._state_fields()
     parts = []
     for part in p.parts:
         data = part.to_file_data()
-        parts.append({"format": FORMAT, "version": VERSION, "drawings": data.drawings, "names": data.names,
-                      "rendering": data.rendering, "strategy": data.strategy, "seed": data.seed,
-                      "max_level": data.max_level, "events": [[int(a), bool(b)] for a, b in data.events],
-                      "n_events": len(data.events), "current": data.current})
+        parts.append(
+            {
+                "format": FORMAT,
+                "version": VERSION,
+                "drawings": data.drawings,
+                "names": data.names,
+                "rendering": data.rendering,
+                "strategy": data.strategy,
+                "seed": data.seed,
+                "max_level": data.max_level,
+                "events": [[int(a), bool(b)] for a, b in data.events],
+                "n_events": len(data.events),
+                "current": data.current,
+            }
+        )
     digest = history_digest(st["member_events"], st["history"])
-    payload = {"format": PRODUCT_FORMAT, "version": VERSION, "parts": parts,
-               "point_map": [[list(o) for o in p.owners(i)] for i in range(p.template.n_points)],
-               "template": p.template.to_dict(), "names": list(p.names), "order": p.order,
-               "history": st["history"], "turn": st["turn"], "current": p.current.tolist(), "history_sha256": digest}
+    payload = {
+        "format": PRODUCT_FORMAT,
+        "version": VERSION,
+        "parts": parts,
+        "point_map": [[list(o) for o in p.owners(i)] for i in range(p.template.n_points)],
+        "template": p.template.to_dict(),
+        "names": list(p.names),
+        "order": p.order,
+        "history": st["history"],
+        "turn": st["turn"],
+        "current": p.current.tolist(),
+        "history_sha256": digest,
+    }
     return payload, digest
 
 
@@ -376,12 +477,23 @@ def build_product(cls, oracles, path: Path, raw: dict):
     for i, part in enumerate(parts_raw):
         validate_member(path, i, "part", part)
         data = validate_family(path, part)
-        parts.append(Family(drawings_of(data.drawings), rendering=data.rendering, strategy=data.strategy,
-                            seed=data.seed, max_level=data.max_level, names=data.names,
-                            oracle=None if oracles is None else oracles[i]))
+        parts.append(
+            Family(
+                drawings_of(data.drawings),
+                rendering=data.rendering,
+                strategy=data.strategy,
+                seed=data.seed,
+                max_level=data.max_level,
+                names=data.names,
+                oracle=None if oracles is None else oracles[i],
+            )
+        )
     validate_drawings(path, [raw["template"], raw["template"]])  # one drawing, checked as a family's are
-    obj = cls(parts, point_map=raw["point_map"], template=Drawing.from_dict(raw["template"]), names=raw["names"],
-              order=raw["order"])
+    obj = cls(
+        parts,
+        point_map=raw["point_map"],
+        template=Drawing.from_dict(raw["template"]),
+        names=raw["names"],
+        order=raw["order"],
+    )
     return obj, [part["events"] for part in parts_raw]
-
-

@@ -17,9 +17,9 @@ own it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
-from typing import Sequence
 
 import numpy as np
 
@@ -94,13 +94,20 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         return product_payload(self)
 
     @classmethod
-    def load(cls, path, oracles=None, read_only: bool = False) -> "ProductFamily":
+    def load(cls, path, oracles=None, read_only: bool = False) -> ProductFamily:
         """Read a product saved with `save` (parts that are Family objects) and replay its journal (as
         `Family.load`). oracles: None or one function (part Drawing -> bool) per part."""
         return load_composite(cls, path, read_only, partial(build_product, cls, oracles))
 
-    def __init__(self, parts: Sequence, point_map=None, template: Drawing | None = None,
-                 names: Sequence[str] | None = None, order: str = "least_settled", **kwargs):
+    def __init__(
+        self,
+        parts: Sequence,
+        point_map=None,
+        template: Drawing | None = None,
+        names: Sequence[str] | None = None,
+        order: str = "least_settled",
+        **kwargs,
+    ):
         check_kwargs("ProductFamily", kwargs, "parts, point_map, template, names, order")
         super().__init__()
         self._building = False
@@ -123,9 +130,11 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         counts = [int(f.template.n_points) for f in parts]
         if point_map is None:
             if template is None:
-                template = Drawing([c for f in parts for c in f.template.curves],
-                                   closed=[c for f in parts for c in f.template.closed],
-                                   style=[s for f in parts for s in f.template.style])
+                template = Drawing(
+                    [c for f in parts for c in f.template.curves],
+                    closed=[c for f in parts for c in f.template.closed],
+                    style=[s for f in parts for s in f.template.style],
+                )
             point_map = [[(p, j)] for p in range(len(parts)) for j in range(counts[p])]
         elif template is None:
             raise ValueError("a point_map needs the whole drawing's template (its curves, closed flags and styles)")
@@ -156,18 +165,22 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
             if a.shape == (2,):
                 a = a[None]
             if a.ndim != 2 or a.shape[1] != 2 or len(a) == 0 or not np.issubdtype(a.dtype, np.integer):
-                raise ValueError(f"point_map entry {i} must be a (part, point) pair of ints or a list of them, "
-                                 f"got {e!r}")
+                raise ValueError(
+                    f"point_map entry {i} must be a (part, point) pair of ints or a list of them, got {e!r}"
+                )
             owners = []
             for part, j in a.tolist():
                 if not 0 <= part < len(counts):
                     raise ValueError(f"point_map entry {i} names part {part}; there are {len(counts)} parts")
                 if not 0 <= j < counts[part]:
-                    raise ValueError(f"point_map entry {i} names point {j} of part {part}, which has "
-                                     f"{counts[part]} points")
+                    raise ValueError(
+                        f"point_map entry {i} names point {j} of part {part}, which has {counts[part]} points"
+                    )
                 if (part, j) in used:
-                    raise ValueError(f"point {j} of part {part} is used by whole points {used[(part, j)]} and {i}; "
-                                     "each part point belongs to one whole point")
+                    raise ValueError(
+                        f"point {j} of part {part} is used by whole points {used[(part, j)]} and {i}; "
+                        "each part point belongs to one whole point"
+                    )
                 used[(part, j)] = i
                 owners.append((int(part), int(j)))
             if len({p for p, _ in owners}) != len(owners):
@@ -180,8 +193,15 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         return out
 
     @classmethod
-    def from_drawings(cls, drawings: Sequence[Drawing], curve_groups, oracles=None, names=None,
-                      order: str = "least_settled", **family_kwargs) -> "ProductFamily":
+    def from_drawings(
+        cls,
+        drawings: Sequence[Drawing],
+        curve_groups,
+        oracles=None,
+        names=None,
+        order: str = "least_settled",
+        **family_kwargs,
+    ) -> ProductFamily:
         """Split registered whole drawings into parts by curve groups; one Family per part.
 
         oracles: None or one function (part Drawing -> bool) per part. family_kwargs go to
@@ -194,10 +214,13 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         n_parts = len(split[0])
         if oracles is not None and len(oracles) != n_parts:
             raise ValueError(f"{len(oracles)} oracles for {n_parts} parts")
-        parts = [Family([s[p] for s in split], oracle=None if oracles is None else oracles[p], **family_kwargs)
-                 for p in range(n_parts)]
-        return cls(parts, point_map=curve_point_map(drawings[0], curve_groups), template=drawings[0], names=names,
-                   order=order)
+        parts = [
+            Family([s[p] for s in split], oracle=None if oracles is None else oracles[p], **family_kwargs)
+            for p in range(n_parts)
+        ]
+        return cls(
+            parts, point_map=curve_point_map(drawings[0], curve_groups), template=drawings[0], names=names, order=order
+        )
 
     # ------------------------------------------------------------------ configuration
     @property
@@ -213,15 +236,19 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         return int(sum(self.sizes))
 
     def __repr__(self) -> str:
-        return (f"ProductFamily({len(self.sizes)} parts {self.names} with {self.sizes} drawings; "
-                f"{self.template.n_points} points{', some shared' if self.has_shared_points else ''})")
+        return (
+            f"ProductFamily({len(self.sizes)} parts {self.names} with {self.sizes} drawings; "
+            f"{self.template.n_points} points{', some shared' if self.has_shared_points else ''})"
+        )
 
     def split(self, w) -> list[np.ndarray]:
         """The per-part weights of a concatenated configuration ((n_weights,) or (k, n_weights))."""
         w = np.asarray(w, dtype=np.float64)
         if w.shape[-1] != self.n_weights:
-            raise ValueError(f"a configuration has {self.n_weights} weights ({' + '.join(map(str, self.sizes))} "
-                             f"for the parts), got shape {w.shape}")
+            raise ValueError(
+                f"a configuration has {self.n_weights} weights ({' + '.join(map(str, self.sizes))} "
+                f"for the parts), got shape {w.shape}"
+            )
         return [w[..., sl] for sl in self._slices]
 
     def join(self, pieces) -> np.ndarray:
@@ -278,10 +305,16 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         except (TypeError, ValueError):
             a = None
         if a is None or a.shape != (self.n_weights,):
-            raise ArgumentError(f"{name} must be a configuration of {self.n_weights} weights "
-                                f"({' + '.join(map(str, self.sizes))} for the parts), got {w!r}")
-        return self.join([check_weights(f"{name} (part {i})", p, k, normalise=normalise)
-                          for i, (p, k) in enumerate(zip(self.split(a), self.sizes))])
+            raise ArgumentError(
+                f"{name} must be a configuration of {self.n_weights} weights "
+                f"({' + '.join(map(str, self.sizes))} for the parts), got {w!r}"
+            )
+        return self.join(
+            [
+                check_weights(f"{name} (part {i})", p, k, normalise=normalise)
+                for i, (p, k) in enumerate(zip(self.split(a), self.sizes))
+            ]
+        )
 
     def pieces(self, w) -> list[np.ndarray]:
         """The parts' weight vectors of a configuration (`split`)."""
@@ -292,7 +325,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         return self.join(pieces)
 
     def piece_label(self, p: int) -> str:
-        """" of part p (its name)", for messages about part p's weights."""
+        """ " of part p (its name)", for messages about part p's weights."""
         return f" of part {p} ({self.names[p]})"
 
     def example_labels(self) -> list[str]:
@@ -301,8 +334,14 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     # ------------------------------------------------------------------ questions
     def _wrap(self, p: int, q) -> PartQuestion:
-        return PartQuestion(id=int(self._offsets[p]) + int(q.id), weights=q.weights, drawing=q.drawing,
-                            level=int(q.level), part=p, part_id=int(q.id))
+        return PartQuestion(
+            id=int(self._offsets[p]) + int(q.id),
+            weights=q.weights,
+            drawing=q.drawing,
+            level=int(q.level),
+            part=p,
+            part_id=int(q.id),
+        )
 
     # ------------------------------------------------------------------ rendering
     def _blend(self, W: np.ndarray) -> np.ndarray:
@@ -375,8 +414,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         """(k, n_parts) bool: is part p's weight vector of each row inside part p's complex."""
         self._require_complex()
         W = np.atleast_2d(np.asarray(W, dtype=np.float64))
-        return np.stack([fam.complex.contains(piece, tol) for fam, piece in zip(self._families, self.split(W))],
-                        axis=1)
+        return np.stack([fam.complex.contains(piece, tol) for fam, piece in zip(self._families, self.split(W))], axis=1)
 
     def outside_parts(self, w, tol: float = DEFAULT_TOL) -> list[int]:
         """The parts whose complex does not hold their weights of w; [] when inside or not built."""
@@ -398,24 +436,29 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def tug_factors(self) -> list[TugFactor]:
         """One factor per part: its ImageSpace, its offset in the configuration, its points' whole points."""
-        return [TugFactor(fam.space, sl.start, self.part_point_indices(p))
-                for p, (fam, sl) in enumerate(zip(self._families, self._slices))]
+        return [
+            TugFactor(fam.space, sl.start, self.part_point_indices(p))
+            for p, (fam, sl) in enumerate(zip(self._families, self._slices))
+        ]
 
     # ------------------------------------------------------------------ operations
     def _score_weights(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """n configurations: every part's weights uniform random."""
         return self.join([rng.dirichlet(np.ones(k), size=n) for k in self.sizes])
 
-    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None,
-               spread: float = 0.1) -> np.ndarray:
+    def sample(self, k: int, seed: int = 0, density: float | None = None, near=None, spread: float = 0.1) -> np.ndarray:
         """(k, n_weights) configurations: independent samples of every factor, each with
         `density` as its own `sample` means it (None: each part's default)."""
         k, seed = check_int("k", k, minimum=0, maximum=MAX_SAMPLES), check_seed("seed", seed, allow_none=True)
         self._require_complex()
         seeds = [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(len(self._families))]
         nears = [None] * len(self._families) if near is None else self.split(self.check_config("near", near))
-        return self.join([fam.sample(k, seed=s, density=density, near=n, spread=spread)
-                          for fam, s, n in zip(self._families, seeds, nears)])
+        return self.join(
+            [
+                fam.sample(k, seed=s, density=density, near=n, spread=spread)
+                for fam, s, n in zip(self._families, seeds, nears)
+            ]
+        )
 
     def morph(self, w_from, w_to, steps: int = 50, shorten: bool = True) -> np.ndarray:
         """(steps, n_weights): one morph per factor, all with `steps` rows."""
@@ -426,8 +469,10 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
 
     def morph_result(self, w_from, w_to, steps: int = 50, shorten: bool = True):
         """Not one result: a product morphs factor by factor (`morph`, or each part's `morph_result`)."""
-        raise NotImplementedError("a ProductFamily morphs factor by factor: use morph(), or parts[i].morph_result() "
-                                  "on the parts' weights (split())")
+        raise NotImplementedError(
+            "a ProductFamily morphs factor by factor: use morph(), or parts[i].morph_result() "
+            "on the parts' weights (split())"
+        )
 
     def project(self, drawing) -> ProductProjection:
         """Each part's points projected into its family; exact for the whole when no point is shared."""
@@ -436,8 +481,9 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         parts = tuple(fam.project(K[idx]) for fam, idx in zip(self._families, self._whole_of))
         w = self.join([p.weights for p in parts])
         pts = self.render_batch(w[None])[0]
-        return ProductProjection(weights=w, drawing=self.template.with_points(pts),
-                                 distance=float(np.linalg.norm(pts - K)), parts=parts)
+        return ProductProjection(
+            weights=w, drawing=self.template.with_points(pts), distance=float(np.linalg.norm(pts - K)), parts=parts
+        )
 
     def tug_result(self, w, point_index, target_xy, shared: str = "all", pinned=None, **kwargs) -> ProductTug:
         """Like `tug`, with every moved part's TugResult.
@@ -468,7 +514,7 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
             for part, j in owners:
                 per_part.setdefault(part, []).append((j, t))
         pins: dict[int, list[int]] = {}
-        for q in ([] if pinned is None else np.atleast_1d(pinned).tolist()):
+        for q in [] if pinned is None else np.atleast_1d(pinned).tolist():
             for part, j in self._owners[check_index("pinned point", q, n)]:
                 pins.setdefault(part, []).append(j)
         pieces = list(self.split(w))

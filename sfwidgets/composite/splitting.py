@@ -47,8 +47,12 @@ def split_drawing(drawing: Drawing, curve_groups) -> list[Drawing]:
     if not isinstance(drawing, Drawing):
         raise TypeError(f"split_drawing needs a Drawing, got {type(drawing).__name__}")
     groups = _check_groups(drawing, curve_groups, cover=False)
-    return [Drawing([drawing.curves[c] for c in g], closed=[drawing.closed[c] for c in g],
-                    style=[drawing.style[c] for c in g]) for g in groups]
+    return [
+        Drawing(
+            [drawing.curves[c] for c in g], closed=[drawing.closed[c] for c in g], style=[drawing.style[c] for c in g]
+        )
+        for g in groups
+    ]
 
 
 def curve_point_map(drawing: Drawing, curve_groups) -> list[list[tuple[int, int]]]:

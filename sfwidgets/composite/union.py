@@ -24,9 +24,9 @@ subsets agree there.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -42,8 +42,15 @@ from .authoring import ORDERS, CompositeAuthoring
 from .merge import MergedComplex, UnionComplex, exact_keys, merge_complexes
 from .persist import UNION_FORMAT, CompositePersistence, build_union, load_composite, union_payload
 
-__all__ = ["UnionFamily", "UnionQuestion", "UnionComplex", "MergedComplex", "merge_complexes", "complex_at_level",
-           "ORDERS"]
+__all__ = [
+    "UnionFamily",
+    "UnionQuestion",
+    "UnionComplex",
+    "MergedComplex",
+    "merge_complexes",
+    "complex_at_level",
+    "ORDERS",
+]
 
 
 # ---------------------------------------------------------------------- questions
@@ -61,7 +68,6 @@ class UnionQuestion:
 
     def _repr_svg_(self) -> str:
         return self.drawing._repr_svg_()
-
 
 
 def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
@@ -100,23 +106,40 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         return union_payload(self)
 
     @classmethod
-    def load(cls, path, oracle=None, read_only: bool = False) -> "UnionFamily":
+    def load(cls, path, oracle=None, read_only: bool = False) -> UnionFamily:
         """Read a union saved with `save` and replay its journal (as `Family.load`): same answers in every
         subset, same history for undo, same next question."""
         return load_composite(cls, path, read_only, partial(build_union, cls, oracle))
 
-    def __init__(self, drawings: Sequence[Drawing], subsets=None, rendering="linear", strategy: str = "adaptive",
-                 seed: int = 0, oracle: Callable[[Drawing], bool] | None = None, max_level: int | None = None,
-                 names: Sequence[str] | None = None, order: str = "least_settled", share_answers: bool = True,
-                 max_size: int = 4, **kwargs):
-        check_kwargs("UnionFamily", kwargs, "subsets, rendering, strategy, seed, oracle, max_level, names, order, "
-                     "share_answers, max_size")
+    def __init__(
+        self,
+        drawings: Sequence[Drawing],
+        subsets=None,
+        rendering="linear",
+        strategy: str = "adaptive",
+        seed: int = 0,
+        oracle: Callable[[Drawing], bool] | None = None,
+        max_level: int | None = None,
+        names: Sequence[str] | None = None,
+        order: str = "least_settled",
+        share_answers: bool = True,
+        max_size: int = 4,
+        **kwargs,
+    ):
+        check_kwargs(
+            "UnionFamily",
+            kwargs,
+            "subsets, rendering, strategy, seed, oracle, max_level, names, order, share_answers, max_size",
+        )
         super().__init__()
         drawings, self._points = check_example_drawings(drawings)
         self.drawings = drawings
         self.template = drawings[0]
-        self.names = (check_names(names, len(drawings)) if names is not None
-                      else [f"drawing {i + 1}" for i in range(len(drawings))])
+        self.names = (
+            check_names(names, len(drawings))
+            if names is not None
+            else [f"drawing {i + 1}" for i in range(len(drawings))]
+        )
         if subsets is None:
             from .grouping import propose_subsets
 
@@ -128,9 +151,18 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         self.share_answers = check_bool_label("share_answers", share_answers)
         if max_level is None:
             max_level = default_union_level(self.subsets, strategy)
-        families = [Family([drawings[i] for i in s], rendering=rendering, strategy=strategy, seed=seed,
-                           oracle=oracle, max_level=max_level, names=[self.names[i] for i in s])
-                    for s in self.subsets]
+        families = [
+            Family(
+                [drawings[i] for i in s],
+                rendering=rendering,
+                strategy=strategy,
+                seed=seed,
+                oracle=oracle,
+                max_level=max_level,
+                names=[self.names[i] for i in s],
+            )
+            for s in self.subsets
+        ]
         self._check_branches(families)
         self._init_authoring(families, order)
         self.complex: SimplicialComplex | None = None
@@ -164,8 +196,10 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
 
     def __repr__(self) -> str:
         cx = "not built" if self.complex is None else repr(self.complex)
-        return (f"UnionFamily({self.n_d} drawings in {len(self.subsets)} subsets {self.subsets}; "
-                f"{len(self.answers)} answers; complex {cx})")
+        return (
+            f"UnionFamily({self.n_d} drawings in {len(self.subsets)} subsets {self.subsets}; "
+            f"{len(self.answers)} answers; complex {cx})"
+        )
 
     def _check_branches(self, families: list[Family]) -> None:
         """Nonlinear maps unwrap angles per family: each subset must blend on the union's branch."""
@@ -177,7 +211,8 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
                 raise ValueError(
                     f"subset {s}: its {self.rendering.name} parameters (turning angles) unwrap onto a different "
                     "branch than the union's, so its blends would not be the union's blends; use rendering='linear' "
-                    "or order the drawings so that every subset's angles stay within pi of drawing 0's")
+                    "or order the drawings so that every subset's angles stay within pi of drawing 0's"
+                )
 
     def embed(self, s: int, local) -> np.ndarray:
         """Weights of subset s ((k,) or (r, k)) as weights over all n drawings."""
@@ -216,8 +251,15 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
     # ------------------------------------------------------------------ questions
     def _wrap(self, s: int, q) -> UnionQuestion:
         w = self.embed(s, q.weights)
-        return UnionQuestion(id=int(self._offsets[s]) + int(q.id), weights=w, drawing=self.render(w),
-                             level=int(q.level), subset=s, subset_id=int(q.id), subset_weights=q.weights)
+        return UnionQuestion(
+            id=int(self._offsets[s]) + int(q.id),
+            weights=w,
+            drawing=self.render(w),
+            level=int(q.level),
+            subset=s,
+            subset_id=int(q.id),
+            subset_weights=q.weights,
+        )
 
     def _shared_points(self) -> dict:
         """For every subset, {exact key of the embedded weights: id} of its points on a face
@@ -284,8 +326,9 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
     def _score_weights(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """Uniform in the subsets' simplices (n split evenly), the only places the union covers."""
         per = max(1, n // len(self.subsets))
-        return np.concatenate([self.embed(s, rng.dirichlet(np.ones(len(sub)), size=per))
-                               for s, sub in enumerate(self.subsets)])
+        return np.concatenate(
+            [self.embed(s, rng.dirichlet(np.ones(len(sub)), size=per)) for s, sub in enumerate(self.subsets)]
+        )
 
     # ------------------------------------------------------------------ operations
     def project(self, drawing, method: str = "subsets") -> Projection:
@@ -319,10 +362,13 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         from ..ops.imagespace import ImageSpace
 
         if getattr(self, "_spaces_version", None) != self.complex_version:
-            self._spaces = [ImageSpace(part, fam.rendering, fam.example_params) if len(part) else None
-                            for part, fam in zip(self.complex.parts, self._families)]
+            self._spaces = [
+                ImageSpace(part, fam.rendering, fam.example_params) if len(part) else None
+                for part, fam in zip(self.complex.parts, self._families)
+            ]
             self._spaces_version = self.complex_version
         return self._spaces
+
 
 def default_union_level(subsets, strategy: str = "adaptive") -> int:
     """The deepest level of every subset of a union: at most each subset's own default, and

@@ -18,8 +18,8 @@ Meanings, for curve i and j (touching always counts as meeting):
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import numpy as np
 import shapely
@@ -60,7 +60,8 @@ class CurveRule:
         if tuple(drawing.counts) != self.counts or tuple(drawing.closed) != self.closed:
             raise ValueError(
                 f"drawing has curves with point counts {drawing.counts} (closed {drawing.closed}); this "
-                f"oracle is for point counts {list(self.counts)} (closed {list(self.closed)})")
+                f"oracle is for point counts {list(self.counts)} (closed {list(self.closed)})"
+            )
 
     def check(self, drawing: Drawing) -> bool:
         """True if ``drawing`` is legal, with one shapely geometry per curve."""
@@ -129,7 +130,7 @@ class CurveRule:
         return legal
 
     def _curve(self, pts: np.ndarray, c: int) -> np.ndarray:
-        return pts[:, self.offsets[c]:self.offsets[c + 1]]
+        return pts[:, self.offsets[c] : self.offsets[c + 1]]
 
     def _geoms(self, pts: np.ndarray, c: int) -> np.ndarray:
         curve = self._curve(pts, c)

@@ -30,8 +30,17 @@ from .subdivision import subdivision_figure
 from .svg import DECIMALS, SVGFigure, rounded  # noqa: F401
 from .views import DEFAULT_VIEW, corner_positions, view_direction  # noqa: F401 - the 3-D widget's
 
-__all__ = ["SVGFigure", "simplex_figure", "subdivision_figure", "diffusion_figure", "complex_figure", "strip",
-           "side_by_side", "rounded", "COLORS"]
+__all__ = [
+    "SVGFigure",
+    "simplex_figure",
+    "subdivision_figure",
+    "diffusion_figure",
+    "complex_figure",
+    "strip",
+    "side_by_side",
+    "rounded",
+    "COLORS",
+]
 
 # Shown and pickled under the path they are imported from.
 for _name in __all__:

@@ -22,8 +22,15 @@ def _value_color(v: np.ndarray) -> np.ndarray:
     return np.array([f"#{r:02x}{g:02x}{b:02x}" for r, g, b in rgb])
 
 
-def diffusion_figure(source, level: int | None = None, iterations: int = 4, d: int | None = None,
-                     panel: float = 210, values: bool = False, title: str = "") -> SVGFigure:
+def diffusion_figure(
+    source,
+    level: int | None = None,
+    iterations: int = 4,
+    d: int | None = None,
+    panel: float = 210,
+    values: bool = False,
+    title: str = "",
+) -> SVGFigure:
     """The Eq. 1 values after each of the first `iterations` iterations on one level (Fig. 3).
 
     source: a Family of 3 drawings (its answers at `level`, default the current level) or a
@@ -54,8 +61,9 @@ def diffusion_figure(source, level: int | None = None, iterations: int = 4, d: i
     lv = subdivision_level(d, int(level))
     status = np.asarray(status, dtype=np.float64)
     if status.shape != (len(lv.numerators),):
-        raise ValueError(f"status must have one entry per level-{level} point ({len(lv.numerators)}), "
-                         f"got shape {status.shape}")
+        raise ValueError(
+            f"status must have one entry per level-{level} point ({len(lv.numerators)}), got shape {status.shape}"
+        )
     if not np.isin(status, (-1, 0, 1)).all():
         raise ValueError("status entries must be +1 (legal), -1 (illegal) or 0 (unknown)")
     if iterations < 1:
@@ -73,21 +81,54 @@ def diffusion_figure(source, level: int | None = None, iterations: int = 4, d: i
         frame = Frame.fit(TRIANGLE, col * panel + 14, 26, panel - 28, panel - 36)
         rad = float(np.clip(0.27 * np.sqrt(3) * frame.r / (1 << int(level)), 2.0, 7.0))  # spacing x 0.27
         P = frame(U)
-        canvas.add(element("path", cls="edges", d=segments_data(P[e[:, 0]], P[e[:, 1]]), stroke="#c4c4c4",
-                           stroke_width="0.8", fill="none"))
+        canvas.add(
+            element(
+                "path",
+                cls="edges",
+                d=segments_data(P[e[:, 0]], P[e[:, 1]]),
+                stroke="#c4c4c4",
+                stroke_width="0.8",
+                fill="none",
+            )
+        )
         colors = _value_color(v)
         for i in np.flatnonzero(unknown):
-            canvas.circles(P[i], rad, fill=colors[i], stroke="#9a9a9a", stroke_width=0.6, cls="value unknown",
-                           data_iteration=col + 1, data_point=int(i), data_value=num(v[i]))
+            canvas.circles(
+                P[i],
+                rad,
+                fill=colors[i],
+                stroke="#9a9a9a",
+                stroke_width=0.6,
+                cls="value unknown",
+                data_iteration=col + 1,
+                data_point=int(i),
+                data_value=num(v[i]),
+            )
         for i in np.flatnonzero(~unknown):
-            canvas.circles(P[i], rad * 1.25, fill=colors[i], stroke="#222222", stroke_width=1.2, cls="value known",
-                           data_iteration=col + 1, data_point=int(i), data_value=num(v[i]))
+            canvas.circles(
+                P[i],
+                rad * 1.25,
+                fill=colors[i],
+                stroke="#222222",
+                stroke_width=1.2,
+                cls="value known",
+                data_iteration=col + 1,
+                data_point=int(i),
+                data_value=num(v[i]),
+            )
         if values:
             for i in np.flatnonzero(unknown):
                 canvas.text(P[i][0], P[i][1] - rad - 2, num(v[i]), size=7, fill="#444444")
         if col == len(steps) - 1 and pending is not None:
-            canvas.circles(P[pending], rad + 3.5, fill="none", stroke="#000000", stroke_width=1.4, cls="next",
-                           data_point=int(pending))
+            canvas.circles(
+                P[pending],
+                rad + 3.5,
+                fill="none",
+                stroke="#000000",
+                stroke_width=1.4,
+                cls="next",
+                data_point=int(pending),
+            )
         canvas.text(col * panel + panel / 2, 16, f"iteration {col + 1}", size=13, fill=COLORS["text"])
     # colour bar
     bar_w, x0, y0 = min(240.0, panel * iterations - 180), 12.0, panel + 10
@@ -97,8 +138,14 @@ def diffusion_figure(source, level: int | None = None, iterations: int = 4, d: i
         canvas.rect(x0 + k * bar_w / 8, y0, bar_w / 8 + 0.3, 10, fill=cols[k] if k < 4 else cols[k + 1])
     canvas.rect(x0, y0, bar_w, 10, fill="none", stroke="#888888", stroke_width=0.6)
     for val, anchor in ((-1, "start"), (0, "middle"), (1, "end")):
-        canvas.text(x0 + (val + 1) / 2 * bar_w, y0 + 22, {-1: "-1 illegal", 0: "0", 1: "+1 legal"}[val],
-                    size=10, anchor=anchor, fill=COLORS["text"])
+        canvas.text(
+            x0 + (val + 1) / 2 * bar_w,
+            y0 + 22,
+            {-1: "-1 illegal", 0: "0", 1: "+1 legal"}[val],
+            size=10,
+            anchor=anchor,
+            fill=COLORS["text"],
+        )
     rad = min(rad, 5.0)
     canvas.circles([(x0 + bar_w + 24, y0 + 5)], rad * 1.25, fill="#ffffff", stroke="#222222", stroke_width=1.2)
     canvas.text(x0 + bar_w + 34, y0 + 9, "classified", size=10, anchor="start", fill=COLORS["text"])

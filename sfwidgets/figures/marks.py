@@ -6,7 +6,7 @@ green, edges red); a legend is laid out in rows that fit the figure's width.
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -15,10 +15,20 @@ from .svg import Canvas
 
 # Same colours as the ComplexView widget (paper Fig. 4: tetrahedra blue, triangles green, edges red).
 COLORS = {
-    "tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
-    "legal": "#2ca02c", "illegal": "#d62728", "unknown": "#b8b8b8", "region": "#bfe3bf",
-    "outline": "#8a8a8a", "mesh": "#9a9a9a", "path": "#ff8c00", "text": "#333333",
+    "tetrahedra": "#1f5fd6",
+    "triangles": "#2ca02c",
+    "edges": "#d62728",
+    "points": "#7b3fa0",
+    "legal": "#2ca02c",
+    "illegal": "#d62728",
+    "unknown": "#b8b8b8",
+    "region": "#bfe3bf",
+    "outline": "#8a8a8a",
+    "mesh": "#9a9a9a",
+    "path": "#ff8c00",
+    "text": "#333333",
 }
+
 
 def as_complex(source, what: str) -> tuple[SimplicialComplex | None, object]:
     """(complex or None, family or None) from a Family or a SimplicialComplex."""
@@ -84,8 +94,9 @@ def marks_and_paths(canvas: Canvas, to_px: Callable, paths, marks) -> None:
         else:
             P, color, dash = item, COLORS["path"], None
         P = np.asarray(P, dtype=np.float64)
-        canvas.polyline(to_px(P), stroke=color, stroke_width=2.2, stroke_linejoin="round", stroke_dasharray=dash,
-                        cls="path")
+        canvas.polyline(
+            to_px(P), stroke=color, stroke_width=2.2, stroke_linejoin="round", stroke_dasharray=dash, cls="path"
+        )
     for m in marks:
         w, label = (m, None) if not isinstance(m, tuple) else m
         xy = to_px(np.asarray(w, dtype=np.float64)[None])[0]

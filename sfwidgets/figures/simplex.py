@@ -3,7 +3,7 @@ points, and in-between drawings placed around it at their weights with arrows.""
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import shapely
@@ -19,10 +19,22 @@ from .views import TRIANGLE, Frame, weights_xy
 MAX_RINGS = 1000  # simplex_figure draws the unasked points of a level only up to this many
 
 
-def simplex_figure(source, level: int | None = None, samples: bool = True, inbetweens=(),
-                   oracle: Callable[[Drawing], bool] | None = None, examples: bool = True, mesh: bool = False,
-                   paths=(), marks=(), size: float = 620, thumb: float = 96, labels: Sequence[str] | None = None,
-                   legend: bool = True, title: str = "") -> SVGFigure:
+def simplex_figure(
+    source,
+    level: int | None = None,
+    samples: bool = True,
+    inbetweens=(),
+    oracle: Callable[[Drawing], bool] | None = None,
+    examples: bool = True,
+    mesh: bool = False,
+    paths=(),
+    marks=(),
+    size: float = 620,
+    thumb: float = 96,
+    labels: Sequence[str] | None = None,
+    legend: bool = True,
+    title: str = "",
+) -> SVGFigure:
     """The interpolation triangle of 3 drawings: legal region, sample points, in-betweens (Fig. 1).
 
     source: a Family of 3 drawings (the complex of its last build is filled; without a build
@@ -40,10 +52,14 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
     cx, fam = as_complex(source, "simplex_figure")
     n_d = cx.n_d if cx is not None else fam.n_d
     if n_d != 3:
-        raise ValueError(f"simplex_figure shows the triangle of 3 drawings, this family has {n_d}; "
-                         "use complex_figure for 4 drawings")
-    W_in = check_weights("inbetweens", np.atleast_2d(np.asarray(inbetweens, dtype=np.float64)), 3, rows=True) \
-        if len(inbetweens) else np.zeros((0, 3))
+        raise ValueError(
+            f"simplex_figure shows the triangle of 3 drawings, this family has {n_d}; use complex_figure for 4 drawings"
+        )
+    W_in = (
+        check_weights("inbetweens", np.atleast_2d(np.asarray(inbetweens, dtype=np.float64)), 3, rows=True)
+        if len(inbetweens)
+        else np.zeros((0, 3))
+    )
     if (len(W_in) or examples) and fam is None:
         W_in, examples = np.zeros((0, 3)), False  # a bare complex has no drawings to show
     show_thumbs = bool(len(W_in)) or examples
@@ -101,20 +117,38 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
                 if isinstance(poly, Polygon) and not poly.is_empty:
                     rings.append(np.asarray(poly.exterior.coords)[:-1])
                     rings.extend(np.asarray(h.coords)[:-1] for h in poly.interiors)
-            canvas.add(element("path", cls="region", d=path_data(rings), fill=COLORS["region"], fill_rule="evenodd",
-                               stroke=COLORS["triangles"], stroke_width="1.2"))
+            canvas.add(
+                element(
+                    "path",
+                    cls="region",
+                    d=path_data(rings),
+                    fill=COLORS["region"],
+                    fill_rule="evenodd",
+                    stroke=COLORS["triangles"],
+                    stroke_width="1.2",
+                )
+            )
             if mesh:
                 e = cx.edges
-                canvas.add(element("path", cls="mesh", d=segments_data(P[e[:, 0]], P[e[:, 1]]), stroke=COLORS["mesh"],
-                                   stroke_width="0.4", fill="none"))
+                canvas.add(
+                    element(
+                        "path",
+                        cls="mesh",
+                        d=segments_data(P[e[:, 0]], P[e[:, 1]]),
+                        stroke=COLORS["mesh"],
+                        stroke_width="0.4",
+                        fill="none",
+                    )
+                )
         for j in np.flatnonzero(k == 2):
             a, b = to_px(cx.simplex_points(int(j)))
             canvas.line(a, b, stroke=COLORS["edges"], stroke_width=2, cls="edge")
         for j in np.flatnonzero(k == 1):
             canvas.circles(to_px(cx.simplex_points(int(j))), 3, fill=COLORS["edges"], cls="vertex")
     # the boundary of the interpolation space (dotted, as in the paper)
-    canvas.polygon(corners, fill="none", stroke=COLORS["outline"], stroke_width=1.2, stroke_dasharray="2 3",
-                   cls="outline")
+    canvas.polygon(
+        corners, fill="none", stroke=COLORS["outline"], stroke_width=1.2, stroke_dasharray="2 3", cls="outline"
+    )
 
     # sample points
     if sample_data is not None:
@@ -125,11 +159,21 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
             sel = status == s
             if sel.any():
                 if s == 0:
-                    canvas.circles(P[sel], 0.7 * radius, fill="white", stroke=COLORS["unknown"], stroke_width=0.7,
-                                   cls="sample unknown")
+                    canvas.circles(
+                        P[sel],
+                        0.7 * radius,
+                        fill="white",
+                        stroke=COLORS["unknown"],
+                        stroke_width=0.7,
+                        cls="sample unknown",
+                    )
                 else:
-                    canvas.circles(P[sel], radius, fill=COLORS["legal"] if s > 0 else COLORS["illegal"],
-                                   cls="sample legal" if s > 0 else "sample illegal")
+                    canvas.circles(
+                        P[sel],
+                        radius,
+                        fill=COLORS["legal"] if s > 0 else COLORS["illegal"],
+                        cls="sample legal" if s > 0 else "sample illegal",
+                    )
 
     marks_and_paths(canvas, to_px, paths, marks)
 
@@ -144,8 +188,9 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
             u = w @ TRIANGLE
             ang = np.arctan2(u[1], u[0]) if np.hypot(*u) > 1e-6 else np.pi / 2
             items.append((ang, w, "(" + ", ".join(num(v) for v in w) + ")", False))
-        angles = _spread_angles(np.array([it[0] for it in items]), np.array([it[3] for it in items]),
-                                min_sep=1.12 * thumb / (r * ring))
+        angles = _spread_angles(
+            np.array([it[0] for it in items]), np.array([it[3] for it in items]), min_sep=1.12 * thumb / (r * ring)
+        )
         drawings = fam.render_drawings(np.array([it[1] for it in items]))
         vb = fitted_viewbox([rounded(d) for d in drawings])
         legal = None
@@ -165,11 +210,27 @@ def simplex_figure(source, level: int | None = None, samples: bool = True, inbet
                 color = "#777777" if ok is None else (COLORS["legal"] if ok else COLORS["illegal"])
                 dash = "4 2"
             state = "" if is_ex or ok is None else (" legal" if ok else " illegal")
-            canvas.rect(x0, y0, thumb, thumb, fill="white", stroke=color, stroke_width=1.4, rx=4,
-                        stroke_dasharray=dash, cls=("thumb example" if is_ex else "thumb inbetween") + state)
+            canvas.rect(
+                x0,
+                y0,
+                thumb,
+                thumb,
+                fill="white",
+                stroke=color,
+                stroke_width=1.4,
+                rx=4,
+                stroke_dasharray=dash,
+                cls=("thumb example" if is_ex else "thumb inbetween") + state,
+            )
             canvas.add(drawing_in_box(d, x0 + 3, y0 + 3, thumb - 6, thumb - 18, viewbox=vb))
-            canvas.text(centre[0], y0 + thumb - 4, label, size=10 if not is_ex else 12,
-                        fill=COLORS["text"], font_weight=None if not is_ex else "bold")
+            canvas.text(
+                centre[0],
+                y0 + thumb - 4,
+                label,
+                size=10 if not is_ex else 12,
+                fill=COLORS["text"],
+                font_weight=None if not is_ex else "bold",
+            )
             target = to_px(w[None])[0]
             start = _box_exit(centre, target, thumb / 2 + 2)
             if start is not None:

@@ -3,7 +3,7 @@ arrows (`strip`), and several figures in one row (`side_by_side`)."""
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -13,9 +13,16 @@ from .marks import COLORS
 from .svg import Canvas, SVGFigure, container, num, rounded
 
 
-def strip(drawings: Sequence[Drawing], labels: Sequence[str] | None = None, columns: int | None = None,
-          cell: float = 150, legal: Sequence[bool | None] | None = None, handles=None, arrows=None,
-          title: str = "") -> SVGFigure:
+def strip(
+    drawings: Sequence[Drawing],
+    labels: Sequence[str] | None = None,
+    columns: int | None = None,
+    cell: float = 150,
+    legal: Sequence[bool | None] | None = None,
+    handles=None,
+    arrows=None,
+    title: str = "",
+) -> SVGFigure:
     """Drawings side by side at one shared scale (`strip_svg`), points rounded.
 
     legal: per drawing True / False / None: a green or red frame (None: no frame).
@@ -48,21 +55,32 @@ def strip(drawings: Sequence[Drawing], labels: Sequence[str] | None = None, colu
     for k in range(n):
         r, c = divmod(k, columns)
         if legal is not None and legal[k] is not None:
-            canvas.rect(c * cell + 1.5, r * (cell + label_h) + 1.5, cell - 3, cell - 3, fill="none", rx=4,
-                        stroke=COLORS["legal"] if legal[k] else COLORS["illegal"], stroke_width=2,
-                        cls="frame legal" if legal[k] else "frame illegal")
+            canvas.rect(
+                c * cell + 1.5,
+                r * (cell + label_h) + 1.5,
+                cell - 3,
+                cell - 3,
+                fill="none",
+                rx=4,
+                stroke=COLORS["legal"] if legal[k] else COLORS["illegal"],
+                stroke_width=2,
+                cls="frame legal" if legal[k] else "frame illegal",
+            )
         if arrows is not None and arrows[k] is not None:
             a, b = (np.array(to_px(k, p)) for p in arrows[k])
             canvas.arrow(a, b, "#000000", width=1.6, head=9, cls="drag")
         if handles is not None and handles[k] is not None:
-            canvas.circles([to_px(k, handles[k])], 4.5, fill=COLORS["path"], stroke="#000000", stroke_width=0.8,
-                           cls="handle")
-    return SVGFigure.compose(svg_open_tag(strip_w, strip_h), strip_parts + canvas.parts, columns * cell,
-                             rows * (cell + label_h), title)
+            canvas.circles(
+                [to_px(k, handles[k])], 4.5, fill=COLORS["path"], stroke="#000000", stroke_width=0.8, cls="handle"
+            )
+    return SVGFigure.compose(
+        svg_open_tag(strip_w, strip_h), strip_parts + canvas.parts, columns * cell, rows * (cell + label_h), title
+    )
 
 
-def side_by_side(figures: Sequence[SVGFigure], gap: float = 12, labels: Sequence[str] | None = None,
-                 title: str = "") -> SVGFigure:
+def side_by_side(
+    figures: Sequence[SVGFigure], gap: float = 12, labels: Sequence[str] | None = None, title: str = ""
+) -> SVGFigure:
     """Several figures in one row (nested ``<svg>`` elements), optionally captioned below."""
     figures = list(figures)
     if not figures:
@@ -78,8 +96,17 @@ def side_by_side(figures: Sequence[SVGFigure], gap: float = 12, labels: Sequence
     canvas = Canvas(width, height)
     x = 0.0
     for i, f in enumerate(figures):
-        canvas.add(container("svg", f.inner_elements(), x=num(x), y="0", width=num(f.width), height=num(f.height),
-                             viewBox=f"0 0 {num(f.width)} {num(f.height)}"))
+        canvas.add(
+            container(
+                "svg",
+                f.inner_elements(),
+                x=num(x),
+                y="0",
+                width=num(f.width),
+                height=num(f.height),
+                viewBox=f"0 0 {num(f.width)} {num(f.height)}",
+            )
+        )
         if labels:
             canvas.text(x + f.width / 2, height - 5, labels[i], size=12, fill=COLORS["text"])
         x += f.width + gap

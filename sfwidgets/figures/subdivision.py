@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.subdivision import subdivision_level
 from ..checks import check_int, is_int
+from ..geometry.subdivision import subdivision_level
 from .marks import COLORS
 from .svg import Canvas, SVGFigure, element, segments_data
 from .views import TETRA, TRIANGLE, Frame, project3, view_basis, weights_xy
@@ -20,8 +20,9 @@ def _level_list(levels) -> list[int]:
     return out
 
 
-def subdivision_figure(d: int, levels=3, samples: bool = True, panel: float = 190,
-                       view=(20.0, 14.0), title: str = "") -> SVGFigure:
+def subdivision_figure(
+    d: int, levels=3, samples: bool = True, panel: float = 190, view=(20.0, 14.0), title: str = ""
+) -> SVGFigure:
     """The hierarchical subdivision of the d-simplex level by level (Fig. 2), one panel per level.
 
     d = 2: triangles, with the sample points (points of coarser levels dark, i.e. classified
@@ -49,8 +50,18 @@ def subdivision_figure(d: int, levels=3, samples: bool = True, panel: float = 19
         P = frame(U)
         e = lv.edges()
         if d == 2:
-            canvas.add(element("path", cls="edges", data_level=level, d=segments_data(P[e[:, 0]], P[e[:, 1]]),
-                               stroke="#333333", stroke_width="1", fill="none", stroke_linecap="round"))
+            canvas.add(
+                element(
+                    "path",
+                    cls="edges",
+                    data_level=level,
+                    d=segments_data(P[e[:, 0]], P[e[:, 1]]),
+                    stroke="#333333",
+                    stroke_width="1",
+                    fill="none",
+                    stroke_linecap="round",
+                )
+            )
             if samples:
                 old = (lv.numerators % 2 == 0).all(axis=1) if level > 0 else np.ones(len(P), bool)
                 canvas.circles(P[old], 3.2, fill="#222222", cls="point old")
@@ -66,11 +77,25 @@ def subdivision_figure(d: int, levels=3, samples: bool = True, panel: float = 19
                 if len(sel) == 0:
                     continue
                 gray = ["#c8c8c8", "#9a9a9a", "#666666", "#333333"][b]
-                canvas.add(element("path", cls="edges", data_level=level, d=segments_data(P[sel[:, 0]], P[sel[:, 1]]),
-                                   stroke=gray, stroke_width=0.6 + 0.25 * b, fill="none", stroke_linecap="round"))
+                canvas.add(
+                    element(
+                        "path",
+                        cls="edges",
+                        data_level=level,
+                        d=segments_data(P[sel[:, 0]], P[sel[:, 1]]),
+                        stroke=gray,
+                        stroke_width=0.6 + 0.25 * b,
+                        fill="none",
+                        stroke_linecap="round",
+                    )
+                )
         n_leaves = len(lv.simplices)
         canvas.text(col * panel + panel / 2, panel + 12, f"level {level}", size=13, fill=COLORS["text"])
-        canvas.text(col * panel + panel / 2, panel + 26,
-                    f"{len(P)} points, {n_leaves} {'triangles' if d == 2 else 'tetrahedra'}", size=10,
-                    fill="#666666")
+        canvas.text(
+            col * panel + panel / 2,
+            panel + 26,
+            f"{len(P)} points, {n_leaves} {'triangles' if d == 2 else 'tetrahedra'}",
+            size=10,
+            fill="#666666",
+        )
     return canvas.svg(title)

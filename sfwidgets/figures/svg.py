@@ -12,8 +12,8 @@ so a stored figure shows before its notebook is trusted.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 from xml.etree import ElementTree as ET
 
 import defusedxml.ElementTree as DET
@@ -86,8 +86,9 @@ def container(tag: str, children: Sequence[str], **attrs) -> str:
 
 def svg_open(width: float, height: float) -> str:
     """The opening tag of a figure of width x height px (its viewBox the same)."""
-    return (f'<svg xmlns="{SVG_NS}" viewBox="0 0 {num(width)} {num(height)}" width="{num(width)}" '
-            f'height="{num(height)}">')
+    return (
+        f'<svg xmlns="{SVG_NS}" viewBox="0 0 {num(width)} {num(height)}" width="{num(width)}" height="{num(height)}">'
+    )
 
 
 class SVGFigure:
@@ -97,8 +98,15 @@ class SVGFigure:
     ``<svg>``, title first: `side_by_side` nests them in another figure.
     """
 
-    def __init__(self, svg: str, width: float, height: float, title: str = "", info: dict | None = None,
-                 elements: Sequence[str] | None = None):
+    def __init__(
+        self,
+        svg: str,
+        width: float,
+        height: float,
+        title: str = "",
+        info: dict | None = None,
+        elements: Sequence[str] | None = None,
+    ):
         self.svg = svg
         self.info = dict(info or {})  # what the figure counted (faces drawn, points, ...)
         self.width = width
@@ -107,8 +115,7 @@ class SVGFigure:
         self.elements = None if elements is None else list(elements)
 
     @classmethod
-    def compose(cls, open_tag: str, elements: Sequence[str], width: float, height: float,
-                title: str = "") -> "SVGFigure":
+    def compose(cls, open_tag: str, elements: Sequence[str], width: float, height: float, title: str = "") -> SVGFigure:
         """The figure of `elements` inside `open_tag`, with a ``<title>`` first when title is given."""
         inner = ([element("title", title)] if title else []) + list(elements)
         text = "\n".join([open_tag, *inner, "</svg>"]) + "\n"
@@ -170,8 +177,18 @@ class Canvas:
         self.add(element("rect", x=num(x), y=num(y), width=num(w), height=num(h), **attrs))
 
     def text(self, x, y, text, size: float = 12, anchor: str = "middle", **attrs) -> None:
-        self.add(element("text", text, x=num(x), y=num(y), font_size=num(size), text_anchor=anchor,
-                         font_family="sans-serif", **attrs))
+        self.add(
+            element(
+                "text",
+                text,
+                x=num(x),
+                y=num(y),
+                font_size=num(size),
+                text_anchor=anchor,
+                font_family="sans-serif",
+                **attrs,
+            )
+        )
 
     def arrow(self, a, b, color: str, width: float = 1.2, head: float = 7.0, cls: str = "arrow") -> None:
         """A line from a to b with a filled arrowhead at b (no <marker>: ids clash between figures)."""

@@ -14,9 +14,18 @@ import numpy as np
 # top, 2 bottom left, 3 bottom right.
 TRIANGLE = np.array([[0.0, -1.0], [-np.sqrt(3) / 2, 0.5], [np.sqrt(3) / 2, 0.5]])
 # A regular tetrahedron with circumradius 1 standing on a face (z up): drawing 1 on top.
-TETRA = np.vstack([[0.0, 0.0, 1.0], np.column_stack([
-    np.sqrt(8 / 9) * np.cos(np.radians([-90.0, 30.0, 150.0])),
-    np.sqrt(8 / 9) * np.sin(np.radians([-90.0, 30.0, 150.0])), np.full(3, -1.0 / 3)])])
+TETRA = np.vstack(
+    [
+        [0.0, 0.0, 1.0],
+        np.column_stack(
+            [
+                np.sqrt(8 / 9) * np.cos(np.radians([-90.0, 30.0, 150.0])),
+                np.sqrt(8 / 9) * np.sin(np.radians([-90.0, 30.0, 150.0])),
+                np.full(3, -1.0 / 3),
+            ]
+        ),
+    ]
+)
 
 #: the (azimuth, elevation) in degrees complex_figure draws a tetrahedron from by default
 DEFAULT_VIEW = (24.0, 16.0)
@@ -72,7 +81,7 @@ class Frame:
         return self.c + self.r * np.asarray(U, dtype=np.float64)
 
     @classmethod
-    def fit(cls, U, x: float, y: float, w: float, h: float) -> "Frame":
+    def fit(cls, U, x: float, y: float, w: float, h: float) -> Frame:
         """The frame that fits unit points U (k, 2) centred into the box (x, y, w, h)."""
         U = np.asarray(U, dtype=np.float64)
         lo, hi = U.min(axis=0), U.max(axis=0)

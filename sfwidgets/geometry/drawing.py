@@ -6,10 +6,9 @@ gives them as an (N, 2) array with the curves in order.
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
-
 import math
 import numbers
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
@@ -25,7 +24,8 @@ class Drawing:
     ----------
     curves : sequence of (n_i, 2) array-likes (at least one)
         The polylines. A closed curve does not repeat its first point at the end. They are
-        copied and kept read-only: a drawing cannot change under a family made from it. Coordinates must be finite and within +-1e15 (`checks.MAX_COORDINATE`).
+        copied and kept read-only: a drawing cannot change under a family made from it.
+        Coordinates must be finite and within +-1e15 (`checks.MAX_COORDINATE`).
     closed : sequence of bool, or a bool for every curve (default: all open)
     style : sequence of dicts (SVG presentation attributes: stroke, fill,
         stroke-width, opacity, ...), one per curve; missing entries take defaults.
@@ -76,7 +76,7 @@ class Drawing:
         """Number of points, all curves together."""
         return int(sum(self.counts))
 
-    def same_topology(self, other: "Drawing") -> bool:
+    def same_topology(self, other: Drawing) -> bool:
         """True if ``other`` has the same point count per curve and the same closed flags (so the two can blend)."""
         return self.counts == other.counts and self.closed == other.closed
 
@@ -95,13 +95,13 @@ class Drawing:
         """The drawing as one flat vector (x0, y0, x1, y1, ...)."""
         return self.points.reshape(-1)
 
-    def with_points(self, points) -> "Drawing":
+    def with_points(self, points) -> Drawing:
         """A drawing with this topology and style but new point positions ((N, 2) or flat)."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if len(pts) != self.n_points:
             raise ValueError(f"expected {self.n_points} points for this topology, got {len(pts)}")
         off = self.offsets
-        curves = [pts[off[i]:off[i + 1]] for i in range(len(self.curves))]
+        curves = [pts[off[i] : off[i + 1]] for i in range(len(self.curves))]
         return Drawing(curves, closed=self.closed, style=self.style)
 
     def bounds(self) -> tuple[float, float, float, float]:
@@ -126,7 +126,7 @@ class Drawing:
         return self.to_svg(width=240)
 
     @classmethod
-    def from_svg(cls, source, **kwargs) -> "Drawing":
+    def from_svg(cls, source, **kwargs) -> Drawing:
         """Read a drawing from SVG text or a file path (see ``geometry.svg_read``)."""
         from .svg_read import read_svg
 
@@ -142,7 +142,7 @@ class Drawing:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Drawing":
+    def from_dict(cls, data: dict) -> Drawing:
         """The drawing that `to_dict` wrote."""
         return cls(data["curves"], closed=data.get("closed"), style=data.get("style"))
 
@@ -171,8 +171,9 @@ def check_style(style, where: str = "curve") -> dict:
     if style is None:
         return {}
     if not isinstance(style, dict):
-        raise ValueError(f"{where}: style should map names to strings or numbers, got {type(style).__name__} "
-                         f"{str(style)[:60]}")
+        raise ValueError(
+            f"{where}: style should map names to strings or numbers, got {type(style).__name__} {str(style)[:60]}"
+        )
     out = {}
     for key, value in style.items():
         if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
@@ -181,8 +182,9 @@ def check_style(style, where: str = "curve") -> dict:
         else:
             ok = isinstance(value, str)
         if not isinstance(key, str) or not ok:
-            raise ValueError(f"{where}: style should map names to strings or numbers, got {key!r}: {value!r} "
-                             f"in {str(style)[:80]}")
+            raise ValueError(
+                f"{where}: style should map names to strings or numbers, got {key!r}: {value!r} in {str(style)[:80]}"
+            )
         out[key] = value
     return out
 
@@ -197,12 +199,15 @@ def stack_points(drawings: Iterable[Drawing]) -> np.ndarray:
         if d.counts != first.counts or d.closed != first.closed:
             where = ""
             if len(d.curves) == len(first.curves):
-                c = next(c for c in range(len(d.curves))
-                         if d.counts[c] != first.counts[c] or d.closed[c] != first.closed[c])
-                where = (f"curve {c} has {d.counts[c]} points (closed {d.closed[c]}) against "
-                         f"{first.counts[c]} (closed {first.closed[c]}) in drawing 0; ")
-            raise ValueError(where + 
-                f"drawing {i} is not registered to drawing 0: "
+                c = next(
+                    c for c in range(len(d.curves)) if d.counts[c] != first.counts[c] or d.closed[c] != first.closed[c]
+                )
+                where = (
+                    f"curve {c} has {d.counts[c]} points (closed {d.closed[c]}) against "
+                    f"{first.counts[c]} (closed {first.closed[c]}) in drawing 0; "
+                )
+            raise ValueError(
+                where + f"drawing {i} is not registered to drawing 0: "
                 f"{len(d.curves)} curves with point counts {d.counts} (closed {d.closed}) against "
                 f"{len(first.curves)} curves with point counts {first.counts} (closed {first.closed}); "
                 "call sfwidgets.register(drawings) first"

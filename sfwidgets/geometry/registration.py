@@ -10,7 +10,7 @@ curves without anchors are turned and started to match drawing 0.
 from __future__ import annotations
 
 import numbers
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -35,8 +35,9 @@ def check_registered(drawings: Sequence[Drawing]) -> None:
                 raise RegistrationError(f"drawing {k}, curve {c} has {a} points, drawing 0 has {b}")
 
 
-def register(drawings: Sequence[Drawing], points_per_curve=None, anchors=None,
-             align_closed: bool | None = None) -> list[Drawing]:
+def register(
+    drawings: Sequence[Drawing], points_per_curve=None, anchors=None, align_closed: bool | None = None
+) -> list[Drawing]:
     """Registered copies of ``drawings`` (same point count per curve, corresponding points).
 
     Parameters
@@ -144,8 +145,9 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
             curve, entries = item
             entries = list(entries)
         except (TypeError, ValueError):
-            raise RegistrationError(f"anchors[{a}] must be a pair (curve_index, [one entry per drawing]), "
-                                    f"got {item!r}") from None
+            raise RegistrationError(
+                f"anchors[{a}] must be a pair (curve_index, [one entry per drawing]), got {item!r}"
+            ) from None
         if not is_int(curve) or not 0 <= curve < n_c:
             raise RegistrationError(f"anchors[{a}]: curve index {curve!r} is out of range (0..{n_c - 1})")
         curve = int(curve)
@@ -211,8 +213,7 @@ class _Layout:
         self.table = _arc_table(points, closed)
         self.length = float(self.table[1][-1])
         cum = self.table[1]
-        self.s = np.array([cum[int(v)] if is_int(v) else float(v) * self.length
-                           for v in entries], dtype=np.float64)
+        self.s = np.array([cum[int(v)] if is_int(v) else float(v) * self.length for v in entries], dtype=np.float64)
         # Anchor points exactly: a point index gives the point itself, a fraction its interpolation.
         exact = _resample(*self.table, self.s)
         ints = [j for j, v in enumerate(entries) if is_int(v)]
@@ -272,20 +273,25 @@ def _register_anchored(curves, closed, anchors, count, c, align_closed) -> list[
     entries = [[entries[k][j] for j in order] for k in range(n_d)]
     for i in range(1, len(order)):
         if rel0[order[i]] == rel0[order[i - 1]]:
-            raise RegistrationError(f"curve {c}: anchors[{numbers_[i - 1]}] and anchors[{numbers_[i]}] are at "
-                                    "the same place in drawing 0")
+            raise RegistrationError(
+                f"curve {c}: anchors[{numbers_[i - 1]}] and anchors[{numbers_[i]}] are at the same place in drawing 0"
+            )
     options = [[_Layout(curves[0], True, entries[0])]]
     for k in range(1, n_d):
         size = len(curves[k])
-        both = [_Layout(curves[k], True, entries[k]),
-                _Layout(_reverse_closed(curves[k]), True, [_reverse_entry(v, size) for v in entries[k]])]
+        both = [
+            _Layout(curves[k], True, entries[k]),
+            _Layout(_reverse_closed(curves[k]), True, [_reverse_entry(v, size) for v in entries[k]]),
+        ]
         ok = [lay for lay in both if len(order) < 2 or np.all(np.diff(lay.relative()) > 0)]
         if not ok:
             rel = both[0].relative()
             j = int(np.argmin(np.diff(rel) > 0)) + 1
-            raise RegistrationError(f"curve {c}, drawing {k}: anchors are out of order along the curve "
-                                    f"(anchors[{numbers_[j]}] does not follow anchors[{numbers_[j - 1]}] in "
-                                    "either direction of travel)")
+            raise RegistrationError(
+                f"curve {c}, drawing {k}: anchors are out of order along the curve "
+                f"(anchors[{numbers_[j]}] does not follow anchors[{numbers_[j - 1]}] in "
+                "either direction of travel)"
+            )
         options.append(ok)
     # One or two anchors leave the direction open: pick the one closer to drawing 0.
     m0 = _share([options[0][0]], count, explicit, c)
@@ -305,13 +311,16 @@ def _check_open_order(pos: np.ndarray, numbers_, c) -> None:
     """pos: (K, n_d) anchor positions sorted by drawing 0; each drawing must have them strictly increasing."""
     for j in range(1, len(pos)):
         if pos[j, 0] == pos[j - 1, 0]:
-            raise RegistrationError(f"curve {c}: anchors[{numbers_[j - 1]}] and anchors[{numbers_[j]}] are at "
-                                    "the same place in drawing 0")
+            raise RegistrationError(
+                f"curve {c}: anchors[{numbers_[j - 1]}] and anchors[{numbers_[j]}] are at the same place in drawing 0"
+            )
         bad = np.nonzero(pos[j] <= pos[j - 1])[0]
         if len(bad):
-            raise RegistrationError(f"curve {c}, drawing {int(bad[0])}: anchors are out of order along the curve "
-                                    f"(anchors[{numbers_[j]}] is not after anchors[{numbers_[j - 1]}] there, "
-                                    "but it is in drawing 0)")
+            raise RegistrationError(
+                f"curve {c}, drawing {int(bad[0])}: anchors are out of order along the curve "
+                f"(anchors[{numbers_[j]}] is not after anchors[{numbers_[j - 1]}] there, "
+                "but it is in drawing 0)"
+            )
 
 
 def _segment_positions(bounds: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -330,8 +339,10 @@ def _share(layouts, count: int, explicit: bool, c: int) -> np.ndarray:
     needed = n_seg if closed else n_seg + 1
     if count < needed:
         if explicit:
-            raise RegistrationError(f"curve {c}: {count} points are too few for {n_anchors} anchors on an "
-                                    f"{_word(closed)} curve (it needs at least {needed})")
+            raise RegistrationError(
+                f"curve {c}: {count} points are too few for {n_anchors} anchors on an "
+                f"{_word(closed)} curve (it needs at least {needed})"
+            )
         count = needed
     total = count if closed else count - 1  # an open curve's end point comes after the segments
     shares = []

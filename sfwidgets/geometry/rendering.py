@@ -89,8 +89,7 @@ class RenderingMap:
             a = a.reshape(len(a), self.n_points, 2)
         if a.ndim != 3 or a.shape[1:] != (self.n_points, 2):
             raise ValueError(
-                f"expected points of shape (k, {self.n_points}, 2) for {self._topology_text()}, "
-                f"got shape {a.shape}"
+                f"expected points of shape (k, {self.n_points}, 2) for {self._topology_text()}, got shape {a.shape}"
             )
         self._check_finite(a)
         return a
@@ -110,8 +109,7 @@ class RenderingMap:
             a = a.reshape(self.n_points, 2)
         if a.shape != (self.n_points, 2):
             raise ValueError(
-                f"expected points of shape ({self.n_points}, 2) for {self._topology_text()}, "
-                f"got shape {a.shape}"
+                f"expected points of shape ({self.n_points}, 2) for {self._topology_text()}, got shape {a.shape}"
             )
         self._check_finite(a[None])
         return a[None]
@@ -154,8 +152,7 @@ class RenderingMap:
             raise ValueError(f"example_params must have shape (n_d, {self.n_params}), got {P.shape}")
         if w.ndim not in (1, 2) or w.shape[-1] != P.shape[0]:
             raise ValueError(
-                f"weights must have shape (n_d,) or (k, n_d) with n_d = {P.shape[0]} examples, "
-                f"got shape {w.shape}"
+                f"weights must have shape (n_d,) or (k, n_d) with n_d = {P.shape[0]} examples, got shape {w.shape}"
             )
         if w.ndim == 1:
             return self._render((w @ P)[None])[0]
@@ -175,7 +172,7 @@ class RenderingMap:
         return {"name": self.name, **self.options()}
 
     @classmethod
-    def from_dict(cls, d: dict, template: Drawing) -> "RenderingMap":
+    def from_dict(cls, d: dict, template: Drawing) -> RenderingMap:
         """Rebuild a map saved by :meth:`to_dict` for drawings of ``template``'s topology."""
         if not isinstance(d, dict) or "name" not in d:
             raise ValueError(f"a saved rendering map must be a dict with a 'name', got {d!r}")

@@ -27,7 +27,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -50,7 +50,7 @@ def staircase_to_weights(y: np.ndarray) -> np.ndarray:
     return full[:, :-1] - full[:, 1:]
 
 
-@lru_cache(maxsize=None)
+@cache
 def child_scheme(d: int) -> tuple[tuple[tuple[int, int], ...], ...]:
     """The 2^d children of a d-simplex v_0..v_d as tuples of vertex pairs (i, j).
 
@@ -131,7 +131,7 @@ def _leaf_code(base: np.ndarray, perm: np.ndarray, s: int, d: int) -> np.ndarray
     code = np.zeros(len(base), dtype=np.int64)
     for i in range(d):
         code = code * s + base[:, i]
-    return code * (d ** d) + _perm_code(perm, d)
+    return code * (d**d) + _perm_code(perm, d)
 
 
 def _enumerate_leaves(d: int, s: int) -> tuple[np.ndarray, np.ndarray]:
@@ -164,8 +164,9 @@ def _leaf_vertices(base: np.ndarray, perm: np.ndarray, d: int) -> np.ndarray:
 def _staircase_int_to_numerators(z: np.ndarray, s: int) -> np.ndarray:
     """Integer staircase coordinates (..., d) -> weight numerators (..., d+1) over s."""
     shape = z.shape[:-1]
-    full = np.concatenate([np.full(shape + (1,), s, dtype=np.int64), z, np.zeros(shape + (1,), dtype=np.int64)],
-                          axis=-1)
+    full = np.concatenate(
+        [np.full(shape + (1,), s, dtype=np.int64), z, np.zeros(shape + (1,), dtype=np.int64)], axis=-1
+    )
     return full[..., :-1] - full[..., 1:]
 
 
@@ -220,8 +221,7 @@ def subdivision_level(d: int, level: int) -> SubdivisionLevel:
         sorted_codes, order = _leaf_lookup(d, level - 1)
         parent = order[np.searchsorted(sorted_codes, _leaf_code(pb, pp, s // 2, d))]
         assert len(coarse.simplices) == len(sorted_codes)
-    return SubdivisionLevel(dim=d, level=level, numerators=points.astype(np.int64), simplices=simplices,
-                            parent=parent)
+    return SubdivisionLevel(dim=d, level=level, numerators=points.astype(np.int64), simplices=simplices, parent=parent)
 
 
 def leaf_index(w: np.ndarray, d: int, level: int) -> tuple[np.ndarray, np.ndarray]:
@@ -247,7 +247,7 @@ def _leaf_lookup(d: int, level: int) -> tuple[np.ndarray, np.ndarray]:
 def expected_counts(d: int, level: int) -> tuple[int, int]:
     """(points, leaves) at a level: C(2^L + d, d) and 2^(L d)."""
     s = 1 << level
-    return math.comb(s + d, d), s ** d
+    return math.comb(s + d, d), s**d
 
 
 def _codes(numerators: np.ndarray, base: int) -> np.ndarray:

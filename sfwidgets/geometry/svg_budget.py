@@ -34,10 +34,24 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 
-__all__ = ["ENTRIES_PER_ELEMENT", "FREE_ENTRIES", "TRANSFORM_CHARS_PER_ELEMENT", "CSS_CHARS_PER_ELEMENT",
-           "IMAGE_CHARS_PER_ELEMENT", "MAX_CSS_CHARS",
-           "BudgetError", "CountingTreeBuilder", "resolve_use_references", "parse_css", "hoist_css", "check_work",
-           "check_parentheses", "style_entries", "svgelements_tag", "use_target"]
+__all__ = [
+    "ENTRIES_PER_ELEMENT",
+    "FREE_ENTRIES",
+    "TRANSFORM_CHARS_PER_ELEMENT",
+    "CSS_CHARS_PER_ELEMENT",
+    "IMAGE_CHARS_PER_ELEMENT",
+    "MAX_CSS_CHARS",
+    "BudgetError",
+    "CountingTreeBuilder",
+    "resolve_use_references",
+    "parse_css",
+    "hoist_css",
+    "check_work",
+    "check_parentheses",
+    "style_entries",
+    "svgelements_tag",
+    "use_target",
+]
 
 ENTRIES_PER_ELEMENT = 50
 FREE_ENTRIES = 10  # attribute entries per element included in its cost of 1 (defaults, root attributes, its own)
@@ -64,7 +78,7 @@ def svgelements_tag(tag) -> str | None:
     if not isinstance(tag, str):
         return None
     if tag.startswith(_SVG_NS):
-        return tag[len(_SVG_NS):]
+        return tag[len(_SVG_NS) :]
     return None if tag.startswith("{") else tag
 
 
@@ -119,9 +133,11 @@ class CountingTreeBuilder(ET.TreeBuilder):
         self.elements += 1
         self.attributes += len(attrs)
         if self.elements > self.max_elements or self.attributes > 10 * self.max_elements:
-            raise BudgetError(f"the file has more than max_elements={self.max_elements} elements "
-                              f"(or more than {10 * self.max_elements} attributes); raise max_elements "
-                              "if the file is trusted")
+            raise BudgetError(
+                f"the file has more than max_elements={self.max_elements} elements "
+                f"(or more than {10 * self.max_elements} attributes); raise max_elements "
+                "if the file is trusted"
+            )
         return super().start(tag, attrs)
 
 
@@ -148,7 +164,7 @@ def _strip_comments(text: str) -> str:
                 break
             i = k
         else:
-            out.append(text[i:j + 1])
+            out.append(text[i : j + 1])
             i = j + 1
     return "".join(out)
 
@@ -166,7 +182,7 @@ def _css_rules(text: str):
         if brace == p or close == brace + 1:  # an empty selector or body: no match here, go on after the '{'
             p = brace + 1
             continue
-        yield text[p:brace], text[brace + 1:close]
+        yield text[p:brace], text[brace + 1 : close]
         p = close + 1
 
 
@@ -203,8 +219,7 @@ def hoist_css(root: ET.Element) -> dict[str, str]:
     CSS then applies to the whole document as in browsers (svgelements applied a <style> only
     to the elements after it). Returns the selector map, for :func:`check_work`.
     """
-    parents = [(parent, child) for parent in root.iter() for child in parent
-               if svgelements_tag(child.tag) == "style"]
+    parents = [(parent, child) for parent in root.iter() for child in parent if svgelements_tag(child.tag) == "style"]
     if not parents:
         return {}
     styles = parse_css(child.text or "" for _, child in parents)
@@ -234,8 +249,15 @@ def _css_chars(elem: ET.Element, tag: str, styles: dict[str, str]) -> int:
     return size
 
 
-def check_work(root: ET.Element, written_points, max_elements: int, max_points: int, styles: dict[str, str],
-               describe=None, marker: str = "") -> int:
+def check_work(
+    root: ET.Element,
+    written_points,
+    max_elements: int,
+    max_points: int,
+    styles: dict[str, str],
+    describe=None,
+    marker: str = "",
+) -> int:
     """Refuse <use> cycles and files whose expanded tree needs more than the budget; returns the work.
 
     ``written_points(elem)`` is the number of points an element's own data holds; ``describe(elem)``
@@ -295,8 +317,11 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
         image = (len(url) if url and url.lstrip().startswith("data:") else 0) + sum(memo[id(k)][5] for k in kids)
         memo[key] = (n, points, entries, transform, css, image)
         if points > max_points:
-            raise BudgetError(f"the file has more than max_points={max_points} points in total, counting each "
-                              "<use> instance; raise max_points or tolerance", elem)
+            raise BudgetError(
+                f"the file has more than max_points={max_points} points in total, counting each "
+                "<use> instance; raise max_points or tolerance",
+                elem,
+            )
         work = _work(n, min(entries, n * distinct), transform, css, image)
         if work > max_elements:
             raise BudgetError(
@@ -305,15 +330,21 @@ def check_work(root: ET.Element, written_points, max_elements: int, max_points: 
                 f"attribute entries, "
                 f"{transform} characters of inherited transforms, {css} characters of matched CSS, "
                 f"{image} characters of embedded image data); "
-                "raise max_elements if the file is trusted", elem)
+                "raise max_elements if the file is trusted",
+                elem,
+            )
     n, _, entries, transform, css, image = memo[id(root)]
     return _work(n, min(entries, n * distinct), transform, css, image)
 
 
 def _work(n: int, entries: int, transform: int, css: int, image: int) -> int:
-    return (n + max(0, entries - FREE_ENTRIES * n) // ENTRIES_PER_ELEMENT
-            + transform // TRANSFORM_CHARS_PER_ELEMENT
-            + css // CSS_CHARS_PER_ELEMENT + image // IMAGE_CHARS_PER_ELEMENT)
+    return (
+        n
+        + max(0, entries - FREE_ENTRIES * n) // ENTRIES_PER_ELEMENT
+        + transform // TRANSFORM_CHARS_PER_ELEMENT
+        + css // CSS_CHARS_PER_ELEMENT
+        + image // IMAGE_CHARS_PER_ELEMENT
+    )
 
 
 def _name(elem: ET.Element) -> str:

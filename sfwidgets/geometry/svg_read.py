@@ -39,8 +39,15 @@ import svgelements as se
 from ..checks import MAX_COORDINATE, check_float, check_int
 from ..fileio import read_regular_file
 from .drawing import Drawing
-from .svg_budget import (BudgetError, CountingTreeBuilder, check_parentheses, check_work, hoist_css,
-                         resolve_use_references, style_entries)
+from .svg_budget import (
+    BudgetError,
+    CountingTreeBuilder,
+    check_parentheses,
+    check_work,
+    hoist_css,
+    resolve_use_references,
+    style_entries,
+)
 
 __all__ = ["read_svg", "SVGError", "SVGWarning", "MAX_SVG_BYTES"]
 
@@ -61,11 +68,47 @@ _CLOSED_SHAPES = {"polygon", "rect", "circle", "ellipse"}
 _HIDDEN = {"defs", "clipPath", "mask", "pattern", "marker", "symbol"}
 # Structure and non-graphic elements: silently ignored.
 _IGNORED = {
-    "svg", "g", "defs", "use", "symbol", "a", "switch", "title", "desc", "metadata", "style",
-    "script", "clipPath", "mask", "pattern", "marker", "linearGradient", "radialGradient",
-    "meshgradient", "meshrow", "meshpatch", "solidcolor", "stop", "filter", "tspan", "textPath",
-    "view", "cursor", "animate", "animateMotion", "animateTransform", "animateColor", "set",
-    "mpath", "font", "font-face", "glyph", "missing-glyph", "hkern", "vkern", "color-profile",
+    "svg",
+    "g",
+    "defs",
+    "use",
+    "symbol",
+    "a",
+    "switch",
+    "title",
+    "desc",
+    "metadata",
+    "style",
+    "script",
+    "clipPath",
+    "mask",
+    "pattern",
+    "marker",
+    "linearGradient",
+    "radialGradient",
+    "meshgradient",
+    "meshrow",
+    "meshpatch",
+    "solidcolor",
+    "stop",
+    "filter",
+    "tspan",
+    "textPath",
+    "view",
+    "cursor",
+    "animate",
+    "animateMotion",
+    "animateTransform",
+    "animateColor",
+    "set",
+    "mpath",
+    "font",
+    "font-face",
+    "glyph",
+    "missing-glyph",
+    "hkern",
+    "vkern",
+    "color-profile",
 }
 _NUMBER = re.compile(se.PATTERN_FLOAT)
 MAX_DEPTH = 500  # element nesting; svgelements and ElementTree recurse per level
@@ -73,8 +116,10 @@ MAX_SVG_BYTES = 64 * 1024 * 1024  # a file, text or bytes; the XML tree takes se
 # Geometry attributes read by svgelements as numbers: NaN, infinity or text there would
 # silently become 0, so they are checked first (a length: a number and an optional unit).
 _GEOMETRY_ATTRS = {
-    "rect": ("x", "y", "width", "height", "rx", "ry"), "circle": ("cx", "cy", "r"),
-    "ellipse": ("cx", "cy", "rx", "ry"), "line": ("x1", "y1", "x2", "y2"),
+    "rect": ("x", "y", "width", "height", "rx", "ry"),
+    "circle": ("cx", "cy", "r"),
+    "ellipse": ("cx", "cy", "rx", "ry"),
+    "line": ("x1", "y1", "x2", "y2"),
     "use": ("x", "y"),
 }
 _LENGTH = re.compile(r"\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*(?:px|pt|pc|mm|cm|in|em|ex|%)?\s*")
@@ -162,8 +207,9 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000, max_el
             if isinstance(e, SVGError):
                 raise
             # svgelements raises these for values it parsed but cannot use (e.g. em lengths it cannot resolve)
-            raise SVGError(f"{name}: {elem_info}: svgelements could not compute the geometry or style: "
-                           f"{type(e).__name__}: {e}") from None
+            raise SVGError(
+                f"{name}: {elem_info}: svgelements could not compute the geometry or style: {type(e).__name__}: {e}"
+            ) from None
         if not pieces:
             raise SVGError(f"{name}: {elem_info}: the element has no points")
         for pts, is_closed in pieces:
@@ -208,16 +254,18 @@ def _check_size(size: int, name: str, unit: str = "bytes") -> None:
 
 def _parse_xml(data, name: str, max_elements: int) -> ET.Element:
     try:
-        parser = DET.DefusedXMLParser(target=CountingTreeBuilder(max_elements), forbid_dtd=False,
-                                      forbid_entities=True, forbid_external=True)
+        parser = DET.DefusedXMLParser(
+            target=CountingTreeBuilder(max_elements), forbid_dtd=False, forbid_entities=True, forbid_external=True
+        )
         parser.feed(data)
         root = parser.close()
     except BudgetError as e:
         raise SVGError(f"{name}: {e}") from None
     except defusedxml.DefusedXmlException as e:
         what = f" (entity {e.name!r})" if getattr(e, "name", None) else ""
-        raise SVGError(f"{name}: the file uses XML entities or a DTD declaring them{what}; "
-                       "these are refused for safety") from None
+        raise SVGError(
+            f"{name}: the file uses XML entities or a DTD declaring them{what}; these are refused for safety"
+        ) from None
     except ET.ParseError as e:
         raise SVGError(f"{name}: not well-formed XML: {e}") from None
     except (LookupError, ValueError) as e:  # an unknown or unsupported declared encoding
@@ -248,8 +296,9 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
             continue
         tag = _local(elem.tag)
         ordinals[tag] = ordinals.get(tag, 0) + 1
-        e = _Element(tag, elem.tag.startswith(_SVG_NS) or not elem.tag.startswith("{"),
-                     elem.get("id"), ordinals[tag], hidden)
+        e = _Element(
+            tag, elem.tag.startswith(_SVG_NS) or not elem.tag.startswith("{"), elem.get("id"), ordinals[tag], hidden
+        )
         if depth > MAX_DEPTH:
             raise SVGError(f"{name}: {e}: elements are nested more than {MAX_DEPTH} deep")
         elem.set(_MARK, str(len(info)))
@@ -265,8 +314,10 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
             e.written = _path_points_at_least(_path_data(elem.get("d", ""), name, e))
         written += e.written
         if written > max_points:  # refused before svgelements spends time on every segment
-            raise SVGError(f"{name}: {e}: the file has more than max_points={max_points} points in total; "
-                           "raise max_points or tolerance")
+            raise SVGError(
+                f"{name}: {e}: the file has more than max_points={max_points} points in total; "
+                "raise max_points or tolerance"
+            )
         child_hidden = hidden or (e.svg_ns and tag in _HIDDEN)
         if e.svg_ns and tag == "svg" and depth > 1 and _empty_viewport(elem):
             empty.append((parent_of[id(elem)], elem))  # draws nothing; svgelements stopped reading there
@@ -284,8 +335,15 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
     try:
         resolve_use_references(root)
         styles = hoist_css(root)
-        check_work(root, lambda elem: info[int(elem.get(_MARK))].written if elem.get(_MARK) else 0,
-                   max_elements, max_points, styles, describe, marker=_MARK)
+        check_work(
+            root,
+            lambda elem: info[int(elem.get(_MARK))].written if elem.get(_MARK) else 0,
+            max_elements,
+            max_points,
+            styles,
+            describe,
+            marker=_MARK,
+        )
     except BudgetError as exc:
         where = f"{describe(exc.element)}: " if exc.element is not None else ""
         raise SVGError(f"{name}: {where}{exc}") from None
@@ -418,8 +476,7 @@ class _WholeRead(io.RawIOBase):
 def _parse_geometry(root: ET.Element, name: str, info, parse_display_none: bool) -> se.SVG:
     try:
         data = ET.tostring(root, encoding="utf-8")
-        svg = se.SVG.parse(_WholeRead(data), reify=False, parse_display_none=parse_display_none,
-                           on_error="raise")
+        svg = se.SVG.parse(_WholeRead(data), reify=False, parse_display_none=parse_display_none, on_error="raise")
     except RecursionError:
         raise SVGError(f"{name}: the elements are nested too deeply to read") from None
     except Exception as e:  # noqa: BLE001 - whatever svgelements raises becomes an SVGError naming the file
@@ -473,8 +530,9 @@ def _check_missing(root: ET.Element, name: str, info, seen: set) -> None:
     drawn = {_index(el) for el, _ in _rendered(svg, info) if isinstance(el, se.Shape)}
     for i in missing:
         if i not in drawn:
-            raise SVGError(f"{name}: {info[i]}: the element has no points "
-                           "(zero size, or empty or unreadable geometry attributes)")
+            raise SVGError(
+                f"{name}: {info[i]}: the element has no points (zero size, or empty or unreadable geometry attributes)"
+            )
 
 
 def _affine(matrix: se.Matrix) -> tuple[np.ndarray, np.ndarray]:
@@ -513,8 +571,10 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
 
     def reserve(m: int) -> None:
         if raw + m > max_points:
-            raise SVGError(f"{name}: {elem_info}: the file has more than max_points={max_points} points "
-                           "in total; raise max_points or tolerance")
+            raise SVGError(
+                f"{name}: {elem_info}: the file has more than max_points={max_points} points "
+                "in total; raise max_points or tolerance"
+            )
 
     pending: list[tuple[float, float]] = []  # straight-segment end points not yet in chunks
 
@@ -596,8 +656,10 @@ def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int
         if not np.all(np.isfinite(pts)):
             raise bad_number()
         if np.abs(pts).max() > MAX_COORDINATE:
-            raise SVGError(f"{name}: {elem_info}: a coordinate is beyond +-{MAX_COORDINATE:g} (after the transforms); "
-                           "sfwidgets computes exactly only below that: rescale the drawing")
+            raise SVGError(
+                f"{name}: {elem_info}: a coordinate is beyond +-{MAX_COORDINATE:g} (after the transforms); "
+                "sfwidgets computes exactly only below that: rescale the drawing"
+            )
         # repeated points (a lineto to where the pen is, a closing point) go, at rounding level
         # of the coordinates' size: an absolute floor would merge the points of a tiny drawing
         eps = 1e-10 * float(np.abs(pts).max())

@@ -6,7 +6,7 @@ with ``repr`` precision so that reading the file back gives the same points.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -14,8 +14,18 @@ import numpy as np
 from ..checks import check_float, check_int
 from .drawing import DEFAULT_STYLE, Drawing
 
-_STYLE_ATTRS = ("stroke", "fill", "stroke-width", "opacity", "fill-opacity", "stroke-opacity",
-                "stroke-linejoin", "stroke-linecap", "stroke-dasharray", "fill-rule")
+_STYLE_ATTRS = (
+    "stroke",
+    "fill",
+    "stroke-width",
+    "opacity",
+    "fill-opacity",
+    "stroke-opacity",
+    "stroke-linejoin",
+    "stroke-linecap",
+    "stroke-dasharray",
+    "fill-rule",
+)
 
 
 def _fmt(v: float) -> str:
@@ -60,8 +70,13 @@ def fitted_viewbox(drawings: Sequence[Drawing], margin: float = 0.05) -> tuple[f
     return (float(lo[0] - pad), float(lo[1] - pad), float(size[0] + 2 * pad), float(size[1] + 2 * pad))
 
 
-def drawing_to_svg(drawing: Drawing, width: float | None = None, height: float | None = None,
-                   viewbox: tuple[float, float, float, float] | None = None, title: str | None = None) -> str:
+def drawing_to_svg(
+    drawing: Drawing,
+    width: float | None = None,
+    height: float | None = None,
+    viewbox: tuple[float, float, float, float] | None = None,
+    title: str | None = None,
+) -> str:
     """Standalone SVG text for one drawing.
 
     ``viewbox`` defaults to the drawing's bounds plus a margin; ``width``/``height``
@@ -75,27 +90,38 @@ def drawing_to_svg(drawing: Drawing, width: float | None = None, height: float |
         width = height * vw / vh
     if width is not None and height is not None:  # both or neither: one is derived from the other above
         size = f' width="{_fmt(round(width, 2))}" height="{_fmt(round(height, 2))}"'
-    head = (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{_fmt(vx)} {_fmt(vy)} {_fmt(vw)} {_fmt(vh)}"'
-            f'{size}>')
+    head = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{_fmt(vx)} {_fmt(vy)} {_fmt(vw)} {_fmt(vh)}"{size}>'
     title_el = f"<title>{_escape(title)}</title>\n" if title else ""
     return f"{head}\n{title_el}{curve_elements(drawing)}\n</svg>\n"
 
 
 def svg_open_tag(width: float, height: float) -> str:
     """The opening ``<svg>`` tag of a width x height px document whose viewBox is the same."""
-    return (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(width)} {_fmt(height)}" '
-            f'width="{_fmt(width)}" height="{_fmt(height)}">')
+    return (
+        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_fmt(width)} {_fmt(height)}" '
+        f'width="{_fmt(width)}" height="{_fmt(height)}">'
+    )
 
 
-def strip_svg(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | None = None,
-              labels: Sequence[str] | None = None, viewbox=None) -> str:
+def strip_svg(
+    drawings: Sequence[Drawing],
+    cell: float = 160.0,
+    columns: int | None = None,
+    labels: Sequence[str] | None = None,
+    viewbox=None,
+) -> str:
     """Several drawings side by side in one SVG (a gallery or a morph strip), shared scale."""
     width, height, elements = strip_elements(drawings, cell, columns, labels, viewbox)
     return "\n".join([svg_open_tag(width, height), *elements, "</svg>\n"])
 
 
-def strip_elements(drawings: Sequence[Drawing], cell: float = 160.0, columns: int | None = None,
-                   labels: Sequence[str] | None = None, viewbox=None) -> tuple[float, float, list[str]]:
+def strip_elements(
+    drawings: Sequence[Drawing],
+    cell: float = 160.0,
+    columns: int | None = None,
+    labels: Sequence[str] | None = None,
+    viewbox=None,
+) -> tuple[float, float, list[str]]:
     """The width, height and elements (one ``<g>`` per drawing, its label) of `strip_svg`, for
     figures that draw more over the strip."""
     drawings = list(drawings)
@@ -115,8 +141,10 @@ def strip_elements(drawings: Sequence[Drawing], cell: float = 160.0, columns: in
         tf = f"translate({_fmt(ox)},{_fmt(oy)}) scale({_fmt(scale)}) translate({_fmt(-vx)},{_fmt(-vy)})"
         parts.append(curve_elements(d, transform=tf))
         if labels:
-            parts.append(f'<text x="{_fmt(ox + cell / 2)}" y="{_fmt(oy + cell + 12)}" text-anchor="middle" '
-                         f'font-size="12" font-family="sans-serif">{_escape(str(labels[k]))}</text>')
+            parts.append(
+                f'<text x="{_fmt(ox + cell / 2)}" y="{_fmt(oy + cell + 12)}" text-anchor="middle" '
+                f'font-size="12" font-family="sans-serif">{_escape(str(labels[k]))}</text>'
+            )
     return W, H, parts
 
 
@@ -124,8 +152,13 @@ def _escape(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def animated_svg(drawings: Sequence[Drawing], duration: float = 2.0, loop: bool = True, width: float | None = 320,
-                 bounce: bool = False) -> str:
+def animated_svg(
+    drawings: Sequence[Drawing],
+    duration: float = 2.0,
+    loop: bool = True,
+    width: float | None = 320,
+    bounce: bool = False,
+) -> str:
     """One SVG that plays the drawings in order (a morph): SMIL ``<animate>`` of every curve's
     ``points``, so it plays in any browser and on GitHub without script.
 
@@ -148,8 +181,10 @@ def animated_svg(drawings: Sequence[Drawing], duration: float = 2.0, loop: bool 
     for c, (closed, style) in enumerate(zip(first.closed, first.style)):
         tag = "polygon" if closed else "polyline"
         values = ";".join(_points_attr(f.curves[c]) for f in frames)
-        parts.append(f'<{tag} data-curve="{c}" points="{_points_attr(first.curves[c])}" {_style_attrs(style)}>'
-                     f'<animate attributeName="points" dur="{_fmt(duration)}s" repeatCount="{repeat}" '
-                     f'fill="freeze" values="{values}"/></{tag}>')
+        parts.append(
+            f'<{tag} data-curve="{c}" points="{_points_attr(first.curves[c])}" {_style_attrs(style)}>'
+            f'<animate attributeName="points" dur="{_fmt(duration)}s" repeatCount="{repeat}" '
+            f'fill="freeze" values="{values}"/></{tag}>'
+        )
     parts.append("</svg>\n")
     return "\n".join(parts)

@@ -39,8 +39,18 @@ from .session import ImportSession
 from .sources import CURVE_COLORS, colour_by_position
 from .state import FORMAT, MAX_STATE_BYTES, VERSION, import_state_path  # noqa: F401
 
-__all__ = ["ImportSession", "ImportSessionError", "Issue", "Report", "Preview", "CURVE_COLORS",
-           "colour_by_position", "import_state_path", "FORMAT", "VERSION"]
+__all__ = [
+    "ImportSession",
+    "ImportSessionError",
+    "Issue",
+    "Report",
+    "Preview",
+    "CURVE_COLORS",
+    "colour_by_position",
+    "import_state_path",
+    "FORMAT",
+    "VERSION",
+]
 
 # Documented, pickled and shown under the path they are imported from.
 for _name in __all__:

@@ -8,8 +8,8 @@ those that :func:`sfwidgets.register` can use, `anchor_issues` why the others ar
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -44,8 +44,15 @@ def anchor_views(anchors: Sequence[Anchor], sources: Sequence[Source]) -> list[d
             positions.append(src.order.index(c))
             entries.append(src.to_arranged(c, e))
         same = len(set(positions)) == 1 and positions[0] is not None
-        out.append({"id": a.id, "label": i + 1, "curve": positions[0] if same else None,
-                    "positions": positions, "points": entries})
+        out.append(
+            {
+                "id": a.id,
+                "label": i + 1,
+                "curve": positions[0] if same else None,
+                "positions": positions,
+                "points": entries,
+            }
+        )
     return out
 
 
@@ -64,23 +71,37 @@ def anchor_issues(views: Sequence[dict], anchors: Sequence[Anchor], sources: Seq
     issues = []
     for a in views:
         label = a["label"]
-        missing = [sources[k].name for k, e in enumerate(a["points"]) if e is None
-                   and sources[k].drawing is not None]
+        missing = [sources[k].name for k, e in enumerate(a["points"]) if e is None and sources[k].drawing is not None]
         raw = anchors[label - 1].at
         left = [s.name for s in sources if s.drawing is not None and s.uid in raw and raw[s.uid][0] not in s.order]
         if left:
-            issues.append(Issue("warning", f"Anchor {label} is on a curve that is left out of "
-                                           f"{', '.join(map(quoted, left))}, so it is not used. Delete it or use "
-                                           "that curve again."))
+            issues.append(
+                Issue(
+                    "warning",
+                    f"Anchor {label} is on a curve that is left out of "
+                    f"{', '.join(map(quoted, left))}, so it is not used. Delete it or use "
+                    "that curve again.",
+                )
+            )
         elif missing:
-            issues.append(Issue("warning", f"Anchor {label} has no point in {', '.join(map(quoted, missing))} "
-                                           "(the drawing came after the anchor), so it is not used. Delete it "
-                                           "and place it again."))
+            issues.append(
+                Issue(
+                    "warning",
+                    f"Anchor {label} has no point in {', '.join(map(quoted, missing))} "
+                    "(the drawing came after the anchor), so it is not used. Delete it "
+                    "and place it again.",
+                )
+            )
         elif a["curve"] is None:
             where = [f"curve {p + 1} in {quoted(s.name)}" for p, s in zip(a["positions"], sources) if p is not None]
-            issues.append(Issue("warning", f"Anchor {label} is on {' but on '.join(where)}: the curves were "
-                                           "reordered after it was placed, so it is not used. Delete it and "
-                                           "place it again."))
+            issues.append(
+                Issue(
+                    "warning",
+                    f"Anchor {label} is on {' but on '.join(where)}: the curves were "
+                    "reordered after it was placed, so it is not used. Delete it and "
+                    "place it again.",
+                )
+            )
     return issues
 
 

@@ -9,7 +9,7 @@ closed against open curves, the orientation notes and the anchors that are not u
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..checks import is_int
 from .anchors import Anchor, anchor_issues, anchor_views
@@ -25,15 +25,24 @@ def check_sources(sources: Sequence[Source], anchors: Sequence[Anchor], points_p
     usable = [k for k, s in enumerate(sources) if s.drawing is not None]
     for k, src in enumerate(sources):
         if src.error is not None:
-            per[k].append(Issue("error", f"This file cannot be used: {src.error}. Remove it, or fix it in "
-                                         "your drawing program and upload it again."))
+            per[k].append(
+                Issue(
+                    "error",
+                    f"This file cannot be used: {src.error}. Remove it, or fix it in "
+                    "your drawing program and upload it again.",
+                )
+            )
         if src.ignored is not None:
             per[k].append(Issue("warning", ignored_text(src.ignored)))
         if src.drawing is not None:
             left = len(src.drawing.curves) - len(src.order)
             if left:
-                per[k].append(Issue("note", f"{plural(left, 'curve')} of this file "
-                                            f"{'is' if left == 1 else 'are'} left out (drawn grey)."))
+                per[k].append(
+                    Issue(
+                        "note",
+                        f"{plural(left, 'curve')} of this file {'is' if left == 1 else 'are'} left out (drawn grey).",
+                    )
+                )
     views = anchor_views(anchors, sources)
     if usable:
         rsrc = sources[usable[0]]
@@ -43,16 +52,29 @@ def check_sources(sources: Sequence[Source], anchors: Sequence[Anchor], points_p
             src = sources[k]
             n, m = len(src.order), len(rsrc.order)
             if n != m:
-                fix = ("leave out the extra curves" if n > m else "use the left-out curves, or draw the "
-                       "missing ones in your drawing program")
-                per[k].append(Issue("error", f"It has {plural(n, 'curve')} in use, {quoted(rsrc.name)} has {m}. "
-                                             f"Every drawing needs the same curves: {fix}."))
+                fix = (
+                    "leave out the extra curves"
+                    if n > m
+                    else "use the left-out curves, or draw the missing ones in your drawing program"
+                )
+                per[k].append(
+                    Issue(
+                        "error",
+                        f"It has {plural(n, 'curve')} in use, {quoted(rsrc.name)} has {m}. "
+                        f"Every drawing needs the same curves: {fix}.",
+                    )
+                )
             for p, c in enumerate(src.order[:m]):
                 mine = src.drawing.closed[c]
                 if mine != rclosed[p]:
-                    per[k].append(Issue("error", f"Curve {p + 1} is {'closed' if mine else 'open'} here but "
-                                                 f"{'closed' if rclosed[p] else 'open'} in {quoted(rsrc.name)}. "
-                                                 "Put the matching curve at this position."))
+                    per[k].append(
+                        Issue(
+                            "error",
+                            f"Curve {p + 1} is {'closed' if mine else 'open'} here but "
+                            f"{'closed' if rclosed[p] else 'open'} in {quoted(rsrc.name)}. "
+                            "Put the matching curve at this position.",
+                        )
+                    )
             if not any(i.level == "error" for i in per[k]):  # notes only once the curves match
                 per[k].extend(orientation_notes(rsrc, src, anchored))
     if not sources:
@@ -62,8 +84,13 @@ def check_sources(sources: Sequence[Source], anchors: Sequence[Anchor], points_p
     general.extend(anchor_issues(views, anchors, sources))
     ppc = points_per_curve
     if isinstance(ppc, list) and usable and len(ppc) != len(sources[usable[0]].order):
-        general.append(Issue("error", f"points_per_curve lists {len(ppc)} counts but the drawings have "
-                                      f"{plural(len(sources[usable[0]].order), 'curve')}."))
+        general.append(
+            Issue(
+                "error",
+                f"points_per_curve lists {len(ppc)} counts but the drawings have "
+                f"{plural(len(sources[usable[0]].order), 'curve')}.",
+            )
+        )
     return Report([s.name for s in sources], per, general)
 
 
@@ -72,6 +99,7 @@ def explain_registration(message: str, labels: Sequence[int], names: Sequence[st
 
     ``labels[a]`` is the number shown for the a-th anchor passed to register, ``names[k]`` drawing k's name.
     """
+
     def repl(m):
         if m.group(1) is not None:
             a = int(m.group(1))

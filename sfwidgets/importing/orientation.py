@@ -53,9 +53,13 @@ def orientation_notes(ref: Source, src: Source, anchored: set[int]) -> list[Issu
     rname = quoted(ref.name)
     for p, (reverse, nearest, gap) in enumerate(orientation(ref, src)):
         if reverse:
-            notes.append(Issue("note", f"Curve {p + 1} seems to run the other way than in {rname}: flip it "
-                                       "if so."))
+            notes.append(Issue("note", f"Curve {p + 1} seems to run the other way than in {rname}: flip it if so."))
         if nearest is not None and p not in anchored and gap > START_GAP:
-            notes.append(Issue("note", f"Curve {p + 1} starts at another place than in {rname}: set its "
-                                       "start (or place anchors on it) so the drawings correspond."))
+            notes.append(
+                Issue(
+                    "note",
+                    f"Curve {p + 1} starts at another place than in {rname}: set its "
+                    "start (or place anchors on it) so the drawings correspond.",
+                )
+            )
     return notes

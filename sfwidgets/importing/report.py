@@ -48,8 +48,12 @@ class Report:
     @property
     def errors(self) -> list[str]:
         """Every error, each prefixed with the drawing it concerns; empty when the drawings can be registered."""
-        out = [f"{quoted(n)}: {i.text}" for n, issues in zip(self.names, self.drawings) for i in issues
-               if i.level == "error"]
+        out = [
+            f"{quoted(n)}: {i.text}"
+            for n, issues in zip(self.names, self.drawings)
+            for i in issues
+            if i.level == "error"
+        ]
         return out + [i.text for i in self.general if i.level == "error"]
 
     @property
@@ -88,6 +92,8 @@ def ignored_text(message: str) -> str:
     """The report's words for the elements of a file that are not curves (read_svg's warning)."""
     items = message.split(": ", 1)[-1]
     n = len(re.findall(r"<[A-Za-z]", items))
-    return (f"Ignored {plural(n, 'element')} that {'is' if n == 1 else 'are'} not a curve: {items}. If "
-            f"{'it' if n == 1 else 'they'} should be part of the drawing, convert {'it' if n == 1 else 'them'} "
-            "to paths in your drawing program (Inkscape: Path > Object to Path).")
+    return (
+        f"Ignored {plural(n, 'element')} that {'is' if n == 1 else 'are'} not a curve: {items}. If "
+        f"{'it' if n == 1 else 'they'} should be part of the drawing, convert {'it' if n == 1 else 'them'} "
+        "to paths in your drawing program (Inkscape: Path > Object to Path)."
+    )

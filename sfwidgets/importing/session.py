@@ -11,8 +11,8 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import traitlets
@@ -44,8 +44,14 @@ class ImportSession(traitlets.HasTraits):
     version = traitlets.Int(0, help="bumps on every change")
     arrangement = traitlets.Int(0, help="bumps when sources, curve order, flips or starts change")
 
-    def __init__(self, files: Sequence = (), drawings: Sequence[Drawing] = (), names: Sequence[str] | None = None,
-                 tolerance: float = 0.1, points_per_curve=None):
+    def __init__(
+        self,
+        files: Sequence = (),
+        drawings: Sequence[Drawing] = (),
+        names: Sequence[str] | None = None,
+        tolerance: float = 0.1,
+        points_per_curve=None,
+    ):
         super().__init__()
         self.tolerance = check_float("tolerance", tolerance, minimum=0.0, open_min=True)
         self._sources: list[Source] = []
@@ -85,8 +91,10 @@ class ImportSession(traitlets.HasTraits):
             return "ImportSession(no drawings)"
         rep = self.report()
         state = "ready" if rep.ok else f"{plural(len(rep.errors), 'problem')}"
-        return (f"ImportSession({plural(len(self._sources), 'drawing')}: {', '.join(map(quoted, self.names))}; "
-                f"{plural(len(self._anchors), 'anchor')}; {state})")
+        return (
+            f"ImportSession({plural(len(self._sources), 'drawing')}: {', '.join(map(quoted, self.names))}; "
+            f"{plural(len(self._anchors), 'anchor')}; {state})"
+        )
 
     def add_file(self, source, name: str | None = None) -> int:
         """Read an SVG (a path, SVG text or bytes) as a new drawing; returns its index.
@@ -99,8 +107,15 @@ class ImportSession(traitlets.HasTraits):
         text, err, default = svg_text(source, f"drawing {len(self._sources) + 1}.svg")
         if name is not None and not isinstance(name, str):
             raise TypeError(f"name must be a str, got {type(name).__name__}")
-        src = Source(uid=self._new_uid(), name=unique_name(name or default, self.names), svg=text, data=None,
-                     drawing=None, error=err, ignored=None)
+        src = Source(
+            uid=self._new_uid(),
+            name=unique_name(name or default, self.names),
+            svg=text,
+            data=None,
+            drawing=None,
+            error=err,
+            ignored=None,
+        )
         if err is None:
             src.read(self.tolerance)
         self._append(src)
@@ -110,8 +125,15 @@ class ImportSession(traitlets.HasTraits):
         """Use a Drawing as a new source (curves in its own order); returns its index."""
         if not isinstance(drawing, Drawing):
             raise TypeError(f"add_drawing: expected a sfwidgets.Drawing, got {type(drawing).__name__}")
-        src = Source(uid=self._new_uid(), name=unique_name(name or f"drawing {len(self._sources) + 1}", self.names),
-                     svg=None, data=drawing.to_dict(), drawing=drawing, error=None, ignored=None)
+        src = Source(
+            uid=self._new_uid(),
+            name=unique_name(name or f"drawing {len(self._sources) + 1}", self.names),
+            svg=None,
+            data=drawing.to_dict(),
+            drawing=drawing,
+            error=None,
+            ignored=None,
+        )
         src.reset_arrangement()
         self._append(src)
         return len(self._sources) - 1
@@ -159,8 +181,9 @@ class ImportSession(traitlets.HasTraits):
 
     def _source(self, drawing, usable: bool = True) -> Source:
         if not is_int(drawing) or not 0 <= drawing < len(self._sources):
-            raise IndexError(f"drawing index {drawing!r} is out of range (the session has "
-                             f"{plural(len(self._sources), 'drawing')})")
+            raise IndexError(
+                f"drawing index {drawing!r} is out of range (the session has {plural(len(self._sources), 'drawing')})"
+            )
         src = self._sources[int(drawing)]
         if usable and src.drawing is None:
             raise ImportSessionError(f"drawing {drawing} ({quoted(src.name)}) could not be read: {src.error}")
@@ -268,11 +291,12 @@ class ImportSession(traitlets.HasTraits):
         curve = src.file_curve(curve)
         n = len(src.drawing.curves[curve])
         if not src.drawing.closed[curve]:
-            raise ValueError(f"{quoted(src.name)}: file curve {curve} is open; only a closed curve has a start "
-                             "to choose (flip an open curve to swap its ends)")
+            raise ValueError(
+                f"{quoted(src.name)}: file curve {curve} is open; only a closed curve has a start "
+                "to choose (flip an open curve to swap its ends)"
+            )
         if not is_int(point) or not 0 <= point < n:
-            raise IndexError(f"{quoted(src.name)}: point {point!r} is out of range (file curve {curve} has {n} "
-                             "points)")
+            raise IndexError(f"{quoted(src.name)}: point {point!r} is out of range (file curve {curve} has {n} points)")
         if src.start[curve] != point:
             src.start[curve] = int(point)
             self._changed(arrangement=True)
@@ -321,13 +345,16 @@ class ImportSession(traitlets.HasTraits):
             raise ImportSessionError("add_anchor: the session has no drawings")
         points = list(points)
         if len(points) != len(srcs):
-            raise ValueError(f"add_anchor: {len(points)} points for {plural(len(srcs), 'drawing')} "
-                             "(one point per drawing)")
+            raise ValueError(
+                f"add_anchor: {len(points)} points for {plural(len(srcs), 'drawing')} (one point per drawing)"
+            )
         at = {}
         for src, entry in zip(srcs, points):
             if not is_int(curve) or not 0 <= curve < len(src.order):
-                raise IndexError(f"add_anchor: curve {curve!r} is out of range ({quoted(src.name)} has "
-                                 f"{plural(len(src.order), 'curve')} in use)")
+                raise IndexError(
+                    f"add_anchor: curve {curve!r} is out of range ({quoted(src.name)} has "
+                    f"{plural(len(src.order), 'curve')} in use)"
+                )
             c = src.order[curve]
             entry = src.check_entry(curve, c, entry, f"add_anchor, {quoted(src.name)}")
             at[src.uid] = (c, src.from_arranged(c, entry))
@@ -347,8 +374,7 @@ class ImportSession(traitlets.HasTraits):
                 continue
             ok = isinstance(entry, list) and len(entry) == 2 and is_int(entry[0])
             if not ok or not 0 <= entry[0] < len(src.drawing.curves):
-                raise ValueError(f"{where}: bad entry {entry!r} for {quoted(src.name)} (expected [file curve, "
-                                 "point])")
+                raise ValueError(f"{where}: bad entry {entry!r} for {quoted(src.name)} (expected [file curve, point])")
             c = int(entry[0])
             position = src.order.index(c) if c in src.order else c
             at[src.uid] = (c, src.check_entry(position, c, entry[1], where))
@@ -372,12 +398,14 @@ class ImportSession(traitlets.HasTraits):
         a = self._anchor(anchor_id)
         src = self._source(drawing)
         if src.uid not in a.at:
-            raise ImportSessionError(f"anchor {self.anchor_label(anchor_id)} has no point in {quoted(src.name)} "
-                                     "to move")
+            raise ImportSessionError(
+                f"anchor {self.anchor_label(anchor_id)} has no point in {quoted(src.name)} to move"
+            )
         c = a.at[src.uid][0]
         if c not in src.order:
-            raise ImportSessionError(f"anchor {self.anchor_label(anchor_id)} is on a curve that is left out of "
-                                     f"{quoted(src.name)}")
+            raise ImportSessionError(
+                f"anchor {self.anchor_label(anchor_id)} is on a curve that is left out of {quoted(src.name)}"
+            )
         entry = src.check_entry(src.order.index(c), c, point, f"move_anchor, {quoted(src.name)}")
         new = (c, src.from_arranged(c, entry))
         if a.at[src.uid] != new:
@@ -490,7 +518,7 @@ class ImportSession(traitlets.HasTraits):
         return state_dict(self._sources, self._anchors, self.tolerance, self._ppc)
 
     @classmethod
-    def from_dict(cls, data: dict, where: str = "import state") -> "ImportSession":
+    def from_dict(cls, data: dict, where: str = "import state") -> ImportSession:
         """A session from :meth:`to_dict` data; raises ImportSessionError naming the bad field."""
         session = restore_session(cls, data, where)
         session._changed()
@@ -501,7 +529,7 @@ class ImportSession(traitlets.HasTraits):
         return write_state(self.to_dict(), path)
 
     @classmethod
-    def load(cls, path) -> "ImportSession":
+    def load(cls, path) -> ImportSession:
         """Read ``<path>.import.json`` (``path`` is the family file or the sidecar itself)."""
         data, target = read_state(path)
         return cls.from_dict(data, where=str(target))

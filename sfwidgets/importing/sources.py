@@ -26,14 +26,32 @@ from ..geometry.svg_read import MAX_SVG_BYTES, SVGError, SVGWarning, read_svg
 from .report import plural, quoted
 
 # Curve colours by position, the same in every drawing and widget (they cycle after 10).
-CURVE_COLORS = ["#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4",
-                "#42b4d4", "#d633c2", "#9a6324", "#469990", "#808000"]
+CURVE_COLORS = [
+    "#e6194b",
+    "#3cb44b",
+    "#4363d8",
+    "#f58231",
+    "#911eb4",
+    "#42b4d4",
+    "#d633c2",
+    "#9a6324",
+    "#469990",
+    "#808000",
+]
 
 
 def colour_by_position(drawing: Drawing, width: float = 2.0) -> Drawing:
     """The drawing with curve p stroked in ``CURVE_COLORS[p]`` (no fill), as the import widgets show it."""
-    style = [{"stroke": CURVE_COLORS[p % len(CURVE_COLORS)], "fill": "none", "stroke-width": width,
-              "stroke-linejoin": "round", "stroke-linecap": "round"} for p in range(len(drawing.curves))]
+    style = [
+        {
+            "stroke": CURVE_COLORS[p % len(CURVE_COLORS)],
+            "fill": "none",
+            "stroke-width": width,
+            "stroke-linejoin": "round",
+            "stroke-linecap": "round",
+        }
+        for p in range(len(drawing.curves))
+    ]
     return Drawing(drawing.curves, closed=drawing.closed, style=style)
 
 
@@ -141,8 +159,10 @@ class Source:
         """``curve`` checked as a file curve index of this drawing."""
         n = len(self.drawing.curves)
         if not is_int(curve) or not 0 <= curve < n:
-            raise IndexError(f"{quoted(self.name)}: file curve {curve!r} is out of range (the file has "
-                             f"{plural(n, 'curve')}, 0..{n - 1})")
+            raise IndexError(
+                f"{quoted(self.name)}: file curve {curve!r} is out of range (the file has "
+                f"{plural(n, 'curve')}, 0..{n - 1})"
+            )
         return int(curve)
 
     def arranged_curve(self, c: int) -> np.ndarray:
@@ -201,8 +221,10 @@ class Source:
         n = len(self.drawing.curves[c])
         if is_int(entry):
             if not 0 <= entry < n:
-                raise IndexError(f"{where}: point index {entry} is out of range (curve {position + 1} of "
-                                 f"{quoted(self.name)} has {n} points)")
+                raise IndexError(
+                    f"{where}: point index {entry} is out of range (curve {position + 1} of "
+                    f"{quoted(self.name)} has {n} points)"
+                )
             return int(entry)
         if isinstance(entry, numbers.Real) and not isinstance(entry, bool):
             f = float(entry)
@@ -214,8 +236,7 @@ class Source:
     def point_on(self, position: int, entry) -> np.ndarray:
         """Where an entry (point index or arc fraction) is on the arranged curve at ``position``: (x, y)."""
         if not is_int(position) or not 0 <= position < len(self.order):
-            raise IndexError(f"{quoted(self.name)}: position {position!r} is out of range "
-                             f"(0..{len(self.order) - 1})")
+            raise IndexError(f"{quoted(self.name)}: position {position!r} is out of range (0..{len(self.order) - 1})")
         pts = self.arranged_curve(self.order[position])
         entry = self.check_entry(position, self.order[position], entry, f"{quoted(self.name)}")
         if is_int(entry):

@@ -9,8 +9,8 @@ saved state passes every check a user's call does, and a bad field is named. `wr
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from ..checks import is_int
 from ..fileio import atomic_write, read_regular_file
@@ -43,12 +43,19 @@ def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: 
         item.update(order=list(s.order), flipped=list(s.flipped), start=list(s.start))
         items.append(item)
     rows = [[list(a.at[s.uid]) if s.uid in a.at else None for s in kept] for a in anchors]
-    return {"format": FORMAT, "version": VERSION, "tolerance": tolerance,
-            "points_per_curve": points_per_curve, "sources": items, "anchors": rows}
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "tolerance": tolerance,
+        "points_per_curve": points_per_curve,
+        "sources": items,
+        "anchors": rows,
+    }
 
 
 def restore_session(cls, data: dict, where: str):
     """A new session of class `cls` from `state_dict` data; raises ImportSessionError naming the bad field."""
+
     def fail(msg):
         raise ImportSessionError(f"{where}: {msg}")
 

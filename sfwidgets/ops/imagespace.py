@@ -39,8 +39,10 @@ def refine_complex(cx: SimplicialComplex, levels: int) -> tuple[SimplicialComple
     if levels < 0:
         raise ValueError(f"refine must be >= 0, got {levels}")
     points = np.array(cx.points)
-    groups = [(np.sort(cx.simplex_array[cx.sizes == k, :k], axis=1), np.flatnonzero(cx.sizes == k))
-              for k in np.unique(cx.sizes)]
+    groups = [
+        (np.sort(cx.simplex_array[cx.sizes == k, :k], axis=1), np.flatnonzero(cx.sizes == k))
+        for k in np.unique(cx.sizes)
+    ]
     for _ in range(levels):
         chunks, pending, offset = [points], [], len(points)
         for simp, parent in groups:
@@ -166,21 +168,24 @@ class ImageSpace:
         out = np.empty(sa.shape + (sa.shape[1],))
         step = max(1, 2_000_000 // max(1, sa.shape[1] * Vc.shape[1]))
         for start in range(0, len(sa), step):
-            V = np.where(mask[start:start + step, :, None], Vc[sa[start:start + step]], 0.0)
-            out[start:start + step] = V @ np.swapaxes(V, 1, 2)
+            V = np.where(mask[start : start + step, :, None], Vc[sa[start : start + step]], 0.0)
+            out[start : start + step] = V @ np.swapaxes(V, 1, 2)
         return out
 
     def target_vector(self, target) -> np.ndarray:
         """A Drawing, (N, 2) points or a (2N,) image vector -> (2N,) float array (checked)."""
         if isinstance(target, Drawing):
             if target.n_points != self.n_points:
-                raise ValueError(f"the drawing has {target.n_points} points but the family's drawings have "
-                                 f"{self.n_points}: project only registered drawings")
+                raise ValueError(
+                    f"the drawing has {target.n_points} points but the family's drawings have "
+                    f"{self.n_points}: project only registered drawings"
+                )
             target = target.points
         K = np.asarray(target, dtype=np.float64)
         if K.shape not in ((self.n_points, 2), (2 * self.n_points,)):
-            raise ValueError(f"expected ({self.n_points}, 2) points or a ({2 * self.n_points},) image vector, "
-                             f"got shape {K.shape}")
+            raise ValueError(
+                f"expected ({self.n_points}, 2) points or a ({2 * self.n_points},) image vector, got shape {K.shape}"
+            )
         return check_coordinates("the drawing to project", K.reshape(-1, 2)).reshape(-1)
 
     def vertex_dots(self, K: np.ndarray) -> tuple[np.ndarray, float]:
@@ -199,12 +204,12 @@ class ImageSpace:
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
         if not self.linear:
-            return np.ascontiguousarray(self.vertex_images[:, 2 * p:2 * p + 2])
-        X = self.example_images[:, 2 * p:2 * p + 2]
+            return np.ascontiguousarray(self.vertex_images[:, 2 * p : 2 * p + 2])
+        X = self.example_images[:, 2 * p : 2 * p + 2]
         pts = self.mesh.points
         H = np.zeros((len(pts), 2))
         for b in range(self.n_d):
-            H += pts[:, b:b + 1] * X[b]
+            H += pts[:, b : b + 1] * X[b]
         return H
 
     def render_weights(self, W) -> np.ndarray:

@@ -68,8 +68,9 @@ class _SegmentTest:
             dpinv = np.linalg.pinv(np.swapaxes(verts[:, 1:, :] - v0[:, None, :], 1, 2)) if k > 1 else None
             centroid = verts.mean(axis=1)
             radius = float(np.linalg.norm(verts - centroid[:, None, :], axis=2).max())
-            self.groups.append((int(k), verts, v0, dpinv, verts.min(axis=1), verts.max(axis=1),
-                                cKDTree(centroid), radius))
+            self.groups.append(
+                (int(k), verts, v0, dpinv, verts.min(axis=1), verts.max(axis=1), cKDTree(centroid), radius)
+            )
 
     @staticmethod
     def _coords(X, verts, v0, dpinv, k):
@@ -85,7 +86,7 @@ class _SegmentTest:
         P, Q = np.atleast_2d(P), np.atleast_2d(Q)
         out = np.empty(len(P), dtype=bool)
         for start in range(0, len(P), chunk):
-            out[start:start + chunk] = self._covered(P[start:start + chunk], Q[start:start + chunk])
+            out[start : start + chunk] = self._covered(P[start : start + chunk], Q[start : start + chunk])
         return out
 
     def _covered(self, P, Q):
@@ -159,7 +160,7 @@ def _shortcut(space: ImageSpace, P: np.ndarray) -> np.ndarray:
     i = 0
     while i < len(P) - 1:
         js = np.unique(np.minimum(i + 2 ** np.arange(int(np.log2(len(P))) + 2), len(P) - 1))
-        ok = segments_inside(space, np.repeat(P[i:i + 1], len(js), axis=0), P[js])
+        ok = segments_inside(space, np.repeat(P[i : i + 1], len(js), axis=0), P[js])
         i = int(js[np.flatnonzero(ok)[-1]]) if ok.any() else i + 1
         keep.append(i)
     return P[keep]
@@ -184,7 +185,7 @@ def _relax(space: ImageSpace, P: np.ndarray) -> np.ndarray:
                 Y = X[sel] + alpha * ((A[sel] + B[sel]) * 0.5 - X[sel])
                 new = space.image_distance(A[sel], Y) + space.image_distance(Y, B[sel])
                 both = segments_inside(space, np.concatenate([A[sel], Y]), np.concatenate([Y, B[sel]]))
-                ok = (new < old[sel] - 1e-12 * (old[sel] + 1e-300)) & both[:len(sel)] & both[len(sel):]
+                ok = (new < old[sel] - 1e-12 * (old[sel] + 1e-300)) & both[: len(sel)] & both[len(sel) :]
                 P[idx[sel[ok]]] = Y[ok]
                 todo[sel[ok]] = False
                 moved += int(ok.sum())
@@ -253,8 +254,9 @@ def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True
     loc, _ = mesh.locate(np.stack([a, b]))
     for name, w, j in (("w_from", a, loc[0]), ("w_to", b, loc[1])):
         if j < 0:
-            raise ValueError(f"{name} = {np.round(w, 6).tolist()} is not inside the complex: "
-                             "morph between legal drawings")
+            raise ValueError(
+                f"{name} = {np.round(w, 6).tolist()} is not inside the complex: morph between legal drawings"
+            )
     sa, sb = (mesh.simplices[int(j)] for j in loc)
     g = space.cached("image_graph", _image_graph).copy()
     ends = {"start": (a, sa), "end": (b, sb)}
@@ -264,8 +266,10 @@ def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True
     if loc[0] == loc[1]:
         g.add_edge("start", "end", weight=float(space.image_distance(a, b)[0]))
     if not nx.has_path(g, "start", "end"):
-        raise ValueError(f"w_from and w_to are in different components of the complex (simplices {loc[0]} and "
-                         f"{loc[1]} are not connected): no legal morph joins them")
+        raise ValueError(
+            f"w_from and w_to are in different components of the complex (simplices {loc[0]} and "
+            f"{loc[1]} are not connected): no legal morph joins them"
+        )
     nodes = nx.dijkstra_path(g, "start", "end", weight="weight")
     vertices = [int(v) for v in nodes[1:-1]]
     P = np.vstack([a[None], mesh.points[vertices], b[None]])
@@ -274,5 +278,6 @@ def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True
         P = _shorten(space, P)
     shortened_length = _length(space, P) if shorten else dijkstra_length
     rows = _smooth(space, P, steps, a, b)
-    return MorphResult(weights=rows, dijkstra_length=dijkstra_length, shortened_length=shortened_length,
-                       path_vertices=vertices)
+    return MorphResult(
+        weights=rows, dijkstra_length=dijkstra_length, shortened_length=shortened_length, path_vertices=vertices
+    )

@@ -9,15 +9,16 @@ once and recurses; on an obtuse triangle that can land on the wrong face (see
 tests/test_projection.py). We instead enumerate every face of the simplex (2^k - 1 of them,
 k <= 9), solve each face's affine least squares (closed form for small faces whose Gram
 determinant is safely nonzero, an SVD pseudo-inverse otherwise, so identical or collinear
-vertex images do not divide by zero), and keep the feasible solution of least distance; the true minimiser lies in the relative interior of one face, so this is exact.
+vertex images do not divide by zero), and keep the feasible solution of least distance; the
+true minimiser lies in the relative interior of one face, so this is exact.
 All faces of a batch of simplices are solved together (vectorised over simplices).
 
 Branch and bound (linear maps, complexes with a subdivision hierarchy): a priority queue of
 subdivision cells keyed by the distance from K to the image of the cell (a lower bound for
 every complex simplex inside it), from the root cell down through the cells that hold a
 complex simplex; at a leaf cell the complex simplices in it are projected exactly. Up to 8
-cells are popped and expanded per round so that numpy works on batches. Search stops when the best distance found is <= the smallest bound left, so it returns the
-brute-force answer (up to ties within rounding).
+cells are popped and expanded per round so that numpy works on batches. Search stops when the
+best distance found is <= the smallest bound left, so it returns the brute-force answer (up to ties within rounding).
 
 Nonlinear (intrinsic) maps project into the `ImageSpace` approximation: each (refined)
 simplex is replaced by the simplex of its rendered vertex images, and the result is the
@@ -34,7 +35,7 @@ from __future__ import annotations
 import heapq
 import itertools
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -95,7 +96,7 @@ def _psd_solve(M: np.ndarray, r: np.ndarray, scale: np.ndarray) -> np.ndarray:
     return x
 
 
-@lru_cache(maxsize=None)
+@cache
 def _faces(k: int) -> tuple[np.ndarray, ...]:
     """For every face size f = 1..k, the (C(k, f), f) array of column subsets, lexicographic."""
     return tuple(np.array(list(itertools.combinations(range(k), f)), dtype=np.int64) for f in range(1, k + 1))
@@ -136,8 +137,11 @@ def project_simplices(G: np.ndarray, b: np.ndarray, c) -> tuple[np.ndarray, np.n
             lamF = np.clip(lamF, 0.0, None)
             lamF /= np.maximum(lamF.sum(axis=-1, keepdims=True), 1e-300)
             GFF = G[:, F[:, :, None], F[:, None, :]]  # (s, n_f, f, f)
-            d2 = (np.einsum("sni,snij,snj->sn", lamF, GFF, lamF) - 2.0 * np.einsum("sni,sni->sn", lamF, b[:, F])
-                  + c[:, None])
+            d2 = (
+                np.einsum("sni,snij,snj->sn", lamF, GFF, lamF)
+                - 2.0 * np.einsum("sni,sni->sn", lamF, b[:, F])
+                + c[:, None]
+            )
             d2 = np.where(feasible, d2, np.inf)
         j = np.argmin(d2, axis=1)
         d2j = d2[rows, j]
@@ -210,7 +214,7 @@ class _Tree:
 
 def _gather(csr, pos: np.ndarray) -> np.ndarray:
     indptr, items = csr
-    return np.concatenate([items[indptr[p]:indptr[p + 1]] for p in pos]) if len(pos) else items[:0]
+    return np.concatenate([items[indptr[p] : indptr[p + 1]] for p in pos]) if len(pos) else items[:0]
 
 
 def _bnb(space: ImageSpace, dots: np.ndarray, kx: np.ndarray, kk: float, batch: int = 8):

@@ -48,8 +48,9 @@ def _weight_space_distances(cx: SimplicialComplex, w0: np.ndarray) -> np.ndarray
     return d2
 
 
-def sample(complex: SimplicialComplex, k: int, rng=None, density: float = 1.0, near=None,
-           spread: float = 0.1) -> np.ndarray:
+def sample(
+    complex: SimplicialComplex, k: int, rng=None, density: float = 1.0, near=None, spread: float = 0.1
+) -> np.ndarray:
     """k weight vectors (k, n_d) inside the complex.
 
     rng: a numpy Generator or a seed. density: the paper's rho (> 0). near: optional (n_d,)
@@ -80,14 +81,16 @@ def sample(complex: SimplicialComplex, k: int, rng=None, density: float = 1.0, n
     filled, proposed, batch = 0, 0, max(64, 2 * k)
     while filled < k:
         if proposed > MAX_PROPOSALS:
-            raise ValueError(f"near-sampling accepted only {filled} of {k} samples in {proposed} proposals: "
-                             f"spread={spread} is too small for this complex; use a larger spread")
+            raise ValueError(
+                f"near-sampling accepted only {filled} of {k} samples in {proposed} proposals: "
+                f"spread={spread} is too small for this complex; use a larger spread"
+            )
         idx = rng.choice(len(cx), size=batch, p=q)
         W = _points_in(cx, idx, rng)
         excess = (np.einsum("kn,kn->k", W - w0, W - w0) - dmin2[idx]) / two_s2
         keep = W[rng.random(batch) < np.exp(-np.clip(excess, 0.0, None))]
         take = min(len(keep), k - filled)
-        out[filled:filled + take] = keep[:take]
+        out[filled : filled + take] = keep[:take]
         filled += take
         proposed += batch
         rate = max(len(keep), 1) / batch

@@ -79,8 +79,17 @@ def _direction(hx: list, hy: list, lam: list, c0: float, c1: float) -> list:
     return dlam
 
 
-def tug_single(simplex_rows: list, incidence: list, H: np.ndarray, s: int, lam: np.ndarray, target,
-               scale: float, tol: float, max_iter: int):
+def tug_single(
+    simplex_rows: list,
+    incidence: list,
+    H: np.ndarray,
+    s: int,
+    lam: np.ndarray,
+    target,
+    scale: float,
+    tol: float,
+    max_iter: int,
+):
     """Run the tug loop for one handle.
 
     simplex_rows: every mesh simplex's vertex list (no padding); incidence: per vertex, the
@@ -90,7 +99,7 @@ def tug_single(simplex_rows: list, incidence: list, H: np.ndarray, s: int, lam: 
     """
     n_max = len(lam)
     tx, ty = float(target[0]), float(target[1])
-    loc = [float(v) for v in lam[:len(simplex_rows[s])]]
+    loc = [float(v) for v in lam[: len(simplex_rows[s])]]
     Hx, Hy = H[:, 0], H[:, 1]
 
     def position(rows, loc):
@@ -159,5 +168,5 @@ def tug_single(simplex_rows: list, incidence: list, H: np.ndarray, s: int, lam: 
         history.append(dist)
         it += 1
     local = np.zeros(n_max)
-    local[:len(loc)] = loc
+    local[: len(loc)] = loc
     return s, local, blocked, it, history

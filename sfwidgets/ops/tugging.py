@@ -31,7 +31,7 @@ quantity that never increases is then the sum of squares over handle and pin row
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -76,12 +76,13 @@ def tug_state(space: ImageSpace, w, simplex: int | None = None) -> tuple[int, np
         lam, resid = barycentric_in(w[None], mesh.simplex_points(j))
         if lam.min() >= -1e-9 and resid[0] <= 1e-9:
             local = np.zeros(n_max)
-            local[:len(lam[0])] = np.clip(lam[0], 0.0, None) / np.clip(lam[0], 0.0, None).sum()
+            local[: len(lam[0])] = np.clip(lam[0], 0.0, None) / np.clip(lam[0], 0.0, None).sum()
             return j, local
     s, loc = mesh.locate(w[None])
     if s[0] < 0:
-        raise ValueError(f"weights {np.round(w, 6).tolist()} are not inside the complex: tug starts from a "
-                         "legal drawing")
+        raise ValueError(
+            f"weights {np.round(w, 6).tolist()} are not inside the complex: tug starts from a legal drawing"
+        )
     return int(s[0]), np.nan_to_num(loc[0])
 
 
@@ -103,7 +104,7 @@ def _seq_sum(x: np.ndarray, axis: int = -1) -> np.ndarray:
     return acc
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Index pairs (i, j), i < j, in the order i = 0, 1, ...; j = i + 1, ..."""
     i, j = np.triu_indices(n, k=1)
@@ -172,8 +173,18 @@ def _norm(v: np.ndarray) -> np.ndarray:
     return np.sqrt(_seq_sum(v * v))
 
 
-def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int = 64, simplex: int | None = None,
-        tol: float | None = None, pin_weight: float = 1.0, engine: str = "auto") -> TugResult:
+def tug(
+    space: ImageSpace,
+    w,
+    point_index,
+    target_xy,
+    pinned=None,
+    max_iter: int = 64,
+    simplex: int | None = None,
+    tol: float | None = None,
+    pin_weight: float = 1.0,
+    engine: str = "auto",
+) -> TugResult:
     """Move weights w so that drawing point(s) ``point_index`` go toward ``target_xy``.
 
     point_index: an int (target_xy (2,)) or a list of h ints (target_xy (h, 2)). pinned: point
@@ -196,8 +207,10 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
     if T.shape == (2,) and len(handles) == 1:
         T = T[None]
     if T.shape != (len(handles), 2):
-        raise ValueError(f"target_xy must be {'(2,)' if len(handles) == 1 else f'({len(handles)}, 2)'} finite "
-                         f"coordinates, one (x, y) per handle point; got {np.asarray(target_xy).tolist()}")
+        raise ValueError(
+            f"target_xy must be {'(2,)' if len(handles) == 1 else f'({len(handles)}, 2)'} finite "
+            f"coordinates, one (x, y) per handle point; got {np.asarray(target_xy).tolist()}"
+        )
     T = check_coordinates("target_xy", T)
     pins = [] if pinned is None else [check_index("pinned point", q, n) for q in np.atleast_1d(pinned).tolist()]
     if set(pins) & set(handles):
@@ -275,5 +288,12 @@ def tug(space: ImageSpace, w, point_index, target_xy, pinned=None, max_iter: int
 def _result(mesh, s: int, lam: np.ndarray, blocked: bool, it: int, history) -> TugResult:
     verts = mesh.simplex_array[s]
     weights = _position(np.where((verts >= 0)[:, None], mesh.points[verts], 0.0), lam)
-    return TugResult(weights=weights, simplex=s, local=lam, blocked=blocked, iterations=it, distance=history[-1],
-                     distances=tuple(history))
+    return TugResult(
+        weights=weights,
+        simplex=s,
+        local=lam,
+        blocked=blocked,
+        iterations=it,
+        distance=history[-1],
+        distances=tuple(history),
+    )

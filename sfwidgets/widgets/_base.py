@@ -25,8 +25,9 @@ def check_kwargs(cls_name: str, kwargs: dict, params: tuple[str, ...], passthrou
         for k in unknown:
             close = difflib.get_close_matches(k, valid, n=1)
             hints.append(f"{k!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
-        raise TypeError(f"{cls_name}() got unexpected keyword argument(s) {', '.join(hints)}; "
-                        f"valid arguments: {', '.join(valid)}")
+        raise TypeError(
+            f"{cls_name}() got unexpected keyword argument(s) {', '.join(hints)}; valid arguments: {', '.join(valid)}"
+        )
     return kwargs
 
 
@@ -34,8 +35,10 @@ def check_family(cls_name: str, family):
     """The widgets need the shared model: a sfwidgets.Family (duck-typed on its traits)."""
     missing = [t for t in FAMILY_TRAITS if not (hasattr(family, "has_trait") and family.has_trait(t))]
     if missing:
-        raise TypeError(f"{cls_name}(family) needs a sfwidgets.Family, got {type(family).__name__} "
-                        f"(it has no trait(s) {', '.join(missing)})")
+        raise TypeError(
+            f"{cls_name}(family) needs a sfwidgets.Family, got {type(family).__name__} "
+            f"(it has no trait(s) {', '.join(missing)})"
+        )
     return family
 
 
@@ -92,8 +95,12 @@ class GuardsViewState:
     def set_state(self, sync_data):
         refused = sorted(k for k in sync_data if k not in self._view_writable)
         if refused:
-            log.warning("%s: ignoring %s set from the view (only %s may be)", type(self).__name__,
-                        ", ".join(refused), ", ".join(self._view_writable) or "nothing")
+            log.warning(
+                "%s: ignoring %s set from the view (only %s may be)",
+                type(self).__name__,
+                ", ".join(refused),
+                ", ".join(self._view_writable) or "nothing",
+            )
             sync_data = {k: v for k, v in sync_data.items() if k in self._view_writable}
             self.send_state([k for k in refused if k in self.keys])
         if sync_data:
@@ -171,8 +178,11 @@ class FamilyLink:
 
 def topology(drawing) -> dict:
     """The JSON topology JS renders with: point counts, closed flags and styles of the curves."""
-    return {"counts": [int(c) for c in drawing.counts], "closed": [bool(c) for c in drawing.closed],
-            "styles": [{k: v for k, v in s.items() if isinstance(v, (str, int, float))} for s in drawing.style]}
+    return {
+        "counts": [int(c) for c in drawing.counts],
+        "closed": [bool(c) for c in drawing.closed],
+        "styles": [{k: v for k, v in s.items() if isinstance(v, (str, int, float))} for s in drawing.style],
+    }
 
 
 def as_weights(value, n_d: int, what: str = "weights") -> np.ndarray:
@@ -195,8 +205,9 @@ def initial_member(family, member) -> int:
     0 for a plain Family, which refuses any ``member``."""
     if not is_composite(family):
         if member is not None:
-            raise ValueError(f"member={member!r} is for a UnionFamily or ProductFamily; "
-                             f"a {type(family).__name__} has no members")
+            raise ValueError(
+                f"member={member!r} is for a UnionFamily or ProductFamily; a {type(family).__name__} has no members"
+            )
         return 0
     return default_member(family) if member is None else family.check_member(member)
 

@@ -73,11 +73,18 @@ class FamilyMaker(StaticSnapshot):
         if family_path.is_file():
             family = Family.load(family_path, oracle=oracle)
             p = session.preview()
-            same = p.drawings is not None and len(p.drawings) == family.n_d and all(
-                d.counts == e.counts and np.array_equal(d.points, e.points)
-                for d, e in zip(p.drawings, family.drawings))
+            same = (
+                p.drawings is not None
+                and len(p.drawings) == family.n_d
+                and all(
+                    d.counts == e.counts and np.array_equal(d.points, e.points)
+                    for d, e in zip(p.drawings, family.drawings)
+                )
+            )
             if not same:
-                warnings.warn(f"{sidecar}: this import state does not give the drawings of {family_path} (the family "
-                              "was made from another import, or the import was changed after it was made)",
-                              stacklevel=3)
+                warnings.warn(
+                    f"{sidecar}: this import state does not give the drawings of {family_path} (the family "
+                    "was made from another import, or the import was changed after it was made)",
+                    stacklevel=3,
+                )
         return session, family

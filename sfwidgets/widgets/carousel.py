@@ -19,21 +19,35 @@ import numpy as np
 import traitlets
 
 from . import _assets
-from .snapshot import StaticSnapshot, drawing_figure, family_summary
-from ._base import (FamilyLink, GuardsViewState, HandlesMessages, OpensWithFullState, ShowsMember, check_family,
-                    check_kwargs, checked_int, initial_member, is_composite, link_member, log, refuse_or_keep,
-                    topology, validated_member)
+from ._base import (
+    FamilyLink,
+    GuardsViewState,
+    HandlesMessages,
+    OpensWithFullState,
+    ShowsMember,
+    check_family,
+    check_kwargs,
+    checked_int,
+    initial_member,
+    is_composite,
+    link_member,
+    log,
+    refuse_or_keep,
+    topology,
+    validated_member,
+)
 from .progress_words import progress_words
 from .serialize import array_to_json
-
+from .snapshot import StaticSnapshot, drawing_figure, family_summary
 
 #: the most upcoming questions the carousel shows (each card is a drawing sent to the browser;
 #: 200 hands cards are about 0.5 MB)
 MAX_CARDS = 200
 
 
-class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnapshot, ShowsMember,
-                       anywidget.AnyWidget):
+class ClassifyCarousel(
+    OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnapshot, ShowsMember, anywidget.AnyWidget
+):
     """Cards of the family's upcoming questions with Legal / Illegal / Undo / Build.
 
     Parameters
@@ -104,8 +118,9 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
 
     # ------------------------------------------------------------------ the member
     def _retarget(self, m: int) -> None:
-        self._target, self._target_link = link_member(self._family, m, self._target_link, self._on_family,
-                                                      ("complex_version",))
+        self._target, self._target_link = link_member(
+            self._family, m, self._target_link, self._on_family, ("complex_version",)
+        )
         self._agreement = None
         self._last_key = None
         self.topology = topology(self._target.drawings[0])
@@ -152,16 +167,24 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
             return
         fam, tgt = self._family, self._target
         pending = fam.pending
-        key = (fam.answers_version, fam.complex_version, tgt.complex_version, getattr(pending, "id", None),
-               self.n_cards, self.member)
+        key = (
+            fam.answers_version,
+            fam.complex_version,
+            tgt.complex_version,
+            getattr(pending, "id", None),
+            self.n_cards,
+            self.member,
+        )
         if key == self._last_key and not force:
             return
         self._last_key = key
         qs = list(tgt.upcoming(self.n_cards))
         ids = [fam.question_id(self.member, q.id) if self._composite else int(q.id) for q in qs]
         self._card_ids = set(ids)
-        self.cards = [{"id": qid, "weights": [float(x) for x in q.weights],
-                       "points": array_to_json(q.drawing.points)} for qid, q in zip(ids, qs)]
+        self.cards = [
+            {"id": qid, "weights": [float(x) for x in q.weights], "points": array_to_json(q.drawing.points)}
+            for qid, q in zip(ids, qs)
+        ]
         self.progress = self._progress()
         self.status = "" if qs else self._done_text()
 
@@ -177,8 +200,11 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
 
     def _progress(self) -> dict:
         fam, tgt = self._family, self._target
-        p = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(tgt.progress()).items()
-             if isinstance(v, (bool, int, float, str, np.generic)) or v is None}
+        p = {
+            k: (v.item() if isinstance(v, np.generic) else v)
+            for k, v in dict(tgt.progress()).items()
+            if isinstance(v, (bool, int, float, str, np.generic)) or v is None
+        }
         p["built"] = tgt.complex is not None
         p["complex_version"] = int(fam.complex_version)
         if self._composite:
@@ -191,8 +217,9 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
             if self._agreement is not None:
                 p["agreement"] = self._agreement.agreement
                 p["balanced_accuracy"] = self._agreement.balanced_accuracy
-        p["words"] = progress_words(p, samples=self.agreement_samples,
-                                    has_oracle=getattr(tgt, "oracle", None) is not None)
+        p["words"] = progress_words(
+            p, samples=self.agreement_samples, has_oracle=getattr(tgt, "oracle", None) is not None
+        )
         return p
 
     def _measure_agreement(self):
@@ -201,8 +228,9 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
         fam = self._target
         # A vectorised oracle when there is one: the family's, or the example set's that the
         # oracle is a method of (sf.examples ExampleSet.oracle / oracle_batch).
-        batch = getattr(fam, "oracle_batch", None) or getattr(getattr(fam.oracle, "__self__", None),
-                                                              "oracle_batch", None)
+        batch = getattr(fam, "oracle_batch", None) or getattr(
+            getattr(fam.oracle, "__self__", None), "oracle_batch", None
+        )
         try:
             return fam.scores(n=self.agreement_samples, batch=batch if callable(batch) else None)
         except Exception as e:  # noqa: BLE001 - a failing oracle only loses the figure
@@ -214,8 +242,9 @@ class ClassifyCarousel(OpensWithFullState, GuardsViewState, HandlesMessages, Sta
         if kind == "answer":
             qid, legal = content.get("id"), content.get("legal")
             if isinstance(qid, bool) or not isinstance(qid, int) or not isinstance(legal, bool):
-                log.warning("ClassifyCarousel: ignoring an answer message without an int id and bool legal: %r",
-                            content)
+                log.warning(
+                    "ClassifyCarousel: ignoring an answer message without an int id and bool legal: %r", content
+                )
                 return
             self.apply_answer(qid, legal)
         elif kind == "undo":

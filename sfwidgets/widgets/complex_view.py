@@ -22,33 +22,73 @@ import time
 import ipywidgets as widgets
 import numpy as np
 import plotly.graph_objects as go
+import traitlets
 
 from ..complex import TET_FACES, boundary_face_mask
 from ..figures import DEFAULT_VIEW, corner_positions, view_direction
 from ..geometry.simplex import regular_simplex_embedding
-import traitlets
-
+from ._base import (
+    FamilyLink,
+    ShowsMember,
+    as_weights,
+    check_family,
+    check_kwargs,
+    initial_member,
+    is_composite,
+    link_member,
+    log,
+    validated_member,
+)
 from .messages import problem_text
 from .parts_words import Parts
 from .snapshot import StaticSnapshot, complex_snapshot, family_summary
-from ._base import (FamilyLink, ShowsMember, as_weights, check_family, check_kwargs, initial_member, is_composite,
-                    link_member, log, validated_member)
 
 # Trace order (indices into figure.data); names are the legend entries. The outline comes first:
 # plotly's WebGL pick draws the traces in this order and a later one wins where two meet, so a
 # point on the simplex's outer edge is picked (clicked) rather than the outline under it.
-TRACES = ("outline", "tetrahedra", "triangles", "edges", "points", "vertices", "legal", "illegal",
-          "unclassified", "current", "examples", "refined")
+TRACES = (
+    "outline",
+    "tetrahedra",
+    "triangles",
+    "edges",
+    "points",
+    "vertices",
+    "legal",
+    "illegal",
+    "unclassified",
+    "current",
+    "examples",
+    "refined",
+)
 T = {name: i for i, name in enumerate(TRACES)}
-COLORS = {"tetrahedra": "#1f5fd6", "triangles": "#2ca02c", "edges": "#d62728", "points": "#7b3fa0",
-          "vertices": "#555555", "legal": "#2ca02c", "illegal": "#d62728", "unclassified": "#9a9a9a",
-          "current": "#ff9f1a", "outline": "#9a9a9a", "refined": "#8c510a"}
+COLORS = {
+    "tetrahedra": "#1f5fd6",
+    "triangles": "#2ca02c",
+    "edges": "#d62728",
+    "points": "#7b3fa0",
+    "vertices": "#555555",
+    "legal": "#2ca02c",
+    "illegal": "#d62728",
+    "unclassified": "#9a9a9a",
+    "current": "#ff9f1a",
+    "outline": "#9a9a9a",
+    "refined": "#8c510a",
+}
 #: the legend's words for the traces (a trace is listed only while it has something to show)
-LABELS = {"tetrahedra": "legal region (tetrahedra)", "triangles": "legal region (triangles)",
-          "edges": "legal region (edges)", "points": "isolated legal points", "vertices": "complex vertices",
-          "legal": "answered legal", "illegal": "answered illegal", "unclassified": "not asked",
-          "current": "current drawing", "examples": "examples", "outline": "interpolation space",
-          "refined": "refined mesh (darker: finer, darkest along the boundary)"}
+LABELS = {
+    "tetrahedra": "legal region (tetrahedra)",
+    "triangles": "legal region (triangles)",
+    "edges": "legal region (edges)",
+    "points": "isolated legal points",
+    "vertices": "complex vertices",
+    "legal": "answered legal",
+    "illegal": "answered illegal",
+    "unclassified": "not asked",
+    "current": "current drawing",
+    "examples": "examples",
+    "outline": "interpolation space",
+    "refined": "refined mesh (darker: finer, darkest along the boundary)",
+}
 NAME_OF = {label: name for name, label in LABELS.items()}
 #: traces hidden until their legend entry is clicked: thousands of markers would hide the fill
 ON_DEMAND = ("vertices", "unclassified")
@@ -64,8 +104,7 @@ MAX_REFINED_MARKERS = 3000
 #: its markers' colours by refinement depth, pale (coarse) to dark (fine)
 REFINED_SCALE = [[0.0, "#f6e8c3"], [0.5, "#d8b365"], [1.0, "#8c510a"]]
 # What to redraw after a change of each Family trait.
-_DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"},
-          "current": {"current"}}
+_DIRTY = {"answers_version": {"samples"}, "complex_version": {"samples", "complex", "current"}, "current": {"current"}}
 
 
 def embedding(n_d: int, corners=None) -> np.ndarray:
@@ -98,8 +137,11 @@ def first_camera(n_d: int) -> dict:
     if n_d <= 3:
         return dict(eye=dict(x=0.0, y=0.0, z=2.0), up=dict(x=0.0, y=1.0, z=0.0), center=dict(x=0.0, y=0.0, z=0.0))
     d = 2.0 * view_direction(DEFAULT_VIEW)
-    return dict(eye=dict(x=float(d[0]), y=float(d[1]), z=float(d[2])), up=dict(x=0.0, y=0.0, z=1.0),
-                center=dict(x=0.0, y=0.0, z=0.0))
+    return dict(
+        eye=dict(x=float(d[0]), y=float(d[1]), z=float(d[2])),
+        up=dict(x=0.0, y=0.0, z=1.0),
+        center=dict(x=0.0, y=0.0, z=0.0),
+    )
 
 
 def boundary_faces(tets: np.ndarray, owners: bool = False):
@@ -175,8 +217,12 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         self.status = widgets.HTML("")
         #: the parts of the legal region in words, and a switch to colour them apart
         self.parts_note = widgets.HTML("")
-        self.color_parts = widgets.Checkbox(value=False, description="colour the parts", indent=False,
-                                            layout=widgets.Layout(width="max-content", display="none"))
+        self.color_parts = widgets.Checkbox(
+            value=False,
+            description="colour the parts",
+            indent=False,
+            layout=widgets.Layout(width="max-content", display="none"),
+        )
         self.color_parts.observe(lambda _change: self._update_complex_now(), names="value")
         self.member_select = None
         self.corner_select = None
@@ -185,9 +231,12 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         self.member = m
         if composite:
             self.member_select = widgets.Dropdown(
-                options=[(label, i) for i, label in enumerate(family.member_labels())], value=m,
-                description=family.member_word.capitalize(), layout=widgets.Layout(width="max-content"),
-                style={"description_width": "initial"})
+                options=[(label, i) for i, label in enumerate(family.member_labels())],
+                value=m,
+                description=family.member_word.capitalize(),
+                layout=widgets.Layout(width="max-content"),
+                style={"description_width": "initial"},
+            )
             traitlets.link((self.member_select, "value"), (self, "member"))
         self._link = FamilyLink(family, self._on_family, ("answers_version", "complex_version", "current"))
         self._set_target(m)
@@ -202,8 +251,9 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     # ------------------------------------------------------------------ the member
     def _set_target(self, m: int) -> None:
         """Point the view at member m (or the family) and redraw everything for it."""
-        self._target, self._target_link = link_member(self._family, m, self._target_link, self._on_family,
-                                                      ("answers_version", "complex_version"))
+        self._target, self._target_link = link_member(
+            self._family, m, self._target_link, self._on_family, ("answers_version", "complex_version")
+        )
         n_d = self._target.n_d
         self._corners = list(range(min(4, n_d)))
         self._E = embedding(n_d, self._corners if n_d > 4 else None)
@@ -217,11 +267,19 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         if n_d > 4:
             labels = [(self._label(i), i) for i in range(n_d)]
             self.corner_select = widgets.SelectMultiple(
-                options=labels, value=tuple(self._corners), rows=min(n_d, 6),
-                description="Corners", layout=widgets.Layout(width="260px"))
+                options=labels,
+                value=tuple(self._corners),
+                rows=min(n_d, 6),
+                description="Corners",
+                layout=widgets.Layout(width="260px"),
+            )
             self.corner_select.observe(self._on_corners, names="value")
-            self._corner_box.children = [self.corner_select, widgets.HTML(
-                "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>")]
+            self._corner_box.children = [
+                self.corner_select,
+                widgets.HTML(
+                    "<small>the 4 drawings that span the view; the others' weight goes to the centroid</small>"
+                ),
+            ]
         self.status.value = ""
         self._draw_target(m)
         if not isinstance(self.figure, go.FigureWidget):
@@ -280,8 +338,12 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     def _layout(self, height: int) -> go.Layout:
         axis = dict(visible=False, showbackground=False)
         return go.Layout(
-            height=height, margin=dict(l=0, r=0, t=28, b=0), paper_bgcolor="rgba(0,0,0,0)",
-            plot_bgcolor="rgba(0,0,0,0)", font=dict(color="#888"), uirevision="keep",
+            height=height,
+            margin=dict(l=0, r=0, t=28, b=0),
+            paper_bgcolor="rgba(0,0,0,0)",
+            plot_bgcolor="rgba(0,0,0,0)",
+            font=dict(color="#888"),
+            uirevision="keep",
             title=dict(text="interpolation space", x=0.02, font=dict(size=13)),
             legend=dict(itemclick="toggle", bgcolor="rgba(0,0,0,0)"),
             # plotly's "reset camera to default" goes to its own default camera, not to ours;
@@ -294,36 +356,107 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         empty = dict(x=[], y=[], z=[])
 
         def mk(name, size, **kw):
-            return go.Scatter3d(name=LABELS[name], mode="markers", **empty, **kw,
-                                marker=dict(size=size, color=COLORS[name]))
+            return go.Scatter3d(
+                name=LABELS[name], mode="markers", **empty, **kw, marker=dict(size=size, color=COLORS[name])
+            )
 
         return [
-            go.Scatter3d(name=LABELS["outline"], mode="lines", **empty, line=dict(color=COLORS["outline"], width=2),
-                         hoverinfo="skip", showlegend=False),
-            go.Mesh3d(name=LABELS["tetrahedra"], **empty, i=[], j=[], k=[], color=COLORS["tetrahedra"], opacity=0.22,
-                      flatshading=True, showlegend=False, hoverinfo="skip"),
-            go.Mesh3d(name=LABELS["triangles"], **empty, i=[], j=[], k=[], color=COLORS["triangles"], opacity=FILL_OPACITY,
-                      flatshading=True, lighting=FLAT_LIGHT, showlegend=False, hoverinfo="skip"),
-            go.Scatter3d(name=LABELS["edges"], mode="lines", **empty, line=dict(color=COLORS["edges"], width=5),
-                         hoverinfo="skip", showlegend=False),
+            go.Scatter3d(
+                name=LABELS["outline"],
+                mode="lines",
+                **empty,
+                line=dict(color=COLORS["outline"], width=2),
+                hoverinfo="skip",
+                showlegend=False,
+            ),
+            go.Mesh3d(
+                name=LABELS["tetrahedra"],
+                **empty,
+                i=[],
+                j=[],
+                k=[],
+                color=COLORS["tetrahedra"],
+                opacity=0.22,
+                flatshading=True,
+                showlegend=False,
+                hoverinfo="skip",
+            ),
+            go.Mesh3d(
+                name=LABELS["triangles"],
+                **empty,
+                i=[],
+                j=[],
+                k=[],
+                color=COLORS["triangles"],
+                opacity=FILL_OPACITY,
+                flatshading=True,
+                lighting=FLAT_LIGHT,
+                showlegend=False,
+                hoverinfo="skip",
+            ),
+            go.Scatter3d(
+                name=LABELS["edges"],
+                mode="lines",
+                **empty,
+                line=dict(color=COLORS["edges"], width=5),
+                hoverinfo="skip",
+                showlegend=False,
+            ),
             mk("points", 5, showlegend=False),
-            mk("vertices", 2.5, hovertemplate="vertex %{customdata}<extra></extra>", customdata=[],
-               visible="legendonly", showlegend=False),
-            mk("legal", 3.5, customdata=[], hovertemplate="legal sample %{customdata}<extra></extra>",
-               showlegend=False),
-            mk("illegal", 3.5, customdata=[], hovertemplate="illegal sample %{customdata}<extra></extra>",
-               showlegend=False),
-            go.Scatter3d(name=LABELS["unclassified"], mode="markers", **empty, customdata=[],
-                         marker=dict(size=2, color=COLORS["unclassified"], opacity=0.35), visible="legendonly",
-                         hovertemplate="sample %{customdata}<extra></extra>", showlegend=False),
-            go.Scatter3d(name=LABELS["current"], mode="markers", **empty,
-                         marker=dict(size=9, color=COLORS["current"], symbol="diamond",
-                                     line=dict(color="#000", width=1)), hoverinfo="skip", showlegend=False),
-            go.Scatter3d(name=LABELS["examples"], mode="markers+text", **empty, text=[], textposition="top center",
-                         marker=dict(size=3, color="#888"), hoverinfo="text", showlegend=False),
-            go.Scatter3d(name=LABELS["refined"], mode="markers", **empty,
-                         marker=dict(size=2, color=COLORS["refined"], colorscale=REFINED_SCALE, opacity=0.6),
-                         hoverinfo="skip", showlegend=False),
+            mk(
+                "vertices",
+                2.5,
+                hovertemplate="vertex %{customdata}<extra></extra>",
+                customdata=[],
+                visible="legendonly",
+                showlegend=False,
+            ),
+            mk(
+                "legal", 3.5, customdata=[], hovertemplate="legal sample %{customdata}<extra></extra>", showlegend=False
+            ),
+            mk(
+                "illegal",
+                3.5,
+                customdata=[],
+                hovertemplate="illegal sample %{customdata}<extra></extra>",
+                showlegend=False,
+            ),
+            go.Scatter3d(
+                name=LABELS["unclassified"],
+                mode="markers",
+                **empty,
+                customdata=[],
+                marker=dict(size=2, color=COLORS["unclassified"], opacity=0.35),
+                visible="legendonly",
+                hovertemplate="sample %{customdata}<extra></extra>",
+                showlegend=False,
+            ),
+            go.Scatter3d(
+                name=LABELS["current"],
+                mode="markers",
+                **empty,
+                marker=dict(size=9, color=COLORS["current"], symbol="diamond", line=dict(color="#000", width=1)),
+                hoverinfo="skip",
+                showlegend=False,
+            ),
+            go.Scatter3d(
+                name=LABELS["examples"],
+                mode="markers+text",
+                **empty,
+                text=[],
+                textposition="top center",
+                marker=dict(size=3, color="#888"),
+                hoverinfo="text",
+                showlegend=False,
+            ),
+            go.Scatter3d(
+                name=LABELS["refined"],
+                mode="markers",
+                **empty,
+                marker=dict(size=2, color=COLORS["refined"], colorscale=REFINED_SCALE, opacity=0.6),
+                hoverinfo="skip",
+                showlegend=False,
+            ),
         ]
 
     def _listed(self, name: str, present: bool) -> None:
@@ -405,8 +538,9 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         data[T["points"]].update(x=pts[:, 0].tolist(), y=pts[:, 1].tolist(), z=pts[:, 2].tolist())
         used = np.unique(sa[sa >= 0])
         self._vertex_w = cx.points[used]
-        data[T["vertices"]].update(x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(),
-                                   customdata=used.tolist())
+        data[T["vertices"]].update(
+            x=P[used, 0].tolist(), y=P[used, 1].tolist(), z=P[used, 2].tolist(), customdata=used.tolist()
+        )
         self._listed("vertices", bool(len(used)))
         self._update_refined(cx, P)
 
@@ -415,15 +549,22 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         coloured by that depth (at most MAX_REFINED_MARKERS, evenly spread)."""
         depth = getattr(cx.hierarchy, "refined_depth", None) if cx is not None else None
         rows = np.flatnonzero(depth > 0) if depth is not None else np.zeros(0, dtype=np.int64)
-        rows = rows[np.linspace(0, len(rows) - 1, MAX_REFINED_MARKERS).astype(np.int64)] \
-            if len(rows) > MAX_REFINED_MARKERS else rows
+        rows = (
+            rows[np.linspace(0, len(rows) - 1, MAX_REFINED_MARKERS).astype(np.int64)]
+            if len(rows) > MAX_REFINED_MARKERS
+            else rows
+        )
         tr = self.figure.data[T["refined"]]
         if len(rows):
             sa, k = cx.simplex_array[rows], cx.sizes[rows]
             centre = np.where(sa >= 0, 1.0, 0.0)[:, :, None] * P[np.maximum(sa, 0)]
             c = centre.sum(axis=1) / k[:, None]
-            tr.update(x=c[:, 0].tolist(), y=c[:, 1].tolist(), z=c[:, 2].tolist(),
-                      marker=dict(color=depth[rows].tolist(), cmin=1, cmax=max(2, int(depth.max()))))
+            tr.update(
+                x=c[:, 0].tolist(),
+                y=c[:, 1].tolist(),
+                z=c[:, 2].tolist(),
+                marker=dict(color=depth[rows].tolist(), cmin=1, cmax=max(2, int(depth.max()))),
+            )
         else:
             tr.update(x=[], y=[], z=[])
         self._listed("refined", bool(len(rows)))
@@ -462,8 +603,10 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         if cur is None:
             tr.x, tr.y, tr.z = [], [], []
             if self._composite and self._family.current is not None:
-                self.status.value = (f"<small>The current drawing is not in this {self._family.member_word}: "
-                                     "choose another one above, or click a point here.</small>")
+                self.status.value = (
+                    f"<small>The current drawing is not in this {self._family.member_word}: "
+                    "choose another one above, or click a point here.</small>"
+                )
         else:
             tr.x, tr.y, tr.z = self._xyz(cur)
             if self.status.value.startswith("<small>The current drawing is not in"):
@@ -512,8 +655,10 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
     def _on_corners(self, change) -> None:
         chosen = list(change["new"])
         if len(chosen) != 4:
-            self.status.value = (f"<small>Choose exactly 4 drawings to span the view ({len(chosen)} chosen); "
-                                 "the view keeps its corners until then.</small>")
+            self.status.value = (
+                f"<small>Choose exactly 4 drawings to span the view ({len(chosen)} chosen); "
+                "the view keeps its corners until then.</small>"
+            )
             return
         self.status.value = ""
         self._corners = chosen
@@ -548,8 +693,10 @@ class ComplexView(StaticSnapshot, ShowsMember, widgets.VBox):
         cx = self._target.complex
         if cx is not None and len(cx) and not bool(cx.contains(w[None], tol=1e-7)[0]):
             log.warning("ComplexView: %s is outside the complex; not made current", np.round(w, 4).tolist())
-            self.status.value = ("<small>That point is an illegal drawing, outside the legal region, so it was not "
-                                 "selected: click a point inside the coloured region.</small>")
+            self.status.value = (
+                "<small>That point is an illegal drawing, outside the legal region, so it was not "
+                "selected: click a point inside the coloured region.</small>"
+            )
             return
         try:
             self._family.current = self._family.with_member(self.member, w) if self._composite else w

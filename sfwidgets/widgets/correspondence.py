@@ -102,7 +102,10 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
             rep = s.report()
             self.issues = [issue_json(i) for i in rep.general] + [
                 {"level": i.level, "text": f"\u201c{n}\u201d: {i.text}"}
-                for n, issues in zip(rep.names, rep.drawings) for i in issues if i.level == "error"]
+                for n, issues in zip(rep.names, rep.drawings)
+                for i in issues
+                if i.level == "error"
+            ]
 
     def _drawing(self, k: int) -> dict:
         s = self.session
@@ -120,28 +123,48 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
             xy = []
             for k, (pos, entry) in enumerate(zip(a["positions"], a["points"])):
                 xy.append(None if pos is None or entry is None else [float(v) for v in s.point_of(k, pos, entry)])
-            out.append({"id": a["id"], "label": a["label"], "curve": a["curve"], "positions": a["positions"],
-                        "points": [None if e is None else (int(e) if isinstance(e, numbers.Integral) else float(e))
-                                   for e in a["points"]],
-                        "xy": xy, "used": a["id"] in used})
+            out.append(
+                {
+                    "id": a["id"],
+                    "label": a["label"],
+                    "curve": a["curve"],
+                    "positions": a["positions"],
+                    "points": [
+                        None if e is None else (int(e) if isinstance(e, numbers.Integral) else float(e))
+                        for e in a["points"]
+                    ],
+                    "xy": xy,
+                    "used": a["id"] in used,
+                }
+            )
         return out
 
     def _preview(self) -> dict:
         p = self.session.preview()
         if p.drawings is None:
             return {"error": p.error or "no drawings"}
-        return {"error": None, "points": [array_to_json(d.points) for d in p.drawings],
-                "counts": p.drawings[0].counts, "closed": p.drawings[0].closed,
-                "anchors": [[int(a), int(j)] for a, j in p.anchor_points.items()],
-                "n_points": int(p.drawings[0].n_points)}
+        return {
+            "error": None,
+            "points": [array_to_json(d.points) for d in p.drawings],
+            "counts": p.drawings[0].counts,
+            "closed": p.drawings[0].closed,
+            "anchors": [[int(a), int(j)] for a, j in p.anchor_points.items()],
+            "n_points": int(p.drawings[0].n_points),
+        }
 
     # ------------------------------------------------------------------ browser -> kernel
     def _stale(self, content) -> bool:
         if content.get("arrangement") != self.session.arrangement:
-            log.info("CorrespondenceEditor: ignoring %r made against arrangement %r (now %r)",
-                     content.get("type"), content.get("arrangement"), self.session.arrangement)
-            self.status = ("The drawings changed (curves reordered, flipped or restarted) while you clicked; "
-                           "nothing changed, please click again.")
+            log.info(
+                "CorrespondenceEditor: ignoring %r made against arrangement %r (now %r)",
+                content.get("type"),
+                content.get("arrangement"),
+                self.session.arrangement,
+            )
+            self.status = (
+                "The drawings changed (curves reordered, flipped or restarted) while you clicked; "
+                "nothing changed, please click again."
+            )
             return True
         return False
 
@@ -192,8 +215,10 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
             self.status = ""
         elif kind == "family":
             fam = self.to_family()
-            self.status = (f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
-                           f"it is editor.family in Python.")
+            self.status = (
+                f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
+                f"it is editor.family in Python."
+            )
 
     # ------------------------------------------------------------------ Python API
     def registered(self) -> list[Drawing]:
@@ -210,7 +235,7 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
         return dict(self.session.preview().anchor_points)
 
     @classmethod
-    def load(cls, path, oracle=None, **kwargs) -> "CorrespondenceEditor":
+    def load(cls, path, oracle=None, **kwargs) -> CorrespondenceEditor:
         """Reopen a saved import (the family file or its ``.import.json``) in an editor."""
         session, family = cls._load_parts(path, oracle=oracle)
         editor = cls(session, **kwargs)

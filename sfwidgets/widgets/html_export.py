@@ -68,7 +68,9 @@ def _widget_tree(widget) -> list:
         order.append(w)
         for name in w.keys:
             value = getattr(w, name, None)
-            items = value if isinstance(value, (list, tuple)) else value.values() if isinstance(value, dict) else [value]
+            items = (
+                value if isinstance(value, (list, tuple)) else value.values() if isinstance(value, dict) else [value]
+            )
             stack.extend(v for v in items if isinstance(v, ipywidgets.Widget))
     return order
 
@@ -77,8 +79,9 @@ def widget_state(widget) -> dict:
     """Every model ``widget`` needs, as ``ipywidgets.embed.dependency_state`` gives it, with
     plotly FigureWidgets' current figures (their synced traits keep only the first one)."""
     if not isinstance(widget, ipywidgets.Widget):
-        raise TypeError(f"to_html() exports an ipywidgets widget (a Studio, a TugCanvas, ...), "
-                        f"got {type(widget).__name__}")
+        raise TypeError(
+            f"to_html() exports an ipywidgets widget (a Studio, a TugCanvas, ...), got {type(widget).__name__}"
+        )
     tree = _widget_tree(widget)
     for w in tree:
         flush = getattr(w, "flush", None)  # ComplexView batches figure updates; send them now
@@ -86,8 +89,8 @@ def widget_state(widget) -> dict:
             flush()
     state = dependency_state([widget], drop_defaults=False)
     try:
-        from plotly.basewidget import BaseFigureWidget
         import plotly.io as pio
+        from plotly.basewidget import BaseFigureWidget
     except ImportError:  # pragma: no cover - plotly is a dependency
         BaseFigureWidget = ()
     for w in tree:
@@ -125,13 +128,15 @@ def _script_json(value) -> str:
 def _renderer_script() -> str:
     """js/standalone.js as an inline module script that renders the page's widget views."""
     loader = _assets.asset_path("standalone.js").read_text(encoding="utf-8")
-    return "\n".join([
-        '<script type="module">',
-        loader.replace("export async function renderPage", "async function renderPage"),
-        "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
-        "console.error(err); });",
-        "</script>",
-    ])
+    return "\n".join(
+        [
+            '<script type="module">',
+            loader.replace("export async function renderPage", "async function renderPage"),
+            "renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
+            "console.error(err); });",
+            "</script>",
+        ]
+    )
 
 
 def _write_page(page: str, path, what: str) -> None:
@@ -150,27 +155,29 @@ def to_html(widget, path=None, title: str = "sfwidgets") -> str:
     state = widget_state(widget)
     payload = {"version_major": 2, "version_minor": 0, "state": state}
     view = {"version_major": 2, "version_minor": 0, "model_id": widget.model_id}
-    page = "\n".join([
-        "<!DOCTYPE html>",
-        '<html lang="en">',
-        "<head>",
-        '<meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        '<meta name="generator" content="sfwidgets">',
-        f"<title>{html.escape(title)}</title>",
-        f"<style>{PAGE_CSS}{RENDERER_CSS}</style>",
-        "</head>",
-        "<body>",
-        f'<p class="sfw-static-banner">{html.escape(title)}: a static export of sfwidgets widgets. Dragging a '
-        "point and rotating the 3-D view work here; answering, building and sampling need a Jupyter kernel.</p>",
-        f'<script type="{STATE_MIME}">{_script_json(payload)}</script>',
-        f'<script type="{VIEW_MIME}">{_script_json(view)}</script>',
-        f'<script type="{LINKS_MIME}">{_script_json(marker_links(widget))}</script>',
-        _renderer_script(),
-        "</body>",
-        "</html>",
-        "",
-    ])
+    page = "\n".join(
+        [
+            "<!DOCTYPE html>",
+            '<html lang="en">',
+            "<head>",
+            '<meta charset="utf-8">',
+            '<meta name="viewport" content="width=device-width, initial-scale=1">',
+            '<meta name="generator" content="sfwidgets">',
+            f"<title>{html.escape(title)}</title>",
+            f"<style>{PAGE_CSS}{RENDERER_CSS}</style>",
+            "</head>",
+            "<body>",
+            f'<p class="sfw-static-banner">{html.escape(title)}: a static export of sfwidgets widgets. Dragging a '
+            "point and rotating the 3-D view work here; answering, building and sampling need a Jupyter kernel.</p>",
+            f'<script type="{STATE_MIME}">{_script_json(payload)}</script>',
+            f'<script type="{VIEW_MIME}">{_script_json(view)}</script>',
+            f'<script type="{LINKS_MIME}">{_script_json(marker_links(widget))}</script>',
+            _renderer_script(),
+            "</body>",
+            "</html>",
+            "",
+        ]
+    )
     if path is not None:
         _write_page(page, path, "HTML export")
     return page
@@ -214,14 +221,17 @@ def notebook_to_html(notebook, path=None) -> str:
         raise TypeError(f"notebook_to_html() takes a notebook or its path, got {type(notebook).__name__}")
     has_views = any(VIEW_MIME in out.get("data", {}) for cell in notebook.cells for out in cell.get("outputs", []))
     if has_views and STATE_MIME not in notebook.metadata.get("widgets", {}):
-        raise ValueError("the notebook shows widgets but holds no widget state: execute it with "
-                         "--ExecutePreprocessor.store_widget_state=True first")
-    exporter = HTMLExporter(template_name="lab", extra_loaders=[DictLoader({"sfw_offline.html.j2": _NOTEBOOK_TEMPLATE})],
-                            template_file="sfw_offline.html.j2")
-    resources = {"sfw_css": RENDERER_CSS,
-                 "sfw_renderer": _renderer_script() if has_views else ""}
+        raise ValueError(
+            "the notebook shows widgets but holds no widget state: execute it with "
+            "--ExecutePreprocessor.store_widget_state=True first"
+        )
+    exporter = HTMLExporter(
+        template_name="lab",
+        extra_loaders=[DictLoader({"sfw_offline.html.j2": _NOTEBOOK_TEMPLATE})],
+        template_file="sfw_offline.html.j2",
+    )
+    resources = {"sfw_css": RENDERER_CSS, "sfw_renderer": _renderer_script() if has_views else ""}
     page, _ = exporter.from_notebook_node(notebook, resources=resources)
     if path is not None:
         _write_page(page, path, "notebook page")
     return page
-

@@ -66,14 +66,23 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         fam = self._panel.family
         with self.hold_sync():
             self.cards = cards
-            self.summary = {"text": text, "ready": not errors and n >= 2, "n": n,
-                            "issues": [issue_json(i) for i in report.general],
-                            "family": repr(fam) if fam is not None else ""}
+            self.summary = {
+                "text": text,
+                "ready": not errors and n >= 2,
+                "n": n,
+                "issues": [issue_json(i) for i in report.general],
+                "family": repr(fam) if fam is not None else "",
+            }
 
     @staticmethod
     def _card(session: ImportSession, k: int, name: str, issues) -> dict:
-        card = {"uid": session.uid(k), "name": name, "issues": [issue_json(i) for i in issues],
-                "error": any(i.level == "error" for i in issues), "readable": True}
+        card = {
+            "uid": session.uid(k),
+            "name": name,
+            "issues": [issue_json(i) for i in issues],
+            "error": any(i.level == "error" for i in issues),
+            "readable": True,
+        }
         source = session.source_drawing(k)
         if source is None:
             card["readable"] = False
@@ -84,8 +93,16 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         card["points"] = array_to_json(arranged.points)
         card["counts"] = arranged.counts
         card["closed"] = arranged.closed
-        card["curves"] = [{"file": c, "closed": bool(source.closed[c]), "n": len(source.curves[c]),
-                           "flipped": bool(flipped[c]), "start": int(starts[c])} for c in order]
+        card["curves"] = [
+            {
+                "file": c,
+                "closed": bool(source.closed[c]),
+                "n": len(source.curves[c]),
+                "flipped": bool(flipped[c]),
+                "start": int(starts[c]),
+            }
+            for c in order
+        ]
         card["left"] = [{"file": c, "closed": bool(source.closed[c]), "n": len(source.curves[c])} for c in left]
         if left:
             card["left_points"] = array_to_json(np.concatenate([source.curves[c] for c in left]))
@@ -98,8 +115,10 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         session = self._panel.session
         if kind == "family":
             fam = self._panel.to_family()
-            self.status = (f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
-                           f"it is panel.family in Python.")
+            self.status = (
+                f"Made a family of {fam.n_d} drawings, {fam.template.n_points} points each: "
+                f"it is panel.family in Python."
+            )
             return
         if kind == "match":
             session.match_first()
@@ -108,8 +127,9 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         uid = content.get("uid")
         k = session.index_of(uid) if isinstance(uid, int) and not isinstance(uid, bool) else None
         if k is None:
-            log.info("ImportPanel: ignoring %r for drawing id %r, which is not (or no longer) in the session",
-                     kind, uid)
+            log.info(
+                "ImportPanel: ignoring %r for drawing id %r, which is not (or no longer) in the session", kind, uid
+            )
             self.status = "That drawing was removed; nothing changed."
             return
         curve = content.get("curve")
@@ -152,8 +172,12 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         if session is not None and not isinstance(session, ImportSession):
             raise TypeError(f"ImportPanel: session must be an ImportSession, got {type(session).__name__}")
         self.session = session if session is not None else ImportSession(files, tolerance=tolerance)
-        self.upload = widgets.FileUpload(accept=".svg,image/svg+xml", multiple=True, description="Upload SVG files",
-                                         layout=widgets.Layout(width="auto"))
+        self.upload = widgets.FileUpload(
+            accept=".svg,image/svg+xml",
+            multiple=True,
+            description="Upload SVG files",
+            layout=widgets.Layout(width="auto"),
+        )
         self.view = _ImportView(self)
         super().__init__(children=[self.upload, self.view], **kwargs)
         self.upload.observe(self._on_upload, names="value")
@@ -206,7 +230,7 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         return CorrespondenceEditor(self.session, **kwargs)
 
     @classmethod
-    def load(cls, path, oracle=None) -> "ImportPanel":
+    def load(cls, path, oracle=None) -> ImportPanel:
         """Reopen an import saved with ``save`` / ``save_import_state``: ``path`` is the family file
         (its ``.import.json`` is read, and the family itself when the file exists) or the sidecar."""
         session, family = cls._load_parts(path, oracle=oracle)

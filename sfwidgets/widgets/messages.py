@@ -24,16 +24,27 @@ FAILED_PREFIX = "Could not "
 #: what each browser message asked for, in words ("Could not <action>: ...")
 ACTIONS = {
     # carousel
-    "answer": "record that answer", "undo": "undo the last answer", "build": "build the family",
+    "answer": "record that answer",
+    "undo": "undo the last answer",
+    "build": "build the family",
     "refresh": "update the questions",
     # tug canvas
-    "sample": "jump to a legal sample", "reset": "go back to that example", "morph": "play that morph",
+    "sample": "jump to a legal sample",
+    "reset": "go back to that example",
+    "morph": "play that morph",
     # correspondence editor
-    "add": "add that anchor", "move": "move that anchor", "delete": "delete that anchor",
-    "points_per_curve": "change the points per curve", "family": "make the family",
+    "add": "add that anchor",
+    "move": "move that anchor",
+    "delete": "delete that anchor",
+    "points_per_curve": "change the points per curve",
+    "family": "make the family",
     # import panel
-    "match": "match the drawings", "remove": "remove that drawing", "place": "move that curve",
-    "flip": "flip that curve", "start": "move that curve's start", "leave_out": "leave that curve out",
+    "match": "match the drawings",
+    "remove": "remove that drawing",
+    "place": "move that curve",
+    "flip": "flip that curve",
+    "start": "move that curve's start",
+    "leave_out": "leave that curve out",
     "use": "use that curve",
 }
 
@@ -54,5 +65,7 @@ def problem_text(exc: BaseException, action: str | None = None) -> str:
         return f"{FAILED_PREFIX}{doing}. {text}"
     if text:
         return f"{FAILED_PREFIX}{doing}: {text.rstrip('.')}. Nothing was changed."
-    return (f"{FAILED_PREFIX}{doing}: something went wrong inside sfwidgets. Nothing was changed; try "
-            "again, and if it happens again, the log (logger \"sfwidgets\") has the details to report.")
+    return (
+        f"{FAILED_PREFIX}{doing}: something went wrong inside sfwidgets. Nothing was changed; try "
+        'again, and if it happens again, the log (logger "sfwidgets") has the details to report.'
+    )

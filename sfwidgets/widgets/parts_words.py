@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-STRAY_WHY = ("drawings you answered legal whose neighbours the question picker judged illegal: "
-             "each stays legal on its own, and no morph leaves it")
+STRAY_WHY = (
+    "drawings you answered legal whose neighbours the question picker judged illegal: "
+    "each stays legal on its own, and no morph leaves it"
+)
 
 
 def _join(names: list[str], word: str = "and") -> str:
@@ -48,8 +50,11 @@ class Parts:
         for p in np.flatnonzero(~self.stray):
             who = self.members(int(p))
             bits.append(f"part {p + 1} holds {_join(who)}" if who else f"part {p + 1} holds no example")
-        text = (f"The legal region has {self.n_regions} separate parts: " + "; ".join(bits) + "."
-                if self.n_regions > 1 else "The legal region is one part.")
+        text = (
+            f"The legal region has {self.n_regions} separate parts: " + "; ".join(bits) + "."
+            if self.n_regions > 1
+            else "The legal region is one part."
+        )
         if self.n_stray:
             text += f" Plus {self.n_stray} stray point{'s' if self.n_stray != 1 else ''}: {STRAY_WHY}."
         outside = [n for n, p in zip(self.names, self.of_example) if p < 0]
@@ -62,9 +67,15 @@ class Parts:
     def no_morph(self, part_from: int, part_to: int, target: str) -> str:
         """Why no legal morph goes from the current drawing to ``target``, and what to do instead."""
         here = [n for n in self.members(part_from) if n != target]
-        instead = (f"Morph to {_join(here + ['a sample'], 'or')} instead" if here and not self.stray[part_from]
-                   else "Morph to a sample instead" if not self.stray[part_from]
-                   else "Reset to an example first")
-        return (f"No legal morph reaches {target}: the current drawing is in {self.label(part_from)}, "
-                f"{target} in {self.label(part_to)}, and no legal drawings join them. "
-                f"{instead}, or Reset to {target} to start there.")
+        instead = (
+            f"Morph to {_join(here + ['a sample'], 'or')} instead"
+            if here and not self.stray[part_from]
+            else "Morph to a sample instead"
+            if not self.stray[part_from]
+            else "Reset to an example first"
+        )
+        return (
+            f"No legal morph reaches {target}: the current drawing is in {self.label(part_from)}, "
+            f"{target} in {self.label(part_to)}, and no legal drawings join them. "
+            f"{instead}, or Reset to {target} to start there."
+        )

@@ -35,25 +35,37 @@ def progress_words(p: dict, samples: int = 1000, has_oracle: bool = False) -> di
         if isinstance(balanced, (int, float)):
             words["sure"] += f" ({_pct(balanced)} balanced accuracy)"
         words["sure"] += "."
-        words["how"] = (f"Measured on {samples} random blends, each judged by the family's oracle"
-                        + ("; balanced accuracy counts legal and illegal blends equally." if
-                           isinstance(balanced, (int, float)) else "."))
+        words["how"] = f"Measured on {samples} random blends, each judged by the family's oracle" + (
+            "; balanced accuracy counts legal and illegal blends equally."
+            if isinstance(balanced, (int, float))
+            else "."
+        )
         good = agreement >= STOP_AGREEMENT and (not isinstance(balanced, (int, float)) or balanced >= STOP_BALANCED)
         if not words["next"]:
-            words["next"] = ("You can stop now: more answers will change little." if good else
-                             "Keep answering, then press Build again to see the region improve.")
+            words["next"] = (
+                "You can stop now: more answers will change little."
+                if good
+                else "Keep answering, then press Build again to see the region improve."
+            )
         return words
     if isinstance(settled, (int, float)) and 0 <= settled <= 1:
         words["sure"] = f"The question picker is sure about {_pct(settled)} of the candidate drawings."
-        words["how"] = ("Its own estimate from your answers; after Build the oracle checks the region." if has_oracle
-                        else "Its own estimate from your answers (the family has no oracle to check against).")
+        words["how"] = (
+            "Its own estimate from your answers; after Build the oracle checks the region."
+            if has_oracle
+            else "Its own estimate from your answers (the family has no oracle to check against)."
+        )
         if not words["next"]:
             if settled >= STOP_SETTLED:
-                words["next"] = ("You can stop now: press Build." if not p.get("built") else
-                                 "You can stop now: the remaining questions change little.")
+                words["next"] = (
+                    "You can stop now: press Build."
+                    if not p.get("built")
+                    else "You can stop now: the remaining questions change little."
+                )
             else:
-                words["next"] = "Keep answering" + (", then press Build to see the legal region." if not p.get("built")
-                                                    else ", then press Build again.")
+                words["next"] = "Keep answering" + (
+                    ", then press Build to see the legal region." if not p.get("built") else ", then press Build again."
+                )
     elif not words["next"]:
         words["next"] = "Answer the question above, then press Build to see the legal region."
     return words

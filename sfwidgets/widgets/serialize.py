@@ -76,8 +76,9 @@ def array_from_json(value, widget=None) -> np.ndarray | None:
     n = int(np.prod(shape, dtype=np.int64))
     nbytes = memoryview(buf).nbytes
     if nbytes != n * dt.itemsize:
-        raise ValueError(f"encoded array of shape {list(shape)} and dtype {dtype} needs "
-                         f"{n * dt.itemsize} bytes, got {nbytes}")
+        raise ValueError(
+            f"encoded array of shape {list(shape)} and dtype {dtype} needs {n * dt.itemsize} bytes, got {nbytes}"
+        )
     return np.frombuffer(buf, dtype=dt).astype(dt.newbyteorder("="), copy=True).reshape(shape)
 
 

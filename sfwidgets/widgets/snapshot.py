@@ -16,14 +16,17 @@ SNAPSHOT_PX = 300
 
 
 def family_summary(family) -> str:
-    """"3 drawings, 60 answers, complex of 181 simplices" (a product: "2 parts, ..."): what a
+    """ "3 drawings, 60 answers, complex of 181 simplices" (a product: "2 parts, ..."): what a
     widget's model holds now."""
     n_answers = len(getattr(family, "answers", ()) or ())
     parts = getattr(family, "parts", None)
     if parts is not None and not hasattr(family, "n_d"):
         complexes = [getattr(p, "complex", None) for p in parts]
-        built = "not built yet" if any(c is None for c in complexes) else \
-            "complexes of " + " x ".join(str(len(c)) for c in complexes) + " simplices"
+        built = (
+            "not built yet"
+            if any(c is None for c in complexes)
+            else "complexes of " + " x ".join(str(len(c)) for c in complexes) + " simplices"
+        )
         return f"{len(parts)} parts, {n_answers} answers, {built}"
     cx = getattr(family, "complex", None)
     built = "not built yet" if cx is None else f"complex of {len(cx)} simplices" + parts_note(cx)
@@ -85,7 +88,7 @@ class StaticSnapshot:
         data = bundle[0] if isinstance(bundle, tuple) else bundle  # (data, metadata) from some bases
         try:
             figure = self._snapshot()
-        except Exception as exc:  # a picture for offline readers must never break the live widget
+        except Exception as exc:  # noqa: BLE001 - a picture for offline readers must never break the live widget
             log.warning("%s: no static snapshot (%s: %s)", type(self).__name__, type(exc).__name__, exc)
             figure = None
         if figure is not None:

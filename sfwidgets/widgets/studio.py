@@ -10,13 +10,12 @@ from __future__ import annotations
 import ipywidgets as widgets
 import traitlets
 
-from .html_export import to_html
-from .snapshot import StaticSnapshot
 from ._base import check_family, check_kwargs, is_composite
 from .carousel import ClassifyCarousel
 from .complex_view import ComplexView
+from .html_export import to_html
+from .snapshot import StaticSnapshot
 from .tug_canvas import TugCanvas
-
 
 #: the narrowest column of the studio's grid (pixels)
 STUDIO_COLUMN = 400
@@ -30,17 +29,27 @@ class Studio(StaticSnapshot, widgets.GridBox):
     others at once because they all observe the same Family.
     """
 
-    def __init__(self, family, cards: int = 4, canvas_size: int = 420, view_height: int = 480,
-                 member: int | None = None, **kwargs):
+    def __init__(
+        self,
+        family,
+        cards: int = 4,
+        canvas_size: int = 420,
+        view_height: int = 480,
+        member: int | None = None,
+        **kwargs,
+    ):
         check_kwargs("Studio", kwargs, ("family", "cards", "canvas_size", "view_height", "member"))
         check_family("Studio", family)
         self._family = family
         self.carousel = ClassifyCarousel(family, cards=cards, member=member)
         self.canvas = TugCanvas(family, size=canvas_size)
-        self.view = ComplexView(family, height=view_height, member=self.carousel.member if is_composite(family) else None)
+        self.view = ComplexView(
+            family, height=view_height, member=self.carousel.member if is_composite(family) else None
+        )
         # composites: one member choice for the carousel and the view
-        self._member_link = traitlets.link((self.carousel, "member"), (self.view, "member")) \
-            if is_composite(family) else None
+        self._member_link = (
+            traitlets.link((self.carousel, "member"), (self.view, "member")) if is_composite(family) else None
+        )
         # the carousel and the canvas side by side when both get STUDIO_COLUMN px, else stacked
         # (flex wrap); the 3-D view below, as wide as the page. min_width 0 lets a part shrink
         # to the width it gets instead of pushing the page sideways.
@@ -48,16 +57,23 @@ class Studio(StaticSnapshot, widgets.GridBox):
             part.layout.flex = f"1 1 {STUDIO_COLUMN}px"
             part.layout.min_width = "0"
         self.view.layout.min_width = "0"
-        self._top = widgets.Box([self.carousel, self.canvas], layout=widgets.Layout(
-            display="flex", flex_flow="row wrap", grid_gap="10px", align_items="flex-start", min_width="0"))
+        self._top = widgets.Box(
+            [self.carousel, self.canvas],
+            layout=widgets.Layout(
+                display="flex", flex_flow="row wrap", grid_gap="10px", align_items="flex-start", min_width="0"
+            ),
+        )
         layout = kwargs.pop("layout", None) or widgets.Layout(
-            grid_template_columns="minmax(0, 1fr)", grid_gap="10px", width="100%")
+            grid_template_columns="minmax(0, 1fr)", grid_gap="10px", width="100%"
+        )
         super().__init__(children=[self._top, self.view], layout=layout, **kwargs)
 
     def _snapshot(self):
         from ..figures import side_by_side
 
-        parts = [f for f in (self.carousel._snapshot(), self.canvas._snapshot(), self.view._snapshot()) if f is not None]
+        parts = [
+            f for f in (self.carousel._snapshot(), self.canvas._snapshot(), self.view._snapshot()) if f is not None
+        ]
         return side_by_side(parts) if parts else None
 
     def to_html(self, path=None, title: str = "sfwidgets studio") -> str:

@@ -24,11 +24,22 @@ import numpy as np
 import traitlets
 
 from . import _assets
-from .snapshot import StaticSnapshot, drawing_figure
-from ._base import (FamilyLink, GuardsViewState, HandlesMessages, OpensWithFullState, as_weights, check_family,
-                    check_kwargs, checked_int, log, refuse_or_keep, topology)
+from ._base import (
+    FamilyLink,
+    GuardsViewState,
+    HandlesMessages,
+    OpensWithFullState,
+    as_weights,
+    check_family,
+    check_kwargs,
+    checked_int,
+    log,
+    refuse_or_keep,
+    topology,
+)
 from .parts_words import Parts
 from .serialize import array_from_json, array_to_json
+from .snapshot import StaticSnapshot, drawing_figure
 
 #: how far (in weight space) browser weights may leave the complex before Python projects them
 INSIDE_TOL = 1e-7
@@ -87,8 +98,9 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
         self.examples = [array_to_json(d.points) for d in drawings]
         self._link = FamilyLink(family, self._on_family, ("complex_version", "current"))
         # a part built on its own (not through the product) sends its new geometry too
-        self._part_links = [FamilyLink(part, self._on_part_built, ("complex_version",))
-                            for part in family.factor_families]
+        self._part_links = [
+            FamilyLink(part, self._on_part_built, ("complex_version",)) for part in family.factor_families
+        ]
         self._listen()
         self._send_geometry()
         self._send_current()
@@ -127,8 +139,11 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
     def _space_geometry(space) -> dict:
         arr = space.tug_arrays()
         return {
-            "nD": int(arr["nD"]), "nMax": int(arr["nMax"]), "nPoints": int(arr["nPoints"]),
-            "nVertices": len(space.mesh.points), "nSimplices": len(space.mesh.simplex_array),
+            "nD": int(arr["nD"]),
+            "nMax": int(arr["nMax"]),
+            "nPoints": int(arr["nPoints"]),
+            "nVertices": len(space.mesh.points),
+            "nSimplices": len(space.mesh.simplex_array),
             "linear": bool(space.linear),
             "points": array_to_json(np.asarray(arr["points"], dtype=np.float64)),
             "simplices": array_to_json(np.asarray(arr["simplices"], dtype=np.int32)),
@@ -154,17 +169,24 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
                 g["wholeOf"] = array_to_json(np.asarray(f.whole_of, dtype=np.int32))
                 factors.append(g)
             self.geometry = {
-                "version": int(fam.complex_version), "nD": int(fam.n_weights),
-                "nPoints": int(fam.template.n_points), "linear": all(f["linear"] for f in factors),
-                "factors": factors, "nOwners": array_to_json(np.asarray(fam.owner_counts, dtype=np.int32)),
+                "version": int(fam.complex_version),
+                "nD": int(fam.n_weights),
+                "nPoints": int(fam.template.n_points),
+                "linear": all(f["linear"] for f in factors),
+                "factors": factors,
+                "nOwners": array_to_json(np.asarray(fam.owner_counts, dtype=np.int32)),
             }
         self.status = ""
 
     def _send_current(self, blocked: bool = False) -> None:
         fam = self._family
         w = np.asarray(fam.current, dtype=np.float64)
-        self.current = {"weights": array_to_json(w), "points": array_to_json(fam.render(w).points),
-                        "seq": int(self._echo_seq), "blocked": bool(blocked)}
+        self.current = {
+            "weights": array_to_json(w),
+            "points": array_to_json(fam.render(w).points),
+            "seq": int(self._echo_seq),
+            "blocked": bool(blocked),
+        }
         self._send_reachable(w)
 
     def parts(self) -> Parts | None:
@@ -254,8 +276,9 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
             self.reset(i)
         elif kind == "morph":
             to = content.get("to", "sample")
-            if to != "sample" and (isinstance(to, bool) or not isinstance(to, int)
-                                   or not 0 <= to < len(self._example_configs)):
+            if to != "sample" and (
+                isinstance(to, bool) or not isinstance(to, int) or not 0 <= to < len(self._example_configs)
+            ):
                 log.warning("TugCanvas: ignoring morph to %r", to)
                 return
             self.morph(to)
@@ -304,9 +327,11 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
             if parts is not None:
                 targets = targets[fam.complex.parts_of(targets, tol=1e-7) == here]
             if not len(targets):
-                raise ValueError("No legal morph starts here: the current drawing is "
-                                 f"{parts.label(here) if parts is not None else 'cut off'}, with no other "
-                                 "legal drawing joined to it. Reset to an example first.")
+                raise ValueError(
+                    "No legal morph starts here: the current drawing is "
+                    f"{parts.label(here) if parts is not None else 'cut off'}, with no other "
+                    "legal drawing joined to it. Reset to an example first."
+                )
             W = np.asarray(fam.morph(fam.current, targets[0], steps=self.morph_steps), dtype=np.float64)
         else:
             goal = self._example_weights(int(to))
@@ -314,8 +339,12 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
                 raise ValueError(parts.no_morph(here, int(parts.of_example[int(to)]), self.names[int(to)]))
             W = np.asarray(fam.morph(fam.current, goal, steps=self.morph_steps), dtype=np.float64)
         pts = fam.render_batch(W).astype(np.float32)
-        self.morph_path = {"weights": array_to_json(W), "points": array_to_json(pts),
-                           "steps": int(len(W)), "version": int(fam.complex_version)}
+        self.morph_path = {
+            "weights": array_to_json(W),
+            "points": array_to_json(pts),
+            "steps": int(len(W)),
+            "version": int(fam.complex_version),
+        }
         self.status = ""
         return W
 

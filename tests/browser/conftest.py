@@ -28,9 +28,14 @@ import pytest
 CHROMIUM = os.environ.get("SFW_CHROMIUM", "/usr/bin/chromium")
 ALLOWED_PREFIXES = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:")
 # Harmless console noise (WebGL readbacks in SwiftShader; Notebook 7's known 'schema' error).
-CONSOLE_ALLOW = ("GPU stall due to ReadPixels", "Automatic fallback to software WebGL",
-                 # Notebook 7's own start-up noise (README.md; the second shows under load)
-                 "reading 'schema'", "Command 'filebrowser:open-path' not registered")
+CONSOLE_ALLOW = (
+    "GPU stall due to ReadPixels",
+    "Automatic fallback to software WebGL",
+    # Notebook 7's own start-up noise (README.md; the second shows under load)
+    "reading 'schema'",
+    "Command 'filebrowser:open-path' not registered",
+)
+
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "viewport(width, height): the browser window size of the `lab` fixture")
@@ -98,20 +103,41 @@ def running_lab(tmp: Path, env_extra: dict | None = None):
     settings = tmp / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
-        json.dumps({"fetchNews": "false", "checkForUpdates": False}))
+        json.dumps({"fetchNews": "false", "checkForUpdates": False})
+    )
     port = _free_port()
-    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(runtime), JUPYTER_CONFIG_DIR=str(config),
-               JUPYTER_DATA_DIR=str(data), IPYTHONDIR=str(ipy), JUPYTER_PLATFORM_DIRS="1",
-               PYTHONUNBUFFERED="1", **(env_extra or {}))
+    env = dict(
+        os.environ,
+        JUPYTER_RUNTIME_DIR=str(runtime),
+        JUPYTER_CONFIG_DIR=str(config),
+        JUPYTER_DATA_DIR=str(data),
+        IPYTHONDIR=str(ipy),
+        JUPYTER_PLATFORM_DIRS="1",
+        PYTHONUNBUFFERED="1",
+        **(env_extra or {}),
+    )
     env.pop("JUPYTER_TOKEN", None)
-    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
-           "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-           "--IdentityProvider.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
-           f"--ServerApp.root_dir={root}",
-           "--LabApp.expose_app_in_browser=True", "--JupyterNotebookApp.expose_app_in_browser=True",
-           "--LabApp.news_url=None", "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
-           "--LabApp.extension_manager=readonly",
-           f"--LabApp.workspaces_dir={tmp / 'ws'}", f"--LabApp.user_settings_dir={tmp / 'settings'}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "jupyterlab",
+        "--no-browser",
+        "--allow-root",
+        "--ServerApp.ip=127.0.0.1",
+        f"--ServerApp.port={port}",
+        "--ServerApp.port_retries=0",
+        "--IdentityProvider.token=",
+        "--ServerApp.password=",
+        "--ServerApp.disable_check_xsrf=True",
+        f"--ServerApp.root_dir={root}",
+        "--LabApp.expose_app_in_browser=True",
+        "--JupyterNotebookApp.expose_app_in_browser=True",
+        "--LabApp.news_url=None",
+        "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+        "--LabApp.extension_manager=readonly",
+        f"--LabApp.workspaces_dir={tmp / 'ws'}",
+        f"--LabApp.user_settings_dir={tmp / 'settings'}",
+    ]
     log = tmp / "server.log"
     with open(log, "wb") as logf:
         proc = subprocess.Popen(cmd, stdout=logf, stderr=subprocess.STDOUT, env=env, cwd=root)
@@ -126,8 +152,7 @@ def running_lab(tmp: Path, env_extra: dict | None = None):
                     break
                 except (urllib.error.URLError, ConnectionError, OSError):
                     if time.monotonic() > deadline:
-                        raise RuntimeError(
-                            f"JupyterLab did not answer on {server.url}:\n{server.log_tail()}") from None
+                        raise RuntimeError(f"JupyterLab did not answer on {server.url}:\n{server.log_tail()}") from None
                     time.sleep(0.1)
             yield server
         finally:
@@ -151,9 +176,20 @@ def chromium():
     if not (os.path.exists(CHROMIUM) or shutil.which(CHROMIUM)):
         raise RuntimeError(f"Chromium not found at {CHROMIUM}; install it with `apt-get install -y chromium`")
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=[
-            "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-            "--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        b = p.chromium.launch(
+            executable_path=CHROMIUM,
+            headless=True,
+            args=[
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+            ],
+        )
         try:
             yield b
         finally:
@@ -243,12 +279,13 @@ class LabPage:
         """Open a notebook in JupyterLab (app="lab") or Notebook 7 (app="notebook"), wait
         until its kernel is idle; return the kernel id."""
         page = self.page
-        page.goto(f"{self.server.url}/lab/tree/{name}?reset" if app == "lab" else
-                  f"{self.server.url}/notebooks/{name}")
+        page.goto(f"{self.server.url}/lab/tree/{name}?reset" if app == "lab" else f"{self.server.url}/notebooks/{name}")
         page.wait_for_function(
             "() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
             " && window.jupyterapp.shell.currentWidget.sessionContext"
-            " && window.jupyterapp.shell.currentWidget.context", timeout=timeout)
+            " && window.jupyterapp.shell.currentWidget.context",
+            timeout=timeout,
+        )
         self.kernel_id = page.evaluate(
             """async () => {
                 const panel = window.jupyterapp.shell.currentWidget;
@@ -258,7 +295,8 @@ class LabPage:
                     if (k && k.status === 'idle') return k.id;
                     await new Promise(r => setTimeout(r, 50));
                 }
-            }""")
+            }"""
+        )
         return self.kernel_id
 
     def run_notebook(self, name: str, cells: list[str]):
@@ -280,7 +318,9 @@ class LabPage:
         self.page.evaluate(
             """async (i) => { const nb = window.jupyterapp.shell.currentWidget.content;
                 nb.activeCellIndex = i;
-                await window.jupyterapp.commands.execute('notebook:run-cell'); }""", i)
+                await window.jupyterapp.commands.execute('notebook:run-cell'); }""",
+            i,
+        )
         self.wait_idle()
 
     def wait_idle(self) -> None:
@@ -289,7 +329,10 @@ class LabPage:
                 if (ind && ind.dataset.status && ind.dataset.status !== 'idle') return false;
                 const ps = [...document.querySelectorAll('.jp-Notebook .jp-CodeCell .jp-InputPrompt')];
                 return ps.every(p => /^\\[\\d+\\]:$/.test(p.textContent.trim()) || p.textContent.trim() === '');
-            }""", polling=100, timeout=120_000)
+            }""",
+            polling=100,
+            timeout=120_000,
+        )
 
     def assert_no_cell_errors(self) -> None:
         # JupyterLab renders a cell's exception as a stderr output holding the traceback.
@@ -300,20 +343,25 @@ class LabPage:
     def open_file_browser(self) -> None:
         """Show JupyterLab's file browser in the left sidebar (as a user usually has it)."""
         self.page.evaluate("() => window.jupyterapp.shell.activateById('filebrowser')")
-        self.page.wait_for_function("() => !window.jupyterapp.shell.leftCollapsed"
-                                    " && document.querySelector('.jp-FileBrowser').offsetWidth > 100")
+        self.page.wait_for_function(
+            "() => !window.jupyterapp.shell.leftCollapsed"
+            " && document.querySelector('.jp-FileBrowser').offsetWidth > 100"
+        )
 
     def pixels(self, png: bytes, points) -> list[list[int]]:
         """RGB of a PNG screenshot at pixel (x, y) points, decoded by the browser itself."""
-        return self.page.evaluate(_PNG_JS + "return pick(data, pts); }",
-                                  {"b64": base64.b64encode(png).decode(), "pts": [list(map(int, p)) for p in points]})
+        return self.page.evaluate(
+            _PNG_JS + "return pick(data, pts); }",
+            {"b64": base64.b64encode(png).decode(), "pts": [list(map(int, p)) for p in points]},
+        )
 
     def find_color(self, png: bytes, rgb, tol: int = 40, max_x: float | None = None):
         """(x, y) centroid and count of the screenshot's pixels within ``tol`` of ``rgb`` per channel
         (left of ``max_x`` if given)."""
-        return self.page.evaluate(_PNG_JS + "return find(data, rgb, tol, maxX); }",
-                                  {"b64": base64.b64encode(png).decode(), "rgb": list(rgb), "tol": tol,
-                                   "maxX": max_x})
+        return self.page.evaluate(
+            _PNG_JS + "return find(data, rgb, tol, maxX); }",
+            {"b64": base64.b64encode(png).decode(), "rgb": list(rgb), "tol": tol, "maxX": max_x},
+        )
 
     def widget(self, testid: str, nth: int = 0, timeout: float = 60_000):
         """The nth rendered widget root with this data-testid, once it says data-ready=1."""
@@ -372,8 +420,9 @@ def lab(browser, lab_server, request):
 
 
 # ---------------------------------------------------------------------------- notebook code
-def family_setup_code(example: str = "hands", n_drawings: int | None = None, answers: int = 0,
-                      build: bool = False) -> str:
+def family_setup_code(
+    example: str = "hands", n_drawings: int | None = None, answers: int = 0, build: bool = False
+) -> str:
     """Notebook code that makes `fam` from a bundled example set (default "hands")."""
     take = "" if n_drawings is None else f"[:{n_drawings}]"
     code = f"""

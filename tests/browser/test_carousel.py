@@ -9,8 +9,11 @@ ROOT = "[data-testid='sfw-carousel']"
 
 def _wait_answered(page, n: int, nth: int = 0) -> None:
     page.wait_for_function(
-        f"() => {{ const r = document.querySelectorAll(\"{ROOT}\")[{nth}];"
-        f" return r && r.dataset.answered === '{n}'; }}", polling="raf", timeout=20_000)
+        f'() => {{ const r = document.querySelectorAll("{ROOT}")[{nth}];'
+        f" return r && r.dataset.answered === '{n}'; }}",
+        polling="raf",
+        timeout=20_000,
+    )
 
 
 def _big_qid(w) -> int:
@@ -18,19 +21,21 @@ def _big_qid(w) -> int:
 
 
 def test_answers_by_clicks_and_keys_undo_and_build(lab, setup_code):
-    page, k = lab.run_notebook("carousel.ipynb", [
-        setup_code("hands"),
-        "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(fam, cards=4)\nc",
-        "c",  # a second view of the same widget
-    ])
+    page, k = lab.run_notebook(
+        "carousel.ipynb",
+        [
+            setup_code("hands"),
+            "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(fam, cards=4)\nc",
+            "c",  # a second view of the same widget
+        ],
+    )
     w = lab.widget("sfw-carousel", 0)
     lab.widget("sfw-carousel", 1)
     assert page.locator(ROOT).count() == 2
     # exact accessible names
     for name in ("Legal", "Illegal", "Undo", "Build"):
         assert w.get_by_role("button", name=name, exact=True).count() == 1
-    assert k.value("[q.id for q in fam.upcoming(4)]") == [
-        int(x) for x in w.get_attribute("data-cards").split(",")]
+    assert k.value("[q.id for q in fam.upcoming(4)]") == [int(x) for x in w.get_attribute("data-cards").split(",")]
 
     # the big card draws the pending question's curves (svg_render.js from the binary points)
     d = w.locator("[data-testid='sfw-big-card'] path[data-curve='0']").get_attribute("d")
@@ -60,8 +65,7 @@ def test_answers_by_clicks_and_keys_undo_and_build(lab, setup_code):
     _wait_answered(page, len(expected))
     # 3) keys on the focused widget (JupyterLab's own 'y'/'n' shortcuts must not fire)
     w.focus()
-    for key, legal in [("y", True), ("n", False), ("ArrowRight", True), ("ArrowLeft", False),
-                       ("y", True), ("y", True)]:
+    for key, legal in [("y", True), ("n", False), ("ArrowRight", True), ("ArrowLeft", False), ("y", True), ("y", True)]:
         qid = _big_qid(w)
         page.keyboard.press(key)
         expected.append([qid, legal])
@@ -103,9 +107,15 @@ def test_answers_by_clicks_and_keys_undo_and_build(lab, setup_code):
     before = int(w.get_attribute("data-complex-version") or 0)
     w.get_by_role("button", name="Build", exact=True).click()
     page.wait_for_function(
-        f"() => Number(document.querySelector(\"{ROOT}\").dataset.complexVersion) > {before}"
-        f" && document.querySelector(\"{ROOT}\").dataset.agreement !== undefined", polling="raf", timeout=60_000)
+        f'() => Number(document.querySelector("{ROOT}").dataset.complexVersion) > {before}'
+        f' && document.querySelector("{ROOT}").dataset.agreement !== undefined',
+        polling="raf",
+        timeout=60_000,
+    )
     assert k.value("fam.complex is not None and len(fam.complex) > 0") is True
     agreement = float(w.get_attribute("data-agreement"))
     assert 0.0 <= agreement <= 1.0
-    assert f"agrees with the oracle on {round(100 * agreement)} %" in w.locator("[data-testid='sfw-progress']").inner_text()
+    assert (
+        f"agrees with the oracle on {round(100 * agreement)} %"
+        in w.locator("[data-testid='sfw-progress']").inner_text()
+    )

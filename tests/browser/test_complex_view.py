@@ -17,11 +17,14 @@ def _traces(page):
 
 
 def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_goal_code):
-    page, k = lab.run_notebook("view.ipynb", [
-        setup_code("flowers", answers=60, build=True),
-        "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam)\nv",
-        "t = TugCanvas(fam, size=360)\nt",
-    ])
+    page, k = lab.run_notebook(
+        "view.ipynb",
+        [
+            setup_code("flowers", answers=60, build=True),
+            "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam)\nv",
+            "t = TugCanvas(fam, size=360)\nt",
+        ],
+    )
     page.locator(".jp-OutputArea-output .js-plotly-plot").first.wait_for(timeout=60_000)
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === 11", timeout=60_000)
     k.run("import numpy as np\nfrom sfwidgets.widgets.complex_view import boundary_faces")
@@ -51,26 +54,30 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     page.wait_for_function(
         f"(s) => {{ const d = {PLOT}.data; return d[{T['legal']}].x.length === s[0]"
         f" && d[{T['illegal']}].x.length === s[1] && d[{T['unclassified']}].x.length === s[2]; }}",
-        arg=status, timeout=20_000)
+        arg=status,
+        timeout=20_000,
+    )
     assert page.evaluate(f"() => {PLOT}.__sfwMark") == 1  # same plot element
 
     # a build updates the simplex traces
     k.run("fam.classify_with(budget=60)\nfam.build()")
     outer = k.value("len(boundary_faces(fam.complex.simplex_array[fam.complex.sizes == 4, :4]))")
-    page.wait_for_function(
-        f"(f) => {PLOT}.data[{T['tetrahedra']}].i.length === f", arg=outer, timeout=20_000)
+    page.wait_for_function(f"(f) => {PLOT}.data[{T['tetrahedra']}].i.length === f", arg=outer, timeout=20_000)
 
     # a tug in the TugCanvas moves the current-point marker of the 3-D view
     tug = lab.widget("sfw-tug")
-    page.wait_for_function(f"() => {TUG}.dataset.geometryVersion === '{k.value('fam.complex_version')}'",
-                           timeout=20_000)
+    page.wait_for_function(
+        f"() => {TUG}.dataset.geometryVersion === '{k.value('fam.complex_version')}'", timeout=20_000
+    )
     k.run(tug_goal_code)  # defines top_centroids()
     k.run("fam.current = top_centroids(1, 9)[0]")  # a legal drawing well inside the complex
     k.run(tug_goal_code)
     page.wait_for_function(f"() => {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq", timeout=20_000)
     page.wait_for_function(
         f"(w) => {{ const c = {PLOT}.data[{T['current']}]; return Math.abs(c.x[0] - w[0]) < 1e-9; }}",
-        arg=k.value("[c[0] for c in v._xyz(fam.current)]"), timeout=20_000)
+        arg=k.value("[c[0] for c in v._xyz(fam.current)]"),
+        timeout=20_000,
+    )
     before = _traces(page)[T["current"]]
     tug.scroll_into_view_if_needed()
     start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", k.value("P0.tolist()"))
@@ -82,11 +89,15 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     page.mouse.up()
     page.wait_for_function(
         f"() => Number({TUG}.dataset.sentSeq) > {sent} && {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq",
-        timeout=20_000)
+        timeout=20_000,
+    )
     assert k.value("bool(np.abs(fam.current - w0).sum() > 1e-6)") is True
     want = k.value("[c[0] for c in v._xyz(fam.current)]")
     page.wait_for_function(
         f"(w) => {{ const c = {PLOT}.data[{T['current']}]; return Math.abs(c.x[0] - w[0]) + Math.abs(c.y[0] - w[1])"
-        f" + Math.abs(c.z[0] - w[2]) < 1e-9; }}", arg=want, timeout=20_000)
+        f" + Math.abs(c.z[0] - w[2]) < 1e-9; }}",
+        arg=want,
+        timeout=20_000,
+    )
     after = _traces(page)[T["current"]]
     assert (after["x"], after["y"], after["z"]) != (before["x"], before["y"], before["z"])

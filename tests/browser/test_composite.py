@@ -15,14 +15,17 @@ def _wait_answered(page, n: int) -> None:
 
 
 def test_union_authored_subset_by_subset_in_the_carousel(lab):
-    page, k = lab.run_notebook("union_carousel.ipynb", [
-        f"import sys\nsys.path.insert(0, {TESTS!r})\n"
-        "from test_union import DRAWINGS, RULE, SUBSETS\n"
-        "from sfwidgets.composite import UnionFamily\n"
-        "u = UnionFamily(DRAWINGS, subsets=SUBSETS, oracle=RULE.check, max_level=3)",
-        "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(u, cards=3)\nc",
-        "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(u, size=300)\nt",
-    ])
+    page, k = lab.run_notebook(
+        "union_carousel.ipynb",
+        [
+            f"import sys\nsys.path.insert(0, {TESTS!r})\n"
+            "from test_union import DRAWINGS, RULE, SUBSETS\n"
+            "from sfwidgets.composite import UnionFamily\n"
+            "u = UnionFamily(DRAWINGS, subsets=SUBSETS, oracle=RULE.check, max_level=3)",
+            "from sfwidgets.widgets import ClassifyCarousel\nc = ClassifyCarousel(u, cards=3)\nc",
+            "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(u, size=300)\nt",
+        ],
+    )
     w = lab.widget("sfw-carousel")
     select = w.get_by_label("Subset", exact=True)
     labels = [o.strip() for o in select.locator("option").all_inner_texts()]
@@ -34,7 +37,10 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
         cards = k.value(f"[u.question_id({m}, q.id) for q in u.families[{m}].upcoming(3)]")
         page.wait_for_function(
             f"(ids) => {CAR}.dataset.member === '{m}' && {CAR}.dataset.cards === ids.join(',')",
-            arg=cards, polling="raf", timeout=20_000)
+            arg=cards,
+            polling="raf",
+            timeout=20_000,
+        )
         assert k.value("c.member") == m
         # the examples are the subset's four drawings
         assert w.locator(".sfw-card-example").count() == 4
@@ -70,8 +76,9 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
     # the browser's tug step from subset 0 toward drawing 4's nose is Python's (which crosses
     # into subset 1 through the shared edge (2, 3): test_union.py)
     k.run("import numpy as np\nu.classify_with(budget=90)\nu.build()")
-    page.wait_for_function(f"() => {TUG} && {TUG}.dataset.geometryVersion === '{k.value('u.complex_version')}'",
-                           timeout=20_000)
+    page.wait_for_function(
+        f"() => {TUG} && {TUG}.dataset.geometryVersion === '{k.value('u.complex_version')}'", timeout=20_000
+    )
     case = k.value("""(lambda start: dict(w=start.tolist(), target=DRAWINGS[4].points[14].tolist(),
         expect=u.tug(start, 14, DRAWINGS[4].points[14]).tolist()))(0.5 * np.eye(9)[1] + 0.5 * np.eye(9)[2])""")
     got = page.evaluate(f"(c) => {TUG}.sfw.tugWhole(c.w, 14, c.target)", case)
@@ -81,27 +88,31 @@ def test_union_authored_subset_by_subset_in_the_carousel(lab):
 
 
 def test_product_face_tugged_on_the_whole_drawing(lab):
-    page, k = lab.run_notebook("product_tug.ipynb", [
-        f"import sys\nsys.path.insert(0, {TESTS!r})\n"
-        "import numpy as np\nimport sfwidgets as sf\n"
-        "from test_product import EYES, MOUTHS, EYE_RULE, MOUTH_RULE\n"
-        "from sfwidgets.composite import ProductFamily\n"
-        "eyes = sf.Family(EYES, oracle=EYE_RULE.check, max_level=3)\n"
-        "mouth = sf.Family(MOUTHS, oracle=MOUTH_RULE.check, max_level=3)\n"
-        "p = ProductFamily([eyes, mouth], names=['eyes', 'mouth'])\n"
-        "p.classify_with(budget=120)\np.build()\n"
-        "import networkx as nx\n"
-        "def centre(part, j):  # a top-dimensional simplex's centroid in the largest component: well inside\n"
-        "    cx = part.complex\n"
-        "    big = max(nx.connected_components(cx.adjacency), key=len)\n"
-        "    top = [int(i) for i in np.flatnonzero(cx.sizes == cx.sizes.max()) if int(i) in big]\n"
-        "    return cx.simplex_points(top[(7 * j) % len(top)]).mean(axis=0)\n"
-        "p.current = p.join([centre(eyes, 0), centre(mouth, 0)])",
-        "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(p)\nt",
-    ])
+    page, k = lab.run_notebook(
+        "product_tug.ipynb",
+        [
+            f"import sys\nsys.path.insert(0, {TESTS!r})\n"
+            "import numpy as np\nimport sfwidgets as sf\n"
+            "from test_product import EYES, MOUTHS, EYE_RULE, MOUTH_RULE\n"
+            "from sfwidgets.composite import ProductFamily\n"
+            "eyes = sf.Family(EYES, oracle=EYE_RULE.check, max_level=3)\n"
+            "mouth = sf.Family(MOUTHS, oracle=MOUTH_RULE.check, max_level=3)\n"
+            "p = ProductFamily([eyes, mouth], names=['eyes', 'mouth'])\n"
+            "p.classify_with(budget=120)\np.build()\n"
+            "import networkx as nx\n"
+            "def centre(part, j):  # a top-dimensional simplex's centroid in the largest component: well inside\n"
+            "    cx = part.complex\n"
+            "    big = max(nx.connected_components(cx.adjacency), key=len)\n"
+            "    top = [int(i) for i in np.flatnonzero(cx.sizes == cx.sizes.max()) if int(i) in big]\n"
+            "    return cx.simplex_points(top[(7 * j) % len(top)]).mean(axis=0)\n"
+            "p.current = p.join([centre(eyes, 0), centre(mouth, 0)])",
+            "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(p)\nt",
+        ],
+    )
     w = lab.widget("sfw-tug")
-    page.wait_for_function(f"() => {TUG}.dataset.geometryVersion !== undefined && {TUG}.dataset.factors === '2'",
-                           timeout=20_000)
+    page.wait_for_function(
+        f"() => {TUG}.dataset.geometryVersion !== undefined && {TUG}.dataset.factors === '2'", timeout=20_000
+    )
 
     # 1) the browser's whole-drawing tug step equals Python's ProductFamily.tug (both factors)
     cases = k.value("""(lambda rng: [dict(w=w.tolist(), p=int(q), target=tgt.tolist(), expect=p.tug(w, int(q), tgt).tolist(),
@@ -144,7 +155,10 @@ for j in range(1, 40):
     page.mouse.up()
     page.wait_for_function(
         f"() => {{ const r = {TUG}; return Number(r.dataset.sentSeq) > {before}"
-        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}", polling="raf", timeout=20_000)
+        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}",
+        polling="raf",
+        timeout=20_000,
+    )
     grabbed = int(w.get_attribute("data-drag-point"))
     assert k.value(f"p.owners({grabbed})") == [[1, grabbed - k.value("int(mouth_points[0])")]]  # a mouth point
     assert k.value(f"bool(np.allclose(P[{grabbed}], P0))") is True

@@ -39,7 +39,9 @@ def offline(browser):
     ctx.route("**/*", route)
     page = ctx.new_page()
     page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" and not m.text.startswith(THEME_NOISE) else None)
+    page.on(
+        "console", lambda m: errors.append(m.text) if m.type == "error" and not m.text.startswith(THEME_NOISE) else None
+    )
     try:
         yield page, blocked, errors
     finally:
@@ -76,16 +78,26 @@ def test_notebook_page_renders_math_figures_and_a_working_studio(offline, docs_s
     page, blocked, errors = offline
     page.goto((docs_site / "notebooks" / "fig1-hands.html").as_uri())
     page.wait_for_function("() => document.querySelectorAll('mjx-container').length > 0", timeout=30_000)
-    assert page.evaluate("() => [...document.querySelectorAll('.cell_output img')].filter((i) => i.naturalWidth > 0).length") >= 3
+    assert (
+        page.evaluate(
+            "() => [...document.querySelectorAll('.cell_output img')].filter((i) => i.naturalWidth > 0).length"
+        )
+        >= 3
+    )
 
     page.goto((docs_site / "notebooks" / "studio.html").as_uri())
-    page.wait_for_function("() => document.documentElement.dataset.sfwRendered === '1'"
-                           " || document.documentElement.dataset.sfwError !== undefined", timeout=60_000)
+    page.wait_for_function(
+        "() => document.documentElement.dataset.sfwRendered === '1'"
+        " || document.documentElement.dataset.sfwError !== undefined",
+        timeout=60_000,
+    )
     assert page.evaluate("() => document.documentElement.dataset.sfwError") is None
     page.get_by_role("button", name="Legal", exact=True).wait_for(timeout=30_000)
-    page.wait_for_function("() => { const gd = document.querySelector('.js-plotly-plot');"
-                           " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length); }",
-                           timeout=60_000)
+    page.wait_for_function(
+        "() => { const gd = document.querySelector('.js-plotly-plot');"
+        " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length); }",
+        timeout=60_000,
+    )
     page.wait_for_function(f"() => {TUG} && {TUG}.dataset.ready === '1' && {TUG}.sfw.state", timeout=30_000)
     page.locator("[data-testid='sfw-tug']").scroll_into_view_if_needed()
     # the studio fits the page: the tug canvas is wholly inside the window's width

@@ -52,7 +52,9 @@ def wait_for_scene(page) -> None:
     page.wait_for_function(
         "() => { const gd = document.querySelector('.jp-OutputArea-output .js-plotly-plot');"
         " return gd && gd._fullLayout && gd._fullLayout.scene && gd.querySelector('.gl-container canvas')"
-        " && gd.data.some(t => t.type === 'mesh3d' && t.i && t.i.length); }", timeout=60_000)
+        " && gd.data.some(t => t.type === 'mesh3d' && t.i && t.i.length); }",
+        timeout=60_000,
+    )
 
 
 def answer_and_build(lab) -> None:
@@ -69,7 +71,9 @@ def answer_and_build(lab) -> None:
 
 @pytest.mark.viewport(1280, 800)
 def test_studio_fits_jupyterlab_with_the_file_browser_open(lab, setup_code):
-    lab.server.write_notebook("fit.ipynb", [setup_code("hands", answers=40, build=True), "studio = sf.Studio(fam)\nstudio"])
+    lab.server.write_notebook(
+        "fit.ipynb", [setup_code("hands", answers=40, build=True), "studio = sf.Studio(fam)\nstudio"]
+    )
     lab.open("fit.ipynb")
     lab.open_file_browser()
     lab.run_all()
@@ -94,7 +98,9 @@ def test_studio_fits_jupyterlab_with_the_file_browser_open(lab, setup_code):
 
 @pytest.mark.viewport(1280, 800)
 def test_studio_fits_notebook7(lab, setup_code):
-    lab.server.write_notebook("fit7.ipynb", [setup_code("hands", answers=40, build=True), "studio = sf.Studio(fam)\nstudio"])
+    lab.server.write_notebook(
+        "fit7.ipynb", [setup_code("hands", answers=40, build=True), "studio = sf.Studio(fam)\nstudio"]
+    )
     page = lab.page
     lab.open("fit7.ipynb", app="notebook")
     page.get_by_role("menuitem", name="Run", exact=True).click()

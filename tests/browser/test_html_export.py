@@ -52,13 +52,17 @@ def exported(tmp_path_factory):
 def test_the_file_holds_the_standard_state_and_no_remote_reference(exported):
     fam, studio, path, text = exported
     assert path.read_text(encoding="utf-8") == text
-    state = json.loads(re.search(rf'<script type="{re.escape(STATE_MIME)}">(.*?)</script>', text, re.S).group(1))["state"]
+    state = json.loads(re.search(rf'<script type="{re.escape(STATE_MIME)}">(.*?)</script>', text, re.S).group(1))[
+        "state"
+    ]
     assert studio.model_id in state
     names = {entry["model_name"] for entry in state.values()}
     assert {"GridBoxModel", "AnyModel", "LayoutModel"} <= names
     figure = next(e["state"] for e in state.values() if "_widget_data" in e["state"])
     kinds = {t.get("name"): t for t in figure["_widget_data"]}
-    assert kinds[LABELS["triangles"]]["type"] == "mesh3d" and kinds[LABELS["triangles"]].get("i")  # the current complex, not the first empty sync
+    assert kinds[LABELS["triangles"]]["type"] == "mesh3d" and kinds[LABELS["triangles"]].get(
+        "i"
+    )  # the current complex, not the first empty sync
     # JSON strings carry "<" as \u003c, so every literal tag is page markup: none loads anything
     assert not re.search(r"<(script|link|img|iframe)\b[^>]*\b(src|href)=", text)
 
@@ -72,14 +76,19 @@ def test_the_page_renders_offline_and_tugging_works(browser, exported):
     page.on("request", lambda r: requests.append(r.url))
     try:
         page.goto(path.as_uri())
-        page.wait_for_function("() => document.documentElement.dataset.sfwRendered === '1'"
-                               " || document.documentElement.dataset.sfwError !== undefined", timeout=60_000)
+        page.wait_for_function(
+            "() => document.documentElement.dataset.sfwRendered === '1'"
+            " || document.documentElement.dataset.sfwError !== undefined",
+            timeout=60_000,
+        )
         assert page.evaluate("() => document.documentElement.dataset.sfwError") is None
         # all three widgets are on the page: carousel buttons, the plotly scene, the tug canvas
         page.get_by_role("button", name="Legal", exact=True).wait_for(timeout=30_000)
-        page.wait_for_function("() => { const gd = document.querySelector('.js-plotly-plot');"
-                               " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length); }",
-                               timeout=60_000)
+        page.wait_for_function(
+            "() => { const gd = document.querySelector('.js-plotly-plot');"
+            " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length); }",
+            timeout=60_000,
+        )
         page.wait_for_function(f"() => {TUG} && {TUG}.dataset.ready === '1' && {TUG}.sfw.state", timeout=30_000)
 
         before = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
@@ -103,7 +112,9 @@ def test_the_page_renders_offline_and_tugging_works(browser, exported):
         page.wait_for_function(
             f"(w) => {{ const c = document.querySelector('.js-plotly-plot').data[{T['current']}];"
             " return Math.abs(c.x[0] - w[0]) + Math.abs(c.y[0] - w[1]) + Math.abs(c.z[0] - w[2]) < 1e-6; }",
-            arg=want, timeout=10_000)
+            arg=want,
+            timeout=10_000,
+        )
         # what needs Python is marked so, with the reason on hover and on click
         car = page.locator("[data-testid='sfw-carousel']")
         for name in ("Legal", "Illegal", "Undo", "Build"):

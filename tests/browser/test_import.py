@@ -17,7 +17,7 @@ EDITOR = "[data-testid='sfw-correspond']"
 
 
 def _root(sel: str) -> str:
-    return f"document.querySelector(\"{sel}\")"
+    return f'document.querySelector("{sel}")'
 
 
 def _sent(page, sel: str) -> int:
@@ -28,7 +28,10 @@ def _wait_synced(page, sel: str, after: int) -> None:
     """Until the view has sent more than `after` messages and Python has echoed the last one."""
     page.wait_for_function(
         f"() => {{ const r = {_root(sel)}; return Number(r.dataset.sentSeq) > {after}"
-        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}", polling="raf", timeout=30_000)
+        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}",
+        polling="raf",
+        timeout=30_000,
+    )
 
 
 def _act(page, sel: str, action) -> None:
@@ -44,10 +47,13 @@ def _screen(page, sel: str, uid: int, xy) -> tuple[float, float]:
 
 
 def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
-    page, k = lab.run_notebook("import.ipynb", [
-        "from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel",
-        "editor = panel.correspondence()\neditor",
-    ])
+    page, k = lab.run_notebook(
+        "import.ipynb",
+        [
+            "from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel",
+            "editor = panel.correspondence()\neditor",
+        ],
+    )
     panel = lab.widget("sfw-import")
 
     # ---- 1) upload three files through the FileUpload button (its <input type=file> is detached)
@@ -102,8 +108,10 @@ def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
     editor = lab.widget("sfw-correspond")
     right = k.value("[int(np.argmax(panel.session.arranged(i).curves[0][:, 0])) for i in range(3)]")
     heads = k.value(f"[panel.session.arranged(i).curves[0][j].tolist() for i, j in enumerate({right})]")
-    noses = k.value("[((panel.session.arranged(i).curves[3][0] + panel.session.arranged(i).curves[3][1]) / 2).tolist()"
-                    " for i in range(3)]")
+    noses = k.value(
+        "[((panel.session.arranged(i).curves[3][0] + panel.session.arranged(i).curves[3][1]) / 2).tolist()"
+        " for i in range(3)]"
+    )
     for n_anchor, targets in enumerate([heads, noses], start=1):
         for i, xy in enumerate(targets):
             stage = editor.locator(f"[data-testid='sfw-correspond-stage'][data-uid='{uids[i]}']")
@@ -118,8 +126,9 @@ def test_upload_fix_order_anchor_by_clicks_and_make_family(lab):
     assert anchors[0] == [HEAD, right]  # exactly the clicked vertices
     assert anchors[1][0] == NOSE and all(0.0 < f < 1.0 for f in anchors[1][1])
     # the fractions are where the clicks were (halfway along the stroke, to a pixel or so)
-    got = k.value("[panel.session.point_of(i, 3, e).tolist()"
-                  " for i, e in enumerate(panel.session.anchors[1]['points'])]")
+    got = k.value(
+        "[panel.session.point_of(i, 3, e).tolist() for i, e in enumerate(panel.session.anchors[1]['points'])]"
+    )
     for i, (g, want) in enumerate(zip(got, noses)):
         (gx, gy), (wx, wy) = _screen(page, EDITOR, uids[i], g), _screen(page, EDITOR, uids[i], want)
         assert abs(gx - wx) <= 1.5 and abs(gy - wy) <= 1.5, (i, g, want)

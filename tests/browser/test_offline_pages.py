@@ -31,10 +31,20 @@ LOCAL = ("file:", "data:", "blob:")
 def written():
     """The HTML files scripts/studio.sh --no-server writes (those it changed in this run)."""
     start = time.time() - 1
-    env = dict(os.environ, VENV=sys.prefix, PYTHONHASHSEED="0",
-               PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep))
-    run = subprocess.run(["bash", str(REPO / "scripts" / "studio.sh"), "--no-server"], env=env,
-                         capture_output=True, text=True, timeout=900, check=False)
+    env = dict(
+        os.environ,
+        VENV=sys.prefix,
+        PYTHONHASHSEED="0",
+        PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep),
+    )
+    run = subprocess.run(
+        ["bash", str(REPO / "scripts" / "studio.sh"), "--no-server"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        check=False,
+    )
     assert run.returncode == 0, f"studio.sh --no-server failed:\n{run.stdout[-2000:]}\n{run.stderr[-3000:]}"
     pages = sorted(p for p in BUILD.glob("**/*.html") if p.stat().st_mtime >= start)
     assert {p.name for p in pages} >= {"studio.html", "hands-studio.html"}, pages
@@ -72,21 +82,31 @@ def test_every_page_shows_its_widgets_with_the_network_blocked(browser, written)
             page.goto(path.as_uri())
             views = page.evaluate(f"() => document.querySelectorAll('script[type=\"{VIEW_MIME}\"]').length")
             assert views >= 1, path.name
-            page.wait_for_function("() => document.documentElement.dataset.sfwRendered !== undefined"
-                                   " || document.documentElement.dataset.sfwError !== undefined", timeout=120_000)
+            page.wait_for_function(
+                "() => document.documentElement.dataset.sfwRendered !== undefined"
+                " || document.documentElement.dataset.sfwError !== undefined",
+                timeout=120_000,
+            )
             assert page.evaluate("() => document.documentElement.dataset.sfwError") is None, path.name
             assert page.evaluate("() => document.documentElement.dataset.sfwRendered") == str(views)
             # every view drew something, and nothing says it could not
-            empty = page.evaluate("() => [...document.querySelectorAll('.sfw-static-view')]"
-                                  ".filter((el) => !el.querySelector('*')).length")
+            empty = page.evaluate(
+                "() => [...document.querySelectorAll('.sfw-static-view')].filter((el) => !el.querySelector('*')).length"
+            )
             assert empty == 0, f"{path.name}: {empty} widget views drew nothing"
             assert page.locator(".sfw-static-error").count() == 0, page.locator(".sfw-static-error").first.inner_text()
             # the studio's three widgets: the scene with the legal region, the tug canvas, the carousel
-            page.wait_for_function("() => { const gd = document.querySelector('.js-plotly-plot');"
-                                   " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length)"
-                                   " && gd.querySelector('canvas'); }", timeout=60_000)
-            page.wait_for_function("() => { const t = document.querySelector(\"[data-testid='sfw-tug']\");"
-                                   " return t && t.dataset.ready === '1'; }", timeout=30_000)
+            page.wait_for_function(
+                "() => { const gd = document.querySelector('.js-plotly-plot');"
+                " return gd && gd.data && gd.data.some((t) => t.type === 'mesh3d' && t.i && t.i.length)"
+                " && gd.querySelector('canvas'); }",
+                timeout=60_000,
+            )
+            page.wait_for_function(
+                "() => { const t = document.querySelector(\"[data-testid='sfw-tug']\");"
+                " return t && t.dataset.ready === '1'; }",
+                timeout=30_000,
+            )
             legal = page.get_by_role("button", name="Legal", exact=True)
             legal.wait_for(timeout=30_000)
             legal.scroll_into_view_if_needed()

@@ -31,11 +31,13 @@ p.current = p.join([np.full(4, 0.25), np.array([0.1, 0.1, 0.7, 0.1])])
 
 
 def test_dragging_a_shared_point_moves_every_owners_copy(lab):
-    page, k = lab.run_notebook("product_shared.ipynb", [
-        SETUP, "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(p)\nt"])
+    page, k = lab.run_notebook(
+        "product_shared.ipynb", [SETUP, "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(p)\nt"]
+    )
     w = lab.widget("sfw-tug")
-    page.wait_for_function(f"() => {TUG}.dataset.geometryVersion !== undefined && {TUG}.dataset.factors === '2'",
-                           timeout=20_000)
+    page.wait_for_function(
+        f"() => {TUG}.dataset.geometryVersion !== undefined && {TUG}.dataset.factors === '2'", timeout=20_000
+    )
     assert k.value("bool(p.has_shared_points)") is True
 
     # the shared outline point that moves most between the start and face 1; the goal is halfway
@@ -59,7 +61,10 @@ def copies(wc):  # each owner's own copy of whole point q, as its part renders i
 
     # a real drag of the shared point toward the goal
     P0, goal = k.value("P0.tolist()"), k.value("goal.tolist()")
-    screen = lambda xy: page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", list(xy))
+
+    def screen(xy):
+        return page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", list(xy))
+
     before = int(w.get_attribute("data-sent-seq"))
     page.mouse.move(*screen(P0))
     page.mouse.down()
@@ -67,7 +72,10 @@ def copies(wc):  # each owner's own copy of whole point q, as its part renders i
     page.mouse.up()
     page.wait_for_function(
         f"() => {{ const r = {TUG}; return Number(r.dataset.sentSeq) > {before}"
-        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}", polling="raf", timeout=20_000)
+        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}",
+        polling="raf",
+        timeout=20_000,
+    )
     assert int(w.get_attribute("data-drag-point")) == k.value("q")
     res = k.value("""dict(eyes_moved=float(np.abs(p.split(p.current)[0] - eyes0).sum()),
         mouth_moved=float(np.abs(p.split(p.current)[1] - mouth0).sum()),

@@ -48,16 +48,29 @@ def studio_server(tmp_path):
     cfg = tmp_path / "config"
     notes = cfg / "lab" / "user-settings" / "@jupyterlab" / "apputils-extension"
     notes.mkdir(parents=True)
-    (notes / "notification.jupyterlab-settings").write_text(json.dumps({"fetchNews": "false",
-                                                                        "checkForUpdates": False}))
-    env = dict(os.environ, PORT=str(port), VENV=sys.prefix, JUPYTER_CONFIG_DIR=str(cfg),
-               JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"), JUPYTER_DATA_DIR=str(tmp_path / "data"),
-               IPYTHONDIR=str(tmp_path / "ipython"), JUPYTER_PLATFORM_DIRS="1")
+    (notes / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False})
+    )
+    env = dict(
+        os.environ,
+        PORT=str(port),
+        VENV=sys.prefix,
+        JUPYTER_CONFIG_DIR=str(cfg),
+        JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"),
+        JUPYTER_DATA_DIR=str(tmp_path / "data"),
+        IPYTHONDIR=str(tmp_path / "ipython"),
+        JUPYTER_PLATFORM_DIRS="1",
+    )
     env.pop("CI", None)
     log = tmp_path / "server.log"
     with open(log, "wb") as logf:
-        proc = subprocess.Popen(["bash", str(REPO / "scripts" / "studio.sh"), "--serve-only"], env=env,
-                                stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
+        proc = subprocess.Popen(
+            ["bash", str(REPO / "scripts" / "studio.sh"), "--serve-only"],
+            env=env,
+            stdout=logf,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
     url = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 90
@@ -75,8 +88,9 @@ def studio_server(tmp_path):
     finally:
         try:
             for s in json.loads(urllib.request.urlopen(f"{url}/api/sessions", timeout=5).read() or b"[]"):
-                urllib.request.urlopen(urllib.request.Request(f"{url}/api/sessions/{s['id']}", method="DELETE"),
-                                       timeout=5)
+                urllib.request.urlopen(
+                    urllib.request.Request(f"{url}/api/sessions/{s['id']}", method="DELETE"), timeout=5
+                )
         except Exception:  # noqa: BLE001 - the server may be gone already
             pass
         os.killpg(proc.pid, signal.SIGTERM)
@@ -95,8 +109,10 @@ def test_the_readme_url_opens_the_studio_notebook(studio_server, browser):
         page.goto(studio_server + path)
         page.wait_for_selector(".jp-NotebookPanel .jp-Cell", timeout=90_000)
         # the studio notebook's first heading is on the page, and no error dialog is open
-        page.wait_for_function("() => document.querySelector('.jp-NotebookPanel').innerText"
-                               ".includes('Studio: author a family')", timeout=30_000)
+        page.wait_for_function(
+            "() => document.querySelector('.jp-NotebookPanel').innerText.includes('Studio: author a family')",
+            timeout=30_000,
+        )
         dialogs = page.locator(".jp-Dialog").all_inner_texts()
         assert not any("Could not find path" in d for d in dialogs), dialogs
         assert page.locator(".lm-TabBar-tab.lm-mod-current", has_text="studio.ipynb").count() >= 1

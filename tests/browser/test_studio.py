@@ -11,10 +11,13 @@ TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
 
 
 def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
-    page, k = lab.run_notebook("studio.ipynb", [
-        setup_code("hands", answers=200),
-        "from sfwidgets.widgets import Studio\ns = Studio(fam)\ns",
-    ])
+    page, k = lab.run_notebook(
+        "studio.ipynb",
+        [
+            setup_code("hands", answers=200),
+            "from sfwidgets.widgets import Studio\ns = Studio(fam)\ns",
+        ],
+    )
     car = lab.widget("sfw-carousel")
     lab.widget("sfw-tug")
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)
@@ -31,7 +34,9 @@ def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
     page.wait_for_function(
         f"(s) => {{ const d = {PLOT}.data; return d[{T['legal']}].x.length === s[0]"
         f" && d[{T['illegal']}].x.length === s[1] && d[{T['unclassified']}].x.length === s[2]; }}",
-        arg=status, timeout=20_000)
+        arg=status,
+        timeout=20_000,
+    )
 
     # Build in the carousel: the canvas gets the geometry, the view the simplices
     car.get_by_role("button", name="Build", exact=True).click()
@@ -55,9 +60,13 @@ def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
     page.mouse.up()
     page.wait_for_function(
         f"() => Number({TUG}.dataset.sentSeq) > {sent} && {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq",
-        timeout=20_000)
+        timeout=20_000,
+    )
     assert k.value("bool(np.abs(fam.current - w0).sum() > 1e-6 and fam.complex.contains(fam.current[None])[0])")
     want = k.value("[c[0] for c in s.view._xyz(fam.current)]")
     page.wait_for_function(
         f"(w) => {{ const c = {PLOT}.data[{T['current']}]; return Math.abs(c.x[0] - w[0]) + Math.abs(c.y[0] - w[1])"
-        f" + Math.abs(c.z[0] - w[2]) < 1e-9; }}", arg=want, timeout=20_000)
+        f" + Math.abs(c.z[0] - w[2]) < 1e-9; }}",
+        arg=want,
+        timeout=20_000,
+    )

@@ -11,7 +11,10 @@ def _wait_synced(page, after: int) -> None:
     """Wait until this view has sent more than `after` updates and Python has echoed the last."""
     page.wait_for_function(
         f"() => {{ const r = {ROOT}; return Number(r.dataset.sentSeq) > {after}"
-        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}", polling="raf", timeout=20_000)
+        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}",
+        polling="raf",
+        timeout=20_000,
+    )
 
 
 def _sent(page) -> int:
@@ -30,10 +33,13 @@ def _drag(page, start, end, steps=12):
 
 
 def test_tug_drag_js_equals_python_and_buttons(lab, setup_code, tug_goal_code):
-    page, k = lab.run_notebook("tug.ipynb", [
-        setup_code("hands", answers=200, build=True),
-        "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam)\nt",
-    ])
+    page, k = lab.run_notebook(
+        "tug.ipynb",
+        [
+            setup_code("hands", answers=200, build=True),
+            "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam)\nt",
+        ],
+    )
     w = lab.widget("sfw-tug")
     page.wait_for_function(f"() => {ROOT}.dataset.geometryVersion !== undefined", timeout=20_000)
     k.run(tug_goal_code)  # defines top_centroids() and the drag goal below
@@ -52,7 +58,8 @@ cx = fam.complex
         for w, p, s in zip(top_centroids(8, 3), rng.integers(0, fam.template.n_points, 8),
                            [2, 5, 10, 20, 40, 80, 300, 1000])])(np.random.default_rng(7))""")
     assert any(c["blocked"] for c in cases) and not all(c["blocked"] for c in cases)
-    got = page.evaluate(f"""(cases) => {{
+    got = page.evaluate(
+        f"""(cases) => {{
         const r = {ROOT}; const m = r.sfw.tugMath; const st = r.sfw.state;
         return cases.map(c => {{
             const out = m.tugStep(st, {{simplex: c.start[0], local: c.start[1]}}, c.p, c.target);
@@ -60,7 +67,9 @@ cx = fam.complex
             const own = m.tugStep(st, loc, c.p, c.target);
             return [Array.from(out.weights), out.blocked, Array.from(own.weights)];
         }});
-    }}""", cases)
+    }}""",
+        cases,
+    )
     for c, (wj, blocked, own) in zip(cases, got):
         assert max(abs(a - b) for a, b in zip(wj, c["expect"])) <= 1e-9, (c, wj)
         assert blocked == c["blocked"]
@@ -115,7 +124,10 @@ cx = fam.complex
     steps = int(w.get_attribute("data-morph-steps"))
     page.wait_for_function(
         f"() => {{ const r = {ROOT}; return r.dataset.playing === '0' && r.dataset.morphIndex === '{steps - 1}'"
-        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}", polling="raf", timeout=30_000)
+        f" && r.dataset.sentSeq === r.dataset.echoSeq; }}",
+        polling="raf",
+        timeout=30_000,
+    )
     k.run("from sfwidgets.widgets.serialize import array_from_json\npath = array_from_json(t.morph_path['weights'])")
     assert k.value("bool(np.abs(fam.current - path[-1]).max() < 1e-12)") is True
     assert k.value("bool(np.abs(path[0] - t._example_weights(1)).max() < 1e-9)") is True

@@ -19,8 +19,13 @@ REPO = Path(__file__).resolve().parents[2]
 def stored_figure_sizes(path: Path) -> list[list[int]]:
     """The px size of every stored figure of a notebook, from its text ("SVGFigure (570 x 220 px)")."""
     nb = json.loads(path.read_text(encoding="utf-8"))
-    texts = ["".join(o["data"].get("text/plain", "")) for c in nb["cells"] if c["cell_type"] == "code"
-             for o in c.get("outputs", []) if "data" in o]
+    texts = [
+        "".join(o["data"].get("text/plain", ""))
+        for c in nb["cells"]
+        if c["cell_type"] == "code"
+        for o in c.get("outputs", [])
+        if "data" in o
+    ]
     sizes = [re.search(r"^SVGFigure.*\((\d+(?:\.\d+)?) x (\d+(?:\.\d+)?) px\)", t) for t in texts]
     return [[round(float(m[1])), round(float(m[2]))] for m in sizes if m]
 
@@ -31,8 +36,10 @@ def test_stored_figures_show_as_images_before_the_notebook_is_trusted(lab, tmp_p
     lab.open(name)
     page = lab.page
     page.wait_for_selector(".jp-OutputArea-output.jp-RenderedImage img", timeout=60_000)
-    page.wait_for_function("() => [...document.querySelectorAll('.jp-RenderedImage img')]"
-                           ".every(i => i.complete && i.naturalWidth > 0)", timeout=30_000)
+    page.wait_for_function(
+        "() => [...document.querySelectorAll('.jp-RenderedImage img')].every(i => i.complete && i.naturalWidth > 0)",
+        timeout=30_000,
+    )
     shown = page.evaluate("""() => ({
         trusted: [...window.jupyterapp.shell.currentWidget.content.model.cells].map(c => c.trusted),
         images: [...document.querySelectorAll('.jp-RenderedImage img')].map(i => [i.naturalWidth, i.naturalHeight]),

@@ -35,11 +35,14 @@ def _hover_at(page, x, y):
 
 
 def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
-    page, k = lab.run_notebook("click.ipynb", [
-        setup_code("hands", answers=40, build=True),
-        "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam, height=460)\nv",
-        "t = TugCanvas(fam, size=300)\nt",
-    ])
+    page, k = lab.run_notebook(
+        "click.ipynb",
+        [
+            setup_code("hands", answers=40, build=True),
+            "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam, height=460)\nv",
+            "t = TugCanvas(fam, size=300)\nt",
+        ],
+    )
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)
     lab.widget("sfw-tug")
     page.evaluate(f"""() => {{ {PLOT}.on('plotly_hover', (e) => {{
@@ -75,7 +78,9 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
         seen.append(h and (h["curve"], round(float(np.linalg.norm(np.array(h["xyz"]) - np.array(w) @ E)), 4)))
         if h and h["curve"] in wanted and np.linalg.norm(np.array(h["xyz"]) - np.array(w) @ E) < 0.02:
             picked.append((x, y, to_weights @ np.array([h["xyz"][0], h["xyz"][1], 1.0])))
-    assert len(picked) >= len(tried) - 1, f"{len(tried) - len(picked)} of {len(tried)} outer-edge points pick nothing: {seen}"
+    assert len(picked) >= len(tried) - 1, (
+        f"{len(tried) - len(picked)} of {len(tried)} outer-edge points pick nothing: {seen}"
+    )
     on_edge = [p for p in picked if p[2].min() < 1e-9]
     assert on_edge, f"no point on the outer edge itself is picked: {seen}"
     x, y, want = on_edge[0]
@@ -84,7 +89,9 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     # a press that lasts a few frames, as a hand's click does (plotly's scene ignores a
     # down/up within one frame)
     page.mouse.down()
-    page.evaluate("() => new Promise((r) => { let n = 0; const f = () => (++n > 3 ? r() : requestAnimationFrame(f)); f(); })")
+    page.evaluate(
+        "() => new Promise((r) => { let n = 0; const f = () => (++n > 3 ? r() : requestAnimationFrame(f)); f(); })"
+    )
     page.mouse.up()
     for _ in range(100):
         if np.allclose(k.value("fam.current.tolist()"), want, atol=1e-9):
@@ -96,10 +103,13 @@ def test_clicking_a_sample_point_sets_the_canvas_drawing(lab, setup_code):
     try:
         page.wait_for_function(
             f"(w) => {{ const c = {TUG}.sfw.current.weights; return c && w.every((v, i) => Math.abs(c[i] - v) < 1e-9); }}",
-            arg=now.tolist(), timeout=20_000)
+            arg=now.tolist(),
+            timeout=20_000,
+        )
     except Exception as e:  # say what the canvas holds (a view that never got its state shows no geometry)
         seen = page.evaluate(f"() => [Object.assign({{}}, {TUG}.dataset), Array.from({TUG}.sfw.current.weights || [])]")
-        raise AssertionError(f"the canvas did not show the clicked drawing {now.tolist()}: its dataset and "
-                             f"weights are {seen}") from e
+        raise AssertionError(
+            f"the canvas did not show the clicked drawing {now.tolist()}: its dataset and weights are {seen}"
+        ) from e
     pts = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
     np.testing.assert_allclose(pts, np.array(k.value("fam.render(fam.current).points.tolist()")), atol=1e-6)

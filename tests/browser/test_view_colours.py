@@ -32,18 +32,23 @@ fam.current = inside
 
 
 def hex_rgb(color: str) -> list[int]:
-    return [int(color[i:i + 2], 16) for i in (1, 3, 5)]
+    return [int(color[i : i + 2], 16) for i in (1, 3, 5)]
 
 
 @pytest.mark.viewport(1280, 800)
 def test_legal_region_shows_the_legend_colour(lab, setup_code):
-    page, k = lab.run_notebook("colours.ipynb", [
-        setup_code("hands", answers=60, build=True) + INSIDE_CODE,
-        "v = sf.ComplexView(fam, height=420)\nv",
-    ])
+    page, k = lab.run_notebook(
+        "colours.ipynb",
+        [
+            setup_code("hands", answers=60, build=True) + INSIDE_CODE,
+            "v = sf.ComplexView(fam, height=420)\nv",
+        ],
+    )
     lab.open_file_browser()
-    page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}"
-                           f" && {PLOT}.data[{T['triangles']}].i.length > 0", timeout=60_000)
+    page.wait_for_function(
+        f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)} && {PLOT}.data[{T['triangles']}].i.length > 0",
+        timeout=60_000,
+    )
     plot = page.locator(".jp-OutputArea-output .js-plotly-plot").first
     plot.scroll_into_view_if_needed()
     # the legend: what a 3-drawing family has, in words
@@ -73,10 +78,13 @@ def test_legal_region_shows_the_legend_colour(lab, setup_code):
 
 @pytest.mark.viewport(1280, 800)
 def test_reset_camera_returns_to_the_first_view(lab, setup_code):
-    page, k = lab.run_notebook("camera.ipynb", [
-        setup_code("hands", answers=40, build=True),
-        "v = sf.ComplexView(fam, height=420)\nv",
-    ])
+    page, k = lab.run_notebook(
+        "camera.ipynb",
+        [
+            setup_code("hands", answers=40, build=True),
+            "v = sf.ComplexView(fam, height=420)\nv",
+        ],
+    )
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(T)}", timeout=60_000)
     eye = f"() => {{ const e = {PLOT}._fullLayout.scene.camera.eye; return [e.x, e.y, e.z]; }}"
     first = page.evaluate(eye)
@@ -89,12 +97,20 @@ def test_reset_camera_returns_to_the_first_view(lab, setup_code):
     page.mouse.down()
     page.mouse.move(cx + 120, cy + 60, steps=8)
     page.mouse.up()
-    page.wait_for_function(f"(f) => {{ const e = ({eye})(); return Math.abs(e[0] - f[0]) + Math.abs(e[1] - f[1])"
-                           " + Math.abs(e[2] - f[2]) > 0.1; }", arg=first, timeout=10_000)
+    page.wait_for_function(
+        f"(f) => {{ const e = ({eye})(); return Math.abs(e[0] - f[0]) + Math.abs(e[1] - f[1])"
+        " + Math.abs(e[2] - f[2]) > 0.1; }",
+        arg=first,
+        timeout=10_000,
+    )
     plot = page.locator(".jp-OutputArea-output .js-plotly-plot").first
     plot.hover()
     # only the reset that goes back to the view the figure opened with
     assert plot.locator(".modebar-btn[data-title='Reset camera to default']").count() == 0
     plot.locator(".modebar-btn[data-title='Reset camera to last save']").click()
-    page.wait_for_function(f"(f) => {{ const e = ({eye})(); return Math.abs(e[0] - f[0]) + Math.abs(e[1] - f[1])"
-                           " + Math.abs(e[2] - f[2]) < 1e-6; }", arg=first, timeout=10_000)
+    page.wait_for_function(
+        f"(f) => {{ const e = ({eye})(); return Math.abs(e[0] - f[0]) + Math.abs(e[1] - f[1])"
+        " + Math.abs(e[2] - f[2]) < 1e-6; }",
+        arg=first,
+        timeout=10_000,
+    )

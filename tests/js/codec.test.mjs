@@ -12,7 +12,11 @@ test("decode: every dtype, bit-exact float64, shape kept, buffers by index", () 
   assert.ok(d.data instanceof Float64Array);
   assert.deepEqual(new Uint8Array(d.data.buffer, d.data.byteOffset, 48), new Uint8Array(f.buffer));
   const i = Int32Array.from([1, -2, 2 ** 31 - 1]);
-  assert.deepEqual(Array.from(decodeData({ dtype: "int32", shape: [3], buffer: 1 }, [new ArrayBuffer(4), i.buffer])), [1, -2, 2 ** 31 - 1]);
+  assert.deepEqual(Array.from(decodeData({ dtype: "int32", shape: [3], buffer: 1 }, [new ArrayBuffer(4), i.buffer])), [
+    1,
+    -2,
+    2 ** 31 - 1,
+  ]);
   for (const dtype of DTYPES) {
     const r = decode({ dtype, shape: [0], buffer: new ArrayBuffer(0) });
     assert.equal(r.data.length, 0, dtype);
@@ -40,14 +44,23 @@ test("decode: a view at an odd offset is copied, an aligned one shares the bytes
 });
 
 test("decode: wrong sizes, unknown dtypes and missing buffers are refused by name", () => {
-  assert.throws(() => decode({ dtype: "float64", shape: [3], buffer: new ArrayBuffer(16) }),
-    /float64 array of shape \[3\] needs 24 bytes, got 16/);
+  assert.throws(
+    () => decode({ dtype: "float64", shape: [3], buffer: new ArrayBuffer(16) }),
+    /float64 array of shape \[3\] needs 24 bytes, got 16/,
+  );
   assert.throws(() => decode({ dtype: "float64", shape: [1], buffer: new ArrayBuffer(16) }), /needs 8 bytes, got 16/);
-  assert.throws(() => decode({ dtype: "complex128", shape: [1], buffer: new ArrayBuffer(16) }), /unknown dtype "complex128"/);
-  assert.throws(() => decode({ dtype: "int8", shape: [1], buffer: 2 }, [new ArrayBuffer(1)]),
-    /buffer index 2 is not among the 1 message buffers/);
-  assert.throws(() => decode({ dtype: "int8", shape: [1], buffer: 1 }, [new ArrayBuffer(1)]),
-    /buffer index 1 is not among the 1 message buffers/); // one past the end
+  assert.throws(
+    () => decode({ dtype: "complex128", shape: [1], buffer: new ArrayBuffer(16) }),
+    /unknown dtype "complex128"/,
+  );
+  assert.throws(
+    () => decode({ dtype: "int8", shape: [1], buffer: 2 }, [new ArrayBuffer(1)]),
+    /buffer index 2 is not among the 1 message buffers/,
+  );
+  assert.throws(
+    () => decode({ dtype: "int8", shape: [1], buffer: 1 }, [new ArrayBuffer(1)]),
+    /buffer index 1 is not among the 1 message buffers/,
+  ); // one past the end
   assert.throws(() => decode({ dtype: "int8", shape: [1], buffer: -1 }, [new ArrayBuffer(1)]), /buffer index -1/);
   assert.throws(() => decode({ dtype: "int8", shape: [1], buffer: 0 }), /not among the 0 message buffers/);
   assert.throws(() => decode({ dtype: "int8", shape: [1], buffer: [1] }), /expected binary data, got \[object Array\]/);

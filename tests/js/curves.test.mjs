@@ -2,7 +2,15 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
-  arcTable, closedLoop, curveOffsets, entryAt, filePoint, nearestOnCurve, nearestVertex, pointAlong, polylineLength,
+  arcTable,
+  closedLoop,
+  curveOffsets,
+  entryAt,
+  filePoint,
+  nearestOnCurve,
+  nearestVertex,
+  pointAlong,
+  polylineLength,
 } from "../../js/curves.js";
 
 // two curves: an open L (3 points) then a closed unit square (4 points)
@@ -54,6 +62,12 @@ test("pointAlong gives the point at an arc length and the unit tangent there", (
 test("closedLoop repeats the first point; nearestVertex; filePoint maps started and flipped indices", () => {
   assert.deepEqual(Array.from(closedLoop(P, 3, 4)), [10, 10, 11, 10, 11, 11, 10, 11, 10, 10]);
   assert.equal(nearestVertex(P, 3, 4, 11.2, 11.4), 2);
-  assert.deepEqual([0, 1, 2, 3].map((j) => filePoint(j, 4, 1, false)), [1, 2, 3, 0]);
-  assert.deepEqual([0, 1, 2, 3].map((j) => filePoint(j, 4, 1, true)), [1, 0, 3, 2]);
+  assert.deepEqual(
+    [0, 1, 2, 3].map((j) => filePoint(j, 4, 1, false)),
+    [1, 2, 3, 0],
+  );
+  assert.deepEqual(
+    [0, 1, 2, 3].map((j) => filePoint(j, 4, 1, true)),
+    [1, 0, 3, 2],
+  );
 });

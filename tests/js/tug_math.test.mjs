@@ -4,7 +4,15 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { createTugState, tugStep, locate, handlePositions, renderPoints, nearestPoint, weightsOf } from "../../js/tug_math.js";
+import {
+  createTugState,
+  tugStep,
+  locate,
+  handlePositions,
+  renderPoints,
+  nearestPoint,
+  weightsOf,
+} from "../../js/tug_math.js";
 
 const TOL = 1e-9;
 
@@ -19,8 +27,13 @@ function close(a, b, tol, what) {
 test("a single triangle: the handle reaches a target inside the triangle's image", () => {
   // three 1-point drawings at (0,0), (1,0), (0,1); the complex is the whole triangle
   const state = createTugState({
-    points: [1, 0, 0, 0, 1, 0, 0, 0, 1], nD: 3, simplices: [0, 1, 2], nMax: 3,
-    basis: [0, 0, 1, 0, 0, 1], coords: [1, 0, 0, 0, 1, 0, 0, 0, 1], nPoints: 1,
+    points: [1, 0, 0, 0, 1, 0, 0, 0, 1],
+    nD: 3,
+    simplices: [0, 1, 2],
+    nMax: 3,
+    basis: [0, 0, 1, 0, 0, 1],
+    coords: [1, 0, 0, 0, 1, 0, 0, 0, 1],
+    nPoints: 1,
   });
   const r = tugStep(state, { simplex: 0, local: [1, 0, 0] }, 0, [0.25, 0.5]);
   assert.equal(r.blocked, false);
@@ -40,7 +53,13 @@ test("edge parameters: maxIter 0, 1 and 2, a zero-length drag, a blocked start",
   for (let v = 0; v < 6; v++) for (let a = 0; a < 6; a++) pts.push(a === v ? 1 : 0);
   const basis = [0, 0, 0, 1, 1, 0, 1, 1, 2, 0, 2, 1];
   const state = createTugState({
-    points: pts, nD: 6, simplices: [0, 1, 2, 1, 2, 3, 2, 3, 4, 3, 4, 5], nMax: 3, basis, coords: pts, nPoints: 1,
+    points: pts,
+    nD: 6,
+    simplices: [0, 1, 2, 1, 2, 3, 2, 3, 4, 3, 4, 5],
+    nMax: 3,
+    basis,
+    coords: pts,
+    nPoints: 1,
   });
   const start = { simplex: 0, local: [1, 0, 0] }; // the point sits at (0, 0)
   const far = [2, 1];
@@ -74,8 +93,13 @@ test("edge parameters: maxIter 0, 1 and 2, a zero-length drag, a blocked start",
 
 test("a coordinate that ends within ZERO of its face is exactly 0; tiny drawings tug like large ones", () => {
   const tri = createTugState({
-    points: [1, 0, 0, 0, 1, 0, 0, 0, 1], nD: 3, simplices: [0, 1, 2], nMax: 3,
-    basis: [0, 0, 1, 0, 0, 1], coords: [1, 0, 0, 0, 1, 0, 0, 0, 1], nPoints: 1,
+    points: [1, 0, 0, 0, 1, 0, 0, 0, 1],
+    nD: 3,
+    simplices: [0, 1, 2],
+    nMax: 3,
+    basis: [0, 0, 1, 0, 0, 1],
+    coords: [1, 0, 0, 0, 1, 0, 0, 0, 1],
+    nPoints: 1,
   });
   const r = tugStep(tri, { simplex: 0, local: [1 / 3, 1 / 3, 1 / 3] }, 0, [0.4 - 4e-13, 4e-13]);
   assert.equal(r.iterations, 1);
@@ -83,8 +107,15 @@ test("a coordinate that ends within ZERO of its face is exactly 0; tiny drawings
   assert.equal(r.local[0] + r.local[1], 1);
   // one point moving only vertically, 1e-10 apart: the tolerances scale with the extent
   for (const size of [1, 1e-10]) {
-    const seg = createTugState({ points: [1, 0, 0, 1], nD: 2, simplices: [0, 1], nMax: 2,
-      basis: [0, 0, 0, size], coords: [1, 0, 0, 1], nPoints: 1 });
+    const seg = createTugState({
+      points: [1, 0, 0, 1],
+      nD: 2,
+      simplices: [0, 1],
+      nMax: 2,
+      basis: [0, 0, 0, size],
+      coords: [1, 0, 0, 1],
+      nPoints: 1,
+    });
     const s = tugStep(seg, { simplex: 0, local: [1, 0] }, 0, [0, 0.25 * size]);
     assert.equal(s.iterations, 1, `size ${size}`);
     close(Array.from(s.local), [0.75, 0.25], 1e-12, `size ${size}`);
@@ -100,7 +131,9 @@ if (path) {
     for (const [n, c] of data.cases.entries()) {
       const state = states[c.space];
       close(Array.from(handlePositions(state, c.point)), c.handles, TOL, `case ${n} handle positions`);
-      const r = tugStep(state, { simplex: c.start.simplex, local: c.start.local }, c.point, c.target, { maxIter: c.maxIter });
+      const r = tugStep(state, { simplex: c.start.simplex, local: c.start.local }, c.point, c.target, {
+        maxIter: c.maxIter,
+      });
       close(Array.from(r.weights), c.expect.weights, TOL, `case ${n} weights`);
       assert.equal(r.blocked, c.expect.blocked, `case ${n} blocked`);
       assert.equal(r.iterations, c.expect.iterations, `case ${n} iterations`);
