@@ -47,6 +47,9 @@ class Question:
     def _repr_svg_(self) -> str:
         return self.drawing._repr_svg_()
 
+    def _repr_png_(self) -> bytes:
+        return self.drawing._repr_png_()
+
 
 @dataclass(frozen=True)
 class Projection:

@@ -369,3 +369,30 @@ def test_stored_figures_show_in_an_untrusted_notebook(name):
         png = base64.b64decode("".join(data["image/png"]))
         match = re.search(r"\((\d+(?:\.\d+)?) x (\d+(?:\.\d+)?) px\)", "".join(data["text/plain"]))
         assert png_size_and_pixels(png)[0] == (round(float(match[1])), round(float(match[2])))
+
+
+def test_drawings_questions_and_widget_snapshots_are_pngs_too(hands):
+    """Whatever shows an SVG in a notebook also gives a PNG (an untrusted notebook shows only that)."""
+    from sfwidgets.widgets import TugCanvas
+
+    ex, fam = hands
+    drawing = ex.drawings[0]
+    for shown in (drawing, fam.next_question()):
+        size, pixels = png_size_and_pixels(shown._repr_png_())
+        assert size[0] > 100 and any(pixels)
+    data = TugCanvas(fam)._repr_mimebundle_()
+    data = data[0] if isinstance(data, tuple) else data
+    assert "image/svg+xml" in data and png_size_and_pixels(base64.b64decode(data["image/png"]))[0][0] > 100
+
+
+def test_every_stored_svg_output_has_a_png_beside_it():
+    notebooks = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+    svg_outputs = 0
+    for path in notebooks:
+        nb = json.loads(path.read_text("utf-8"))
+        for c in nb["cells"]:
+            for o in c.get("outputs", []) if c["cell_type"] == "code" else []:
+                if "image/svg+xml" in o.get("data", {}):
+                    svg_outputs += 1
+                    assert "image/png" in o["data"], f"{path.name}: an SVG output without a PNG: {c['source'][:80]!r}"
+    assert svg_outputs > 20

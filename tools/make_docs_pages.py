@@ -285,7 +285,7 @@ def widget_script(path: Path) -> None:
     if "export async function renderPage" not in text:
         raise SystemExit("make_docs_pages: js/standalone.js no longer exports renderPage()")
     text = text.replace("export async function renderPage", "async function renderPage")
-    if re.search(r"^\s*(import|export)\b", text, re.M):
+    if re.search(r"^\s*(import|export)\b(?!\s*\()", text, re.M):  # a dynamic import(url) is fine
         raise SystemExit("make_docs_pages: js/standalone.js has an import or export renderPage() does not cover")
     runner = (
         "\ndocument.addEventListener('DOMContentLoaded', () => {\n"

@@ -51,6 +51,9 @@ class PartQuestion:
     def _repr_svg_(self) -> str:
         return self.drawing._repr_svg_()
 
+    def _repr_png_(self) -> bytes:
+        return self.drawing._repr_png_()
+
 
 @dataclass(frozen=True)
 class ProductProjection:

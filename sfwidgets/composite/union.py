@@ -69,6 +69,9 @@ class UnionQuestion:
     def _repr_svg_(self) -> str:
         return self.drawing._repr_svg_()
 
+    def _repr_png_(self) -> bytes:
+        return self.drawing._repr_png_()
+
 
 def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
     """The complex of `fam`'s current answers reconstructed at subdivision level `level`

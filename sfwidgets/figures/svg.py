@@ -18,10 +18,9 @@ from xml.etree import ElementTree as ET
 
 import defusedxml.ElementTree as DET
 import numpy as np
-import resvg_py
 
 from ..geometry.drawing import Drawing
-from ..geometry.svg_write import curve_elements, fitted_viewbox
+from ..geometry.svg_write import curve_elements, fitted_viewbox, svg_to_png
 
 DECIMALS = 2
 SVG_NS = "http://www.w3.org/2000/svg"
@@ -133,7 +132,7 @@ class SVGFigure:
         return self.svg
 
     def _repr_png_(self) -> bytes:
-        return png_bytes(self.svg)
+        return svg_to_png(self.svg)
 
     def __repr__(self) -> str:
         name = f" {self.title!r}" if self.title else ""
@@ -142,11 +141,6 @@ class SVGFigure:
     def save(self, path) -> None:
         """Write the SVG to a file."""
         Path(path).write_text(self.svg, encoding="utf-8")
-
-
-def png_bytes(svg: str) -> bytes:
-    """The SVG rasterised at its own size (transparent background), as PNG bytes."""
-    return bytes(resvg_py.svg_to_bytes(svg_string=svg))
 
 
 class Canvas:

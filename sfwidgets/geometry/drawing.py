@@ -125,6 +125,12 @@ class Drawing:
     def _repr_svg_(self) -> str:
         return self.to_svg(width=240)
 
+    def _repr_png_(self) -> bytes:
+        """The same picture as PNG, which an untrusted notebook shows (it does not show SVG)."""
+        from .svg_write import svg_to_png
+
+        return svg_to_png(self._repr_svg_())
+
     @classmethod
     def from_svg(cls, source, **kwargs) -> Drawing:
         """Read a drawing from SVG text or a file path (see ``geometry.svg_read``)."""

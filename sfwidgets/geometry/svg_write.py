@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+import resvg_py
 
 from ..checks import check_float, check_int
 from .drawing import DEFAULT_STYLE, Drawing
@@ -188,3 +189,12 @@ def animated_svg(
         )
     parts.append("</svg>\n")
     return "\n".join(parts)
+
+
+def svg_to_png(svg: str) -> bytes:
+    """SVG text rasterised at its own size (transparent background), as PNG bytes.
+
+    Notebooks store this beside the SVG: JupyterLab shows stored SVG only in a notebook it
+    trusts (SVG may hold scripts), but shows PNG in any notebook.
+    """
+    return bytes(resvg_py.svg_to_bytes(svg_string=svg))

@@ -10,6 +10,8 @@ JupyterLab and Notebook 7 still render the live widget: its mime type ranks firs
 
 from __future__ import annotations
 
+import base64
+
 from ._base import log
 
 SNAPSHOT_PX = 300
@@ -93,4 +95,7 @@ class StaticSnapshot:
             figure = None
         if figure is not None:
             data["image/svg+xml"] = figure.svg
+            data["image/png"] = base64.b64encode(figure._repr_png_()).decode(
+                "ascii"
+            )  # an untrusted notebook shows this
         return bundle
