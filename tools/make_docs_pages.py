@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 from make_readme_figures import set_figure  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
+from sfwidgets.family_base import FamilyBase  # noqa: E402
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 CELL_TIMEOUT = 600  # seconds for one notebook cell
@@ -142,6 +143,10 @@ def canonical(obj) -> str:
 
 def autodoc(qualified: str, obj) -> str:
     if inspect.isclass(obj):
+        if issubclass(obj, FamilyBase) and obj is not FamilyBase:
+            # a family's page lists what it inherits from the one family base (sample, morph,
+            # tug, ...), not what traitlets gives every HasTraits
+            return f".. autoclass:: {qualified}\n   :members:\n   :inherited-members: HasTraits\n"
         return f".. autoclass:: {qualified}\n   :members:\n"
     if callable(obj):
         return f".. autofunction:: {qualified}\n"

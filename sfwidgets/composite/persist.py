@@ -121,6 +121,7 @@ class CompositePersistence:
             self._journal.append({**ev, "m": m})
 
     def answer(self, qid: int, legal: bool) -> None:
+        """Answer question ``qid`` (True = legal); once saved or loaded, journaled at once."""
         if self._journal is None:
             return super().answer(qid, legal)
         turn = self._turn
@@ -144,6 +145,7 @@ class CompositePersistence:
             raise
 
     def undo(self):
+        """Take the last answer back (and every member answer it made); journaled like an answer."""
         if self._journal is None or not self._history:
             return super().undo()
         group = self._history[-1]

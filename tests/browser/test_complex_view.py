@@ -26,7 +26,7 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
         ],
     )
     page.locator(".jp-OutputArea-output .js-plotly-plot").first.wait_for(timeout=60_000)
-    page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === 11", timeout=60_000)
+    page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(TRACES)}", timeout=60_000)
     k.run("import numpy as np\nfrom sfwidgets.widgets.complex_view import boundary_faces")
     counts = k.value("{str(d): n for d, n in fam.complex.counts_by_dim().items()}")
     assert counts.get("3", 0) > 0, counts  # the flowers complex has tetrahedra
@@ -69,9 +69,10 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     page.wait_for_function(
         f"() => {TUG}.dataset.geometryVersion === '{k.value('fam.complex_version')}'", timeout=20_000
     )
-    k.run(tug_goal_code)  # defines top_centroids()
+    # up to 40 morphs on a 32,000-tetrahedron complex: one of them takes 20-30 s on a loaded machine
+    k.run(tug_goal_code, timeout=300)  # defines top_centroids()
     k.run("fam.current = top_centroids(1, 9)[0]")  # a legal drawing well inside the complex
-    k.run(tug_goal_code)
+    k.run(tug_goal_code, timeout=300)
     page.wait_for_function(f"() => {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq", timeout=20_000)
     page.wait_for_function(
         f"(w) => {{ const c = {PLOT}.data[{T['current']}]; return Math.abs(c.x[0] - w[0]) < 1e-9; }}",
