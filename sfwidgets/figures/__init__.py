@@ -42,7 +42,7 @@ __all__ = [
     "COLORS",
 ]
 
-# Shown and pickled under the path they are imported from.
+# Shown and referenced under the path they are imported from (reprs, docs, saved references).
 for _name in __all__:
     _obj = globals()[_name]
     if callable(_obj):

@@ -52,7 +52,7 @@ __all__ = [
     "VERSION",
 ]
 
-# Documented, pickled and shown under the path they are imported from.
+# Documented, referenced and shown under the path they are imported from.
 for _name in __all__:
     _obj = globals()[_name]
     if hasattr(_obj, "__module__") and callable(_obj):
