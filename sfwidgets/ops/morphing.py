@@ -1,7 +1,7 @@
 """Morphing: a legal path between two drawings (paper "Morphing").
 
 1. Each end is joined to the vertices of the mesh simplex containing it; Dijkstra
-   (networkx) runs on the vertex-edge graph with edges weighted by the L2 distance between
+   (networkx, on the graph cached per complex) runs on the vertex-edge graph with edges weighted by the L2 distance between
    the vertex images in IMAGE space (not weight space).
 2. Beyond the paper (optional ``shorten``): the path is pulled taut through simplex
    interiors. Points are inserted at segment midpoints and relaxed toward the midpoint of
@@ -258,19 +258,23 @@ def morph(space: ImageSpace, w_from, w_to, steps: int = 50, shorten: bool = True
                 f"{name} = {np.round(w, 6).tolist()} is not inside the complex: morph between legal drawings"
             )
     sa, sb = (mesh.simplices[int(j)] for j in loc)
-    g = space.cached("image_graph", _image_graph).copy()
-    ends = {"start": (a, sa), "end": (b, sb)}
-    for node, (w, simp) in ends.items():
-        d = space.image_distance(np.repeat(w[None], len(simp), axis=0), mesh.points[list(simp)])
-        g.add_weighted_edges_from((node, int(v), float(dv)) for v, dv in zip(simp, d))
-    if loc[0] == loc[1]:
-        g.add_edge("start", "end", weight=float(space.image_distance(a, b)[0]))
-    if not nx.has_path(g, "start", "end"):
-        raise ValueError(
-            f"w_from and w_to are in different components of the complex (simplices {loc[0]} and "
-            f"{loc[1]} are not connected): no legal morph joins them"
-        )
-    nodes = nx.dijkstra_path(g, "start", "end", weight="weight")
+    # The two ends join the cached graph for this one search and leave it again: copying a
+    # graph of a 30,000-simplex complex took most of a morph's time.
+    g = space.cached("image_graph", _image_graph)
+    try:
+        for node, (w, simp) in {"start": (a, sa), "end": (b, sb)}.items():
+            d = space.image_distance(np.repeat(w[None], len(simp), axis=0), mesh.points[list(simp)])
+            g.add_weighted_edges_from((node, int(v), float(dv)) for v, dv in zip(simp, d))
+        if loc[0] == loc[1]:
+            g.add_edge("start", "end", weight=float(space.image_distance(a, b)[0]))
+        if not nx.has_path(g, "start", "end"):
+            raise ValueError(
+                f"w_from and w_to are in different components of the complex (simplices {loc[0]} and "
+                f"{loc[1]} are not connected): no legal morph joins them"
+            )
+        nodes = nx.dijkstra_path(g, "start", "end", weight="weight")
+    finally:
+        g.remove_nodes_from(["start", "end"])
     vertices = [int(v) for v in nodes[1:-1]]
     P = np.vstack([a[None], mesh.points[vertices], b[None]])
     dijkstra_length = _length(space, P)
