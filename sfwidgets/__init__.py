@@ -33,6 +33,7 @@ _LAZY = {
     "FamilyLockedError": ("sfwidgets.journal", "FamilyLockedError"),
     "JournalError": ("sfwidgets.journal", "JournalError"),
     "ArgumentError": ("sfwidgets.checks", "ArgumentError"),
+    "ArgumentKeyError": ("sfwidgets.checks", "ArgumentKeyError"),
     "examples": ("sfwidgets.examples", None),
     "fonts": ("sfwidgets.fonts", None),
     "widgets": ("sfwidgets.widgets", None),

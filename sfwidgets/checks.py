@@ -192,3 +192,40 @@ def check_drawing_budget(what: str, k: int, n_points: int) -> None:
             f"the {MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); "
             "ask for fewer, or in batches"
         )
+
+
+class ArgumentKeyError(ArgumentError, KeyError):
+    """A name argument (a glyph, an axis, a set id) is not one of those accepted."""
+
+    def __str__(self) -> str:  # KeyError would quote the whole message
+        return str(self.args[0]) if self.args else ""
+
+
+def check_key(name: str, value, choices, what: str = "one of", shown: int = 12):
+    """value if it is in ``choices`` (a str key; a non-str is a type error); else an
+    ArgumentKeyError listing up to ``shown`` of the accepted keys."""
+    if not isinstance(value, str):
+        raise ArgumentTypeError(f"{name} must be a str ({what}), got {value!r} of type {type(value).__name__}")
+    if value not in choices:
+        listed = sorted(choices)
+        more = f", ... ({len(listed):,} in all)" if len(listed) > shown else ""
+        raise ArgumentKeyError(f"{name} {value!r} is not {what}: {', '.join(map(repr, listed[:shown]))}{more}")
+    return value
+
+
+def check_mapping_list(name: str, value, what: str = "dicts", allow_empty: bool = False) -> list:
+    """value as a list of Mappings (a list or tuple of dicts). One bare Mapping is refused with
+    the hint to wrap it in a list; so is an empty list unless ``allow_empty``."""
+    from collections.abc import Mapping
+
+    if isinstance(value, Mapping):
+        raise ArgumentTypeError(f"{name} must be a list of {what}; got one dict {dict(value)!r}: wrap it in a list")
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise ArgumentTypeError(f"{name} must be a list of {what}, got {value!r} of type {type(value).__name__}")
+    items = list(value)
+    if not items and not allow_empty:
+        raise ArgumentError(f"{name} must be a non-empty list of {what}, got an empty list")
+    for i, item in enumerate(items):
+        if not isinstance(item, Mapping):
+            raise ArgumentTypeError(f"{name}[{i}] must be a dict, got {item!r} of type {type(item).__name__}")
+    return items

@@ -116,7 +116,9 @@ def test_unset_axes_take_defaults_and_bad_locations_are_named():
     np.testing.assert_array_equal(default.points, explicit.points)
     with pytest.raises(ValueError, match="axis 'WGHT'"):
         glyph_masters(FONT, "y", [{"WGHT": 400}])
-    with pytest.raises(ValueError, match=r"wght = 5000 is outside"):
+    with pytest.raises(
+        ValueError, match=r"locations\[0\]\[.wght.\] must be a finite number >= 100 and <= 1000, got 5000"
+    ):
         glyph_masters(FONT, "y", [{"wght": 5000}])
     with pytest.raises(KeyError, match="no_such_glyph"):
         glyph_masters(FONT, "no_such_glyph", [{}])
