@@ -28,7 +28,7 @@ from ..checks import (
 )
 from ..geometry.drawing import Drawing
 from .sources import LoadedFont, fonttools, open_font
-from .substitution import axes_of, shown_glyph
+from .substitution import axes_of, normalized_location, shown_glyph
 
 GLYPH_STYLE = {"stroke": "#1f2a44", "fill": "#3b4a6b", "stroke-width": 4.0}
 #: glyph sets kept per font (one per location asked for)
@@ -116,12 +116,14 @@ def check_location(font: LoadedFont, location, name: str = "location") -> dict[s
 
 
 def _glyphset(font: LoadedFont, location: dict[str, float]):
+    """The glyph set at ``location``, at the normalised coordinates a shaper uses (F2Dot14)."""
     sets = font.memo("glyphsets", dict)
-    key = tuple(sorted(location.items()))
+    norm = normalized_location(font, location) if axes_of(font) else {}
+    key = tuple(sorted(norm.items()))
     if key not in sets:
         if len(sets) >= GLYPHSET_CACHE:
             sets.pop(next(iter(sets)))
-        sets[key] = font.ttfont.getGlyphSet(location=dict(location), normalized=False)
+        sets[key] = font.ttfont.getGlyphSet(location=norm, normalized=True) if norm else font.ttfont.getGlyphSet()
     return sets[key]
 
 
