@@ -58,17 +58,25 @@ def test_bad_sources_are_named():
 
 
 def test_location_mistakes_name_the_argument():
-    with pytest.raises(ArgumentTypeError, match=r"locations must be a list of dicts; got one dict .* wrap it in a list"):
+    with pytest.raises(
+        ArgumentTypeError, match=r"locations must be a list of dicts; got one dict .* wrap it in a list"
+    ):
         glyph_masters(RECURSIVE, "e", {"wght": 300})
     with pytest.raises(sf.ArgumentError, match="locations must be a non-empty list of dicts, got an empty list"):
         glyph_masters(RECURSIVE, "e", [])
     with pytest.raises(ArgumentTypeError, match=r"locations\[1\] must be a dict, got 'wght'"):
         glyph_masters(RECURSIVE, "e", [{}, "wght"])
-    with pytest.raises(ArgumentTypeError, match=r"locations\[0\]\['wght'\] must be a finite number >= 300 and <= 1000, got '400'"):
+    with pytest.raises(
+        ArgumentTypeError, match=r"locations\[0\]\['wght'\] must be a finite number >= 300 and <= 1000, got '400'"
+    ):
         glyph_masters(RECURSIVE, "e", [{"wght": "400"}])
-    with pytest.raises(sf.ArgumentError, match=r"locations\[1\]\['MONO'\] must be a finite number >= 0 and <= 1, got 2"):
+    with pytest.raises(
+        sf.ArgumentError, match=r"locations\[1\]\['MONO'\] must be a finite number >= 0 and <= 1, got 2"
+    ):
         glyph_masters(RECURSIVE, "e", [{}, {"MONO": 2}])
-    with pytest.raises(ArgumentKeyError, match=r"locations\[0\]: axis 'mono' is not an axis of this font: 'CASL', 'CRSV', 'MONO'"):
+    with pytest.raises(
+        ArgumentKeyError, match=r"locations\[0\]: axis 'mono' is not an axis of this font: 'CASL', 'CRSV', 'MONO'"
+    ):
         glyph_masters(RECURSIVE, "e", [{"mono": 1}])
     with pytest.raises(sf.ArgumentError, match=r"location\['wght'\] must be a finite number"):
         glyph_control_points(RECURSIVE, "e", {"wght": float("nan")})

@@ -38,7 +38,7 @@ SUBSETS = [
         "5.3.0",
         "files/recursive-latin-full-normal.woff2",
         "Recursive-subset",
-        "gfilreS8a ",
+        "gfilreS8a% ",
     ),
     (
         "@fontsource-variable/inter",

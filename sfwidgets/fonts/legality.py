@@ -16,7 +16,8 @@ changes are illegal:
     - a contour that is simple in the first master must stay simple (a self-crossing one may
       keep crossing itself: it is not checked);
     - a contour of |area| > ``min_area`` in the first master must keep it (one that is collapsed
-      there may open or stay collapsed);
+      there may open or stay collapsed, and its pairs with other contours are not ruled: it has
+      no shape there to be apart from or to overlap with);
     - contours apart in the first master stay apart (an overlap appears: illegal), and contours
       whose outlines meet in the first master keep meeting (an overlap disappears: illegal).
 
@@ -104,8 +105,11 @@ def glyph_rule(masters: Sequence[Drawing], designed: bool = True, min_area: floa
     simple = tuple(c for c in range(n) if rings[c].is_simple)
     areas = np.abs([_signed_areas(c) for c in first.curves])
     open_area = tuple(c for c in range(n) if areas[c] > min_area)
-    meet = {(i, j) for i, j in all_pairs(range(n)) if rings[i].intersects(rings[j])}
-    apart = tuple(p for p in all_pairs(range(n)) if p not in meet)
+    # A contour collapsed in the first master has no shape there to be apart from or to overlap
+    # with: under the designed reading its pairs are not ruled.
+    pairs = [(i, j) for i, j in all_pairs(range(n)) if not designed or (i in open_area and j in open_area)]
+    meet = {(i, j) for i, j in pairs if rings[i].intersects(rings[j])}
+    apart = tuple(p for p in pairs if p not in meet)
     curves = CurveRule(
         tuple(first.counts),
         tuple(first.closed),

@@ -76,8 +76,9 @@ def flatten_contour(points: np.ndarray, on_curve: np.ndarray, samples_per_segmen
     t = np.arange(samples_per_segment) / samples_per_segment
     a, b, c = (1 - t) ** 2, 2 * (1 - t) * t, t**2
     quad = a[None, :, None] * p0[:, None] + b[None, :, None] * p1[:, None] + c[None, :, None] * p2[:, None]
-    out = [quad[i] if is_quad[i] else p0[i : i + 1] for i in range(len(idx_on))]
-    return np.concatenate(out, axis=0)
+    # A line contributes its start point: the quadratic's t = 0 sample, which is p0 exactly.
+    keep = is_quad[:, None] | (np.arange(samples_per_segment) == 0)[None, :]
+    return quad[keep]
 
 
 def glyph_name(font: LoadedFont, glyph, name: str = "glyph") -> str:
