@@ -1,4 +1,5 @@
-"""Write the small variable-font subsets the font tests use (tests/data/fonts/*.woff2).
+"""Write the small variable-font subsets the font tests use (tests/data/fonts/*.woff2) and the
+one the glyph notebook uses (sfwidgets/data/fonts/Recursive-glyphs.woff2).
 
 Each subset keeps a few characters of an npm ``@fontsource-variable`` package's variable WOFF2
 (SIL OFL 1.1), every glyph GSUB can substitute for them (their closure: ``home.fill``,
@@ -22,29 +23,38 @@ from pathlib import Path
 from fontTools import subset
 from fontTools.ttLib import TTFont
 
-OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "fonts"
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "tests" / "data" / "fonts"
+PACKAGED = ROOT / "sfwidgets" / "data" / "fonts"
 
-# (npm package, version, file in the package, output stem, characters kept)
+# (npm package, version, file in the package, output path without suffix, characters kept)
 SUBSETS = [
     (
         "@fontsource-variable/material-symbols-outlined",
         "5.3.8",
         "files/material-symbols-outlined-latin-full-normal.woff2",
-        "MaterialSymbolsOutlined-subset",
+        OUT / "MaterialSymbolsOutlined-subset",
         "\ue9b2\ue87e\uf09a\ue8b8\uef7a",  # home, favorite, star, settings, search (no fill glyph)
     ),
     (
         "@fontsource-variable/recursive",
         "5.3.0",
         "files/recursive-latin-full-normal.woff2",
-        "Recursive-subset",
+        OUT / "Recursive-subset",
         "gfilreS8a% ",
+    ),
+    (
+        "@fontsource-variable/recursive",
+        "5.3.0",
+        "files/recursive-latin-full-normal.woff2",
+        PACKAGED / "Recursive-glyphs",  # the glyph notebook's second font: % (found by scan_glyphs), e, g
+        "%eg",
     ),
     (
         "@fontsource-variable/inter",
         "5.3.2",
         "files/inter-latin-standard-normal.woff2",
-        "Inter-subset",
+        OUT / "Inter-subset",
         "eR&yo ",
     ),
 ]
@@ -69,7 +79,7 @@ def make_subset(source: Path, text: str, out: Path) -> None:
     options.notdef_outline = True
     options.hinting = False
     options.glyph_names = True  # post names, so HarfBuzz and the tests can name glyphs
-    font = TTFont(str(source))
+    font = TTFont(str(source), recalcTimestamp=False)  # the same bytes on every run
     subsetter = subset.Subsetter(options)
     subsetter.populate(text=text)
     subsetter.subset(font)
@@ -85,10 +95,11 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for package, version, file, stem, text in SUBSETS:
             root = unpacked(package, version, args.packages, Path(tmp))
-            out = OUT / f"{stem}.woff2"
+            out = stem.with_name(stem.name + ".woff2")
             make_subset(root / file, text, out)
-            (OUT / f"{stem}-OFL.txt").write_text((root / "LICENSE").read_text(encoding="utf-8"), encoding="utf-8")
-            print(f"{out.relative_to(OUT.parents[2])}: {out.stat().st_size:,} bytes from {package}@{version}/{file}")
+            licence = stem.with_name(stem.name + "-OFL.txt")
+            licence.write_text((root / "LICENSE").read_text(encoding="utf-8"), encoding="utf-8")
+            print(f"{out.relative_to(ROOT)}: {out.stat().st_size:,} bytes from {package}@{version}/{file}")
     return 0
 
 
