@@ -68,6 +68,7 @@ class GlyphRule:
 
     @property
     def counts(self) -> tuple[int, ...]:
+        """Points per contour of the drawings this rule is for."""
         return self.curves.counts
 
     def check_batch(self, points) -> np.ndarray:
