@@ -113,3 +113,21 @@ def test_scan_arguments_are_checked():
         scan_glyphs(RECURSIVE, [{}, {"wght": 1000}], low=0.5, high=0.2, progress=False)
     with pytest.raises(KeyError, match=r"glyphs\[0\] 'Q'"):
         scan_glyphs(RECURSIVE, [{}, {"wght": 1000}], glyphs=["Q"], progress=False)
+
+
+def test_sampling_refuses_illegal_masters_and_trivial_regions():
+    from sfwidgets.fonts.scan import sample_legality
+
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+    bowtie = np.array([[0, 0], [1, 1], [1, 0], [0, 1.0]])
+    masters = [sf.Drawing([c], closed=True) for c in (square, square * 2, bowtie)]
+    stack = np.stack([d.points for d in masters])
+    rule = glyph_rule(masters)
+    rng = np.random.default_rng(0)
+    assert sample_legality(rule, stack, rng, 12, 24) is None  # the bow-tie master is illegal
+    assert sample_legality(rule, stack[:2], rng, 12, 24) is None  # every blend of two squares is legal
+    percent = glyph_masters(RECURSIVE, "%", RECURSIVE_LOCS, samples_per_segment=2)
+    found = sample_legality(glyph_rule(percent), np.stack([d.points for d in percent]), rng, 12, 24)
+    assert found is not None
+    blends, legal = found
+    assert blends.shape == (36, percent[0].n_points, 2) and 0 < legal.sum() < 36

@@ -75,6 +75,22 @@ def _glyph_points(font, name, locs, samples_per_segment):
     return np.stack(stacks), counts, shown
 
 
+def sample_legality(rule, stack: np.ndarray, rng: np.random.Generator, coarse: int, fine: int):
+    """(blends (k, N, 2), legality (k,)) of random blends of the masters ``stack`` (m, N, 2), or
+    None when a master is illegal or the ``coarse`` first blends are all legal or all illegal
+    (then the ``fine`` more are not drawn)."""
+    if not rule.check_batch(stack).all():
+        return None
+    alpha = np.ones(len(stack))
+    w = rng.dirichlet(alpha, coarse)
+    legal = rule.check_batch(np.einsum("km,mnd->knd", w, stack))
+    if legal.all() or not legal.any():
+        return None
+    w = np.vstack([w, rng.dirichlet(alpha, fine)])
+    blends = np.einsum("km,mnd->knd", w, stack)
+    return blends, np.concatenate([legal, rule.check_batch(blends[coarse:])])
+
+
 def scan_glyphs(
     font,
     locations: Sequence[Mapping[str, float]],
@@ -115,7 +131,6 @@ def scan_glyphs(
         if glyphs is None
         else [glyph_name(loaded, g, f"glyphs[{i}]") for i, g in enumerate(glyphs)]
     )
-    alpha = np.ones(len(locs))
     iterator = names
     if progress:
         from tqdm.auto import tqdm
@@ -130,15 +145,10 @@ def scan_glyphs(
         cuts = np.cumsum(counts)[:-1]
         masters = [Drawing(np.split(s, cuts), closed=True, style=[dict(GLYPH_STYLE) for _ in counts]) for s in stack]
         rule = glyph_rule(masters, designed=designed)
-        if not rule.check_batch(stack[1:]).all():
+        found = sample_legality(rule, stack, rng, coarse, fine)
+        if found is None:
             continue
-        w = rng.dirichlet(alpha, coarse)
-        legal = rule.check_batch(np.einsum("km,mnd->knd", w, stack))
-        if legal.all() or not legal.any():
-            continue
-        w = np.vstack([w, rng.dirichlet(alpha, fine)])
-        blends = np.einsum("km,mnd->knd", w, stack)
-        legal = np.concatenate([legal, rule.check_batch(blends[coarse:])])
+        blends, legal = found
         share = 1.0 - float(legal.mean())
         if not low <= share <= high:
             continue
