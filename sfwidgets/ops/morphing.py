@@ -1,8 +1,8 @@
 """Morphing: a legal path between two drawings (paper "Morphing").
 
 1. Each end is joined to the vertices of the mesh simplex containing it; Dijkstra
-   (networkx, on the graph cached per complex) runs on the vertex-edge graph with edges weighted by the L2 distance between
-   the vertex images in IMAGE space (not weight space).
+   (networkx, on the graph cached per complex) runs on the vertex-edge graph with edges
+   weighted by the L2 distance between the vertex images in IMAGE space (not weight space).
 2. Beyond the paper (optional ``shorten``): the path is pulled taut through simplex
    interiors. Points are inserted at segment midpoints and relaxed toward the midpoint of
    their neighbours, and sub-paths are replaced by straight segments, but a move is made
