@@ -13,7 +13,7 @@ lint=0
 bash scripts/lint.sh || lint=$?
 status=0
 .venv/bin/python -m pytest tests notebooks --nbval --nbval-sanitize-with notebooks/nbval-sanitize.cfg -p no:cacheprovider \
-  -n "${SFW_TEST_WORKERS:-2}" --dist loadgroup --no-loadscope-reorder "$@" || status=$?
+  -n "${SFW_TEST_WORKERS:-2}" --dist loadfile --no-loadscope-reorder "$@" || status=$?
 if [ "$lint" -ne 0 ] && [ "$status" -eq 0 ]; then
   echo "scripts/lint.sh failed (see its output above the tests)"
   status=$lint

@@ -41,12 +41,13 @@ def docs_site():
 
 
 # ------------------------------------------------------------------ parallel runs (pytest-xdist)
-# scripts/test.sh runs the suite on two workers with ``--dist loadgroup``. Every test gets a
-# group, so a group runs whole on one worker: a file's tests share their module fixtures and a
-# notebook's cells (nbval) run in order on one kernel. The browser tests that share the session's
-# JupyterLab server are one group, so one server starts; the docs build (shared by test_docs.py
-# and the browser's docs test) and the two runs of scripts/studio.sh, which write into build/,
-# each keep to one worker.
+# scripts/test.sh runs the suite on two workers with ``--dist loadfile``, refined here: a file's
+# tests share their module fixtures and a notebook's cells (nbval) run in order on one kernel, as
+# loadfile gives; beyond that, the browser tests that share the session's JupyterLab server run
+# on one worker (one server starts), and so do the docs build's two users (test_docs.py and the
+# browser's docs test share one build in build/site) and the two runs of scripts/studio.sh.
+# (xdist's own ``--dist loadgroup`` does not work under pytest 9: it renames a node id through a
+# private attribute that pytest 9 no longer reads.)
 _SHARED_GROUPS = {
     "tests/test_docs.py": "docs-site",
     "tests/browser/test_docs_site.py": "docs-site",
@@ -55,21 +56,25 @@ _SHARED_GROUPS = {
 }
 
 
-def xdist_group_of(path: Path) -> str:
-    """The xdist group of the tests in ``path``: a shared group above, all other browser tests
-    together (one JupyterLab server), else the file itself."""
-    try:
-        rel = path.resolve().relative_to(ROOT).as_posix()
-    except ValueError:
-        return str(path)
-    if rel in _SHARED_GROUPS:
-        return _SHARED_GROUPS[rel]
-    if rel.startswith("tests/browser/"):
+def xdist_group_of(path: str) -> str:
+    """The worker group of a test file (a path relative to the repository): a shared group
+    above, all other browser tests together, else the file itself."""
+    if path in _SHARED_GROUPS:
+        return _SHARED_GROUPS[path]
+    if path.startswith("tests/browser/"):
         return "jupyterlab"
-    return rel
+    return path
 
 
-@pytest.hookimpl(tryfirst=True)
-def pytest_collection_modifyitems(items):
-    for item in items:
-        item.add_marker(pytest.mark.xdist_group(xdist_group_of(Path(str(item.fspath)))))
+def pytest_xdist_make_scheduler(config, log):
+    if config.getvalue("dist") != "loadfile":
+        return None
+    from xdist.scheduler import LoadScopeScheduling
+
+    class FileGroupScheduling(LoadScopeScheduling):
+        """Whole groups of files (xdist_group_of) go to one worker, in collection order."""
+
+        def _split_scope(self, nodeid: str) -> str:
+            return xdist_group_of(nodeid.split("::", 1)[0])
+
+    return FileGroupScheduling(config, log)

@@ -19,6 +19,7 @@ from pathlib import Path
 import ipywidgets
 from ipywidgets.embed import dependency_state
 
+from ..fileio import atomic_write
 from . import _assets
 
 __all__ = ["to_html", "notebook_to_html", "widget_state", "STATE_MIME", "VIEW_MIME"]
@@ -140,9 +141,10 @@ def _renderer_script() -> str:
 
 
 def _write_page(page: str, path, what: str) -> None:
+    """Write the page atomically: a kernel killed mid-write leaves the old page, never half of one."""
     path = Path(path)
     try:
-        path.write_text(page, encoding="utf-8")
+        atomic_write(path, page.encode("utf-8"), error=OSError)
     except OSError as exc:
         raise OSError(f"could not write the {what} to {path}: {exc.strerror or exc}") from exc
 
