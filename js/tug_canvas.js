@@ -8,7 +8,7 @@
 // factor owning it, shared points are drawn at their owners' mean, and the weights sent are
 // the factors' concatenated.
 import { el, markOffline, OFFLINE_WHY, svgEl } from "./dom.js";
-import { decode, decodeData, encode } from "./codec.js";
+import { decodeData, encode } from "./codec.js";
 import { toDrawing as toUser, toScreen } from "./coords.js";
 import { widgetKit } from "./kit.js";
 import { fillTargets, tugToolbar } from "./tug_toolbar.js";
@@ -16,9 +16,9 @@ import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, 
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
 import { locateFactors as locateIn, ownersOf, tugOwners as tugOwnersOf } from "./product_tug.js";
 import { createLatencyStats, keep } from "./latency_stats.js";
+import { createMorphPlayer } from "./morph_player.js";
 
 const HIT_PX = 16; // press within this many screen pixels of a point to grab it
-const MORPH_FPS = 30;
 
 function render({ model, el: host }) {
   const root = el("div", {
@@ -62,14 +62,23 @@ function render({ model, el: host }) {
   let sentSeq = 0;
   let echoSeq = 0;
   let lastSent = null;
-  let morph = null; // {weights: Float64Array (steps*nD), points: Float32Array, steps, nD, index}
-  let playing = false;
-  let playRaf = 0;
-  let playStart = 0;
   let blocked = false;
   const stats = createLatencyStats(); // timings for benchmarks/bench_browser.py (latency_stats.js)
   let upTime = 0;
   let upSeq = 0;
+  // The morph player (morph_player.js) shows a frame as the current drawing and sends its weights.
+  const player = createMorphPlayer({
+    root,
+    scrub,
+    bPlay,
+    showFrame(points, weights) {
+      cur.points = points;
+      cur.weights = weights;
+      relocate();
+      drawCurrent();
+    },
+    sendWeights,
+  });
 
   function setBlocked(b) {
     blocked = b;
@@ -215,33 +224,13 @@ function render({ model, el: host }) {
     }
     syncMarkers();
     // While a drag or a morph runs here, the local state leads; stale echoes are not drawn.
-    if (drag || playing || (c.seq || 0) < sentSeq) return;
+    if (drag || player.playing() || (c.seq || 0) < sentSeq) return;
     cur.weights = Float64Array.from(decodeData(c.weights));
     cur.points = Float64Array.from(decodeData(c.points));
     relocate();
     setBlocked(!!c.blocked);
     drawCurrent();
     root.dataset.weights = Array.from(cur.weights).join(",");
-  }
-
-  function onMorphPath() {
-    const m = model.get("morph_path");
-    stopPlay();
-    if (!m) {
-      morph = null;
-      scrub.disabled = true;
-      bPlay.disabled = true;
-      scrub.max = "0";
-      return;
-    }
-    const W = decode(m.weights);
-    morph = { weights: W.data, nD: W.shape[1], points: decodeData(m.points), steps: m.steps };
-    scrub.max = String(m.steps - 1);
-    scrub.value = "0";
-    scrub.disabled = false;
-    bPlay.disabled = false;
-    root.dataset.morphSteps = String(m.steps);
-    startPlay();
   }
 
   function fillSelects() {
@@ -312,7 +301,7 @@ function render({ model, el: host }) {
     const dx = cur.points[2 * i] - p[0];
     const dy = cur.points[2 * i + 1] - p[1];
     if (i < 0 || Math.hypot(dx, dy) > HIT_PX * unitsPerPx()) return;
-    stopPlay();
+    player.stop();
     ev.preventDefault();
     stage.setPointerCapture(ev.pointerId);
     drag = { pointerId: ev.pointerId, point: i, tx: p[0], ty: p[1], eventTime: null };
@@ -368,72 +357,6 @@ function render({ model, el: host }) {
     root.dataset.drags = String(Number(root.dataset.drags || 0) + 1);
   }
 
-  // ---------------------------------------------------------------- morph playback
-  function showMorphFrame(i) {
-    if (!morph) return;
-    const k = Math.max(0, Math.min(morph.steps - 1, i | 0));
-    morph.index = k;
-    const n = morph.points.length / morph.steps;
-    cur.points = Float64Array.from(morph.points.subarray(k * n, (k + 1) * n));
-    cur.weights = Float64Array.from(morph.weights.subarray(k * morph.nD, (k + 1) * morph.nD));
-    relocate();
-    drawCurrent();
-    scrub.value = String(k);
-    root.dataset.morphIndex = String(k);
-  }
-
-  function playTick(t) {
-    playRaf = 0;
-    if (!playing || !morph) return;
-    const i = Math.floor(((t - playStart) / 1000) * MORPH_FPS);
-    showMorphFrame(i);
-    sendWeights(false);
-    if (i >= morph.steps - 1) {
-      stopPlay();
-      sendWeights(true);
-      return;
-    }
-    playRaf = requestAnimationFrame(playTick);
-  }
-
-  function startPlay() {
-    if (!morph) return;
-    const from = morph.index && morph.index < morph.steps - 1 ? morph.index : 0;
-    playing = true;
-    playStart = performance.now() - (from / MORPH_FPS) * 1000;
-    bPlay.textContent = "\u23f8";
-    bPlay.setAttribute("aria-label", "Pause");
-    root.dataset.playing = "1";
-    if (!playRaf) playRaf = requestAnimationFrame(playTick);
-  }
-
-  function stopPlay() {
-    if (playRaf) cancelAnimationFrame(playRaf);
-    playRaf = 0;
-    if (playing) {
-      playing = false;
-      bPlay.textContent = "\u25b6";
-      bPlay.setAttribute("aria-label", "Play");
-      root.dataset.playing = "0";
-    }
-  }
-
-  const onPlay = () => {
-    if (!playing) return startPlay();
-    stopPlay();
-    sendWeights(true);
-  };
-  let scrubRaf = 0;
-  const onScrub = () => {
-    stopPlay();
-    showMorphFrame(Number(scrub.value));
-    if (!scrubRaf)
-      scrubRaf = requestAnimationFrame(() => {
-        scrubRaf = 0;
-        sendWeights(false);
-      });
-  };
-  const onScrubEnd = () => sendWeights(true);
   // Sample, Morph and Reset ask Python; in an exported page they say so instead
   const offline = markOffline(model, [bSample, bMorph, bReset]);
   const sayOffline = () => {
@@ -441,7 +364,7 @@ function render({ model, el: host }) {
   };
   const onSample = () => {
     if (offline) return sayOffline();
-    stopPlay();
+    player.stop();
     kit.send({ type: "sample" });
   };
   const onMorph = () => {
@@ -451,7 +374,7 @@ function render({ model, el: host }) {
   };
   const onReset = () => {
     if (offline) return sayOffline();
-    stopPlay();
+    player.stop();
     kit.send({ type: "reset", index: Number(resetTo.value || 0) });
   };
   const onTopology = () => {
@@ -472,13 +395,13 @@ function render({ model, el: host }) {
   kit.on(stage, "pointercancel", endDrag);
   kit.on(bSample, "click", onSample);
   kit.on(bMorph, "click", onMorph);
-  kit.on(bPlay, "click", onPlay);
-  kit.on(scrub, "input", onScrub);
-  kit.on(scrub, "change", onScrubEnd);
+  kit.on(bPlay, "click", player.onPlay);
+  kit.on(scrub, "input", player.onScrub);
+  kit.on(scrub, "change", player.onScrubEnd);
   kit.on(bReset, "click", onReset);
   kit.watch("change:geometry", onGeometry);
   kit.watch("change:current", onCurrent);
-  kit.watch("change:morph_path", onMorphPath);
+  kit.watch("change:morph_path", () => player.load(model.get("morph_path")));
   kit.watch("change:status", onStatus);
   kit.watch("change:topology", onTopology);
   kit.watch("change:examples", onExamples);
@@ -539,9 +462,8 @@ function render({ model, el: host }) {
 
   return () => {
     if (raf) cancelAnimationFrame(raf);
-    if (scrubRaf) cancelAnimationFrame(scrubRaf);
     if (frameUsed) cancelAnimationFrame(frameUsed);
-    stopPlay();
+    player.dispose();
     kit.dispose();
   };
 }
