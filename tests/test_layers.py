@@ -34,10 +34,7 @@ FACADE = "sfwidgets"
 # fail on an entry that no longer matches anything).
 UPWARD_ALLOWED: set[tuple[str, str]] = set()
 PRIVATE_ALLOWED: set[tuple[str, str]] = set()
-CYCLES_ALLOWED: set[frozenset[str]] = {
-    # Drawing.to_svg / Drawing.from_svg call the SVG writer and reader (imports inside the methods)
-    frozenset({"sfwidgets.geometry.drawing", "sfwidgets.geometry.svg_read", "sfwidgets.geometry.svg_write"}),
-}
+CYCLES_ALLOWED: set[frozenset[str]] = set()
 
 
 def _module_name(path: Path) -> str:
@@ -201,3 +198,27 @@ def test_the_reader_resolves_relative_imports(source, expect):
     """The checks above see what they claim: relative imports resolve to the right modules."""
     ((target, name, _, top),) = _imports(PACKAGE / "composite" / "probe.py", source)
     assert (target, name) == expect and top
+
+
+# A module does one job, under about 500 lines (CONTRIBUTING.md). Counted as `wc -l` does, over
+# the package and the JS sources (tools/ are scripts, not modules). A file that truly cannot be
+# split goes here with its reason; an entry whose file is back under the limit fails the test.
+MAX_MODULE_LINES = 500
+LONG_MODULES_ALLOWED: dict[str, str] = {}
+
+
+def _module_lines() -> dict[str, int]:
+    root = PACKAGE.parent
+    files = [*PACKAGE.rglob("*.py"), *(root / "js").glob("*.js")]
+    return {str(f.relative_to(root)): f.read_bytes().count(b"\n") for f in files}
+
+
+def test_modules_stay_under_the_line_limit():
+    lines = _module_lines()
+    long = {f: n for f, n in sorted(lines.items()) if n > MAX_MODULE_LINES and f not in LONG_MODULES_ALLOWED}
+    assert not long, (
+        f"modules over {MAX_MODULE_LINES} lines (split them by job; CONTRIBUTING.md): "
+        + ", ".join(f"{f} ({n})" for f, n in long.items())
+    )
+    stale = sorted(f for f in LONG_MODULES_ALLOWED if lines.get(f, 0) <= MAX_MODULE_LINES)
+    assert not stale, f"these files are under the limit now: remove them from LONG_MODULES_ALLOWED: {stale}"

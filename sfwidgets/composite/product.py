@@ -29,7 +29,9 @@ from ..family import Family
 from ..family_base import TugFactor, check_kwargs, nearest_vertex, target_points
 from ..geometry.drawing import Drawing
 from .authoring import CompositeAuthoring
-from .persist import PRODUCT_FORMAT, CompositePersistence, build_product, load_composite, product_payload
+from .formats import build_product, product_payload
+from .persist import PRODUCT_FORMAT, CompositePersistence, load_composite
+from .point_map import whole_drawing
 from .splitting import curve_point_map, split_drawing  # noqa: F401 (also importable from here, as before)
 
 __all__ = ["ProductFamily", "PartQuestion", "ProductProjection", "ProductTug", "SHARED_MODES"]
@@ -130,70 +132,13 @@ class ProductFamily(CompositePersistence, CompositeAuthoring):
         for k in self.sizes:
             self._slices.append(slice(start, start + k))
             start += k
-        counts = [int(f.template.n_points) for f in parts]
-        if point_map is None:
-            if template is None:
-                template = Drawing(
-                    [c for f in parts for c in f.template.curves],
-                    closed=[c for f in parts for c in f.template.closed],
-                    style=[s for f in parts for s in f.template.style],
-                )
-            point_map = [[(p, j)] for p in range(len(parts)) for j in range(counts[p])]
-        elif template is None:
-            raise ValueError("a point_map needs the whole drawing's template (its curves, closed flags and styles)")
-        if not isinstance(template, Drawing):
-            raise TypeError(f"template must be a Drawing, got {type(template).__name__}")
-        self.template = template
-        self._owners = self._check_point_map(point_map, counts, template.n_points)
-        self._whole_of = [np.full(c, -1, dtype=np.int64) for c in counts]
-        for p_whole, owners in enumerate(self._owners):
-            for part, j in owners:
-                self._whole_of[part][j] = p_whole
+        self.template, self._owners, self._whole_of = whole_drawing(parts, point_map, template)
         self._n_owners = np.array([len(o) for o in self._owners], dtype=np.float64)
         self.has_shared_points = bool(np.any(self._n_owners > 1))
         self.oracle = None
         self._init_authoring(parts, order)
         self.current = np.concatenate([np.eye(k)[0] for k in self.sizes])
         self._refresh_pending()
-
-    @staticmethod
-    def _check_point_map(point_map, counts, n_whole) -> list[list[tuple[int, int]]]:
-        entries = list(point_map)
-        if len(entries) != n_whole:
-            raise ValueError(f"point_map has {len(entries)} entries but the whole drawing has {n_whole} points")
-        used: dict[tuple[int, int], int] = {}
-        out = []
-        for i, e in enumerate(entries):
-            a = np.asarray(e)
-            if a.shape == (2,):
-                a = a[None]
-            if a.ndim != 2 or a.shape[1] != 2 or len(a) == 0 or not np.issubdtype(a.dtype, np.integer):
-                raise ValueError(
-                    f"point_map entry {i} must be a (part, point) pair of ints or a list of them, got {e!r}"
-                )
-            owners = []
-            for part, j in a.tolist():
-                if not 0 <= part < len(counts):
-                    raise ValueError(f"point_map entry {i} names part {part}; there are {len(counts)} parts")
-                if not 0 <= j < counts[part]:
-                    raise ValueError(
-                        f"point_map entry {i} names point {j} of part {part}, which has {counts[part]} points"
-                    )
-                if (part, j) in used:
-                    raise ValueError(
-                        f"point {j} of part {part} is used by whole points {used[(part, j)]} and {i}; "
-                        "each part point belongs to one whole point"
-                    )
-                used[(part, j)] = i
-                owners.append((int(part), int(j)))
-            if len({p for p, _ in owners}) != len(owners):
-                raise ValueError(f"point_map entry {i} names one part twice: {owners}")
-            out.append(owners)
-        for part, c in enumerate(counts):
-            unused = [j for j in range(c) if (part, j) not in used]
-            if unused:
-                raise ValueError(f"points {unused[:10]} of part {part} are used by no whole-drawing point")
-        return out
 
     @classmethod
     def from_drawings(

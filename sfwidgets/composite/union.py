@@ -39,8 +39,9 @@ from ..geometry.drawing import Drawing
 from ..geometry.rendering import rendering_map
 from ..persistence import check_names
 from .authoring import ORDERS, CompositeAuthoring
+from .formats import build_union, union_payload
 from .merge import MergedComplex, UnionComplex, exact_keys, merge_complexes
-from .persist import UNION_FORMAT, CompositePersistence, build_union, load_composite, union_payload
+from .persist import UNION_FORMAT, CompositePersistence, load_composite
 
 __all__ = [
     "UnionFamily",

@@ -8,13 +8,38 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
 
 import numpy as np
 
 from ..checks import check_coordinates
 
 DEFAULT_STYLE = {"stroke": "currentColor", "fill": "none", "stroke-width": 2.0}
+
+# SVG text is written by ``svg_write`` and read by ``svg_read``, which build on this module. They
+# hand their functions in here when they are imported (``sfwidgets.geometry`` imports both, and
+# Python runs that package before this module), so Drawing's SVG methods need no import back up.
+_SVG_IO: dict[str, Callable] = {}
+
+
+def provide_svg_io(**functions: Callable) -> None:
+    """Install the SVG functions behind Drawing's methods: ``write`` (``to_svg``), ``png``
+    (``_repr_png_``) and ``read`` (``from_svg``). Called by ``svg_write`` and ``svg_read``."""
+    unknown = set(functions) - {"write", "png", "read"}
+    if unknown:
+        raise ValueError(f"provide_svg_io takes write, png and read, got {sorted(unknown)}")
+    _SVG_IO.update(functions)
+
+
+def _svg_io(name: str) -> Callable:
+    try:
+        return _SVG_IO[name]
+    except KeyError:
+        raise RuntimeError(
+            f"Drawing's SVG {name!r} function is not installed: import sfwidgets.geometry (its svg_read "
+            "and svg_write modules install it)"
+        ) from None
 
 
 class Drawing:
@@ -112,14 +137,10 @@ class Drawing:
     # ------------------------------------------------------------------ SVG
     def to_svg(self, **kwargs) -> str:
         """Standalone SVG text with a fitted viewBox and the curves' styles."""
-        from .svg_write import drawing_to_svg
-
-        return drawing_to_svg(self, **kwargs)
+        return _svg_io("write")(self, **kwargs)
 
     def save_svg(self, path, **kwargs) -> None:
         """Write `to_svg` (with these keywords) to ``path`` as UTF-8."""
-        from pathlib import Path
-
         Path(path).write_text(self.to_svg(**kwargs), encoding="utf-8")
 
     def _repr_svg_(self) -> str:
@@ -127,16 +148,12 @@ class Drawing:
 
     def _repr_png_(self) -> bytes:
         """The same picture as PNG, which an untrusted notebook shows (it does not show SVG)."""
-        from .svg_write import svg_to_png
-
-        return svg_to_png(self._repr_svg_())
+        return _svg_io("png")(self._repr_svg_())
 
     @classmethod
     def from_svg(cls, source, **kwargs) -> Drawing:
         """Read a drawing from SVG text or a file path (see ``geometry.svg_read``)."""
-        from .svg_read import read_svg
-
-        return read_svg(source, **kwargs)
+        return _svg_io("read")(source, **kwargs)
 
     # ------------------------------------------------------------------ plain data
     def to_dict(self) -> dict:

@@ -6,24 +6,11 @@ svgelements compute the geometry, styles and ``<use>`` instances. Coordinates ar
 root element's user units (its viewBox coordinates): the root viewport mapping is not
 applied, every other transform is.
 
-Curves are flattened by this rule (``tol`` = ``tolerance``, in user units after all
-transforms, segments measured after transforming their control points):
-
-* straight segments contribute their end points only;
-* a Bezier of degree n (2 or 3) with control points P_i is split into
-  m = ceil(sqrt(n (n - 1) / 8 * max_i |P_i - 2 P_{i+1} + P_{i+2}| / tol)) pieces of
-  equal parameter length (Wang's bound: the chords then stay within tol of the curve);
-* an elliptical arc is the affine image c + u cos t + v sin t of a circular arc; with
-  s the largest singular value of [u v] it is split into
-  m = ceil(|sweep| / (2 arccos(1 - tol / s))) pieces of equal t, so each chord's sagitta
-  s (1 - cos(dt / 2)) is at most tol.
-
-So every point of the true curve is within ``tolerance`` of the polyline and back.
+Curves are flattened within ``tolerance`` by the rule in ``svg_shapes``.
 """
 
 from __future__ import annotations
 
-import io
 import math
 import os
 import re
@@ -36,9 +23,9 @@ import defusedxml.ElementTree as DET
 import numpy as np
 import svgelements as se
 
-from ..checks import MAX_COORDINATE, check_float, check_int
+from ..checks import check_float, check_int
 from ..fileio import read_regular_file
-from .drawing import Drawing
+from .drawing import Drawing, provide_svg_io
 from .svg_budget import (
     BudgetError,
     CountingTreeBuilder,
@@ -48,20 +35,23 @@ from .svg_budget import (
     resolve_use_references,
     style_entries,
 )
+from .svg_shapes import (
+    MARK,
+    ElementInfo,
+    SVGError,
+    SVGWarning,
+    drawn_elements,
+    element_index,
+    flatten_shape,
+    local_name,
+    parse_geometry,
+    shape_style,
+)
 
 __all__ = ["read_svg", "SVGError", "SVGWarning", "MAX_SVG_BYTES"]
 
 
-class SVGError(ValueError):
-    """The SVG cannot be read as a drawing (the message names the file and element)."""
-
-
-class SVGWarning(UserWarning):
-    """Parts of the SVG were ignored (text, images, ...)."""
-
-
 _SVG_NS = "{http://www.w3.org/2000/svg}"
-_MARK = "data-sfwidgets-index"
 _SHAPES = {"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"}
 _CLOSED_SHAPES = {"polygon", "rect", "circle", "ellipse"}
 # Containers whose content is only drawn when referenced (by <use>, clip-path, ...).
@@ -126,23 +116,6 @@ _LENGTH = re.compile(r"\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*(?:px|pt|p
 _NON_FINITE = re.compile(r"nan|inf", re.IGNORECASE)
 _COMMAND = re.compile(r"[MmLlHhVvCcSsQqTtAaZz]")
 _ARITY = {"m": 2, "l": 2, "t": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "a": 7, "z": 0}
-_EXTRA_STYLE = ("stroke-linejoin", "stroke-linecap", "fill-rule")
-
-
-class _Element:
-    """What the XML says about one element: for naming it and for deciding what to expect."""
-
-    __slots__ = ("tag", "svg_ns", "id", "ordinal", "hidden", "points", "written")
-
-    def __init__(self, tag, svg_ns, id_, ordinal, hidden):
-        self.tag, self.svg_ns, self.id, self.ordinal, self.hidden = tag, svg_ns, id_, ordinal, hidden
-        self.points = None  # polyline / polygon: the points attribute as an (n, 2) array
-        self.written = 0  # points its path or points data gives at least
-
-    def __str__(self):
-        if self.id:
-            return f'<{self.tag} id="{self.id}">'
-        return f"<{self.tag}> #{self.ordinal}"
 
 
 def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000, max_elements: int = 100_000) -> Drawing:
@@ -157,7 +130,7 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000, max_el
     circle or ellipse; the first point is not repeated at the end and consecutive duplicate
     points are dropped. A subpath that is only a moveto is dropped unless it is the
     element's only one (then it is a one-point curve). Curved segments are flattened as
-    described in the module docstring, within ``tolerance`` user units.
+    described in ``svg_shapes``, within ``tolerance`` user units.
 
     Styles are the computed ones: stroke and fill as '#rrggbb' or 'none' (currentColor is
     resolved, paint servers become their fallback colour or 'none'), stroke-width scaled by
@@ -190,19 +163,19 @@ def read_svg(source, tolerance: float = 0.1, max_points: int = 1_000_000, max_el
     data, name = _load(source)
     root = _parse_xml(data, name, int(max_elements))
     info = _annotate(root, name, int(max_points), int(max_elements))
-    svg = _parse_geometry(root, name, info, parse_display_none=False)
+    svg = parse_geometry(root, name, info, parse_display_none=False)
 
     curves, closed, styles, unusable, seen = [], [], [], [], set()
     total = 0
-    for element, elem_info in _rendered(svg, info):
+    for element, elem_info in drawn_elements(svg, info):
         if not isinstance(element, se.Shape):
             if elem_info is not None and elem_info.svg_ns and elem_info.tag not in _IGNORED:
                 unusable.append(elem_info)
             continue
-        seen.add(_index(element))
+        seen.add(element_index(element))
         try:
-            pieces = _flatten(element, elem_info, float(tolerance), int(max_points), total, name)
-            style = _style(element)
+            pieces = flatten_shape(element, elem_info, float(tolerance), int(max_points), total, name)
+            style = shape_style(element)
         except (ValueError, TypeError, ArithmeticError, IndexError, AttributeError) as e:
             if isinstance(e, SVGError):
                 raise
@@ -270,21 +243,15 @@ def _parse_xml(data, name: str, max_elements: int) -> ET.Element:
         raise SVGError(f"{name}: not well-formed XML: {e}") from None
     except (LookupError, ValueError) as e:  # an unknown or unsupported declared encoding
         raise SVGError(f"{name}: cannot decode the XML: {e}") from None
-    tag = _local(root.tag)
+    tag = local_name(root.tag)
     if tag != "svg":
         raise SVGError(f"{name}: the root element is <{tag}>, not <svg>")
     return root
 
 
-def _local(tag) -> str:
-    if not isinstance(tag, str):  # comments and processing instructions
-        return ""
-    return tag.rsplit("}", 1)[-1] if tag.startswith("{") else tag
-
-
-def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -> list[_Element]:
+def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -> list[ElementInfo]:
     """Number every element (for naming), check points data and the work bound, fix the root viewport."""
-    info: list[_Element] = []
+    info: list[ElementInfo] = []
     ordinals: dict[str, int] = {}
     written = 0  # points the path and points data give at least, drawn or not
     empty: list = []
@@ -294,14 +261,14 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
         elem, hidden, depth = stack.pop()
         if not isinstance(elem.tag, str):
             continue
-        tag = _local(elem.tag)
+        tag = local_name(elem.tag)
         ordinals[tag] = ordinals.get(tag, 0) + 1
-        e = _Element(
+        e = ElementInfo(
             tag, elem.tag.startswith(_SVG_NS) or not elem.tag.startswith("{"), elem.get("id"), ordinals[tag], hidden
         )
         if depth > MAX_DEPTH:
             raise SVGError(f"{name}: {e}: elements are nested more than {MAX_DEPTH} deep")
-        elem.set(_MARK, str(len(info)))
+        elem.set(MARK, str(len(info)))
         info.append(e)
         if e.svg_ns:
             _check_numbers(elem, tag, name, e)
@@ -329,20 +296,20 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
         parent.remove(elem)
 
     def describe(elem):
-        mark = elem.get(_MARK)
-        return info[int(mark)] if mark is not None else f"<{_local(elem.tag)}>"
+        mark = elem.get(MARK)
+        return info[int(mark)] if mark is not None else f"<{local_name(elem.tag)}>"
 
     try:
         resolve_use_references(root)
         styles = hoist_css(root)
         check_work(
             root,
-            lambda elem: info[int(elem.get(_MARK))].written if elem.get(_MARK) else 0,
+            lambda elem: info[int(elem.get(MARK))].written if elem.get(MARK) else 0,
             max_elements,
             max_points,
             styles,
             describe,
-            marker=_MARK,
+            marker=MARK,
         )
     except BudgetError as exc:
         where = f"{describe(exc.element)}: " if exc.element is not None else ""
@@ -351,7 +318,7 @@ def _annotate(root: ET.Element, name: str, max_points: int, max_elements: int) -
     return info
 
 
-def _check_numbers(elem: ET.Element, tag: str, name: str, e: _Element) -> None:
+def _check_numbers(elem: ET.Element, tag: str, name: str, e: ElementInfo) -> None:
     """Refuse NaN, infinite or unreadable geometry attributes and transforms (svgelements would read 0)."""
     for attr in _GEOMETRY_ATTRS.get(tag, ()):
         value = elem.get(attr)
@@ -375,7 +342,7 @@ def _check_numbers(elem: ET.Element, tag: str, name: str, e: _Element) -> None:
 _PATH_SEPARATORS = re.compile(r"[MmLlHhVvCcSsQqTtAaZz\s,]+")
 
 
-def _path_data(d: str, name: str, e: _Element) -> str:
+def _path_data(d: str, name: str, e: ElementInfo) -> str:
     """Refuse path data that svgelements would silently cut short (unknown characters, NaN, no moveto)."""
     rest = _PATH_SEPARATORS.sub("", _NUMBER.sub("", d))
     if rest:
@@ -402,7 +369,7 @@ def _path_points_at_least(d: str) -> int:
     return int(np.sum(np.where(per_command > 0, counts // np.maximum(per_command, 1), 0)))
 
 
-def _points_attr(text: str, name: str, e: _Element) -> np.ndarray:
+def _points_attr(text: str, name: str, e: ElementInfo) -> np.ndarray:
     rest = _NUMBER.sub(" ", text)
     if rest.strip(" \t\r\n,"):
         raise SVGError(f"{name}: {e}: malformed points data {text[:60]!r}")
@@ -453,81 +420,14 @@ def _drop_root_viewport(root: ET.Element, name: str) -> None:
 
 
 # ---------------------------------------------------------------------- geometry
-class _WholeRead(io.RawIOBase):
-    """A byte source whose first read returns everything.
-
-    ElementTree.iterparse (used by svgelements) feeds 16 KiB chunks, and expat before 2.6
-    re-scans a token that spans chunks from its start, so a long attribute (path data) costs
-    time quadratic in its length; one feed keeps it linear.
-    """
-
-    def __init__(self, data: bytes):
-        super().__init__()
-        self._data = data
-
-    def readable(self) -> bool:
-        return True
-
-    def read(self, size=-1) -> bytes:
-        data, self._data = self._data, b""
-        return data
-
-
-def _parse_geometry(root: ET.Element, name: str, info, parse_display_none: bool) -> se.SVG:
-    try:
-        data = ET.tostring(root, encoding="utf-8")
-        svg = se.SVG.parse(_WholeRead(data), reify=False, parse_display_none=parse_display_none, on_error="raise")
-    except RecursionError:
-        raise SVGError(f"{name}: the elements are nested too deeply to read") from None
-    except Exception as e:  # noqa: BLE001 - whatever svgelements raises becomes an SVGError naming the file
-        culprit = _find_bad_path(root, info)
-        if culprit is not None:
-            raise SVGError(f"{name}: {culprit[0]}: malformed path data {culprit[1][:60]!r}") from None
-        raise SVGError(f"{name}: svgelements could not read the file: {type(e).__name__}: {e}") from None
-    if not isinstance(svg, se.SVG):
-        raise SVGError(f"{name}: svgelements found no <svg> element")
-    return svg
-
-
-def _find_bad_path(root: ET.Element, info):
-    for elem in root.iter():
-        if isinstance(elem.tag, str) and _local(elem.tag) == "path":
-            d = elem.get("d", "")
-            try:
-                se.Path(d)
-            except Exception:  # noqa: BLE001 - any parse error marks the path as the culprit
-                return info[int(elem.attrib[_MARK])], d
-    return None
-
-
-def _index(element) -> int:
-    return int(element.values[se.SVG_STRUCT_ATTRIB][_MARK])
-
-
-def _rendered(svg: se.SVG, info):
-    """(element, its _Element) for every drawn element in document order, <use> instances included."""
-    stack = [(child, False) for child in reversed(list(svg))]
-    while stack:
-        element, under_use = stack.pop()
-        attrs = getattr(element, "values", None) or {}
-        mark = attrs.get(se.SVG_STRUCT_ATTRIB, {}).get(_MARK)
-        elem_info = info[int(mark)] if mark is not None else None
-        if elem_info is not None and elem_info.hidden and not under_use:
-            continue  # content of e.g. a <symbol> or <mask> outside <defs>, not referenced here
-        yield element, elem_info
-        if isinstance(element, list):
-            inner = under_use or isinstance(element, se.Use)
-            stack.extend((child, inner) for child in reversed(list(element)))
-
-
 def _check_missing(root: ET.Element, name: str, info, seen: set) -> None:
     """Shapes that svgelements dropped as degenerate (not display:none, not in <defs>) have no points."""
     expected = [i for i, e in enumerate(info) if e.svg_ns and e.tag in _SHAPES and not e.hidden]
     missing = [i for i in expected if i not in seen]
     if not missing:
         return
-    svg = _parse_geometry(root, name, info, parse_display_none=True)
-    drawn = {_index(el) for el, _ in _rendered(svg, info) if isinstance(el, se.Shape)}
+    svg = parse_geometry(root, name, info, parse_display_none=True)
+    drawn = {element_index(el) for el, _ in drawn_elements(svg, info) if isinstance(el, se.Shape)}
     for i in missing:
         if i not in drawn:
             raise SVGError(
@@ -535,183 +435,4 @@ def _check_missing(root: ET.Element, name: str, info, seen: set) -> None:
             )
 
 
-def _affine(matrix: se.Matrix) -> tuple[np.ndarray, np.ndarray]:
-    lin = np.array([[matrix.a, matrix.c], [matrix.b, matrix.d]], dtype=np.float64)
-    return lin, np.array([matrix.e, matrix.f], dtype=np.float64)
-
-
-def _xy(point) -> np.ndarray:
-    return np.array([[point.x, point.y]], dtype=np.float64)
-
-
-def _pieces(x: float) -> int:
-    """ceil(x), at least 1; huge or non-finite counts become one too many for any max_points."""
-    if not x <= 1e18:
-        return 10**18
-    return max(1, math.ceil(x))
-
-
-def _flatten(element: se.Shape, elem_info: _Element, tol: float, max_points: int, used: int, name: str):
-    """[(points, closed)] for each subpath of the element, in user units."""
-    lin, shift = _affine(element.transform)
-    if not (np.all(np.isfinite(lin)) and np.all(np.isfinite(shift))):
-        raise SVGError(f"{name}: {elem_info}: the transform has a NaN or infinite entry")
-
-    def bad_number():
-        return SVGError(f"{name}: {elem_info}: NaN or infinite coordinate")
-
-    def user(points) -> np.ndarray:
-        with np.errstate(over="ignore", invalid="ignore"):  # non-finite results are reported below
-            return np.asarray(points, dtype=np.float64).reshape(-1, 2) @ lin.T + shift
-
-    subpaths = []  # (list of local (k, 2) chunks, closed, has segments)
-    chunks: list[np.ndarray] | None = None  # the current subpath's (None: no subpath open)
-    has_segments = False
-    raw = used  # points read so far (before dropping duplicates), a bound for the total
-
-    def reserve(m: int) -> None:
-        if raw + m > max_points:
-            raise SVGError(
-                f"{name}: {elem_info}: the file has more than max_points={max_points} points "
-                "in total; raise max_points or tolerance"
-            )
-
-    pending: list[tuple[float, float]] = []  # straight-segment end points not yet in chunks
-
-    def flush():
-        if pending:
-            assert chunks is not None  # pending points belong to an open subpath
-            chunks.append(np.array(pending, dtype=np.float64))
-            pending.clear()
-
-    if elem_info.points is not None:  # polyline / polygon: the parsed points attribute, no segments
-        if len(elem_info.points) == 0:
-            return []
-        reserve(len(elem_info.points))
-        raw += len(elem_info.points)
-        segments = []
-        subpaths.append(([elem_info.points], elem_info.tag == "polygon", len(elem_info.points) > 1))
-    else:
-        segments = element.segments(transformed=False)
-    for seg in segments:
-        if isinstance(seg, se.Move):
-            reserve(1)
-            if chunks is not None:
-                flush()
-                subpaths.append((chunks, False, has_segments))
-            chunks, has_segments = [_xy(seg.end)], False
-            raw += 1
-            continue
-        if chunks is None:  # a segment after Z starts at the previous subpath's start
-            reserve(1)
-            chunks, has_segments = [_xy(seg.start)], False
-            raw += 1
-        has_segments = True
-        if isinstance(seg, se.Close):
-            flush()
-            subpaths.append((chunks, True, True))
-            chunks = None
-            continue
-        if isinstance(seg, (se.QuadraticBezier, se.CubicBezier)):
-            ctrl = user(np.concatenate([_xy(p) for p in seg]))
-            if not np.all(np.isfinite(ctrl)):
-                raise bad_number()
-            degree = len(ctrl) - 1
-            with np.errstate(over="ignore", invalid="ignore"):  # overflow: too many pieces, reported
-                second = np.linalg.norm(ctrl[:-2] - 2 * ctrl[1:-1] + ctrl[2:], axis=1).max()
-            m = _pieces(math.sqrt(degree * (degree - 1) / 8 * second / tol))
-        elif isinstance(seg, se.Arc):
-            pts = np.concatenate([_xy(p) for p in (seg.start, seg.end, seg.center, seg.prx, seg.pry)])
-            if not np.all(np.isfinite(pts)) or not math.isfinite(seg.sweep):
-                raise bad_number()
-            with np.errstate(over="ignore", invalid="ignore"):
-                axes = lin @ np.stack([pts[3] - pts[2], pts[4] - pts[2]], axis=1)
-                s = float(np.linalg.norm(axes, 2)) if np.all(np.isfinite(axes)) else math.inf
-            if s == 0 or seg.sweep == 0:
-                m = 1
-            else:  # 2 arccos(1 - tol / s), in a form that stays accurate for tol << s
-                step = 4 * math.asin(min(1.0, math.sqrt(tol / (2 * s))))
-                m = _pieces(abs(seg.sweep) / step if step > 0 else math.inf)
-        else:  # Line (and any other straight segment)
-            reserve(1)
-            pending.append((seg.end.x, seg.end.y))
-            raw += 1
-            continue
-        reserve(m)
-        flush()
-        t = np.arange(1, m + 1, dtype=np.float64) / m
-        local = np.asarray(seg.npoint(t), dtype=np.float64).reshape(-1, 2)
-        local[-1] = _xy(seg.end)[0]
-        chunks.append(local)
-        raw += m
-    if chunks is not None:
-        flush()
-        subpaths.append((chunks, False, has_segments))
-
-    if len(subpaths) > 1:
-        subpaths = [sp for sp in subpaths if sp[2]] or subpaths[:1]
-    out = []
-    for chunks, is_closed, _ in subpaths:
-        pts = user(np.concatenate(chunks))
-        if not np.all(np.isfinite(pts)):
-            raise bad_number()
-        if np.abs(pts).max() > MAX_COORDINATE:
-            raise SVGError(
-                f"{name}: {elem_info}: a coordinate is beyond +-{MAX_COORDINATE:g} (after the transforms); "
-                "sfwidgets computes exactly only below that: rescale the drawing"
-            )
-        # repeated points (a lineto to where the pen is, a closing point) go, at rounding level
-        # of the coordinates' size: an absolute floor would merge the points of a tiny drawing
-        eps = 1e-10 * float(np.abs(pts).max())
-        keep = np.ones(len(pts), dtype=bool)
-        keep[1:] = np.abs(np.diff(pts, axis=0)).max(axis=1) > eps
-        pts = pts[keep]
-        if is_closed and len(pts) > 1 and np.abs(pts[-1] - pts[0]).max() <= eps:
-            pts = pts[:-1]
-        out.append((pts, is_closed))
-    return out
-
-
-# ---------------------------------------------------------------------- style
-def _opacity(value) -> float | None:
-    if value is None:
-        return None
-    text = str(value).strip()
-    try:
-        v = float(text[:-1]) / 100 if text.endswith("%") else float(text)
-    except ValueError:
-        return None
-    return min(1.0, max(0.0, v)) if math.isfinite(v) else None
-
-
-def _paint(raw) -> tuple[str, float]:
-    """('#rrggbb' or 'none', the colour's own alpha) of a computed paint value."""
-    text = "none" if raw is None else str(raw).strip()
-    if text.startswith("url("):  # a paint server: use its fallback colour
-        text = text.partition(")")[2].strip() or "none"
-    color = se.Color(text) if text != "none" else None
-    if color is None or color.value is None:
-        return "none", 1.0
-    return color.hexrgb, color.alpha / 255.0
-
-
-def _style(element: se.Shape) -> dict:
-    values = element.values
-    stroke, stroke_alpha = _paint(values.get("stroke"))
-    fill, fill_alpha = _paint(values.get("fill"))
-    width = element.implicit_stroke_width
-    width = float(width) if width is not None and math.isfinite(float(width)) else 1.0
-    style = {"stroke": stroke, "fill": fill, "stroke-width": width}
-    # svgelements rounds *-opacity into the colour's alpha (1/255 steps): use the exact values.
-    for key, paint, alpha in (("stroke-opacity", stroke, stroke_alpha), ("fill-opacity", fill, fill_alpha)):
-        given = _opacity(values.get(key))
-        value = alpha * (1.0 if given is None else given)
-        if paint != "none" and value != 1:
-            style[key] = value
-    opacity = _opacity(values.get("opacity"))
-    if opacity is not None and opacity != 1:
-        style["opacity"] = opacity
-    for key in _EXTRA_STYLE:
-        if values.get(key) is not None:
-            style[key] = str(values[key]).strip()
-    return style
+provide_svg_io(read=read_svg)

@@ -13,9 +13,10 @@ import numpy as np
 import resvg_py
 
 from ..checks import check_float, check_int
-from .drawing import DEFAULT_STYLE, Drawing
+from .drawing import DEFAULT_STYLE, Drawing, provide_svg_io
 
-_STYLE_ATTRS = (
+# The presentation attributes a curve style may set (js/svg_render.js STYLE_KEYS is the twin).
+STYLE_ATTRS = (
     "stroke",
     "fill",
     "stroke-width",
@@ -41,11 +42,11 @@ def _points_attr(curve: np.ndarray) -> str:
 def _style_attrs(style: dict) -> str:
     merged = {**DEFAULT_STYLE, **style}
     parts = []
-    for key in _STYLE_ATTRS:
+    for key in STYLE_ATTRS:
         if key in merged and merged[key] is not None:
             parts.append(f"{key}={quoteattr(str(merged[key]))}")
     for key, value in style.items():
-        if key not in _STYLE_ATTRS and value is not None and key.replace("-", "").isalpha():
+        if key not in STYLE_ATTRS and value is not None and key.replace("-", "").isalpha():
             parts.append(f"{key}={quoteattr(str(value))}")
     return " ".join(parts)
 
@@ -198,3 +199,6 @@ def svg_to_png(svg: str) -> bytes:
     trusts (SVG may hold scripts), but shows PNG in any notebook.
     """
     return bytes(resvg_py.svg_to_bytes(svg_string=svg))
+
+
+provide_svg_io(write=drawing_to_svg, png=svg_to_png)
