@@ -21,14 +21,27 @@ tetrahedron, views, frames), `marks` (colours, legend, paths and marks), and one
 figure: `simplex`, `subdivision`, `diffusion`, `complexes`, `strips`.
 """
 
-from .complexes import complex_figure
-from .diffusion import diffusion_figure
-from .marks import COLORS, LEGEND_ROW  # noqa: F401 - importable from sfwidgets.figures, as before
-from .simplex import MAX_RINGS, simplex_figure  # noqa: F401
-from .strips import side_by_side, strip
-from .subdivision import subdivision_figure
-from .svg import DECIMALS, SVGFigure, rounded  # noqa: F401
-from .views import DEFAULT_VIEW, corner_positions, view_direction  # noqa: F401 - the 3-D widget's
+from importlib import import_module
+
+# name -> submodule; each loads on first use (PEP 562), so the 3-D widget's few view helpers
+# (`views`) come without the figures' authoring and scipy imports.
+_LAZY = {
+    "complex_figure": "complexes",
+    "diffusion_figure": "diffusion",
+    "COLORS": "marks",
+    "LEGEND_ROW": "marks",
+    "MAX_RINGS": "simplex",
+    "simplex_figure": "simplex",
+    "side_by_side": "strips",
+    "strip": "strips",
+    "subdivision_figure": "subdivision",
+    "DECIMALS": "svg",
+    "SVGFigure": "svg",
+    "rounded": "svg",
+    "DEFAULT_VIEW": "views",
+    "corner_positions": "views",
+    "view_direction": "views",
+}
 
 __all__ = [
     "SVGFigure",
@@ -42,9 +55,19 @@ __all__ = [
     "COLORS",
 ]
 
-# Shown and referenced under the path they are imported from (reprs, docs, saved references).
-for _name in __all__:
-    _obj = globals()[_name]
-    if callable(_obj):
-        _obj.__module__ = __name__
-del _name, _obj
+
+def __getattr__(name):
+    try:
+        module = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'sfwidgets.figures' has no attribute {name!r}") from None
+    value = getattr(import_module(f"{__name__}.{module}"), name)
+    if name in __all__ and callable(value):
+        # shown and referenced under the path they are imported from (reprs, docs, saved references)
+        value.__module__ = __name__
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
