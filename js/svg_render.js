@@ -4,8 +4,10 @@
 // Drawing.points of the Python side; `counts` gives each curve's point count.
 import { fmt } from "./coords.js";
 
-// The SVG presentation attributes a curve's style may set (as in geometry/svg_write.py).
-const STYLE_KEYS = [
+// The SVG presentation attributes a curve's style may set, and the defaults of a curve that sets
+// none: the twins of geometry/svg_write.py STYLE_ATTRS and geometry/drawing.py DEFAULT_STYLE
+// (tests/test_js_constants.py compares them).
+export const STYLE_KEYS = [
   "stroke",
   "fill",
   "stroke-width",
@@ -17,7 +19,7 @@ const STYLE_KEYS = [
   "stroke-dasharray",
   "fill-rule",
 ];
-const DEFAULTS = { stroke: "currentColor", fill: "none", "stroke-width": 2 };
+export const DEFAULT_STYLE = { stroke: "currentColor", fill: "none", "stroke-width": 2 };
 
 /**
  * A curve topology ({counts, closed, styles}) with every list present: a view can render before
@@ -114,7 +116,7 @@ export function fitViewBox(pointArrays, margin = 0.05) {
  * `strokeScale` multiplies the width (a card drawn at a quarter size passes about 0.5).
  */
 export function styleAttributes(style, strokeScale = 1) {
-  const merged = Object.assign({}, DEFAULTS, style || {});
+  const merged = Object.assign({}, DEFAULT_STYLE, style || {});
   const out = [];
   for (const k of STYLE_KEYS) {
     if (merged[k] === undefined || merged[k] === null) continue;

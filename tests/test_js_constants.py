@@ -25,9 +25,11 @@ PAIRS = [
     ("tug_math.js", "TOL_RTOL", "sfwidgets.ops.tugging", "TOL_RTOL"),
     ("product_tug.js", "INSIDE_TOL", "sfwidgets.widgets.tug_canvas", "INSIDE_TOL"),
     ("codec.js", "DTYPES", "sfwidgets.widgets.serialize", "DTYPES"),
+    ("svg_render.js", "DEFAULT_STYLE", "sfwidgets.geometry.drawing", "DEFAULT_STYLE"),
+    ("svg_render.js", "STYLE_KEYS", "sfwidgets.geometry.svg_write", "STYLE_ATTRS"),
 ]
 # JS modules that mirror a Python algorithm: every upper-case export of theirs must be in PAIRS
-PARITY_MODULES = ("tug_math.js", "product_tug.js", "codec.js")
+PARITY_MODULES = ("tug_math.js", "product_tug.js", "codec.js", "svg_render.js")
 JS_ONLY: set[tuple[str, str]] = set()  # (module, name) of a deliberate JS-only constant; none today
 
 
