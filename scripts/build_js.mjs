@@ -9,6 +9,7 @@
 //   node scripts/build_js.mjs            # build into sfwidgets/static
 //   node scripts/build_js.mjs --out DIR  # build somewhere else (tests/test_wheel.py compares)
 //   node scripts/build_js.mjs --src DIR  # other sources (tests of the build's own rules)
+//   node scripts/build_js.mjs --page FILE  # only the documentation pages' script (see below)
 import { createHash } from "node:crypto";
 import { copyFileSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, writeFileSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
@@ -45,6 +46,41 @@ const localOnly = {
     });
   },
 };
+
+// --page FILE: standalone.js's renderPage, run when the page has loaded, bundled as one classic
+// script (an IIFE) for the documentation's notebook pages (tools/make_docs_pages.py): Chromium
+// refuses module scripts on file:// pages and runs classic ones. Not part of the widgets' bundle.
+const PAGE = arg("--page", null);
+if (PAGE) {
+  const runner =
+    'import { renderPage } from "./standalone.js";\n' +
+    'document.addEventListener("DOMContentLoaded", () => {\n' +
+    "  renderPage().catch((err) => {\n" +
+    "    document.documentElement.dataset.sfwError = String(err);\n" +
+    "    console.error(err);\n" +
+    "  });\n" +
+    "});\n";
+  try {
+    await esbuild.build({
+      absWorkingDir: ROOT,
+      stdin: { contents: runner, resolveDir: SRC, sourcefile: "docs-page.js", loader: "js" },
+      outfile: PAGE,
+      bundle: true,
+      format: "iife",
+      target: "es2020",
+      charset: "utf8",
+      legalComments: "none",
+      logLevel: "warning",
+      banner: { js: "// js/standalone.js, run on a documentation page (scripts/build_js.mjs --page)" },
+      plugins: [localOnly],
+    });
+  } catch (err) {
+    console.error(err.message || err);
+    process.exit(1);
+  }
+  console.log(`built the documentation page script ${PAGE}`);
+  process.exit(0);
+}
 
 const tmp = `${OUT}.tmp-${process.pid}`;
 rmSync(tmp, { recursive: true, force: true });

@@ -242,3 +242,20 @@ def test_a_widget_output_without_saved_state_fails_the_build(tmp_path):
     proc = tiny_site(tmp_path, ("probe.ipynb", nbformat.writes(nb)))
     assert proc.returncode != 0
     assert "widget outputs have no saved widget state" in proc.stderr
+
+
+@pytest.mark.skipif(shutil.which("node") is None, reason="node is not installed (bootstrap installs it)")
+def test_the_pages_widget_script_is_an_esbuild_classic_script(tmp_path):
+    """The notebook pages' renderer is js/standalone.js bundled by esbuild as an IIFE: a classic
+    script (node compiles it as a function body), one function (no page globals), that runs
+    renderPage once the page has loaded."""
+    out = tmp_path / "sfw-widgets.js"
+    make_docs_pages.widget_script(out)
+    text = out.read_text(encoding="utf-8")
+    check = "new Function(require('fs').readFileSync(process.argv[1], 'utf8'))"
+    proc = subprocess.run(["node", "-e", check, str(out)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "async function renderPage(" in text and 'addEventListener("DOMContentLoaded"' in text
+    assert not re.search(r"^\s*(import|export)\b(?!\s*\()", text, re.M)  # a dynamic import(url) stays
+    body = text.split("\n", 1)[1]  # after esbuild's banner line: one function, so no page globals
+    assert body.startswith("(() => {") and body.rstrip().endswith("})();"), body[:80]

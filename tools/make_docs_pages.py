@@ -27,6 +27,7 @@ import importlib
 import inspect
 import re
 import shutil
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -285,23 +286,20 @@ def benchmarks_page(out: Path) -> None:
 
 def widget_script(path: Path) -> None:
     """The offline renderer of Studio.to_html (js/standalone.js) as a classic script for the
-    notebook pages: Chromium refuses module scripts from file:// pages, classic ones load."""
-    text = (ROOT / "js" / "standalone.js").read_text(encoding="utf-8")
-    if "export async function renderPage" not in text:
-        raise SystemExit("make_docs_pages: js/standalone.js no longer exports renderPage()")
-    text = text.replace("export async function renderPage", "async function renderPage")
-    if re.search(r"^\s*(import|export)\b(?!\s*\()", text, re.M):  # a dynamic import(url) is fine
-        raise SystemExit("make_docs_pages: js/standalone.js has an import or export renderPage() does not cover")
-    runner = (
-        "\ndocument.addEventListener('DOMContentLoaded', () => {\n"
-        "  renderPage().catch((err) => { document.documentElement.dataset.sfwError = String(err); "
-        "console.error(err); });\n});\n"
+    notebook pages: Chromium refuses module scripts from file:// pages, classic ones load.
+    esbuild bundles it (``scripts/build_js.mjs --page``, format iife), as it does the widgets."""
+    node = shutil.which("node")
+    if node is None:
+        raise SystemExit("make_docs_pages: node is needed to bundle the pages' widget script (scripts/bootstrap.sh)")
+    proc = subprocess.run(
+        [node, str(ROOT / "scripts" / "build_js.mjs"), "--page", str(path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
-    path.write_text(
-        "// js/standalone.js, run on a documentation page (tools/make_docs_pages.py)\n"
-        "(() => {\n" + text + runner + "})();\n",
-        encoding="utf-8",
-    )
+    if proc.returncode != 0:
+        raise SystemExit(f"make_docs_pages: bundling js/standalone.js for the pages failed:\n{proc.stderr[-4000:]}")
 
 
 NBVAL_MARKER = re.compile(r"^# NBVAL_\w+[ \t]*\n?", re.M)
