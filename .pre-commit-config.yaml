@@ -16,7 +16,7 @@ repos:
         language: system
         types_or: [python, pyi]
       - id: mypy
-        name: mypy (the pure-compute core, files from pyproject.toml)
+        name: mypy (the core, authoring, ops and composite: files from pyproject.toml)
         entry: .venv/bin/python -m mypy
         language: system
         pass_filenames: false

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Lint and format checks, changing nothing (scripts/test.sh runs this; scripts/format.sh fixes):
 #   ruff check and ruff format --check (Python, rules in pyproject.toml [tool.ruff]),
-#   mypy on the pure-compute core (pyproject.toml [tool.mypy]),
+#   mypy on the core, authoring, ops and composite (pyproject.toml [tool.mypy] files),
 #   biome check (JS lint and format, biome.json) and no JS line over 120 characters,
 #   the layer rule (tests/test_layers.py runs in the suite; here too, it is quick).
 # Every check runs; the exit status is non-zero if any failed. SFW_LINT_SKIP="mypy biome" skips some.

@@ -216,9 +216,8 @@ def _module_lines() -> dict[str, int]:
 def test_modules_stay_under_the_line_limit():
     lines = _module_lines()
     long = {f: n for f, n in sorted(lines.items()) if n > MAX_MODULE_LINES and f not in LONG_MODULES_ALLOWED}
-    assert not long, (
-        f"modules over {MAX_MODULE_LINES} lines (split them by job; CONTRIBUTING.md): "
-        + ", ".join(f"{f} ({n})" for f, n in long.items())
+    assert not long, f"modules over {MAX_MODULE_LINES} lines (split them by job; CONTRIBUTING.md): " + ", ".join(
+        f"{f} ({n})" for f, n in long.items()
     )
     stale = sorted(f for f in LONG_MODULES_ALLOWED if lines.get(f, 0) <= MAX_MODULE_LINES)
     assert not stale, f"these files are under the limit now: remove them from LONG_MODULES_ALLOWED: {stale}"

@@ -32,6 +32,10 @@ class CompositeAuthoring(FamilyBase):
     """
 
     _member_word = "member"
+    _families: list
+    _offsets: np.ndarray
+    _history: list[list[tuple[int, int]]]
+    _turn: int
 
     def _init_authoring(self, families: Sequence, order: str) -> None:
         if order not in ORDERS:
@@ -154,7 +158,8 @@ class CompositeAuthoring(FamilyBase):
         first = self._member_of(self.pending)
         M = len(self._families)
         lists = {s: self._families[s].upcoming(k) for s in range(M)}
-        out, depth = [], 0
+        out: list = []
+        depth = 0
         while len(out) < k and any(depth < len(v) for v in lists.values()):
             for s in [(first + j) % M for j in range(M)]:
                 if depth < len(lists[s]) and len(out) < k:

@@ -32,7 +32,7 @@ import traitlets
 
 from ..checks import is_int
 from ..geometry.drawing import Drawing
-from ..journal import lock_family, release_lock, resume_journal, save_file
+from ..journal import Journal, lock_family, release_lock, resume_journal, save_file
 from ..persistence import (
     FORMAT,
     VERSION,
@@ -43,6 +43,7 @@ from ..persistence import (
     validate_family,
     write_json_file,
 )
+from .authoring import CompositeAuthoring
 
 UNION_FORMAT = "sfwidgets.union"
 PRODUCT_FORMAT = "sfwidgets.product"
@@ -95,11 +96,12 @@ class _MemberJournal:
         pass
 
 
-class CompositePersistence:
-    """save/load and journaling for a CompositeAuthoring (mixed in before it)."""
+class CompositePersistence(CompositeAuthoring):
+    """save/load and journaling on top of the composites' shared authoring (the base of
+    `UnionFamily` and `ProductFamily`, which give `_payload`, their file's fields)."""
 
-    _journal = None
-    _collect = None
+    _journal: Journal | None = None
+    _collect: list | None = None
     _discard = False
     path = None
     _format = ""
@@ -115,6 +117,7 @@ class CompositePersistence:
 
     def _write_loose(self, got) -> None:
         """Member events of an answer that failed half way, written one by one (disk = memory)."""
+        assert self._journal is not None  # only answer/undo with a journal collect events
         for m, ev in got:
             self._journal.append({**ev, "m": m})
 
@@ -190,6 +193,10 @@ class CompositePersistence:
             self._journal.refuse(f"{self.path}: closed with close(); save(path) to go on answering")
 
     # ------------------------------------------------------------------ the file
+    def _payload(self) -> tuple[dict, str]:
+        """(the file's fields, their history digest): each composite writes its own format."""
+        raise NotImplementedError(f"{type(self).__name__} does not say what its file holds")
+
     def _state_fields(self) -> dict:
         member_events = [[[int(p), bool(v)] for p, v in fam.to_file_data().events] for fam in self._families]
         history = [[[int(s), int(local)] for s, local in group] for group in self._history]
@@ -320,7 +327,7 @@ def load_composite(cls, path, read_only: bool, build):
     return obj
 
 
-def checked_members(path: Path, raw: dict, key: str, count: int) -> list:
+def checked_members(path: Path, raw: dict, key: str, count: int | None) -> list:
     value = raw.get(key)
     if not isinstance(value, list) or not 1 <= len(value) <= MAX_MEMBERS:
         raise FamilyFileError(f"{path}: {key} should be a list of 1 to {MAX_MEMBERS} entries, got {str(value)[:60]}")

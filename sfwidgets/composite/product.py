@@ -28,7 +28,6 @@ from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..family_base import TugFactor, check_kwargs, nearest_vertex, target_points
 from ..geometry.drawing import Drawing
-from .authoring import CompositeAuthoring
 from .formats import build_product, product_payload
 from .persist import PRODUCT_FORMAT, CompositePersistence, load_composite
 from .point_map import whole_drawing
@@ -76,7 +75,7 @@ class ProductTug:
     parts: dict
 
 
-class ProductFamily(CompositePersistence, CompositeAuthoring):
+class ProductFamily(CompositePersistence):
     """The product of part families: a drawing made of parts that vary independently.
 
     Parameters

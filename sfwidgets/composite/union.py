@@ -38,7 +38,7 @@ from ..family_base import check_example_drawings, check_kwargs, check_oracle, ta
 from ..geometry.drawing import Drawing
 from ..geometry.rendering import rendering_map
 from ..persistence import check_names
-from .authoring import ORDERS, CompositeAuthoring
+from .authoring import ORDERS
 from .formats import build_union, union_payload
 from .merge import MergedComplex, UnionComplex, exact_keys, merge_complexes
 from .persist import UNION_FORMAT, CompositePersistence, load_composite
@@ -81,7 +81,7 @@ def complex_at_level(fam: Family, level: int) -> SimplicialComplex:
 
 
 # ---------------------------------------------------------------------- the union family
-class UnionFamily(CompositePersistence, CompositeAuthoring):
+class UnionFamily(CompositePersistence):
     """A family of n registered drawings authored as subsets of 2..6 drawings.
 
     Parameters
@@ -325,6 +325,8 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         return merged.complex
 
     def _leaf_level(self) -> int:
+        if self.level is None:
+            raise RuntimeError("the union has no complex yet: build() merges the subsets' complexes first")
         return self.level
 
     def _score_weights(self, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -358,6 +360,7 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
                 res = project(space, pts)
                 if best is None or res.distance < best[0]:
                     best = (res.distance, self.embed(s, res.weights))
+            assert best is not None  # the union is not empty (_require_complex): some subset's complex is not
             w = best[1]
         d = self.render(w)
         return Projection(weights=w, drawing=d, distance=float(np.linalg.norm(d.points - pts)))
@@ -366,9 +369,12 @@ class UnionFamily(CompositePersistence, CompositeAuthoring):
         from ..ops.imagespace import ImageSpace
 
         if getattr(self, "_spaces_version", None) != self.complex_version:
+            cx = self.complex
+            if not isinstance(cx, UnionComplex):
+                raise RuntimeError("the union has no merged complex yet: build() first")
             self._spaces = [
                 ImageSpace(part, fam.rendering, fam.example_params) if len(part) else None
-                for part, fam in zip(self.complex.parts, self._families)
+                for part, fam in zip(cx.parts, self._families)
             ]
             self._spaces_version = self.complex_version
         return self._spaces

@@ -188,8 +188,10 @@ class _Tree:
 
     def __init__(self, space: ImageSpace):
         h = space.mesh.hierarchy
+        if h is None:
+            raise ValueError("branch and bound needs the complex's subdivision hierarchy; use method='brute'")
         self.depth = h.level
-        active = [None] * (h.level + 1)
+        active: list = [None] * (h.level + 1)
         active[h.level] = np.unique(h.leaf_of_simplex)
         for lev in range(h.level, 0, -1):
             active[lev - 1] = np.unique(h.level_data(lev).parent[active[lev]])
@@ -224,7 +226,7 @@ def _bnb(space: ImageSpace, dots: np.ndarray, kx: np.ndarray, kk: float, batch: 
     evaluated = 1
     heap = [(float(tree.bounds(0, np.arange(1), kx, kk)[0]), 0, 0)]
     while heap and heap[0][0] <= best[0] + slack:
-        popped = []
+        popped: list[tuple[float, int, int]] = []
         while heap and len(popped) < batch and heap[0][0] <= best[0] + slack:
             popped.append(heapq.heappop(heap))
         for lev in sorted({p[1] for p in popped}):

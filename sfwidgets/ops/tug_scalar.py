@@ -147,6 +147,7 @@ def tug_single(
             if r[5] <= best_obj + TIE_RTOL * scale:
                 best = r
                 break
+        assert best is not None  # results hold the simplex of the current point, and one is within the tie
         if dist - best[5] <= IMPROVE_RTOL * scale:
             blocked = True
             break
