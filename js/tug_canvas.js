@@ -14,6 +14,7 @@ import { widgetKit } from "./kit.js";
 import { fillTargets, tugToolbar } from "./tug_toolbar.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
 import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
+import { imagesOf } from "./intrinsic_map.js";
 import { locateFactors as locateIn, ownersOf, tugOwners as tugOwnersOf } from "./product_tug.js";
 import { createLatencyStats, keep } from "./latency_stats.js";
 
@@ -160,9 +161,10 @@ function render({ model, el: host }) {
         nD: f.nD,
         simplices: decodeData(f.simplices),
         nMax: f.nMax,
-        basis: decodeData(f.basis),
+        basis: f.basis ? decodeData(f.basis) : null,
         coords: f.coords ? decodeData(f.coords) : null,
         nPoints: f.nPoints,
+        images: imagesOf(f, decodeData),
       }),
       off: f.offset || 0,
       nD: f.nD,

@@ -5,7 +5,9 @@
 // State: a simplex of the mesh and local barycentric coordinates (length nMax, aligned with
 // the simplex's row of `simplices`, zeros in the padding). A vertex's image is
 // coords[v] @ basis (linear map: basis = example images, coords = vertex weights; with
-// coords omitted, basis holds one vertex image per row).
+// coords omitted, basis holds one vertex image per row), or, for a nonlinear map, comes from
+// `images` (js/intrinsic_map.js intrinsicImages: handles(p) and vertex(v), rendered lazily,
+// the twin of ImageSpace.handle_positions), and basis is omitted.
 
 export const ZERO = 1e-12; // a local coordinate <= ZERO is 0
 export const PINV_RCOND = 1e-10; // relative eigenvalue cutoff of pinv(A A^T)
@@ -19,9 +21,11 @@ function f64(a, name) {
   return Float64Array.from(a);
 }
 
-export function createTugState({ points, nD, simplices, nMax, basis, coords = null, nPoints }) {
+export function createTugState({ points, nD, simplices, nMax, basis = null, coords = null, nPoints, images = null }) {
   points = f64(points, "points");
-  basis = f64(basis, "basis");
+  if (images != null && images.nPoints !== nPoints)
+    throw new Error(`createTugState: images are of ${images.nPoints} points, expected ${nPoints}`);
+  basis = images == null ? f64(basis, "basis") : null;
   const sim = simplices instanceof Int32Array ? simplices : Int32Array.from(simplices);
   if (!(nD > 0) || points.length % nD !== 0)
     throw new Error(`createTugState: points length ${points.length} is not a multiple of nD=${nD}`);
@@ -37,7 +41,7 @@ export function createTugState({ points, nD, simplices, nMax, basis, coords = nu
       throw new Error(`createTugState: coords length ${coords.length} is not a multiple of ${m} vertices`);
     nb = coords.length / m;
   }
-  if (basis.length !== nb * width)
+  if (images == null && basis.length !== nb * width)
     throw new Error(`createTugState: basis has ${basis.length} numbers, expected ${nb} x ${width}`);
   const sizes = new Int32Array(S);
   const lists = Array.from({ length: m }, () => []);
@@ -53,13 +57,14 @@ export function createTugState({ points, nD, simplices, nMax, basis, coords = nu
     sizes[j] = k;
   }
   const incidence = lists.map((l) => Int32Array.from(l));
-  return { points, nD, m, simplices: sim, nMax, S, sizes, basis, coords, nb, nPoints, width, incidence };
+  return { points, nD, m, simplices: sim, nMax, S, sizes, basis, coords, nb, nPoints, width, incidence, images };
 }
 
 export function handlePositions(state, pointIndex) {
   const { m, nb, coords, basis, width, nPoints } = state;
   if (!(pointIndex >= 0 && pointIndex < nPoints))
     throw new Error(`point index ${pointIndex} is out of range 0..${nPoints - 1}`);
+  if (state.images != null) return state.images.handles(pointIndex);
   const H = new Float64Array(2 * m);
   const cx = 2 * pointIndex;
   for (let v = 0; v < m; v++) {
@@ -379,7 +384,17 @@ export function tugStep(state, start, pointIndex, target, { maxIter = 64, tol = 
 
 // The drawing's points (Float64Array 2N) at a simplex point.
 export function renderPoints(state, simplex, local) {
-  const { nMax, simplices, coords, nb, basis, width } = state;
+  const { nMax, simplices, coords, nb, basis, width, images } = state;
+  if (images != null) {
+    const out = new Float64Array(width);
+    for (let i = 0; i < nMax; i++) {
+      const v = simplices[simplex * nMax + i];
+      if (v < 0 || local[i] === 0) continue;
+      const img = images.vertex(v);
+      for (let e = 0; e < width; e++) out[e] += local[i] * img[e];
+    }
+    return out;
+  }
   const coef = new Float64Array(nb);
   for (let i = 0; i < nMax; i++) {
     const v = simplices[simplex * nMax + i];

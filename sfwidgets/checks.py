@@ -32,6 +32,8 @@ MAX_SAMPLES = 1_000_000
 MAX_DRAWINGS = 100_000
 #: most points of the drawings one call renders: 160 MB of float64 coordinates
 MAX_DRAWN_POINTS = 10_000_000
+#: most bytes of rendered images one structure may hold (a nonlinear map's mesh vertex images)
+MAX_IMAGE_BYTES = 2 * 2**30
 
 
 class ArgumentError(ValueError):
@@ -191,4 +193,17 @@ def check_drawing_budget(what: str, k: int, n_points: int) -> None:
             f"{what}: {k:,} drawings of {n_points:,} points are {k * n_points:,} points, more than "
             f"the {MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); "
             "ask for fewer, or in batches"
+        )
+
+
+def check_image_budget(what: str, k: int, n_points: int, why: str) -> None:
+    """Refuse, before allocating, ``k`` rendered images of ``n_points`` points (float64) beyond
+    MAX_IMAGE_BYTES; the message gives the estimate and ``why`` they are needed."""
+    need = 16 * int(k) * int(n_points)
+    if need > MAX_IMAGE_BYTES:
+        raise ArgumentError(
+            f"{what} needs {k:,} rendered drawings of {n_points:,} points ({why}): "
+            f"{need / 2**30:.1f} GiB, more than the {MAX_IMAGE_BYTES / 2**30:g} GiB allowed "
+            "(sfwidgets.checks.MAX_IMAGE_BYTES); use rendering='linear', fewer points per curve, "
+            "or a coarser complex"
         )

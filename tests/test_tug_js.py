@@ -31,6 +31,13 @@ def _spaces():
     return out, rng
 
 
+def _plain(value):
+    """tug_arrays as JSON-able values (arrays as lists, nested dicts too)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value.tolist() if isinstance(value, np.ndarray) else value
+
+
 def _at(space, simplex, local, rows):
     """local @ rows[vertices of the mesh simplex]: a point of the mesh's piecewise-linear image."""
     k = int(space.mesh.sizes[simplex])
@@ -42,7 +49,7 @@ def _cases():
     payload, cases = [], []
     for si, space in enumerate(spaces):
         arrays = space.tug_arrays()
-        payload.append({k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in arrays.items()})
+        payload.append(_plain(arrays))
         W = sample(space.complex, 8, rng)
         for w in W:
             p = int(rng.integers(space.n_points))

@@ -27,6 +27,27 @@ def _wrap(a):
     return np.pi - np.mod(np.pi - a, _TWO_PI)
 
 
+#: about this many bytes of temporaries per chunk of rows a map renders at once
+CHUNK_BYTES = 32 * 2**20
+
+
+def _rows_per_chunk(values_per_row: int) -> int:
+    """Rows of ``values_per_row`` float64 values (times the ~8 temporaries of a render) in CHUNK_BYTES."""
+    return max(1, CHUNK_BYTES // (64 * max(1, values_per_row)))
+
+
+def _blend_params(w: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """w @ P summed over the few examples in index order, 0 + w_0 P_0 + w_1 P_1 + ...
+
+    The order js/intrinsic_map.js sums in; also faster than a BLAS product with an inner
+    dimension of 2-6 (and no thread pool to contend for).
+    """
+    out = np.zeros((len(w), P.shape[1]))
+    for b in range(P.shape[0]):
+        out += w[:, b : b + 1] * P[b]
+    return out
+
+
 def _segment_cumsum(v: np.ndarray, starts: np.ndarray, seg_of: np.ndarray) -> np.ndarray:
     """Cumulative sums along axis 1 restarting at every index in ``starts``; overwrites ``v``.
 
@@ -158,6 +179,32 @@ class RenderingMap:
             return self._render((w @ P)[None])[0]
         return self._render(w @ P)
 
+    def blend_point(self, weights, example_params, point_index: int) -> np.ndarray:
+        """(k, 2) position of one drawing point in the blends ``weights @ example_params``.
+
+        Rendered in row chunks of bounded size, so k blends of a big drawing never hold k
+        whole drawings at once.
+        """
+        w, P = self._blend_args(weights, example_params)
+        p = int(point_index)
+        if not 0 <= p < self.n_points:
+            raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
+        out = np.empty((len(w), 2))
+        step = _rows_per_chunk(self.n_params + 2 * self.n_points)
+        for a in range(0, len(w), step):
+            out[a : a + step] = self._render(_blend_params(w[a : a + step], P))[:, p]
+        return out
+
+    def _blend_args(self, weights, example_params) -> tuple[np.ndarray, np.ndarray]:
+        """(k, n_d) weights and (n_d, n_params) example parameters, checked."""
+        w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
+        P = np.asarray(example_params, dtype=np.float64)
+        if P.ndim != 2 or P.shape[1] != self.n_params:
+            raise ValueError(f"example_params must have shape (n_d, {self.n_params}), got {P.shape}")
+        if w.ndim != 2 or w.shape[1] != P.shape[0]:
+            raise ValueError(f"weights must have shape (k, n_d) with n_d = {P.shape[0]} examples, got {w.shape}")
+        return w, P
+
     def drawing(self, points) -> Drawing:
         """The template's topology and style with the given (N, 2) points."""
         return self.template.with_points(points)
@@ -258,6 +305,9 @@ class IntrinsicMap(RenderingMap):
         self.angle_slice = slice(2 * C, 2 * C + E)
         self.length_slice = slice(2 * C + E, 2 * C + 2 * E)
         self.n_params = 2 * C + 2 * E
+        self._curve_edges = m
+        self._curve_edge_start = np.concatenate([[0], np.cumsum(m)])[:-1]
+        self._curve_maps: dict[int, tuple[IntrinsicMap, np.ndarray]] = {}
         self._starts = self.offsets[:-1]  # first point of every curve
         self._point_curve = np.repeat(np.arange(C), n)
 
@@ -398,6 +448,42 @@ class IntrinsicMap(RenderingMap):
         parts = np.concatenate([pos, np.stack([L * c, L * s], axis=-1)], axis=1)
         D = np.take(parts, self._point_src, axis=1)
         return _segment_cumsum(D, self._starts, self._point_curve)
+
+    def curve_map(self, curve: int) -> tuple[IntrinsicMap, np.ndarray]:
+        """The intrinsic map of one curve alone and the indices of its parameters in this map's.
+
+        ``params[..., index]`` is that curve's parameter vector (position, angles, lengths).
+        """
+        ci = int(curve)
+        if ci not in self._curve_maps:
+            e0, m = int(self._curve_edge_start[ci]), int(self._curve_edges[ci])
+            edges = np.arange(e0, e0 + m)
+            index = np.concatenate(
+                [[2 * ci, 2 * ci + 1], self.angle_slice.start + edges, self.length_slice.start + edges]
+            ).astype(np.int64)
+            alone = Drawing([self.template.curves[ci]], closed=[self.closed[ci]])
+            self._curve_maps[ci] = (IntrinsicMap(alone), index)
+        return self._curve_maps[ci]
+
+    def blend_point(self, weights, example_params, point_index: int) -> np.ndarray:
+        """(k, 2) position of one drawing point in k blends: renders that point's curve only.
+
+        js/intrinsic_map.js renders the same way (curve alone, same order of operations), so
+        the browser's handle positions equal these to rounding.
+        """
+        w, P = self._blend_args(weights, example_params)
+        p = int(point_index)
+        if not 0 <= p < self.n_points:
+            raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
+        ci = int(self._point_curve[p])
+        sub, index = self.curve_map(ci)
+        local = p - int(self.offsets[ci])
+        Pc = P[:, index]
+        out = np.empty((len(w), 2))
+        step = _rows_per_chunk(sub.n_params + 2 * sub.n_points)
+        for a in range(0, len(w), step):
+            out[a : a + step] = sub._render(_blend_params(w[a : a + step], Pc))[:, local]
+        return out
 
     def rendered_lengths(self, params) -> np.ndarray:
         """Edge lengths as rendered, i.e. after the closing correction, curves and edges in order.

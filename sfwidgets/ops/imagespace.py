@@ -21,7 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..checks import check_coordinates
+from ..checks import check_coordinates, check_image_budget
 from ..complex import SimplicialComplex
 from ..geometry.drawing import Drawing
 from ..geometry.subdivision import child_scheme
@@ -134,9 +134,20 @@ class ImageSpace:
     @cached_property
     def vertex_images(self) -> np.ndarray:
         """(m, 2N) image vectors of the mesh's vertices (linear: points @ X)."""
+        W = self.mesh.points
         if self.linear:
-            return self.mesh.points @ self.example_images
-        return self.rendering.blend(self.mesh.points, self.example_params).reshape(len(self.mesh.points), -1)
+            return W @ self.example_images
+        check_image_budget(
+            "projection and morphing with the intrinsic rendering map",
+            len(W),
+            self.n_points,
+            "one per mesh vertex",
+        )
+        out = np.empty((len(W), 2 * self.n_points))
+        step = max(1, 8 * 2**20 // (8 * out.shape[1]))  # render in ~8 MiB slices: no whole-mesh temporaries
+        for a in range(0, len(W), step):
+            out[a : a + step] = self.rendering.blend(W[a : a + step], self.example_params).reshape(-1, out.shape[1])
+        return out
 
     @cached_property
     def center(self) -> np.ndarray:
@@ -203,8 +214,8 @@ class ImageSpace:
         p = int(point_index)
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
-        if not self.linear:
-            return np.ascontiguousarray(self.vertex_images[:, 2 * p : 2 * p + 2])
+        if not self.linear:  # that point's curve alone, rendered at every vertex (no whole images)
+            return self.rendering.blend_point(self.mesh.points, self.example_params, p)
         X = self.example_images[:, 2 * p : 2 * p + 2]
         pts = self.mesh.points
         H = np.zeros((len(pts), 2))
@@ -241,8 +252,10 @@ class ImageSpace:
     def tug_arrays(self) -> dict:
         """Plain arrays for js/tug_math.js ``createTugState`` (vertex image = coords @ basis).
 
-        Linear: basis = the example images, coords = the mesh's weights. Nonlinear: basis =
-        the rendered vertex images and coords omitted (identity).
+        Linear: basis = the example images, coords = the mesh's weights. Nonlinear: no images
+        at all (their size is vertices x points): ``rendering`` holds the map's name, topology
+        and the example parameters, and the browser renders what it needs
+        (js/intrinsic_map.js), so the payload grows with the examples, not the mesh.
         """
         mesh = self.mesh
         out = {
@@ -256,6 +269,12 @@ class ImageSpace:
             out["basis"] = self.example_images.ravel()
             out["coords"] = mesh.points.ravel()
         else:
-            out["basis"] = self.vertex_images.ravel()
+            out["basis"] = None
             out["coords"] = None
+            out["rendering"] = {
+                "name": self.rendering.name,
+                "counts": [int(c) for c in self.rendering.counts],
+                "closed": [bool(c) for c in self.rendering.closed],
+                "params": self.example_params.ravel(),
+            }
         return out

@@ -147,8 +147,9 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
             "linear": bool(space.linear),
             "points": array_to_json(np.asarray(arr["points"], dtype=np.float64)),
             "simplices": array_to_json(np.asarray(arr["simplices"], dtype=np.int32)),
-            "basis": array_to_json(np.asarray(arr["basis"], dtype=np.float64)),
+            "basis": None if arr["basis"] is None else array_to_json(np.asarray(arr["basis"], dtype=np.float64)),
             "coords": None if arr["coords"] is None else array_to_json(np.asarray(arr["coords"], dtype=np.float64)),
+            "rendering": _rendering_geometry(arr.get("rendering")),
         }
 
     # ------------------------------------------------------------------ kernel -> browser
@@ -354,3 +355,16 @@ class TugCanvas(OpensWithFullState, GuardsViewState, HandlesMessages, StaticSnap
             if link is not None:
                 link.unlink()
         super().close()
+
+
+def _rendering_geometry(spec) -> dict | None:
+    """A nonlinear map for js/intrinsic_map.js: name, topology and the (n_d, n_params) example
+    parameters as a binary buffer (None for a linear map, whose basis are the example images)."""
+    if spec is None:
+        return None
+    return {
+        "name": spec["name"],
+        "counts": list(spec["counts"]),
+        "closed": list(spec["closed"]),
+        "params": array_to_json(np.asarray(spec["params"], dtype=np.float64)),
+    }

@@ -13,6 +13,7 @@ import {
   nearestPoint,
   weightsOf,
 } from "../../js/tug_math.js";
+import { intrinsicImages } from "../../js/intrinsic_map.js";
 
 const TOL = 1e-9;
 
@@ -126,7 +127,13 @@ const path = process.env.TUG_CASES;
 if (path) {
   const data = JSON.parse(readFileSync(path, "utf8"));
   test(`Python and JS agree on ${data.cases.length} tug cases`, () => {
-    const states = data.spaces.map((s) => createTugState(s));
+    // a nonlinear space comes as its example parameters: the browser renders the vertices (intrinsic_map.js)
+    const imagesOf = (s) => (s.rendering ? intrinsicImages({ points: s.points, nD: s.nD, ...s.rendering }) : null);
+    const states = data.spaces.map((s) => createTugState({ ...s, images: imagesOf(s) }));
+    assert.ok(
+      data.spaces.some((s) => s.rendering && s.basis == null),
+      "an intrinsic space is tugged from its parameters",
+    );
     let blockedSeen = 0;
     for (const [n, c] of data.cases.entries()) {
       const state = states[c.space];
