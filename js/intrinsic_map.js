@@ -116,34 +116,52 @@ function closeThin(L, c, s, m, x2, y2) {
   }
 }
 
-// Render curve `ci` of the parameter vector prm (Float64Array, n_params) into out (2 * its points,
-// from outOff), its points 0..upTo only (upTo defaults to the whole curve).
-export function renderCurve(map, prm, ci, out, outOff = 0, upTo = null) {
-  const n = map.counts[ci];
-  const m = map.edges[ci];
-  const last = upTo == null ? n - 1 : upTo;
-  let x = prm[2 * ci];
-  let y = prm[2 * ci + 1];
+// Render one curve from its own parameters q = [x, y, m angles, m lengths] (its slice of a
+// drawing's, IntrinsicMap.curve_map) into out (from outOff), points 0..upTo only (n points, m edges).
+function renderOne(q, n, m, closed, scratch, out, outOff, upTo) {
+  let x = q[0];
+  let y = q[1];
   out[outOff] = x;
   out[outOff + 1] = y;
-  if (m === 0 || last === 0) return out;
-  const { c, s, L } = map.scratch;
-  const a0 = 2 * map.C + map.edgeStart[ci];
-  const l0 = 2 * map.C + map.E + map.edgeStart[ci];
+  if (m === 0 || upTo === 0) return;
+  const { c, s, L } = scratch;
   let phi = 0;
   for (let i = 0; i < m; i++) {
-    phi = i === 0 ? prm[a0] : phi + prm[a0 + i];
+    phi = i === 0 ? q[2] : phi + q[2 + i];
     c[i] = Math.cos(phi);
     s[i] = Math.sin(phi);
-    L[i] = prm[l0 + i];
+    L[i] = q[2 + m + i];
   }
-  if (map.closed[ci]) closeCurve(L, c, s, m);
-  for (let i = 0; i < last; i++) {
+  if (closed) closeCurve(L, c, s, m);
+  for (let i = 0; i < upTo; i++) {
     x = x + L[i] * c[i];
     y = y + L[i] * s[i];
     out[outOff + 2 * (i + 1)] = x;
     out[outOff + 2 * (i + 1) + 1] = y;
   }
+}
+
+// Indices of curve ci's parameters in a drawing's parameter vector: [x, y, angles, lengths].
+function curveIndex(map, ci) {
+  const m = map.edges[ci];
+  const idx = new Int32Array(2 + 2 * m);
+  idx[0] = 2 * ci;
+  idx[1] = 2 * ci + 1;
+  for (let i = 0; i < m; i++) {
+    idx[2 + i] = 2 * map.C + map.edgeStart[ci] + i;
+    idx[2 + m + i] = 2 * map.C + map.E + map.edgeStart[ci] + i;
+  }
+  return idx;
+}
+
+// Render curve `ci` of the parameter vector prm (Float64Array, n_params) into out (2 * its points,
+// from outOff), its points 0..upTo only (upTo defaults to the whole curve).
+export function renderCurve(map, prm, ci, out, outOff = 0, upTo = null) {
+  const idx = curveIndex(map, ci);
+  const q = new Float64Array(idx.length);
+  for (let j = 0; j < idx.length; j++) q[j] = prm[idx[j]];
+  const n = map.counts[ci];
+  renderOne(q, n, map.edges[ci], map.closed[ci] === 1, map.scratch, out, outOff, upTo == null ? n - 1 : upTo);
   return out;
 }
 
@@ -154,6 +172,7 @@ export function renderDrawing(map, prm) {
   return out;
 }
 
+const CURVE_CACHE_BYTES = 64 * 2 ** 20; // a curve rendered at every vertex is kept up to this size
 const VERTEX_CACHE = 64; // vertex images kept (a drag touches a few simplices at a time)
 
 // Lazy vertex images for tug_math.js (createTugState's `images`): vertex v's drawing is
@@ -163,7 +182,7 @@ export function intrinsicImages({ points, nD, params, counts, closed }) {
   const map = createIntrinsicMap({ counts, closed });
   if (params.length % map.nParams !== 0 || params.length / map.nParams !== nD)
     throw new Error(`intrinsic map: params has ${params.length} numbers, expected ${nD} x ${map.nParams}`);
-  const m = points.length / nD;
+  const nV = points.length / nD;
   const prm = new Float64Array(map.nParams);
   const paramsOf = (v, lo, hi) => {
     for (let j = lo; j < hi; j++) {
@@ -172,16 +191,31 @@ export function intrinsicImages({ points, nD, params, counts, closed }) {
       prm[j] = acc;
     }
   };
-  const curveParams = (v, ci) => {
-    paramsOf(v, 2 * ci, 2 * ci + 2);
-    const e0 = map.edgeStart[ci];
-    const e1 = map.edgeStart[ci + 1];
-    paramsOf(v, 2 * map.C + e0, 2 * map.C + e1);
-    paramsOf(v, 2 * map.C + map.E + e0, 2 * map.C + map.E + e1);
+  // curve ci's points 0..upTo at every vertex: (nV, upTo + 1, 2), vertex v's params = points[v] @ params
+  const renderCurveAtVertices = (ci, upTo) => {
+    const idx = curveIndex(map, ci);
+    const k = idx.length;
+    const Pc = new Float64Array(nD * k); // the examples' parameters of this curve, contiguous
+    for (let b = 0; b < nD; b++) for (let j = 0; j < k; j++) Pc[b * k + j] = params[b * map.nParams + idx[j]];
+    const q = new Float64Array(k);
+    const m = map.edges[ci];
+    const closedCurve = map.closed[ci] === 1;
+    const width = 2 * (upTo + 1);
+    const out = new Float64Array(nV * width);
+    for (let v = 0; v < nV; v++) {
+      q.fill(0);
+      for (let b = 0; b < nD; b++) {
+        const wb = points[v * nD + b];
+        const row = b * k;
+        for (let j = 0; j < k; j++) q[j] = q[j] + wb * Pc[row + j];
+      }
+      renderOne(q, map.counts[ci], m, closedCurve, map.scratch, out, v * width, upTo);
+    }
+    return out;
   };
+  const curveCache = new Map();
   const handleCache = new Map();
   const vertexCache = new Map();
-  const scratch = new Float64Array(2 * Math.max(...map.counts));
   return {
     map,
     nPoints: map.nPoints,
@@ -191,12 +225,21 @@ export function intrinsicImages({ points, nD, params, counts, closed }) {
       if (H) return H;
       const ci = map.curveOf[p];
       const local = p - map.offsets[ci];
-      H = new Float64Array(2 * m);
-      for (let v = 0; v < m; v++) {
-        curveParams(v, ci);
-        renderCurve(map, prm, ci, scratch, 0, local);
-        H[2 * v] = scratch[2 * local];
-        H[2 * v + 1] = scratch[2 * local + 1];
+      const n = map.counts[ci];
+      // a whole curve costs what its last point costs (the closing needs every edge): render all of
+      // it at every vertex when that fits CURVE_CACHE_BYTES, so a later press on the curve is free
+      const whole = 16 * nV * n <= CURVE_CACHE_BYTES;
+      let all = whole ? curveCache.get(ci) : null;
+      if (!all) {
+        const upTo = whole ? n - 1 : local;
+        all = renderCurveAtVertices(ci, upTo);
+        if (whole) curveCache.set(ci, all);
+      }
+      const width = whole ? 2 * n : 2 * (local + 1);
+      H = new Float64Array(2 * nV);
+      for (let v = 0; v < nV; v++) {
+        H[2 * v] = all[v * width + 2 * local];
+        H[2 * v + 1] = all[v * width + 2 * local + 1];
       }
       handleCache.set(p, H);
       return H;

@@ -13,7 +13,7 @@ import { toDrawing as toUser, toScreen } from "./coords.js";
 import { widgetKit } from "./kit.js";
 import { fillTargets, tugToolbar } from "./tug_toolbar.js";
 import { decimalsFor, drawingPaths, fitViewBox, styleAttributes, drawingMarkup, topologyOf } from "./svg_render.js";
-import { createTugState, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
+import { createTugState, handlePositions, locate, nearestPoint, renderPoints, tugStep } from "./tug_math.js";
 import { imagesOf } from "./intrinsic_map.js";
 import { locateFactors as locateIn, ownersOf, tugOwners as tugOwnersOf } from "./product_tug.js";
 import { createLatencyStats, keep } from "./latency_stats.js";
@@ -319,6 +319,12 @@ function render({ model, el: host }) {
     stage.setPointerCapture(ev.pointerId);
     drag = { pointerId: ev.pointerId, point: i, tx: p[0], ty: p[1], eventTime: null };
     root.dataset.dragPoint = String(i);
+    if (!owners && tug.images) {
+      // a nonlinear map renders the point at every vertex once (intrinsic_map.js): at the press, not in a move's frame
+      const t0 = performance.now();
+      handlePositions(tug, i);
+      root.dataset.handlesMs = (performance.now() - t0).toFixed(1);
+    }
     stage.classList.add("sfw-dragging");
     handle.setAttribute("visibility", "visible");
     target.setAttribute("visibility", "visible");

@@ -67,7 +67,7 @@ def test_tug_canvas_sends_no_vertex_images_for_an_intrinsic_family():
     sizes = {}
     for rendering in ("linear", "intrinsic"):
         fam = Family(ds, rendering=rendering, oracle=lambda d: True)
-        fam.classify_with(budget=30)
+        fam.classify_with(budget=12)
         fam.build()
         g = TugCanvas(fam).geometry
         sizes[rendering] = sum(len(v["buffer"]) for v in g.values() if isinstance(v, dict) and "buffer" in v)
@@ -132,6 +132,20 @@ def test_projection_and_morph_beyond_the_image_budget_are_refused_up_front():
             tracemalloc.stop()
         assert time.perf_counter() - t0 < 2.0, name
         assert peak < 64 * 2**20, f"{name}: peak {peak / 2**20:.0f} MiB"
+
+
+def test_a_tug_that_would_render_too_many_points_is_refused_up_front():
+    """hands' 9,275-vertex complex with 100,000-point curves: the tug took 439 s (bounded memory);
+    rendering one curve at every vertex is 927 million points, refused before any is rendered."""
+    rng = np.random.default_rng(5)
+    cx = build_labelled_complex(rng, 2, 6, 1.0)  # 2,145 vertices
+    ds = _drawings(rng, 3, 2, 5000)  # curves of 5,000 points: 10.7 million points per tug
+    space = make_space(cx, ds, rendering="intrinsic")
+    t0 = time.perf_counter()
+    with pytest.raises(ArgumentError, match=r"renders its curve \(5,000 points\) at each of the mesh's 2,145 vertices"):
+        tug(space, np.array([0.5, 0.3, 0.2]), 10, [0.0, 0.0])
+    assert time.perf_counter() - t0 < 1.0
+    assert space.rendering.curve_points(10) == 5000 and make_space(cx, ds).rendering.curve_points(10) == 10_000
 
 
 @settings(max_examples=40, deadline=None)

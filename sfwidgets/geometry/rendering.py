@@ -195,6 +195,10 @@ class RenderingMap:
             out[a : a + step] = self._render(_blend_params(w[a : a + step], P))[:, p]
         return out
 
+    def curve_points(self, point_index: int) -> int:
+        """How many points `blend_point` renders per blend for this point (all of them here)."""
+        return self.n_points
+
     def _blend_args(self, weights, example_params) -> tuple[np.ndarray, np.ndarray]:
         """(k, n_d) weights and (n_d, n_params) example parameters, checked."""
         w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
@@ -464,6 +468,10 @@ class IntrinsicMap(RenderingMap):
             alone = Drawing([self.template.curves[ci]], closed=[self.closed[ci]])
             self._curve_maps[ci] = (IntrinsicMap(alone), index)
         return self._curve_maps[ci]
+
+    def curve_points(self, point_index: int) -> int:
+        """Points of the curve holding ``point_index``: what `blend_point` renders per blend."""
+        return int(self.counts[int(self._point_curve[int(point_index)])])
 
     def blend_point(self, weights, example_params, point_index: int) -> np.ndarray:
         """(k, 2) position of one drawing point in k blends: renders that point's curve only.

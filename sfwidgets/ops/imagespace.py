@@ -21,7 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..checks import check_coordinates, check_image_budget
+from ..checks import MAX_DRAWN_POINTS, ArgumentError, check_coordinates, check_image_budget
 from ..complex import SimplicialComplex
 from ..geometry.drawing import Drawing
 from ..geometry.subdivision import child_scheme
@@ -215,6 +215,14 @@ class ImageSpace:
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
         if not self.linear:  # that point's curve alone, rendered at every vertex (no whole images)
+            m, n = len(self.mesh.points), self.rendering.curve_points(p)
+            if m * n > MAX_DRAWN_POINTS:
+                raise ArgumentError(
+                    f"tugging point {p} with the {self.rendering.name} rendering map renders its curve "
+                    f"({n:,} points) at each of the mesh's {m:,} vertices: {m * n:,} points, more than the "
+                    f"{MAX_DRAWN_POINTS:,} one call renders (sfwidgets.checks.MAX_DRAWN_POINTS); use "
+                    "rendering='linear', curves of fewer points, or a coarser complex"
+                )
             return self.rendering.blend_point(self.mesh.points, self.example_params, p)
         X = self.example_images[:, 2 * p : 2 * p + 2]
         pts = self.mesh.points

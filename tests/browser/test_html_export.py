@@ -144,3 +144,43 @@ def test_bad_targets_are_refused(tmp_path):
     studio = sf.Studio(sf.Family(ex.drawings))
     with pytest.raises(OSError, match="could not write the HTML export"):
         studio.to_html(tmp_path / "missing" / "x.html")
+
+
+@pytest.mark.slow  # builds and exports a second family (Studio.to_html: 20-40 s on 2 loaded cores)
+def test_an_intrinsic_export_is_as_small_as_a_linear_one_and_tugs_offline(browser, exported, tmp_path):
+    """Issue #20 item 13: the page held every mesh vertex's rendered image (36.5 MB for hands);
+    it now holds the example parameters and the offline page renders them (js/intrinsic_map.js)."""
+    _, _, _, linear_text = exported
+    ex = sf.examples.load("hands")
+    fam = sf.Family(ex.drawings, rendering="intrinsic", oracle=ex.oracle)
+    fam.classify_with(budget=60)
+    fam.build()
+    path = tmp_path / "intrinsic.html"
+    text = sf.Studio(fam).to_html(path)
+    print(f"export: intrinsic {len(text) / 1e6:.2f} MB, linear {len(linear_text) / 1e6:.2f} MB")
+    assert len(text) < 1.3 * len(linear_text)
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    try:
+        page.goto(path.as_uri())
+        page.wait_for_function(f"() => {TUG} && {TUG}.dataset.ready === '1' && {TUG}.sfw.state", timeout=60_000)
+        pts = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
+        np.testing.assert_allclose(pts, fam.render(fam.current).points, atol=1e-9)  # rendered in the page
+        before = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
+        p, goal = reachable_goal(fam)
+        start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", pts[p].tolist())
+        end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", goal.tolist())
+        page.mouse.move(*start)
+        page.mouse.down()
+        page.mouse.move(*end, steps=10)
+        page.mouse.up()
+        page.wait_for_function(f"() => Number({TUG}.dataset.drags || 0) >= 1", timeout=10_000)
+        after = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
+        moved = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
+        assert not np.allclose(after, before)
+        assert fam.complex.contains(after[None], tol=1e-9)[0]
+        assert np.linalg.norm(moved[p] - goal) < np.linalg.norm(pts[p] - goal)
+    finally:
+        page.close()
+    assert not errors, errors[:5]

@@ -139,3 +139,60 @@ cx = fam.complex
     _wait_synced(page, before)
     mid = k.value(f"path[{steps // 2}].tolist()")
     assert max(abs(a - b) for a, b in zip(k.value("fam.current.tolist()"), mid)) < 1e-12
+
+
+def test_intrinsic_tug_renders_in_the_browser_and_equals_python(lab):
+    """An intrinsic family's canvas gets the example parameters, not every vertex's image: the
+    browser renders (js/intrinsic_map.js) and its tug equals Python's to 1e-9; a drag moves it."""
+    page, k = lab.run_notebook(
+        "tug_intrinsic.ipynb",
+        [
+            """
+import numpy as np
+import sfwidgets as sf
+from sfwidgets.family import Family
+from sfwidgets.ops.tugging import tug_state
+ex = sf.examples.load("hands")
+fam = Family(ex.drawings, rendering="intrinsic", oracle=ex.oracle)
+fam.classify_with(budget=80)
+fam.build()
+""",
+            "from sfwidgets.widgets import TugCanvas\nt = TugCanvas(fam)\nt",
+        ],
+    )
+    w = lab.widget("sfw-tug")
+    page.wait_for_function(f"() => {ROOT}.dataset.geometryVersion !== undefined", timeout=20_000)
+    assert k.value("t.geometry['basis'] is None and t.geometry['rendering']['name'] == 'intrinsic'") is True
+    cases = k.value("""(lambda rng: [
+        (lambda w, p, tgt: dict(w=w.tolist(), p=int(p), target=tgt.tolist(),
+            start=[int(tug_state(fam.space, w)[0]), tug_state(fam.space, w)[1].tolist()],
+            expect=fam.tug(w, int(p), tgt).tolist()))(
+            w, p, fam.render(w).points[p] + rng.normal(scale=s, size=2))
+        for w, p, s in zip(fam.sample(6, seed=4), rng.integers(0, fam.template.n_points, 6), [2, 5, 10, 20, 40, 300])
+    ])(np.random.default_rng(3))""")
+    got = page.evaluate(
+        f"""(cases) => {{
+        const m = {ROOT}.sfw.tugMath; const st = {ROOT}.sfw.state;
+        return cases.map(c => Array.from(m.tugStep(st, {{simplex: c.start[0], local: c.start[1]}}, c.p, c.target).weights));
+    }}""",
+        cases,
+    )
+    for c, wj in zip(cases, got):
+        assert max(abs(a - b) for a, b in zip(wj, c["expect"])) <= 1e-9, (c, wj)
+    # a real drag: the kernel's family follows, inside the complex
+    pts = [float(x) for x in page.evaluate(f"() => Array.from({ROOT}.sfw.current.points)")]
+    p = 40
+    start = _screen(page, pts[2 * p : 2 * p + 2])
+    before = _sent(page)
+    w0 = k.value("fam.current.tolist()")
+    _drag(page, start, (start[0] + 40, start[1] - 30), steps=10)
+    _wait_synced(page, before)
+    assert k.value(f"float(np.abs(fam.current - np.array({w0})).sum())") > 1e-6
+    assert k.value("bool(fam.complex.contains(fam.current[None])[0])") is True
+    step_ms = page.evaluate(f"() => {ROOT}.sfw.stats.step.slice()")
+    handles_ms = float(w.get_attribute("data-handles-ms"))  # the press rendered the point at every vertex
+    assert step_ms and handles_ms > 0
+    print(
+        f"intrinsic: handles at the press {handles_ms} ms; tug step median {sorted(step_ms)[len(step_ms) // 2]:.2f}"
+        f" ms, max {max(step_ms):.2f} ms over {len(step_ms)} frames"
+    )
