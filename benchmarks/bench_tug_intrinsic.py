@@ -33,9 +33,12 @@ import { createTugState, tugStep, renderPoints, handlePositions } from "JS/tug_m
 import { intrinsicImages } from "JS/intrinsic_map.js";
 const d = JSON.parse(readFileSync(process.argv[2], "utf8"));
 const f64 = (a) => Float64Array.from(a);
-const common = { points: f64(d.points), nD: d.nD, simplices: Int32Array.from(d.simplices), nMax: d.nMax, nPoints: d.nPoints };
+const common = {
+  points: f64(d.points), nD: d.nD, simplices: Int32Array.from(d.simplices), nMax: d.nMax, nPoints: d.nPoints,
+};
 const before = () => createTugState({ ...common, basis: f64(d.vertexImages) });
-const after = () => createTugState({ ...common, images: intrinsicImages({ ...common, params: f64(d.params), counts: d.counts, closed: d.closed }) });
+const images = () => intrinsicImages({ ...common, params: f64(d.params), counts: d.counts, closed: d.closed });
+const after = () => createTugState({ ...common, images: images() });
 for (const [name, make] of [["before", before], ["after", after], ["before", before], ["after", after]]) {
   const st = make();
   const frames = [];
@@ -55,7 +58,8 @@ for (const [name, make] of [["before", before], ["after", after], ["before", bef
   }
   frames.sort((a, b) => a - b);
   const q = (p) => frames[Math.min(frames.length - 1, Math.round(p * (frames.length - 1)))].toFixed(2);
-  console.log(`  ${name}: press ${(press / d.drags.length).toFixed(1)} ms/drag; frame median ${q(0.5)} ms, p95 ${q(0.95)} ms`);
+  const perDrag = (press / d.drags.length).toFixed(1);
+  console.log(`  ${name}: press ${perDrag} ms/drag; frame median ${q(0.5)} ms, p95 ${q(0.95)} ms`);
 }
 """
 
@@ -94,22 +98,33 @@ def main() -> int:
                 start = fam.render(w).points[p]
                 step = rng.normal(size=2) * 0.02 * np.ptp(fam.example_points)
                 drags.append(
-                    {"point": p, "simplex": s, "local": local.tolist(),
-                     "targets": [(start + k * step).tolist() for k in range(1, 26)]}
+                    {
+                        "point": p,
+                        "simplex": s,
+                        "local": local.tolist(),
+                        "targets": [(start + k * step).tolist() for k in range(1, 26)],
+                    }
                 )
             data = {
                 **{k: np.asarray(arr[k]).tolist() for k in ("points", "simplices")},
-                "nD": arr["nD"], "nMax": arr["nMax"], "nPoints": arr["nPoints"],
-                "vertexImages": V.ravel().tolist(), "params": arr["rendering"]["params"].tolist(),
-                "counts": arr["rendering"]["counts"], "closed": arr["rendering"]["closed"], "drags": drags,
+                "nD": arr["nD"],
+                "nMax": arr["nMax"],
+                "nPoints": arr["nPoints"],
+                "vertexImages": V.ravel().tolist(),
+                "params": arr["rendering"]["params"].tolist(),
+                "counts": arr["rendering"]["counts"],
+                "closed": arr["rendering"]["closed"],
+                "drags": drags,
             }
             path = Path(tmp) / "d.json"
             path.write_text(json.dumps(data))
             m, n = V.shape
             payload_before = V.nbytes + arr["points"].nbytes + arr["simplices"].nbytes
             payload_after = arr["rendering"]["params"].nbytes + arr["points"].nbytes + arr["simplices"].nbytes
-            print(f"{space.n_points} points, {m} vertices, {len(space.mesh)} simplices: payload "
-                  f"{payload_before / 1e6:.2f} MB before, {payload_after / 1e6:.3f} MB after")
+            print(
+                f"{space.n_points} points, {m} vertices, {len(space.mesh)} simplices: payload "
+                f"{payload_before / 1e6:.2f} MB before, {payload_after / 1e6:.3f} MB after"
+            )
             out = subprocess.run(["node", str(script), str(path)], capture_output=True, text=True, timeout=600)
             print(out.stdout + out.stderr, end="")
     return 0
