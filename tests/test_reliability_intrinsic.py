@@ -134,6 +134,23 @@ def test_projection_and_morph_beyond_the_image_budget_are_refused_up_front():
         assert peak < 64 * 2**20, f"{name}: peak {peak / 2**20:.0f} MiB"
 
 
+def test_an_intrinsic_morph_holds_the_vertex_images_once_not_per_edge():
+    """The morph's graph measured every mesh edge from an (edges x 2N) difference array: 975 MiB
+    for hands at 1,000 points, where the vertex images are 142 MiB. Now in 8 MiB slices."""
+    rng = np.random.default_rng(6)
+    cx = build_labelled_complex(rng, 2, 4, 1.0)  # 153 vertices, 408 edges
+    space = make_space(cx, _drawings(rng, 3, 10, 2000), rendering="intrinsic")
+    images = 16 * len(space.mesh.points) * space.n_points  # 49 MB
+    tracemalloc.start()
+    try:
+        path = morph(space, [0.8, 0.1, 0.1], [0.1, 0.1, 0.8], steps=5)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert path.weights.shape == (5, 3)
+    assert peak < 2.5 * images, f"peak {peak / 2**20:.0f} MiB, vertex images {images / 2**20:.0f} MiB"
+
+
 def test_a_tug_that_would_render_too_many_points_is_refused_up_front():
     """hands' 9,275-vertex complex with 100,000-point curves: the tug took 439 s (bounded memory);
     rendering one curve at every vertex is 927 million points, refused before any is rendered."""

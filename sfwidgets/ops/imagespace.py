@@ -254,8 +254,13 @@ class ImageSpace:
         b = np.asarray(b, dtype=np.int64)
         if self.linear:
             return self.image_distance(self.mesh.points[a], self.mesh.points[b])
-        d = self.vertex_images[a] - self.vertex_images[b]
-        return np.sqrt(np.einsum("ij,ij->i", d, d))
+        V = self.vertex_images
+        out = np.empty(len(a))
+        step = max(1, 8 * 2**20 // (8 * V.shape[1]))  # ~8 MiB of differences at a time, not edges x 2N
+        for i in range(0, len(a), step):
+            d = V[a[i : i + step]] - V[b[i : i + step]]
+            out[i : i + step] = np.sqrt(np.einsum("ij,ij->i", d, d))
+        return out
 
     def tug_arrays(self) -> dict:
         """Plain arrays for js/tug_math.js ``createTugState`` (vertex image = coords @ basis).
