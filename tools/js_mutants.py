@@ -3,9 +3,10 @@
     python tools/js_mutants.py          # plants each bug in a scratch copy of js/, runs the node tests
 
 For every bug below: copy js/ and tests/js/ to a scratch folder, apply the one-line change,
-run tests/js/tug_math.test.mjs (with the Python-computed parity cases of tests/test_tug_js.py)
-and tests/js/codec.test.mjs, and report whether a test failed ("caught"). Exit status 1 when
-a bug is not caught or a change no longer applies (the source moved on: update the list).
+run tests/js/tug_math.test.mjs (with the Python-computed parity cases of tests/test_tug_js.py),
+tests/js/codec.test.mjs and tests/js/intrinsic_map.test.mjs (cases of
+tests/test_intrinsic_map_js.py), and report whether a test failed ("caught"). Exit status 1
+when a bug is not caught or a change no longer applies (the source moved on: update the list).
 """
 
 from __future__ import annotations
@@ -98,6 +99,31 @@ BUGS = [
         "typed.byteOffset === 0 ? typed : new T(typed)",
         "encode sends a view's whole underlying buffer",
     ),
+    (
+        "intrinsic_map.js",
+        "const mux = -(d * gx - b * gy) / det;",
+        "const mux = (d * gx - b * gy) / det;",
+        "closing correction of a closed curve with the wrong sign",
+    ),
+    (
+        "intrinsic_map.js",
+        "const muq = flat ? 0 : -(A * gq - B * gp) / det;",
+        "const muq = flat ? 0 : (A * gq - B * gp) / det;",
+        "thin closed curves: the across-the-line closing with the wrong sign",
+    ),
+    ("intrinsic_map.js", "  if (closed) closeCurve(L, c, s, m);\n", "", "closed curves are not closed again"),
+    (
+        "intrinsic_map.js",
+        "phi = i === 0 ? q[2] : phi + q[2 + i];",
+        "phi = i === 0 ? q[2] : q[2 + i];",
+        "edge directions are the turns, not their cumulative sum",
+    ),
+    (
+        "intrinsic_map.js",
+        "for (let j = 0; j < k; j++) q[j] = q[j] + wb * Pc[row + j];",
+        "for (let j = 1; j < k; j++) q[j] = q[j] + wb * Pc[row + j];",
+        "handle positions: a vertex's start x is not blended",
+    ),
 ]
 
 # Changes that cannot alter a result (not run; kept so that nobody plants them again as a test gap)
@@ -121,15 +147,24 @@ def cases_file(folder: Path) -> Path:
     return path
 
 
+def intrinsic_cases_file(folder: Path) -> Path:
+    import test_intrinsic_map_js
+
+    path = folder / "intrinsic_cases.json"
+    path.write_text(json.dumps(test_intrinsic_map_js._cases()))
+    return path
+
+
 def run_node(folder: Path, cases: Path) -> bool:
     """True when every node test passes in `folder`."""
     ok = True
-    for name in ("tug_math.test.mjs", "codec.test.mjs"):
+    intrinsic = folder / "intrinsic_cases.json"
+    for name in ("tug_math.test.mjs", "codec.test.mjs", "intrinsic_map.test.mjs"):
         proc = subprocess.run(
             [NODE, "--test", str(folder / "tests" / "js" / name)],
             capture_output=True,
             text=True,
-            env={**os.environ, "TUG_CASES": str(cases)},
+            env={**os.environ, "TUG_CASES": str(cases), "INTRINSIC_CASES": str(intrinsic)},
             timeout=300,
         )
         ok = ok and proc.returncode == 0
@@ -141,6 +176,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         cases = cases_file(tmp)
+        intrinsic_cases_file(tmp)
         shutil.copytree(ROOT / "tests" / "js", tmp / "tests" / "js")
         shutil.copytree(ROOT / "js", tmp / "js")
         if not run_node(tmp, cases):
