@@ -32,6 +32,8 @@ MAX_SAMPLES = 1_000_000
 MAX_DRAWINGS = 100_000
 #: most points of the drawings one call renders: 160 MB of float64 coordinates
 MAX_DRAWN_POINTS = 10_000_000
+#: most bytes of rendered images one structure may hold (a nonlinear map's mesh vertex images)
+MAX_IMAGE_BYTES = 2 * 2**30
 
 
 class ArgumentError(ValueError):
@@ -229,3 +231,16 @@ def check_mapping_list(name: str, value, what: str = "dicts", allow_empty: bool 
         if not isinstance(item, Mapping):
             raise ArgumentTypeError(f"{name}[{i}] must be a dict, got {item!r} of type {type(item).__name__}")
     return items
+
+
+def check_image_budget(what: str, k: int, n_points: int, why: str) -> None:
+    """Refuse, before allocating, ``k`` rendered images of ``n_points`` points (float64) beyond
+    MAX_IMAGE_BYTES; the message gives the estimate and ``why`` they are needed."""
+    need = 16 * int(k) * int(n_points)
+    if need > MAX_IMAGE_BYTES:
+        raise ArgumentError(
+            f"{what} needs {k:,} rendered drawings of {n_points:,} points ({why}): "
+            f"{need / 2**30:.1f} GiB, more than the {MAX_IMAGE_BYTES / 2**30:g} GiB allowed "
+            "(sfwidgets.checks.MAX_IMAGE_BYTES); use rendering='linear', fewer points per curve, "
+            "or a coarser complex"
+        )
