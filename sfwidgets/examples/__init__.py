@@ -10,6 +10,6 @@ Use::
 """
 
 from .oracles import CurveRule
-from .sets import ExampleSet, load, names
+from .sets import ExampleSet, glyph_rule, load, names
 
-__all__ = ["names", "load", "ExampleSet", "CurveRule"]
+__all__ = ["names", "load", "ExampleSet", "CurveRule", "glyph_rule"]

@@ -221,34 +221,43 @@ def _read_drawn(name: str) -> tuple[Drawing, ...]:
     return tuple(drawings)
 
 
-def _load_glyph_set(name: str) -> ExampleSet:
+def glyph_rule(first_master: Drawing) -> CurveRule:
+    """The glyph sets' legality rule for drawings of these contours flipped to y-down.
+
+    Every contour stays a simple ring of nonzero area, and contours apart in the first master
+    (font units, y up) do not touch or cross.
+    """
     from shapely.geometry import LinearRing
 
-    from ..fonts import load_glyph_family
-
-    set_id = _GLYPHS[name]
-    masters, meta = load_glyph_family(set_id)
-    # The label rule compares contour pairs that are apart in the first master.
-    rings = [LinearRing(c) for c in masters[0].curves]
+    rings = [LinearRing(c) for c in first_master.curves]
     apart = tuple((i, j) for i, j in all_pairs(range(len(rings))) if not rings[i].intersects(rings[j]))
-    flipped = [d.with_points(d.points * np.array([1.0, -1.0])) for d in masters]
-    d0 = flipped[0]
-    rule = CurveRule(
-        tuple(d0.counts),
-        tuple(d0.closed),
-        simple=tuple(range(len(d0.curves))),
+    n = len(first_master.curves)
+    return CurveRule(
+        tuple(first_master.counts),
+        tuple(first_master.closed),
+        simple=tuple(range(n)),
         apart=apart,
         mode="boundary",
         min_abs_area=1e-6,
         y_sign=-1.0,
     )
+
+
+def _load_glyph_set(name: str) -> ExampleSet:
+    from ..fonts import load_glyph_family
+
+    set_id = _GLYPHS[name]
+    masters, meta = load_glyph_family(set_id)
+    flipped = [d.with_points(d.points * np.array([1.0, -1.0])) for d in masters]
+    d0 = flipped[0]
+    rule = glyph_rule(masters[0])
     n = len(d0.curves)
     contours = "one closed contour" if n == 1 else f"{n} closed contours"
     description = (
         f"The glyph {meta['glyph']} ({meta['glyph_name']}) of the Roboto Flex variable font "
         f"at {meta['num_masters']} masters, {contours} in font units flipped to y-down; "
         "legal iff the packaged labels' rule holds: every contour stays a simple ring of "
-        "nonzero area" + (" and contours apart in the first master do not touch or cross." if apart else ".")
+        "nonzero area" + (" and contours apart in the first master do not touch or cross." if rule.apart else ".")
     )
     return ExampleSet(
         name,

@@ -81,7 +81,7 @@ def register(
                 new = [cv.copy() for cv in curves]
             else:
                 n = counts[c] if counts[c] is not None else max(len(cv) for cv in curves)
-                new = [_resample(*_arc_table(cv, closed), _even(cv, closed, n)) for cv in curves]
+                new = [resample_arc(*arc_table(cv, closed), _even(cv, closed, n)) for cv in curves]
             if closed and (align_closed or (align_closed is None and not kept)):
                 new = [new[0]] + [_align_cyclic(new[0], b) for b in new[1:]]
         for k in range(len(drawings)):
@@ -171,14 +171,14 @@ def _parse_anchors(anchors, drawings) -> dict[int, list[tuple[int, list]]]:
 
 
 # ---------------------------------------------------------------------- arc length
-def _arc_table(points: np.ndarray, closed: bool) -> tuple[np.ndarray, np.ndarray]:
+def arc_table(points: np.ndarray, closed: bool) -> tuple[np.ndarray, np.ndarray]:
     """Polyline vertices (closing point appended for closed curves) and their arc-length positions."""
     p = np.vstack([points, points[:1]]) if closed and len(points) > 1 else points
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
     return p, np.concatenate([[0.0], np.cumsum(steps)])
 
 
-def _resample(p: np.ndarray, cum: np.ndarray, s: np.ndarray) -> np.ndarray:
+def resample_arc(p: np.ndarray, cum: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Points at arc-length positions s (np.interp over the cumulative length)."""
     keep = np.ones(len(cum), dtype=bool)
     keep[1:] = np.diff(cum) > 0  # zero-length steps would give np.interp 0/0 slopes
@@ -189,11 +189,11 @@ def _resample(p: np.ndarray, cum: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 
 def _even(points: np.ndarray, closed: bool, n: int) -> np.ndarray:
-    length = _arc_table(points, closed)[1][-1]
+    length = arc_table(points, closed)[1][-1]
     return length * np.arange(n) / n if closed else np.linspace(0.0, length, n)
 
 
-def _reverse_closed(points: np.ndarray) -> np.ndarray:
+def reverse_closed(points: np.ndarray) -> np.ndarray:
     """The same closed curve travelled the other way from the same start point."""
     return np.roll(points[::-1], 1, axis=0)
 
@@ -210,12 +210,12 @@ class _Layout:
 
     def __init__(self, points, closed, entries):
         self.points, self.closed = points, closed
-        self.table = _arc_table(points, closed)
+        self.table = arc_table(points, closed)
         self.length = float(self.table[1][-1])
         cum = self.table[1]
         self.s = np.array([cum[int(v)] if is_int(v) else float(v) * self.length for v in entries], dtype=np.float64)
         # Anchor points exactly: a point index gives the point itself, a fraction its interpolation.
-        exact = _resample(*self.table, self.s)
+        exact = resample_arc(*self.table, self.s)
         ints = [j for j, v in enumerate(entries) if is_int(v)]
         exact[ints] = points[[int(entries[j]) for j in ints]]
         self.exact = exact
@@ -238,7 +238,7 @@ class _Layout:
             pos = np.where(pos >= self.length, pos - self.length, pos)
         else:
             pos = np.append(pos, self.length)
-        out = _resample(*self.table, pos)
+        out = resample_arc(*self.table, pos)
         starts = np.cumsum(m) - m
         out[starts if self.closed else starts[1:]] = self.exact
         return out
@@ -281,7 +281,7 @@ def _register_anchored(curves, closed, anchors, count, c, align_closed) -> list[
         size = len(curves[k])
         both = [
             _Layout(curves[k], True, entries[k]),
-            _Layout(_reverse_closed(curves[k]), True, [_reverse_entry(v, size) for v in entries[k]]),
+            _Layout(reverse_closed(curves[k]), True, [_reverse_entry(v, size) for v in entries[k]]),
         ]
         ok = [lay for lay in both if len(order) < 2 or np.all(np.diff(lay.relative()) > 0)]
         if not ok:
@@ -366,7 +366,7 @@ def _align_cyclic(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         return b
     fa = np.conj(np.fft.rfft(a, axis=0))
     best: tuple | None = None
-    for cand in (b, _reverse_closed(b)):
+    for cand in (b, reverse_closed(b)):
         # corr[r] = sum_i a_i . cand_{i + r}; the distance is |a|^2 + |b|^2 - 2 corr[r].
         corr = np.fft.irfft(fa * np.fft.rfft(cand, axis=0), n=n, axis=0).sum(axis=1)
         r = int(np.argmax(corr))

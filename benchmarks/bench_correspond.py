@@ -1,0 +1,227 @@
+"""How well ``sf.correspond`` recovers a known correspondence, and how fast.
+
+Every bundled example set and glyph masters from variable fonts (the packaged Roboto Flex and,
+when given with ``--font``, other fonts) are registered: their correspondence is known (the
+artist's, the type designer's). Each drawing is scrambled (curve order shuffled, some curves
+reversed, closed curves started elsewhere, most curves resampled to other point counts at
+uneven spacing, the drawing moved, scaled by 0.5-2 and turned by up to 30 degrees) and
+``correspond`` runs on the scrambled drawings. Printed per set (several scrambles each):
+
+- right: share of (drawing, curve) pairs matched to the right curve in the right direction;
+- err med / p95: for each output point, the distance along the true partner curve between
+  where it is and where the original registration puts it, as a fraction of curve length;
+- arc med / p95: the same for plain arc-length registration (``sf.register``) of the scrambled
+  drawings with their curves put back in the right order and direction by hand: what the
+  dense matching adds;
+- legal (ours / truth): share of 50 % blends of every pair of drawings that the set's oracle
+  calls legal, with our registration and with the original;
+- time: seconds per ``correspond`` call (median).
+
+    PYTHONHASHSEED=0 nice -n 10 .venv/bin/python benchmarks/bench_correspond.py
+    ... benchmarks/bench_correspond.py --font /tmp/inter.woff2 --seeds 3
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+from itertools import combinations
+from pathlib import Path
+
+import numpy as np
+
+import sfwidgets as sf
+from sfwidgets.examples import glyph_rule
+from sfwidgets.geometry.correspondence.truth import index_to_fraction, input_index, score, scramble
+
+ROBOTO = Path(sf.__file__).parent / "data" / "fonts" / "RobotoFlex-latin-full.woff2"
+ROBOTO_LOCATIONS = [{"wght": 100}, {"wght": 400}, {"wght": 1000}, {"wght": 400, "wdth": 25}]
+ROBOTO_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "@", "k"]
+OTHER_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "k", "Q"]
+
+
+def flip_y(drawings):
+    return [d.with_points(d.points * np.array([1.0, -1.0])) for d in drawings]
+
+
+def glyph_set(font, glyph, locations):
+    masters = sf.fonts.glyph_masters(font, glyph, locations)
+    return flip_y(masters), glyph_rule(masters[0])
+
+
+def legal_share(drawings, rule) -> float:
+    """Share of 50 % blends of every pair that ``rule`` calls legal."""
+    r = dataclasses.replace(rule, counts=tuple(drawings[0].counts), closed=tuple(drawings[0].closed))
+    verdicts = [r.check(a.with_points(0.5 * (a.points + b.points))) for a, b in combinations(drawings, 2)]
+    return float(np.mean(verdicts))
+
+
+def in_original_frame(c, scr, original_curve):
+    """Our registered drawings, curves in the original order, in the original coordinates."""
+    n = len(scr[0].original.curves)
+    if sorted(original_curve) != list(range(n)):
+        return None
+    place = np.argsort(original_curve)
+    out = []
+    for k, s in enumerate(scr):
+        d = c.drawings[k]
+        curves = [s.to_original(d.curves[j]) for j in place]
+        out.append(sf.Drawing(curves, closed=[d.closed[j] for j in place]))
+    return out
+
+
+def arc_length_errors(scr) -> np.ndarray:
+    """Errors of sf.register on the scrambled drawings put back in order and direction (the truth's arrangement)."""
+    arranged = []
+    for s in scr:
+        inv = np.argsort(s.order)
+        curves = []
+        for o in range(len(inv)):
+            b = inv[o]
+            pts, idx = s.drawing.curves[b], s.index[b]
+            if s.flipped[b]:
+                pts, idx = pts[::-1], idx[::-1]
+            curves.append((pts, idx))
+        arranged.append(curves)
+    errors = []
+    for o in range(len(scr[0].original.curves)):
+        closed = scr[0].original.closed[o]
+        ds = [sf.Drawing([arranged[k][o][0]], closed=[closed]) for k in range(len(scr))]
+        # start closed curves at the truth's start (the first vertex nearest original index 0)
+        if closed:
+            for k in range(len(ds)):
+                idx = arranged[k][o][1]
+                r = int(np.argmin(np.minimum(idx, len(scr[k].original.curves[o]) - idx)))
+                ds[k] = sf.Drawing([np.roll(ds[k].curves[0], -r, axis=0)], closed=[True])
+                arranged[k][o] = (ds[k].curves[0], np.roll(idx, -r))
+        reg = sf.register(ds, align_closed=False)
+        size = len(scr[0].original.curves[o])
+
+        s0 = input_index(reg[0].curves[0], arranged[0][o][0], closed, arranged[0][o][1], size)
+        for k in range(1, len(ds)):
+            sk = input_index(reg[k].curves[0], arranged[k][o][0], closed, arranged[k][o][1], size)
+            orig = scr[k].original.curves[o]
+            e = np.abs(index_to_fraction(orig, closed, sk) - index_to_fraction(orig, closed, s0))
+            errors.append(np.minimum(e, 1 - e) if closed else e)
+    return np.concatenate(errors)
+
+
+def run_set(name, drawings, rule, seeds):
+    right = total = 0
+    errs, arc_errs, legal, times = [], [], [], []
+    truth_legal = legal_share(drawings, rule)
+    for seed in range(seeds):
+        rng = np.random.default_rng(1000 + seed)
+        scr = [scramble(d, rng) for d in drawings]
+        t0 = time.perf_counter()
+        c = sf.correspond([s.drawing for s in scr])
+        times.append(time.perf_counter() - t0)
+        sc = score(c, scr)
+        right += sc.right
+        total += sc.total
+        errs.append(sc.errors)
+        arc_errs.append(arc_length_errors(scr))
+        back = in_original_frame(c, scr, sc.original_curve)
+        legal.append(legal_share(back, rule) if back is not None else np.nan)
+    e, a = np.concatenate(errs), np.concatenate(arc_errs)
+    row = {
+        "set": name,
+        "drawings": len(drawings),
+        "curves": len(drawings[0].curves),
+        "right": right / total,
+        "med": np.median(e) if len(e) else np.nan,
+        "p95": np.percentile(e, 95) if len(e) else np.nan,
+        "arc_med": np.median(a),
+        "arc_p95": np.percentile(a, 95),
+        "legal": np.nanmean(legal),
+        "truth_legal": truth_legal,
+        "time": float(np.median(times)),
+    }
+    print(
+        f"| {name} | {row['drawings']} x {row['curves']} | {100 * row['right']:.1f} % | "
+        f"{100 * row['med']:.2f} / {100 * row['p95']:.2f} % | "
+        f"{100 * row['arc_med']:.2f} / {100 * row['arc_p95']:.2f} % | "
+        f"{100 * row['legal']:.0f} / {100 * row['truth_legal']:.0f} % | {row['time']:.2f} s |",
+        flush=True,
+    )
+    return row
+
+
+def summary(label, rows):
+    right = np.mean([r["right"] for r in rows])
+    worst = min(rows, key=lambda r: r["right"])
+    med = np.median([r["med"] for r in rows])
+    p95 = np.median([r["p95"] for r in rows])
+    print(
+        f"| **{label}** (mean right, median of set medians / p95s) | | {100 * right:.1f} % "
+        f"(worst {worst['set']} {100 * worst['right']:.0f} %) | {100 * med:.2f} / {100 * p95:.2f} % | | | |"
+    )
+
+
+def speed(repeats: int = 3):
+    """6 drawings of 50 curves and about 5,000 points each: glyph outlines of a line of text."""
+    text = "Simplicial families of drawings"
+    locations = [
+        {"wght": w, "wdth": wd} for w, wd in [(100, 100), (400, 100), (1000, 100), (400, 25), (700, 151), (250, 60)]
+    ]
+    per_glyph = []
+    x = 0.0
+    for ch in text.replace(" ", ""):
+        ms = sf.fonts.glyph_masters(ROBOTO, ch, locations, samples_per_segment=3)
+        per_glyph.append([[c + np.array([x, 0.0]) for c in m.curves] for m in ms])
+        x += 700.0
+    drawings = [sf.Drawing([c for g in per_glyph for c in g[k]], closed=True) for k in range(len(locations))]
+    rng = np.random.default_rng(7)
+    scr = [scramble(d, rng, resample=1.0, counts=(0.8, 1.2)) for d in drawings]
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        c = sf.correspond([s.drawing for s in scr])
+        times.append(time.perf_counter() - t0)
+    sc = score(c, scr)
+    n_pts = [s.drawing.n_points for s in scr]
+    print(
+        f"\nspeed: {len(drawings)} drawings x {len(drawings[0].curves)} curves, "
+        f"{min(n_pts)}-{max(n_pts)} points each ({sum(n_pts)} in all): "
+        f"correspond {min(times):.2f} s (best of {repeats}), {100 * sc.right / sc.total:.1f} % right"
+    )
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--seeds", type=int, default=3, help="scrambles per set")
+    parser.add_argument("--font", action="append", default=[], help="another variable font (woff2/ttf) to measure")
+    parser.add_argument("--no-speed", action="store_true")
+    parser.add_argument("--only", default=None, help="bundled, roboto or other")
+    args = parser.parse_args()
+    header = (
+        "| set | drawings x curves | right | err med / p95 | arc-length med / p95 | legal blends ours / truth | time |"
+    )
+    print(header)
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    if args.only in (None, "bundled"):
+        rows = []
+        for name in sf.examples.names():
+            ex = sf.examples.load(name)
+            rows.append(run_set(name, ex.drawings, ex.rule, args.seeds))
+        summary("bundled sets", rows)
+    if args.only in (None, "roboto"):
+        rows = []
+        for g in ROBOTO_GLYPHS:
+            drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS)
+            rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds))
+        summary("Roboto Flex glyphs", rows)
+    if args.only in (None, "other"):
+        for font in args.font:
+            rows = []
+            for g in OTHER_GLYPHS:
+                drawings, rule = glyph_set(font, g, [{"wght": 100}, {"wght": 400}, {"wght": 900}])
+                rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
+            summary(f"{Path(font).stem} glyphs", rows)
+    if not args.no_speed:
+        speed()
+
+
+if __name__ == "__main__":
+    main()

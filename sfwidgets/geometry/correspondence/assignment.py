@@ -1,0 +1,240 @@
+"""Which curve of one drawing is which curve of another: similarity alignment and the Hungarian algorithm.
+
+Each drawing is moved to its length-weighted centroid and scaled to unit spread; drawing b is
+then turned onto drawing a by Procrustes on the curves matched so far. Two curves cost the root
+mean square distance between their evenly resampled points, at the best direction and (closed
+curves) start, plus a size term; ``scipy.optimize.linear_sum_assignment`` picks the cheapest
+one-to-one matching, and curves left over when the counts differ are returned as unmatched.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..drawing import Drawing
+from .sampling import resample_even
+
+__all__ = [
+    "CurveSet",
+    "PairMatch",
+    "Shapes",
+    "shapes",
+    "prepare",
+    "pair_costs",
+    "match_pair",
+    "turn_matrix",
+    "MIXED_COST",
+]
+
+COARSE = 32  # samples per curve for the assignment
+MIXED_COST = 1e3  # an open curve against a closed one: allowed only when nothing else is left
+SIZE_WEIGHT = 0.15  # weight of |log(length ratio)| beside the normalised distance
+PLACE_WEIGHT = 0.3  # weight of the distance between curve centroids beside the shape distance
+TURN_WEIGHT = 0.05  # weight of 1 - cos(a curve's own turn relative to the drawing's)
+UPRIGHT = 0.3  # pull of the no-turn prior on the drawing's rotation, relative to the curves' evidence
+STYLE_WEIGHT = 0.6  # curves of another colour are a little less likely partners
+TRIAL_TURNS = np.radians([0.0, -30.0, 30.0, -60.0, 60.0])  # start rotations tried (moderate turns)
+
+
+@dataclass
+class CurveSet:
+    """One drawing's curves, resampled and normalised (centroid at 0, unit RMS spread)."""
+
+    samples: np.ndarray  # (n_curves, COARSE, 2)
+    lengths: np.ndarray  # (n_curves,) arc lengths as shares of the drawing's total
+    closed: np.ndarray  # (n_curves,) bool
+    centre: np.ndarray  # (2,) centroid in the drawing's coordinates
+    scale: float  # spread in the drawing's coordinates
+    styles: np.ndarray  # (n_curves,) one integer per distinct (stroke, fill) pair across all drawings
+
+
+@dataclass
+class PairMatch:
+    """Curves of drawing b matched to the curves of drawing a."""
+
+    partner: np.ndarray  # (n_a,) index of b's curve, -1 when none is left
+    flip: np.ndarray  # (n_a,) bool: b's curve travels the other way
+    shift: np.ndarray  # (n_a,) start of b's (oriented) closed curve, as an arc fraction
+    cost: np.ndarray  # (n_a,) cost of the chosen pair (inf when unmatched)
+    margin: np.ndarray  # (n_a,) how much cheaper the chosen pair is than the next choice, in [0, 1]
+    rotation: np.ndarray  # (2, 2) turns b's normalised coordinates onto a's
+    turn: np.ndarray  # (n_a,) each matched curve's own further turn (radians) onto a's curve
+    leftover: list[int]  # b's curves matched to no curve of a
+    residual: float  # mean cost of the matched pairs
+
+
+def prepare(drawing: Drawing) -> CurveSet:
+    """Evenly resampled, normalised curves of ``drawing``."""
+    samples = np.stack([resample_even(c, cl, COARSE) for c, cl in zip(drawing.curves, drawing.closed)])
+    lengths = np.array([_length(c, cl) for c, cl in zip(drawing.curves, drawing.closed)])
+    w = np.repeat(lengths / max(lengths.sum(), 1e-300), COARSE) / COARSE
+    flat = samples.reshape(-1, 2)
+    centre = (w[:, None] * flat).sum(axis=0)
+    scale = float(np.sqrt((w * ((flat - centre) ** 2).sum(axis=1)).sum()))
+    scale = scale if scale > 0 else 1.0
+    styles = np.array([hash((st.get("stroke"), st.get("fill"))) for st in drawing.style], dtype=np.int64)
+    closed = np.array(drawing.closed, dtype=bool)
+    return CurveSet((samples - centre) / scale, lengths / lengths.sum(), closed, centre, scale, styles)
+
+
+def _length(points: np.ndarray, closed: bool) -> float:
+    p = np.vstack([points, points[:1]]) if closed else points
+    return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
+
+
+def _variants(samples: np.ndarray, closed: np.ndarray) -> np.ndarray:
+    """(n, 2, COARSE, COARSE, 2): each curve in both directions and, if closed, every start."""
+    n, m = samples.shape[:2]
+    back = np.where(closed[:, None, None], np.roll(samples[:, ::-1], 1, axis=1), samples[:, ::-1])
+    both = np.stack([samples, back], axis=1)  # (n, 2, m, 2)
+    idx = (np.arange(m)[:, None] + np.arange(m)[None, :]) % m  # idx[s, i] = i + s
+    rolled = both[:, :, idx]  # (n, 2, m shifts, m, 2)
+    # open curves have one start only: every "shift" repeats the unshifted curve
+    rolled[~closed] = both[~closed][:, :, None]
+    return rolled
+
+
+@dataclass
+class Shapes:
+    """What does not depend on the drawing's rotation: each pair's shape distance at its own best turn."""
+
+    rms: np.ndarray  # (n_a, n_b, 2 * m): RMS distance per (flip, shift), each pair turned its best way
+    turn: np.ndarray  # (n_a, n_b, 2 * m): that turn (radians), for b unrotated
+    centred: np.ndarray  # (n_b, 2, m, m, 2): b's curves about their centroids, every direction and start
+
+
+def shapes(a: CurveSet, b: CurveSet) -> Shapes:
+    """Shape distances of every pair, direction and start, with the 2-D Procrustes turn in closed form."""
+    sa = a.samples - a.samples.mean(axis=1, keepdims=True)
+    sb = b.samples - b.samples.mean(axis=1, keepdims=True)
+    var = _variants(sb, b.closed)  # (nb, 2, m, m, 2)
+    na, nb, m = len(sa), len(sb), sa.shape[1]
+    flat_var = var.reshape(nb * 2 * m, m, 2)
+    dot = (sa.reshape(na, -1) @ flat_var.reshape(nb * 2 * m, -1).T).reshape(na, nb, 2 * m)
+    # sum over points of b x a = b_x a_y - b_y a_x: the turn that lays b on a is atan2(cross, dot)
+    swapped = np.stack([-flat_var[..., 1], flat_var[..., 0]], axis=-1)  # (-b_y, b_x)
+    cross = (sa.reshape(na, -1) @ swapped.reshape(nb * 2 * m, -1).T).reshape(na, nb, 2 * m)
+    sq_a = (sa**2).sum(axis=(1, 2))
+    sq_b = (sb**2).sum(axis=(1, 2))
+    d2 = (sq_a[:, None, None] + sq_b[None, :, None] - 2 * np.hypot(dot, cross)) / m
+    return Shapes(np.sqrt(np.maximum(d2, 0.0)), np.arctan2(cross, dot), var)
+
+
+def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes | None = None):
+    """Cost, flip, shift (arc fraction) and turn of the best way to lay each b curve on each a curve.
+
+    All (n_a, n_b). The cost adds the RMS distance between the curves' shapes (each about its
+    own centroid and turned onto the other: a curve may turn on its own, as a hand does), a
+    penalty for turning away from the drawing's rotation, a smaller weight of the distance
+    between their centroids (curves may move about a drawing), the size term and a style term.
+    """
+    geo = geometry if geometry is not None else shapes(a, b)
+    bs = b.samples @ rotation.T
+    ca, cb = a.samples.mean(axis=1), bs.mean(axis=1)
+    m = a.samples.shape[1]
+    turn = np.angle(np.exp(1j * (geo.turn - np.arctan2(rotation[1, 0], rotation[0, 0]))))
+    # where the curves sit: closed curves by their centroids, open ones by their two ends (which
+    # tell the two directions of a stroke apart when its shape cannot)
+    centres = np.linalg.norm(ca[:, None] - cb[None, :], axis=2)
+    ends_a = a.samples[:, [0, -1]]  # (na, 2, 2)
+    ends_b = np.stack([bs[:, [0, -1]], bs[:, [-1, 0]]], axis=1)  # (nb, flip, 2, 2)
+    gaps = np.linalg.norm(ends_a[:, None, None] - ends_b[None], axis=-1)  # (na, nb, 2, 2)
+    ends = gaps.min(axis=-1)  # the nearer pair of ends: a limb turns about the end it is attached by
+    place = np.where(b.closed[None, :, None], centres[..., None], ends)
+    score = geo.rms + TURN_WEIGHT * (1.0 - np.cos(turn))
+    score = score + PLACE_WEIGHT * np.repeat(place, m, axis=2)
+    best = np.argmin(score, axis=2)
+    shape = np.take_along_axis(score, best[..., None], axis=2)[..., 0]
+    pair_turn = np.take_along_axis(turn, best[..., None], axis=2)[..., 0]
+    flip, shift = np.divmod(best, m)
+    size = np.abs(np.log(np.maximum(a.lengths[:, None], 1e-12) / np.maximum(b.lengths[None, :], 1e-12)))
+    style = (a.styles[:, None] != b.styles[None, :]).astype(float)
+    cost = shape + SIZE_WEIGHT * size + STYLE_WEIGHT * style
+    cost = np.where(a.closed[:, None] == b.closed[None, :], cost, MIXED_COST + cost)
+    return cost, flip.astype(bool), shift / m, pair_turn
+
+
+def _procrustes_rotation(a: CurveSet, geo: Shapes, partner, flip, shift) -> np.ndarray:
+    """Rotation that best lays the shapes of b's matched curves (oriented, started, each about its
+    centroid) on a's: the drawing's orientation read from its curves, not from where they sit."""
+    rows = np.nonzero(partner >= 0)[0]
+    if len(rows) == 0:
+        return np.eye(2)
+    var = geo.centred
+    m = a.samples.shape[1]
+    pb = var[partner[rows], flip[rows].astype(int), np.round(shift[rows] * m).astype(int) % m]  # (r, m, 2)
+    pa = a.samples[rows] - a.samples[rows].mean(axis=1, keepdims=True)
+    h = pb.reshape(-1, 2).T @ pa.reshape(-1, 2)
+    # Found drawings are mostly upright: a prior towards no turn (adds UPRIGHT * |h| * cos(angle)),
+    # so round curves, whose start and turn trade off, keep the turn the rest of the drawing allows.
+    h = h + 0.5 * UPRIGHT * np.linalg.svd(h, compute_uv=False).sum() * np.eye(2)
+    u, _, vt = np.linalg.svd(h)
+    r = (u @ vt).T
+    if np.linalg.det(r) < 0:  # a rotation, never a mirror
+        u[:, -1] *= -1
+        r = (u @ vt).T
+    return r
+
+
+def turn_matrix(theta: float) -> np.ndarray:
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def _assign(cost: np.ndarray):
+    rows, cols = linear_sum_assignment(cost)
+    partner = np.full(cost.shape[0], -1)
+    partner[rows] = cols
+    return partner
+
+
+def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rounds: int = 3) -> PairMatch:
+    """Match b's curves to a's: a few start turns (or the one given), each refined by Procrustes."""
+    starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]
+    geo = shapes(a, b)
+    best: PairMatch | None = None
+    for r in starts:
+        for _ in range(rounds):
+            cost, flip, shift, _ = pair_costs(a, b, r, geo)
+            partner = _assign(cost)
+            rows = np.nonzero(partner >= 0)[0]
+            fl = np.zeros(len(partner), bool)
+            sh = np.zeros(len(partner))
+            fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]
+            new_r = _procrustes_rotation(a, geo, partner, fl, sh)
+            if np.allclose(new_r, r, atol=1e-6):
+                break
+            r = new_r
+        cost, flip, shift, turn = pair_costs(a, b, r, geo)
+        partner = _assign(cost)
+        match = _summarise(cost, flip, shift, turn, partner, r)
+        if best is None or match.residual < best.residual - 1e-12:
+            best = match
+        if match.residual < 0.05:  # a clean fit: the other start turns cannot do better in any way that matters
+            break
+    assert best is not None
+    return best
+
+
+def _summarise(cost, flip, shift, turn, partner, rotation) -> PairMatch:
+    na, nb = cost.shape
+    rows = np.nonzero(partner >= 0)[0]
+    chosen = np.full(na, np.inf)
+    chosen[rows] = cost[rows, partner[rows]]
+    margin = np.zeros(na)
+    for j in rows:  # the next choice for row j: any other b curve, or any other a curve for its partner
+        other_b = np.delete(cost[j], partner[j])
+        other_a = np.delete(cost[:, partner[j]], j)
+        runner = min(other_b.min(initial=np.inf), other_a.min(initial=np.inf))
+        margin[j] = 1.0 if not np.isfinite(runner) else max(0.0, 1.0 - chosen[j] / max(runner, 1e-12))
+    fl = np.zeros(na, bool)
+    sh = np.zeros(na)
+    fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]
+    tu = np.zeros(na)
+    tu[rows] = turn[rows, partner[rows]]
+    leftover = sorted(set(range(nb)) - set(partner[rows].tolist()))
+    residual = float(chosen[rows].mean()) if len(rows) else np.inf
+    return PairMatch(partner, fl, sh, chosen, margin, rotation, tu, leftover, residual)

@@ -1,0 +1,125 @@
+"""Drawings with unequal curve counts: name the curves left over and propose a merge, split or drop.
+
+A curve left over in drawing k that continues a matched curve (their ends meet) and together
+with it lies closer to the reference's curve is proposed for a merge; a reference curve with no
+partner in drawing k whose neighbour's partner also covers it is proposed as a split of that
+partner; anything else is proposed for dropping.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assignment import CurveSet, PairMatch
+
+__all__ = ["Proposal", "propose"]
+
+TOUCH = 0.05  # ends closer than this (in units of the drawing's spread) meet
+
+
+@dataclass(frozen=True)
+class Proposal:
+    """A fix for unequal curve counts: ``action`` is "merge", "split" or "drop"."""
+
+    action: str
+    drawing: int  # the drawing the fix applies to
+    curves: tuple[int, ...]  # its input curves concerned
+    reference_curves: tuple[int, ...]  # the reference's curves concerned
+    text: str
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def _chamfer(p: np.ndarray, q: np.ndarray) -> float:
+    """Mean distance from each point of p to the nearest of q, and back (symmetric)."""
+    d = np.linalg.norm(p[:, None, :] - q[None, :, :], axis=2)
+    return float(0.5 * (d.min(axis=1).mean() + d.min(axis=0).mean()))
+
+
+def _ends(s: CurveSet, c: int) -> np.ndarray:
+    return s.samples[c][[0, -1]]
+
+
+def _touching(s: CurveSet, c: int, candidates) -> list[int]:
+    """Open curves among ``candidates`` whose ends meet an end of open curve c."""
+    if s.closed[c]:
+        return []
+    out = []
+    for o in candidates:
+        if o != c and not s.closed[o]:
+            gap = np.linalg.norm(_ends(s, c)[:, None] - _ends(s, o)[None], axis=2).min()
+            if gap < TOUCH:
+                out.append(int(o))
+    return out
+
+
+def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: str, name_ref: str) -> list[Proposal]:
+    """Proposals for drawing k's curves left over and the reference's curves without a partner in k."""
+    rot = match.rotation
+    b = other.samples @ rot.T
+    partner_of = {int(p): j for j, p in enumerate(match.partner) if p >= 0}
+    out: list[Proposal] = []
+    for e in match.leftover:
+        best = None
+        for nb in _touching(other, e, partner_of):
+            j = partner_of[nb]
+            alone = _chamfer(ref.samples[j], b[nb])
+            merged = _chamfer(ref.samples[j], np.vstack([b[nb], b[e]]))
+            if merged < alone and (best is None or merged < best[0]):
+                best = (merged, nb, j)
+        if best is not None:
+            _, nb, j = best
+            out.append(
+                Proposal(
+                    "merge",
+                    k,
+                    (nb, e),
+                    (j,),
+                    f"{name_k}: input curves {nb} and {e} meet end to end and together match "
+                    f"{name_ref}'s curve {j}: merge them",
+                )
+            )
+        else:
+            out.append(
+                Proposal(
+                    "drop",
+                    k,
+                    (e,),
+                    (),
+                    f"{name_k}: input curve {e} has no partner in {name_ref}: drop it (an extra stroke)",
+                )
+            )
+    for j in np.nonzero(match.partner < 0)[0].tolist():
+        best = None
+        for nj in _touching(ref, j, [i for i in range(len(ref.samples)) if match.partner[i] >= 0]):
+            nb = int(match.partner[nj])
+            alone = _chamfer(ref.samples[nj], b[nb])
+            both = _chamfer(np.vstack([ref.samples[nj], ref.samples[j]]), b[nb])
+            if both < alone and (best is None or both < best[0]):
+                best = (both, nb, nj)
+        if best is not None:
+            _, nb, nj = best
+            out.append(
+                Proposal(
+                    "split",
+                    k,
+                    (nb,),
+                    (nj, j),
+                    f"{name_k}: input curve {nb} covers {name_ref}'s curves {nj} and {j}: "
+                    f"split it in two (or merge those curves of {name_ref})",
+                )
+            )
+        else:
+            out.append(
+                Proposal(
+                    "drop",
+                    k,
+                    (),
+                    (j,),
+                    f"{name_ref}'s curve {j} has no partner in {name_k}: it is left out of the result",
+                )
+            )
+    return out
