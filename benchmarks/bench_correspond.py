@@ -160,8 +160,8 @@ def summary(label, rows):
 
 
 def speed(repeats: int = 3):
-    """6 drawings of 50 curves and about 5,000 points each: glyph outlines of a line of text."""
-    text = "Simplicial families of drawings"
+    """6 drawings of about 50 curves and 1,300-1,400 points each (8,000 in all): glyph outlines of a line of text."""
+    text = "Simplicial families of drawings BBQ"
     locations = [
         {"wght": w, "wdth": wd} for w, wd in [(100, 100), (400, 100), (1000, 100), (400, 25), (700, 151), (250, 60)]
     ]

@@ -85,42 +85,45 @@ def _length(points: np.ndarray, closed: bool) -> float:
     return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
 
 
-def _variants(samples: np.ndarray, closed: np.ndarray) -> np.ndarray:
-    """(n, 2, COARSE, COARSE, 2): each curve in both directions and, if closed, every start."""
-    n, m = samples.shape[:2]
-    back = np.where(closed[:, None, None], np.roll(samples[:, ::-1], 1, axis=1), samples[:, ::-1])
-    both = np.stack([samples, back], axis=1)  # (n, 2, m, 2)
-    idx = (np.arange(m)[:, None] + np.arange(m)[None, :]) % m  # idx[s, i] = i + s
-    rolled = both[:, :, idx]  # (n, 2, m shifts, m, 2)
-    # open curves have one start only: every "shift" repeats the unshifted curve
-    rolled[~closed] = both[~closed][:, :, None]
-    return rolled
-
-
 @dataclass
 class Shapes:
     """What does not depend on the drawing's rotation: each pair's shape distance at its own best turn."""
 
     rms: np.ndarray  # (n_a, n_b, 2 * m): RMS distance per (flip, shift), each pair turned its best way
     turn: np.ndarray  # (n_a, n_b, 2 * m): that turn (radians), for b unrotated
-    centred: np.ndarray  # (n_b, 2, m, m, 2): b's curves about their centroids, every direction and start
+    cos: np.ndarray  # cos(turn)
+    sin: np.ndarray  # sin(turn)
+    centred_b: np.ndarray  # (n_b, m, 2): b's curves about their centroids
+
+
+def _both_ways(samples: np.ndarray, closed: np.ndarray) -> np.ndarray:
+    """(n, 2, m, 2): each curve forwards and backwards (a closed curve keeps its start)."""
+    back = np.where(closed[:, None, None], np.roll(samples[:, ::-1], 1, axis=1), samples[:, ::-1])
+    return np.stack([samples, back], axis=1)
 
 
 def shapes(a: CurveSet, b: CurveSet) -> Shapes:
-    """Shape distances of every pair, direction and start, with the 2-D Procrustes turn in closed form."""
+    """Shape distances of every pair, direction and start, with the 2-D Procrustes turn in closed form.
+
+    With points as complex numbers, c[s] = sum_i a_i conj(b_(i+s)) for every start s at once is a
+    cyclic correlation (FFT); |c| is the best overlap over turns and arg c the turn that gives it.
+    An open curve has one start only (s = 0).
+    """
     sa = a.samples - a.samples.mean(axis=1, keepdims=True)
     sb = b.samples - b.samples.mean(axis=1, keepdims=True)
-    var = _variants(sb, b.closed)  # (nb, 2, m, m, 2)
-    na, nb, m = len(sa), len(sb), sa.shape[1]
-    flat_var = var.reshape(nb * 2 * m, m, 2)
-    dot = (sa.reshape(na, -1) @ flat_var.reshape(nb * 2 * m, -1).T).reshape(na, nb, 2 * m)
-    # sum over points of b x a = b_x a_y - b_y a_x: the turn that lays b on a is atan2(cross, dot)
-    swapped = np.stack([-flat_var[..., 1], flat_var[..., 0]], axis=-1)  # (-b_y, b_x)
-    cross = (sa.reshape(na, -1) @ swapped.reshape(nb * 2 * m, -1).T).reshape(na, nb, 2 * m)
-    sq_a = (sa**2).sum(axis=(1, 2))
-    sq_b = (sb**2).sum(axis=(1, 2))
-    d2 = (sq_a[:, None, None] + sq_b[None, :, None] - 2 * np.hypot(dot, cross)) / m
-    return Shapes(np.sqrt(np.maximum(d2, 0.0)), np.arctan2(cross, dot), var)
+    m = sa.shape[1]
+    za = sa[..., 0] + 1j * sa[..., 1]  # (na, m)
+    both = _both_ways(sb, b.closed)
+    zb = both[..., 0] + 1j * both[..., 1]  # (nb, 2, m)
+    fa, fb = np.fft.fft(za, axis=-1), np.fft.fft(zb, axis=-1)
+    corr = np.conj(np.fft.ifft(np.conj(fa)[:, None, None, :] * fb[None], axis=-1))  # (na, nb, 2, m)
+    corr = np.where(b.closed[None, :, None, None], corr, corr[..., :1])
+    corr = corr.reshape(len(sa), len(sb), 2 * m)
+    sq_a = (np.abs(za) ** 2).sum(axis=1)
+    sq_b = (np.abs(zb[:, 0]) ** 2).sum(axis=1)
+    d2 = (sq_a[:, None, None] + sq_b[None, :, None] - 2 * np.abs(corr)) / m
+    turn = np.angle(corr)
+    return Shapes(np.sqrt(np.maximum(d2, 0.0)), turn, np.cos(turn), np.sin(turn), sb)
 
 
 def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes | None = None):
@@ -134,8 +137,7 @@ def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes 
     geo = geometry if geometry is not None else shapes(a, b)
     bs = b.samples @ rotation.T
     ca, cb = a.samples.mean(axis=1), bs.mean(axis=1)
-    m = a.samples.shape[1]
-    turn = np.angle(np.exp(1j * (geo.turn - np.arctan2(rotation[1, 0], rotation[0, 0]))))
+    na, nb, m = len(ca), len(cb), a.samples.shape[1]
     # where the curves sit: closed curves by their centroids, open ones by their two ends (which
     # tell the two directions of a stroke apart when its shape cannot)
     centres = np.linalg.norm(ca[:, None] - cb[None, :], axis=2)
@@ -144,11 +146,15 @@ def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes 
     gaps = np.linalg.norm(ends_a[:, None, None] - ends_b[None], axis=-1)  # (na, nb, 2, 2)
     ends = gaps.min(axis=-1)  # the nearer pair of ends: a limb turns about the end it is attached by
     place = np.where(b.closed[None, :, None], centres[..., None], ends)
-    score = geo.rms + TURN_WEIGHT * (1.0 - np.cos(turn))
-    score = score + PLACE_WEIGHT * np.repeat(place, m, axis=2)
+    # 1 - cos(own turn - drawing's turn), with the cosine of a difference expanded
+    c, s = rotation[0, 0], rotation[1, 0]
+    score = geo.rms + TURN_WEIGHT * (1.0 - (geo.cos * c + geo.sin * s))
+    score = score.reshape(na, nb, 2, m) + PLACE_WEIGHT * place[..., None]
+    score = score.reshape(na, nb, 2 * m)
     best = np.argmin(score, axis=2)
     shape = np.take_along_axis(score, best[..., None], axis=2)[..., 0]
-    pair_turn = np.take_along_axis(turn, best[..., None], axis=2)[..., 0]
+    own = np.take_along_axis(geo.turn, best[..., None], axis=2)[..., 0] - np.arctan2(s, c)
+    pair_turn = np.angle(np.exp(1j * own))
     flip, shift = np.divmod(best, m)
     size = np.abs(np.log(np.maximum(a.lengths[:, None], 1e-12) / np.maximum(b.lengths[None, :], 1e-12)))
     style = (a.styles[:, None] != b.styles[None, :]).astype(float)
@@ -157,15 +163,17 @@ def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes 
     return cost, flip.astype(bool), shift / m, pair_turn
 
 
-def _procrustes_rotation(a: CurveSet, geo: Shapes, partner, flip, shift) -> np.ndarray:
+def _procrustes_rotation(a: CurveSet, geo: Shapes, b_closed, partner, flip, shift) -> np.ndarray:
     """Rotation that best lays the shapes of b's matched curves (oriented, started, each about its
     centroid) on a's: the drawing's orientation read from its curves, not from where they sit."""
     rows = np.nonzero(partner >= 0)[0]
     if len(rows) == 0:
         return np.eye(2)
-    var = geo.centred
     m = a.samples.shape[1]
-    pb = var[partner[rows], flip[rows].astype(int), np.round(shift[rows] * m).astype(int) % m]  # (r, m, 2)
+    sb = geo.centred_b[partner[rows]]
+    ways = _both_ways(sb, np.array(b_closed)[partner[rows]])[np.arange(len(rows)), flip[rows].astype(int)]
+    starts = np.round(shift[rows] * m).astype(int) % m
+    pb = ways[np.arange(len(rows))[:, None], (np.arange(m)[None, :] + starts[:, None]) % m]  # (r, m, 2)
     pa = a.samples[rows] - a.samples[rows].mean(axis=1, keepdims=True)
     h = pb.reshape(-1, 2).T @ pa.reshape(-1, 2)
     # Found drawings are mostly upright: a prior towards no turn (adds UPRIGHT * |h| * cos(angle)),
@@ -191,32 +199,30 @@ def _assign(cost: np.ndarray):
     return partner
 
 
-def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rounds: int = 3) -> PairMatch:
-    """Match b's curves to a's: a few start turns (or the one given), each refined by Procrustes."""
-    starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]
+def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rounds: int = 4) -> PairMatch:
+    """Match b's curves to a's: the best of a few start turns (or the one given), refined by Procrustes."""
     geo = shapes(a, b)
-    best: PairMatch | None = None
+    starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]
+    tried = []
     for r in starts:
-        for _ in range(rounds):
-            cost, flip, shift, _ = pair_costs(a, b, r, geo)
-            partner = _assign(cost)
-            rows = np.nonzero(partner >= 0)[0]
-            fl = np.zeros(len(partner), bool)
-            sh = np.zeros(len(partner))
-            fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]
-            new_r = _procrustes_rotation(a, geo, partner, fl, sh)
-            if np.allclose(new_r, r, atol=1e-6):
-                break
-            r = new_r
         cost, flip, shift, turn = pair_costs(a, b, r, geo)
         partner = _assign(cost)
-        match = _summarise(cost, flip, shift, turn, partner, r)
-        if best is None or match.residual < best.residual - 1e-12:
-            best = match
-        if match.residual < 0.05:  # a clean fit: the other start turns cannot do better in any way that matters
+        rows = np.nonzero(partner >= 0)[0]
+        tried.append((float(cost[rows, partner[rows]].mean()), r))
+    r = min(tried, key=lambda t: t[0])[1]
+    for _ in range(rounds):
+        cost, flip, shift, _ = pair_costs(a, b, r, geo)
+        partner = _assign(cost)
+        rows = np.nonzero(partner >= 0)[0]
+        fl = np.zeros(len(partner), bool)
+        sh = np.zeros(len(partner))
+        fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]
+        new_r = _procrustes_rotation(a, geo, b.closed, partner, fl, sh)
+        if np.allclose(new_r, r, atol=1e-6):
             break
-    assert best is not None
-    return best
+        r = new_r
+    cost, flip, shift, turn = pair_costs(a, b, r, geo)
+    return _summarise(cost, flip, shift, turn, _assign(cost), r)
 
 
 def _summarise(cost, flip, shift, turn, partner, rotation) -> PairMatch:
@@ -224,12 +230,13 @@ def _summarise(cost, flip, shift, turn, partner, rotation) -> PairMatch:
     rows = np.nonzero(partner >= 0)[0]
     chosen = np.full(na, np.inf)
     chosen[rows] = cost[rows, partner[rows]]
+    # the next choice for row j: any other b curve, or any other a curve for its partner
+    others = cost.copy()
+    others[rows, partner[rows]] = np.inf
+    runner = np.minimum(others.min(axis=1, initial=np.inf)[rows], others.min(axis=0, initial=np.inf)[partner[rows]])
     margin = np.zeros(na)
-    for j in rows:  # the next choice for row j: any other b curve, or any other a curve for its partner
-        other_b = np.delete(cost[j], partner[j])
-        other_a = np.delete(cost[:, partner[j]], j)
-        runner = min(other_b.min(initial=np.inf), other_a.min(initial=np.inf))
-        margin[j] = 1.0 if not np.isfinite(runner) else max(0.0, 1.0 - chosen[j] / max(runner, 1e-12))
+    ratio = chosen[rows] / np.maximum(runner, 1e-12)
+    margin[rows] = np.where(np.isfinite(runner), np.maximum(0.0, 1.0 - ratio), 1.0)
     fl = np.zeros(na, bool)
     sh = np.zeros(na)
     fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]

@@ -70,6 +70,18 @@ def _reference(drawings, matches) -> int:
     return candidates[int(np.argmin(spread))]
 
 
+def _backwards(match: PairMatch, n_b: int) -> PairMatch:
+    """The curve matching of a pair read from the other side (partners and residual only)."""
+    partner = np.full(n_b, -1)
+    rows = np.nonzero(match.partner >= 0)[0]
+    partner[match.partner[rows]] = rows
+    cost = np.full(n_b, np.inf)
+    cost[match.partner[rows]] = match.cost[rows]
+    zeros = np.zeros(n_b)
+    left = [int(j) for j in np.nonzero(match.partner < 0)[0]]
+    return PairMatch(partner, zeros.astype(bool), zeros, cost, zeros, match.rotation.T, zeros, left, match.residual)
+
+
 def _cycle_notes(ref, matches, kept, names) -> tuple[np.ndarray, list[str]]:
     """(n_d, n_kept) False where reference -> i -> k disagrees with reference -> k for some i."""
     n_d = len(matches)
@@ -186,11 +198,13 @@ def correspond(
         raise CorrespondenceError(f"reference must be a drawing index in [0, {n_d - 1}], got {reference!r}")
     sets = [prepare(d) for d in drawings]
     matches: list[list] = [[None] * n_d for _ in range(n_d)]
-    for a in range(n_d):
-        for b in range(n_d):
-            if a != b:
-                matches[a][b] = match_pair(sets[a], sets[b])
+    for a in range(n_d):  # each unordered pair once; b -> a reads the same match backwards
+        for b in range(a + 1, n_d):
+            matches[a][b] = match_pair(sets[a], sets[b])
+            matches[b][a] = _backwards(matches[a][b], len(drawings[b].curves))
     ref = _reference(drawings, matches) if reference is None else int(reference)
+    for k in range(ref):  # the reference's own matches in full (flips, starts, turns from its side)
+        matches[ref][k] = match_pair(sets[ref], sets[k])
     others = [k for k in range(n_d) if k != ref]
     n_ref = len(drawings[ref].curves)
     kept = [j for j in range(n_ref) if all(matches[ref][k].partner[j] >= 0 for k in others)]
