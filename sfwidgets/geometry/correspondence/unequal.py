@@ -1,9 +1,9 @@
 """Drawings with unequal curve counts: name the curves left over and propose a merge, split or drop.
 
 A curve left over in drawing k that continues a matched curve (their ends meet) and together
-with it lies closer to the reference's curve is proposed for a merge; a reference curve with no
-partner in drawing k whose neighbour's partner also covers it is proposed as a split of that
-partner; anything else is proposed for dropping.
+with it comes closer to the length of the reference's curve is proposed for a merge; a reference
+curve with no partner in drawing k that continues a neighbour whose partner is as long as the
+two together is proposed as a split of that partner; anything else is proposed for dropping.
 """
 
 from __future__ import annotations
@@ -33,10 +33,9 @@ class Proposal:
         return self.text
 
 
-def _chamfer(p: np.ndarray, q: np.ndarray) -> float:
-    """Mean distance from each point of p to the nearest of q, and back (symmetric)."""
-    d = np.linalg.norm(p[:, None, :] - q[None, :, :], axis=2)
-    return float(0.5 * (d.min(axis=1).mean() + d.min(axis=0).mean()))
+def _size_gap(a: float, b: float) -> float:
+    """How far apart two curve lengths (shares of their drawings' total) are, as |log(a / b)|."""
+    return float(abs(np.log(max(a, 1e-12) / max(b, 1e-12))))
 
 
 def _ends(s: CurveSet, c: int) -> np.ndarray:
@@ -58,16 +57,14 @@ def _touching(s: CurveSet, c: int, candidates) -> list[int]:
 
 def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: str, name_ref: str) -> list[Proposal]:
     """Proposals for drawing k's curves left over and the reference's curves without a partner in k."""
-    rot = match.rotation
-    b = other.samples @ rot.T
     partner_of = {int(p): j for j, p in enumerate(match.partner) if p >= 0}
     out: list[Proposal] = []
     for e in match.leftover:
         best = None
         for nb in _touching(other, e, partner_of):
             j = partner_of[nb]
-            alone = _chamfer(ref.samples[j], b[nb])
-            merged = _chamfer(ref.samples[j], np.vstack([b[nb], b[e]]))
+            alone = _size_gap(ref.lengths[j], other.lengths[nb])
+            merged = _size_gap(ref.lengths[j], other.lengths[nb] + other.lengths[e])
             if merged < alone and (best is None or merged < best[0]):
                 best = (merged, nb, j)
         if best is not None:
@@ -96,8 +93,8 @@ def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: st
         best = None
         for nj in _touching(ref, j, [i for i in range(len(ref.samples)) if match.partner[i] >= 0]):
             nb = int(match.partner[nj])
-            alone = _chamfer(ref.samples[nj], b[nb])
-            both = _chamfer(np.vstack([ref.samples[nj], ref.samples[j]]), b[nb])
+            alone = _size_gap(ref.lengths[nj], other.lengths[nb])
+            both = _size_gap(ref.lengths[nj] + ref.lengths[j], other.lengths[nb])
             if both < alone and (best is None or both < best[0]):
                 best = (both, nb, nj)
         if best is not None:
