@@ -4,6 +4,7 @@
 // curves; then click the curve where it should start) and Leave out. The session's report is
 // shown next to the drawing it concerns. Messages carry the drawing's id (uid) and the curve's
 // index in its file, which do not change when other curves move; Python echoes `seq`.
+import { autoMatchButton, markUnsure } from "./auto_match.js";
 import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fmt as fmtTo, toDrawing, toScreen } from "./coords.js";
@@ -132,7 +133,13 @@ function render({ model, el: host }) {
   );
   const famText = el("div", { class: "sfw-hint", "data-testid": "sfw-import-family" });
   const status = el("div", { class: "sfw-status", "data-testid": "sfw-status", role: "status" });
-  footer.append(bMatch, bFamily);
+  const bAuto = autoMatchButton(
+    (m) => kit.send(m),
+    () => {
+      status.textContent = "Matching automatically...";
+    },
+  );
+  footer.append(bAuto, bMatch, bFamily);
   root.append(hint, cardsBox, summary, general, footer, famText, status);
   host.appendChild(root);
 
@@ -281,7 +288,11 @@ function render({ model, el: host }) {
     if (picking && !cards.some((c) => c.uid === picking.uid)) picking = null;
     stages.clear();
     cardsBox.textContent = "";
-    for (const c of cards) cardsBox.appendChild(drawCard(c, palette));
+    for (const c of cards) {
+      const box = drawCard(c, palette);
+      markUnsure(box, c);
+      cardsBox.appendChild(box);
+    }
     const s = model.get("summary") || {};
     summary.textContent = s.text || "";
     general.textContent = "";
@@ -289,6 +300,7 @@ function render({ model, el: host }) {
     famText.textContent = s.family || "";
     bFamily.disabled = !s.ready;
     bMatch.disabled = !(s.n >= 2);
+    bAuto.disabled = !(s.n >= 2);
     root.dataset.cards = String(cards.length);
     root.dataset.readyToMake = s.ready ? "1" : "0";
   }

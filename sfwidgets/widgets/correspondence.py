@@ -21,6 +21,7 @@ import traitlets
 
 from ..geometry.drawing import Drawing
 from ..importing import CURVE_COLORS, ImportSession, ImportSessionError
+from ..importing.automatic import match_automatically
 from . import _assets
 from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
 from ._family_maker import FamilyMaker, issue_json, session_of
@@ -37,6 +38,8 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
     points_per_curve : None (automatic), an int for every curve, or one int per curve.
     names : names of the drawings (when a list of Drawings is given).
     size : width and height of each drawing's stage, in pixels.
+    automatic : start from :func:`sfwidgets.correspond`'s proposal: curves ordered, flipped and
+        started, and its anchors placed (``editor.correspondence_found`` is the correspondence).
     """
 
     _esm = _assets.esm("correspondence.js")
@@ -56,8 +59,8 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
     seq = traitlets.Int(0).tag(sync=True)
     family = traitlets.Any(None, allow_none=True, help="the Family made last (button or to_family)")
 
-    def __init__(self, drawings, points_per_curve=None, names=None, size: int = 286, **kwargs):
-        check_kwargs("CorrespondenceEditor", kwargs, ("drawings", "points_per_curve", "names", "size"))
+    def __init__(self, drawings, points_per_curve=None, names=None, size: int = 286, automatic: bool = False, **kwargs):
+        check_kwargs("CorrespondenceEditor", kwargs, ("drawings", "points_per_curve", "names", "size", "automatic"))
         if not isinstance(size, numbers.Integral) or isinstance(size, bool) or size < 120:
             raise ValueError(f"size must be an integer number of pixels >= 120, got {size!r}")
         if isinstance(drawings, (list, tuple)):
@@ -71,7 +74,12 @@ class CorrespondenceEditor(OpensWithFullState, FamilyMaker, HandlesMessages, any
             session = session_of(drawings, "CorrespondenceEditor")
             if points_per_curve is not None:
                 session.points_per_curve = points_per_curve
+        if not isinstance(automatic, bool):
+            raise TypeError(f"CorrespondenceEditor: automatic must be True or False, got {automatic!r}")
+        # start from sf.correspond's proposal (order, flips, starts and anchors) when asked
+        found = match_automatically(session) if automatic else None
         super().__init__(**kwargs)
+        self.correspondence_found = found
         self.session = session
         self.size = int(size)
         self.palette = list(CURVE_COLORS)

@@ -20,6 +20,7 @@ import numpy as np
 import traitlets
 
 from ..importing import CURVE_COLORS, ImportSession
+from ..importing.automatic import match_automatically, unsure_file_curves
 from . import _assets
 from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
 from ._family_maker import FamilyMaker, issue_json
@@ -31,7 +32,7 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
 
     _esm = _assets.esm("importer.js")
     _css = _assets.css() + _assets.css("import.css")
-    _message_types = ("family", "match", "remove", "place", "flip", "start", "leave_out", "use")
+    _message_types = ("family", "match", "auto_match", "remove", "place", "flip", "start", "leave_out", "use")
     _echoes_seq = True
     _message_owner = "ImportPanel"
 
@@ -54,7 +55,9 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         report = session.report()
         cards = []
         for k, name in enumerate(session.names):
-            cards.append(self._card(session, k, name, report.drawings[k]))
+            card = self._card(session, k, name, report.drawings[k])
+            card["unsure"] = sorted(self._panel.unsure.get(session.uid(k), ()))
+            cards.append(card)
         n = len(session)
         errors = report.errors
         if errors:
@@ -120,6 +123,10 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
                 f"it is panel.family in Python."
             )
             return
+        if kind == "auto_match":
+            c = self._panel.match_automatically()
+            self.status = c.report
+            return
         if kind == "match":
             session.match_first()
             self.status = "Matched directions and starts to the first drawing (a guess: check it)."
@@ -164,6 +171,7 @@ class ImportPanel(FamilyMaker, widgets.VBox):
     """
 
     family = traitlets.Any(None, allow_none=True, help="the Family made last (button or to_family)")
+    correspondence_found = traitlets.Any(None, allow_none=True, help="the last match_automatically result")
 
     def __init__(self, files=(), tolerance: float = 0.1, session: ImportSession | None = None, **kwargs):
         check_kwargs("ImportPanel", kwargs, ("files", "tolerance", "session"))
@@ -172,6 +180,7 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         if session is not None and not isinstance(session, ImportSession):
             raise TypeError(f"ImportPanel: session must be an ImportSession, got {type(session).__name__}")
         self.session = session if session is not None else ImportSession(files, tolerance=tolerance)
+        self.unsure: dict[int, set[int]] = {}  # drawing id -> file curves Match automatically was unsure about
         self.upload = widgets.FileUpload(
             accept=".svg,image/svg+xml",
             multiple=True,
@@ -214,6 +223,20 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         with self.session.batch():
             for f in files:
                 self.session.add_file(f)
+
+    def match_automatically(self, **options):
+        """Arrange the curves and place anchors by :func:`sfwidgets.correspond` (the "Match automatically" button).
+
+        Returns the :class:`~sfwidgets.Correspondence` (also ``panel.correspondence_found``); curves it
+        is unsure about are marked in the view until the next automatic match. Every manual tool
+        works on top of the result.
+        """
+        c = match_automatically(self.session, **options)
+        marks = unsure_file_curves(c)
+        self.unsure = {self.session.uid(k): marks[k] for k in range(len(marks))}
+        self.correspondence_found = c
+        self.view.refresh()
+        return c
 
     def report(self):
         """The session's report: what does not match, per drawing, in plain words."""

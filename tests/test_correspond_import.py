@@ -1,0 +1,88 @@
+"""Match automatically in the import tools: ImportPanel's message and CorrespondenceEditor(automatic=True)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sfwidgets as sf
+from sfwidgets.geometry.correspondence.truth import score, scramble
+from sfwidgets.importing.automatic import match_automatically
+
+
+@pytest.fixture(scope="module")
+def scrambled():
+    ex = sf.examples.load("flowers")
+    rng = np.random.default_rng(11)
+    return [scramble(d, rng, turn_degrees=20) for d in ex.drawings[:3]]
+
+
+def test_panel_message_arranges_the_session_and_places_anchors(scrambled):
+    panel = sf.ImportPanel(files=[s.drawing.to_svg() for s in scrambled])
+    session = panel.session
+    assert not session.report().ok  # curves in any order: not registrable as they come
+    panel.view._on_msg(panel.view, {"type": "auto_match", "seq": 4}, [])
+    c = panel.correspondence_found
+    assert panel.view.seq == 4 and panel.view.status.startswith("Matched 8 curves across 3 drawings")
+    for k in range(3):
+        assert session.order(k) == c.curve_map[k]
+        assert [session.flipped(k)[b] for b in c.curve_map[k]] == c.reversed[k]
+    assert len(session.anchors) == len(c.anchors) > 0
+    assert session.report().ok
+    registered = session.registered()
+    sf.geometry.check_registered(registered)
+    # what the panel's registration gives is close to the correspondence's own drawings
+    spread = np.ptp(c.drawings[0].points, axis=0).max()
+    for a, b in zip(registered, c.drawings):
+        assert a.counts == b.counts
+        assert np.median(np.linalg.norm(a.points - b.points, axis=1)) < 0.03 * spread
+    # the file drawings are the scrambled ones (through SVG): the truth is recovered
+    sc = score(c, scrambled)
+    assert sc.right == sc.total
+    cards = panel.view.cards
+    assert all("unsure" in card for card in cards)
+
+
+def test_manual_tools_work_on_top_of_the_proposal(scrambled):
+    panel = sf.ImportPanel(files=[s.drawing.to_svg() for s in scrambled])
+    panel.match_automatically()
+    session = panel.session
+    b = session.order(1)[0]
+    before = session.flipped(1)[b]
+    panel.view._on_msg(panel.view, {"type": "flip", "uid": session.uid(1), "curve": b, "seq": 5}, [])
+    assert session.flipped(1)[b] != before
+    panel.view._on_msg(panel.view, {"type": "leave_out", "uid": session.uid(2), "curve": session.order(2)[-1]}, [])
+    assert len(session.order(2)) == len(session.order(0)) - 1
+    assert not session.report().ok  # now the counts differ, and the report says so
+
+
+def test_unsure_curves_are_marked_on_their_file_curves(scrambled, monkeypatch):
+    import sfwidgets.geometry.correspondence.result as result
+
+    monkeypatch.setattr(result, "LOW_CONFIDENCE", 1.01)  # every curve below it: all are marked
+    panel = sf.ImportPanel(files=[s.drawing.to_svg() for s in scrambled])
+    c = panel.match_automatically()
+    assert c.low_confidence == list(range(len(c.counts)))
+    for k, card in enumerate(panel.view.cards):
+        assert card["unsure"] == sorted(c.curve_map[k])
+    assert "Unsure about curve 0" in c.report
+
+
+def test_editor_starts_from_the_proposed_anchors(scrambled):
+    drawings = [s.drawing for s in scrambled]
+    editor = sf.CorrespondenceEditor(drawings, automatic=True)
+    c = editor.correspondence_found
+    assert len(editor.anchors) == len(c.anchors) > 0
+    assert editor.session.report().ok
+    plain = sf.CorrespondenceEditor(drawings)
+    assert plain.correspondence_found is None and plain.anchors == []
+    with pytest.raises(TypeError, match="automatic must be True or False"):
+        sf.CorrespondenceEditor(drawings, automatic="yes")
+
+
+def test_unreadable_drawing_is_named():
+    session = sf.ImportSession()
+    session.add_file("<svg", name="broken.svg")
+    session.add_file(sf.examples.load("hands").drawings[0].to_svg(), name="ok.svg")
+    with pytest.raises(sf.importing.ImportSessionError, match="broken.svg. could not be read"):
+        match_automatically(session)
