@@ -27,14 +27,18 @@ def _distance_to_polyline(points, curve, closed):
     return np.linalg.norm(points[:, None] - (a[None] + t[..., None] * d[None]), axis=2).min(axis=1)
 
 
-@pytest.mark.parametrize("name", ["hands", "flowers", "glyph_s5"])
-def test_scrambled_sets_recover_the_truth(name):
+# (median, 95th percentile) error limits; glyph_s5's are below what arc length alone gives there
+# (0.7 % / 1.6 % without the direction and turning terms of the dense matching)
+@pytest.mark.parametrize(
+    "name, median, p95", [("hands", 0.02, 0.08), ("flowers", 0.02, 0.08), ("glyph_s5", 0.005, 0.012)]
+)
+def test_scrambled_sets_recover_the_truth(name, median, p95):
     scr = _scrambled(name, seed=3, count=3)
     c = correspond([s.drawing for s in scr])
     sc = score(c, scr)
     assert sc.right == sc.total  # every curve to its partner, the right way round
-    assert np.median(sc.errors) < 0.02
-    assert np.percentile(sc.errors, 95) < 0.08
+    assert np.median(sc.errors) < median
+    assert np.percentile(sc.errors, 95) < p95
 
 
 def test_result_is_registered_and_on_the_input_curves():

@@ -178,7 +178,8 @@ def correspond(
         drawings with the most common curve count.
     points_per_curve : None (per curve, the largest input point count), or an int for all curves.
     anchors_per_curve : how many anchors to propose per curve, at the reference's sharpest turns
-        (closed curves also get their start).
+        (closed curves: their start is one of them); at most a quarter of the curve's smallest
+        input point count, so a short curve keeps points between its anchors.
     names : the drawings' names for the report (default "drawing k").
 
     Curves that have no partner in every drawing are left out of the result and named, with a
@@ -232,7 +233,8 @@ def correspond(
         frac = vertex_fractions(ref_curve, closed) if n_out == len(ref_curve) else even_fractions(n_out, closed)
         curve_map[ref][jj] = j
         out_curves[ref].append(at_fractions(ref_curve, closed, frac))
-        anchor_t = _anchor_fractions(ref_curve, closed, anchors_per_curve)
+        # a short curve gets fewer anchors: each needs points of its own between its neighbours
+        anchor_t = _anchor_fractions(ref_curve, closed, min(anchors_per_curve, min(sizes) // 4))
         entries = {ref: anchor_t}
         for k in others:
             m = matches[ref][k]
