@@ -292,7 +292,8 @@ export function tugStep(state, start, pointIndex, target, { maxIter = 64, tol = 
   let blocked = false;
   let it = 0;
   const n = nMax;
-  while (it < maxIter && dist >= stopTol) {
+  while (it < maxIter && dist > stopTol) {
+    // within stopTol (0 included) is reached, not blocked
     const support = [];
     const supportLam = [];
     for (let i = 0; i < n; i++) {

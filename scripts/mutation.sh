@@ -6,7 +6,8 @@
 #   bash scripts/mutation.sh --list          # the modules and the tests each one runs
 #
 # Each module runs in its own scratch copy (build/mutation/<module>/: sfwidgets, tests and a
-# setup.cfg that names the file to mutate and the test files that cover it), under nice -n 10,
+# setup.cfg that names the file to mutate and the test files that cover it), under nice -n 10
+# (MUTATION_NICE=15 for 15),
 # with one worker unless MUTATION_CHILDREN says otherwise. mutmut first runs the module's tests
 # once to learn which test calls which function; each mutant then runs only the tests that
 # reach the mutated function. The result per module is build/mutation/<module>.txt: the
@@ -15,6 +16,7 @@
 # Hypothesis runs derandomized (CI=1), so a mutant meets the same examples on every run; tests
 # marked slow (the long kill and fuzz loops) and SUBPROCESS_TESTS are left out.
 #
+#   PYTHON=/path/to/venv/bin/python bash scripts/mutation.sh journal   # another venv (default: ./.venv)
 #   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
 # runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
 # 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
@@ -22,8 +24,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
+# the Python that has mutmut and the test dependencies: $PYTHON, else the repository's .venv
 PY=${PYTHON:-$ROOT/.venv/bin/python}
-[ -x "$PY" ] || PY=/work/main/.venv/bin/python
+if [ ! -x "$PY" ]; then
+  echo "mutation.sh: no Python at $PY; make the repository's .venv or set PYTHON=/path/to/python" >&2
+  exit 2
+fi
 MUTMUT="$(dirname "$PY")/mutmut"
 OUT=${MUTATION_DIR:-$ROOT/build/mutation}
 CHILDREN=${MUTATION_CHILDREN:-1}
@@ -91,7 +97,7 @@ run_module() {
   } >"$dir/setup.cfg"
   echo "== $name ($file): $(date +%H:%M:%S)"
   # set -f: the sample's globs go to mutmut unexpanded
-  (set -f; cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n 10 "$MUTMUT" run --max-children "$CHILDREN" ${MUTATION_SAMPLE:-} \
+  (set -f; cd "$dir" && env -u PYTHONPATH CI=1 PYTHONHASHSEED=0 nice -n "${MUTATION_NICE:-10}" "$MUTMUT" run --max-children "$CHILDREN" ${MUTATION_SAMPLE:-} \
      >"$dir/run.log" 2>&1) || echo "   mutmut exited with $? (see $dir/run.log)"
   (cd "$dir" && env -u PYTHONPATH "$PY" "$ROOT/tools/mutation_report.py" "$name" "$file") >"$OUT/$name.txt"; head -1 "$OUT/$name.txt"
 }

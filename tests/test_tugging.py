@@ -61,6 +61,18 @@ def test_tug_stays_inside_and_never_moves_away(space_rng, seed, reach):
     )
 
 
+@pytest.mark.parametrize("engine", ["scalar", "numpy"])
+def test_tol_0_at_the_target_is_reached_not_blocked(engine):
+    """A corner drawing dragged to its own corner with tol=0: distance 0 is within tol, so no step
+    and not blocked (both engines; the JS twin in tests/js/tug_math.test.mjs). Kills the loop test
+    `dist >= tol` (it ran a step, found nothing better and said blocked at distance 0)."""
+    space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
+    res = tug(space, [1.0, 0.0, 0.0], 0, TRI[0], tol=0.0, engine=engine)
+    assert (res.blocked, res.iterations, res.distance) == (False, 0, 0.0)
+    inside = tug(space, [0.8, 0.1, 0.1], 0, [0.5, 0.3], tol=0.0, engine=engine)
+    assert (inside.blocked, inside.iterations, inside.distance) == (False, 1, 0.0)  # one exact step
+
+
 def test_reaches_a_target_inside_and_projects_a_target_outside():
     space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
     w = np.array([0.8, 0.1, 0.1])

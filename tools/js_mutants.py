@@ -26,9 +26,15 @@ NODE = shutil.which("node") or "/usr/bin/node"
 BUGS = [
     (
         "tug_math.js",
-        "while (it < maxIter && dist >= stopTol)",
-        "while (it <= maxIter && dist >= stopTol)",
+        "while (it < maxIter && dist > stopTol)",
+        "while (it <= maxIter && dist > stopTol)",
         "one iteration past maxIter",
+    ),
+    (
+        "tug_math.js",
+        "while (it < maxIter && dist > stopTol)",
+        "while (it < maxIter && dist >= stopTol)",
+        "tol 0 exactly at the target: a step is tried and the tug reports blocked",
     ),
     (
         "tug_math.js",

@@ -117,7 +117,7 @@ def tug_single(
     history = [dist]
     blocked = False
     it = 0
-    while it < max_iter and dist >= tol:
+    while it < max_iter and dist > tol:  # within tol (0 included) is reached, not blocked
         rows = simplex_rows[s]
         support = {v: lv for v, lv in zip(rows, loc) if lv > ZERO}
         sv = list(support)

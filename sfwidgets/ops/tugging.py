@@ -189,7 +189,8 @@ def tug(
 
     point_index: an int (target_xy (2,)) or a list of h ints (target_xy (h, 2)). pinned: point
     indices to hold where they are. simplex: a mesh simplex containing w (skips point location).
-    tol: stop when the handles are this close (default 1e-9 x the handles' extent over the mesh).
+    tol: stop when the handles are this close or closer, not blocked (default 1e-9 x the handles'
+    extent over the mesh; 0 stops only at the exact target).
     engine: "scalar" (one handle, no pins: plain-float loop of `tug_scalar`, the fast path),
     "numpy" (the vectorised loop, any handles and pins) or "auto" (scalar where it applies).
     """
@@ -252,7 +253,7 @@ def tug(
     history = [dist]
     blocked = False
     it = 0
-    while it < max_iter and dist >= tol:
+    while it < max_iter and dist > tol:  # within tol (0 included) is reached, not blocked
         verts = sa[s]
         support = verts[(lam > ZERO) & (verts >= 0)]
         cand = incidence[support[0]]

@@ -82,6 +82,9 @@ test("edge parameters: maxIter 0, 1 and 2, a zero-length drag, a blocked start",
   assert.equal(here.iterations, 0);
   assert.equal(here.blocked, false);
   assert.equal(here.distance, 0);
+  const exact = tugStep(state, start, 0, [0, 0], { tol: 0 }); // tol 0 at the target: reached
+  assert.equal(exact.iterations, 0);
+  assert.equal(exact.blocked, false, "tol 0 exactly at the target is not blocked");
   const stuck = tugStep(state, start, 0, [-1, -1]); // away from the strip: nothing gets closer
   assert.equal(stuck.iterations, 0);
   assert.equal(stuck.blocked, true);
