@@ -45,7 +45,7 @@ MODULES=(
   "drawing|sfwidgets/geometry/drawing.py|tests/test_svg_read.py tests/test_rendering.py tests/test_family.py"
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
   "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
-  "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py"
+  "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py tests/test_mutation_kills_tugging.py"
   "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"

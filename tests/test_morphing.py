@@ -184,3 +184,31 @@ def test_bad_ends_and_steps_are_refused(space_rng, seed, data):
     steps = data.draw(st.one_of(not_integers, st.integers(max_value=1), st.integers(min_value=100_001)))
     with pytest.raises(ValueError, match="steps must be an integer >= 2 and <= 100,000"):
         morph(space, a, a, steps=steps)
+
+
+def test_dijkstra_path_is_the_shortest_vertex_path_in_image_space():
+    """The mesh-graph path is the shortest in image space, against an independent Dijkstra on the
+    mesh edges weighted by the distance of their vertex images (the drawings are stretched 10:1,
+    so the path with fewest edges is not the shortest). Kills `_image_graph__mutmut_10` (every
+    edge weighted by the distance of its second vertex to itself, 0: any path is "shortest")."""
+    stretched = [Drawing([np.array(p)]) for p in ([[0.0, 0.0]], [[10.0, 0.0]], [[0.0, 1.0]])]
+    lev = subdivision_level(2, 4)
+    w = lev.weights
+    legal = ~((w[:, 2] >= 0.3) & (np.abs(w[:, 0] - w[:, 1]) <= 0.15))
+    space = make_space(complex_from_labels(2, 4, legal), stretched)
+    a, b = np.array([0.6, 0.05, 0.35]), np.array([0.05, 0.6, 0.35])
+    res = morph(space, a, b, steps=4, shorten=False)
+    mesh, images = space.mesh, space.vertex_images
+    g = nx.Graph()
+    e = mesh.edges
+    g.add_weighted_edges_from(
+        zip(e[:, 0].tolist(), e[:, 1].tolist(), np.linalg.norm(images[e[:, 0]] - images[e[:, 1]], axis=1).tolist())
+    )
+    ends = {"a": a, "b": b}
+    for name, wt in ends.items():
+        simplex = mesh.simplices[int(mesh.locate(wt[None])[0][0])]
+        here = space.render_weights(wt[None]).reshape(-1)
+        for v in simplex:
+            g.add_edge(name, int(v), weight=float(np.linalg.norm(here - images[int(v)])))
+    shortest = nx.dijkstra_path_length(g, "a", "b")
+    assert res.dijkstra_length == pytest.approx(shortest, rel=1e-9)
