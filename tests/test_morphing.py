@@ -212,3 +212,23 @@ def test_dijkstra_path_is_the_shortest_vertex_path_in_image_space():
             g.add_edge(name, int(v), weight=float(np.linalg.norm(here - images[int(v)])))
     shortest = nx.dijkstra_path_length(g, "a", "b")
     assert res.dijkstra_length == pytest.approx(shortest, rel=1e-9)
+
+
+def test_relax_pulls_a_bent_path_straight():
+    """`_relax` moves interior points to their neighbours' midpoint when that is shorter and
+    inside: a 3-point path ends exactly on the chord, a 5-point zigzag within 1e-9 of its length.
+    Kills `_relax__mutmut_50` (`+ X`: every trial point leaves the weight plane, so nothing
+    moves), `_relax__mutmut_40` (first step 2.0 reflects the point: never shorter, so only the
+    halving steps move it, 2**-16 short after 16 sweeps) and `_relax__mutmut_10` (every point at
+    once instead of odd then even)."""
+    from sfwidgets.ops.morphing import _length, _relax
+
+    space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
+    a, b = np.array([0.8, 0.1, 0.1]), np.array([0.1, 0.1, 0.8])
+    bend = np.array([0.05, -0.05, 0.0])
+    P = np.stack([a, (a + b) / 2 + bend, b])
+    np.testing.assert_allclose(_relax(space, P)[1], (a + b) / 2, atol=1e-15)
+    t = np.linspace(0, 1, 5)[:, None]
+    zigzag = (1 - t) * a + t * b + np.array([0, 1, -1, 1, 0])[:, None] * bend
+    straight = float(space.image_distance(a, b)[0])
+    assert _length(space, _relax(space, zigzag)) == pytest.approx(straight, abs=1e-9)
