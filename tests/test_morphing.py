@@ -219,8 +219,7 @@ def test_relax_pulls_a_bent_path_straight():
     inside: a 3-point path ends exactly on the chord, a 5-point zigzag within 1e-9 of its length.
     Kills `_relax__mutmut_50` (`+ X`: every trial point leaves the weight plane, so nothing
     moves), `_relax__mutmut_40` (first step 2.0 reflects the point: never shorter, so only the
-    halving steps move it, 2**-16 short after 16 sweeps) and `_relax__mutmut_10` (every point at
-    once instead of odd then even)."""
+    halving steps move it, 2**-16 short after 16 sweeps)."""
     from sfwidgets.ops.morphing import _length, _relax
 
     space = make_space(SimplicialComplex(np.eye(3), [(0, 1, 2)]), CORNERS)
