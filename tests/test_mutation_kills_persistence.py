@@ -28,3 +28,14 @@ def test_a_folder_in_place_of_a_family_file_is_a_family_file_error(tmp_path):
     (tmp_path / "fam.json").mkdir()
     with pytest.raises(FamilyFileError, match="is a folder, not a regular file"):
         file_digest(tmp_path / "fam.json")
+
+
+def test_file_digest_of_a_file_without_a_history_is_empty(tmp_path):
+    """A JSON file with neither `events` nor `history_sha256` (another program's, a damaged
+    one) has no history: "" (kills file_digest__mutmut_20: `or` for `and` raised a KeyError)."""
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"format": "something else", "events": "not a list"}))
+    assert file_digest(other) == ""
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps({"format": "sfwidgets-family"}))
+    assert file_digest(bare) == ""
