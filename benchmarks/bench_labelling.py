@@ -37,7 +37,7 @@ import json  # noqa: E402
 import math  # noqa: E402
 import platform  # noqa: E402
 import time  # noqa: E402
-from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor, as_completed  # noqa: E402
 from functools import cache  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -396,6 +396,18 @@ def tables_of(path: Path, budgets=None) -> None:
     print_tables(summary, cfg["sets"], cfg["strategies"], budgets)
 
 
+def read_rows(path: Path, budgets) -> list[dict]:
+    """Rows of earlier sessions in a rows file (one JSON row a line), of the sessions that were
+    scored at every one of `budgets` (their rows at those budgets only)."""
+    if not path.exists():
+        return []
+    rows = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    by_session: dict[tuple, dict] = {}
+    for r in rows:
+        by_session.setdefault((r["set"], r["strategy"], r["seed"]), {})[r["budget"]] = r
+    return [b[x] for b in by_session.values() if set(budgets) <= set(b) for x in sorted(budgets)]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1 seed, 3 sets, budgets 10..100")
@@ -412,6 +424,13 @@ def main() -> None:
     ap.add_argument("--budgets", type=int, nargs="+", default=None)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out", default="benchmarks/results/labelling.json")
+    ap.add_argument(
+        "--rows",
+        metavar="JSONL",
+        default=None,
+        help="append each session's rows to this file as the session finishes (default: OUT with "
+        "suffix .rows.jsonl), so a stopped run keeps what it measured; sessions already there are skipped",
+    )
     ap.add_argument(
         "--tables-of",
         metavar="JSON",
@@ -430,17 +449,26 @@ def main() -> None:
     # the costly sessions (4 drawings, complexes on fine levels) first, so the pool ends evenly
     tasks = [(n, s, seed, budgets) for n in sets for s in args.strategies for seed in seeds]
     tasks.sort(key=lambda t: (-len(sf.examples.load(t[0]).drawings), t[1] != "adaptive"))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    rows_path = Path(args.rows) if args.rows else out.with_suffix(".rows.jsonl")
+    done = read_rows(rows_path, budgets)
+    rows = [r for r in done if (r["set"], r["strategy"], r["seed"]) in {t[:3] for t in tasks}]
+    todo = [t for t in tasks if t[:3] not in {(r["set"], r["strategy"], r["seed"]) for r in rows}]
+    if len(todo) < len(tasks):
+        print(f"{len(tasks) - len(todo)} sessions read from {rows_path}; {len(todo)} to run")
     t0 = time.perf_counter()
-    rows = []
-    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        for got in pool.map(run_task, tasks):
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool, rows_path.open("a") as log:
+        for future in as_completed([pool.submit(run_task, t) for t in todo]):
+            got = future.result()
             rows += got
+            for r in got:  # each session's rows as it ends: a stopped run keeps them
+                log.write(json.dumps(_finite(r)) + "\n")
+            log.flush()
     wall = time.perf_counter() - t0
     summary = summarise(rows, sets, args.strategies, seeds, budgets)
     print_tables(summary, sets, args.strategies, budgets)
-    print(f"\n{len(tasks)} sessions in {wall:.0f} s wall on {args.jobs} processes")
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
+    print(f"\n{len(todo)} sessions in {wall:.0f} s wall on {args.jobs} processes")
     payload = {
         "machine": machine(),
         "wall_seconds": round(wall, 1),

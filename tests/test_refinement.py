@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import sfwidgets as sf
-from sfwidgets.authoring.cutting import cut_complex, staircase
+from sfwidgets.authoring.cutting import cut_complex, edge_roots, staircase
 from sfwidgets.authoring.questions import EXTENDED_ID
 from sfwidgets.authoring.refinement import RefinedMesh, refine_boundary
 
@@ -105,6 +105,59 @@ def test_cut_complex_is_valid_and_matches_the_interpolated_region(d, base, max_l
     assert np.all(found >= 0)
     back = np.einsum("pk,pkn->pn", local, cx.points[rows[found]])
     assert np.allclose(back, cx.points, atol=1e-9)
+
+
+def test_edge_roots_find_a_curved_functions_zero():
+    # f = 0.2^2 - |w - c|^2 on edges of a mesh's size (1/8) across the sphere: the linear guess
+    # is off, a few regula falsi steps land on the zero
+    d, rng = 3, np.random.default_rng(4)
+    c = np.full(d + 1, 0.25)
+
+    def f(w):
+        return 0.04 - ((w - c) ** 2).sum(axis=1)
+
+    u = rng.normal(size=(400, d + 1))
+    u -= u.mean(axis=1, keepdims=True)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = rng.normal(size=(400, d + 1))
+    v -= v.mean(axis=1, keepdims=True)
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    mid = c + 0.2 * u
+    wa, wb = mid - 0.0625 * v, mid + 0.0625 * v
+    swap = f(wa) <= 0
+    wa[swap], wb[swap] = wb[swap], wa[swap].copy()
+    keep = (f(wa) > 0) & (f(wb) <= 0)
+    wa, wb = wa[keep], wb[keep]
+    assert len(wa) > 100
+    t = edge_roots(wa, wb, f(wa), f(wb), f)
+    lin = f(wa) / (f(wa) - f(wb))
+    at = lambda s: f((1 - s)[:, None] * wa + s[:, None] * wb)  # noqa: E731
+    assert np.all((t > 0) & (t < 1))
+    assert np.abs(at(t)).max() < 0.5 * np.abs(at(lin)).max()  # edges nearly tangent converge slowest
+    assert np.median(np.abs(at(t))) < 0.01 * np.median(np.abs(at(lin)))
+
+
+@pytest.mark.parametrize("d, base, max_leaves", [(3, 2, 3000), (4, 2, 6000)])
+def test_cut_at_the_functions_zero_stays_valid_and_follows_the_curved_boundary(d, base, max_leaves):
+    centre = np.full(d + 1, 1.0 / (d + 1))
+
+    def f(w):  # a ball, curved on the scale of the leaves
+        return 0.25**2 - ((w - centre) ** 2).sum(axis=1)
+
+    mesh = refined(d, base, max_leaves, f)
+    linear, rooted = cut_complex(mesh, f(mesh.weights)), cut_complex(mesh, f(mesh.weights), f)
+    assert len(rooted) == len(linear)  # the same leaves are cut, only the cut points move
+    rows = np.array(rooted.simplices)
+    _, counts = facet_counts(rows)
+    assert counts.max() <= 2
+    vol = staircase_volumes(rooted.points[rows])
+    assert vol.min() > 0
+    # the cut points lie on f's zero, and the complex is closer to the true region
+    fresh = ~(rooted.points[:, None, :] == mesh.weights[None, :, :]).all(axis=2).any(axis=1)
+    assert np.abs(f(rooted.points[fresh])).max() < 0.1 * np.abs(f(linear.points[fresh])).max()
+    w = np.random.default_rng(2).dirichlet(np.ones(d + 1), 6000)
+    truth = f(w) > 0
+    assert np.mean(rooted.contains(w) != truth) < np.mean(linear.contains(w) != truth)
 
 
 @pytest.fixture(scope="module")

@@ -13,6 +13,12 @@ order of the mesh vertex index, the column * first) is the pulling triangulation
 order, so it is valid for any polytope of this combinatorial type and induces the same
 triangulation on a face from both of the leaves sharing it: the complex stays conforming.
 Cut points are keyed by their edge, so neighbouring leaves share them exactly.
+
+Where the caller can evaluate f itself (`value_at`, the surrogate's mean), a cut point sits at
+f's own zero on its edge (a few regula falsi steps from the linear guess) rather than where
+the linear interpolation of the end values puts it: with the mesh a leaf or two coarser than
+the boundary's curvature, the linear guess is most of the complex's error. A cut is a function
+of its edge only, so shared faces still get the same cut points.
 """
 
 from __future__ import annotations
@@ -47,8 +53,35 @@ def staircase(k: int, m: int) -> np.ndarray:
     return np.array(paths, dtype=np.int64).reshape(len(paths), k + m, 2)
 
 
-def cut_complex(mesh: RefinedMesh, values: np.ndarray) -> SimplicialComplex:
-    """The complex of the legal part (values > 0, linear in each leaf) of a conforming mesh."""
+#: regula falsi (Illinois) steps towards f's zero on a cut edge (`cut_complex`'s value_at)
+ROOT_STEPS = 4
+
+
+def edge_roots(wa: np.ndarray, wb: np.ndarray, fa: np.ndarray, fb: np.ndarray, value_at, steps: int = ROOT_STEPS):
+    """(k,) t in (0, 1) of a zero of f on each edge from wa (f = fa > 0) to wb (f = fb <= 0).
+
+    Regula falsi (Illinois variant) inside the bracket, evaluating value_at((k, n) weights) -> (k,)
+    f; where an evaluation does not bracket (the end values are the answers' margins, not f),
+    the step keeps the linear guess. Vectorised over the edges."""
+    lo, hi = np.zeros(len(fa)), np.ones(len(fa))
+    f_lo, f_hi = fa.astype(np.float64).copy(), fb.astype(np.float64).copy()
+    last = np.zeros(len(fa), dtype=np.int8)  # the end replaced by the previous step: +1 lo, -1 hi
+    t = f_lo / (f_lo - f_hi)
+    for _ in range(steps):
+        f_t = np.asarray(value_at((1.0 - t)[:, None] * wa + t[:, None] * wb), dtype=np.float64)
+        legal = f_t > 0
+        # Illinois: the end kept twice in a row has its value halved (no one-sided stalls)
+        f_hi = np.where(legal, np.where(last == 1, 0.5 * f_hi, f_hi), f_t)
+        f_lo = np.where(legal, f_t, np.where(last == -1, 0.5 * f_lo, f_lo))
+        lo, hi = np.where(legal, t, lo), np.where(legal, hi, t)
+        last = np.where(legal, 1, -1).astype(np.int8)
+        t = lo + (hi - lo) * f_lo / (f_lo - f_hi)
+    return t
+
+
+def cut_complex(mesh: RefinedMesh, values: np.ndarray, value_at=None) -> SimplicialComplex:
+    """The complex of the legal part (values > 0) of a conforming mesh: f linear in each leaf,
+    or, given value_at((k, n) weights) -> (k,) f, each cut point at f's zero on its edge."""
     values = np.asarray(values, dtype=np.float64)
     n, leaves = mesh.n, mesh.leaves
     legal = values > 0
@@ -86,7 +119,8 @@ def cut_complex(mesh: RefinedMesh, values: np.ndarray) -> SimplicialComplex:
     cuts = np.unique(np.concatenate(cut_keys)) if cut_keys else np.zeros(0, dtype=np.int64)
     ca, cb = np.divmod(cuts - n_pts, n_pts)
     fa, fb = values[ca], values[cb]
-    t = np.clip(fa / (fa - fb), CUT_MARGIN, 1.0 - CUT_MARGIN)
+    t = fa / (fa - fb) if value_at is None else edge_roots(weights[ca], weights[cb], fa, fb, value_at)
+    t = np.clip(t, CUT_MARGIN, 1.0 - CUT_MARGIN)
     cut_w = (1.0 - t)[:, None] * weights[ca] + t[:, None] * weights[cb]
     # compact vertex numbering: used mesh points, then cut points
     used_mesh = np.unique(simp[simp < n_pts]) if len(simp) else np.zeros(0, dtype=np.int64)

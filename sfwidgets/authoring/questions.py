@@ -65,9 +65,9 @@ def default_uniform_level(n_d: int, strategy: str = DEFAULT_STRATEGY) -> int:
 #: index's deepest level), the leaves it may grow to, and the bisections below a base leaf
 BASE_LEVEL = {4: 3, 5: 3, 6: 2}
 MAX_LEAVES = {4: 40_000, 5: 50_000, 6: 40_000}
-#: the candidate questions come from a coarser refinement of the same kind (its leaves / this):
-#: a full refinement per question would take about a second
-QUESTION_MESH_SHARE = 8
+#: the candidate questions come from a coarser refinement of the same kind (its leaf budget,
+#: 1/8 of the first MAX_LEAVES): a full refinement per question would take about a second
+QUESTION_LEAVES = {4: 5_000, 5: 6_250, 6: 5_000}
 MAX_GENERATION = {4: 12, 5: 12, 6: 10}
 #: "adaptive": the level whose points are the candidate questions: 8,385 for 3 drawings (grid
 #: steps of 1/128, so answers can pin the boundary finer than the view's grid), 969 for 4
@@ -332,7 +332,7 @@ class AuthoringState:
     def _refined_candidates(self) -> np.ndarray:
         """Unanswered candidate ids of a refined mesh: its points, and the midpoints of the
         next bisection edges of the leaves the boundary crosses (questions finer than the mesh)."""
-        mesh, ids, f = self.refined_mesh(MAX_LEAVES[self.n_d] // QUESTION_MESH_SHARE)
+        mesh, ids, f = self.refined_mesh(QUESTION_LEAVES[self.n_d])
         lab = f[mesh.leaves] > 0
         rows = np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1))
         s = mesh.numerators[mesh.leaves[rows, 0]] + mesh.numerators[mesh.leaves[rows, mesh.tag[rows]]]
@@ -372,7 +372,7 @@ class AuthoringState:
         if self.strategy != "adaptive":
             return np.zeros(0, dtype=np.int64)
         if self.refined:
-            ids = self.refined_mesh(MAX_LEAVES[self.n_d] // QUESTION_MESH_SHARE)[1]
+            ids = self.refined_mesh(QUESTION_LEAVES[self.n_d])[1]
             return np.sort(ids[self.status_of(ids) == 0])
         ids = self.index.ids_of_level(self.candidate_level)
         return np.sort(ids[self.status[ids] == 0])
@@ -478,6 +478,6 @@ class AuthoringState:
     def build(self):
         if self.refined:
             mesh, _, values = self.refined_mesh()
-            return cut_complex(mesh, values)
+            return cut_complex(mesh, values, self.surrogate().mean)
         level = self.build_level()
         return reconstruct(self.extended_labels(level), self.d, level)
