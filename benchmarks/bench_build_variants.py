@@ -77,13 +77,69 @@ def session(name: str, seed: int, budgets) -> list[dict]:
     return rows
 
 
+VARIANTS = ("linear", "root", "root2x", "sign")
+
+
+def tables(paths, svm_rows=None) -> None:
+    """Median over seeds per set, variant and budget, and questions to 0.95 (median of the
+    seeds' first budget reaching it; the SVM's from a bench_labelling rows file)."""
+    from bench_labelling import median, questions_to
+
+    rows = [json.loads(line) for p in paths for line in Path(p).read_text().splitlines() if line.strip()]
+    svm = []
+    if svm_rows:
+        svm = [r for r in map(json.loads, Path(svm_rows).read_text().splitlines()) if r["strategy"] == "svm"]
+    sets = list(dict.fromkeys(r["set"] for r in rows))
+    budgets = sorted({r["budget"] for r in rows})
+    for measure in ("agreement", "balanced_accuracy"):
+        print(f"\nmedian {measure} over seeds (seeds in brackets); then questions to 0.95 (median)")
+        print(f"{'set':<22} {'variant':<7}" + "".join(f"{b:>7}" for b in budgets) + "   to 0.95  per seed")
+        for name in sets:
+            mine = [r for r in rows if r["set"] == name]
+            seeds = sorted({r["seed"] for r in mine})
+            lines = [
+                (
+                    v,
+                    {
+                        sd: [
+                            {"budget": r["budget"], "asked": r["asked"], measure: r[v][measure]}
+                            for r in mine
+                            if r["seed"] == sd
+                        ]
+                        for sd in seeds
+                    },
+                )
+                for v in VARIANTS
+            ]
+            other = [r for r in svm if r["set"] == name and r["seed"] in seeds]
+            if other:
+                lines.append(("svm", {sd: [r for r in other if r["seed"] == sd] for sd in seeds}))
+            for v, by_seed in lines:
+                curve = [
+                    np.median([r[measure] for sd in seeds for r in by_seed[sd] if r["budget"] == b] or [np.nan])
+                    for b in budgets
+                ]
+                need = [questions_to(by_seed[sd], 0.95, measure) for sd in seeds]
+                q = median(need)
+                print(
+                    f"{name + ' [' + str(len(seeds)) + ']':<22} {v:<7}"
+                    + "".join(f"{a:>7.3f}" for a in curve)
+                    + f"   {'>300' if not np.isfinite(q) else int(q):>7}  "
+                    + " ".join(">300" if not np.isfinite(x) else str(int(x)) for x in need)
+                )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sets", nargs="+", default=None, help="default: every bundled set of 4 to 6 drawings")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--budgets", type=int, nargs="+", default=list(BUDGETS))
     ap.add_argument("--rows", default="benchmarks/results/build_variants.rows.jsonl")
+    ap.add_argument("--tables", nargs="+", metavar="JSONL", help="print the tables of these rows files and stop")
+    ap.add_argument("--svm-rows", metavar="JSONL", help="with --tables: bench_labelling rows with the svm sessions")
     args = ap.parse_args()
+    if args.tables:
+        return tables(args.tables, args.svm_rows)
     sets = args.sets or [m for m in sf.examples.names() if len(sf.examples.load(m).drawings) >= 4]
     path = Path(args.rows)
     path.parent.mkdir(parents=True, exist_ok=True)

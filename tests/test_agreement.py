@@ -5,17 +5,13 @@ import pytest
 
 import sfwidgets as sf
 
-# figure6 (6 drawings) stays below 0.90 after 300 questions even on the boundary-following
-# complex (0.885 at seed 0, benchmarks/README.md "Refined meshes for 4 to 6 drawings"; the SVM
-# baseline reaches 0.903). Strict: once it passes, the mark must go.
-BELOW_090 = {"figure6"}
-MANY_DRAWINGS = pytest.mark.xfail(strict=True, reason="issue #15: figure6 is below 0.90 after 300 questions")
+# figure6 (6 drawings) passes since the cut points sit at the surrogate's own zero on each edge
+# (0.902 at seed 0 on the benchmark's weights, benchmarks/README.md "Refined meshes, third
+# session"), with little margin: issue #15's target there is 0.95, not met.
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=MANY_DRAWINGS) if n in BELOW_090 else n for n in sf.examples.names()]
-)
+@pytest.mark.parametrize("name", sf.examples.names())
 def test_budget_300_reaches_090_agreement(name):
     ex = sf.examples.load(name)
     fam = sf.Family(ex.drawings, rendering=ex.rendering)  # default strategy
