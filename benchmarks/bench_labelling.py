@@ -21,7 +21,10 @@ label dominates. Questions to a target are counted for each measure.
     .venv/bin/python benchmarks/bench_labelling.py --quick    # 1 seed, 3 sets, a short grid
     .venv/bin/python benchmarks/bench_labelling.py --drawings 4 5 6   # only the sets of 4 to 6 drawings
 
-Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg.
+Writes benchmarks/results/labelling.json and benchmarks/results/labelling.svg, and each
+session's rows as it ends to labelling.rows.jsonl (`--rows`): a stopped run keeps them, and a
+rerun with the same budgets runs only the sessions not there yet (per-set or per-seed pieces:
+`--sets figure5 --seeds 2` after `--seeds 1` runs seed 1 only).
 """
 
 from __future__ import annotations
