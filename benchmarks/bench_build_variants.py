@@ -86,6 +86,7 @@ def tables(paths, svm_rows=None) -> None:
     from bench_labelling import median, questions_to
 
     rows = [json.loads(line) for p in paths for line in Path(p).read_text().splitlines() if line.strip()]
+    rows = list({(r["set"], r["seed"], r["budget"]): r for r in reversed(rows)}.values())[::-1]  # one per session
     svm = []
     if svm_rows:
         svm = [r for r in map(json.loads, Path(svm_rows).read_text().splitlines()) if r["strategy"] == "svm"]
