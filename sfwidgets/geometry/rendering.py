@@ -15,54 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .blend_math import blend_params, rows_per_chunk, segment_cumsum, wrap_angle
 from .drawing import Drawing
 
 __all__ = ["RenderingMap", "LinearMap", "IntrinsicMap", "rendering_map", "MAP_NAMES"]
-
-_TWO_PI = 2.0 * np.pi
-
-
-def _wrap(a):
-    """Angles wrapped into (-pi, pi]."""
-    return np.pi - np.mod(np.pi - a, _TWO_PI)
-
-
-#: about this many bytes of temporaries per chunk of rows a map renders at once
-CHUNK_BYTES = 32 * 2**20
-
-
-def _rows_per_chunk(values_per_row: int) -> int:
-    """Rows of ``values_per_row`` float64 values (times the ~8 temporaries of a render) in CHUNK_BYTES."""
-    return max(1, CHUNK_BYTES // (64 * max(1, values_per_row)))
-
-
-def _blend_params(w: np.ndarray, P: np.ndarray) -> np.ndarray:
-    """w @ P summed over the few examples in index order, 0 + w_0 P_0 + w_1 P_1 + ...
-
-    The order js/intrinsic_map.js sums in; also faster than a BLAS product with an inner
-    dimension of 2-6 (and no thread pool to contend for).
-    """
-    out = np.zeros((len(w), P.shape[1]))
-    for b in range(P.shape[0]):
-        out += w[:, b : b + 1] * P[b]
-    return out
-
-
-def _segment_cumsum(v: np.ndarray, starts: np.ndarray, seg_of: np.ndarray) -> np.ndarray:
-    """Cumulative sums along axis 1 restarting at every index in ``starts``; overwrites ``v``.
-
-    ``starts`` are the sorted first indices of contiguous, non-empty segments (starts[0] == 0) and
-    ``seg_of`` the segment of every index. Each segment's total is subtracted at the next start,
-    so the running sum stays near zero and its rounding does not grow with the whole length.
-    """
-    if len(starts) == 1:
-        return np.cumsum(v, axis=1, out=v)
-    first = v[:, starts]
-    totals = np.add.reduceat(v, starts, axis=1)
-    v[:, starts[1:]] -= totals[:, :-1]
-    np.cumsum(v, axis=1, out=v)
-    v -= np.take(v[:, starts] - first, seg_of, axis=1)  # rounding carried over between segments
-    return v
 
 
 class RenderingMap:
@@ -190,9 +146,9 @@ class RenderingMap:
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
         out = np.empty((len(w), 2))
-        step = _rows_per_chunk(self.n_params + 2 * self.n_points)
+        step = rows_per_chunk(self.n_params + 2 * self.n_points)
         for a in range(0, len(w), step):
-            out[a : a + step] = self._render(_blend_params(w[a : a + step], P))[:, p]
+            out[a : a + step] = self._render(blend_params(w[a : a + step], P))[:, p]
         return out
 
     def curve_points(self, point_index: int) -> int:
@@ -360,8 +316,8 @@ class IntrinsicMap(RenderingMap):
             L = np.hypot(V[..., 0], V[..., 1])
             phi = self._directions(V, L)
             inc = out[:, self.angle_slice]
-            inc[:, 1:] = _wrap(np.diff(phi, axis=1))
-            inc[:, self._first_edge] = _wrap(phi[:, self._first_edge])
+            inc[:, 1:] = wrap_angle(np.diff(phi, axis=1))
+            inc[:, self._first_edge] = wrap_angle(phi[:, self._first_edge])
             out[:, self.length_slice] = L
         return out
 
@@ -374,7 +330,7 @@ class IntrinsicMap(RenderingMap):
         P = self._params(self._points_batch(points))
         if unwrap and len(P) > 1 and len(self.theta_index):
             t = P[:, self.theta_index]
-            P[1:, self.theta_index] = t[0] + _wrap(t[1:] - t[0])
+            P[1:, self.theta_index] = t[0] + wrap_angle(t[1:] - t[0])
         return P
 
     # ------------------------------------------------------------------ params -> points
@@ -436,7 +392,7 @@ class IntrinsicMap(RenderingMap):
 
     def _edges(self, params):
         """Edge directions' cosines and sines and the rendered (closing-corrected) lengths."""
-        phi = _segment_cumsum(params[:, self.angle_slice].copy(), self._first_edge, self._edge_seg)
+        phi = segment_cumsum(params[:, self.angle_slice].copy(), self._first_edge, self._edge_seg)
         c, s = np.cos(phi), np.sin(phi)
         L = params[:, self.length_slice]
         if self._any_closed:
@@ -451,7 +407,7 @@ class IntrinsicMap(RenderingMap):
         c, s, L = self._edges(params)
         parts = np.concatenate([pos, np.stack([L * c, L * s], axis=-1)], axis=1)
         D = np.take(parts, self._point_src, axis=1)
-        return _segment_cumsum(D, self._starts, self._point_curve)
+        return segment_cumsum(D, self._starts, self._point_curve)
 
     def curve_map(self, curve: int) -> tuple[IntrinsicMap, np.ndarray]:
         """The intrinsic map of one curve alone and the indices of its parameters in this map's.
@@ -488,9 +444,9 @@ class IntrinsicMap(RenderingMap):
         local = p - int(self.offsets[ci])
         Pc = P[:, index]
         out = np.empty((len(w), 2))
-        step = _rows_per_chunk(sub.n_params + 2 * sub.n_points)
+        step = rows_per_chunk(sub.n_params + 2 * sub.n_points)
         for a in range(0, len(w), step):
-            out[a : a + step] = sub._render(_blend_params(w[a : a + step], Pc))[:, local]
+            out[a : a + step] = sub._render(blend_params(w[a : a + step], Pc))[:, local]
         return out
 
     def rendered_lengths(self, params) -> np.ndarray:
