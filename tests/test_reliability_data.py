@@ -222,6 +222,44 @@ def run_other_process(path: Path) -> dict:
     return json.loads(got.stdout.splitlines()[-1])
 
 
+def test_svg_writers_write_atomically_and_never_through_a_link(tmp_path, monkeypatch):
+    """Drawing.save_svg, SVGFigure.save and the HTML export share fileio.atomic_write: a link is
+    refused and left as it was, and a write that fails midway leaves the old file whole."""
+    from sfwidgets import fileio
+    from sfwidgets.figures import strip
+    from sfwidgets.widgets.html_export import _write_page
+
+    drawing = sf.examples.load("hands").drawings[0]
+    notes = tmp_path / "notes.txt"
+    notes.write_text("my notes")
+    writers = {
+        "drawing": lambda p: drawing.save_svg(p),
+        "figure": lambda p: strip([drawing], cell=60).save(p),
+        "page": lambda p: _write_page("<html></html>", p, "page"),
+    }
+    for name, write in writers.items():
+        link = tmp_path / f"{name}-link.svg"
+        link.symlink_to(notes)
+        with pytest.raises(OSError, match="symbolic link"):
+            write(link)
+        assert link.is_symlink() and notes.read_text() == "my notes", name
+
+        target = tmp_path / f"{name}.svg"
+        target.write_text("the old file")
+
+        def fail(*args, **kwargs):
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+        with monkeypatch.context() as m:
+            m.setattr(fileio, "write_all", fail)
+            with pytest.raises(OSError):
+                write(target)
+        assert target.read_text() == "the old file", name
+        assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == [], name
+        write(target)
+        assert target.read_text() != "the old file", name
+
+
 def test_a_second_process_cannot_write_the_family_but_can_read_it(tmp_path):
     fam = triangle_family(seed=2)
     fam.classify_with(oracle, budget=4)

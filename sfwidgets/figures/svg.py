@@ -13,12 +13,12 @@ so a stored figure shows before its notebook is trusted.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import defusedxml.ElementTree as DET
 import numpy as np
 
+from ..fileio import atomic_write
 from ..geometry.drawing import Drawing
 from ..geometry.svg_write import curve_elements, fitted_viewbox, svg_to_png
 
@@ -139,8 +139,8 @@ class SVGFigure:
         return f"SVGFigure{name} ({num(self.width)} x {num(self.height)} px)"
 
     def save(self, path) -> None:
-        """Write the SVG to a file."""
-        Path(path).write_text(self.svg, encoding="utf-8")
+        """Write the SVG to a file, atomically (as `Drawing.save_svg` does)."""
+        atomic_write(path, self.svg.encode("utf-8"), error=OSError)
 
 
 class Canvas:

@@ -9,11 +9,11 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Callable, Iterable, Sequence
-from pathlib import Path
 
 import numpy as np
 
 from ..checks import check_coordinates
+from ..fileio import atomic_write
 
 DEFAULT_STYLE = {"stroke": "currentColor", "fill": "none", "stroke-width": 2.0}
 
@@ -140,8 +140,9 @@ class Drawing:
         return _svg_io("write")(self, **kwargs)
 
     def save_svg(self, path, **kwargs) -> None:
-        """Write `to_svg` (with these keywords) to ``path`` as UTF-8."""
-        Path(path).write_text(self.to_svg(**kwargs), encoding="utf-8")
+        """Write `to_svg` (with these keywords) to ``path`` as UTF-8, atomically (a crash leaves the
+        old file or the new one, never half of one; links and non-regular targets are refused)."""
+        atomic_write(path, self.to_svg(**kwargs).encode("utf-8"), error=OSError)
 
     def _repr_svg_(self) -> str:
         return self.to_svg(width=240)
