@@ -15,22 +15,10 @@ import time
 import tracemalloc
 from pathlib import Path
 
-import numpy as np
-
 import sfwidgets as sf
 from sfwidgets.family import Family
 
 CACHE = Path(__file__).resolve().parents[1] / "build" / "bench_intrinsic"
-
-
-def resample(d, n):
-    curves = []
-    for c, closed in zip(d.curves, d.closed):
-        P = np.vstack([c, c[:1]]) if closed else c
-        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))]
-        t = np.linspace(0.0, s[-1], n, endpoint=not closed)
-        curves.append(np.c_[np.interp(t, s, P[:, 0]), np.interp(t, s, P[:, 1])])
-    return sf.Drawing(curves, closed=d.closed, style=d.style)
 
 
 def family(which, rendering):
@@ -38,7 +26,7 @@ def family(which, rendering):
     if which == "hands":
         ds = ex.drawings
     else:
-        ds = [resample(d, int(which) // len(d.curves)) for d in ex.drawings]
+        ds = sf.register(ex.drawings, points_per_curve=int(which) // len(ex.drawings[0].curves), align_closed=False)
     CACHE.mkdir(parents=True, exist_ok=True)
     cache = CACHE / f"fam_{which}_{rendering}.json"
     if cache.exists():

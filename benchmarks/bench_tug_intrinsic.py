@@ -64,16 +64,6 @@ for (const [name, make] of [["before", before], ["after", after], ["before", bef
 """
 
 
-def resample(d, n):
-    curves = []
-    for c, closed in zip(d.curves, d.closed):
-        P = np.vstack([c, c[:1]]) if closed else c
-        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))]
-        t = np.linspace(0.0, s[-1], n, endpoint=not closed)
-        curves.append(np.c_[np.interp(t, s, P[:, 0]), np.interp(t, s, P[:, 1])])
-    return sf.Drawing(curves, closed=d.closed, style=d.style)
-
-
 def main() -> int:
     ex = sf.examples.load("hands")
     hands = Family(ex.drawings, rendering="intrinsic", oracle=ex.oracle)
@@ -82,7 +72,11 @@ def main() -> int:
         script = Path(tmp) / "bench.mjs"
         script.write_text(NODE.replace("JS/", (ROOT / "js").as_uri() + "/"))
         for per_curve in (None, 500):
-            ds = ex.drawings if per_curve is None else [resample(d, per_curve) for d in ex.drawings]
+            ds = (
+                ex.drawings
+                if per_curve is None
+                else sf.register(ex.drawings, points_per_curve=per_curve, align_closed=False)
+            )
             fam = Family(ds, rendering="intrinsic")
             for qid, legal in hands.answers:
                 fam.answer(qid, legal)
