@@ -55,7 +55,7 @@ MODULES=(
   "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py tests/test_mutation_kills_fileio.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py tests/test_refinement.py tests/test_mutation_kills_questions.py"
   "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py tests/test_mutation_kills_sample_points.py"
-  "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py"
+  "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_refinement.py"
   "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
 )
 

@@ -1,0 +1,42 @@
+"""Tests that kill the surviving mutants of authoring/refinement.py (scripts/mutation.sh
+refinement): each names the mutant it kills; each was seen to fail with that mutant planted."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sfwidgets.authoring.refinement import ID_BITS, RefinedMesh, decode_points, point_codes, refine_boundary
+
+
+@pytest.mark.parametrize("d", [1, 2, 3, 4, 5])
+def test_decode_points_inverts_point_codes(d):
+    """Codes are the first d numerators in mixed radix 2**bits + 1; decoding gives every
+    numerator back (the last from the sum). Kills decode_points__mutmut_20 (`range(n - 2, -1)`:
+    no digit decoded, every point read as the last drawing)."""
+    bits, n = ID_BITS[d], d + 1
+    rng = np.random.default_rng(d)
+    cuts = np.sort(rng.integers(0, (1 << bits) + 1, size=(50, d)), axis=1)
+    num = np.diff(cuts, axis=1, prepend=0, append=1 << bits)
+    np.testing.assert_array_equal(decode_points(point_codes(num, bits), n, bits), num)
+
+
+@pytest.mark.parametrize("d, level", [(1, 3), (2, 2), (3, 1)])
+def test_leaf_volumes_fill_the_simplex(d, level):
+    """A uniform level's 2**(d*level) leaves are equal and fill the simplex (volume 1/d! in
+    staircase coordinates). Kills volumes__mutmut_10 (`[::-2]` for the reversal)."""
+    vol = RefinedMesh.uniform(d, level).volumes()
+    assert len(vol) == 2 ** (d * level)
+    np.testing.assert_allclose(vol, 1.0 / math.factorial(d) / 2 ** (d * level), rtol=1e-12)
+
+
+@pytest.mark.parametrize("max_generation", [0, 1, 3])
+def test_refinement_stops_at_max_generation(max_generation):
+    """No leaf is bisected more than max_generation times below its base leaf, and the boundary's
+    leaves do reach that depth when the budget allows. Kills refine_boundary__mutmut_20 (`<=`: one
+    generation past the limit)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    out = refine_boundary(mesh, lambda idx: mesh.weights[idx, 0] > 0.3, 10**6, max_generation)
+    assert out.generation.max() == max_generation
