@@ -40,3 +40,16 @@ def test_refinement_stops_at_max_generation(max_generation):
     mesh = RefinedMesh.uniform(2, 2)
     out = refine_boundary(mesh, lambda idx: mesh.weights[idx, 0] > 0.3, 10**6, max_generation)
     assert out.generation.max() == max_generation
+
+
+def test_a_round_that_reaches_the_leaf_budget_exactly_is_taken():
+    """The budget is a bound the mesh may reach: a round is skipped only when its estimate
+    (leaves + 2 per bisected leaf) would pass max_leaves. Kills refine_boundary__mutmut_30 (`>=`:
+    a round landing exactly on the budget was skipped)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    labels = mesh.weights[:, 0] > 0.3
+    lab = labels[mesh.leaves]
+    mixed = int((lab.any(axis=1) & ~lab.all(axis=1)).sum())
+    budget = len(mesh.leaves) + 2 * mixed
+    out = refine_boundary(mesh, lambda idx: mesh.weights[idx, 0] > 0.3, budget, 1)
+    assert out.generation.max() == 1 and 16 < len(out.leaves) <= budget
