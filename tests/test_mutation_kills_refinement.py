@@ -3,6 +3,7 @@ refinement): each names the mutant it kills; each was seen to fail with that mut
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -53,3 +54,26 @@ def test_a_round_that_reaches_the_leaf_budget_exactly_is_taken():
     budget = len(mesh.leaves) + 2 * mixed
     out = refine_boundary(mesh, lambda idx: mesh.weights[idx, 0] > 0.3, budget, 1)
     assert out.generation.max() == 1 and 16 < len(out.leaves) <= budget
+
+
+def test_edge_midpoints_after_refinement_are_the_midpoints_codes():
+    """Each leaf edge's midpoint code is the code of the mean of its ends' numerators, -1 where
+    that mean is not an integer point, also for the points later bisections add (the parity
+    cache grows with them). Parities differ only at the finest resolution, so the mesh here has
+    2 bits (the real ones 10 to 24) and is bisected down to them. Kills _parity__mutmut_10 (the
+    cache extended with every point's parity again: points added after the first call got the
+    parities of the first ones)."""
+    uniform = RefinedMesh.uniform(2, 1)
+    num = uniform.numerators >> (uniform.bits - 2)
+    mesh = dataclasses.replace(uniform, bits=2, numerators=num, codes=point_codes(num, 2))
+    mesh.edge_midpoints()  # fills the parity cache
+    for _ in range(3):
+        lab = mesh.weights[mesh.leaves][:, :, 0] > 0.3
+        mesh.bisect(np.flatnonzero(lab.any(axis=1) & ~lab.all(axis=1) & (mesh.generation < 2)))
+        got = mesh.edge_midpoints()
+        pairs = [(i, j) for i in range(3) for j in range(i + 1, 3)]
+        for leaf, codes in zip(mesh.leaves, got):
+            for (i, j), code in zip(pairs, codes):
+                s = mesh.numerators[leaf[i]] + mesh.numerators[leaf[j]]
+                want = -1 if (s & 1).any() else int(point_codes((s >> 1)[None, :], mesh.bits)[0])
+                assert code == want
