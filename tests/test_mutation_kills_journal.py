@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import gc
+import os
 import re
 import subprocess
 import tempfile
@@ -125,3 +126,33 @@ def test_loading_from_a_read_only_place_warns_at_the_users_load():
             loaded = sf.Family.load(path)
         assert caught[0].filename == __file__ and loaded.read_only
         del loaded
+
+
+def test_answers_only_in_the_journal_survive_two_loads(tmp_path):
+    """A load replays the journal and goes on writing it (its base line names this file), so the
+    answers given after the last save are still there at the next load, and the one after.
+    Kills resume_journal__mutmut_25 (`and` for `or`: every load started a fresh journal, and the
+    second load lost the answers the first had replayed)."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=4)
+    path = fam.save(tmp_path / "fam.json")
+    fam.classify_with(oracle, budget=2)  # journalled, not saved
+    answers = fam.answers
+    del fam
+    gc.collect()
+    for _ in range(2):
+        again = sf.Family.load(path)
+        assert again.answers == answers
+        del again
+        gc.collect()
+
+
+def test_a_folder_or_a_fifo_is_refused_as_a_family_file_error(tmp_path):
+    """In process (test_reliability_data checks the messages in a child process): the refusal is
+    the package's FamilyFileError, which callers catch. Kills lock_family__mutmut_5 (a plain
+    ValueError)."""
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    for path, kind in ((fifo, "a FIFO \\(named pipe\\)"), (tmp_path, "a folder")):
+        with pytest.raises(FamilyFileError, match=f"is {kind}, not a regular file"):
+            sf.Family.load(path)
