@@ -156,3 +156,22 @@ def test_a_folder_or_a_fifo_is_refused_as_a_family_file_error(tmp_path):
     for path, kind in ((fifo, "a FIFO \\(named pipe\\)"), (tmp_path, "a folder")):
         with pytest.raises(FamilyFileError, match=f"is {kind}, not a regular file"):
             sf.Family.load(path)
+
+
+def test_temporary_files_are_named_as_documented(tmp_path, monkeypatch):
+    """While a save writes, the new file and the new journal are temporary `.<name>.*.tmp` files
+    in the family's folder (docs/reliability.md: the stray file a kill may leave, safe to delete).
+    Kills _new_journal_file__mutmut_15 (suffix `XX.tmpXX`)."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=2)
+    seen = []
+    for module in (sfwidgets.journal, sfwidgets.fileio):
+        real = module.write_all
+
+        def spy(fd, data, *args, real=real):
+            seen.extend(p.name for p in tmp_path.iterdir() if p.name.startswith("."))
+            return real(fd, data, *args)
+
+        monkeypatch.setattr(module, "write_all", spy)
+    fam.save(tmp_path / "fam.json")
+    assert {re.sub(r"\.[^.]+\.tmp$", ".*.tmp", name) for name in seen} == {".fam.json.*.tmp", ".fam.json.journal.*.tmp"}
