@@ -175,3 +175,36 @@ def test_temporary_files_are_named_as_documented(tmp_path, monkeypatch):
         monkeypatch.setattr(module, "write_all", spy)
     fam.save(tmp_path / "fam.json")
     assert {re.sub(r"\.[^.]+\.tmp$", ".*.tmp", name) for name in seen} == {".fam.json.*.tmp", ".fam.json.journal.*.tmp"}
+
+
+def test_a_file_replaced_while_it_is_locked_is_locked_again(tmp_path, monkeypatch):
+    """Another process's save renames a new file over the family between our open and our lock:
+    the lock then holds the old inode, so the load locks the file now at the path instead, and
+    loads it. (The replacement is real; only its moment is forced, at the first lock.) Kills
+    the inode check dropped (planted by hand: the lock stayed on the replaced file) and
+    _Lock.acquire__mutmut_25 (`os.close(None)`: a TypeError instead of the second try)."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=3)
+    path = fam.save(tmp_path / "fam.json")
+    answers = fam.answers
+    del fam
+    gc.collect()
+    real = sfwidgets.journal.flock_exclusive
+    replaced = []
+
+    def replace_first(fd):
+        if not replaced:
+            copy = tmp_path / "copy.json"
+            copy.write_bytes(path.read_bytes())
+            os.replace(copy, path)  # a new inode at the path, same content
+            replaced.append(True)
+        return real(fd)
+
+    monkeypatch.setattr(sfwidgets.journal, "flock_exclusive", replace_first)
+    again = sf.Family.load(path)
+    assert replaced and again.answers == answers
+    fd = os.open(path, os.O_RDONLY)  # the lock is on the file now at the path: no one else gets it
+    try:
+        assert not real(fd)
+    finally:
+        os.close(fd)
