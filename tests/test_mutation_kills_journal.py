@@ -15,6 +15,7 @@ import pytest
 import sfwidgets as sf
 import sfwidgets.fileio
 import sfwidgets.journal
+from sfwidgets.journal import JournalError
 from sfwidgets.persistence import FamilyFileError, journal_path
 from test_family import oracle, triangle_family
 from test_reliability_data import fill_disk, small_tmpfs
@@ -208,3 +209,52 @@ def test_a_file_replaced_while_it_is_locked_is_locked_again(tmp_path, monkeypatc
         assert not real(fd)
     finally:
         os.close(fd)
+
+
+def test_a_journal_that_cannot_be_installed_after_the_save_refuses_answers_until_a_save(tmp_path, monkeypatch):
+    """The new file is in place but renaming its new journal into place fails (a full disk): the
+    old journal belongs to a file that is gone, so answers are refused, with a message that says
+    until when, and a later save that succeeds takes them again. Kills save_file__mutmut_45 (the
+    message's "until a save succeeds")."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=3)
+    path = fam.save(tmp_path / "fam.json")
+
+    def full(path, fd, tmp):
+        os.close(fd)
+        os.unlink(tmp)
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(sfwidgets.journal, "_install", full)
+    with pytest.raises(OSError, match="No space left"):
+        fam.save(path)
+    monkeypatch.undo()
+    with pytest.raises(
+        JournalError, match=r"saved, but its journal could not be started .*answers are refused until a save succeeds"
+    ):
+        fam.classify_with(oracle, budget=1)
+    fam.save(path)
+    fam.classify_with(oracle, budget=1)
+    assert sf.Family.load(path).answers == fam.answers
+
+
+def test_a_save_makes_its_renames_durable_in_the_familys_folder(tmp_path, monkeypatch):
+    """A rename is durable (survives a power cut) once its folder is fsync'd: both renames of a
+    save, the file's and the journal's, fsync the family's folder, not the current directory.
+    Kills _install__mutmut_15 (the journal's rename fsync'd `.` instead)."""
+    fam = triangle_family(seed=2)
+    fam.classify_with(oracle, budget=2)
+    folder = tmp_path / "work"
+    folder.mkdir()
+    synced = []
+    for module in (sfwidgets.journal, sfwidgets.fileio):
+        real = module.fsync_dir
+
+        def spy(where, real=real):
+            synced.append(os.path.realpath(where))
+            return real(where)
+
+        monkeypatch.setattr(module, "fsync_dir", spy)
+    monkeypatch.chdir(tmp_path)
+    fam.save(folder / "fam.json")
+    assert synced == [str(folder.resolve())] * 2
