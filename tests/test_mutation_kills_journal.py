@@ -258,3 +258,21 @@ def test_a_save_makes_its_renames_durable_in_the_familys_folder(tmp_path, monkey
     monkeypatch.chdir(tmp_path)
     fam.save(folder / "fam.json")
     assert synced == [str(folder.resolve())] * 2
+
+
+def test_a_family_that_lost_its_file_takes_it_back_by_saving_again(tmp_path):
+    """a saves, b saves over a's file (b journals there, a refuses), then a saves there again:
+    now a journals and b refuses, and the file holds a's answers. Kills save_file__mutmut_15
+    (`previous.lock is None`: a's second save reused its own lost place without taking the
+    file over, so b went on journalling into a journal that was no longer the file's)."""
+    a = triangle_family(seed=2)
+    a.classify_with(oracle, budget=4)
+    path = a.save(tmp_path / "fam.json")
+    b = triangle_family(seed=3)
+    b.classify_with(oracle, budget=2)
+    b.save(path)
+    a.save(path)
+    a.classify_with(oracle, budget=1)
+    with pytest.raises(sf.JournalError, match="another Family object in this process"):
+        b.answer(b.pending.id, True)
+    assert sf.Family.load(path).answers == a.answers
