@@ -18,6 +18,7 @@
 #
 #   PYTHON=/path/to/venv/bin/python bash scripts/mutation.sh journal   # another venv (default: ./.venv)
 #   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
+#   MUTATION_ISOLATION=forkserver bash scripts/mutation.sh subdivision  # fresh caches per mutant
 # runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
 # 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
 # mutants even when already judged. The report counts the mutants not run apart.
@@ -90,6 +91,9 @@ run_module() {
     echo "source_paths = sfwidgets"
     echo "only_mutate = $file"
     echo "also_copy = js"  # the node tests of test_tug_js.py import js/tug_math.js
+    # fork (mutmut's default) starts each mutant from the process that ran the clean tests, with
+    # its lru_caches full: code that only builds a cached value never runs. forkserver does not.
+    echo "process_isolation = ${MUTATION_ISOLATION:-fork}"
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
     for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
