@@ -10,9 +10,8 @@ no widget dependency; the widgets (`ClassifyCarousel`, `ComplexView`, `TugCanvas
 `Studio`) are imported on first use.
 """
 
-from importlib import import_module
-
 from .geometry.drawing import Drawing
+from .lazy import lazy_names as _lazy_names
 
 __version__ = "0.1.0"
 
@@ -55,15 +54,7 @@ _LAZY = {
 __all__ = ["Drawing", *_LAZY]
 
 
-def __getattr__(name):
-    try:
-        module_name, attr = _LAZY[name]
-    except KeyError:
-        raise AttributeError(f"module 'sfwidgets' has no attribute {name!r}") from None
-    module = import_module(module_name)
-    value = module if attr is None else getattr(module, attr)
-    globals()[name] = value
-    return value
+__getattr__, _ = _lazy_names(__name__, _LAZY, globals())
 
 
 def __dir__():

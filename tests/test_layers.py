@@ -19,7 +19,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "sfwidgets"
 
 # bottom up: (layer, module prefixes)
 LAYERS = [
-    ("base", ("sfwidgets.checks", "sfwidgets.fileio", "sfwidgets.scores")),
+    ("base", ("sfwidgets.checks", "sfwidgets.fileio", "sfwidgets.scores", "sfwidgets.lazy")),
     ("geometry", ("sfwidgets.geometry", "sfwidgets.fonts", "sfwidgets.examples")),
     ("complex", ("sfwidgets.complex",)),
     ("authoring", ("sfwidgets.authoring",)),

@@ -21,7 +21,7 @@ tetrahedron, views, frames), `marks` (colours, legend, paths and marks), and one
 figure: `simplex`, `subdivision`, `diffusion`, `complexes`, `strips`.
 """
 
-from importlib import import_module
+from ..lazy import lazy_names
 
 # name -> submodule; each loads on first use (PEP 562), so the 3-D widget's few view helpers
 # (`views`) come without the figures' authoring and scipy imports.
@@ -56,18 +56,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name):
-    try:
-        module = _LAZY[name]
-    except KeyError:
-        raise AttributeError(f"module 'sfwidgets.figures' has no attribute {name!r}") from None
-    value = getattr(import_module(f"{__name__}.{module}"), name)
-    if name in __all__ and callable(value):
-        # shown and referenced under the path they are imported from (reprs, docs, saved references)
-        value.__module__ = __name__
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+# shown and referenced under the path they are imported from (reprs, docs, saved references)
+__getattr__, __dir__ = lazy_names(
+    __name__, {k: (f"{__name__}.{m}", k) for k, m in _LAZY.items()}, globals(), rehome=frozenset(__all__)
+)

@@ -5,7 +5,7 @@ sfwidgets.widgets`` stays cheap and a kernel that only tugs never loads plotly (
 or the import session (ImportPanel, CorrespondenceEditor).
 """
 
-from importlib import import_module
+from ..lazy import lazy_names
 
 _LAZY = {
     "ClassifyCarousel": "carousel",
@@ -20,15 +20,4 @@ _LAZY = {
 __all__ = ["ClassifyCarousel", "ComplexView", "TugCanvas", "Studio", "ImportPanel", "CorrespondenceEditor", "to_html"]
 
 
-def __getattr__(name):
-    try:
-        module = _LAZY[name]
-    except KeyError:
-        raise AttributeError(f"module 'sfwidgets.widgets' has no attribute {name!r}") from None
-    value = getattr(import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_names(__name__, {k: (f"{__name__}.{m}", k) for k, m in _LAZY.items()}, globals())
