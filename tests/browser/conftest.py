@@ -23,6 +23,7 @@ import urllib.request
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 
 CHROMIUM = os.environ.get("SFW_CHROMIUM", "/usr/bin/chromium")
@@ -443,6 +444,32 @@ fam = Family(ex.drawings{take}, oracle=ex.oracle)
 def setup_code():
     """`family_setup_code` for tests (conftest modules are not imported by name)."""
     return family_setup_code
+
+
+TUG_ELEMENT = "document.querySelector(\"[data-testid='sfw-tug']\")"
+
+
+def drag_tug_point(page, source, target, steps: int = 12):
+    """Drag the tug canvas's point drawn at ``source`` (drawing coordinates) to ``target`` with
+    the mouse, wait until the canvas has counted the drag, and return the weights and the
+    (n, 2) points it then holds."""
+    tug = TUG_ELEMENT
+    start = page.evaluate(f"([x, y]) => {tug}.sfw.toScreen(x, y)", list(source))
+    end = page.evaluate(f"([x, y]) => {tug}.sfw.toScreen(x, y)", list(target))
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(*end, steps=steps)
+    page.mouse.up()
+    page.wait_for_function(f"() => Number({tug}.dataset.drags || 0) >= 1", timeout=10_000)
+    weights = np.array(page.evaluate(f"() => Array.from({tug}.sfw.current.weights)"))
+    points = np.array(page.evaluate(f"() => Array.from({tug}.sfw.current.points)")).reshape(-1, 2)
+    return weights, points
+
+
+@pytest.fixture(scope="session")
+def tug_drag():
+    """`drag_tug_point` for tests (conftest modules are not imported by name)."""
+    return drag_tug_point
 
 
 # Kernel code: from fam.current, a point p that a legal morph moves far and its position halfway

@@ -74,7 +74,7 @@ def test_index_and_api_page_offline(offline, docs_site):
     assert "geometry.html#sfwidgets.geometry.drawing.Drawing" in href
 
 
-def test_notebook_page_renders_math_figures_and_a_working_studio(offline, docs_site):
+def test_notebook_page_renders_math_figures_and_a_working_studio(offline, docs_site, tug_drag):
     page, blocked, errors = offline
     page.goto((docs_site / "notebooks" / "fig1-hands.html").as_uri())
     page.wait_for_function("() => document.querySelectorAll('mjx-container').length > 0", timeout=30_000)
@@ -119,15 +119,7 @@ def test_notebook_page_renders_math_figures_and_a_working_studio(offline, docs_s
     }}""")
     assert p is not None, "no point of the current drawing can be tugged"
     pts = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
-    start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", pts[p].tolist())
-    end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", target)
-    page.mouse.move(*start)
-    page.mouse.down()
-    page.mouse.move(*end, steps=12)
-    page.mouse.up()
-    page.wait_for_function(f"() => Number({TUG}.dataset.drags || 0) >= 1", timeout=10_000)
-    after = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
-    moved = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
+    after, moved = tug_drag(page, pts[p], target, steps=12)
     assert not np.allclose(after, before)
     assert after.min() >= -1e-9 and abs(after.sum() - 1) < 1e-9
     assert np.linalg.norm(moved[p] - target) < np.linalg.norm(pts[p] - target)

@@ -67,7 +67,7 @@ def test_the_file_holds_the_standard_state_and_no_remote_reference(exported):
     assert not re.search(r"<(script|link|img|iframe)\b[^>]*\b(src|href)=", text)
 
 
-def test_the_page_renders_offline_and_tugging_works(browser, exported):
+def test_the_page_renders_offline_and_tugging_works(browser, exported, tug_drag):
     fam, studio, path, _ = exported
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
     errors, requests = [], []
@@ -95,15 +95,7 @@ def test_the_page_renders_offline_and_tugging_works(browser, exported):
         np.testing.assert_allclose(before, fam.current, atol=1e-12)
         pts = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
         p, goal = reachable_goal(fam)
-        start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", pts[p].tolist())
-        end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", goal.tolist())
-        page.mouse.move(*start)
-        page.mouse.down()
-        page.mouse.move(*end, steps=15)
-        page.mouse.up()
-        page.wait_for_function(f"() => Number({TUG}.dataset.drags || 0) >= 1", timeout=10_000)
-        after = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
-        moved = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
+        after, moved = tug_drag(page, pts[p], goal, steps=15)
         assert not np.allclose(after, before)
         assert fam.complex.contains(after[None], tol=1e-9)[0]  # the browser's tug stayed legal
         assert np.linalg.norm(moved[p] - goal) < np.linalg.norm(pts[p] - goal)
@@ -147,7 +139,7 @@ def test_bad_targets_are_refused(tmp_path):
 
 
 @pytest.mark.slow  # builds and exports a second family (Studio.to_html: 20-40 s on 2 loaded cores)
-def test_an_intrinsic_export_is_as_small_as_a_linear_one_and_tugs_offline(browser, exported, tmp_path):
+def test_an_intrinsic_export_is_as_small_as_a_linear_one_and_tugs_offline(browser, exported, tmp_path, tug_drag):
     """Issue #20 item 13: the page held every mesh vertex's rendered image (36.5 MB for hands);
     it now holds the example parameters and the offline page renders them (js/intrinsic_map.js)."""
     _, _, _, linear_text = exported
@@ -169,15 +161,7 @@ def test_an_intrinsic_export_is_as_small_as_a_linear_one_and_tugs_offline(browse
         np.testing.assert_allclose(pts, fam.render(fam.current).points, atol=1e-9)  # rendered in the page
         before = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
         p, goal = reachable_goal(fam)
-        start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", pts[p].tolist())
-        end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", goal.tolist())
-        page.mouse.move(*start)
-        page.mouse.down()
-        page.mouse.move(*end, steps=10)
-        page.mouse.up()
-        page.wait_for_function(f"() => Number({TUG}.dataset.drags || 0) >= 1", timeout=10_000)
-        after = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.weights)"))
-        moved = np.array(page.evaluate(f"() => Array.from({TUG}.sfw.current.points)")).reshape(-1, 2)
+        after, moved = tug_drag(page, pts[p], goal, steps=10)
         assert not np.allclose(after, before)
         assert fam.complex.contains(after[None], tol=1e-9)[0]
         assert np.linalg.norm(moved[p] - goal) < np.linalg.norm(pts[p] - goal)
