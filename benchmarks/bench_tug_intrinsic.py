@@ -7,6 +7,10 @@ the few vertex images of the current simplex. Both front ends are timed side by 
 on the same drags (js/tug_math.js tugStep + renderPoints per pointer move), on the bundled hands
 (150 points) and hands resampled to 1,000 points, with hands' own answers (the same complex).
 
+The Python engine (`sf.ops.tug`, one call per pointer move) is timed on the same drags too,
+with the space's handle positions kept between moves (now) and forgotten before every move
+(before: the dragged point's curve was rendered at every mesh vertex on each call).
+
     .venv/bin/python benchmarks/bench_tug_intrinsic.py
 """
 
@@ -64,6 +68,28 @@ for (const [name, make] of [["before", before], ["after", after], ["before", bef
 """
 
 
+def python_drags(space, drags) -> None:
+    """Per-move wall time of sf.ops.tug on the drags, handle positions forgotten / kept."""
+    import time
+
+    from sfwidgets.ops import tug
+
+    for name, forget in (("forgotten", True), ("kept", False), ("forgotten", True), ("kept", False)):
+        times = []
+        space._cache.pop("handle_positions", None)
+        for c in drags:
+            w = np.asarray(c["weights"])
+            for tgt in c["targets"]:
+                if forget:
+                    space._cache.pop("handle_positions", None)
+                t = time.perf_counter()
+                res = tug(space, w, c["point"], tgt, simplex=c["simplex"], engine="auto")
+                times.append(time.perf_counter() - t)
+                w = res.weights
+        ms = np.sort(times) * 1e3
+        print(f"  python {name}: move median {np.median(ms):.2f} ms, p95 {ms[int(0.95 * (len(ms) - 1))]:.2f} ms")
+
+
 def main() -> int:
     ex = sf.examples.load("hands")
     hands = Family(ex.drawings, rendering="intrinsic", oracle=ex.oracle)
@@ -94,6 +120,7 @@ def main() -> int:
                 drags.append(
                     {
                         "point": p,
+                        "weights": np.asarray(w).tolist(),
                         "simplex": s,
                         "local": local.tolist(),
                         "targets": [(start + k * step).tolist() for k in range(1, 26)],
@@ -121,6 +148,7 @@ def main() -> int:
             )
             out = subprocess.run(["node", str(script), str(path)], capture_output=True, text=True, timeout=600)
             print(out.stdout + out.stderr, end="")
+            python_drags(space, drags)
     return 0
 
 

@@ -189,3 +189,21 @@ def test_blend_point_is_the_blended_drawings_point(counts, seed, k):
             m.blend_point(W, P, m.n_points)
         with pytest.raises(ValueError, match="weights must have shape"):
             m.blend_point(W[:, :2], P, 0)
+
+
+def test_handle_positions_are_kept_per_point_read_only_and_bounded():
+    """A drag tugs one point on every move: its curve is rendered at the vertices once, not per move."""
+    from sfwidgets.ops.imagespace import HANDLE_CACHE_SIZE
+
+    rng = np.random.default_rng(7)
+    cx = build_labelled_complex(rng, 2, 3, 1.0)
+    space = make_space(cx, _drawings(rng, 3, 3, 40), rendering="intrinsic")
+    first = space.handle_positions(5)
+    assert space.handle_positions(5) is first
+    assert not first.flags.writeable
+    np.testing.assert_array_equal(first, space.rendering.blend_point(space.mesh.points, space.example_params, 5))
+    for p in range(HANDLE_CACHE_SIZE + 3):  # more points than are kept: the oldest go first
+        space.handle_positions(p)
+    kept = space.cached("handle_positions", dict)
+    assert len(kept) == HANDLE_CACHE_SIZE and 0 not in kept and HANDLE_CACHE_SIZE + 2 in kept
+    np.testing.assert_array_equal(space.handle_positions(5), first)

@@ -28,6 +28,8 @@ from ..geometry.subdivision import child_scheme
 
 __all__ = ["ImageSpace", "refine_complex"]
 
+HANDLE_CACHE_SIZE = 32  # drawing points whose vertex positions an ImageSpace keeps (tug handles and pins)
+
 
 def refine_complex(cx: SimplicialComplex, levels: int) -> tuple[SimplicialComplex, np.ndarray]:
     """Subdivide every simplex of ``cx`` ``levels`` times (edge-midpoint Freudenthal scheme).
@@ -207,13 +209,24 @@ class ImageSpace:
         return self.centred @ Kc, float(Kc @ Kc)
 
     def handle_positions(self, point_index: int) -> np.ndarray:
-        """(m, 2) position of drawing point ``point_index`` in every mesh vertex's image.
+        """(m, 2) position of drawing point ``point_index`` in every mesh vertex's image (read-only).
 
         Summed over the examples one at a time (no BLAS), so js/tug_math.js gets the same bits.
+        Kept for the last `HANDLE_CACHE_SIZE` points asked: a drag tugs the same point on every
+        pointer move, and a nonlinear map would otherwise re-render its curve at every vertex.
         """
         p = int(point_index)
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
+        kept = self.cached("handle_positions", lambda _: {})
+        if p not in kept:
+            if len(kept) >= HANDLE_CACHE_SIZE:
+                kept.pop(next(iter(kept)))  # the oldest point asked
+            kept[p] = self._handle_positions(p)
+            kept[p].flags.writeable = False
+        return kept[p]
+
+    def _handle_positions(self, p: int) -> np.ndarray:
         if not self.linear:  # that point's curve alone, rendered at every vertex (no whole images)
             m, n = len(self.mesh.points), self.rendering.curve_points(p)
             if m * n > MAX_DRAWN_POINTS:
