@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -218,8 +219,6 @@ def check_key(name: str, value, choices, what: str = "one of", shown: int = 12):
 def check_mapping_list(name: str, value, what: str = "dicts", allow_empty: bool = False) -> list:
     """value as a list of Mappings (a list or tuple of dicts). One bare Mapping is refused with
     the hint to wrap it in a list; so is an empty list unless ``allow_empty``."""
-    from collections.abc import Mapping
-
     if isinstance(value, Mapping):
         raise ArgumentTypeError(f"{name} must be a list of {what}; got one dict {dict(value)!r}: wrap it in a list")
     if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
