@@ -472,30 +472,34 @@ def tug_drag():
     return drag_tug_point
 
 
-# Kernel code: from fam.current, a point p that a legal morph moves far and its position halfway
-# along that morph (`goal`, reachable inside the complex); w0 and P0 are the start.
+# Kernel code: `tug_goal(j)` puts fam.current at the centroid w0 of top simplex j (a legal drawing
+# well inside the complex); toward each example drawing it walks the straight line from w0 while
+# the complex contains it (checked at 1/40 steps) and takes the point half-way along that stretch;
+# of those, the one that moves some point p the most is the goal: `goal` is p's position there,
+# P0 its start. No morph needed. `top_simplices(k, seed)` draws k top-dimensional simplices.
 TUG_GOAL_CODE = """
 import numpy as np
-def top_centroids(k, seed):
-    # centroids of k random simplices of the top dimension: legal drawings well inside the complex
+def top_simplices(k, seed):
     cx = fam.complex
     top = np.flatnonzero(cx.sizes == cx.sizes.max())
-    pick = np.random.default_rng(seed).choice(top, size=min(k, len(top)), replace=False)
-    return np.array([cx.simplex_points(int(j)).mean(axis=0) for j in pick])
-def _tug_goal(seed=5):
-    w0 = np.array(fam.current)
+    return np.random.default_rng(seed).choice(top, size=min(k, len(top)), replace=False)
+def tug_goal(j):
+    w0 = fam.complex.simplex_points(int(j)).mean(axis=0)
+    fam.current = w0
     P = fam.render(w0).points
-    for w in top_centroids(40, seed):
-        try:
-            path = fam.morph(w0, w, steps=21)
-        except ValueError:
-            continue
-        d = np.linalg.norm(fam.render(path[10]).points - P, axis=1)
-        if d.max() > 0.01 * np.ptp(fam.example_points):
-            p = int(np.argmax(d))
-            return w0, p, P[p], fam.render(path[10]).points[p]
-    raise RuntimeError("no sampled drawing to tug toward")
-w0, p, P0, goal = _tug_goal()
+    t = np.linspace(0, 1, 41)[1:, None]
+    best = (0.0, None)
+    for corner in np.eye(len(w0)):
+        inside = fam.complex.contains(w0 + t * (corner - w0))
+        stretch = len(t) if inside.all() else int(np.argmin(inside))
+        if stretch:
+            Q = fam.render(w0 + 0.5 * t[stretch - 1] * (corner - w0)).points
+            d = np.linalg.norm(Q - P, axis=1)
+            if d.max() > best[0]:
+                best = (d.max(), Q[int(np.argmax(d))], int(np.argmax(d)))
+    if best[1] is None:
+        raise RuntimeError("no straight stretch from the centroid stays inside the complex")
+    return w0, best[2], P[best[2]], best[1]
 """
 
 

@@ -69,10 +69,9 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     page.wait_for_function(
         f"() => {TUG}.dataset.geometryVersion === '{k.value('fam.complex_version')}'", timeout=20_000
     )
-    # up to 40 morphs on a 32,000-tetrahedron complex: one of them takes 20-30 s on a loaded machine
-    k.run(tug_goal_code, timeout=300)  # defines top_centroids()
-    k.run("fam.current = top_centroids(1, 9)[0]")  # a legal drawing well inside the complex
-    k.run(tug_goal_code, timeout=300)
+    k.run(tug_goal_code)  # defines top_simplices() and tug_goal()
+    k.run("w0, p, P0, goal = tug_goal(top_simplices(1, 9)[0])")
+    assert k.value("float(np.linalg.norm(goal - P0) / np.ptp(fam.example_points))") > 0.005
     page.wait_for_function(f"() => {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq", timeout=20_000)
     page.wait_for_function(
         f"(w) => {{ const c = {PLOT}.data[{T['current']}]; return Math.abs(c.x[0] - w[0]) < 1e-9; }}",
