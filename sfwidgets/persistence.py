@@ -81,10 +81,16 @@ def write_family_file(path: Path, data: FamilyFile, lock: bool = False) -> int |
     are kept; a symbolic link or a non-regular file (``/dev/null``) is refused, never written through.
     With ``lock=True`` returns the new file's descriptor, flock'ed before it was renamed into place.
     """
+    return write_json_file(path, family_payload(data), events_digest(data.events), lock)
+
+
+def family_payload(data: FamilyFile) -> dict:
+    """A family file's JSON object: format, version, the `FamilyFile` fields and ``n_events``
+    (also what a product file holds per part and a union per member)."""
     # fields() not asdict(): asdict deep-copies every point list (seconds for a large family)
     fields_ = {f.name: getattr(data, f.name) for f in fields(data)}
-    payload = {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(data.events)}
-    return write_json_file(path, payload, events_digest(data.events), lock)
+    events = data.events
+    return {"format": FORMAT, "version": VERSION, **fields_, "n_events": len(events) if isinstance(events, list) else 0}
 
 
 def write_json_file(path: Path, payload: dict, digest: str, lock: bool = False) -> int | None:

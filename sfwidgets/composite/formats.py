@@ -4,16 +4,17 @@ builds the composite back (``persist`` gives both the checks, the journal and th
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from ..checks import is_int
 from ..family import Family
 from ..geometry.drawing import Drawing
 from ..persistence import (
-    FORMAT,
     VERSION,
     FamilyFileError,
     check_names,
+    family_payload,
     require_fields,
     validate_drawings,
     validate_family,
@@ -122,21 +123,7 @@ def product_payload(p) -> tuple[dict, str]:
     parts = []
     for part in p.parts:
         data = part.to_file_data()
-        parts.append(
-            {
-                "format": FORMAT,
-                "version": VERSION,
-                "drawings": data.drawings,
-                "names": data.names,
-                "rendering": data.rendering,
-                "strategy": data.strategy,
-                "seed": data.seed,
-                "max_level": data.max_level,
-                "events": [[int(a), bool(b)] for a, b in data.events],
-                "n_events": len(data.events),
-                "current": data.current,
-            }
-        )
+        parts.append(family_payload(replace(data, events=[[int(a), bool(b)] for a, b in data.events])))
     digest = history_digest(st["member_events"], st["history"])
     payload = {
         "format": PRODUCT_FORMAT,

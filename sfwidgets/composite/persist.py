@@ -34,9 +34,10 @@ from ..checks import is_int
 from ..geometry.drawing import Drawing
 from ..journal import Journal, lock_family, release_lock, resume_journal, save_file
 from ..persistence import (
-    FORMAT,
     VERSION,
+    FamilyFile,
     FamilyFileError,
+    family_payload,
     parse_json_file,
     read_journal,
     require_fields,
@@ -281,19 +282,18 @@ def check_composite(path: Path, raw, fmt: str) -> None:
 
 def member_file(raw: dict, drawings, names, events) -> dict:
     """One member as a family file's fields (validated by `validate_family`)."""
-    return {
-        "format": FORMAT,
-        "version": VERSION,
-        "drawings": drawings,
-        "names": names,
-        "rendering": raw["rendering"],
-        "strategy": raw["strategy"],
-        "seed": raw["seed"],
-        "max_level": raw["max_level"],
-        "events": events,
-        "n_events": len(events) if isinstance(events, list) else 0,
-        "current": None,
-    }
+    return family_payload(
+        FamilyFile(
+            drawings=drawings,
+            names=names,
+            rendering=raw["rendering"],
+            strategy=raw["strategy"],
+            seed=raw["seed"],
+            max_level=raw["max_level"],
+            events=events,
+            current=None,
+        )
+    )
 
 
 def load_composite(cls, path, read_only: bool, build):
