@@ -243,3 +243,23 @@ def check_image_budget(what: str, k: int, n_points: int, why: str) -> None:
             "(sfwidgets.checks.MAX_IMAGE_BYTES); use rendering='linear', fewer points per curve, "
             "or a coarser complex"
         )
+
+
+def check_tug_handles(point_index, target_xy, n_points: int) -> tuple[list[int], np.ndarray]:
+    """The dragged points of a tug and their targets: a point index or a list of them (each in
+    0..n_points-1, at least one) and (h, 2) finite targets, one (x, y) per point ((2,) for one)."""
+    if np.ndim(point_index) == 0:
+        handles = [check_index("point_index", point_index, n_points)]
+    else:
+        handles = [check_index(f"point_index[{i}]", p, n_points) for i, p in enumerate(point_index)]
+        if not handles:
+            raise ValueError("point_index must name at least one point, got an empty list")
+    targets = np.asarray(target_xy, dtype=np.float64)
+    if targets.shape == (2,) and len(handles) == 1:
+        targets = targets[None]
+    if targets.shape != (len(handles), 2):
+        raise ValueError(
+            f"target_xy must be {'(2,)' if len(handles) == 1 else f'({len(handles)}, 2)'} finite "
+            f"coordinates, one (x, y) per handle point; got {np.asarray(target_xy).tolist()}"
+        )
+    return handles, check_coordinates("target_xy", targets)

@@ -184,6 +184,21 @@ def test_tug_of_no_point_is_refused(kind):
 
 
 @pytest.mark.parametrize("kind", KINDS)
+def test_tug_targets_are_checked_by_one_rule_for_every_kind(kind):
+    """checks.check_tug_handles: a NaN target or one target for two points is refused by name,
+    and nothing moves (a product's tug once passed a NaN on to its parts)."""
+    fam = built(kind)
+    w = two_points(fam)[0]
+    fam.current = w
+    before = np.array(fam.current)
+    with pytest.raises(ValueError, match=r"target_xy .*nan|target_xy.*finite"):
+        fam.tug(w, 1, [np.nan, 0.0])
+    with pytest.raises(ValueError, match=r"target_xy must be \(2, 2\) finite coordinates, one \(x, y\) per handle"):
+        fam.tug(w, [1, 2], [0.0, 0.0])
+    np.testing.assert_array_equal(fam.current, before)
+
+
+@pytest.mark.parametrize("kind", KINDS)
 def test_tug_tolerance_nan_and_a_huge_pin_weight_are_refused(kind):
     fam = built(kind)
     a, b = two_points(fam)

@@ -23,7 +23,7 @@ from functools import partial
 
 import numpy as np
 
-from ..checks import MAX_SAMPLES, ArgumentError, check_index, check_int, check_seed, check_weights
+from ..checks import MAX_SAMPLES, ArgumentError, check_index, check_int, check_seed, check_tug_handles, check_weights
 from ..complex import DEFAULT_TOL
 from ..family import Family
 from ..family_base import TugFactor, check_kwargs, nearest_vertex, target_points
@@ -444,17 +444,7 @@ class ProductFamily(CompositePersistence):
         w = self.check_config("w", w)
         self._require_complex()
         n = self.template.n_points
-        if np.ndim(point_index) == 0:
-            handles = [check_index("point_index", point_index, n)]
-        else:
-            handles = [check_index(f"point_index[{i}]", h, n) for i, h in enumerate(point_index)]
-            if not handles:
-                raise ValueError("point_index must name at least one point, got an empty list")
-        T = np.asarray(target_xy, dtype=np.float64)
-        if T.shape == (2,) and len(handles) == 1:
-            T = T[None]
-        if T.shape != (len(handles), 2):
-            raise ValueError(f"target_xy must be one (x, y) per handle point: shape ({len(handles)}, 2), got {T.shape}")
+        handles, T = check_tug_handles(point_index, target_xy, n)
         per_part: dict[int, list[tuple[int, np.ndarray]]] = {}
         for h, t in zip(handles, T):
             owners = self._owners[h] if shared == "all" else self._owners[h][:1]

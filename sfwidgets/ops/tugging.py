@@ -35,7 +35,7 @@ from functools import cache
 
 import numpy as np
 
-from ..checks import check_coordinates, check_float, check_index, check_int
+from ..checks import check_float, check_index, check_int, check_tug_handles
 from ..geometry.simplex import barycentric_in
 from .imagespace import ImageSpace
 from .tug_scalar import IMPROVE_RTOL, PINV_RCOND, TIE_RTOL, ZERO, tug_single
@@ -198,21 +198,7 @@ def tug(
         raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
     mesh = space.mesh
     n = space.n_points
-    if np.ndim(point_index) == 0:
-        handles = [check_index("point_index", point_index, n)]
-    else:
-        handles = [check_index(f"point_index[{i}]", p, n) for i, p in enumerate(point_index)]
-        if not handles:
-            raise ValueError("point_index must name at least one point, got an empty list")
-    T = np.asarray(target_xy, dtype=np.float64)
-    if T.shape == (2,) and len(handles) == 1:
-        T = T[None]
-    if T.shape != (len(handles), 2):
-        raise ValueError(
-            f"target_xy must be {'(2,)' if len(handles) == 1 else f'({len(handles)}, 2)'} finite "
-            f"coordinates, one (x, y) per handle point; got {np.asarray(target_xy).tolist()}"
-        )
-    T = check_coordinates("target_xy", T)
+    handles, T = check_tug_handles(point_index, target_xy, n)
     pins = [] if pinned is None else [check_index("pinned point", q, n) for q in np.atleast_1d(pinned).tolist()]
     if set(pins) & set(handles):
         raise ValueError(f"points {sorted(set(pins) & set(handles))} are both dragged and pinned")

@@ -324,6 +324,19 @@ class LabPage:
         )
         self.wait_idle()
 
+    def append_cell(self, code: str) -> None:
+        """Add a code cell at the end of the open notebook and run it, as a person would."""
+        self.page.evaluate(
+            """async (code) => { const app = window.jupyterapp; const nb = app.shell.currentWidget.content;
+                nb.activeCellIndex = nb.widgets.length - 1;
+                await app.commands.execute('notebook:insert-cell-below');
+                nb.activeCell.model.sharedModel.setSource(code);
+                await app.commands.execute('notebook:run-cell'); }""",
+            code,
+        )
+        self.wait_idle()
+        self.assert_no_cell_errors()
+
     def wait_idle(self) -> None:
         self.page.wait_for_function(
             """() => { const ind = document.querySelector('.jp-Notebook-ExecutionIndicator');
@@ -449,18 +462,27 @@ def setup_code():
 TUG_ELEMENT = "document.querySelector(\"[data-testid='sfw-tug']\")"
 
 
-def drag_tug_point(page, source, target, steps: int = 12):
+def drag_tug_point(page, source, target, steps: int = 12, synced: bool = False):
     """Drag the tug canvas's point drawn at ``source`` (drawing coordinates) to ``target`` with
-    the mouse, wait until the canvas has counted the drag, and return the weights and the
-    (n, 2) points it then holds."""
+    the mouse and return the weights and the (n, 2) points the canvas then holds. Waits until the
+    canvas has counted the drag, or with ``synced`` (a canvas on a kernel) until it has sent
+    Python the drag and Python has echoed its last update."""
     tug = TUG_ELEMENT
     start = page.evaluate(f"([x, y]) => {tug}.sfw.toScreen(x, y)", list(source))
     end = page.evaluate(f"([x, y]) => {tug}.sfw.toScreen(x, y)", list(target))
+    sent = int(page.evaluate(f"() => Number({tug}.dataset.sentSeq || 0)"))
     page.mouse.move(*start)
     page.mouse.down()
     page.mouse.move(*end, steps=steps)
     page.mouse.up()
-    page.wait_for_function(f"() => Number({tug}.dataset.drags || 0) >= 1", timeout=10_000)
+    if synced:
+        page.wait_for_function(
+            f"() => Number({tug}.dataset.sentSeq) > {sent} && {tug}.dataset.sentSeq === {tug}.dataset.echoSeq",
+            polling="raf",
+            timeout=20_000,
+        )
+    else:
+        page.wait_for_function(f"() => Number({tug}.dataset.drags || 0) >= 1", timeout=10_000)
     weights = np.array(page.evaluate(f"() => Array.from({tug}.sfw.current.weights)"))
     points = np.array(page.evaluate(f"() => Array.from({tug}.sfw.current.points)")).reshape(-1, 2)
     return weights, points
@@ -472,17 +494,20 @@ def tug_drag():
     return drag_tug_point
 
 
-# Kernel code: `tug_goal(j)` puts fam.current at the centroid w0 of top simplex j (a legal drawing
-# well inside the complex); toward each example drawing it walks the straight line from w0 while
-# the complex contains it (checked at 1/40 steps) and takes the point half-way along that stretch;
-# of those, the one that moves some point p the most is the goal: `goal` is p's position there,
-# P0 its start. No morph needed. `top_simplices(k, seed)` draws k top-dimensional simplices.
+# Kernel code. `top_simplices(k, seed)` draws k top-dimensional simplices of fam.complex and
+# `top_centroids(k, seed)` gives their centroids (legal drawings well inside the complex).
+# `tug_goal(j)` puts fam.current at the centroid w0 of simplex j; toward each example drawing it
+# walks the straight line from w0 while the complex contains it (checked at 1/40 steps) and takes
+# the point half-way along that stretch; of those, the one that moves some point p the most is
+# the goal: returns w0, p, P0 (p's start) and goal (p's position there). No morph is needed.
 TUG_GOAL_CODE = """
 import numpy as np
 def top_simplices(k, seed):
     cx = fam.complex
     top = np.flatnonzero(cx.sizes == cx.sizes.max())
     return np.random.default_rng(seed).choice(top, size=min(k, len(top)), replace=False)
+def top_centroids(k, seed):
+    return np.array([fam.complex.simplex_points(int(j)).mean(axis=0) for j in top_simplices(k, seed)])
 def tug_goal(j):
     w0 = fam.complex.simplex_points(int(j)).mean(axis=0)
     fam.current = w0

@@ -16,17 +16,20 @@ def _traces(page):
         z: t.z ? Array.from(t.z).slice(0, 1) : [] }}))""")
 
 
-def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_goal_code):
+def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_goal_code, tug_drag):
     page, k = lab.run_notebook(
         "view.ipynb",
         [
             setup_code("flowers", answers=60, build=True),
             "from sfwidgets.widgets import ComplexView, TugCanvas\nv = ComplexView(fam)\nv",
-            "t = TugCanvas(fam, size=360)\nt",
         ],
     )
     page.locator(".jp-OutputArea-output .js-plotly-plot").first.wait_for(timeout=60_000)
     page.wait_for_function(f"() => {PLOT} && {PLOT}.data && {PLOT}.data.length === {len(TRACES)}", timeout=60_000)
+    # the canvas once the view has rendered, as a person runs cells: anywidget 0.11 gives a widget's
+    # front end 2 s to load and then drops every update it is sent (README, Limitations); the
+    # 32,000-tetrahedron view rendering in software WebGL can hold the page that long under load
+    lab.append_cell("t = TugCanvas(fam, size=360)\nt")
     k.run("import numpy as np\nfrom sfwidgets.widgets.complex_view import boundary_faces")
     counts = k.value("{str(d): n for d, n in fam.complex.counts_by_dim().items()}")
     assert counts.get("3", 0) > 0, counts  # the flowers complex has tetrahedra
@@ -80,17 +83,7 @@ def test_traces_per_dimension_updates_and_marker_after_tug(lab, setup_code, tug_
     )
     before = _traces(page)[T["current"]]
     tug.scroll_into_view_if_needed()
-    start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", k.value("P0.tolist()"))
-    end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", k.value("goal.tolist()"))
-    sent = int(tug.get_attribute("data-sent-seq"))
-    page.mouse.move(*start)
-    page.mouse.down()
-    page.mouse.move(*end, steps=12)
-    page.mouse.up()
-    page.wait_for_function(
-        f"() => Number({TUG}.dataset.sentSeq) > {sent} && {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq",
-        timeout=20_000,
-    )
+    tug_drag(page, k.value("P0.tolist()"), k.value("goal.tolist()"), synced=True)
     assert k.value("bool(np.abs(fam.current - w0).sum() > 1e-6)") is True
     want = k.value("[c[0] for c in v._xyz(fam.current)]")
     page.wait_for_function(

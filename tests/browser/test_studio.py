@@ -10,7 +10,7 @@ CAR = "document.querySelector(\"[data-testid='sfw-carousel']\")"
 TUG = "document.querySelector(\"[data-testid='sfw-tug']\")"
 
 
-def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
+def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code, tug_drag):
     page, k = lab.run_notebook(
         "studio.ipynb",
         [
@@ -46,22 +46,11 @@ def test_studio_widgets_follow_each_other(lab, setup_code, tug_goal_code):
     page.wait_for_function(f"(f) => {PLOT}.data[{T['triangles']}].i.length === f", arg=faces, timeout=20_000)
 
     # a tug in the canvas moves the view's current marker to Python's new current point
-    k.run("s.canvas.reset(0)")
     k.run(tug_goal_code)
+    k.run("w0, p, P0, goal = tug_goal(top_simplices(1, 9)[0])")
     page.wait_for_function(f"() => {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq", timeout=20_000)
-    tug = page.locator("[data-testid='sfw-tug']")
-    tug.scroll_into_view_if_needed()
-    start = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", k.value("P0.tolist()"))
-    end = page.evaluate(f"([x, y]) => {TUG}.sfw.toScreen(x, y)", k.value("goal.tolist()"))
-    sent = int(tug.get_attribute("data-sent-seq"))
-    page.mouse.move(*start)
-    page.mouse.down()
-    page.mouse.move(*end, steps=10)
-    page.mouse.up()
-    page.wait_for_function(
-        f"() => Number({TUG}.dataset.sentSeq) > {sent} && {TUG}.dataset.sentSeq === {TUG}.dataset.echoSeq",
-        timeout=20_000,
-    )
+    page.locator("[data-testid='sfw-tug']").scroll_into_view_if_needed()
+    tug_drag(page, k.value("P0.tolist()"), k.value("goal.tolist()"), steps=10, synced=True)
     assert k.value("bool(np.abs(fam.current - w0).sum() > 1e-6 and fam.complex.contains(fam.current[None])[0])")
     want = k.value("[c[0] for c in s.view._xyz(fam.current)]")
     page.wait_for_function(

@@ -42,7 +42,14 @@ def test_tug_drag_js_equals_python_and_buttons(lab, setup_code, tug_goal_code):
     )
     w = lab.widget("sfw-tug")
     page.wait_for_function(f"() => {ROOT}.dataset.geometryVersion !== undefined", timeout=20_000)
-    k.run(tug_goal_code)  # defines top_centroids() and the drag goal below
+    k.run(tug_goal_code)  # defines top_centroids() and tug_goal()
+    k.run("w0, p, P0, goal = tug_goal(top_simplices(1, 9)[0])")  # the drag goal of part 2
+    page.wait_for_function(  # the canvas shows the new current drawing
+        f"(w) => {{ const a = ({ROOT}.dataset.weights || '').split(',').map(Number);"
+        " return a.length === w.length && a.every((x, i) => x === w[i]); }",
+        arg=k.value("fam.current.tolist()"),
+        timeout=20_000,
+    )
     k.run("""
 from sfwidgets.ops.tugging import tug_state
 cx = fam.complex
