@@ -33,12 +33,20 @@ import numpy as np
 
 import sfwidgets as sf
 from sfwidgets.examples import glyph_rule
+from sfwidgets.fonts.sources import open_font
+from sfwidgets.fonts.substitution import axes_of
 from sfwidgets.geometry.correspondence.truth import index_to_fraction, input_index, score, scramble
 
 ROBOTO = Path(sf.__file__).parent / "data" / "fonts" / "RobotoFlex-latin-full.woff2"
 ROBOTO_LOCATIONS = [{"wght": 100}, {"wght": 400}, {"wght": 1000}, {"wght": 400, "wdth": 25}]
 ROBOTO_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "@", "k"]
 OTHER_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "k", "Q"]
+
+
+def weight_locations(font):
+    """The font's lightest, regular (400, or its default) and heaviest weights."""
+    lo, default, hi = axes_of(open_font(font))["wght"]
+    return [{"wght": lo}, {"wght": 400.0 if lo <= 400 <= hi else default}, {"wght": hi}]
 
 
 def flip_y(drawings):
@@ -216,7 +224,7 @@ def main():
         for font in args.font:
             rows = []
             for g in OTHER_GLYPHS:
-                drawings, rule = glyph_set(font, g, [{"wght": 100}, {"wght": 400}, {"wght": 900}])
+                drawings, rule = glyph_set(font, g, weight_locations(font))
                 rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
             summary(f"{Path(font).stem} glyphs", rows)
     if not args.no_speed:

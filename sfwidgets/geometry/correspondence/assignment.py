@@ -15,6 +15,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..drawing import Drawing
+from .attachment import Ends, attachment_costs, ends, joint_covariance
 from .sampling import resample_even
 
 __all__ = [
@@ -36,6 +37,10 @@ PLACE_WEIGHT = 0.3  # weight of the distance between curve centroids beside the 
 TURN_WEIGHT = 0.05  # weight of 1 - cos(a curve's own turn relative to the drawing's)
 UPRIGHT = 0.3  # pull of the no-turn prior on the drawing's rotation, relative to the curves' evidence
 STYLE_WEIGHT = 0.6  # curves of another colour are a little less likely partners
+ATTACH_WEIGHT = 0.3  # weight of the attachments of open curves' ends (:mod:`.attachment`)
+ROBUST_TURN = np.radians(15.0)  # a curve turned this much away from the drawing counts half
+ROBUST_ROUNDS = 4  # reweighting rounds of the drawing's rotation (the first unweighted)
+SAME_TURN = np.radians(0.5)  # the robust turn is tried only when it differs from the plain one by more
 TRIAL_TURNS = np.radians([0.0, -30.0, 30.0, -60.0, 60.0])  # start rotations tried (moderate turns)
 
 
@@ -49,6 +54,7 @@ class CurveSet:
     centre: np.ndarray  # (2,) centroid in the drawing's coordinates
     scale: float  # spread in the drawing's coordinates
     styles: np.ndarray  # (n_curves,) one integer per distinct (stroke, fill) pair across all drawings
+    ends: Ends  # where the ends of open curves touch the other curves
 
 
 @dataclass
@@ -77,7 +83,8 @@ def prepare(drawing: Drawing) -> CurveSet:
     scale = scale if scale > 0 else 1.0
     styles = np.array([hash((st.get("stroke"), st.get("fill"))) for st in drawing.style], dtype=np.int64)
     closed = np.array(drawing.closed, dtype=bool)
-    return CurveSet((samples - centre) / scale, lengths / lengths.sum(), closed, centre, scale, styles)
+    normalised = (samples - centre) / scale
+    return CurveSet(normalised, lengths / lengths.sum(), closed, centre, scale, styles, ends(normalised, closed))
 
 
 def _length(points: np.ndarray, closed: bool) -> float:
@@ -126,13 +133,17 @@ def shapes(a: CurveSet, b: CurveSet) -> Shapes:
     return Shapes(np.sqrt(np.maximum(d2, 0.0)), turn, np.cos(turn), np.sin(turn), sb)
 
 
-def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes | None = None):
+def pair_costs(
+    a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes | None = None, partner: np.ndarray | None = None
+):
     """Cost, flip, shift (arc fraction) and turn of the best way to lay each b curve on each a curve.
 
     All (n_a, n_b). The cost adds the RMS distance between the curves' shapes (each about its
     own centroid and turned onto the other: a curve may turn on its own, as a hand does), a
     penalty for turning away from the drawing's rotation, a smaller weight of the distance
     between their centroids (curves may move about a drawing), the size term and a style term.
+    Given the ``partner`` of each a curve so far, open curves also pay for ends attached to other
+    curves that their counterpart's ends are not attached to in the same place.
     """
     geo = geometry if geometry is not None else shapes(a, b)
     bs = b.samples @ rotation.T
@@ -150,6 +161,8 @@ def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes 
     c, s = rotation[0, 0], rotation[1, 0]
     score = geo.rms + TURN_WEIGHT * (1.0 - (geo.cos * c + geo.sin * s))
     score = score.reshape(na, nb, 2, m) + PLACE_WEIGHT * place[..., None]
+    if partner is not None:
+        score = score + ATTACH_WEIGHT * attachment_costs(a.ends, b.ends, partner, rotation)[..., None]
     score = score.reshape(na, nb, 2 * m)
     best = np.argmin(score, axis=2)
     shape = np.take_along_axis(score, best[..., None], axis=2)[..., 0]
@@ -163,19 +176,40 @@ def pair_costs(a: CurveSet, b: CurveSet, rotation: np.ndarray, geometry: Shapes 
     return cost, flip.astype(bool), shift / m, pair_turn
 
 
-def _procrustes_rotation(a: CurveSet, geo: Shapes, b_closed, partner, flip, shift) -> np.ndarray:
-    """Rotation that best lays the shapes of b's matched curves (oriented, started, each about its
-    centroid) on a's: the drawing's orientation read from its curves, not from where they sit."""
+def _procrustes_rotations(a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, shift) -> list[np.ndarray]:
+    """Rotations that lay the shapes of b's matched curves (oriented, started, each about its
+    centroid) and their joints on a's: the drawing's orientation read from its curves, not from
+    where they sit.
+
+    Two candidates: all curves alike, and robust (iteratively reweighted: a curve whose own best
+    turn is far from the drawing's, a limb that swung, counts less, so the parts that keep their
+    pose, a torso, set the turn). The caller keeps the one the curve costs prefer.
+    """
     rows = np.nonzero(partner >= 0)[0]
     if len(rows) == 0:
-        return np.eye(2)
+        return [np.eye(2)]
     m = a.samples.shape[1]
     sb = geo.centred_b[partner[rows]]
-    ways = _both_ways(sb, np.array(b_closed)[partner[rows]])[np.arange(len(rows)), flip[rows].astype(int)]
+    ways = _both_ways(sb, b.closed[partner[rows]])[np.arange(len(rows)), flip[rows].astype(int)]
     starts = np.round(shift[rows] * m).astype(int) % m
     pb = ways[np.arange(len(rows))[:, None], (np.arange(m)[None, :] + starts[:, None]) % m]  # (r, m, 2)
     pa = a.samples[rows] - a.samples[rows].mean(axis=1, keepdims=True)
-    h = pb.reshape(-1, 2).T @ pa.reshape(-1, 2)
+    per_curve = np.einsum("rmi,rmj->rij", pb, pa)  # (r, 2, 2): each curve's own cross-covariance
+    joints = joint_covariance(a.ends, b.ends, a.samples, b.samples, partner, flip)
+    per_curve = np.concatenate([per_curve, m * joints[None]])  # the joints count as one more curve
+    own = np.arctan2(per_curve[:, 0, 1] - per_curve[:, 1, 0], per_curve[:, 0, 0] + per_curve[:, 1, 1])
+    weight = np.ones(len(per_curve))
+    found = []
+    for _ in range(ROBUST_ROUNDS):
+        r = _rotation_of((weight[:, None, None] * per_curve).sum(axis=0))
+        found.append(r)
+        away = np.angle(np.exp(1j * (own - np.arctan2(r[1, 0], r[0, 0]))))
+        weight = 1.0 / (1.0 + (away / ROBUST_TURN) ** 2)
+    return [found[0], found[-1]]
+
+
+def _rotation_of(h: np.ndarray) -> np.ndarray:
+    """The rotation R maximising trace(R h), pulled towards no turn."""
     # Found drawings are mostly upright: a prior towards no turn (adds UPRIGHT * |h| * cos(angle)),
     # so round curves, whose start and turn trade off, keep the turn the rest of the drawing allows.
     h = h + 0.5 * UPRIGHT * np.linalg.svd(h, compute_uv=False).sum() * np.eye(2)
@@ -185,6 +219,10 @@ def _procrustes_rotation(a: CurveSet, geo: Shapes, b_closed, partner, flip, shif
         u[:, -1] *= -1
         r = (u @ vt).T
     return r
+
+
+def _angle(rotation: np.ndarray) -> float:
+    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
 def turn_matrix(theta: float) -> np.ndarray:
@@ -199,29 +237,44 @@ def _assign(cost: np.ndarray):
     return partner
 
 
+def _assigned_cost(cost: np.ndarray) -> float:
+    """Mean cost of the cheapest one-to-one matching."""
+    rows, cols = linear_sum_assignment(cost)
+    return float(cost[rows, cols].mean())
+
+
 def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rounds: int = 4) -> PairMatch:
-    """Match b's curves to a's: the best of a few start turns (or the one given), refined by Procrustes."""
+    """Match b's curves to a's: the best of a few start turns (or the one given), refined by Procrustes.
+
+    Each round assigns the curves at the current turn, estimates the turn again from the curves
+    so matched (plainly and robustly, :func:`_procrustes_rotations`) and keeps the estimate whose
+    assignment costs least; the attachments of open curves join from the second round on, once
+    a first assignment says which curve is which.
+    """
     geo = shapes(a, b)
     starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]
-    tried = []
-    for r in starts:
-        cost, flip, shift, turn = pair_costs(a, b, r, geo)
-        partner = _assign(cost)
-        rows = np.nonzero(partner >= 0)[0]
-        tried.append((float(cost[rows, partner[rows]].mean()), r))
-    r = min(tried, key=lambda t: t[0])[1]
+    tried = [(pair_costs(a, b, t, geo), t) for t in starts]
+    costs, r = min(tried, key=lambda c: _assigned_cost(c[0][0]))
+    partner = None  # the attachments need a first matching of the curves they attach to
+    attached = bool(a.ends.weight.any() and b.ends.weight.any())
     for _ in range(rounds):
-        cost, flip, shift, _ = pair_costs(a, b, r, geo)
-        partner = _assign(cost)
-        rows = np.nonzero(partner >= 0)[0]
-        fl = np.zeros(len(partner), bool)
-        sh = np.zeros(len(partner))
-        fl[rows], sh[rows] = flip[rows, partner[rows]], shift[rows, partner[rows]]
-        new_r = _procrustes_rotation(a, geo, b.closed, partner, fl, sh)
-        if np.allclose(new_r, r, atol=1e-6):
+        cost, flip, shift, _ = costs
+        new_partner = _assign(cost)
+        rows = np.nonzero(new_partner >= 0)[0]
+        fl = np.zeros(len(new_partner), bool)
+        sh = np.zeros(len(new_partner))
+        fl[rows], sh[rows] = flip[rows, new_partner[rows]], shift[rows, new_partner[rows]]
+        candidates = _procrustes_rotations(a, b, geo, new_partner, fl, sh)
+        if len(candidates) > 1 and abs(_angle(candidates[0].T @ candidates[1])) <= SAME_TURN:
+            candidates = candidates[:1]
+        evaluated = [(pair_costs(a, b, t, geo, new_partner), t) for t in candidates]
+        costs, new_r = min(evaluated, key=lambda c: _assigned_cost(c[0][0]))
+        same_partners = not attached or (partner is not None and np.array_equal(new_partner, partner))
+        settled = np.allclose(new_r, r, atol=1e-6) and same_partners
+        r, partner = new_r, new_partner
+        if settled:
             break
-        r = new_r
-    cost, flip, shift, turn = pair_costs(a, b, r, geo)
+    cost, flip, shift, turn = costs  # at the turn r and the attachments of the assignment ``partner``
     return _summarise(cost, flip, shift, turn, _assign(cost), r)
 
 

@@ -1,0 +1,55 @@
+"""Limbs that swing about their joints keep their direction: the attachments of curve ends."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sfwidgets as sf
+from sfwidgets.geometry.correspondence import correspond
+from sfwidgets.geometry.correspondence.assignment import match_pair, prepare
+from sfwidgets.geometry.correspondence.attachment import attachment_costs, ends
+from sfwidgets.geometry.correspondence.truth import score, scramble
+
+
+@pytest.mark.parametrize("name", ["figure", "figure6"])
+def test_swinging_limbs_are_matched_the_right_way_round(name):
+    """Arms down, up and akimbo: before the attachments, 8-17 % of the limbs came back reversed."""
+    ex = sf.examples.load(name)
+    rng = np.random.default_rng(1000)
+    scr = [scramble(d, rng) for d in ex.drawings]
+    sc = score(correspond([s.drawing for s in scr]), scr)
+    assert sc.right == sc.total
+
+
+def test_every_pair_of_poses_keeps_the_limbs_direction():
+    """Each pair of the six poses alone (no help from the others): every limb runs shoulder first."""
+    drawings = sf.examples.load("figure6").drawings
+    sets = [prepare(d) for d in drawings]
+    for a in range(len(sets)):
+        for b in range(a + 1, len(sets)):
+            m = match_pair(sets[a], sets[b])
+            assert not m.flip[2:].any(), (a, b, m.flip)
+
+
+def _torso_and_arm(arm_angle):
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    torso = np.column_stack([np.cos(t), 2 * np.sin(t)])
+    shoulder = np.array([0.0, -2.0])
+    reach = np.linspace(0, 2.0, 12)[:, None] * np.array([np.cos(arm_angle), np.sin(arm_angle)])
+    return sf.Drawing([torso, shoulder + reach], closed=[True, False])
+
+
+def test_a_shoulder_end_pays_for_being_read_as_a_free_hand():
+    a = prepare(_torso_and_arm(-2.0))
+    b = prepare(_torso_and_arm(2.5))  # the arm swung by more than 180 degrees about its shoulder
+    assert a.ends.weight[1, 0, 0] > 0.9 and a.ends.weight[1, 1, 0] < 0.01  # shoulder on, hand off
+    assert not a.ends.weight[0].any()  # a closed curve has no ends
+    cost = attachment_costs(a.ends, b.ends, np.array([0, 1]), np.eye(2))
+    assert cost[1, 1, 0] < 0.1 < 1.5 < cost[1, 1, 1]  # as drawn: agreed; reversed: shoulder against hand
+    assert not match_pair(a, b).flip[1]
+
+
+def test_ends_far_from_every_curve_are_not_attached():
+    apart = sf.Drawing([np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[5.0, 5.0], [6.0, 5.0]])], closed=False)
+    assert ends(prepare(apart).samples, np.array([False, False])).weight.max() < 1e-6
