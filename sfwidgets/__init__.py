@@ -27,6 +27,7 @@ _LAZY = {
     "correspond": ("sfwidgets.geometry.correspondence", "correspond"),
     "Correspondence": ("sfwidgets.geometry.correspondence", "Correspondence"),
     "CorrespondenceError": ("sfwidgets.geometry.correspondence", "CorrespondenceError"),
+    "ProposalError": ("sfwidgets.geometry.correspondence", "ProposalError"),
     "rendering_map": ("sfwidgets.geometry.rendering", "rendering_map"),
     "strip_svg": ("sfwidgets.geometry.svg_write", "strip_svg"),
     "read_svg": ("sfwidgets.geometry.svg_read", "read_svg"),

@@ -6,7 +6,16 @@ returns a :class:`Correspondence` whose ``drawings`` are registered and ready fo
 """
 
 from .correspond import CorrespondenceError, correspond
+from .fixes import ProposalError, apply_proposals
 from .result import LOW_CONFIDENCE, Correspondence
 from .unequal import Proposal
 
-__all__ = ["correspond", "Correspondence", "CorrespondenceError", "Proposal", "LOW_CONFIDENCE"]
+__all__ = [
+    "correspond",
+    "Correspondence",
+    "CorrespondenceError",
+    "Proposal",
+    "ProposalError",
+    "apply_proposals",
+    "LOW_CONFIDENCE",
+]

@@ -21,7 +21,7 @@ from ..drawing import Drawing
 from ..registration import RegistrationError
 from .assignment import MIXED_COST, PairMatch, match_pair, prepare, turn_matrix
 from .dense import DENSE, cost_batch, features, warp_batch
-from .result import Correspondence
+from .result import Correspondence, provide_matcher
 from .sampling import at_fractions, even_fractions, oriented, resample_even, turning, vertex_fractions
 from .unequal import propose
 
@@ -183,7 +183,8 @@ def correspond(
     names : the drawings' names for the report (default "drawing k").
 
     Curves that have no partner in every drawing are left out of the result and named, with a
-    proposal (``Correspondence.proposals``: merge, split or drop).
+    proposal (``Correspondence.proposals``: merge, split or drop) that ``Correspondence.apply``
+    carries out before matching again.
     """
     drawings, names = _check(drawings, names)
     n_d = len(drawings)
@@ -273,7 +274,12 @@ def correspond(
         proposals=proposals,
         notes=notes,
         names=names,
+        inputs=drawings,
+        options={"reference": reference, "points_per_curve": points_per_curve, "anchors_per_curve": anchors_per_curve},
     )
+
+
+provide_matcher(correspond)
 
 
 def _anchor_fractions(curve: np.ndarray, closed: bool, count: int) -> np.ndarray:

@@ -7,11 +7,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..drawing import Drawing
+from .fixes import ProposalError, apply_proposals
 from .unequal import Proposal
 
-__all__ = ["Correspondence", "LOW_CONFIDENCE"]
+__all__ = ["Correspondence", "LOW_CONFIDENCE", "provide_matcher"]
 
 LOW_CONFIDENCE = 0.5  # a curve below this is named in the report and marked in the widgets
+_MATCHER: list = []  # correspond itself, installed by its module (which imports this one)
+
+
+def provide_matcher(match) -> None:
+    """Install the function that ``Correspondence.apply`` runs again (``correspond``)."""
+    _MATCHER[:] = [match]
 
 
 @dataclass
@@ -41,6 +48,32 @@ class Correspondence:
     proposals: list[Proposal] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     names: list[str] = field(default_factory=list)
+    inputs: list[Drawing] = field(default_factory=list)  # the drawings as given to correspond
+    options: dict = field(default_factory=dict)  # the options given to correspond
+
+    def apply(self, *proposals: Proposal) -> Correspondence:
+        """A new correspondence of the inputs with ``proposals`` (from ``self.proposals``) carried out.
+
+        Merges join two input curves end to end, splits cut one where the proposal says, drops
+        remove a curve (the reference's own curve when the proposal names only the reference's);
+        then :func:`correspond` runs again with the same options. ``c.apply(*c.proposals)``
+        applies them all. ``apply_proposals(c.inputs, proposals, c.reference)`` gives the edited
+        drawings without matching them. A proposal of another (or an earlier) correspondence,
+        or two proposals that change the same curve, raise ``ProposalError``.
+        """
+        if not proposals:
+            raise ProposalError("apply needs at least one proposal, e.g. c.apply(*c.proposals)")
+        for p in proposals:
+            if p not in self.proposals:
+                listed = "; ".join(str(q) for q in self.proposals) or "none"
+                raise ProposalError(
+                    f"proposal {p!s:.120} is not one of this correspondence's (stale, or from another result); "
+                    f"its proposals: {listed}"
+                )
+        if not self.inputs or not _MATCHER:
+            raise ProposalError("this correspondence does not hold its input drawings; run sf.correspond again")
+        edited = apply_proposals(self.inputs, proposals, self.reference)
+        return _MATCHER[0](edited, names=self.names, **self.options)
 
     @property
     def counts(self) -> list[int]:

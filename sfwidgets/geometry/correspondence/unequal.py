@@ -28,6 +28,7 @@ class Proposal:
     curves: tuple[int, ...]  # its input curves concerned
     reference_curves: tuple[int, ...]  # the reference's curves concerned
     text: str
+    at: float | None = None  # split: the arc fraction along the input curve where it is cut
 
     def __str__(self) -> str:
         return self.text
@@ -53,6 +54,18 @@ def _touching(s: CurveSet, c: int, candidates) -> list[int]:
             if gap < TOUCH:
                 out.append(int(o))
     return out
+
+
+def _cut_fraction(ref: CurveSet, nj: int, j: int, flip: bool) -> float:
+    """Where to cut the partner of reference curve nj so that its parts match nj and j (which continues nj).
+
+    By length: nj's share of the two, counted from the end of the partner that matches nj's
+    free end (the one away from j).
+    """
+    share = ref.lengths[nj] / (ref.lengths[nj] + ref.lengths[j])
+    gaps = np.linalg.norm(_ends(ref, nj)[:, None] - _ends(ref, j)[None], axis=2).min(axis=1)
+    at = share if gaps[1] <= gaps[0] else 1.0 - share  # j continues nj's end, or comes before its start
+    return float(1.0 - at if flip else at)
 
 
 def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: str, name_ref: str) -> list[Proposal]:
@@ -107,6 +120,7 @@ def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: st
                     (nj, j),
                     f"{name_k}: input curve {nb} covers {name_ref}'s curves {nj} and {j}: "
                     f"split it in two (or merge those curves of {name_ref})",
+                    _cut_fraction(ref, nj, j, bool(match.flip[nj])),
                 )
             )
         else:
