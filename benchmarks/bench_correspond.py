@@ -19,6 +19,7 @@ uneven spacing, the drawing moved, scaled by 0.5-2 and turned by up to 30 degree
 
     PYTHONHASHSEED=0 nice -n 10 .venv/bin/python benchmarks/bench_correspond.py
     ... benchmarks/bench_correspond.py --font /tmp/inter.woff2 --seeds 3
+    ... benchmarks/bench_correspond.py --only roboto --split-edges 6   # glyph edges cut in 6 first
 """
 
 from __future__ import annotations
@@ -53,8 +54,23 @@ def flip_y(drawings):
     return [d.with_points(d.points * np.array([1.0, -1.0])) for d in drawings]
 
 
-def glyph_set(font, glyph, locations):
+def split_edges(drawing, parts):
+    """Every edge of every curve cut into ``parts`` equal pieces: the same outline, flattened by a tool
+    that also samples straight lines. Done alike in every master, so their correspondence is kept."""
+    curves = []
+    for c, closed in zip(drawing.curves, drawing.closed):
+        ahead = np.roll(c, -1, axis=0) if closed else c[1:]
+        base = c if closed else c[:-1]
+        t = (np.arange(parts) / parts)[None, :, None]
+        pts = (base[:, None] + t * (ahead - base)[:, None]).reshape(-1, 2)
+        curves.append(pts if closed else np.vstack([pts, c[-1:]]))
+    return sf.Drawing(curves, closed=drawing.closed, style=drawing.style)
+
+
+def glyph_set(font, glyph, locations, parts=1):
     masters = sf.fonts.glyph_masters(font, glyph, locations)
+    if parts > 1:
+        masters = [split_edges(m, parts) for m in masters]
     return flip_y(masters), glyph_rule(masters[0])
 
 
@@ -202,6 +218,13 @@ def main():
     parser.add_argument("--font", action="append", default=[], help="another variable font (woff2/ttf) to measure")
     parser.add_argument("--no-speed", action="store_true")
     parser.add_argument("--only", default=None, help="bundled, roboto or other")
+    parser.add_argument(
+        "--split-edges",
+        type=int,
+        default=1,
+        help="glyphs: cut every outline edge into this many pieces before scrambling (a font's straight "
+        "edges are one segment: resampling a 4-point leg at 2-6 random points cuts its corners off)",
+    )
     args = parser.parse_args()
     header = (
         "| set | drawings x curves | right | err med / p95 | arc-length med / p95 | legal blends ours / truth | time |"
@@ -217,14 +240,14 @@ def main():
     if args.only in (None, "roboto"):
         rows = []
         for g in ROBOTO_GLYPHS:
-            drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS)
+            drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS, args.split_edges)
             rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds))
         summary("Roboto Flex glyphs", rows)
     if args.only in (None, "other"):
         for font in args.font:
             rows = []
             for g in OTHER_GLYPHS:
-                drawings, rule = glyph_set(font, g, weight_locations(font))
+                drawings, rule = glyph_set(font, g, weight_locations(font), args.split_edges)
                 rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
             summary(f"{Path(font).stem} glyphs", rows)
     if not args.no_speed:

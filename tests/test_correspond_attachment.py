@@ -53,3 +53,17 @@ def test_a_shoulder_end_pays_for_being_read_as_a_free_hand():
 def test_ends_far_from_every_curve_are_not_attached():
     apart = sf.Drawing([np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[5.0, 5.0], [6.0, 5.0]])], closed=False)
     assert ends(prepare(apart).samples, np.array([False, False])).weight.max() < 1e-6
+
+
+def test_fronds_fanned_round_a_trunk_are_not_matched_one_place_along():
+    """A start turn only a little dearer than the best leads to the right fronds (refined too)."""
+    ex = sf.examples.load("palm")
+    rng = np.random.default_rng(1000)
+    scr = [scramble(d, rng) for d in ex.drawings]
+    c = correspond([s.drawing for s in scr])
+    sc = score(c, scr)
+    # all but drawing 3's fronds 3 and 4, which the artist's registration stores the other way round
+    assert sc.right == sc.total - 2
+    swapped = [int(scr[3].order[c.curve_map[3][j]]) for j in range(len(c.counts))]
+    truth = [int(scr[c.reference].order[c.curve_map[c.reference][j]]) for j in range(len(c.counts))]
+    assert {(t, s) for t, s in zip(truth, swapped) if t != s} == {(3, 4), (4, 3)}

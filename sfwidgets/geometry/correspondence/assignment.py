@@ -41,6 +41,8 @@ ATTACH_WEIGHT = 0.3  # weight of the attachments of open curves' ends (:mod:`.at
 ROBUST_TURN = np.radians(15.0)  # a curve turned this much away from the drawing counts half
 ROBUST_ROUNDS = 4  # reweighting rounds of the drawing's rotation (the first unweighted)
 SAME_TURN = np.radians(0.5)  # the robust turn is tried only when it differs from the plain one by more
+REFINED_STARTS = 2  # at most this many of the cheapest start turns are refined (the cheapest end wins) ...
+CLOSE_START = 1.1  # ... those within this factor of the cheapest start's cost, which cannot tell them apart
 TRIAL_TURNS = np.radians([0.0, -30.0, 30.0, -60.0, 60.0])  # start rotations tried (moderate turns)
 
 
@@ -244,17 +246,28 @@ def _assigned_cost(cost: np.ndarray) -> float:
 
 
 def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rounds: int = 4) -> PairMatch:
-    """Match b's curves to a's: the best of a few start turns (or the one given), refined by Procrustes.
+    """Match b's curves to a's: the best few of a few start turns (or the one given), refined by Procrustes.
 
     Each round assigns the curves at the current turn, estimates the turn again from the curves
     so matched (plainly and robustly, :func:`_procrustes_rotations`) and keeps the estimate whose
     assignment costs least; the attachments of open curves join from the second round on, once
-    a first assignment says which curve is which.
+    a first assignment says which curve is which. Start turns nearly as cheap as the best
+    (``CLOSE_START``, at most ``REFINED_STARTS``) are refined too and the cheapest end wins: a start that looks a little dearer (fronds fanned
+    round a trunk, each as near its neighbour's place as its own) may lead to the right match.
     """
     geo = shapes(a, b)
     starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]
-    tried = [(pair_costs(a, b, t, geo), t) for t in starts]
-    costs, r = min(tried, key=lambda c: _assigned_cost(c[0][0]))
+    tried = sorted(((pair_costs(a, b, t, geo), t) for t in starts), key=lambda c: _assigned_cost(c[0][0]))
+    best = _assigned_cost(tried[0][0][0])
+    close = [c for c in tried[:REFINED_STARTS] if _assigned_cost(c[0][0]) <= CLOSE_START * best]
+    ends = [_refine(a, b, geo, costs, r, rounds) for costs, r in close]
+    costs, r = min(ends, key=lambda e: _assigned_cost(e[0][0]))
+    cost, flip, shift, turn = costs  # at the turn r and the attachments of its assignment
+    return _summarise(cost, flip, shift, turn, _assign(cost), r)
+
+
+def _refine(a: CurveSet, b: CurveSet, geo: Shapes, costs, r: np.ndarray, rounds: int):
+    """Rounds of assignment and turn estimation from the start turn r (whose ``pair_costs`` are ``costs``)."""
     partner = None  # the attachments need a first matching of the curves they attach to
     attached = bool(a.ends.weight.any() and b.ends.weight.any())
     for _ in range(rounds):
@@ -274,8 +287,7 @@ def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rou
         r, partner = new_r, new_partner
         if settled:
             break
-    cost, flip, shift, turn = costs  # at the turn r and the attachments of the assignment ``partner``
-    return _summarise(cost, flip, shift, turn, _assign(cost), r)
+    return costs, r
 
 
 def _summarise(cost, flip, shift, turn, partner, rotation) -> PairMatch:
