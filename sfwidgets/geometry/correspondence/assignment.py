@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..drawing import Drawing
-from .attachment import Ends, attachment_costs, ends, joint_covariance
+from .attachment import Ends, attachment_costs, ends
 from .sampling import resample_even
 
 __all__ = [
@@ -180,8 +180,7 @@ def pair_costs(
 
 def _procrustes_rotations(a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, shift) -> list[np.ndarray]:
     """Rotations that lay the shapes of b's matched curves (oriented, started, each about its
-    centroid) and their joints on a's: the drawing's orientation read from its curves, not from
-    where they sit.
+    centroid) on a's: the drawing's orientation read from its curves, not from where they sit.
 
     Two candidates: all curves alike, and robust (iteratively reweighted: a curve whose own best
     turn is far from the drawing's, a limb that swung, counts less, so the parts that keep their
@@ -197,8 +196,6 @@ def _procrustes_rotations(a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, 
     pb = ways[np.arange(len(rows))[:, None], (np.arange(m)[None, :] + starts[:, None]) % m]  # (r, m, 2)
     pa = a.samples[rows] - a.samples[rows].mean(axis=1, keepdims=True)
     per_curve = np.einsum("rmi,rmj->rij", pb, pa)  # (r, 2, 2): each curve's own cross-covariance
-    joints = joint_covariance(a.ends, b.ends, a.samples, b.samples, partner, flip)
-    per_curve = np.concatenate([per_curve, m * joints[None]])  # the joints count as one more curve
     own = np.arctan2(per_curve[:, 0, 1] - per_curve[:, 1, 0], per_curve[:, 0, 0] + per_curve[:, 1, 1])
     weight = np.ones(len(per_curve))
     found = []
@@ -252,8 +249,9 @@ def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rou
     so matched (plainly and robustly, :func:`_procrustes_rotations`) and keeps the estimate whose
     assignment costs least; the attachments of open curves join from the second round on, once
     a first assignment says which curve is which. Start turns nearly as cheap as the best
-    (``CLOSE_START``, at most ``REFINED_STARTS``) are refined too and the cheapest end wins: a start that looks a little dearer (fronds fanned
-    round a trunk, each as near its neighbour's place as its own) may lead to the right match.
+    (``CLOSE_START``, at most ``REFINED_STARTS``) are refined too and the cheapest end wins: a
+    start that looks a little dearer (fronds fanned round a trunk, each as near its neighbour's
+    place as its own) may lead to the right match.
     """
     geo = shapes(a, b)
     starts = [rotation] if rotation is not None else [turn_matrix(t) for t in TRIAL_TURNS]

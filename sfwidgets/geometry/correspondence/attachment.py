@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Ends", "ends", "attachment_costs", "joint_covariance", "ATTACH_REACH", "ATTACH_PLACE"]
+__all__ = ["Ends", "ends", "attachment_costs", "ATTACH_REACH", "ATTACH_PLACE"]
 
 ATTACH_REACH = 0.1  # an end this far from a curve (drawing spreads) is attached with weight 1/e
 ATTACH_PLACE = 1.0  # places on the same curve this far apart (its spreads) disagree fully
@@ -85,30 +85,3 @@ def attachment_costs(a: Ends, b: Ends, partner: np.ndarray, rotation: np.ndarray
     apart = np.linalg.norm(a.place[ca, ea, xa] - b.place[cb, eb, yb] @ rotation.T, axis=-1)
     np.add.at(cost, (ca, cb, (ea != eb).astype(int)), -w * (2.0 - np.minimum(1.0, apart / ATTACH_PLACE)))
     return cost
-
-
-def joint_covariance(a: Ends, b: Ends, a_samples, b_samples, partner: np.ndarray, flip: np.ndarray) -> np.ndarray:
-    """(2, 2) cross-covariance of the attached ends (joints) of matched open curves, b's onto a's.
-
-    A joint (a shoulder, a hip) stays where it is on the body when its limb swings, so the joints
-    tell the drawing's turn where the limbs' shapes cannot. Each end counts by how firmly it is
-    attached in both drawings; zero when no end is attached.
-    """
-    rows = np.nonzero(partner >= 0)[0]
-    if len(rows) == 0:
-        return np.zeros((2, 2))
-    cols = partner[rows]
-    fl = flip[rows].astype(int)
-    wa = a.weight[rows].max(axis=2)  # (r, 2)
-    wb = b.weight[cols].max(axis=2)
-    wb = np.where(fl[:, None] == 1, wb[:, ::-1], wb)
-    pa = a_samples[rows][:, [0, -1]]  # (r, 2, 2)
-    pb = b_samples[cols][:, [0, -1]]
-    pb = np.where(fl[:, None, None] == 1, pb[:, ::-1], pb)
-    w = (wa * wb).reshape(-1)
-    if w.sum() <= 1e-12:
-        return np.zeros((2, 2))
-    pa, pb = pa.reshape(-1, 2), pb.reshape(-1, 2)
-    pa = pa - (w[:, None] * pa).sum(axis=0) / w.sum()
-    pb = pb - (w[:, None] * pb).sum(axis=0) / w.sum()
-    return (w[:, None] * pb).T @ pa
