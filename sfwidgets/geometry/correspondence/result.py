@@ -51,7 +51,7 @@ class Correspondence:
     inputs: list[Drawing] = field(default_factory=list)  # the drawings as given to correspond
     options: dict = field(default_factory=dict)  # the options given to correspond
 
-    def apply(self, *proposals: Proposal) -> Correspondence:
+    def apply(self, *proposals) -> Correspondence:
         """A new correspondence of the inputs with ``proposals`` (from ``self.proposals``) carried out.
 
         Merges join two input curves end to end, splits cut one where the proposal says, drops
