@@ -58,6 +58,8 @@ MODULES=(
   "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py tests/test_mutation_kills_sample_points.py"
   "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_refinement.py"
   "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
+  "attachment|sfwidgets/geometry/correspondence/attachment.py|tests/test_correspond_attachment.py"
+  "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a

@@ -67,3 +67,47 @@ def test_fronds_fanned_round_a_trunk_are_not_matched_one_place_along():
     swapped = [int(scr[3].order[c.curve_map[3][j]]) for j in range(len(c.counts))]
     truth = [int(scr[c.reference].order[c.curve_map[c.reference][j]]) for j in range(len(c.counts))]
     assert {(t, s) for t, s in zip(truth, swapped) if t != s} == {(3, 4), (4, 3)}
+
+
+def _square():
+    """A closed unit-ish square about the origin, corners and edge midpoints only (8 samples)."""
+    return np.array([[-1, -1], [0, -1], [1, -1], [1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0]], dtype=float)
+
+
+def test_an_end_between_two_samples_is_measured_to_the_segment_and_its_place_is_exact():
+    from sfwidgets.geometry.correspondence.attachment import ATTACH_REACH
+
+    square = _square()
+    # the end lies 0.04 left of the closing edge (-1, 0) -> (-1, -1), at a quarter of its length
+    arm = np.array([[-1.04, -0.25], [-1.5, -0.25], [-2.0, -0.25], [-2.5, -0.25]] + [[-3.0, -0.25]] * 4)
+    samples = np.stack([square, arm])
+    e = ends(samples, np.array([True, False]))
+    assert e.weight[1, 0, 0] == pytest.approx(np.exp(-((0.04 / ATTACH_REACH) ** 2)), rel=1e-9)
+    assert e.weight[1, 1, 0] < 1e-12 and e.weight[0].max() == 0 and e.weight[1, :, 1].max() == 0
+    spread = np.sqrt((square**2).sum(axis=1).mean())
+    assert e.place[1, 0, 0] == pytest.approx(np.array([-1.0, -0.25]) / spread, abs=1e-12)
+
+
+def test_a_drawing_of_closed_curves_has_no_attachments():
+    e = ends(np.stack([_square(), 0.5 * _square()]), np.array([True, True]))
+    assert e.weight.shape == (2, 2, 2) and e.place.shape == (2, 2, 2, 2)
+    assert not e.weight.any() and not e.place.any()
+
+
+def test_attachments_to_unmatched_curves_do_not_count_and_places_disagree_by_distance():
+    square = _square()
+    arm = np.array([[-1.0, -0.25]] + [[-1.0 - 0.5 * i, -0.25] for i in range(1, 8)])
+    a = ends(np.stack([square, arm]), np.array([True, False]))
+    moved = arm + np.array([0.0, 0.5])  # attached half a side higher: 0.5 / spread apart on the square
+    b = ends(np.stack([square, moved]), np.array([True, False]))
+    w = a.weight[1, 0, 0]
+    assert w == pytest.approx(1.0) and b.weight[1, 0, 0] == pytest.approx(1.0)
+    apart = 0.5 / np.sqrt((square**2).sum(axis=1).mean())
+    cost = attachment_costs(a, b, np.array([0, 1]), np.eye(2))
+    assert cost[1, 1, 0] == pytest.approx(apart, abs=1e-9)  # same curve, other place: 0 + min(w) * apart
+    assert cost[1, 1, 1] == pytest.approx(2.0, abs=1e-9)  # read backwards: the shoulder meets a free hand twice
+    far = ends(np.stack([square, arm + np.array([0.0, 3.0])]), np.array([True, False]))
+    far.weight[1, 0, 0], far.place[1, 0, 0] = 1.0, far.place[1, 0, 0] + 2.0  # places 2 spreads apart
+    assert attachment_costs(a, far, np.array([0, 1]), np.eye(2))[1, 1, 0] == pytest.approx(1.0, abs=1e-6)
+    # the square unmatched: b's attachment to it does not count, a's is still missed once
+    assert attachment_costs(a, b, np.array([-1, 1]), np.eye(2))[1, 1, 0] == pytest.approx(1.0, abs=1e-9)

@@ -107,3 +107,79 @@ def test_stale_clashing_and_foreign_proposals_are_refused():
     with pytest.raises(ProposalError, match="names curves that drawing 1 does not have"):
         apply_proposals(c.inputs, [merge.__class__("drop", 1, (40,), (), "drop it")], c.reference)
     assert [len(d.curves) for d in c.inputs] == [6, 7, 6]  # the inputs are never changed
+
+
+def _p(action, drawing, curves, reference_curves=(), at=None):
+    from sfwidgets.geometry.correspondence import Proposal
+
+    return Proposal(action, drawing, tuple(curves), tuple(reference_curves), f"{action} {curves}", at)
+
+
+def _line(x0, x1, y=0.0, n=4):
+    return np.column_stack([np.linspace(x0, x1, n), np.full(n, y)])
+
+
+@pytest.mark.parametrize(
+    "first, second",
+    [
+        (_line(0, 3), _line(3, 6)),  # end to start
+        (_line(0, 3), _line(6, 3)),  # end to end
+        (_line(3, 6), _line(0, 3)),  # start to end
+        (_line(3, 6), _line(3, 0)),  # start to start
+    ],
+)
+def test_a_merge_joins_the_nearest_ends_in_the_first_curves_direction(first, second):
+    style = [{"stroke": "red"}, {"stroke": "blue"}, {"stroke": "green"}]
+    ring = np.array([[0.0, 5.0], [1.0, 5.0], [1.0, 6.0]])
+    d = sf.Drawing([first, ring, second], closed=[False, True, False], style=style)
+    (out,) = apply_proposals([d], [_p("merge", 0, (0, 2))], reference=0)
+    merged = out.curves[0]
+    # every first curve runs from left to right: so does the merged one, the shared point once
+    assert merged.shape == (7, 2) and np.allclose(merged, _line(0, 6, n=7))
+    assert out.closed == [False, True] and out.style == style[:2] and np.array_equal(out.curves[1], ring)
+
+
+def test_a_split_shares_the_cut_point_and_never_doubles_a_vertex():
+    d = sf.Drawing([_line(0, 3)], closed=[False])
+    (out,) = apply_proposals([d], [_p("split", 0, (0,), (0, 1), at=0.5)], reference=0)
+    assert np.allclose(out.curves[0], [[0, 0], [1, 0], [1.5, 0]]) and np.allclose(
+        out.curves[1], [[1.5, 0], [2, 0], [3, 0]]
+    )
+    (out,) = apply_proposals([d], [_p("split", 0, (0,), (0, 1), at=1 / 3)], reference=0)  # at a vertex
+    assert np.allclose(out.curves[0], [[0, 0], [1, 0]]) and np.allclose(out.curves[1], [[1, 0], [2, 0], [3, 0]])
+    assert out.closed == [False, False]
+
+
+def test_drops_of_one_reference_curve_from_several_drawings_drop_it_once():
+    d = [sf.Drawing([_line(0, 1), _line(2, 3)], closed=[False, False]) for _ in range(3)]
+    out = apply_proposals(d, [_p("drop", 1, (), (0,)), _p("drop", 2, (), (0,))], reference=0)
+    assert [len(x.curves) for x in out] == [1, 2, 2] and np.allclose(out[0].curves[0], _line(2, 3))
+    out = apply_proposals(d, [_p("drop", 1, (0,))], reference=0)  # curve 0 is a curve like any other
+    assert [len(x.curves) for x in out] == [2, 1, 2]
+
+
+@pytest.mark.parametrize(
+    "proposal, message",
+    [
+        ("merge 0 and 1", "must be a Proposal from Correspondence.proposals, got str"),
+        (_p("merge", 0, (0, 2)), "only open curves can be merged"),
+        (_p("merge", 0, (2, 0)), "only open curves can be merged"),
+        (_p("split", 0, (0,), (0, 1)), "only an open curve with a cut point can be split"),
+        (_p("split", 0, (2,), (0, 1), at=0.5), "only an open curve with a cut point can be split"),
+        (_p("drop", 0, (3,)), "names curves that drawing 0 does not have"),
+        (_p("drop", 1, (0,)), "names curves that drawing 1 does not have"),
+        (_p("bend", 0, (0,)), "unknown proposal action 'bend'; accepted: merge, split, drop"),
+    ],
+)
+def test_proposals_that_cannot_apply_say_why(proposal, message):
+    d = sf.Drawing(
+        [_line(0, 1), _line(1, 2), np.array([[0.0, 5.0], [1.0, 5.0], [1.0, 6.0]])], closed=[False, False, True]
+    )
+    with pytest.raises(ProposalError, match=message):
+        apply_proposals([d], [proposal], reference=0)
+
+
+def test_proposals_may_not_empty_a_drawing():
+    d = sf.Drawing([_line(0, 1)], closed=[False])
+    with pytest.raises(ProposalError, match="would leave drawing 0 without curves"):
+        apply_proposals([d, d], [_p("drop", 0, (0,))], reference=1)
