@@ -77,15 +77,20 @@ def _square():
 def test_an_end_between_two_samples_is_measured_to_the_segment_and_its_place_is_exact():
     from sfwidgets.geometry.correspondence.attachment import ATTACH_REACH
 
-    square = _square()
-    # the end lies 0.04 left of the closing edge (-1, 0) -> (-1, -1), at a quarter of its length
-    arm = np.array([[-1.04, -0.25], [-1.5, -0.25], [-2.0, -0.25], [-2.5, -0.25]] + [[-3.0, -0.25]] * 4)
-    samples = np.stack([square, arm])
-    e = ends(samples, np.array([True, False]))
-    assert e.weight[1, 0, 0] == pytest.approx(np.exp(-((0.04 / ATTACH_REACH) ** 2)), rel=1e-9)
+    # a closed hexagon of side 0.3 (no three samples in line); its closing edge runs from the last
+    # sample to the first, and the arm's end lies 0.02 outside it, at 40 % of its length
+    angle = np.radians(np.arange(6) * 60.0)
+    ring = 0.3 * np.column_stack([np.cos(angle), np.sin(angle)])
+    a, b = ring[-1], ring[0]
+    normal = np.array([(b - a)[1], -(b - a)[0]]) / np.linalg.norm(b - a)  # points away from the centre
+    foot = a + 0.4 * (b - a)
+    tip = foot + 0.02 * normal
+    arm = tip + np.outer(np.linspace(0, 1, 6), normal)
+    e = ends(np.stack([ring, arm]), np.array([True, False]))
+    assert e.weight[1, 0, 0] == pytest.approx(np.exp(-((0.02 / ATTACH_REACH) ** 2)), rel=1e-9)
     assert e.weight[1, 1, 0] < 1e-12 and e.weight[0].max() == 0 and e.weight[1, :, 1].max() == 0
-    spread = np.sqrt((square**2).sum(axis=1).mean())
-    assert e.place[1, 0, 0] == pytest.approx(np.array([-1.0, -0.25]) / spread, abs=1e-12)
+    spread = np.sqrt((ring**2).sum(axis=1).mean())
+    assert e.place[1, 0, 0] == pytest.approx(foot / spread, abs=1e-12)
 
 
 def test_a_drawing_of_closed_curves_has_no_attachments():

@@ -152,8 +152,8 @@ def test_a_split_shares_the_cut_point_and_never_doubles_a_vertex():
 
 def test_drops_of_one_reference_curve_from_several_drawings_drop_it_once():
     d = [sf.Drawing([_line(0, 1), _line(2, 3)], closed=[False, False]) for _ in range(3)]
-    out = apply_proposals(d, [_p("drop", 1, (), (0,)), _p("drop", 2, (), (0,))], reference=0)
-    assert [len(x.curves) for x in out] == [1, 2, 2] and np.allclose(out[0].curves[0], _line(2, 3))
+    out = apply_proposals(d, [_p("drop", 1, (), (0,)), _p("drop", 2, (), (0,)), _p("drop", 2, (1,))], reference=0)
+    assert [len(x.curves) for x in out] == [1, 2, 1] and np.allclose(out[0].curves[0], _line(2, 3))
     out = apply_proposals(d, [_p("drop", 1, (0,))], reference=0)  # curve 0 is a curve like any other
     assert [len(x.curves) for x in out] == [2, 1, 2]
 
@@ -183,3 +183,22 @@ def test_proposals_may_not_empty_a_drawing():
     d = sf.Drawing([_line(0, 1)], closed=[False])
     with pytest.raises(ProposalError, match="would leave drawing 0 without curves"):
         apply_proposals([d, d], [_p("drop", 0, (0,))], reference=1)
+
+
+_L = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+_AFTER = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 1.05], [0.0, 1.0], [0.0, 0.08]])
+_BEFORE = np.array([[1.0, 1.08], [0.0, 1.0], [0.0, 0.05], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+
+
+@pytest.mark.parametrize(
+    "second, expected",
+    [
+        (_AFTER[3:], _AFTER),  # both pairs of ends nearly meet: the nearer (end to start) wins
+        (_AFTER[3:][::-1], _AFTER),  # end to end
+        (_BEFORE[:3], _BEFORE),  # start to end
+        (_BEFORE[:3][::-1], _BEFORE),  # start to start
+    ],
+)
+def test_a_merge_of_two_curves_that_nearly_close_a_loop_joins_the_nearer_ends(second, expected):
+    (out,) = apply_proposals([sf.Drawing([_L, second], closed=False)], [_p("merge", 0, (0, 1))], reference=0)
+    assert np.allclose(out.curves[0], expected)
