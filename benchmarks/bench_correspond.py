@@ -19,7 +19,7 @@ uneven spacing, the drawing moved, scaled by 0.5-2 and turned by up to 30 degree
 
     PYTHONHASHSEED=0 nice -n 10 .venv/bin/python benchmarks/bench_correspond.py
     ... benchmarks/bench_correspond.py --font /tmp/inter.woff2 --seeds 3
-    ... benchmarks/bench_correspond.py --only roboto --split-edges 6   # glyph edges cut in 6 first
+    ... benchmarks/bench_correspond.py --only roboto --split-edges 6   # every edge cut in 6 first
 """
 
 from __future__ import annotations
@@ -222,7 +222,7 @@ def main():
         "--split-edges",
         type=int,
         default=1,
-        help="glyphs: cut every outline edge into this many pieces before scrambling (a font's straight "
+        help="cut every edge of every curve into this many pieces before scrambling (a font's straight "
         "edges are one segment: resampling a 4-point leg at 2-6 random points cuts its corners off)",
     )
     args = parser.parse_args()
@@ -235,7 +235,8 @@ def main():
         rows = []
         for name in sf.examples.names():
             ex = sf.examples.load(name)
-            rows.append(run_set(name, ex.drawings, ex.rule, args.seeds))
+            drawings = [split_edges(d, args.split_edges) for d in ex.drawings] if args.split_edges > 1 else ex.drawings
+            rows.append(run_set(name, drawings, ex.rule, args.seeds))
         summary("bundled sets", rows)
     if args.only in (None, "roboto"):
         rows = []
