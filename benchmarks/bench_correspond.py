@@ -19,6 +19,7 @@ uneven spacing, the drawing moved, scaled by 0.5-2 and turned by up to 30 degree
 
     PYTHONHASHSEED=0 nice -n 10 .venv/bin/python benchmarks/bench_correspond.py
     ... benchmarks/bench_correspond.py --font /tmp/inter.woff2 --seeds 3
+    ... benchmarks/bench_correspond.py --only roboto --split-edges 6   # every edge cut in 6 first
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ import numpy as np
 
 import sfwidgets as sf
 from sfwidgets.examples import glyph_rule
+from sfwidgets.fonts.sources import open_font
+from sfwidgets.fonts.substitution import axes_of
 from sfwidgets.geometry.correspondence.truth import index_to_fraction, input_index, score, scramble
 
 ROBOTO = Path(sf.__file__).parent / "data" / "fonts" / "RobotoFlex-latin-full.woff2"
@@ -41,12 +44,33 @@ ROBOTO_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "@", "k"]
 OTHER_GLYPHS = ["a", "e", "g", "R", "S", "B", "8", "&", "k", "Q"]
 
 
+def weight_locations(font):
+    """The font's lightest, regular (400, or its default) and heaviest weights."""
+    lo, default, hi = axes_of(open_font(font))["wght"]
+    return [{"wght": lo}, {"wght": 400.0 if lo <= 400 <= hi else default}, {"wght": hi}]
+
+
 def flip_y(drawings):
     return [d.with_points(d.points * np.array([1.0, -1.0])) for d in drawings]
 
 
-def glyph_set(font, glyph, locations):
+def split_edges(drawing, parts):
+    """Every edge of every curve cut into ``parts`` equal pieces: the same outline, flattened by a tool
+    that also samples straight lines. Done alike in every master, so their correspondence is kept."""
+    curves = []
+    for c, closed in zip(drawing.curves, drawing.closed):
+        ahead = np.roll(c, -1, axis=0) if closed else c[1:]
+        base = c if closed else c[:-1]
+        t = (np.arange(parts) / parts)[None, :, None]
+        pts = (base[:, None] + t * (ahead - base)[:, None]).reshape(-1, 2)
+        curves.append(pts if closed else np.vstack([pts, c[-1:]]))
+    return sf.Drawing(curves, closed=drawing.closed, style=drawing.style)
+
+
+def glyph_set(font, glyph, locations, parts=1):
     masters = sf.fonts.glyph_masters(font, glyph, locations)
+    if parts > 1:
+        masters = [split_edges(m, parts) for m in masters]
     return flip_y(masters), glyph_rule(masters[0])
 
 
@@ -194,6 +218,13 @@ def main():
     parser.add_argument("--font", action="append", default=[], help="another variable font (woff2/ttf) to measure")
     parser.add_argument("--no-speed", action="store_true")
     parser.add_argument("--only", default=None, help="bundled, roboto or other")
+    parser.add_argument(
+        "--split-edges",
+        type=int,
+        default=1,
+        help="cut every edge of every curve into this many pieces before scrambling (a font's straight "
+        "edges are one segment: resampling a 4-point leg at 2-6 random points cuts its corners off)",
+    )
     args = parser.parse_args()
     header = (
         "| set | drawings x curves | right | err med / p95 | arc-length med / p95 | legal blends ours / truth | time |"
@@ -204,19 +235,20 @@ def main():
         rows = []
         for name in sf.examples.names():
             ex = sf.examples.load(name)
-            rows.append(run_set(name, ex.drawings, ex.rule, args.seeds))
+            drawings = [split_edges(d, args.split_edges) for d in ex.drawings] if args.split_edges > 1 else ex.drawings
+            rows.append(run_set(name, drawings, ex.rule, args.seeds))
         summary("bundled sets", rows)
     if args.only in (None, "roboto"):
         rows = []
         for g in ROBOTO_GLYPHS:
-            drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS)
+            drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS, args.split_edges)
             rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds))
         summary("Roboto Flex glyphs", rows)
     if args.only in (None, "other"):
         for font in args.font:
             rows = []
             for g in OTHER_GLYPHS:
-                drawings, rule = glyph_set(font, g, [{"wght": 100}, {"wght": 400}, {"wght": 900}])
+                drawings, rule = glyph_set(font, g, weight_locations(font), args.split_edges)
                 rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
             summary(f"{Path(font).stem} glyphs", rows)
     if not args.no_speed:
