@@ -19,9 +19,14 @@
 #   PYTHON=/path/to/venv/bin/python bash scripts/mutation.sh journal   # another venv (default: ./.venv)
 #   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
 #   MUTATION_ISOLATION=forkserver bash scripts/mutation.sh subdivision  # fresh caches per mutant
+#   MUTATION_TIMEOUT=8 bash scripts/mutation.sh refinement  # a looser per-mutant time limit
 # runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
 # 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
 # mutants even when already judged. The report counts the mutants not run apart.
+# A mutant that runs longer than MUTATION_TIMEOUT (default 4) times the clean run's time of its
+# tests (plus 1 s) of wall clock is stopped and counted as killed by timeout (mutmut's own
+# limit: its timeout_multiplier, SIGXCPU from a watchdog thread; twice that of CPU time). A
+# mutant that makes the code loop for ever, or many times slower, is a bug the tests noticed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -34,6 +39,7 @@ fi
 MUTMUT="$(dirname "$PY")/mutmut"
 OUT=${MUTATION_DIR:-$ROOT/build/mutation}
 CHILDREN=${MUTATION_CHILDREN:-1}
+TIMEOUT=${MUTATION_TIMEOUT:-4}
 
 # module name | file to mutate | the test files that cover it (no subprocess or browser tests:
 # those import the installed sfwidgets, not the mutated copy)
@@ -94,6 +100,8 @@ run_module() {
     # fork (mutmut's default) starts each mutant from the process that ran the clean tests, with
     # its lru_caches full: code that only builds a cached value never runs. forkserver does not.
     echo "process_isolation = ${MUTATION_ISOLATION:-fork}"
+    # wall-clock limit per mutant: TIMEOUT x (the clean time of the tests it runs + 1 s)
+    echo "timeout_multiplier = $TIMEOUT"
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
     for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
