@@ -53,7 +53,7 @@ MODULES=(
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
   "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py tests/test_mutation_kills_tugging.py"
-  "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
+  "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py tests/test_mutation_kills_subdivision.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
