@@ -77,3 +77,16 @@ def test_edge_midpoints_after_refinement_are_the_midpoints_codes():
                 s = mesh.numerators[leaf[i]] + mesh.numerators[leaf[j]]
                 want = -1 if (s & 1).any() else int(point_codes((s >> 1)[None, :], mesh.bits)[0])
                 assert code == want
+
+
+def test_hanging_near_looks_only_at_the_leaves_holding_those_vertices():
+    """`hanging(near=...)` looks only at the leaves with one of the `near` vertices: a leaf with a
+    hanging vertex and none of them is not reported, one that holds one is. Kills
+    _hanging__mutmut_10 (`rows = None`: every leaf looked at whatever `near` says)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    mesh.bisect([1])  # its edge x_0 x_2 is shared with leaf 2, whose face now has a hanging vertex
+    np.testing.assert_array_equal(mesh.hanging(), [2])
+    others = np.setdiff1d(np.arange(len(mesh.codes)), mesh.leaves[2])
+    assert len(mesh.hanging(near=others)) == 0
+    for v in mesh.leaves[2]:
+        np.testing.assert_array_equal(mesh.hanging(near=[v]), [2])
