@@ -63,7 +63,7 @@ MODULES=(
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py tests/test_refinement.py tests/test_mutation_kills_questions.py"
   "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py tests/test_mutation_kills_sample_points.py"
   "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_refinement.py"
-  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
+  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_cutting.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a

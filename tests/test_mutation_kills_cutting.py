@@ -1,0 +1,40 @@
+"""Tests that kill the surviving mutants of authoring/cutting.py (scripts/mutation.sh cutting):
+each names the mutant it kills; each was seen to fail with that mutant planted."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from sfwidgets.authoring.cutting import cut_complex, edge_roots
+from sfwidgets.authoring.refinement import RefinedMesh
+
+
+@pytest.mark.parametrize(
+    "f",
+    [lambda t: 0.3 - t**3, lambda t: 0.25 - t**2, lambda t: math.cos(2.0 * t) - 0.5],
+    ids=["cubic", "square", "cosine"],
+)
+def test_edge_roots_find_fs_zero_in_a_few_steps(f):
+    """On a smooth f whose graph bends one way along the edge, plain regula falsi keeps one end
+    and creeps towards the zero; the Illinois variant halves the kept end's value and is within
+    1e-4 of the zero after ROOT_STEPS steps. Kills edge_roots__mutmut_60 (the legal end halved
+    when the illegal end was not kept twice: 1e-3 off on the cubic)."""
+    wa, wb = np.array([[1.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0]])
+    t = edge_roots(wa, wb, np.array([f(0.0)]), np.array([f(1.0)]), lambda w: np.array([f(x) for x in w[:, 2]]))
+    assert abs(t[0] - brentq(f, 0.0, 1.0, xtol=1e-15)) < 1e-4
+
+
+def test_a_mesh_without_a_mixed_leaf_cuts_nothing():
+    """With every point legal the complex is the whole mesh, with none it is empty, and neither
+    has a cut point. Kills cut_complex__mutmut_140 (`np.zeros(None)` for the empty list of cut
+    points: a TypeError whenever no leaf is mixed)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    whole = cut_complex(mesh, np.ones(len(mesh.codes)))
+    assert len(whole) == len(mesh.leaves) and whole.n_vertices == len(mesh.codes)
+    np.testing.assert_allclose(whole.volumes.sum(), math.sqrt(3) / 2)  # the unit triangle's area
+    empty = cut_complex(mesh, -np.ones(len(mesh.codes)))
+    assert len(empty) == 0 and empty.n_vertices == 0
