@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sfwidgets.authoring.cutting import cut_complex, edge_roots
+from sfwidgets.authoring.cutting import CUT_MARGIN, cut_complex, edge_roots
 from sfwidgets.authoring.refinement import RefinedMesh
 
 
@@ -38,3 +38,17 @@ def test_a_mesh_without_a_mixed_leaf_cuts_nothing():
     np.testing.assert_allclose(whole.volumes.sum(), math.sqrt(3) / 2)  # the unit triangle's area
     empty = cut_complex(mesh, -np.ones(len(mesh.codes)))
     assert len(empty) == 0 and empty.n_vertices == 0
+
+
+@pytest.mark.parametrize("f_legal", [1e-9, 5e-324])  # the smallest positive float too
+def test_a_cut_point_keeps_its_margin_from_a_barely_legal_vertex(f_legal):
+    """A legal vertex with f just above 0 puts the linear cut almost on it; the cut points stay
+    CUT_MARGIN of the edge away (no sliver simplices). Kills cut_complex__mutmut_170 (no lower
+    clip: the legal part became a triangle 1e-9 wide)."""
+    mesh = RefinedMesh.uniform(2, 0)  # one leaf: the corners
+    values = np.where(mesh.weights[:, 2] == 1.0, f_legal, -1.0)
+    cx = cut_complex(mesh, values)
+    assert len(cx) == 1 and cx.n_vertices == 3
+    cuts = cx.points[cx.points[:, 2] < 1.0]
+    np.testing.assert_allclose(np.sort(cuts, axis=1), [[0.0, CUT_MARGIN, 1.0 - CUT_MARGIN]] * 2)
+    assert cx.volumes[0] > 0.5 * CUT_MARGIN**2
