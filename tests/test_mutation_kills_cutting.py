@@ -10,7 +10,7 @@ import pytest
 from scipy.optimize import brentq
 
 from sfwidgets.authoring.cutting import CUT_MARGIN, cut_complex, edge_roots
-from sfwidgets.authoring.refinement import RefinedMesh
+from sfwidgets.authoring.refinement import RefinedMesh, refine_boundary
 
 
 @pytest.mark.parametrize(
@@ -31,7 +31,8 @@ def test_edge_roots_find_fs_zero_in_a_few_steps(f):
 def test_a_mesh_without_a_mixed_leaf_cuts_nothing():
     """With every point legal the complex is the whole mesh, with none it is empty, and neither
     has a cut point. Kills cut_complex__mutmut_140 (`np.zeros(None)` for the empty list of cut
-    points: a TypeError whenever no leaf is mixed)."""
+    points: a TypeError whenever no leaf is mixed), _190 (`np.zeros(dtype=...)` for no mesh
+    point used: a TypeError) and _200 (one point (0, 0, 0) in the empty complex)."""
     mesh = RefinedMesh.uniform(2, 2)
     whole = cut_complex(mesh, np.ones(len(mesh.codes)))
     assert len(whole) == len(mesh.leaves) and whole.n_vertices == len(mesh.codes)
@@ -52,3 +53,22 @@ def test_a_cut_point_keeps_its_margin_from_a_barely_legal_vertex(f_legal):
     cuts = cx.points[cx.points[:, 2] < 1.0]
     np.testing.assert_allclose(np.sort(cuts, axis=1), [[0.0, CUT_MARGIN, 1.0 - CUT_MARGIN]] * 2)
     assert cx.volumes[0] > 0.5 * CUT_MARGIN**2
+
+
+def test_each_cut_simplex_carries_the_depth_of_the_leaf_it_lies_in():
+    """`hierarchy.refined_depth` (what the 3-D view colours) is, for each simplex of the cut
+    complex, the bisections below its base leaf of the mesh leaf it lies in: found here by
+    locating the simplex's centroid among the leaves. Kills cut_complex__mutmut_220 (no
+    refined_depth: the view showed no refinement)."""
+    mesh = RefinedMesh.uniform(2, 1)
+    f = lambda w: 0.55 - w[:, 0] - 0.3 * w[:, 1] ** 2  # noqa: E731
+    mesh = refine_boundary(mesh, lambda idx: f(mesh.weights[idx]) > 0, 10**4, 3)
+    cx = cut_complex(mesh, f(mesh.weights))
+    depth = cx.hierarchy.refined_depth
+    assert depth is not None and depth.shape == (len(cx),) and depth.max() == 3 and depth.min() == 0
+    centroids = cx.points[cx.simplex_array].mean(axis=1)  # (S, 3)
+    inv = np.linalg.inv(mesh.weights[mesh.leaves])  # (L, 3, 3): barycentric coordinates = w @ inv
+    lam = np.einsum("sn,lnm->slm", centroids, inv)
+    inside = lam.min(axis=2) >= -1e-12
+    assert (inside.sum(axis=1) == 1).all()  # a centroid is interior to one leaf
+    np.testing.assert_array_equal(depth, mesh.generation[inside.argmax(axis=1)])
