@@ -54,7 +54,7 @@ MODULES=(
   "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py tests/test_mutation_kills_tugging.py"
   "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py tests/test_mutation_kills_subdivision.py"
-  "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
+  "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py tests/test_mutation_kills_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
   "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
   "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_persistence.py"

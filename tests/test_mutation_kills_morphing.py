@@ -1,0 +1,48 @@
+"""Tests that kill the surviving mutants of ops/morphing.py (scripts/mutation.sh morphing): each
+names the mutant it kills; each was seen to fail with that mutant planted."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sfwidgets.complex import SimplicialComplex
+from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.ops import morph
+from strategies import make_space
+from test_morphing import CORNERS, u_space
+
+
+def _on_a_face_of_four_drawings(space):
+    """The same U-shaped complex on the face w_3 = 0 of the 4-drawing simplex (every point of it
+    has a zero weight)."""
+    cx = space.complex
+    points = np.hstack([cx.points, np.zeros((cx.n_vertices, 1))])
+    fourth = Drawing([np.array([[0.5, -1.0]])])
+    return make_space(SimplicialComplex(points, cx.simplices), [*CORNERS, fourth])
+
+
+def _turns(space, rows):
+    """Degrees the image-space path of the rows turns at each step."""
+    x = space.render_weights(rows).reshape(len(rows), -1)
+    d = np.diff(x, axis=0)
+    cos = (d[:-1] * d[1:]).sum(axis=1) / (np.linalg.norm(d[:-1], axis=1) * np.linalg.norm(d[1:], axis=1))
+    return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+@pytest.mark.parametrize("on_a_face", [False, True], ids=["three drawings", "a face of four"])
+def test_a_morph_around_the_u_turns_smoothly(on_a_face):
+    """The morph around the U's slot follows a spline through the taut path, so it turns by
+    about a degree per step (the taut path itself turns by tens of degrees at the slot's
+    corners); the same on the U lying on a face of four drawings, where every row has a zero
+    weight. Kills _smooth__mutmut_90 (the spline rows divided by the sum of all of them: off the
+    weight plane, so every row fell back to the piecewise-linear path, 18 degrees at a corner)
+    and _inside__mutmut_10 (`>= +1e-9`: a row with a zero weight counted as outside, so on the
+    face every row fell back to it)."""
+    space = u_space()
+    a, b = np.array([0.6, 0.05, 0.35]), np.array([0.05, 0.6, 0.35])
+    if on_a_face:
+        space, a, b = _on_a_face_of_four_drawings(space), np.append(a, 0.0), np.append(b, 0.0)
+    res = morph(space, a, b, steps=60)
+    assert space.complex.contains(res.weights).all()
+    assert _turns(space, res.weights).max() < 5.0
