@@ -3,6 +3,8 @@ names the mutant it kills; each was seen to fail with that mutant planted."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -46,3 +48,15 @@ def test_a_morph_around_the_u_turns_smoothly(on_a_face):
     res = morph(space, a, b, steps=60)
     assert space.complex.contains(res.weights).all()
     assert _turns(space, res.weights).max() < 5.0
+
+
+@pytest.mark.parametrize("outside", ["w_from", "w_to"])
+def test_an_end_outside_the_complex_is_named(outside):
+    """An end that is convex weights but outside the complex is refused with its name and value.
+    Kills morph__mutmut_40 (the message named "W_TO")."""
+    pts = np.array([[1, 0, 0], [0.6, 0.4, 0], [0.6, 0, 0.4]])
+    space = make_space(SimplicialComplex(pts, [(0, 1, 2)]), CORNERS)
+    ends = {"w_from": [0.8, 0.1, 0.1], "w_to": [0.8, 0.1, 0.1], outside: [0.4, 0.3, 0.3]}
+    message = f"{outside} = [0.4, 0.3, 0.3] is not inside the complex: morph between legal drawings"
+    with pytest.raises(ValueError, match=re.escape(message)):
+        morph(space, ends["w_from"], ends["w_to"])
