@@ -67,3 +67,22 @@ def test_image_space_names_example_parameters_of_the_wrong_shape():
             ),
         ):
             ImageSpace(cx, rmap, bad)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_a_target_over_a_tetrahedrons_interior_projects_to_its_foot(seed):
+    """Four vertex images in 6-D and a target at a known height over an interior point of their
+    tetrahedron: the closest point is that foot (all four coordinates non-zero) at that height.
+    The four-vertex face is solved with the 3 x 3 adjugate. Kills _psd_solve__mutmut_70 (the
+    cofactor signs dropped: a wrong point of the face, or a face refused as infeasible)."""
+    rng = np.random.default_rng(seed)
+    V = rng.normal(size=(4, 6))
+    lam0 = rng.dirichlet(np.ones(4))
+    edges = (V[1:] - V[0]).T  # (6, 3)
+    q, _ = np.linalg.qr(np.hstack([edges, rng.normal(size=(6, 1))]))
+    normal = q[:, 3]  # orthogonal to the tetrahedron's affine hull
+    height = 0.1 + rng.random()
+    K = lam0 @ V + height * normal
+    lam, dist = project_point_to_simplex(V @ V.T, V @ K, K @ K)
+    np.testing.assert_allclose(lam, lam0, atol=1e-9)
+    assert dist == pytest.approx(height, rel=1e-9)
