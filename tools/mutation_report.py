@@ -1,7 +1,8 @@
 """Summarise a mutmut run (called by scripts/mutation.sh in a module's scratch copy).
 
 Prints the module's score line (killed / judged, with the timeouts and the mutants no test
-reaches counted apart) and then every surviving mutant with its diff, for benchmarks/README.md.
+reaches counted apart) and then every surviving mutant, every one no test reaches and every
+timeout, each with its diff, for benchmarks/README.md.
 """
 
 from __future__ import annotations
@@ -29,7 +30,9 @@ def main(name: str, file: str) -> None:
         f"{name} ({file}): {len(status)} mutants, {killed} killed of {judged} judged ({score}); "
         + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
     )
-    for key in sorted(k for k, v in status.items() if v in ("survived", "no tests")):
+    # timeouts count as killed; they are listed too, to be checked by hand (a survivor whose
+    # tests only ran slowly because the machine's load rose also times out)
+    for key in sorted(k for k, v in status.items() if v in ("survived", "no tests", "timeout")):
         print()
         print(subprocess.run([MUTMUT, "show", key], capture_output=True, text=True).stdout.rstrip())
 
