@@ -56,7 +56,7 @@ MODULES=(
   "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py tests/test_mutation_kills_subdivision.py"
   "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py tests/test_mutation_kills_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
-  "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
+  "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py tests/test_mutation_kills_complex.py"
   "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_persistence.py"
   "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
   "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py tests/test_mutation_kills_fileio.py"
