@@ -108,3 +108,28 @@ def test_four_drawings_adaptive_asks_between_grid_points():
     st = AuthoringState(4, strategy="adaptive", seed=0)
     assert st.refined and (st.open_order() >= EXTENDED_ID).any()
     assert not (AuthoringState(3, strategy="adaptive", seed=0).open_order() >= EXTENDED_ID).any()
+
+
+def _four_drawings_answered():
+    st = AuthoringState(4, strategy="adaptive", seed=0)
+    for _ in range(3):
+        for pid in st.next_ids(4):
+            st.answer(int(pid), bool(st.index.weights(int(pid))[0] > 0.3))
+    return st
+
+
+def test_a_refined_mesh_grown_from_a_smaller_one_is_the_fresh_one():
+    """`refined_mesh` goes on from the mesh of a smaller budget (the questions' mesh) and gives
+    what a fresh refinement gives: the same leaves, and the id and value of each mesh point, one
+    per point. Kills refined_mesh__mutmut_60 (the smaller mesh's labels not passed on: every one of
+    its points was labelled again and appended, so ids and values no longer lined up with the
+    points, 592 for 427)."""
+    grown = _four_drawings_answered()
+    grown.refined_mesh(500)
+    mesh, ids, f = grown.refined_mesh(2000)
+    fresh_mesh, fresh_ids, fresh_f = _four_drawings_answered().refined_mesh(2000)
+    assert len(ids) == len(f) == len(mesh.codes)
+    np.testing.assert_array_equal(ids, grown.index.ids_of_numerators(mesh.numerators))
+    np.testing.assert_array_equal(mesh.leaves, fresh_mesh.leaves)
+    np.testing.assert_array_equal(ids, fresh_ids)
+    np.testing.assert_array_equal(f, fresh_f)
