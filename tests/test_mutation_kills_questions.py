@@ -8,6 +8,8 @@ import pytest
 
 from sfwidgets.authoring.questions import (
     BASE_LEVEL,
+    QUESTION_LEAVES,
+    UNIFORM_CANDIDATE_LEVEL,
     AuthoringState,
     default_max_level,
     default_uniform_level,
@@ -133,3 +135,36 @@ def test_a_refined_mesh_grown_from_a_smaller_one_is_the_fresh_one():
     np.testing.assert_array_equal(mesh.leaves, fresh_mesh.leaves)
     np.testing.assert_array_equal(ids, fresh_ids)
     np.testing.assert_array_equal(f, fresh_f)
+
+
+def test_refined_questions_include_every_leaf_centre():
+    """4 drawings, "adaptive": the open questions include the centre of every leaf of the
+    questions' mesh (rounded to the id grid; most mesh points lie on faces of the simplex, the
+    centres inside). Kills _refined_candidates__mutmut_30 (the rounding fix written into the
+    wrong column: the centres' last two weights swapped), and _10 and _50 (a crash whenever there
+    are candidates)."""
+    st = _four_drawings_answered()
+    mesh, _, _ = st.refined_mesh(QUESTION_LEAVES[4])
+    centre = np.rint(mesh.numerators[mesh.leaves].mean(axis=1)).astype(np.int64)
+    centre[:, -1] = (1 << mesh.bits) - centre[:, :-1].sum(axis=1)
+    ids = st.index.ids_of_numerators(centre)
+    unanswered = ids[st.status_of(ids) == 0]
+    assert len(unanswered) > 1000
+    assert np.isin(unanswered, st.open_order()).all()
+
+
+def test_uniform_levels_ask_the_grid_of_the_uniform_candidate_level():
+    """`use_uniform_levels` (a family joining a union) leaves the refined mesh: the questions are
+    the unanswered points of the uniform candidate level (refused once a question between grid
+    points is answered). Kills use_uniform_levels__mutmut_10
+    (`min(None, ...)`: a TypeError)."""
+    with pytest.raises(ValueError, match="answers are at points between grid points"):
+        _four_drawings_answered().use_uniform_levels()
+    st = AuthoringState(4, strategy="adaptive", seed=0)
+    st.use_uniform_levels()
+    for pid in st.next_ids(3):
+        st.answer(int(pid), True)
+    level = min(UNIFORM_CANDIDATE_LEVEL[4], st.max_level)
+    assert not st.refined and st.candidate_level == level
+    grid = st.index.ids_of_level(level)
+    assert sorted(st.open_order().tolist()) == sorted(grid[st.status_of(grid) == 0].tolist())
