@@ -10,8 +10,9 @@ import pytest
 
 from sfwidgets.complex import SimplicialComplex
 from sfwidgets.geometry.drawing import Drawing
+from sfwidgets.geometry.subdivision import subdivision_level
 from sfwidgets.ops import morph
-from strategies import make_space
+from strategies import complex_from_labels, make_space
 from test_morphing import CORNERS, u_space
 
 
@@ -60,3 +61,32 @@ def test_an_end_outside_the_complex_is_named(outside):
     message = f"{outside} = [0.4, 0.3, 0.3] is not inside the complex: morph between legal drawings"
     with pytest.raises(ValueError, match=re.escape(message)):
         morph(space, ends["w_from"], ends["w_to"])
+
+
+def test_relaxing_a_path_around_a_thin_walls_tip_keeps_every_segment_inside():
+    """`_relax` moves odd then even interior points, so each move is checked against the
+    neighbours it ends up joined to: a path whose segments are inside keeps them inside, and does
+    not grow. Random paths bent around the tip of a thin wall (a slot 0.08 wide coming down from
+    corner 2). Kills _relax__mutmut_10 (every interior point moved at once, each checked against
+    its neighbours' old places: two neighbours moving towards the tip from either side joined
+    across the wall)."""
+    from sfwidgets.ops.morphing import _length, _relax, segments_inside
+
+    lev = subdivision_level(2, 5)
+    w = lev.weights
+    space = make_space(complex_from_labels(2, 5, ~((w[:, 2] >= 0.3) & (np.abs(w[:, 0] - w[:, 1]) <= 0.04))), CORNERS)
+    tip, across, up = np.array([0.35, 0.35, 0.3]), np.array([-0.5, 0.5, 0.0]), np.array([-0.3, -0.3, 0.6])
+    rng = np.random.default_rng(0)
+    tried = 0
+    for _ in range(60):
+        k = int(rng.integers(4, 7))
+        angle = np.sort(rng.uniform(-np.pi, 0.0, size=k))[::-1]
+        r = rng.uniform(0.02, 0.25, size=k)
+        P = tip + (r * np.cos(angle))[:, None] * across + (r * np.sin(angle))[:, None] * up
+        if P.min() < 0 or not segments_inside(space, P[:-1], P[1:]).all():
+            continue
+        tried += 1
+        R = _relax(space, P)
+        assert segments_inside(space, R[:-1], R[1:]).all()
+        assert _length(space, R) <= _length(space, P) + 1e-12
+    assert tried >= 10
