@@ -23,10 +23,13 @@
 # runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
 # 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
 # mutants even when already judged. The report counts the mutants not run apart.
-# A mutant that runs longer than MUTATION_TIMEOUT (default 4) times the clean run's time of its
-# tests (plus 1 s) of wall clock is stopped and counted as killed by timeout (mutmut's own
-# limit: its timeout_multiplier, SIGXCPU from a watchdog thread; twice that of CPU time). A
-# mutant that makes the code loop for ever, or many times slower, is a bug the tests noticed.
+# A mutant that runs longer than MUTATION_TIMEOUT (default 4) times (the clean run's time of its
+# tests + 10 s) of wall clock is stopped and counted as killed by timeout (mutmut's own limit:
+# timeout_multiplier x (time + timeout_constant), SIGXCPU from a watchdog thread; twice that of
+# CPU time). The 10 s are each mutant run's own pytest start and collection, which the clean
+# times do not include (with mutmut's 1 s, a mutant of a function whose tests take 1 s timed out
+# at 9 s on a loaded machine while it survived). A mutant that makes the code loop for ever is
+# a bug the tests noticed; the report lists every timeout, to be checked by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -100,8 +103,9 @@ run_module() {
     # fork (mutmut's default) starts each mutant from the process that ran the clean tests, with
     # its lru_caches full: code that only builds a cached value never runs. forkserver does not.
     echo "process_isolation = ${MUTATION_ISOLATION:-fork}"
-    # wall-clock limit per mutant: TIMEOUT x (the clean time of the tests it runs + 1 s)
+    # wall-clock limit per mutant: TIMEOUT x (the clean time of the tests it runs + 10 s)
     echo "timeout_multiplier = $TIMEOUT"
+    echo "timeout_constant = 10"
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
     for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
