@@ -11,7 +11,9 @@ from sfwidgets.authoring.sample_points import SamplePointIndex
 from sfwidgets.geometry.subdivision import subdivision_level
 
 
-@pytest.mark.parametrize("d, level", [(1, 3), (2, 2), (3, 2), (4, 1)])
+# levels no other test of test_subdivision.py or test_authoring.py builds: mutmut maps a test to
+# the functions it calls, and a level another test built first comes from the cache
+@pytest.mark.parametrize("d, level", [(1, 8), (2, 5), (6, 1), (7, 1)])
 def test_level_points_are_in_lexicographic_order_of_their_numerators(d, level):
     """A level lists its points in the lexicographic order of their exact weights; sample-point
     ids follow that order, so a saved (id, legal) answer names the same point in every version.
