@@ -90,3 +90,13 @@ def test_hanging_near_looks_only_at_the_leaves_holding_those_vertices():
     assert len(mesh.hanging(near=others)) == 0
     for v in mesh.leaves[2]:
         np.testing.assert_array_equal(mesh.hanging(near=[v]), [2])
+
+
+def test_hanging_with_no_suspects_is_an_empty_index_array():
+    """No suspect points: nothing hangs, and the answer is still an integer index array (it picks
+    leaves: `leaves[hanging(...)]`). Kills _hanging__mutmut_35 (an empty float array, which numpy
+    refuses as an index)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    found = mesh.hanging(suspects=np.zeros(0, dtype=np.int64))
+    assert found.shape == (0,) and found.dtype.kind == "i"
+    assert mesh.leaves[found].shape == (0, 3)
