@@ -72,3 +72,17 @@ def test_each_cut_simplex_carries_the_depth_of_the_leaf_it_lies_in():
     inside = lam.min(axis=2) >= -1e-12
     assert (inside.sum(axis=1) == 1).all()  # a centroid is interior to one leaf
     np.testing.assert_array_equal(depth, mesh.generation[inside.argmax(axis=1)])
+
+
+def test_a_leaf_whose_first_point_is_illegal_keeps_the_rest():
+    """Mesh point 0 (the last drawing's corner) illegal, the other corners legal, f linear: the
+    legal part is the triangle without its corner at point 0, cut at the two edges' midpoints, 3/4
+    of the area. Kills cut_complex__mutmut_115 (`b > 0`: cut points on edges to point 0 were left
+    out, and the simplices pointed at other points)."""
+    mesh = RefinedMesh.uniform(2, 0)
+    assert mesh.weights[0].tolist() == [0.0, 0.0, 1.0]
+    cx = cut_complex(mesh, np.array([-1.0, 1.0, 1.0]))
+    np.testing.assert_allclose(cx.volumes.sum(), 0.75 * math.sqrt(3) / 2)
+    cuts = cx.points[cx.points.max(axis=1) < 1.0]
+    np.testing.assert_allclose(cuts[np.lexsort(cuts.T[::-1])], [[0.0, 0.5, 0.5], [0.5, 0.0, 0.5]])
+    assert cx.contains(np.array([[0.4, 0.4, 0.2], [0.1, 0.1, 0.8]])).tolist() == [True, False]

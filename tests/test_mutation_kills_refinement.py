@@ -100,3 +100,15 @@ def test_hanging_with_no_suspects_is_an_empty_index_array():
     found = mesh.hanging(suspects=np.zeros(0, dtype=np.int64))
     assert found.shape == (0,) and found.dtype.kind == "i"
     assert mesh.leaves[found].shape == (0, 3)
+
+
+def test_bisecting_no_leaf_changes_nothing():
+    """`bisect([])` bisects nothing and returns an empty integer array of vertices, so `refine([])`
+    (a round with nothing to refine) leaves the mesh as it was. Kills bisect__mutmut_15 (an empty
+    float array: the closure's `mark[near]` refused it as an index)."""
+    mesh = RefinedMesh.uniform(2, 2)
+    leaves = mesh.leaves.copy()
+    near = mesh.bisect(np.zeros(0, dtype=np.int64))
+    assert near.shape == (0,) and near.dtype.kind == "i"
+    mesh.refine(np.zeros(0, dtype=np.int64))
+    np.testing.assert_array_equal(mesh.leaves, leaves)
