@@ -19,9 +19,17 @@
 #   PYTHON=/path/to/venv/bin/python bash scripts/mutation.sh journal   # another venv (default: ./.venv)
 #   MUTATION_SAMPLE='*__mutmut_*0' bash scripts/mutation.sh tugging   # a sample: mutants by name
 #   MUTATION_ISOLATION=forkserver bash scripts/mutation.sh subdivision  # fresh caches per mutant
+#   MUTATION_TIMEOUT=8 bash scripts/mutation.sh refinement  # a looser per-mutant time limit
 # runs only the mutants whose name matches the glob (or one of several, space-separated) (mutmut numbers each function's mutants
 # 1, 2, ...: '*0' is about one in ten, spread over every function). mutmut reruns the named
 # mutants even when already judged. The report counts the mutants not run apart.
+# A mutant that runs longer than MUTATION_TIMEOUT (default 4) times (the clean run's time of its
+# tests + 10 s) of wall clock is stopped and counted as killed by timeout (mutmut's own limit:
+# timeout_multiplier x (time + timeout_constant), SIGXCPU from a watchdog thread; twice that of
+# CPU time). The 10 s are each mutant run's own pytest start and collection, which the clean
+# times do not include (with mutmut's 1 s, a mutant of a function whose tests take 1 s timed out
+# at 9 s on a loaded machine while it survived). A mutant that makes the code loop for ever is
+# a bug the tests noticed; the report lists every timeout, to be checked by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -34,6 +42,7 @@ fi
 MUTMUT="$(dirname "$PY")/mutmut"
 OUT=${MUTATION_DIR:-$ROOT/build/mutation}
 CHILDREN=${MUTATION_CHILDREN:-1}
+TIMEOUT=${MUTATION_TIMEOUT:-4}
 
 # module name | file to mutate | the test files that cover it (no subprocess or browser tests:
 # those import the installed sfwidgets, not the mutated copy)
@@ -47,17 +56,17 @@ MODULES=(
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
   "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
   "tugging|sfwidgets/ops/tugging.py|tests/test_tugging.py tests/test_tug_js.py tests/test_mutation_kills_tugging.py"
-  "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py"
-  "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py"
+  "subdivision|sfwidgets/geometry/subdivision.py|tests/test_subdivision.py tests/test_authoring.py tests/test_mutation_kills_subdivision.py"
+  "morphing|sfwidgets/ops/morphing.py|tests/test_morphing.py tests/test_mutation_kills_morphing.py"
   "imagespace|sfwidgets/ops/imagespace.py|tests/test_projection.py tests/test_tugging.py tests/test_mutation_kills_projection.py"
-  "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py"
+  "complex|sfwidgets/complex.py|tests/test_complex.py tests/test_union.py tests/test_mutation_kills_complex.py"
   "persistence|sfwidgets/persistence.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_persistence.py"
   "journal|sfwidgets/journal.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py"
   "fileio|sfwidgets/fileio.py|tests/test_reliability_files.py tests/test_family.py tests/test_composite_files.py tests/test_reliability_data.py tests/test_mutation_kills_journal.py tests/test_mutation_kills_fileio.py"
   "questions|sfwidgets/authoring/questions.py|tests/test_authoring.py tests/test_strategy_surrogate.py tests/test_family.py tests/test_refinement.py tests/test_mutation_kills_questions.py"
   "sample_points|sfwidgets/authoring/sample_points.py|tests/test_authoring.py tests/test_refinement.py tests/test_mutation_kills_sample_points.py"
   "refinement|sfwidgets/authoring/refinement.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_refinement.py"
-  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py"
+  "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_cutting.py"
   "attachment|sfwidgets/geometry/correspondence/attachment.py|tests/test_correspond_attachment.py"
   "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
 )
@@ -96,6 +105,9 @@ run_module() {
     # fork (mutmut's default) starts each mutant from the process that ran the clean tests, with
     # its lru_caches full: code that only builds a cached value never runs. forkserver does not.
     echo "process_isolation = ${MUTATION_ISOLATION:-fork}"
+    # wall-clock limit per mutant: TIMEOUT x (the clean time of the tests it runs + 10 s)
+    echo "timeout_multiplier = $TIMEOUT"
+    echo "timeout_constant = 10"
     printf 'pytest_add_cli_args =\n    -pno:cacheprovider\n    -m\n    not slow\n'  # the long kill/fuzz loops: CI
     for t in $SUBPROCESS_TESTS $STACKLEVEL_TESTS; do printf '    --deselect\n    %s\n' "$t"; done
     echo "pytest_add_cli_args_test_selection ="
