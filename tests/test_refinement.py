@@ -284,3 +284,40 @@ def test_complex_view_shows_where_the_boundary_is_refined(figure_family):
     v3 = ComplexView(f3)
     assert len(v3.figure.data[T["refined"]].x) == 0 and not v3.figure.data[T["refined"]].showlegend
     v3.close()
+
+
+def test_fill_takes_a_last_partial_round_nearest_the_boundary(monkeypatch):
+    from sfwidgets.authoring import refinement
+    from sfwidgets.authoring.refinement import point_codes
+
+    f = ball(4)
+    budget = 6000
+    plain = RefinedMesh.uniform(4, 2)
+    refine_boundary(plain, lambda idx: f(plain.weights[idx]), budget, 40)
+    filled = plain.copy()
+    refine_boundary(filled, lambda idx: f(filled.weights[idx]), budget, 40, labels=f(plain.weights), fill=True)
+    # the plain mesh stopped before a round that would pass the budget; the filled one uses it
+    assert len(plain.leaves) < 0.8 * budget < len(filled.leaves) <= 1.1 * budget
+    assert len(filled.hanging()) == 0
+    vol = staircase_volumes(filled.weights[filled.leaves])
+    assert vol.min() > 0 and vol.sum() == pytest.approx(1.0 / math.factorial(4), rel=1e-12)
+    # one partial round only (the next would be under FILL_MIN): of the plain mesh's mixed leaves
+    # of its coarsest mixed generation (the round it stopped before), the ones bisected (their
+    # next edge's midpoint is a point of the mesh) are those with a vertex nearest f's zero
+    room = int((budget - len(plain.leaves)) * refinement.FILL_SHARE)
+    monkeypatch.setattr(refinement, "FILL_MIN", room)
+    filled = plain.copy()
+    refine_boundary(filled, lambda idx: f(filled.weights[idx]), budget, 40, labels=f(plain.weights), fill=True)
+    values = f(plain.weights)
+    lab = values[plain.leaves] > 0
+    mixed = lab.any(axis=1) & ~lab.all(axis=1)
+    rows = np.flatnonzero(mixed & (plain.generation == plain.generation[mixed].min()))
+    ends = plain.numerators[plain.leaves[rows, 0]] + plain.numerators[plain.leaves[rows, plain.tag[rows]]]
+    cut = np.isin(point_codes(ends >> 1, plain.bits), filled.codes)
+    nearest = np.abs(values[plain.leaves[rows]]).min(axis=1)
+    assert room < len(rows) and not cut.all()
+    assert cut[np.argsort(nearest, kind="stable")[:room]].all()
+    # float values and bool labels of the same signs refine alike without fill
+    as_bool = RefinedMesh.uniform(4, 2)
+    refine_boundary(as_bool, lambda idx: f(as_bool.weights[idx]) > 0, budget, 40)
+    assert np.array_equal(as_bool.leaves, plain.leaves)

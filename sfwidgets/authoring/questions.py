@@ -37,7 +37,7 @@ from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
 from .refinement import RefinedMesh, refine_boundary
 from .sample_points import EXTENDED_ID, SamplePointIndex
-from .surrogate import Surrogate, embed, tune
+from .surrogate import Surrogate, choose_basis, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
@@ -87,6 +87,11 @@ SHORTLIST = 256
 CHOICES = 64
 #: refined meshes: an answered point's value is at least this far from 0, on its answer's side
 ANSWER_MARGIN = 0.05
+#: "adaptive" with several embeddings in `AuthoringState.bases`: the surrogate's is chosen by
+#: leave-one-out on the first BASIS_ANSWERS answers (then fixed: no extra cost later)
+BASIS_ANSWERS = 150
+#: refined meshes: the build's mesh takes a last partial round to fill its leaf budget
+FILL = True
 
 
 def hashed_tiebreak(ids: np.ndarray, seed: int) -> np.ndarray:
@@ -156,7 +161,10 @@ class AuthoringState:
         ]
         self.candidate_level = min(CANDIDATE_LEVEL[n_d], self.max_level)
         self._surrogate: Surrogate | None = None
-        self._tuned: dict[tuple, tuple[float, float]] = {}  # answer prefix -> (length scale, ridge)
+        self._tuned: dict[tuple, tuple | int] = {}  # answer prefix -> (length scale, ridge) or basis
+        #: the surrogate's embeddings of the weights (`surrogate.embed`; None: the regular simplex's);
+        #: `bench_surrogate_variants.py` measures others (`metric.drawing_embedding`: not better everywhere)
+        self.bases: list[np.ndarray | None] = [None]
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
         self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
@@ -247,21 +255,29 @@ class AuthoringState:
         return list(latest.items())
 
     # ------------------------------------------------------------------ the surrogate ("adaptive")
+    def _tuning(self, key: tuple, make):
+        """A tuning result for an answer prefix (cached: each costs a few factorisations)."""
+        if key not in self._tuned:
+            if len(self._tuned) > 64:
+                self._tuned.clear()
+            self._tuned[key] = make()
+        return self._tuned[key]
+
     def surrogate(self) -> Surrogate:
         """The kernel surrogate fitted to the examples and the current answers (cached)."""
         if self._surrogate is None:
+            st_w = self.index.weights
             answers = self.answers
             examples = self.index.new_ids(0)
             ids = np.concatenate([examples, np.array([p for p, _ in answers], dtype=np.int64)])
             legal = np.concatenate([np.ones(len(examples), dtype=bool), np.array([v for _, v in answers], dtype=bool)])
-            prefix = tuple(answers[: retune_count(len(answers))])
-            if prefix not in self._tuned:
-                if len(self._tuned) > 64:
-                    self._tuned.clear()
-                m = len(examples) + len(prefix)
-                self._tuned[prefix] = tune(embed(self.index.weights(ids[:m])), np.where(legal[:m], 1.0, -1.0))
-            h, r = self._tuned[prefix]
-            self._surrogate = Surrogate(self.index.weights(ids), legal, h, r)
+            y, n_ex, n = np.where(legal, 1.0, -1.0), len(examples), retune_count(len(answers))
+            m = n_ex + min(n, BASIS_ANSWERS)  # the embedding is chosen on a bounded prefix
+            basis = self.bases[
+                self._tuning(("basis", *answers[: m - n_ex]), lambda: choose_basis(st_w(ids[:m]), y[:m], self.bases))
+            ]
+            h, r = self._tuning(tuple(answers[:n]), lambda: tune(embed(st_w(ids[: n_ex + n]), basis), y[: n_ex + n]))
+            self._surrogate = Surrogate(self.index.weights(ids), legal, h, r, basis)
         return self._surrogate
 
     def _surrogate_order(self) -> np.ndarray:
@@ -306,12 +322,12 @@ class AuthoringState:
         budget = MAX_LEAVES[self.n_d] if max_leaves is None else int(max_leaves)
         if budget not in self._mesh:
             sur = self.surrogate()
-            # a smaller budget's mesh is a stage of this one's refinement: go on from it
-            smaller = [b for b in self._mesh if b < budget]
+            # a smaller budget's mesh (not filled) is a stage of this one's refinement: go on from it
+            fill = budget >= MAX_LEAVES[self.n_d]  # the build's mesh fills its budget
+            smaller = [b for b in self._mesh if b < min(budget, MAX_LEAVES[self.n_d])]
             if smaller:
-                start, start_ids, start_f = self._mesh[max(smaller)]
-                mesh, ids_parts, f_parts = start.copy(), [start_ids], [start_f]
-                labels = start_f > 0
+                start, start_ids, labels = self._mesh[max(smaller)]
+                mesh, ids_parts, f_parts = start.copy(), [start_ids], [labels]
             else:
                 mesh, ids_parts, f_parts, labels = RefinedMesh.uniform(self.d, BASE_LEVEL[self.n_d]), [], [], None
 
@@ -323,9 +339,9 @@ class AuthoringState:
                 f = np.where(st != 0, st * np.maximum(np.abs(f), ANSWER_MARGIN), f)
                 ids_parts.append(ids)
                 f_parts.append(f)
-                return f > 0
+                return f
 
-            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d], labels)
+            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d], labels, fill and FILL)
             self._mesh[budget] = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
         return self._mesh[budget]
 

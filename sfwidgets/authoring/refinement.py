@@ -273,32 +273,56 @@ class RefinedMesh:
         return np.abs(np.linalg.det(e)) / math.factorial(self.d)
 
 
+#: `refine_boundary(fill=True)`: a last, partial round bisects this share of the room left (its
+#: closure bisects neighbours too), and stops once that is fewer than FILL_MIN leaves
+FILL_SHARE = 1 / 6
+FILL_MIN = 64
+
+
 def refine_boundary(
-    mesh: RefinedMesh, label_of, max_leaves: int, max_generation: int, labels: np.ndarray | None = None
+    mesh: RefinedMesh,
+    label_of,
+    max_leaves: int,
+    max_generation: int,
+    labels: np.ndarray | None = None,
+    fill: bool = False,
 ) -> RefinedMesh:
     """Bisect the leaves whose vertices' labels disagree, generation by generation, while the mesh
     stays under `max_leaves` leaves and the leaves under `max_generation` bisections.
 
-    label_of(indices) -> bool labels of mesh points (asked only for points not labelled yet).
-    Each round bisects every mixed leaf of the coarsest generation present among them once (a
-    front that deepens evenly), then closes; it stops before a round that would pass max_leaves.
+    label_of(indices) -> labels of mesh points (asked only for points not labelled yet): bool, or
+    values, legal where > 0. Each round bisects every mixed leaf of the coarsest generation present
+    among them once (a front that deepens evenly), then closes; it stops before a round that would
+    pass max_leaves. With `fill`, that round is then taken in part instead, in rounds of
+    FILL_SHARE of the room left: the mixed leaves of that generation whose vertex value nearest 0
+    is smallest first (the mesh ends about at max_leaves; its closure may pass it by a few per cent).
     labels: the labels of the mesh's points when known (a copy of a mesh this refined with a
-    smaller budget: the rounds go on from where that one stopped, with the same result as
-    starting afresh).
+    smaller budget and no fill: the rounds go on from where that one stopped, with the same result
+    as starting afresh).
     """
     if labels is None:
         labels = label_of(np.arange(len(mesh.codes)))
-    labels = np.asarray(labels, dtype=bool)
+    values = _as_values(labels)
     while True:
-        lab = labels[mesh.leaves]
+        lab = values[mesh.leaves] > 0
         mixed = lab.any(axis=1) & ~lab.all(axis=1) & (mesh.generation < max_generation)
         if not mixed.any():
             return mesh
         g = mesh.generation[mixed].min()
         rows = np.flatnonzero(mixed & (mesh.generation == g))
         if len(mesh.leaves) + 2 * len(rows) > max_leaves:
-            return mesh
+            room = int((max_leaves - len(mesh.leaves)) * FILL_SHARE)
+            if not fill or room < FILL_MIN:
+                return mesh
+            nearest = np.abs(values[mesh.leaves[rows]]).min(axis=1)
+            rows = rows[np.argsort(nearest, kind="stable")[:room]]
         before = len(mesh.codes)
         mesh.refine(rows)
         if len(mesh.codes) > before:
-            labels = np.concatenate([labels, np.asarray(label_of(np.arange(before, len(mesh.codes))), dtype=bool)])
+            values = np.concatenate([values, _as_values(label_of(np.arange(before, len(mesh.codes))))])
+
+
+def _as_values(labels) -> np.ndarray:
+    """Labels as values: bool +-1, numbers as they are (legal where > 0)."""
+    labels = np.asarray(labels)
+    return np.where(labels, 1.0, -1.0) if labels.dtype == bool else labels.astype(np.float64)

@@ -18,8 +18,13 @@ smallest spends questions where they fix the most area of the complex (the agree
 sees), not only where one point is most uncertain.
 
 The length scale and ridge r are chosen by closed-form leave-one-out squared error
-(one eigendecomposition of K per length scale covers every ridge). Everything is a
+(one factorisation of K + r I per pair of the grid). Everything is a
 deterministic function of the training points: no random restarts.
+
+Another embedding of the weights can be given (`basis`, e.g. `metric.drawing_embedding`: the
+distances between the drawings the weights blend), and `choose_basis` picks among several by the
+same leave-one-out error. The default strategy keeps the regular simplex: the drawings' metric
+was measured better on some sets and worse on others (benchmarks/README.md, fourth session).
 """
 
 from __future__ import annotations
@@ -39,6 +44,8 @@ RIDGES = (1e-3, 1e-2, 1e-1, 0.3)
 DEFAULT_LENGTH_SCALE = 0.2  # used while every label is the same (leave-one-out cannot tell)
 DEFAULT_RIDGE = 1e-2
 TOLERANCE = 0.05  # leave-one-out errors this close to the best count as equal
+#: refits of the mean without the answers it already puts beyond +-1 on their side (0: none)
+HINGE_STEPS = 0
 
 
 @lru_cache(maxsize=1)
@@ -63,10 +70,11 @@ def _embedding(n: int) -> np.ndarray:
     return regular_simplex_embedding(n)
 
 
-def embed(weights: np.ndarray) -> np.ndarray:
-    """(k, n) barycentric weights -> (k, n-1) points of a regular simplex with unit edges."""
+def embed(weights: np.ndarray, basis: np.ndarray | None = None) -> np.ndarray:
+    """(k, n) barycentric weights -> (k, n-1) points of a regular simplex with unit edges, or
+    with `basis` ((n, m), e.g. `metric.drawing_embedding`) the points weights @ basis."""
     w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
-    return w @ _embedding(w.shape[1])
+    return w @ (_embedding(w.shape[1]) if basis is None else basis)
 
 
 def squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -78,16 +86,11 @@ def rbf(a: np.ndarray, b: np.ndarray, length_scale: float) -> np.ndarray:
     return np.exp(squared_distances(a, b) * (-0.5 / length_scale**2))
 
 
-@one_blas_thread
-def tune(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
-    """(length scale, ridge) with the smallest leave-one-out squared error on (x, y).
+def _loo_scores(x: np.ndarray, y: np.ndarray) -> list[tuple[float, float, float]]:
+    """(leave-one-out squared error, length scale, ridge) of every pair of the grid that factors.
 
     For A = K + r I and alpha = A^-1 y, the leave-one-out residual of point i is
-    alpha_i / (A^-1)_ii (no refits). Near-ties go to the smoother fit.
-    """
-    y = np.asarray(y, dtype=np.float64)
-    if len(y) < 3 or np.all(y == y[0]):
-        return DEFAULT_LENGTH_SCALE, DEFAULT_RIDGE
+    alpha_i / (A^-1)_ii (no refits)."""
     d2 = squared_distances(x, x)
     scores = []
     diag = np.diag_indices(len(y))
@@ -105,6 +108,19 @@ def tune(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
                 continue
             residual = alpha / np.diag(inv)
             scores.append((float(residual @ residual), float(h), float(r)))
+    return scores
+
+
+def _learnable(y: np.ndarray) -> bool:
+    return len(y) >= 3 and not np.all(y == y[0])
+
+
+@one_blas_thread
+def tune(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """(length scale, ridge) with the smallest leave-one-out squared error on (x, y).
+    Near-ties go to the smoother fit."""
+    y = np.asarray(y, dtype=np.float64)
+    scores = _loo_scores(x, y) if _learnable(y) else []
     if not scores:
         return DEFAULT_LENGTH_SCALE, DEFAULT_RIDGE
     # the smoothest fit (largest length scale, then largest ridge) within TOLERANCE of the best
@@ -112,12 +128,32 @@ def tune(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     return max(((h, r) for e, h, r in scores if e <= low * (1.0 + TOLERANCE)))
 
 
+@one_blas_thread
+def choose_basis(weights: np.ndarray, y: np.ndarray, bases) -> int:
+    """Index of the embedding among `bases` (each None, the regular simplex, or an (n, m) basis
+    of `embed`) whose best leave-one-out error on (weights, y) is smallest; the first wins
+    ties, and while every label is the same (nothing to learn)."""
+    y = np.asarray(y, dtype=np.float64)
+    if len(bases) < 2 or not _learnable(y):
+        return 0
+    errors = [min((e for e, _, _ in _loo_scores(embed(weights, b), y)), default=np.inf) for b in bases]
+    return int(np.argmin(errors))
+
+
 class Surrogate:
     """The fitted regression: posterior mean and standard deviation at any weights."""
 
     @one_blas_thread
-    def __init__(self, weights: np.ndarray, labels: np.ndarray, length_scale: float, ridge: float):
-        self.x = embed(weights)
+    def __init__(
+        self,
+        weights: np.ndarray,
+        labels: np.ndarray,
+        length_scale: float,
+        ridge: float,
+        basis: np.ndarray | None = None,
+    ):
+        self.basis = basis  # the embedding of the weights (`embed`): None for the regular simplex
+        self.x = embed(weights, basis)
         self.y = np.where(np.asarray(labels, dtype=bool), 1.0, -1.0)
         self.length_scale = float(length_scale)
         self.ridge = float(ridge)
@@ -125,10 +161,28 @@ class Surrogate:
         k[np.diag_indices_from(k)] += self.ridge
         self._chol = sl.cho_factor(k, lower=True)
         self.alpha = sl.cho_solve(self._chol, self.y)
+        if HINGE_STEPS:
+            self.alpha = self._hinge_refit(k, HINGE_STEPS)
+
+    def _hinge_refit(self, a: np.ndarray, steps: int) -> np.ndarray:
+        """Squared-hinge regression: refit on the answers the fit does not yet put at or beyond
+        +-1 on their own side (an answer far inside its region stops pulling f towards +-1),
+        a few active-set steps from the ridge fit. a = K + r I."""
+        y, alpha = self.y, self.alpha
+        k = a - self.ridge * np.eye(len(y))
+        active = np.ones(len(y), dtype=bool)
+        for _ in range(steps):
+            new = y * (k @ alpha) < 1.0
+            if np.array_equal(new, active) or not new.any():
+                break
+            active = new
+            alpha = np.zeros(len(y))
+            alpha[active] = sl.solve(a[np.ix_(active, active)], y[active], assume_a="pos", check_finite=False)
+        return alpha
 
     @one_blas_thread
     def kernel_to(self, weights: np.ndarray) -> np.ndarray:
-        return rbf(embed(weights), self.x, self.length_scale)
+        return rbf(embed(weights, self.basis), self.x, self.length_scale)
 
     @one_blas_thread
     def mean(self, weights: np.ndarray, chunk: int = 8192) -> np.ndarray:
@@ -143,7 +197,7 @@ class Surrogate:
     @one_blas_thread
     def posterior(self, weights: np.ndarray) -> Posterior:
         """Mean, standard deviation and what rank-one updates need, at (g, n) weights."""
-        x = embed(weights)
+        x = embed(weights, self.basis)
         k = rbf(x, self.x, self.length_scale)
         v = sl.solve_triangular(self._chol[0], k.T, lower=True, check_finite=False)  # L^-1 k(X, q), K + rI = L L^T
         return Posterior(self, x, k @ self.alpha, np.maximum(1.0 - np.sum(v * v, axis=0), 1e-12), v)
