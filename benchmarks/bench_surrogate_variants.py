@@ -15,7 +15,8 @@ on `bench_labelling.held_out`'s 4,000 weights (the complex, and the surrogate's 
               complex's differ);
   drawings50  the drawings' metric with half the regular simplex's kept (mix 0.5);
   hybrid50    questions by `simplex`, the complex by `drawings50`;
-  hinge       `simplex` with squared-hinge refits of the mean (`surrogate.HINGE_STEPS` 5);
+  (hinge, squared-hinge refits of the mean, was measured with commit 5bec305's
+  `surrogate.HINGE_STEPS` 5 and removed);
   fill, drawings50fill, hybrid50fill
               `simplex`, `drawings50` and `hybrid50` with the build's mesh filling its leaf budget
               (`questions.FILL`, a last partial round; the same questions).
@@ -48,7 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_labelling import held_out, median, questions_to  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
-from sfwidgets.authoring import questions, surrogate  # noqa: E402
+from sfwidgets.authoring import questions  # noqa: E402
 from sfwidgets.authoring.metric import drawing_embedding  # noqa: E402
 from sfwidgets.authoring.questions import AuthoringState  # noqa: E402
 from sfwidgets.scores import score_labels  # noqa: E402
@@ -64,7 +65,6 @@ VARIANTS = {
     "hybrid": (None,),
     "drawings50": (0.5,),
     "hybrid50": (None,),
-    "hinge": (None,),
     "fill": (None,),
     "drawings50fill": (0.5,),
     "hybrid50fill": (None,),
@@ -73,8 +73,6 @@ VARIANTS = {
 BUILT_BY = {"hybrid": "loo", "hybrid50": "drawings50", "hybrid50fill": "drawings50"}
 #: variants whose build's mesh fills its leaf budget (`questions.FILL`; the others as the third session)
 FILLED = {"fill", "drawings50fill", "hybrid50fill"}
-#: variants with squared-hinge refits of the surrogate's mean (`surrogate.HINGE_STEPS`)
-HINGE = {"hinge": 5}
 
 
 def bases_of(points, variant: str) -> list:
@@ -92,7 +90,6 @@ def use_variant(fam, variant: str) -> None:
 
 def session(task) -> list[dict]:
     name, variant, seed, budgets = task
-    surrogate.HINGE_STEPS = HINGE.get(variant, 0)
     questions.FILL = variant in FILLED
     ex = sf.examples.load(name)
     w, truth = held_out(name, seed)

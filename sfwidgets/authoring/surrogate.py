@@ -44,8 +44,6 @@ RIDGES = (1e-3, 1e-2, 1e-1, 0.3)
 DEFAULT_LENGTH_SCALE = 0.2  # used while every label is the same (leave-one-out cannot tell)
 DEFAULT_RIDGE = 1e-2
 TOLERANCE = 0.05  # leave-one-out errors this close to the best count as equal
-#: refits of the mean without the answers it already puts beyond +-1 on their side (0: none)
-HINGE_STEPS = 0
 
 
 @lru_cache(maxsize=1)
@@ -161,24 +159,6 @@ class Surrogate:
         k[np.diag_indices_from(k)] += self.ridge
         self._chol = sl.cho_factor(k, lower=True)
         self.alpha = sl.cho_solve(self._chol, self.y)
-        if HINGE_STEPS:
-            self.alpha = self._hinge_refit(k, HINGE_STEPS)
-
-    def _hinge_refit(self, a: np.ndarray, steps: int) -> np.ndarray:
-        """Squared-hinge regression: refit on the answers the fit does not yet put at or beyond
-        +-1 on their own side (an answer far inside its region stops pulling f towards +-1),
-        a few active-set steps from the ridge fit. a = K + r I."""
-        y, alpha = self.y, self.alpha
-        k = a - self.ridge * np.eye(len(y))
-        active = np.ones(len(y), dtype=bool)
-        for _ in range(steps):
-            new = y * (k @ alpha) < 1.0
-            if np.array_equal(new, active) or not new.any():
-                break
-            active = new
-            alpha = np.zeros(len(y))
-            alpha[active] = sl.solve(a[np.ix_(active, active)], y[active], assume_a="pos", check_finite=False)
-        return alpha
 
     @one_blas_thread
     def kernel_to(self, weights: np.ndarray) -> np.ndarray:
