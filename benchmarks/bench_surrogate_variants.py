@@ -15,6 +15,7 @@ on `bench_labelling.held_out`'s 4,000 weights (the complex, and the surrogate's 
               complex's differ);
   drawings50  the drawings' metric with half the regular simplex's kept (mix 0.5);
   hybrid50    questions by `simplex`, the complex by `drawings50`;
+  loo50       simplex and drawings50, chosen by leave-one-out as `loo`;
   (hinge, squared-hinge refits of the mean, was measured with commit 5bec305's
   `surrogate.HINGE_STEPS` 5 and removed);
   fill, drawings50fill, hybrid50fill
@@ -64,6 +65,7 @@ VARIANTS = {
     "loo3": (None, 0.0, 0.25),
     "hybrid": (None,),
     "drawings50": (0.5,),
+    "loo50": (None, 0.5),
     "hybrid50": (None,),
     "fill": (None,),
     "drawings50fill": (0.5,),
@@ -147,6 +149,18 @@ def session(task) -> list[dict]:
 
 def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) -> None:
     rows = [json.loads(line) for p in paths for line in Path(p).read_text().splitlines() if line.strip()]
+    # a session's other build (`filled` flipped) is a variant of its own: "+fill" or "-fill"
+    rows += [
+        {
+            **r,
+            "variant": r["variant"] + ("-fill" if r["filled"] else "+fill"),
+            "agreement": r["other_agreement"],
+            "balanced_accuracy": r["other_balanced_accuracy"],
+            "simplices": r["other_simplices"],
+        }
+        for r in list(rows)
+        if "other_agreement" in r
+    ]
     rows = list({(r["set"], r["variant"], r["seed"], r["budget"]): r for r in rows}.values())
     if svm_rows:
         for r in map(json.loads, Path(svm_rows).read_text().splitlines()):
@@ -157,7 +171,7 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
     budgets = sorted({r["budget"] for r in rows if r["variant"] != "svm"})
     for measure in measures:
         print(f"\nmedian {measure} over seeds [seeds]; questions to 0.95 (median, then per seed)")
-        print(f"{'set':<22} {'variant':<11}" + "".join(f"{b:>7}" for b in budgets) + "  to 0.95  per seed")
+        print(f"{'set':<22} {'variant':<16}" + "".join(f"{b:>7}" for b in budgets) + "  to 0.95  per seed")
         for name in sets:
             seeds = sorted({r["seed"] for r in rows if r["set"] == name and r["variant"] != "svm"})
             for v in variants:
@@ -172,7 +186,7 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
                 ]
                 q = median(need)
                 print(
-                    f"{name + ' [' + str(len(have)) + ']':<22} {v:<11}"
+                    f"{name + ' [' + str(len(have)) + ']':<22} {v:<16}"
                     + "".join(f"{a:>7.3f}" for a in curve)
                     + f"  {'>300' if not np.isfinite(q) else int(q):>7}  "
                     + " ".join(">300" if not np.isfinite(x) else str(int(x)) for x in need)

@@ -87,11 +87,13 @@ SHORTLIST = 256
 CHOICES = 64
 #: refined meshes: an answered point's value is at least this far from 0, on its answer's side
 ANSWER_MARGIN = 0.05
-#: "adaptive" with several embeddings in `AuthoringState.bases`: the surrogate's is chosen by
-#: leave-one-out on the first BASIS_ANSWERS answers (then fixed: no extra cost later)
+#: "adaptive" with several embeddings in `AuthoringState.bases` (`metric.drawing_embedding`, measured
+#: by `bench_surrogate_variants.py`): the surrogate's is chosen by leave-one-out on the first
+#: BASIS_ANSWERS answers (then fixed: no extra cost later)
 BASIS_ANSWERS = 150
-#: refined meshes: the build's mesh takes a last partial round to fill its leaf budget
-FILL = True
+#: refined meshes: the build's mesh takes a last partial round to fill its leaf budget (off: with
+#: this surrogate +0.002 on figure6, -0.001 elsewhere; benchmarks/README.md, fourth session)
+FILL = False
 
 
 def hashed_tiebreak(ids: np.ndarray, seed: int) -> np.ndarray:
@@ -162,8 +164,7 @@ class AuthoringState:
         self.candidate_level = min(CANDIDATE_LEVEL[n_d], self.max_level)
         self._surrogate: Surrogate | None = None
         self._tuned: dict[tuple, tuple | int] = {}  # answer prefix -> (length scale, ridge) or basis
-        #: the surrogate's embeddings of the weights (`surrogate.embed`; None: the regular simplex's);
-        #: `bench_surrogate_variants.py` measures others (`metric.drawing_embedding`: not better everywhere)
+        #: the surrogate's embeddings (`surrogate.embed`; None: the regular simplex's; see BASIS_ANSWERS)
         self.bases: list[np.ndarray | None] = [None]
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
