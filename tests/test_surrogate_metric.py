@@ -31,6 +31,10 @@ def test_drawing_embedding_measures_the_blended_drawings():
     assert np.allclose(pair_distances(w @ drawing_embedding(points, 1.0)), regular)
     mixed = pair_distances(w @ drawing_embedding(points, 0.25))
     assert np.allclose(mixed**2, 0.75 * (drawn / rms) ** 2 + 0.25 * regular**2)
+    # scale-free (tiny drawings too), and two drawings are a unit segment
+    assert np.allclose(drawing_embedding(points * 1e-3), e)
+    pair = drawing_embedding(points[:2])
+    assert np.linalg.norm(pair[0] - pair[1]) == pytest.approx(1.0)
     # the embedding is what `embed` and the surrogate use with a basis
     assert np.allclose(S.embed(w, e), w @ e)
     sur = S.Surrogate(w, w[:, 0] > 0.3, 0.3, 1e-2, basis=e)
