@@ -96,3 +96,12 @@ def test_authoring_fits_the_chosen_metric_and_fixes_it_after_basis_answers(monke
     assert sur.basis is st.bases[1]  # chosen on the first 30 answers, then fixed
     assert (sur.length_scale, sur.ridge) == S.tune(x @ st.bases[1], y)
     assert np.allclose(sur.mean(w[:5]), S.Surrogate(x, y > 0, sur.length_scale, sur.ridge, st.bases[1]).mean(w[:5]))
+
+
+def test_three_points_of_both_labels_are_enough_to_tune():
+    """Leave-one-out tunes from 3 labelled points on (fewer, or one label, keep the defaults)."""
+    x = S.embed(np.array([[1.0, 0, 0], [0.6, 0.4, 0], [0.2, 0.4, 0.4]]))
+    y = np.array([1.0, 1.0, -1.0])
+    tuned = S.tune(x, y)
+    assert tuned != (S.DEFAULT_LENGTH_SCALE, S.DEFAULT_RIDGE)
+    assert S.tune(x[:2], y[:2]) == (S.DEFAULT_LENGTH_SCALE, S.DEFAULT_RIDGE)
