@@ -285,12 +285,12 @@ def _register_anchored(curves, closed, anchors, count, c, align_closed) -> list[
         ]
         ok = [lay for lay in both if len(order) < 2 or np.all(np.diff(lay.relative()) > 0)]
         if not ok:
-            rel = both[0].relative()
-            j = int(np.argmin(np.diff(rel) > 0)) + 1
+            # the first break of drawing 0's order going each way round
+            forward, backward = (int(np.argmin(np.diff(lay.relative()) > 0)) + 1 for lay in both)
             raise RegistrationError(
-                f"curve {c}, drawing {k}: anchors are out of order along the curve "
-                f"(anchors[{numbers_[j]}] does not follow anchors[{numbers_[j - 1]}] in "
-                "either direction of travel)"
+                f"curve {c}, drawing {k}: anchors are out of order along the curve in both directions of "
+                f"travel (one way anchors[{numbers_[forward]}] does not follow anchors[{numbers_[forward - 1]}], "
+                f"the other way anchors[{numbers_[backward]}] does not follow anchors[{numbers_[backward - 1]}])"
             )
         options.append(ok)
     # One or two anchors leave the direction open: pick the one closer to drawing 0.
