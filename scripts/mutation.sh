@@ -54,7 +54,7 @@ MODULES=(
   "tug_scalar|sfwidgets/ops/tug_scalar.py|tests/test_tugging.py tests/test_tug_js.py"
   "drawing|sfwidgets/geometry/drawing.py|tests/test_svg_read.py tests/test_rendering.py tests/test_family.py"
   "rendering|sfwidgets/geometry/rendering.py|tests/test_rendering.py tests/test_reliability_intrinsic.py"
-  "registration|sfwidgets/geometry/registration.py|tests/test_registration.py"
+  "registration|sfwidgets/geometry/registration.py|tests/test_registration.py tests/test_mutation_kills_registration.py"
   "svg_read|sfwidgets/geometry/svg_read.py|tests/test_svg_read.py tests/test_reliability_svg.py"
   "svg_write|sfwidgets/geometry/svg_write.py|tests/test_svg_read.py tests/test_reliability_svg.py tests/test_reliability_data.py"
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py"
