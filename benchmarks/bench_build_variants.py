@@ -83,7 +83,7 @@ VARIANTS = ("linear", "root", "root2x", "sign")
 def tables(paths, svm_rows=None) -> None:
     """Median over seeds per set, variant and budget, and questions to 0.95 (median of the
     seeds' first budget reaching it; the SVM's from a bench_labelling rows file)."""
-    from bench_labelling import median, questions_to
+    from bench_labelling import curve_row, questions_to
 
     rows = [json.loads(line) for p in paths for line in Path(p).read_text().splitlines() if line.strip()]
     rows = list({(r["set"], r["seed"], r["budget"]): r for r in reversed(rows)}.values())[::-1]  # one per session
@@ -121,13 +121,7 @@ def tables(paths, svm_rows=None) -> None:
                     for b in budgets
                 ]
                 need = [questions_to(by_seed[sd], 0.95, measure) for sd in seeds]
-                q = median(need)
-                print(
-                    f"{name + ' [' + str(len(seeds)) + ']':<22} {v:<7}"
-                    + "".join(f"{a:>7.3f}" for a in curve)
-                    + f"   {'>300' if not np.isfinite(q) else int(q):>7}  "
-                    + " ".join(">300" if not np.isfinite(x) else str(int(x)) for x in need)
-                )
+                print(curve_row(f"{name} [{len(seeds)}]", v, 7, curve, need))
 
 
 def main() -> None:

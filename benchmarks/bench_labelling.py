@@ -180,6 +180,18 @@ def questions_to(rows: list[dict], target: float, measure: str = "agreement") ->
     return math.inf
 
 
+def curve_row(label: str, variant: str, width: int, curve, need) -> str:
+    """One printed row of a questions-to-target table: the median curve over the budgets, the
+    median questions to the target and each seed's (">300" where a seed never reaches it)."""
+    q = median(need)
+    return (
+        f"{label:<22} {variant:<{width}}"
+        + "".join(f"{a:>7.3f}" for a in curve)
+        + f"  {'>300' if not np.isfinite(q) else int(q):>7}  "
+        + " ".join(">300" if not np.isfinite(x) else str(int(x)) for x in need)
+    )
+
+
 def median(values) -> float:
     """Median where inf (never reached) sorts last: the median is inf when half or more never reach."""
     v = sorted(values)

@@ -47,7 +47,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_labelling import held_out, median, questions_to  # noqa: E402
+from bench_labelling import curve_row, held_out, questions_to  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
 from sfwidgets.authoring import questions  # noqa: E402
@@ -184,13 +184,7 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
                     questions_to([r for r in mine if r["seed"] == sd and r["budget"] in budgets], 0.95, measure)
                     for sd in have
                 ]
-                q = median(need)
-                print(
-                    f"{name + ' [' + str(len(have)) + ']':<22} {v:<16}"
-                    + "".join(f"{a:>7.3f}" for a in curve)
-                    + f"  {'>300' if not np.isfinite(q) else int(q):>7}  "
-                    + " ".join(">300" if not np.isfinite(x) else str(int(x)) for x in need)
-                )
+                print(curve_row(f"{name} [{len(have)}]", v, 16, curve, need))
 
 
 def main() -> None:
