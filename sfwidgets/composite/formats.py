@@ -34,30 +34,43 @@ __all__ = ["union_payload", "build_union", "product_payload", "build_product", "
 MAX_UNION_DRAWINGS = 256
 
 
+def _composite_payload(fmt: str, composite, st: dict, fields: dict) -> tuple[dict, str]:
+    """A composite file's JSON object and its history hash: format and version, the composite's own
+    ``fields``, then the shared history, turn, current configuration and the hash."""
+    digest = history_digest(st["member_events"], st["history"])
+    payload = {
+        "format": fmt,
+        "version": VERSION,
+        **fields,
+        "history": st["history"],
+        "turn": st["turn"],
+        "current": composite.current.tolist(),
+        "history_sha256": digest,
+    }
+    return payload, digest
+
+
 # ---------------------------------------------------------------------- union
 def union_payload(u) -> tuple[dict, str]:
     st = u._state_fields()
     fam0 = u.families[0]
-    digest = history_digest(st["member_events"], st["history"])
-    payload = {
-        "format": UNION_FORMAT,
-        "version": VERSION,
-        "drawings": [d.to_dict() for d in u.drawings],
-        "names": list(u.names),
-        "subsets": [list(s) for s in u.subsets],
-        "rendering": u.rendering.to_dict(),
-        "strategy": fam0.strategy,
-        "seed": fam0.seed,
-        "max_level": fam0.max_level,
-        "order": u.order,
-        "share_answers": u.share_answers,
-        "members": [{"events": e} for e in st["member_events"]],
-        "history": st["history"],
-        "turn": st["turn"],
-        "current": u.current.tolist(),
-        "history_sha256": digest,
-    }
-    return payload, digest
+    return _composite_payload(
+        UNION_FORMAT,
+        u,
+        st,
+        {
+            "drawings": [d.to_dict() for d in u.drawings],
+            "names": list(u.names),
+            "subsets": [list(s) for s in u.subsets],
+            "rendering": u.rendering.to_dict(),
+            "strategy": fam0.strategy,
+            "seed": fam0.seed,
+            "max_level": fam0.max_level,
+            "order": u.order,
+            "share_answers": u.share_answers,
+            "members": [{"events": e} for e in st["member_events"]],
+        },
+    )
 
 
 def build_union(cls, oracle, path: Path, raw: dict):
@@ -124,21 +137,18 @@ def product_payload(p) -> tuple[dict, str]:
     for part in p.parts:
         data = part.to_file_data()
         parts.append(family_payload(replace(data, events=[[int(a), bool(b)] for a, b in data.events])))
-    digest = history_digest(st["member_events"], st["history"])
-    payload = {
-        "format": PRODUCT_FORMAT,
-        "version": VERSION,
-        "parts": parts,
-        "point_map": [[list(o) for o in p.owners(i)] for i in range(p.template.n_points)],
-        "template": p.template.to_dict(),
-        "names": list(p.names),
-        "order": p.order,
-        "history": st["history"],
-        "turn": st["turn"],
-        "current": p.current.tolist(),
-        "history_sha256": digest,
-    }
-    return payload, digest
+    return _composite_payload(
+        PRODUCT_FORMAT,
+        p,
+        st,
+        {
+            "parts": parts,
+            "point_map": [[list(o) for o in p.owners(i)] for i in range(p.template.n_points)],
+            "template": p.template.to_dict(),
+            "names": list(p.names),
+            "order": p.order,
+        },
+    )
 
 
 def build_product(cls, oracles, path: Path, raw: dict):

@@ -68,20 +68,28 @@ def _cut_fraction(ref: CurveSet, nj: int, j: int, flip: bool) -> float:
     return float(1.0 - at if flip else at)
 
 
+def _best_join(options):
+    """Of (gap alone, gap joined, pair) options, the pair whose joined gap is smallest among those
+    that joining brings closer than leaving alone (the first on a tie); None if joining helps none."""
+    better = [(joined, pair) for alone, joined, pair in options if joined < alone]
+    return min(better, key=lambda t: t[0])[1] if better else None
+
+
 def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: str, name_ref: str) -> list[Proposal]:
     """Proposals for drawing k's curves left over and the reference's curves without a partner in k."""
     partner_of = {int(p): j for j, p in enumerate(match.partner) if p >= 0}
     out: list[Proposal] = []
     for e in match.leftover:
-        best = None
-        for nb in _touching(other, e, partner_of):
-            j = partner_of[nb]
-            alone = _size_gap(ref.lengths[j], other.lengths[nb])
-            merged = _size_gap(ref.lengths[j], other.lengths[nb] + other.lengths[e])
-            if merged < alone and (best is None or merged < best[0]):
-                best = (merged, nb, j)
+        best = _best_join(
+            (
+                _size_gap(ref.lengths[partner_of[nb]], other.lengths[nb]),
+                _size_gap(ref.lengths[partner_of[nb]], other.lengths[nb] + other.lengths[e]),
+                (nb, partner_of[nb]),
+            )
+            for nb in _touching(other, e, partner_of)
+        )
         if best is not None:
-            _, nb, j = best
+            nb, j = best
             out.append(
                 Proposal(
                     "merge",
@@ -103,15 +111,16 @@ def propose(ref: CurveSet, other: CurveSet, match: PairMatch, k: int, name_k: st
                 )
             )
     for j in np.nonzero(match.partner < 0)[0].tolist():
-        best = None
-        for nj in _touching(ref, j, [i for i in range(len(ref.samples)) if match.partner[i] >= 0]):
-            nb = int(match.partner[nj])
-            alone = _size_gap(ref.lengths[nj], other.lengths[nb])
-            both = _size_gap(ref.lengths[nj] + ref.lengths[j], other.lengths[nb])
-            if both < alone and (best is None or both < best[0]):
-                best = (both, nb, nj)
+        best = _best_join(
+            (
+                _size_gap(ref.lengths[nj], other.lengths[int(match.partner[nj])]),
+                _size_gap(ref.lengths[nj] + ref.lengths[j], other.lengths[int(match.partner[nj])]),
+                (int(match.partner[nj]), nj),
+            )
+            for nj in _touching(ref, j, [i for i in range(len(ref.samples)) if match.partner[i] >= 0])
+        )
         if best is not None:
-            _, nb, nj = best
+            nb, nj = best
             out.append(
                 Proposal(
                     "split",
