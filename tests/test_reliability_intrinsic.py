@@ -202,8 +202,9 @@ def test_handle_positions_are_kept_per_point_read_only_and_bounded():
     assert space.handle_positions(5) is first
     assert not first.flags.writeable
     np.testing.assert_array_equal(first, space.rendering.blend_point(space.mesh.points, space.example_params, 5))
-    for p in range(HANDLE_CACHE_SIZE + 3):  # more points than are kept: the oldest go first
+    for p in range(HANDLE_CACHE_SIZE + 3):  # more points than are kept: the least recently used go first
         space.handle_positions(p)
+        space.handle_positions(5)  # the dragged point, asked on every move, is never pushed out
     kept = space.cached("handle_positions", dict)
     assert len(kept) == HANDLE_CACHE_SIZE and 0 not in kept and HANDLE_CACHE_SIZE + 2 in kept
-    np.testing.assert_array_equal(space.handle_positions(5), first)
+    assert space.handle_positions(5) is first

@@ -212,18 +212,21 @@ class ImageSpace:
         """(m, 2) position of drawing point ``point_index`` in every mesh vertex's image (read-only).
 
         Summed over the examples one at a time (no BLAS), so js/tug_math.js gets the same bits.
-        Kept for the last `HANDLE_CACHE_SIZE` points asked: a drag tugs the same point on every
-        pointer move, and a nonlinear map would otherwise re-render its curve at every vertex.
+        Kept for the `HANDLE_CACHE_SIZE` points asked most recently (least recently used goes
+        first): a drag tugs the same point on every pointer move, and a nonlinear map would
+        otherwise re-render its curve at every vertex.
         """
         p = int(point_index)
         if not 0 <= p < self.n_points:
             raise ValueError(f"point index {point_index} is out of range: the drawings have {self.n_points} points")
         kept = self.cached("handle_positions", lambda _: {})
-        if p not in kept:
-            if len(kept) >= HANDLE_CACHE_SIZE:
-                kept.pop(next(iter(kept)))  # the oldest point asked
-            kept[p] = self._handle_positions(p)
-            kept[p].flags.writeable = False
+        if p in kept:
+            kept[p] = kept.pop(p)  # now the most recently used
+            return kept[p]
+        if len(kept) >= HANDLE_CACHE_SIZE:
+            kept.pop(next(iter(kept)))  # the least recently used
+        kept[p] = self._handle_positions(p)
+        kept[p].flags.writeable = False
         return kept[p]
 
     def _handle_positions(self, p: int) -> np.ndarray:
