@@ -295,6 +295,12 @@ def test_register_random_sets(ds, data):
             assert dist.max() <= 1e-9 * (1 + np.abs(p).max())
 
 
+def _no_arc_between(points: np.ndarray, closed: bool, i: int, j: int) -> bool:
+    """Points i < j of a curve are one place along it: no length from i to j (or, closed, from j round to i)."""
+    seg = np.linalg.norm(np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0), axis=1)
+    return seg[i:j].sum() == 0.0 or (closed and seg[j:].sum() + seg[:i].sum() == 0.0)
+
+
 @settings(max_examples=40, deadline=None)
 @given(drawing_sets(), st.data())
 def test_random_point_index_anchors_are_exact(ds, data):
@@ -308,8 +314,9 @@ def test_random_point_index_anchors_are_exact(ds, data):
         seconds.append(data.draw(st.integers(i + 1, n - 1)))
     try:
         out = register(ds, anchors=[(c, firsts), (c, seconds)], points_per_curve=data.draw(st.integers(12, 30)))
-    except RegistrationError as e:  # coinciding points make anchors meet: that must be the complaint
+    except RegistrationError as e:  # only anchors that meet (no curve between them) may be refused
         assert "same place" in str(e) or "out of order" in str(e)
+        assert any(_no_arc_between(d.curves[c], closed, i, j) for d, i, j in zip(ds, firsts, seconds)), str(e)
         return
     for anchor in (firsts, seconds):
         hits = [set(np.flatnonzero(np.all(o.curves[c] == d.curves[c][i], axis=1))) for o, d, i in zip(out, ds, anchor)]
