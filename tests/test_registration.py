@@ -295,10 +295,23 @@ def test_register_random_sets(ds, data):
             assert dist.max() <= 1e-9 * (1 + np.abs(p).max())
 
 
+RESOLUTION = 1e-9  # of a curve's length: arc below it is one place (register works on summed arc lengths)
+
+
+def _segments(points: np.ndarray, closed: bool) -> np.ndarray:
+    return np.linalg.norm(np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0), axis=1)
+
+
 def _no_arc_between(points: np.ndarray, closed: bool, i: int, j: int) -> bool:
     """Points i < j of a curve are one place along it: no length from i to j (or, closed, from j round to i)."""
-    seg = np.linalg.norm(np.diff(np.vstack([points, points[:1]]) if closed else points, axis=0), axis=1)
-    return seg[i:j].sum() == 0.0 or (closed and seg[j:].sum() + seg[:i].sum() == 0.0)
+    seg = _segments(points, closed)
+    tiny = RESOLUTION * seg.sum()
+    return seg[i:j].sum() <= tiny or (closed and seg[j:].sum() + seg[:i].sum() <= tiny)
+
+
+def _same_place(points: np.ndarray, closed: bool, i: int) -> list[int]:
+    """The vertices of a curve at the place of vertex i along it (i and its neighbours with no arc between)."""
+    return [j for j in range(len(points)) if _no_arc_between(points, closed, min(i, j), max(i, j))]
 
 
 @settings(max_examples=40, deadline=None)
@@ -319,7 +332,14 @@ def test_random_point_index_anchors_are_exact(ds, data):
         assert any(_no_arc_between(d.curves[c], closed, i, j) for d, i, j in zip(ds, firsts, seconds)), str(e)
         return
     for anchor in (firsts, seconds):
-        hits = [set(np.flatnonzero(np.all(o.curves[c] == d.curves[c][i], axis=1))) for o, d, i in zip(out, ds, anchor)]
+        hits = [
+            {
+                h
+                for j in _same_place(d.curves[c], closed, i)
+                for h in np.flatnonzero(np.all(o.curves[c] == d.curves[c][j], axis=1))
+            }
+            for o, d, i in zip(out, ds, anchor)
+        ]
         assert set.intersection(*hits), "an anchor is not at one common index, exactly"
     if closed:
         for o, d, i in zip(out, ds, firsts):
