@@ -181,6 +181,7 @@ def test_open_end_points_are_implicit_anchors():
             r"curve 0, drawing 1: anchors are out of order.*anchors\[1\].*anchors\[0\]",
         ),
         ([(0, [1, 1]), (0, [1, 2])], r"anchors\[0\] and anchors\[1\] are at the same place in drawing 0"),
+        ([(0, [0.2, 0.5]), (0, [0.6, 0.5])], r"anchors\[0\] and anchors\[1\] are at the same place in drawing 1"),
         ([7], r"anchors\[0\] must be a pair"),
     ],
 )
@@ -195,6 +196,16 @@ def test_closed_anchors_out_of_order_in_both_directions():
     ds = [Drawing([hexagon], closed=True), Drawing([hexagon], closed=True)]
     with pytest.raises(RegistrationError, match="curve 0, drawing 1: anchors are out of order"):
         register(ds, anchors=[(0, [0, 0]), (0, [1, 2]), (0, [2, 4]), (0, [3, 1])])
+
+
+def test_closed_anchors_at_one_place_in_a_later_drawing_are_named_so():
+    """Two anchors at one point of drawing 1 are "at the same place" there, not "out of order"."""
+    hexagon = np.array([[np.cos(a), np.sin(a)] for a in np.arange(6) * np.pi / 3])
+    ds = [Drawing([hexagon], closed=True), Drawing([hexagon], closed=True)]
+    with pytest.raises(
+        RegistrationError, match=r"curve 0: anchors\[1\] and anchors\[2\] are at the same place in drawing 1"
+    ):
+        register(ds, anchors=[(0, [0, 0]), (0, [2, 3]), (0, [4, 3])])
 
 
 def test_too_few_points_for_the_anchors():

@@ -284,6 +284,12 @@ def _register_anchored(curves, closed, anchors, count, c, align_closed) -> list[
             _Layout(reverse_closed(curves[k]), True, [_reverse_entry(v, size) for v in entries[k]]),
         ]
         ok = [lay for lay in both if len(order) < 2 or np.all(np.diff(lay.relative()) > 0)]
+        if not ok and np.any(np.diff(both[0].relative()) == 0):
+            meet = int(np.argmax(np.diff(both[0].relative()) == 0)) + 1
+            raise RegistrationError(
+                f"curve {c}: anchors[{numbers_[meet - 1]}] and anchors[{numbers_[meet]}] are at the same place "
+                f"in drawing {k}"
+            )
         if not ok:
             # the first break of drawing 0's order going each way round
             forward, backward = (int(np.argmin(np.diff(lay.relative()) > 0)) + 1 for lay in both)
@@ -314,7 +320,13 @@ def _check_open_order(pos: np.ndarray, numbers_, c) -> None:
             raise RegistrationError(
                 f"curve {c}: anchors[{numbers_[j - 1]}] and anchors[{numbers_[j]}] are at the same place in drawing 0"
             )
-        bad = np.nonzero(pos[j] <= pos[j - 1])[0]
+        meet = np.nonzero(pos[j] == pos[j - 1])[0]
+        if len(meet):
+            raise RegistrationError(
+                f"curve {c}: anchors[{numbers_[j - 1]}] and anchors[{numbers_[j]}] are at the same place "
+                f"in drawing {int(meet[0])}"
+            )
+        bad = np.nonzero(pos[j] < pos[j - 1])[0]
         if len(bad):
             raise RegistrationError(
                 f"curve {c}, drawing {int(bad[0])}: anchors are out of order along the curve "
