@@ -37,3 +37,86 @@ export function markUnsure(box, card) {
     row.appendChild(note);
   }
 }
+
+/**
+ * The proposals for unequal curve counts (merge, split, drop) after "Match automatically", each with an
+ * Apply button, and "Apply all" when there are several. `send` is the view's message sender, `onSend`
+ * is told what is being applied (for the status line). Returns {node, update(proposals)}.
+ */
+export function proposalsBox(send, onSend) {
+  const node = el("div", {
+    class: "sfw-proposals",
+    "data-testid": "sfw-import-proposals",
+    role: "region",
+    "aria-label": "Proposals for unequal curve counts",
+  });
+  function update(proposals) {
+    node.textContent = "";
+    const list = proposals || [];
+    node.hidden = list.length === 0;
+    node.dataset.count = String(list.length);
+    if (!list.length) return;
+    const head = el("div", { class: "sfw-proposals-head" }, "The drawings' curve counts differ. Proposed fixes:");
+    if (list.length > 1) {
+      const all = el(
+        "button",
+        { type: "button", class: "sfw-btn", "data-testid": "sfw-import-apply-all", title: "Apply every proposal" },
+        "Apply all",
+      );
+      all.addEventListener("click", () => {
+        if (onSend) onSend("Applying every proposal and matching again...");
+        send({ type: "apply_proposal", all: true });
+      });
+      head.append(" ", all);
+    }
+    const ul = el("ul", { class: "sfw-proposal-list" });
+    for (const p of list) {
+      const b = el(
+        "button",
+        {
+          type: "button",
+          class: "sfw-btn sfw-build",
+          "data-testid": "sfw-import-apply-proposal",
+          "data-index": String(p.index),
+          "data-kind": p.action,
+          "aria-label": `Apply: ${p.text}`,
+        },
+        "Apply",
+      );
+      b.addEventListener("click", () => {
+        if (onSend) onSend(`Applying: ${p.text} ...`);
+        send({ type: "apply_proposal", index: p.index });
+      });
+      const li = el("li", { class: "sfw-proposal", "data-kind": p.action });
+      li.append(el("span", { class: `sfw-proposal-action sfw-proposal-${p.action}` }, p.action), " ", p.text, " ", b);
+      ul.appendChild(li);
+    }
+    node.append(head, ul);
+  }
+  return { node, update };
+}
+
+/** A card's curve edits (merged, split, dropped file curves) with a button that undoes the last one. */
+export function editsNote(card) {
+  const edits = card.edits || [];
+  if (!edits.length) return null;
+  const box = el("div", {
+    class: "sfw-import-edits",
+    "data-testid": "sfw-import-edits",
+    "data-count": String(edits.length),
+  });
+  box.append(
+    el("span", {}, `Edited: ${edits.join("; ")}. `),
+    el(
+      "button",
+      {
+        type: "button",
+        class: "sfw-btn",
+        "data-action": "undo_edit",
+        "aria-label": `Undo the last edit of ${card.name}: ${edits[edits.length - 1]}`,
+      },
+      "Undo last edit",
+    ),
+  );
+  return box;
+}

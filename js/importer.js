@@ -4,7 +4,7 @@
 // curves; then click the curve where it should start) and Leave out. The session's report is
 // shown next to the drawing it concerns. Messages carry the drawing's id (uid) and the curve's
 // index in its file, which do not change when other curves move; Python echoes `seq`.
-import { autoMatchButton, markUnsure } from "./auto_match.js";
+import { autoMatchButton, editsNote, markUnsure, proposalsBox } from "./auto_match.js";
 import { el } from "./dom.js";
 import { decodeData } from "./codec.js";
 import { fmt as fmtTo, toDrawing, toScreen } from "./coords.js";
@@ -139,8 +139,14 @@ function render({ model, el: host }) {
       status.textContent = "Matching automatically...";
     },
   );
+  const proposals = proposalsBox(
+    (m) => kit.send(m),
+    (text) => {
+      status.textContent = text;
+    },
+  );
   footer.append(bAuto, bMatch, bFamily);
-  root.append(hint, cardsBox, summary, general, footer, famText, status);
+  root.append(hint, cardsBox, summary, general, proposals.node, footer, famText, status);
   host.appendChild(root);
 
   const kit = widgetKit(model, root, { seq: true });
@@ -274,6 +280,8 @@ function render({ model, el: host }) {
       list.appendChild(row);
     });
     box.appendChild(list);
+    const edits = editsNote(card);
+    if (edits) box.appendChild(edits);
     if (isPicking)
       box.appendChild(
         el("div", { class: "sfw-hint" }, `Click curve ${picking.position + 1} where it should start (Esc: cancel).`),
@@ -297,6 +305,7 @@ function render({ model, el: host }) {
     summary.textContent = s.text || "";
     general.textContent = "";
     general.appendChild(issuesList(s.issues));
+    proposals.update(s.proposals);
     famText.textContent = s.family || "";
     bFamily.disabled = !s.ready;
     bMatch.disabled = !(s.n >= 2);

@@ -113,6 +113,11 @@ class AnchorEdits:
             self._anchors = []
             self._changed()
 
+    def anchor_file_curves(self, anchor_id) -> list[int | None]:
+        """Per drawing, the file curve an anchor's point is on (None where it has no point)."""
+        a = self._anchor(anchor_id)
+        return [a.at[s.uid][0] if s.uid in a.at else None for s in self._sources]
+
     def anchor_label(self, anchor_id) -> int:
         """The number an anchor is shown with (1, 2, ...: its place in the list)."""
         for i, a in enumerate(self._anchors):

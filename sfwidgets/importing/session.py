@@ -23,6 +23,7 @@ from ..geometry.drawing import Drawing
 from ..geometry.registration import RegistrationError, register
 from .anchor_edits import AnchorEdits
 from .anchors import Anchor, anchor_points
+from .curve_edits import CurveEdits
 from .findings import check_points_per_curve, check_sources, explain_registration
 from .orientation import orientation
 from .report import ImportSessionError, Issue, Preview, Report, plural, quoted
@@ -30,7 +31,7 @@ from .sources import Source, svg_text, unique_name
 from .state import read_state, restore_session, state_dict, write_state
 
 
-class ImportSession(AnchorEdits, traitlets.HasTraits):
+class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
     """The state of one import: sources, curve order, flips, starts, anchors, points_per_curve.
 
     Parameters
@@ -134,6 +135,7 @@ class ImportSession(AnchorEdits, traitlets.HasTraits):
             drawing=drawing,
             error=None,
             ignored=None,
+            original=drawing,
         )
         src.reset_arrangement()
         self._append(src)

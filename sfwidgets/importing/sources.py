@@ -134,13 +134,16 @@ class Source:
     order: list[int] = field(default_factory=list)
     flipped: list[bool] = field(default_factory=list)
     start: list[int] = field(default_factory=list)
+    original: Drawing | None = None  # the curves as read; ``drawing`` has ``edits`` carried out
+    edits: list[dict] = field(default_factory=list)  # merges, splits and drops (`curve_edits`), in order
+    dropped: set[int] = field(default_factory=set)  # file curves dropped: left out of Match automatically
 
     def read(self, tolerance: float) -> None:
         """Read the SVG text into ``drawing`` (or ``error``), the skipped elements into ``ignored``."""
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", SVGWarning)
             try:
-                self.drawing = read_svg(self.svg, tolerance=tolerance)
+                self.drawing = self.original = read_svg(self.svg, tolerance=tolerance)
             except SVGError as e:
                 self.error = strip_name(str(e))
         ignored = [str(w.message) for w in caught if issubclass(w.category, SVGWarning)]

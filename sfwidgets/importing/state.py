@@ -2,7 +2,8 @@
 
 `state_dict` writes a session's sources (files as SVG text), arrangement and anchors as JSON-ready
 data; `restore_session` rebuilds a session from it through the session's own methods, so a
-saved state passes every check a user's call does, and a bad field is named. `write_state` and
+saved state passes every check a user's call does, and a bad field is named. A source's curve
+edits (``"edits"``, version 2) are replayed on the file as read before its arrangement is set. `write_state` and
 `read_state` keep it on disk (atomic write, bounded read).
 """
 
@@ -20,7 +21,8 @@ from .report import ImportSessionError, quoted
 from .sources import Source
 
 FORMAT = "sfwidgets.import"
-VERSION = 1
+VERSION = 2  # 2: sources may carry "edits" (merged, split, dropped curves); files without any are written as 1
+VERSIONS = (1, 2)  # the versions this sfwidgets reads
 MAX_STATE_BYTES = 256 * 1024 * 1024
 
 
@@ -40,12 +42,14 @@ def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: 
             item["svg"] = s.svg
         else:
             item["drawing"] = s.data
+        if s.edits:
+            item["edits"] = [dict(r) for r in s.edits]
         item.update(order=list(s.order), flipped=list(s.flipped), start=list(s.start))
         items.append(item)
     rows = [[list(a.at[s.uid]) if s.uid in a.at else None for s in kept] for a in anchors]
     return {
         "format": FORMAT,
-        "version": VERSION,
+        "version": VERSION if any("edits" in item for item in items) else 1,
         "tolerance": tolerance,
         "points_per_curve": points_per_curve,
         "sources": items,
@@ -63,8 +67,8 @@ def restore_session(cls, data: dict, where: str):
         fail("expected a JSON object")
     if data.get("format") != FORMAT:
         fail(f"not an import state (format is {data.get('format')!r}, expected {FORMAT!r})")
-    if data.get("version") != VERSION:
-        fail(f"unsupported version {data.get('version')!r}; this sfwidgets reads version {VERSION}")
+    if not is_int(data.get("version")) or data.get("version") not in VERSIONS:
+        fail(f"unsupported version {data.get('version')!r}; this sfwidgets reads versions {VERSIONS}")
     for key, typ in (("sources", list), ("anchors", list)):
         if not isinstance(data.get(key), typ):
             fail(f"field {key!r} should be a list")
@@ -90,6 +94,9 @@ def restore_session(cls, data: dict, where: str):
         if drawing is None:
             continue  # the report says why; its arrangement has nothing to apply to
         try:
+            if "edits" in item:
+                session.restore_edits(k, item["edits"])
+                drawing = session.source_drawing(k)
             _apply_arrangement(session, k, drawing, item)
         except (TypeError, ValueError, IndexError) as e:
             fail(f"{here} ({quoted(item['name'])}): {e}")

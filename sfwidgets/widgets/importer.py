@@ -20,7 +20,9 @@ import numpy as np
 import traitlets
 
 from ..importing import CURVE_COLORS, ImportSession
-from ..importing.automatic import match_automatically, unsure_file_curves
+from ..importing.automatic import match_automatically, matching_inputs, unsure_file_curves
+from ..importing.curve_edits import edit_text
+from ..importing.proposals import apply_found_proposals, is_current, match_again, touched_by
 from . import _assets
 from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
 from ._family_maker import FamilyMaker, issue_json
@@ -32,7 +34,19 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
 
     _esm = _assets.esm("importer.js")
     _css = _assets.css() + _assets.css("import.css")
-    _message_types = ("family", "match", "auto_match", "remove", "place", "flip", "start", "leave_out", "use")
+    _message_types = (
+        "family",
+        "match",
+        "auto_match",
+        "apply_proposal",
+        "undo_edit",
+        "remove",
+        "place",
+        "flip",
+        "start",
+        "leave_out",
+        "use",
+    )
     _echoes_seq = True
     _message_owner = "ImportPanel"
 
@@ -75,6 +89,9 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
                 "n": n,
                 "issues": [issue_json(i) for i in report.general],
                 "family": repr(fam) if fam is not None else "",
+                "proposals": [
+                    {"index": i, "action": p.action, "text": p.text} for i, p in enumerate(self._panel.proposals)
+                ],
             }
 
     @staticmethod
@@ -87,6 +104,8 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
             "readable": True,
         }
         source = session.source_drawing(k)
+        if source is not None:
+            card["edits"] = [edit_text(r) for r in session.curve_edits(k)]
         if source is None:
             card["readable"] = False
             return card
@@ -127,6 +146,16 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
             c = self._panel.match_automatically()
             self.status = c.report
             return
+        if kind == "apply_proposal":
+            if content.get("all") is True:
+                done = list(self._panel.proposals)
+                c = self._panel.apply_proposals()
+            else:
+                done = [self._panel._proposal(content.get("index"))]
+                c = self._panel.apply_proposal(content.get("index"))
+            applied = "; ".join(p.text for p in done)
+            self.status = f"Applied: {applied}. Matched again: {c.report}"
+            return
         if kind == "match":
             session.match_first()
             self.status = "Matched directions and starts to the first drawing (a guess: check it)."
@@ -152,6 +181,10 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
             session.leave_out(k, curve)
         elif kind == "use":
             session.use(k, curve)
+        elif kind == "undo_edit":
+            record = self._panel.undo_edit(k)
+            self.status = f"Undid the last edit of {session.names[k]}: {edit_text(record)}."
+            return
         self.status = ""
 
 
@@ -229,14 +262,64 @@ class ImportPanel(FamilyMaker, widgets.VBox):
 
         Returns the :class:`~sfwidgets.Correspondence` (also ``panel.correspondence_found``); curves it
         is unsure about are marked in the view until the next automatic match. Every manual tool
-        works on top of the result.
+        works on top of the result. Its merge / split / drop proposals are listed in the view
+        (``panel.proposals``), each with an Apply button (``apply_proposal(i)``).
         """
         c = match_automatically(self.session, **options)
-        marks = unsure_file_curves(c)
+        self._found(c)
+        return c
+
+    @property
+    def proposals(self) -> list:
+        """The last automatic match's merge / split / drop proposals, while they still fit the session's curves."""
+        c = self.correspondence_found
+        return list(c.proposals) if c is not None and is_current(self.session, c) else []
+
+    def _proposal(self, index):
+        found = self.proposals
+        if not isinstance(index, int) or isinstance(index, bool) or not 0 <= index < len(found):
+            if not found:
+                raise IndexError("there is no proposal to apply (press Match automatically first)")
+            raise IndexError(f"proposal {index!r} is out of range (there are {len(found)}: 0..{len(found) - 1})")
+        return found[index]
+
+    def apply_proposal(self, index: int):
+        """Carry out proposal ``index`` of ``panel.proposals`` (as the Apply button does) and match again.
+
+        The merge, split or drop becomes a curve edit of that drawing (saved with the session,
+        undone by :meth:`undo_edit`); matching again keeps every position whose curves it did not
+        change. Returns the new :class:`~sfwidgets.Correspondence` (also ``correspondence_found``).
+        """
+        return self.apply_proposals(self._proposal(index))
+
+    def apply_proposals(self, *proposals):
+        """Carry out several proposals at once (default: all of ``panel.proposals``) and match again."""
+        c = self.correspondence_found
+        if c is None:
+            raise ValueError("there is no proposal to apply (press Match automatically first)")
+        found = apply_found_proposals(self.session, c, proposals or self.proposals)
+        self._found(found)
+        return found
+
+    def undo_edit(self, drawing: int) -> dict:
+        """Undo the last curve edit of ``drawing`` (the Undo button of its card); returns the edit's record.
+
+        After an automatic match the curves it gives back are matched again (so the proposal
+        shows again); everything else stays as it is.
+        """
+        record = self.session.undo_edit(drawing)
+        c = self.correspondence_found
+        if c is not None:
+            touched = [set() for _ in range(len(self.session))]
+            touched[drawing] = touched_by(record)
+            self._found(match_again(self.session, touched, **c.options))
+        return record
+
+    def _found(self, c) -> None:
+        marks = unsure_file_curves(c, matching_inputs(self.session)[1])
         self.unsure = {self.session.uid(k): marks[k] for k in range(len(marks))}
         self.correspondence_found = c
         self.view.refresh()
-        return c
 
     def report(self):
         """The session's report: what does not match, per drawing, in plain words."""

@@ -18,29 +18,38 @@ from ..registration import RegistrationError
 from .sampling import at_fractions, vertex_fractions
 from .unequal import Proposal
 
-__all__ = ["apply_proposals", "ProposalError"]
+__all__ = ["apply_proposals", "ProposalError", "join_plan", "joined", "cut"]
 
 
 class ProposalError(RegistrationError):
     """A proposal cannot be applied: stale, from another correspondence, or clashing with another."""
 
 
-def _joined(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """Two open curves as one, joined at their nearest ends (the first curve's direction kept)."""
-    ends = [(first[-1], second[0], first, second), (first[-1], second[-1], first, second[::-1])]
-    ends += [(first[0], second[-1], second, first), (first[0], second[0], second[::-1], first)]
-    _, _, head, tail = min(ends, key=lambda e: float(np.linalg.norm(e[0] - e[1])))
+def join_plan(first: np.ndarray, second: np.ndarray) -> tuple[bool, bool]:
+    """How two open curves join at their nearest ends, the first curve's direction kept:
+    (the second comes before the first, the second is travelled backwards)."""
+    ends = [(first[-1], second[0], False, False), (first[-1], second[-1], False, True)]
+    ends += [(first[0], second[-1], True, False), (first[0], second[0], True, True)]
+    _, _, before, backwards = min(ends, key=lambda e: float(np.linalg.norm(e[0] - e[1])))
+    return before, backwards
+
+
+def joined(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Two open curves as one, joined as `join_plan` says (a shared end point is kept once)."""
+    before, backwards = join_plan(first, second)
+    other = second[::-1] if backwards else second
+    head, tail = (other, first) if before else (first, other)
     if np.allclose(head[-1], tail[0]):
         tail = tail[1:]
     return np.vstack([head, tail])
 
 
-def _cut(points: np.ndarray, at: float) -> tuple[np.ndarray, np.ndarray]:
+def cut(points: np.ndarray, at: float) -> tuple[np.ndarray, np.ndarray]:
     """An open curve cut at arc fraction ``at``: the two parts share the cut point."""
     t = vertex_fractions(points, False)
-    cut = at_fractions(points, False, np.array([at]))
+    point = at_fractions(points, False, np.array([at]))
     before, after = points[t < at], points[t > at]
-    return np.vstack([before, cut]), np.vstack([cut, after])
+    return np.vstack([before, point]), np.vstack([point, after])
 
 
 def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], reference: int) -> list[Drawing]:
@@ -85,9 +94,9 @@ def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], 
             elif edit[0] == "gone":
                 parts = []
             elif edit[0] == "merge":
-                parts = [_joined(pts, d.curves[edit[1]])]
+                parts = [joined(pts, d.curves[edit[1]])]
             else:
-                parts = list(_cut(pts, edit[1]))
+                parts = list(cut(pts, edit[1]))
             kept += parts
             closed += [cl] * len(parts)
             style += [st] * len(parts)
