@@ -88,7 +88,11 @@ export function proposalsBox(send, onSend) {
         send({ type: "apply_proposal", index: p.index });
       });
       const li = el("li", { class: "sfw-proposal", "data-kind": p.action });
-      li.append(el("span", { class: `sfw-proposal-action sfw-proposal-${p.action}` }, p.action), " ", p.text, " ", b);
+      li.append(
+        b,
+        el("span", { class: `sfw-proposal-action sfw-proposal-${p.action}` }, p.action),
+        el("span", { class: "sfw-proposal-text" }, p.text),
+      );
       ul.appendChild(li);
     }
     node.append(head, ul);

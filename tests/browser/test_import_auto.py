@@ -79,3 +79,87 @@ def test_match_automatically_on_scrambled_uploads(lab, tmp_path):
     cards.nth(1).get_by_role("button", name=name, exact=True).click()
     _synced(page, before)
     assert k.value("panel.session.flipped(1)")[b] is (not flipped[b])
+
+
+def _two_strokes(d: sf.Drawing, c: int, at: int) -> sf.Drawing:
+    """Drawing d with open curve c drawn as two strokes meeting at vertex ``at`` (the second stroke last)."""
+    pts = d.curves[c]
+    curves = d.curves[:c] + [pts[: at + 1]] + d.curves[c + 1 :] + [pts[at:]]
+    return sf.Drawing(curves, closed=d.closed[:c] + [False] + d.closed[c + 1 :] + [False])
+
+
+@pytest.mark.viewport(1280, 800)
+def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path):
+    """Three scrambled figures, the third's left arm in two strokes: Match automatically lists a merge
+    proposal, Apply carries it out, and then every curve is matched in all three drawings. Screenshots
+    go to build/screenshots: the listed proposal (import-proposals.png, and -dark in JupyterLab Dark)
+    and the card after Apply (import-proposal-applied-dark.png)."""
+    from sfwidgets.importing.curve_edits import kept_curves
+
+    drawings = list(sf.examples.load("figure").drawings[:3])
+    drawings[2] = _two_strokes(drawings[2], 2, 10)  # original curves 2 and 6 are the arm's two halves
+    rng = np.random.default_rng(3)
+    scr = [scramble(d, rng, turn_degrees=20) for d in drawings]
+    files = []
+    for k, s in enumerate(scr):
+        path = tmp_path / f"figure-{'abc'[k]}.svg"
+        s.drawing.save_svg(path)
+        files.append(str(path))
+
+    page, k = lab.run_notebook(
+        "proposals.ipynb", ["from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel"]
+    )
+    panel = lab.widget("sfw-import")
+    with page.expect_file_chooser() as chooser:
+        page.locator(".jp-OutputArea-output .widget-upload").first.click()
+    chooser.value.set_files(files)
+    page.wait_for_function(f'() => document.querySelector("{IMPORT}").dataset.cards === "3"', timeout=30_000)
+
+    before = _sent(page)
+    panel.locator("[data-testid='sfw-import-auto-match']").click()
+    _synced(page, before)
+    box = panel.locator("[data-testid='sfw-import-proposals']")
+    assert box.is_visible() and box.get_attribute("data-count") == "1"
+    apply = box.locator("[data-testid='sfw-import-apply-proposal']")
+    assert apply.get_attribute("data-kind") == "merge"
+    assert "figure-c.svg: input curves" in box.inner_text() and "merge them" in box.inner_text()
+    assert k.value("len(panel.session.left_out(2))") == 1  # the second stroke waits, left out
+
+    lab.open_file_browser()
+    box.scroll_into_view_if_needed()
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "import-proposals.png"))
+    # the proposals follow JupyterLab's theme: the same view in JupyterLab Dark
+    light = box.evaluate("b => getComputedStyle(b).backgroundColor")
+    page.evaluate("() => window.jupyterapp.commands.execute('apputils:change-theme', {theme: 'JupyterLab Dark'})")
+    page.wait_for_function("() => document.body.dataset.jpThemeLight === 'false'", timeout=30_000)
+    page.wait_for_function(
+        "(light) => getComputedStyle(document.querySelector(\"[data-testid='sfw-import-proposals']\"))"
+        ".backgroundColor !== light",
+        arg=light,
+        timeout=30_000,
+    )
+    page.screenshot(path=str(SHOTS / "import-proposals-dark.png"))
+
+    before = _sent(page)
+    apply.click()
+    _synced(page, before)
+    assert box.is_hidden()
+    assert panel.locator("[data-testid='sfw-status']").inner_text().startswith("Applied: figure-c.svg")
+    assert k.value("panel.session.report().ok") is True
+    assert k.value("[len(panel.session.left_out(i)) for i in range(3)]") == [0, 0, 0]
+    edit = k.value("panel.session.curve_edits(2)")[0]
+    assert edit["action"] == "merge"
+    # every position holds the same original curve in all three drawings (the merged arm counts as curve 2)
+    orders = k.value("[panel.session.order(i) for i in range(3)]")
+    kept = {new: old for old, new in kept_curves(7, edit).items()}
+    first, second = edit["curves"]
+    kept[first - (second < first)] = first
+    originals = [[int(scr[i].order[b]) for b in orders[i]] for i in range(2)]
+    originals.append([{6: 2}.get(int(scr[2].order[kept[b]]), int(scr[2].order[kept[b]])) for b in orders[2]])
+    assert originals[0] == originals[1] == originals[2] and sorted(originals[0]) == list(range(6))
+    card = panel.locator("[data-testid='sfw-import-card']").nth(2)
+    assert card.locator("[data-testid='sfw-import-edits']").inner_text().startswith("Edited: merged file curves")
+    assert card.locator(".sfw-curve-row[data-position]").count() == 6
+    card.locator("[data-testid='sfw-import-edits']").scroll_into_view_if_needed()
+    page.screenshot(path=str(SHOTS / "import-proposal-applied-dark.png"))
