@@ -45,18 +45,22 @@ def test_merge_joins_the_strokes_keeps_the_arrangement_and_the_anchors_points():
     s = _session()
     s.flip(0, 3)
     s.set_start(0, 0, 4)
-    s.set_order(0, [3, 1, 0])  # curve 2 left out
-    ids = [s.add_anchor(0, [0.5]), s.add_anchor(1, [3]), s.add_anchor(2, [0.25])]
+    s.set_order(0, [3, 1, 0, 2])
+    ids = [s.add_anchor(0, [0.5]), s.add_anchor(1, [3]), s.add_anchor(2, [0.25]), s.add_anchor(3, [0.25])]
     before = _xy(s)
     moved = s.merge_curves(0, 1, 2)
     d = s.source_drawing(0)
     assert len(d.curves) == 3 and np.array_equal(d.curves[1], joined(_line(0, 4, 0), _line(8, 4, 0)))
     assert moved == {0: 0, 1: 1, 2: 1, 3: 2}
     assert s.order(0) == [2, 1, 0] and s.flipped(0) == [False, False, True] and s.starts(0)[0] == 4
+    assert s.curve_edits(0)[0]["second_position"] == 3  # curve 2 was in use: undo puts it back there
     after = _xy(s)
     for i in ids:
         assert np.allclose(after[i], before[i])
     assert s.curve_edits(0)[0]["curves"] == [1, 2] and s.report().ok
+    s.undo_edit(0)  # curve 2 was in use: it comes back to its place, and every anchor to its point
+    assert s.order(0) == [3, 1, 0, 2] and s.flipped(0) == [False, False, False, True]
+    assert all(np.allclose(_xy(s)[i], before[i]) for i in ids)
 
 
 def test_split_cuts_where_asked_and_the_second_part_waits_left_out():
@@ -77,9 +81,10 @@ def test_split_cuts_where_asked_and_the_second_part_waits_left_out():
 
 def test_undo_gives_back_the_curves_arrangement_and_anchor_points():
     s = _session()
+    s.flip(0, 2)
     s.leave_out(0, 2)
     ids = [s.add_anchor(1, [0.3]), s.add_anchor(2, [1])]
-    before = _xy(s)
+    before, flips = _xy(s), s.flipped(0)
     s.split_curve(0, 1, 0.5)
     s.merge_curves(0, 1, 3)  # the first part of the split with the right stroke
     s.drop_curve(0, 3)  # the lone line, in use
@@ -89,7 +94,7 @@ def test_undo_gives_back_the_curves_arrangement_and_anchor_points():
     s.undo_edit(0)
     d = s.source_drawing(0)
     assert [c.tolist() for c in d.curves] == [c.tolist() for c in _drawing().curves]
-    assert s.order(0) == [0, 1, 3] and s.curve_edits(0) == []
+    assert s.order(0) == [0, 1, 3] and s.curve_edits(0) == [] and s.flipped(0) == flips
     after = _xy(s)
     assert all(np.allclose(after[i], before[i]) for i in ids)
     with pytest.raises(ValueError, match="has no curve edits to undo"):
@@ -200,3 +205,24 @@ def test_drop_proposals_leave_the_curve_out_of_the_next_match():
     assert panel.view.status.startswith("Undid the last edit of ")
     panel.view._on_msg(panel.view, {"type": "apply_proposal", "index": 5, "seq": 5}, [])
     assert "proposal 5 is out of range (there are 1: 0..0)" in panel.view.status
+
+
+def test_apply_all_chains_a_merge_and_a_drop_in_one_drawing(figure_svgs):
+    stroke = np.array([[500.0, 500.0], [520.0, 530.0], [540.0, 505.0]])
+    two = sf.Drawing.from_svg(figure_svgs[2])
+    extra = sf.Drawing(two.curves + [stroke], closed=two.closed + [False])  # the arm in two strokes, and a doodle
+    panel = sf.ImportPanel(files=[*figure_svgs[:2], extra.to_svg()])
+    panel.match_automatically()
+    assert sorted((p.action, p.curves) for p in panel.proposals) == [("drop", (7,)), ("merge", (ARM, 6))]
+    panel.view._on_msg(panel.view, {"type": "apply_proposal", "all": True, "seq": 2}, [])
+    s = panel.session
+    assert panel.proposals == [] and s.report().ok, panel.view.status
+    # the merge takes file curve 6 away, so the doodle (file curve 7 when proposed) is dropped as curve 6
+    assert [r["action"] for r in s.curve_edits(2)] in (["merge", "drop"], ["drop", "merge"])
+    assert s.dropped(2) == [6] and len(s.source_drawing(2).curves) == 7
+    assert [len(s.order(k)) for k in range(3)] == [6, 6, 6]
+    assert np.array_equal(s.source_drawing(2).curves[6], extra.curves[7])
+    while s.curve_edits(2):
+        panel.undo_edit(2)
+    assert sorted(p.action for p in panel.proposals) == ["drop", "merge"]
+    assert len(s.source_drawing(2).curves) == 8 and s.dropped(2) == []

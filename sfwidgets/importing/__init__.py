@@ -27,10 +27,17 @@ the drawing it concerns. :meth:`ImportSession.registered` gives the registered d
 :meth:`ImportSession.to_family` a new Family, and :meth:`ImportSession.save` /
 :meth:`ImportSession.load` keep the session in a sidecar ``<family file>.import.json``.
 
+A drawing's file curves can be edited (:meth:`ImportSession.merge_curves`, ``split_curve``,
+``drop_curve``, undone last first by ``undo_edit``): the edits are saved with the session and
+replayed on the files when it is loaded. Match automatically (`automatic`) arranges the curves by
+:func:`sfwidgets.correspond`, and its merge / split / drop proposals become such edits
+(`proposals`).
+
 The package, one job per module: `report` (issues, report, preview and their words),
 `sources` (one drawing and its arrangement), `anchors`, `orientation` (direction and start
-guesses), `findings` (the checks behind the report), `state` (the saved file) and `session`
-(:class:`ImportSession`, which joins them).
+guesses), `findings` (the checks behind the report), `state` (the saved file), `anchor_edits`
+and `curve_edits` (the session's anchor and curve-edit methods), `automatic` and `proposals`
+(Match automatically and its proposals) and `session` (:class:`ImportSession`, which joins them).
 """
 
 from .orientation import START_GAP  # noqa: F401 - importable from sfwidgets.importing, as before

@@ -9,7 +9,9 @@ session's report is shown in plain words next to the drawing it concerns. The br
 sends ``{"type": ..., "uid": drawing id, "curve": file curve, "seq": n}`` messages; ids and
 file curves do not change when other drawings or curves move, so a late message still
 means what the author clicked (or names a removed drawing and is dropped). ``seq`` comes
-back in the ``seq`` trait once Python has handled it.
+back in the ``seq`` trait once Python has handled it. After Match automatically the view lists
+the proposals for unequal curve counts with an Apply button each (``{"type": "apply_proposal",
+"index": i}``, or ``"all": true``); a card with curve edits has Undo last edit (``"undo_edit"``).
 """
 
 from __future__ import annotations
@@ -200,7 +202,11 @@ class ImportPanel(FamilyMaker, widgets.VBox):
     ``panel.session`` is the state (see its ``report()``), ``panel.to_family(**kwargs)`` or the
     Make family button gives a new Family (also ``panel.family``), ``panel.correspondence()``
     opens a CorrespondenceEditor on the same session, ``panel.save(path)`` saves the family and
-    ``<path>.import.json`` beside it, and ``ImportPanel.load(path)`` reopens both.
+    ``<path>.import.json`` beside it, and ``ImportPanel.load(path)`` reopens both. After
+    ``panel.match_automatically()`` (the Match automatically button), ``panel.proposals`` lists the
+    merge / split / drop proposals for unequal curve counts, ``panel.apply_proposal(i)`` (an Apply
+    button) carries one out as an edit of the session's file curves and matches again, and
+    ``panel.undo_edit(drawing)`` (the card's Undo last edit) takes a drawing's last edit back.
     """
 
     family = traitlets.Any(None, allow_none=True, help="the Family made last (button or to_family)")
