@@ -226,3 +226,19 @@ def test_apply_all_chains_a_merge_and_a_drop_in_one_drawing(figure_svgs):
         panel.undo_edit(2)
     assert sorted(p.action for p in panel.proposals) == ["drop", "merge"]
     assert len(s.source_drawing(2).curves) == 8 and s.dropped(2) == []
+
+
+def test_a_split_proposal_cuts_the_file_curve_and_its_second_part_is_matched():
+    ex = sf.examples.load("figure")
+    drawings = [_two_strokes(ex.drawings[0], ARM, 9), ex.drawings[1], _two_strokes(ex.drawings[2], ARM, 9)]
+    s = sf.ImportSession([d.to_svg() for d in drawings])
+    c = match_automatically(s)
+    split = [p for p in c.proposals if p.action == "split"]
+    assert len(split) == 1 and split[0].drawing == 1 and len(s.order(1)) == 6
+    new = apply_found_proposals(s, c, split)
+    assert new.proposals == [] and s.report().ok and [len(s.order(k)) for k in range(3)] == [7, 7, 7]
+    assert s.curve_edits(1) == [{"action": "split", "curve": ARM, "at": split[0].at}]
+    arm = s.source_drawing(1).curves
+    assert np.allclose(arm[ARM][-1], arm[ARM + 1][0])  # the two parts share the cut point
+    p = s.order(1).index(ARM + 1)  # the second part sits where the other drawings have the hand piece
+    assert s.order(0)[p] == s.order(2)[p] == 6

@@ -315,7 +315,8 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         """
         record = self.session.undo_edit(drawing)
         c = self.correspondence_found
-        if c is not None:
+        readable = all(self.session.source_drawing(k) is not None for k in range(len(self.session)))
+        if c is not None and readable:
             touched = [set() for _ in range(len(self.session))]
             touched[drawing] = touched_by(record)
             self._found(match_again(self.session, touched, **c.options))
