@@ -17,9 +17,16 @@ uneven spacing, the drawing moved, scaled by 0.5-2 and turned by up to 30 degree
   calls legal, with our registration and with the original;
 - time: seconds per ``correspond`` call (median).
 
+With ``--confidence``, every (drawing, curve) pair other than the reference's is also judged
+right or wrong (curve and direction) and the confidence is measured as a detector of wrong
+matches, per group of sets: the share of right pairs flagged low (false alarms), of wrong pairs
+flagged (caught), of right pairs whose error p95 is above 4 % flagged, and the ROC AUC of
+(1 - confidence) for wrongness (1: every wrong pair is less confident than every right one).
+
     PYTHONHASHSEED=0 nice -n 10 .venv/bin/python benchmarks/bench_correspond.py
     ... benchmarks/bench_correspond.py --font /tmp/inter.woff2 --seeds 3
     ... benchmarks/bench_correspond.py --only roboto --split-edges 6   # every edge cut in 6 first
+    ... benchmarks/bench_correspond.py --confidence --no-speed           # confidence as a detector
 """
 
 from __future__ import annotations
@@ -36,6 +43,7 @@ import sfwidgets as sf
 from sfwidgets.examples import glyph_rule
 from sfwidgets.fonts.sources import open_font
 from sfwidgets.fonts.substitution import axes_of
+from sfwidgets.geometry.correspondence.result import LOW_CONFIDENCE
 from sfwidgets.geometry.correspondence.truth import index_to_fraction, input_index, score, scramble
 
 ROBOTO = Path(sf.__file__).parent / "data" / "fonts" / "RobotoFlex-latin-full.woff2"
@@ -131,9 +139,68 @@ def arc_length_errors(scr) -> np.ndarray:
     return np.concatenate(errors)
 
 
+BAD_P95 = 0.04  # a right pair whose error p95 is above this is worth a look too
+
+
+def pair_records(name, c, sc):
+    """One record per (drawing, curve) pair other than the reference's: right?, error p95, confidence, evidence."""
+    ev = c.evidence
+    return [
+        {
+            "set": name,
+            "right": p.right,
+            "p95": float(np.percentile(p.errors, 95)) if p.right else np.nan,
+            "confidence": float(c.confidence_by_drawing[p.drawing, p.curve]),
+            "margin": float(ev.margin[p.drawing, p.curve]),
+            "assignment_cost": float(ev.assignment_cost[p.drawing, p.curve]),
+            "dense_cost": float(ev.dense_cost[p.drawing, p.curve]),
+            "regret": float(ev.regret[p.drawing, p.curve]),
+            "cycle_agreement": float(ev.cycle_agreement[p.drawing, p.curve]),
+            "drawings": len(c.drawings),
+        }
+        for p in sc.pairs
+    ]
+
+
+def auc(scores_pos, scores_neg) -> float:
+    """ROC AUC: the chance that a positive scores above a negative (ties count half); nan without both."""
+    pos, neg = np.asarray(scores_pos, float), np.asarray(scores_neg, float)
+    if not len(pos) or not len(neg):
+        return np.nan
+    above = (pos[:, None] > neg[None, :]).mean()
+    ties = (pos[:, None] == neg[None, :]).mean()
+    return float(above + 0.5 * ties)
+
+
+def confidence_row(label, records) -> None:
+    """The confidence as a detector of wrong (and of imprecise right) pairs, as one table row."""
+    conf = np.array([r["confidence"] for r in records])
+    right = np.array([r["right"] for r in records])
+    p95 = np.array([r["p95"] for r in records])
+    low = conf < LOW_CONFIDENCE
+    off = right & (p95 > BAD_P95)
+    fine = right & ~off
+
+    def share(mask):
+        return f"{100 * low[mask].mean():.1f} % of {mask.sum()}" if mask.any() else "- of 0"
+
+    print(
+        f"| {label} | {len(conf)} | {100 * low.mean():.1f} % | {share(right)} | {share(~right)} | {share(off)} | "
+        f"{share(fine)} | {auc(1 - conf[~right], 1 - conf[right]):.3f} | {auc(1 - conf[off], 1 - conf[fine]):.3f} |",
+        flush=True,
+    )
+
+
+CONFIDENCE_HEADER = (
+    "| sets | pairs | flagged | right flagged (false alarms) | wrong flagged (caught) | right, p95 > 4 %, flagged | "
+    "right, p95 <= 4 %, flagged | AUC wrong | AUC p95 > 4 % among right |\n"
+    "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+)
+
+
 def run_set(name, drawings, rule, seeds):
     right = total = 0
-    errs, arc_errs, legal, times = [], [], [], []
+    errs, arc_errs, legal, times, records = [], [], [], [], []
     truth_legal = legal_share(drawings, rule)
     for seed in range(seeds):
         rng = np.random.default_rng(1000 + seed)
@@ -142,6 +209,7 @@ def run_set(name, drawings, rule, seeds):
         c = sf.correspond([s.drawing for s in scr])
         times.append(time.perf_counter() - t0)
         sc = score(c, scr)
+        records += pair_records(name, c, sc)
         right += sc.right
         total += sc.total
         errs.append(sc.errors)
@@ -161,6 +229,7 @@ def run_set(name, drawings, rule, seeds):
         "legal": np.nanmean(legal),
         "truth_legal": truth_legal,
         "time": float(np.median(times)),
+        "pairs": records,
     }
     print(
         f"| {name} | {row['drawings']} x {row['curves']} | {100 * row['right']:.1f} % | "
@@ -183,8 +252,9 @@ def summary(label, rows):
     )
 
 
-def speed(repeats: int = 3):
-    """6 drawings of about 50 curves and 1,300-1,400 points each (8,000 in all): glyph outlines of a line of text."""
+def speed_line(seed: int = 7):
+    """6 drawings of about 50 curves and 1,300-1,400 points each (8,000 in all): glyph outlines of a line of text,
+    scrambled (every curve resampled)."""
     text = "Simplicial families of drawings BBQ"
     locations = [
         {"wght": w, "wdth": wd} for w, wd in [(100, 100), (400, 100), (1000, 100), (400, 25), (700, 151), (250, 60)]
@@ -196,8 +266,13 @@ def speed(repeats: int = 3):
         per_glyph.append([[c + np.array([x, 0.0]) for c in m.curves] for m in ms])
         x += 700.0
     drawings = [sf.Drawing([c for g in per_glyph for c in g[k]], closed=True) for k in range(len(locations))]
-    rng = np.random.default_rng(7)
-    scr = [scramble(d, rng, resample=1.0, counts=(0.8, 1.2)) for d in drawings]
+    rng = np.random.default_rng(seed)
+    return drawings, [scramble(d, rng, resample=1.0, counts=(0.8, 1.2)) for d in drawings]
+
+
+def speed(repeats: int = 3):
+    """Time ``correspond`` on :func:`speed_line`; returns its pair records."""
+    drawings, scr = speed_line()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -210,6 +285,7 @@ def speed(repeats: int = 3):
         f"{min(n_pts)}-{max(n_pts)} points each ({sum(n_pts)} in all): "
         f"correspond {min(times):.2f} s (best of {repeats}), {100 * sc.right / sc.total:.1f} % right"
     )
+    return pair_records("speed line", c, sc)
 
 
 def main():
@@ -225,7 +301,13 @@ def main():
         help="cut every edge of every curve into this many pieces before scrambling (a font's straight "
         "edges are one segment: resampling a 4-point leg at 2-6 random points cuts its corners off)",
     )
+    parser.add_argument(
+        "--confidence",
+        action="store_true",
+        help="also measure the confidence as a detector of wrong matches (a table per group of sets at the end)",
+    )
     args = parser.parse_args()
+    groups = {}
     header = (
         "| set | drawings x curves | right | err med / p95 | arc-length med / p95 | legal blends ours / truth | time |"
     )
@@ -238,12 +320,14 @@ def main():
             drawings = [split_edges(d, args.split_edges) for d in ex.drawings] if args.split_edges > 1 else ex.drawings
             rows.append(run_set(name, drawings, ex.rule, args.seeds))
         summary("bundled sets", rows)
+        groups["bundled sets"] = rows
     if args.only in (None, "roboto"):
         rows = []
         for g in ROBOTO_GLYPHS:
             drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS, args.split_edges)
             rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds))
         summary("Roboto Flex glyphs", rows)
+        groups["Roboto Flex glyphs"] = rows
     if args.only in (None, "other"):
         for font in args.font:
             rows = []
@@ -251,8 +335,20 @@ def main():
                 drawings, rule = glyph_set(font, g, weight_locations(font), args.split_edges)
                 rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
             summary(f"{Path(font).stem} glyphs", rows)
-    if not args.no_speed:
-        speed()
+            groups[f"{Path(font).stem} glyphs"] = rows
+    line = [] if args.no_speed else speed()
+    if args.confidence:
+        print(f"\nconfidence below {LOW_CONFIDENCE} = flagged; {args.seeds} scrambles per set\n")
+        print(CONFIDENCE_HEADER)
+        everything = []
+        for label, rows in groups.items():
+            records = [p for r in rows for p in r["pairs"]]
+            everything += records
+            confidence_row(label, records)
+        if line:
+            confidence_row("speed line (1 scramble)", line)
+            everything += line
+        confidence_row("all", everything)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from scipy.optimize import linear_sum_assignment
 
 from ..drawing import Drawing
 from .attachment import Ends, attachment_costs, ends
+from .confidence import assignment_regret
 from .sampling import resample_even
 
 __all__ = [
@@ -72,6 +73,7 @@ class PairMatch:
     turn: np.ndarray  # (n_a,) each matched curve's own further turn (radians) onto a's curve
     leftover: list[int]  # b's curves matched to no curve of a
     residual: float  # mean cost of the matched pairs
+    regret: np.ndarray | None = None  # (n_a,) extra cost of the cheapest whole matching without this pair
 
 
 def prepare(drawing: Drawing) -> CurveSet:
@@ -307,4 +309,6 @@ def _summarise(cost, flip, shift, turn, partner, rotation) -> PairMatch:
     tu[rows] = turn[rows, partner[rows]]
     leftover = sorted(set(range(nb)) - set(partner[rows].tolist()))
     residual = float(chosen[rows].mean()) if len(rows) else np.inf
-    return PairMatch(partner, fl, sh, chosen, margin, rotation, tu, leftover, residual)
+    return PairMatch(
+        partner, fl, sh, chosen, margin, rotation, tu, leftover, residual, assignment_regret(cost, partner)
+    )

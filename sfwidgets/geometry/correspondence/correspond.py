@@ -20,6 +20,7 @@ import numpy as np
 from ..drawing import Drawing
 from ..registration import RegistrationError
 from .assignment import MIXED_COST, PairMatch, match_pair, prepare, turn_matrix
+from .confidence import Evidence, curve_confidence, cycle_check
 from .dense import DENSE, cost_batch, features, warp_batch
 from .result import Correspondence, provide_matcher
 from .sampling import at_fractions, even_fractions, oriented, resample_even, turning, vertex_fractions
@@ -29,8 +30,6 @@ __all__ = ["correspond", "CorrespondenceError"]
 
 START_CANDIDATES = 3  # closed curves: start points tried by the dense matching
 BATCH = 256  # curve pairs per dynamic-programming batch (bounds memory)
-MARGIN_FULL = 0.3  # an assignment this much cheaper than the next choice is fully confident
-DENSE_SCALE = 0.6  # dense matching cost at which confidence falls to 1/e
 
 
 class CorrespondenceError(RegistrationError):
@@ -80,30 +79,6 @@ def _backwards(match: PairMatch, n_b: int) -> PairMatch:
     zeros = np.zeros(n_b)
     left = [int(j) for j in np.nonzero(match.partner < 0)[0]]
     return PairMatch(partner, zeros.astype(bool), zeros, cost, zeros, match.rotation.T, zeros, left, match.residual)
-
-
-def _cycle_notes(ref, matches, kept, names) -> tuple[np.ndarray, list[str]]:
-    """(n_d, n_kept) False where reference -> i -> k disagrees with reference -> k for some i."""
-    n_d = len(matches)
-    ok = np.ones((n_d, len(kept)), dtype=bool)
-    notes = []
-    for k in range(n_d):
-        if k == ref:
-            continue
-        direct = matches[ref][k].partner[kept]
-        for i in range(n_d):
-            if i in (ref, k):
-                continue
-            via_i = matches[ref][i].partner[kept]
-            via = np.where(via_i >= 0, matches[i][k].partner[np.maximum(via_i, 0)], -1)
-            bad = via != direct
-            ok[k] &= ~bad
-            for j in np.nonzero(bad)[0]:
-                notes.append(
-                    f"Curve {j}: {names[ref]} -> {names[i]} -> {names[k]} leads to input curve {via[j]} "
-                    f"of {names[k]}, the direct match to input curve {direct[j]}."
-                )
-    return ok, notes
 
 
 def _dense_maps(drawings, sets, matches, ref, kept):
@@ -213,7 +188,7 @@ def correspond(
     if not kept:
         raise CorrespondenceError(f"no curve of {names[ref]} has a partner in every other drawing")
     proposals = [p for k in others for p in propose(sets[ref], sets[k], matches[ref][k], k, names[k], names[ref])]
-    cycle_ok, notes = _cycle_notes(ref, matches, kept, names)
+    cycle_agreement, notes = cycle_check(ref, matches, kept, names)
     for k in others:
         for jj, j in enumerate(kept):
             if matches[ref][k].cost[j] >= MIXED_COST:
@@ -223,7 +198,12 @@ def correspond(
     curve_map = [[0] * len(kept) for _ in range(n_d)]
     flips = [[False] * len(kept) for _ in range(n_d)]
     starts = [[0.0] * len(kept) for _ in range(n_d)]
-    conf = np.ones((n_d, len(kept)))
+    margin, regret, assigned, dense = (
+        np.ones((n_d, len(kept))),
+        np.full((n_d, len(kept)), np.inf),
+        np.zeros((n_d, len(kept))),
+        np.zeros((n_d, len(kept))),
+    )
     out_curves: list[list[np.ndarray]] = [[] for _ in range(n_d)]
     anchors = []
     for jj, j in enumerate(kept):
@@ -246,8 +226,7 @@ def correspond(
             out_curves[k].append(at_fractions(curve, closed, np.interp(frac, t, u)))
             entries[k] = np.interp(anchor_t, t, u) % 1.0
             starts[k][jj] = float(u[0] % 1.0) if closed else 0.0
-            margin_conf = min(1.0, m.margin[j] / MARGIN_FULL)
-            conf[k, jj] = margin_conf * np.exp(-c / DENSE_SCALE) * (1.0 if cycle_ok[k, jj] else 0.5)
+            margin[k, jj], regret[k, jj], assigned[k, jj], dense[k, jj] = m.margin[j], m.regret[j], m.cost[j], c
         if len(anchor_t):
             for a in range(len(anchor_t)):
                 anchors.append((jj, [float(entries[k][a]) for k in range(n_d)]))
@@ -260,6 +239,8 @@ def correspond(
         for k, d in enumerate(drawings)
     ]
     registered = [Drawing(out_curves[k], closed=arranged[k].closed, style=arranged[k].style) for k in range(n_d)]
+    evidence = Evidence(margin, regret, assigned, dense, cycle_agreement, ref)
+    conf = curve_confidence(evidence)
     others_conf = conf[others] if others else conf
     return Correspondence(
         drawings=registered,
@@ -269,6 +250,7 @@ def correspond(
         anchors=anchors,
         confidence=others_conf.min(axis=0),
         confidence_by_drawing=conf,
+        evidence=evidence,
         reference=ref,
         arranged=arranged,
         proposals=proposals,

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..drawing import Drawing
+from .confidence import Evidence
 from .fixes import ProposalError, apply_proposals
 from .unequal import Proposal
 
@@ -50,6 +51,7 @@ class Correspondence:
     names: list[str] = field(default_factory=list)
     inputs: list[Drawing] = field(default_factory=list)  # the drawings as given to correspond
     options: dict = field(default_factory=dict)  # the options given to correspond
+    evidence: Evidence | None = None  # what each pair's confidence was computed from (:mod:`.confidence`)
 
     def apply(self, *proposals) -> Correspondence:
         """A new correspondence of the inputs with ``proposals`` (from ``self.proposals``) carried out.

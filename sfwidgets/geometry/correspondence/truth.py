@@ -10,7 +10,7 @@ point is from where the original registration puts it, as a fraction of the curv
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -18,7 +18,7 @@ from ..drawing import Drawing
 from ..registration import arc_table
 from .result import Correspondence
 
-__all__ = ["Scrambled", "scramble", "score", "Score", "index_to_fraction", "input_index"]
+__all__ = ["Scrambled", "scramble", "score", "Score", "PairVerdict", "index_to_fraction", "input_index"]
 
 
 @dataclass
@@ -125,6 +125,17 @@ class Score:
     total: int  # such pairs in the original set
     errors: np.ndarray  # per output point of right curves (other drawings): arc distance / curve length
     original_curve: list[int]  # original curve of each output curve (the reference's)
+    pairs: list[PairVerdict] = field(default_factory=list)  # every (drawing, output curve) pair but the reference's
+
+
+@dataclass
+class PairVerdict:
+    """One output curve in one drawing other than the reference: matched right, and how far off its points are."""
+
+    drawing: int
+    curve: int  # output curve
+    right: bool  # the true partner curve, in the true direction
+    errors: np.ndarray  # per output point (right pairs only; empty when wrong): arc distance / curve length
 
 
 def score(c: Correspondence, scrambled: list[Scrambled]) -> Score:
@@ -132,7 +143,7 @@ def score(c: Correspondence, scrambled: list[Scrambled]) -> Score:
     ref = c.reference
     sr = scrambled[ref]
     n_orig = len(sr.original.curves)
-    right, errors, orig_of = 0, [], []
+    pairs, orig_of = [], []
     for j in range(len(c.curve_map[ref])):
         b_ref = c.curve_map[ref][j]
         o = int(sr.order[b_ref])
@@ -146,13 +157,15 @@ def score(c: Correspondence, scrambled: list[Scrambled]) -> Score:
                 continue
             b = c.curve_map[k][j]
             if int(sk.order[b]) != o or (bool(sk.flipped[b]) != bool(c.reversed[k][j])) != dir_ref:
+                pairs.append(PairVerdict(k, j, False, np.zeros(0)))
                 continue
-            right += 1
             s_k = input_index(c.drawings[k].curves[j], sk.drawing.curves[b], closed, sk.index[b], size)
             orig = sk.original.curves[o]
             got = index_to_fraction(orig, closed, s_k)
             want = index_to_fraction(orig, closed, s_ref)
             e = np.abs(got - want)
-            errors.append(np.minimum(e, 1.0 - e) if closed else e)
+            pairs.append(PairVerdict(k, j, True, np.minimum(e, 1.0 - e) if closed else e))
     total = n_orig * (len(scrambled) - 1)
-    return Score(right, total, np.concatenate(errors) if errors else np.zeros(0), orig_of)
+    errors = [p.errors for p in pairs if p.right]
+    right = sum(p.right for p in pairs)
+    return Score(right, total, np.concatenate(errors) if errors else np.zeros(0), orig_of, pairs)
