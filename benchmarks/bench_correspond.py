@@ -142,12 +142,14 @@ def arc_length_errors(scr) -> np.ndarray:
 BAD_P95 = 0.04  # a right pair whose error p95 is above this is worth a look too
 
 
-def pair_records(name, c, sc):
+def pair_records(name, c, sc, scramble_id=0):
     """One record per (drawing, curve) pair other than the reference's: right?, error p95, confidence, evidence."""
     ev = c.evidence
     return [
         {
             "set": name,
+            "case": (name, scramble_id, p.curve),  # one output curve of one scramble
+            "curve_confidence": float(c.confidence[p.curve]),
             "right": p.right,
             "p95": float(np.percentile(p.errors, 95)) if p.right else np.nan,
             "confidence": float(c.confidence_by_drawing[p.drawing, p.curve]),
@@ -184,17 +186,23 @@ def confidence_row(label, records) -> None:
     def share(mask):
         return f"{100 * low[mask].mean():.1f} % of {mask.sum()}" if mask.any() else "- of 0"
 
+    curves = {}  # per output curve: flagged (its least confident drawing's), and right in every drawing
+    for r in records:
+        flagged, all_right = curves.get(r["case"], (r["curve_confidence"] < LOW_CONFIDENCE, True))
+        curves[r["case"]] = (flagged, all_right and r["right"])
+    cf = np.array(list(curves.values()), dtype=bool).reshape(-1, 2)
     print(
         f"| {label} | {len(conf)} | {100 * low.mean():.1f} % | {share(right)} | {share(~right)} | {share(off)} | "
-        f"{share(fine)} | {auc(1 - conf[~right], 1 - conf[right]):.3f} | {auc(1 - conf[off], 1 - conf[fine]):.3f} |",
+        f"{share(fine)} | {auc(1 - conf[~right], 1 - conf[right]):.3f} | {auc(1 - conf[off], 1 - conf[fine]):.3f} | "
+        f"{100 * cf[:, 0].mean():.1f} % of {len(cf)} | {100 * cf[cf[:, 1], 0].mean():.1f} % |",
         flush=True,
     )
 
 
 CONFIDENCE_HEADER = (
     "| sets | pairs | flagged | right flagged (false alarms) | wrong flagged (caught) | right, p95 > 4 %, flagged | "
-    "right, p95 <= 4 %, flagged | AUC wrong | AUC p95 > 4 % among right |\n"
-    "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    "right, p95 <= 4 %, flagged | AUC wrong | AUC p95 > 4 % among right | curves flagged | curves right everywhere, "
+    "flagged |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 )
 
 
@@ -209,7 +217,7 @@ def run_set(name, drawings, rule, seeds):
         c = sf.correspond([s.drawing for s in scr])
         times.append(time.perf_counter() - t0)
         sc = score(c, scr)
-        records += pair_records(name, c, sc)
+        records += pair_records(name, c, sc, seed)
         right += sc.right
         total += sc.total
         errs.append(sc.errors)
@@ -285,7 +293,7 @@ def speed(repeats: int = 3):
         f"{min(n_pts)}-{max(n_pts)} points each ({sum(n_pts)} in all): "
         f"correspond {min(times):.2f} s (best of {repeats}), {100 * sc.right / sc.total:.1f} % right"
     )
-    return pair_records("speed line", c, sc)
+    return pair_records("speed line", c, sc, 7)
 
 
 def main():
@@ -345,9 +353,15 @@ def main():
             records = [p for r in rows for p in r["pairs"]]
             everything += records
             confidence_row(label, records)
-        if line:
-            confidence_row("speed line (1 scramble)", line)
+        if line:  # the timed scramble (seed 7) and two more
+            confidence_row("speed line, seed 7", line)
             everything += line
+            for seed in (8, 9):
+                _, scr = speed_line(seed)
+                c = sf.correspond([s.drawing for s in scr])
+                records = pair_records("speed line", c, score(c, scr), seed)
+                confidence_row(f"speed line, seed {seed}", records)
+                everything += records
         confidence_row("all", everything)
 
 

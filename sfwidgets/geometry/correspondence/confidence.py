@@ -17,8 +17,12 @@ from scipy.optimize import linear_sum_assignment
 
 __all__ = ["Evidence", "curve_confidence", "cycle_check", "assignment_regret"]
 
-MARGIN_FULL = 0.3  # an assignment this much cheaper than the next choice is fully confident
-DENSE_SCALE = 0.6  # dense matching cost at which confidence falls to 1/e
+# Chosen on the bundled sets, Roboto Flex glyphs and one scrambled line of text; checked on Inter,
+# Source Serif 4 and two more scrambles of the line (benchmarks/README.md, "Confidence").
+MARGIN_FULL = 0.05  # a pair this much cheaper than the next choice of either curve is distinct
+REGRET_FULL = 0.75  # ... or one whose removal makes the whole matching dearer by this share of its cost
+REGRET_FLOOR = 1e-3  # the pair cost below which a pair counts as perfect (regret relative to at least this)
+DENSE_SCALE = 1.5  # dense matching cost at which confidence falls to 1/e (a swung arm's costs reach 0.9)
 _BARRED = 1e9  # the cost that keeps a pair out of a matching
 
 
@@ -40,11 +44,19 @@ class Evidence:
 
 
 def curve_confidence(e: Evidence) -> np.ndarray:
-    """(n_d, n_c) confidence in [0, 1] of each pair (the reference's row is 1)."""
-    conf = np.minimum(1.0, e.margin / MARGIN_FULL) * np.exp(-e.dense_cost / DENSE_SCALE)
-    conf = conf * np.where(e.cycle_ok, 1.0, 0.5)
+    """(n_d, n_c) confidence in [0, 1] of each pair (the reference's row is 1).
+
+    distinct * cycle agreement * exp(-dense cost / DENSE_SCALE), where a pair is distinct when it
+    is the cheapest choice of both its curves by a margin, or when the whole matching needs it
+    (a swung arm is nearer another curve alone, yet every other matching is much dearer). A pair
+    that is only locally second best, that other drawings route elsewhere, or whose points line up
+    badly, loses confidence; the magnitude of a comfortable margin does not add to it.
+    """
+    relative = e.regret / np.maximum(e.assignment_cost, REGRET_FLOOR)
+    distinct = np.maximum(np.minimum(1.0, e.margin / MARGIN_FULL), np.minimum(1.0, relative / REGRET_FULL))
+    conf = distinct * e.cycle_agreement * np.exp(-e.dense_cost / DENSE_SCALE)
     conf[e.reference] = 1.0
-    return conf
+    return np.clip(conf, 0.0, 1.0)
 
 
 def assignment_regret(cost: np.ndarray, partner: np.ndarray) -> np.ndarray:
