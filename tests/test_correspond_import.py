@@ -86,3 +86,55 @@ def test_unreadable_drawing_is_named():
     session.add_file(sf.examples.load("hands").drawings[0].to_svg(), name="ok.svg")
     with pytest.raises(sf.importing.ImportSessionError, match="broken.svg. could not be read"):
         match_automatically(session)
+
+
+def _direction_notes(session, drawing=None):
+    rep = session.report().drawings
+    ks = range(len(rep)) if drawing is None else [drawing]
+    return [i.text for k in ks for i in rep[k] if "run the other way" in i.text]
+
+
+@pytest.fixture(scope="module")
+def scrambled_figure():
+    """Three figures, curves scrambled: every curve is matched right, yet the bounding-box heuristic
+    thinks three of them run the other way (their limbs swing)."""
+    ex = sf.examples.load("figure")
+    rng = np.random.default_rng(0)
+    return [scramble(d, rng, turn_degrees=20) for d in ex.drawings[:3]]
+
+
+def _by_hand(session):
+    """A session of the same drawings arranged as ``session`` is (order and flips), without Match automatically."""
+    plain = sf.ImportSession(drawings=[session.source_drawing(k) for k in range(len(session))])
+    for k in range(len(session)):
+        plain.set_order(k, session.order(k))
+        for b, f in enumerate(session.flipped(k)):
+            plain.flip(k, b, f)
+    return plain
+
+
+def test_orientation_notes_do_not_contradict_match_automatically(scrambled_figure):
+    session = sf.ImportSession(drawings=[s.drawing for s in scrambled_figure])
+    c = match_automatically(session)
+    sc = score(c, scrambled_figure)
+    assert sc.right == sc.total  # the match set every direction right ...
+    assert _direction_notes(session) == []  # ... so no note says to flip one
+    # the same arrangement made by hand (no Match automatically) keeps today's heuristic notes
+    assert len(_direction_notes(_by_hand(session))) == 3
+
+
+def test_a_curve_flipped_by_hand_after_the_match_gets_its_note_back(scrambled_figure):
+    session = sf.ImportSession(drawings=[s.drawing for s in scrambled_figure])
+    match_automatically(session)
+    k, order = 1, session.order(1)
+    doubted = " ".join(_direction_notes(_by_hand(session), k))
+    # an open curve the heuristic agrees with: flipped by hand, its ends swap and its note appears
+    p = next(
+        p for p, b in enumerate(order) if not session.source_drawing(k).closed[b] and f"Curve {p + 1} " not in doubted
+    )
+    session.flip(k, order[p])
+    assert _direction_notes(session, k) == [
+        f"Curve {p + 1} seems to run the other way than in \u201cdrawing 1\u201d: flip it if so."
+    ]
+    session.flip(k, order[p])  # flipped back: the match's direction again, and silence
+    assert _direction_notes(session, k) == []

@@ -60,6 +60,7 @@ def arrange_groups(session, c: Correspondence, files: list[list[int]], js) -> No
             if d.closed[b]:
                 start = c.drawings[k].curves[j][0]
                 session.set_start(k, b, int(np.argmin(np.linalg.norm(d.curves[b] - start, axis=1))))
+            session.mark_matched(k, b, j)
     wanted = set(js)
     for j, entries in c.anchors:
         if j in wanted:
@@ -88,6 +89,8 @@ def match_automatically(session, **options) -> Correspondence:
         session.clear_anchors()
         for k in range(len(drawings)):
             session.set_order(k, [g[k] for g in groups])
+            for b in range(len(session.source_drawing(k).curves)):  # an earlier match's curves
+                session.mark_matched(k, b, None)
         arrange_groups(session, c, files, range(len(groups)))
     return c
 

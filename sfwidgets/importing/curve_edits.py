@@ -248,6 +248,7 @@ def apply_remap(src: Source, anchors: list[Anchor], remap: Remap, after: Drawing
         if src.uid in a.at:
             a.at[src.uid] = _moved_entry(remap, before, after, *a.at[src.uid])
     src.drawing, src.order, src.flipped, src.start = after, order, flipped, start
+    src.matched = {remap.kept[c]: m for c, m in src.matched.items() if c in remap.kept}
 
 
 class CurveEdits:

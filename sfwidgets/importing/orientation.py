@@ -47,14 +47,25 @@ def orientation(ref: Source, src: Source) -> list[tuple[bool, int | None, float]
     return out
 
 
+def matched_alike(ref: Source, rc: int, src: Source, c: int, start: bool = False) -> bool:
+    """Match automatically made file curves ``rc`` of ref and ``c`` of src one curve and set their
+    directions (and, with ``start``, their starts) as they still are: its decision stands."""
+    a, b = ref.matched.get(rc), src.matched.get(c)
+    if a is None or b is None or a[0] != b[0]:
+        return False
+    return all(s.flipped[cc] == m[1] and (not start or s.start[cc] == m[2]) for s, cc, m in ((ref, rc, a), (src, c, b)))
+
+
 def orientation_notes(ref: Source, src: Source, anchored: set[int]) -> list[Issue]:
-    """Notes for the curves of src that seem flipped or started elsewhere than in ref (not for anchored positions)."""
+    """Notes for the curves of src that seem flipped or started elsewhere than in ref (not for anchored
+    positions, nor for curves whose direction or start Match automatically set and nobody changed since)."""
     notes = []
     rname = quoted(ref.name)
     for p, (reverse, nearest, gap) in enumerate(orientation(ref, src)):
-        if reverse:
+        rc, c = ref.order[p], src.order[p]
+        if reverse and not matched_alike(ref, rc, src, c):
             notes.append(Issue("note", f"Curve {p + 1} seems to run the other way than in {rname}: flip it if so."))
-        if nearest is not None and p not in anchored and gap > START_GAP:
+        if nearest is not None and p not in anchored and gap > START_GAP and not matched_alike(ref, rc, src, c, True):
             notes.append(
                 Issue(
                     "note",

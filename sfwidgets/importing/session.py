@@ -304,6 +304,19 @@ class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
             src.start[curve] = int(point)
             self._changed(arrangement=True)
 
+    def mark_matched(self, drawing: int, curve: int, output: int | None) -> None:
+        """Remember that Match automatically set file curve ``curve``'s direction and start, as output
+        curve ``output`` (None forgets it): while both stay so, no orientation note contradicts the match."""
+        src = self._source(drawing)
+        curve = src.file_curve(curve)
+        before = src.matched.get(curve)
+        if output is None:
+            src.matched.pop(curve, None)
+        else:
+            src.matched[curve] = (int(output), src.flipped[curve], src.start[curve])
+        if src.matched.get(curve) != before:
+            self._changed()
+
     def arranged(self, drawing: int) -> Drawing:
         """The drawing with its curves in order, flipped and started as set (before registration)."""
         return self._source(drawing).arranged()

@@ -137,6 +137,9 @@ class Source:
     original: Drawing | None = None  # the curves as read; ``drawing`` has ``edits`` carried out
     edits: list[dict] = field(default_factory=list)  # merges, splits and drops (`curve_edits`), in order
     dropped: set[int] = field(default_factory=set)  # file curves dropped: left out of Match automatically
+    # file curve -> (output curve, flipped, start) as Match automatically left it: the direction and
+    # start the correspondence chose, so the heuristic orientation notes do not contradict it
+    matched: dict[int, tuple[int, bool, int]] = field(default_factory=dict)
 
     def read(self, tolerance: float) -> None:
         """Read the SVG text into ``drawing`` (or ``error``), the skipped elements into ``ignored``."""
@@ -157,6 +160,7 @@ class Source:
         """Every file curve in file order, none flipped, closed curves starting at their first point."""
         n = len(self.drawing.curves) if self.drawing is not None else 0
         self.order, self.flipped, self.start = list(range(n)), [False] * n, [0] * n
+        self.matched = {}
 
     def file_curve(self, curve) -> int:
         """``curve`` checked as a file curve index of this drawing."""
