@@ -8,6 +8,7 @@ import pytest
 import sfwidgets as sf
 from sfwidgets.geometry.correspondence.truth import score, scramble
 from sfwidgets.importing.automatic import match_automatically
+from sfwidgets.importing.report import ImportSessionError
 
 
 @pytest.fixture(scope="module")
@@ -123,18 +124,39 @@ def test_orientation_notes_do_not_contradict_match_automatically(scrambled_figur
     assert len(_direction_notes(_by_hand(session))) == 3
 
 
+def _agreed_open_position(session, k):
+    """A position of drawing k with an open curve the heuristic agrees with: flipped by hand, its ends
+    swap and its note appears."""
+    doubted = " ".join(_direction_notes(_by_hand(session), k))
+    closed = session.source_drawing(k).closed
+    return next(p for p, b in enumerate(session.order(k)) if not closed[b] and f"Curve {p + 1} " not in doubted)
+
+
 def test_a_curve_flipped_by_hand_after_the_match_gets_its_note_back(scrambled_figure):
     session = sf.ImportSession(drawings=[s.drawing for s in scrambled_figure])
     match_automatically(session)
     k, order = 1, session.order(1)
-    doubted = " ".join(_direction_notes(_by_hand(session), k))
-    # an open curve the heuristic agrees with: flipped by hand, its ends swap and its note appears
-    p = next(
-        p for p, b in enumerate(order) if not session.source_drawing(k).closed[b] and f"Curve {p + 1} " not in doubted
-    )
+    p = _agreed_open_position(session, k)
     session.flip(k, order[p])
     assert _direction_notes(session, k) == [
         f"Curve {p + 1} seems to run the other way than in \u201cdrawing 1\u201d: flip it if so."
     ]
     session.flip(k, order[p])  # flipped back: the match's direction again, and silence
     assert _direction_notes(session, k) == []
+
+
+def test_a_saved_session_keeps_what_the_match_set(scrambled_figure):
+    session = sf.ImportSession(drawings=[s.drawing for s in scrambled_figure])
+    match_automatically(session)
+    data = session.to_dict()
+    assert all(len(item["matched"]) == 6 for item in data["sources"])
+    assert _direction_notes(sf.ImportSession.from_dict(data)) == []
+    for item in data["sources"]:  # a file written before the key existed reads as a manual import
+        del item["matched"]
+    assert len(_direction_notes(sf.ImportSession.from_dict(data))) == 3
+    p = _agreed_open_position(session, 1)
+    session.flip(1, session.order(1)[p])  # by hand, after the match: saved as such, its note comes back
+    assert _direction_notes(sf.ImportSession.from_dict(session.to_dict()), 1) == _direction_notes(session, 1) != []
+    data["sources"][1]["matched"] = [[0, 0, "yes", 0]]
+    with pytest.raises(ImportSessionError, match="matched should list"):
+        sf.ImportSession.from_dict(data)

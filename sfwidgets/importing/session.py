@@ -304,16 +304,20 @@ class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
             src.start[curve] = int(point)
             self._changed(arrangement=True)
 
-    def mark_matched(self, drawing: int, curve: int, output: int | None) -> None:
-        """Remember that Match automatically set file curve ``curve``'s direction and start, as output
-        curve ``output`` (None forgets it): while both stay so, no orientation note contradicts the match."""
+    def mark_matched(
+        self, drawing: int, curve: int, output: int | None, flipped: bool | None = None, start: int | None = None
+    ) -> None:
+        """Remember that Match automatically set file curve ``curve``'s direction and start (``flipped``,
+        ``start``; default: as they are now), as output curve ``output`` (None forgets it): while both
+        stay so, no orientation note contradicts the match."""
         src = self._source(drawing)
         curve = src.file_curve(curve)
         before = src.matched.get(curve)
         if output is None:
             src.matched.pop(curve, None)
         else:
-            src.matched[curve] = (int(output), src.flipped[curve], src.start[curve])
+            flipped = src.flipped[curve] if flipped is None else bool(flipped)
+            src.matched[curve] = (int(output), flipped, src.start[curve] if start is None else int(start))
         if src.matched.get(curve) != before:
             self._changed()
 

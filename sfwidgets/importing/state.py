@@ -45,6 +45,8 @@ def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: 
         if s.edits:
             item["edits"] = [dict(r) for r in s.edits]
         item.update(order=list(s.order), flipped=list(s.flipped), start=list(s.start))
+        if s.matched:  # [file curve, output curve, flipped, start] as Match automatically set them
+            item["matched"] = [[c, j, f, st] for c, (j, f, st) in sorted(s.matched.items())]
         items.append(item)
     rows = [[list(a.at[s.uid]) if s.uid in a.at else None for s in kept] for a in anchors]
     return {
@@ -124,6 +126,19 @@ def _apply_arrangement(session, k: int, drawing: Drawing, item: dict) -> None:
         elif s:
             raise ValueError(f"start[{c}] is {s} but file curve {c} is open")
     session.set_order(k, item.get("order", list(range(n))))
+    matched = item.get("matched", [])
+    if not isinstance(matched, list) or not all(
+        isinstance(m, list)
+        and len(m) == 4
+        and is_int(m[0])
+        and is_int(m[1])
+        and isinstance(m[2], bool)
+        and is_int(m[3])
+        for m in matched
+    ):
+        raise ValueError(f"matched should list [file curve, output curve, flipped, start] entries, got {matched!r}")
+    for c, j, f, s in matched:
+        session.mark_matched(k, c, j, f, s)
 
 
 def write_state(data: dict, path) -> Path:

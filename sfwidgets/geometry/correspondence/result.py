@@ -34,7 +34,10 @@ class Correspondence:
     proposed corresponding positions on them, as :func:`sfwidgets.register` takes them:
     ``register(c.arranged, anchors=c.anchors, points_per_curve=c.counts)`` rebuilds
     (approximately: evenly between anchors) ``c.drawings``. ``confidence[j]`` in [0, 1] is the
-    least confident drawing's, ``confidence_by_drawing[k][j]`` each one's.
+    least confident drawing's, ``confidence_by_drawing[k][j]`` each one's: whether the curve match
+    is distinct (the cheapest choice of both curves, or needed by the whole matching), whether the
+    other drawings agree on it, and how well its points line up (:mod:`.confidence`; ``evidence``
+    holds the terms). It speaks of which curve is which, not of the point-to-point precision.
     """
 
     drawings: list[Drawing]
