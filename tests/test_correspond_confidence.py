@@ -26,6 +26,7 @@ def test_regret_counts_the_whole_matching():
     # one column for two rows: barring the chosen pair gives the column to the other row
     assert assignment_regret(np.array([[1.0], [3.0]]), np.array([0, -1])) == pytest.approx([2.0, np.nan], nan_ok=True)
     assert assignment_regret(np.array([[1.0]]), np.array([0])).tolist() == [np.inf]  # nothing else possible
+    assert assignment_regret(np.ones((2, 2)), np.array([0, 1])).tolist() == [0.0, 0.0]  # a tie: no regret
 
 
 def _evidence(margin, regret, cost, dense, agree):
@@ -36,10 +37,10 @@ def _evidence(margin, regret, cost, dense, agree):
 
 
 def test_confidence_of_each_kind_of_doubt():
-    # distinct by margin; distinct by regret only (a swung arm); neither; other drawings disagree; points far off
+    # distinct by margin only; by regret only (a swung arm); neither; other drawings disagree; points far off
     e = _evidence(
         margin=[0.6, 0.0, 0.0, 0.6, 0.6],
-        regret=[1.0, 0.16, 0.01, 1.0, 1.0],
+        regret=[0.01, 0.16, 0.01, 1.0, 1.0],
         cost=[0.2, 0.2, 0.2, 0.2, 0.2],
         dense=[0.05, 0.05, 0.05, 0.05, 2.0],
         agree=[1.0, 1.0, 1.0, 0.25, 1.0],
@@ -48,6 +49,7 @@ def test_confidence_of_each_kind_of_doubt():
     assert conf[0].tolist() == [1.0] * 5  # the reference's own row
     assert conf[1, 0] > 0.9 and conf[1, 1] > 0.9
     assert conf[1, 2] < 0.1 and conf[1, 3] < 0.3 and conf[1, 4] < 0.3
+    assert np.all((conf >= 0) & (conf <= 1))
 
 
 def test_cycle_agreement_is_the_share_of_paths_that_agree():
@@ -59,6 +61,12 @@ def test_cycle_agreement_is_the_share_of_paths_that_agree():
     assert share[1].tolist() == [0.5, 0.5] and share[2].tolist() == [0.5, 0.5]  # only the path through 3 fails
     assert share[0].tolist() == [1.0, 1.0]
     assert len(notes) == 8  # 2 curves x (1 -> via 3, 2 -> via 3, 3 -> via 1, 3 -> via 2)
+    # three drawings: one path each, which either agrees or not (the two cannot tell which one is wrong)
+    m3 = [[SimpleNamespace(partner=ident) for _ in range(3)] for _ in range(3)]
+    assert cycle_check(0, m3, [0, 1], ["a", "b", "c"])[0].tolist() == [[1.0, 1.0]] * 3
+    m3[0][2] = SimpleNamespace(partner=swap)
+    share, _ = cycle_check(0, m3, [0, 1], ["a", "b", "c"])
+    assert share.tolist() == [[1.0, 1.0], [0.0, 0.0], [0.0, 0.0]]
     assert "Curve 0: d0 -> d1 -> d3 leads to input curve 0 of d3, the direct match to input curve 1." in notes
 
 

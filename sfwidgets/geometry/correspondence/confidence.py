@@ -56,7 +56,7 @@ def curve_confidence(e: Evidence) -> np.ndarray:
     distinct = np.maximum(np.minimum(1.0, e.margin / MARGIN_FULL), np.minimum(1.0, relative / REGRET_FULL))
     conf = distinct * e.cycle_agreement * np.exp(-e.dense_cost / DENSE_SCALE)
     conf[e.reference] = 1.0
-    return np.clip(conf, 0.0, 1.0)
+    return conf
 
 
 def assignment_regret(cost: np.ndarray, partner: np.ndarray) -> np.ndarray:
@@ -94,8 +94,7 @@ def cycle_check(ref: int, matches, kept, names) -> tuple[np.ndarray, list[str]]:
         for i in range(n_d):
             if i in (ref, k):
                 continue
-            via_i = matches[ref][i].partner[kept]
-            via = np.where(via_i >= 0, matches[i][k].partner[np.maximum(via_i, 0)], -1)
+            via = matches[i][k].partner[matches[ref][i].partner[kept]]  # kept curves have a partner in i
             bad = via != direct
             agree[k] += ~bad
             paths[k] += 1
