@@ -163,3 +163,13 @@ def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path)
     assert card.locator(".sfw-curve-row[data-position]").count() == 6
     card.locator("[data-testid='sfw-import-edits']").scroll_into_view_if_needed()
     page.screenshot(path=str(SHOTS / "import-proposal-applied-dark.png"))
+    # the curves Match automatically is unsure about (here the merged arm, which swings most) are
+    # marked on the cards as the kernel has them
+    unsure = k.value("[sorted(panel.unsure.get(panel.session.uid(i), ())) for i in range(3)]")
+    cards = panel.locator("[data-testid='sfw-import-card']")
+    shown = [
+        sorted(int(r.get_attribute("data-file-curve")) for r in cards.nth(i).locator(".sfw-curve-row.sfw-unsure").all())
+        for i in range(3)
+    ]
+    assert shown == unsure and any(unsure)
+    assert cards.nth(2).locator(".sfw-unsure .sfw-unsure-note").count() == len(unsure[2])
