@@ -31,24 +31,29 @@ def _sent(page) -> int:
     return int(page.evaluate(f'() => document.querySelector("{IMPORT}").dataset.sentSeq'))
 
 
-@pytest.mark.viewport(1280, 800)
-def test_match_automatically_on_scrambled_uploads(lab, tmp_path):
-    rng = np.random.default_rng(11)
-    scr = [scramble(d, rng, turn_degrees=20) for d in sf.examples.load("flowers").drawings[:3]]
+def _upload(lab, tmp_path, notebook: str, stem: str, scrambled):
+    """Save each scrambled drawing as <stem>-a.svg, -b.svg, ..., show an ImportPanel in ``notebook`` and
+    upload the files through its button; returns (page, kernel, panel locator, file paths)."""
     files = []
-    for k, s in enumerate(scr):
-        path = tmp_path / f"flower-{'abc'[k]}.svg"
+    for i, s in enumerate(scrambled):
+        path = tmp_path / f"{stem}-{'abcdef'[i]}.svg"
         s.drawing.save_svg(path)
         files.append(str(path))
-
-    page, k = lab.run_notebook(
-        "auto.ipynb", ["from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel"]
-    )
+    page, k = lab.run_notebook(notebook, ["from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel"])
     panel = lab.widget("sfw-import")
     with page.expect_file_chooser() as chooser:
         page.locator(".jp-OutputArea-output .widget-upload").first.click()
     chooser.value.set_files(files)
-    page.wait_for_function(f'() => document.querySelector("{IMPORT}").dataset.cards === "3"', timeout=30_000)
+    n = len(files)
+    page.wait_for_function(f'() => document.querySelector("{IMPORT}").dataset.cards === "{n}"', timeout=30_000)
+    return page, k, panel, files
+
+
+@pytest.mark.viewport(1280, 800)
+def test_match_automatically_on_scrambled_uploads(lab, tmp_path):
+    rng = np.random.default_rng(11)
+    scr = [scramble(d, rng, turn_degrees=20) for d in sf.examples.load("flowers").drawings[:3]]
+    page, k, panel, files = _upload(lab, tmp_path, "auto.ipynb", "flower", scr)
     assert k.value("panel.session.report().ok") is False  # shuffled curves do not register as they come
 
     button = panel.locator("[data-testid='sfw-import-auto-match']")
@@ -100,20 +105,7 @@ def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path)
     drawings[2] = _two_strokes(drawings[2], 2, 10)  # original curves 2 and 6 are the arm's two halves
     rng = np.random.default_rng(3)
     scr = [scramble(d, rng, turn_degrees=20) for d in drawings]
-    files = []
-    for k, s in enumerate(scr):
-        path = tmp_path / f"figure-{'abc'[k]}.svg"
-        s.drawing.save_svg(path)
-        files.append(str(path))
-
-    page, k = lab.run_notebook(
-        "proposals.ipynb", ["from sfwidgets.widgets import ImportPanel\npanel = ImportPanel()\npanel"]
-    )
-    panel = lab.widget("sfw-import")
-    with page.expect_file_chooser() as chooser:
-        page.locator(".jp-OutputArea-output .widget-upload").first.click()
-    chooser.value.set_files(files)
-    page.wait_for_function(f'() => document.querySelector("{IMPORT}").dataset.cards === "3"', timeout=30_000)
+    page, k, panel, _ = _upload(lab, tmp_path, "proposals.ipynb", "figure", scr)
 
     before = _sent(page)
     panel.locator("[data-testid='sfw-import-auto-match']").click()
