@@ -39,6 +39,7 @@ import argparse  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
 import platform  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor, as_completed  # noqa: E402
 from functools import cache  # noqa: E402
@@ -48,6 +49,9 @@ import numpy as np  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
 from sfwidgets.scores import score_labels  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from foreign_families import load_set, use_font_dir  # noqa: E402
 
 STRATEGIES = ("paper", "random", "svm", "adaptive")
 # one question apart where the strategies are close (up to 22), wider where they are not
@@ -60,7 +64,7 @@ COLOURS = {"paper": "#1f77b4", "random": "#7f7f7f", "svm": "#ff7f0e", "adaptive"
 @cache
 def held_out(name: str, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """The 4,000 uniform test weights of a set and seed, and the oracle's verdict on each."""
-    ex = sf.examples.load(name)
+    ex = load_set(name)
     n = len(ex.drawings)
     w = np.random.default_rng([1000, seed]).dirichlet(np.ones(n), size=N_TEST)
     return w, np.asarray(ex.oracle_batch(ex.blend(w)), dtype=bool)
@@ -68,7 +72,7 @@ def held_out(name: str, seed: int) -> tuple[np.ndarray, np.ndarray]:
 
 def complex_session(name: str, strategy: str, seed: int, budgets) -> list[dict]:
     """One Family session, built and scored at every budget."""
-    ex = sf.examples.load(name)
+    ex = load_set(name)
     w, truth = held_out(name, seed)
     fam = sf.Family(ex.drawings, rendering=ex.rendering, strategy=strategy, seed=seed)
     rows, asked, t_ask = [], 0, 0.0
@@ -117,7 +121,7 @@ def svm_session(name: str, seed: int, budgets, n_seed: int = 10, pool: int = 200
     """Baseline (c): active uncertainty sampling with an RBF SVM, judged by its own predictions."""
     from sklearn.svm import SVC
 
-    ex = sf.examples.load(name)
+    ex = load_set(name)
     n = len(ex.drawings)
     w, truth = held_out(name, seed)
     rng = np.random.default_rng([2000, seed])
@@ -435,6 +439,11 @@ def main() -> None:
         default=None,
         help="only the bundled sets with these numbers of drawings (e.g. 4 5 6)",
     )
+    ap.add_argument(
+        "--font-dir",
+        default=None,
+        help="directory of the unpacked npm font packages, for the families of foreign_families.py in --sets",
+    )
     ap.add_argument("--strategies", nargs="+", default=list(STRATEGIES), choices=STRATEGIES)
     ap.add_argument("--budgets", type=int, nargs="+", default=None)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
@@ -456,14 +465,15 @@ def main() -> None:
     if args.tables_of:
         tables_of(Path(args.tables_of), args.budgets)
         return
+    use_font_dir(args.font_dir)
     sets = args.sets or (["hands", "figure", "glyph_y"] if args.quick else sf.examples.names())
     if args.drawings:
-        sets = [n for n in sets if len(sf.examples.load(n).drawings) in args.drawings]
+        sets = [n for n in sets if len(load_set(n).drawings) in args.drawings]
     seeds = list(range(1 if args.quick and args.seeds == 5 else args.seeds))
     budgets = sorted(args.budgets or ((10, 20, 30, 50, 75, 100) if args.quick else BUDGETS))
     # the costly sessions (4 drawings, complexes on fine levels) first, so the pool ends evenly
     tasks = [(n, s, seed, budgets) for n in sets for s in args.strategies for seed in seeds]
-    tasks.sort(key=lambda t: (-len(sf.examples.load(t[0]).drawings), t[1] != "adaptive"))
+    tasks.sort(key=lambda t: (-len(load_set(t[0]).drawings), t[1] != "adaptive"))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     rows_path = Path(args.rows) if args.rows else out.with_suffix(".rows.jsonl")

@@ -20,7 +20,7 @@ on `bench_labelling.held_out`'s 4,000 weights (the complex, and the surrogate's 
   `surrogate.HINGE_STEPS` 5 and removed);
   fill, drawings50fill, hybrid50fill
               `simplex`, `drawings50` and `hybrid50` with the build's mesh filling its leaf budget
-              (`questions.FILL`, a last partial round; the same questions).
+              (`AuthoringState.fill`, a last partial round; the same questions).
 
 Each session's rows are appended to the rows file as it ends (a rerun skips sessions there).
 `--tables` prints medians over seeds beside the SVM rows of a bench_labelling rows file.
@@ -48,9 +48,9 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_labelling import curve_row, held_out, questions_to  # noqa: E402
+from foreign_families import load_set, use_font_dir  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
-from sfwidgets.authoring import questions  # noqa: E402
 from sfwidgets.authoring.metric import drawing_embedding  # noqa: E402
 from sfwidgets.authoring.questions import AuthoringState  # noqa: E402
 from sfwidgets.scores import score_labels  # noqa: E402
@@ -73,7 +73,7 @@ VARIANTS = {
 }
 #: variants whose complex is built by a second state with these embeddings, from the same answers
 BUILT_BY = {"hybrid": "loo", "hybrid50": "drawings50", "hybrid50fill": "drawings50"}
-#: variants whose build's mesh fills its leaf budget (`questions.FILL`; the others as the third session)
+#: variants whose build's mesh fills its leaf budget (`AuthoringState.fill`; the others as the third session)
 FILLED = {"fill", "drawings50fill", "hybrid50fill"}
 
 
@@ -85,6 +85,7 @@ def use_variant(fam, variant: str) -> None:
     """Give the family's authoring the variant's embeddings (before any answer)."""
     st = fam._state
     st.bases = bases_of(fam.example_points, variant)
+    st.fill = variant in FILLED
     st._tuned.clear()
     st._changed()
     fam._refresh_pending()
@@ -92,8 +93,7 @@ def use_variant(fam, variant: str) -> None:
 
 def session(task) -> list[dict]:
     name, variant, seed, budgets = task
-    questions.FILL = variant in FILLED
-    ex = sf.examples.load(name)
+    ex = load_set(name)
     w, truth = held_out(name, seed)
     t0 = time.process_time()
     fam = sf.Family(ex.drawings, rendering=ex.rendering, seed=seed)
@@ -108,16 +108,17 @@ def session(task) -> list[dict]:
         if variant in BUILT_BY:
             builder = AuthoringState(fam.n_d, seed=seed)
             builder.bases = bases_of(fam.example_points, BUILT_BY[variant])
+            builder.fill = variant in FILLED
             for pid, legal in fam.answers:
                 builder.answer(pid, legal)
         cx = builder.build()
         t_build = time.process_time() - c
         s = score_labels(np.asarray(cx.contains(w), dtype=bool), truth)
         # the other build of the same questions: with the mesh filled if this one was not, or not
-        questions.FILL = not questions.FILL
+        builder.fill = not builder.fill
         builder._mesh = {}
         other = builder.build()
-        questions.FILL = not questions.FILL
+        builder.fill = not builder.fill
         builder._mesh = {}
         o = score_labels(np.asarray(other.contains(w), dtype=bool), truth)
         sign = score_labels(builder.surrogate().mean(w) > 0, truth)
@@ -133,7 +134,7 @@ def session(task) -> list[dict]:
                 "sign_agreement": sign.agreement,
                 "sign_balanced_accuracy": sign.balanced_accuracy,
                 "simplices": len(cx),
-                "filled": questions.FILL,
+                "filled": builder.fill,
                 "other_agreement": o.agreement,
                 "other_balanced_accuracy": o.balanced_accuracy,
                 "other_simplices": len(other),
@@ -194,6 +195,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--budgets", type=int, nargs="+", default=list(BUDGETS))
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--font-dir", help="directory of the unpacked npm font packages (foreign_families.py's sets)")
     ap.add_argument("--rows", default="benchmarks/results/surrogate_variants.rows.jsonl")
     ap.add_argument("--tables", nargs="+", metavar="JSONL", help="print the tables of these rows files and stop")
     ap.add_argument("--svm-rows", metavar="JSONL", help="with --tables: bench_labelling rows with svm sessions")
@@ -202,6 +204,7 @@ def main() -> None:
     if args.tables:
         extra = ("sign_agreement", "sign_balanced_accuracy") if args.sign else ()
         return tables(args.tables, args.svm_rows, ("agreement", "balanced_accuracy") + extra)
+    use_font_dir(args.font_dir)
     sets = args.sets or [m for m in sf.examples.names() if len(sf.examples.load(m).drawings) >= 4]
     path = Path(args.rows)
     path.parent.mkdir(parents=True, exist_ok=True)

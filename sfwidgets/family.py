@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .authoring.metric import SURROGATES, surrogate_bases
 from .authoring.questions import AuthoringState
 from .authoring.reconstruction import reconstruct
-from .checks import check_bool_label, check_drawing_budget, check_int
+from .checks import check_bool_label, check_drawing_budget, check_int, check_key
 from .complex import SimplicialComplex
 from .family_base import (
     FamilyBase,
@@ -100,6 +101,13 @@ class Family(FamilyBase):
     oracle : optional function Drawing -> bool, used by `classify_with()` when none is
         passed and by the widgets to show agreement.
     max_level : deepest subdivision level offered (default depends on the number of drawings).
+    surrogate : the metric of "adaptive"'s surrogate on the weights: "simplex" (default: the
+        regular simplex's distances), "drawings" (distances between the blended drawings, half
+        the simplex's kept: `authoring.metric`), or "auto" (the one of the two with the smaller
+        leave-one-out error on the first 150 answers). It changes the questions asked.
+    fill : 4 to 6 drawings, "adaptive": the built complex's mesh fills its leaf budget with a
+        last partial round of bisections (more simplices near the boundary; same questions).
+    Both are saved with the family (`benchmarks/README.md`, fifth session, has the measurements).
     """
 
     def __init__(
@@ -111,9 +119,11 @@ class Family(FamilyBase):
         oracle: Callable[[Drawing], bool] | None = None,
         max_level: int | None = None,
         names: Sequence[str] | None = None,
+        surrogate: str = "simplex",
+        fill: bool = False,
         **kwargs,
     ):
-        check_kwargs("Family", kwargs, "rendering, strategy, seed, oracle, max_level, names")
+        check_kwargs("Family", kwargs, "rendering, strategy, seed, oracle, max_level, names, surrogate, fill")
         super().__init__()
         drawings, self._points = check_example_drawings(drawings)
         self.drawings = drawings
@@ -128,6 +138,9 @@ class Family(FamilyBase):
         _warn_if_degenerate(self._points)
         self.oracle = check_oracle(oracle)
         self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
+        self._surrogate = check_key("surrogate", surrogate, SURROGATES)
+        self._state.bases = surrogate_bases(surrogate, self._points)
+        self._state.fill = check_bool_label("fill", fill)
         self.complex: SimplicialComplex | None = None
         self.space = None
         self._journal: Journal | None = None
@@ -155,6 +168,16 @@ class Family(FamilyBase):
     def max_level(self) -> int:
         """Deepest subdivision level the authoring may reach (fixed when the family is made)."""
         return self._state.max_level
+
+    @property
+    def surrogate(self) -> str:
+        """The surrogate's metric: "simplex", "drawings" or "auto" (fixed when the family is made)."""
+        return self._surrogate
+
+    @property
+    def fill(self) -> bool:
+        """True when the build's refined mesh fills its leaf budget (fixed when the family is made)."""
+        return self._state.fill
 
     @property
     def example_points(self) -> np.ndarray:
@@ -364,6 +387,8 @@ class Family(FamilyBase):
             max_level=self.max_level,
             events=[[pid, legal] for pid, legal, _ in self._state.events],
             current=self.current.tolist(),
+            surrogate=self.surrogate,
+            fill=self.fill,
         )
 
     def save(self, path) -> Path:
@@ -457,6 +482,8 @@ class Family(FamilyBase):
                 max_level=data.max_level,
                 oracle=oracle,
                 names=data.names,
+                surrogate=data.surrogate,
+                fill=data.fill,
             )
         except (ValueError, TypeError) as exc:
             raise FamilyFileError(f"{path}: {exc}") from None

@@ -7,7 +7,11 @@ File layout (format "sfwidgets.family", version 1)::
      "names": [...], "rendering": {"name": "linear", ...},
      "strategy": "paper", "seed": 0, "max_level": 6,
      "events": [[question_id, legal], ...],  "n_events": <len(events)>,
-     "current": [w0, ..., w_{n-1}] or null}
+     "current": [w0, ..., w_{n-1}] or null, "surrogate": "simplex", "fill": false}
+
+``surrogate`` and ``fill`` (the "adaptive" surrogate's metric and the build's mesh filling its
+leaf budget, `Family`) are optional: a file without them (written before they existed) loads
+with "simplex" and false, as it was authored.
 
 ``events`` is the answer history in order (an id may appear more than once: a later
 answer replaces an earlier one; undone answers are not stored). Beside the file,
@@ -69,6 +73,8 @@ class FamilyFile:
     max_level: int
     events: list
     current: list | None = None
+    surrogate: str = "simplex"
+    fill: bool = False
 
 
 def journal_path(path: Path) -> Path:
@@ -180,6 +186,7 @@ def validate_drawings(path: Path, drawings: list, max_drawings: int = MAX_DRAWIN
 
 
 def _validate(path: Path, raw) -> FamilyFile:
+    from .authoring.metric import SURROGATES
     from .authoring.questions import STRATEGIES
     from .geometry.rendering import MAP_NAMES as RENDERINGS
 
@@ -233,6 +240,11 @@ def _validate(path: Path, raw) -> FamilyFile:
             f"more than the {MAX_SAMPLE_POINTS} allowed",
         )
     check_events(path, raw["events"])
+    surrogate, fill = raw.get("surrogate", "simplex"), raw.get("fill", False)
+    if surrogate not in SURROGATES:
+        _fail(path, f"unknown surrogate {str(surrogate)[:40]!r}; expected one of {', '.join(SURROGATES)}")
+    if not isinstance(fill, bool):
+        _fail(path, f"field 'fill' should be true or false, got {str(fill)[:40]}")
     current = raw.get("current")
     if current is not None:
         if not isinstance(current, list) or len(current) != n_d or not all(_is_number(v) for v in current):
@@ -250,6 +262,8 @@ def _validate(path: Path, raw) -> FamilyFile:
         max_level=raw["max_level"],
         events=[(e[0], e[1]) for e in raw["events"]],
         current=current,
+        surrogate=surrogate,
+        fill=fill,
     )
 
 

@@ -40,3 +40,20 @@ def drawing_embedding(points: np.ndarray, mix: float = 0.0) -> np.ndarray:
     metric = (1.0 - mix) * gram / mean_sq + mix * 0.5 * np.eye(n)
     values, vectors = np.linalg.eigh(metric)
     return vectors * np.sqrt(np.maximum(values, 0.0))[None, :]
+
+
+#: the drawings' metric as `Family(surrogate="drawings")` uses it: half the regular simplex's kept
+#: (mix 0.5: at mix 0 a rule the drawings barely show is lost; benchmarks/README.md, fourth session)
+DRAWINGS_MIX = 0.5
+#: the surrogate's embeddings a family may ask for (`surrogate_bases`)
+SURROGATES = ("simplex", "drawings", "auto")
+
+
+def surrogate_bases(kind: str, points: np.ndarray) -> list[np.ndarray | None]:
+    """The embeddings for `AuthoringState.bases` of a surrogate `kind` (one of SURROGATES):
+    "simplex" the regular simplex's (None), "drawings" the drawings' metric with DRAWINGS_MIX,
+    "auto" both, one chosen by leave-one-out on the first answers (`questions.BASIS_ANSWERS`)."""
+    if kind not in SURROGATES:
+        raise ValueError(f"unknown surrogate {kind!r}; choose one of {', '.join(map(repr, SURROGATES))}")
+    drawings = drawing_embedding(points, DRAWINGS_MIX) if kind != "simplex" else None
+    return {"simplex": [None], "drawings": [drawings], "auto": [None, drawings]}[kind]

@@ -166,6 +166,8 @@ class AuthoringState:
         self._tuned: dict[tuple, tuple | int] = {}  # answer prefix -> (length scale, ridge) or basis
         #: the surrogate's embeddings (`surrogate.embed`; None: the regular simplex's; see BASIS_ANSWERS)
         self.bases: list[np.ndarray | None] = [None]
+        #: refined meshes: the build's mesh takes a last partial round to fill its leaf budget (see FILL)
+        self.fill = FILL
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
         self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
@@ -342,7 +344,7 @@ class AuthoringState:
                 f_parts.append(f)
                 return f
 
-            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d], labels, fill and FILL)
+            refine_boundary(mesh, label_of, budget, MAX_GENERATION[self.n_d], labels, fill and self.fill)
             self._mesh[budget] = (mesh, np.concatenate(ids_parts), np.concatenate(f_parts))
         return self._mesh[budget]
 

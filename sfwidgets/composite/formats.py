@@ -169,6 +169,8 @@ def build_product(cls, oracles, path: Path, raw: dict):
                 max_level=data.max_level,
                 names=data.names,
                 oracle=None if oracles is None else oracles[i],
+                surrogate=data.surrogate,
+                fill=data.fill,
             )
         )
     validate_drawings(path, [raw["template"], raw["template"]])  # one drawing, checked as a family's are
