@@ -76,3 +76,19 @@ def test_round_trip_and_old_files(tmp_path):
         bad.write_text(json.dumps({**raw, field: value}))
         with pytest.raises(FamilyFileError, match=message):
             sf.Family.load(bad, read_only=True)
+
+
+def test_fill_fills_the_built_mesh_with_the_same_answers():
+    """4 drawings: the filled build has more leaves near the boundary, under the leaf budget."""
+    from sfwidgets.authoring.questions import MAX_LEAVES
+
+    ex = sf.examples.load("flowers")
+    filled = sf.Family(ex.drawings, fill=True)
+    filled.classify_with(ex.oracle, budget=12)
+    plain = sf.Family(ex.drawings)
+    plain.replay([{"op": "answer", "id": pid, "legal": legal} for pid, legal in filled.answers])
+    assert plain.pending.id == filled.pending.id  # the fill does not change the questions
+    big, small = filled.build(), plain.build()
+    leaves = [len(f._state.refined_mesh(MAX_LEAVES[4])[0].leaves) for f in (filled, plain)]
+    assert leaves[1] < 0.8 * MAX_LEAVES[4] < leaves[0] <= MAX_LEAVES[4]
+    assert len(big) > len(small)
