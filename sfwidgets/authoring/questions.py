@@ -87,12 +87,11 @@ SHORTLIST = 256
 CHOICES = 64
 #: refined meshes: an answered point's value is at least this far from 0, on its answer's side
 ANSWER_MARGIN = 0.05
-#: "adaptive" with several embeddings in `AuthoringState.bases` (`metric.drawing_embedding`, measured
-#: by `bench_surrogate_variants.py`): the surrogate's is chosen by leave-one-out on the first
-#: BASIS_ANSWERS answers (then fixed: no extra cost later)
+#: "adaptive" with several embeddings in `AuthoringState.bases` (`metric.surrogate_bases`): the
+#: surrogate's is chosen by leave-one-out on the first BASIS_ANSWERS answers (then fixed: no cost later)
 BASIS_ANSWERS = 150
-#: refined meshes: the build's mesh takes a last partial round to fill its leaf budget (off: with
-#: this surrogate +0.002 on figure6, -0.001 elsewhere; benchmarks/README.md, fourth session)
+#: refined meshes: the default of `AuthoringState.fill`, the build's mesh taking a last partial round
+#: to fill its leaf budget (`Family(fill=...)`; measured in benchmarks/README.md, fourth and fifth sessions)
 FILL = False
 
 
@@ -166,8 +165,7 @@ class AuthoringState:
         self._tuned: dict[tuple, tuple | int] = {}  # answer prefix -> (length scale, ridge) or basis
         #: the surrogate's embeddings (`surrogate.embed`; None: the regular simplex's; see BASIS_ANSWERS)
         self.bases: list[np.ndarray | None] = [None]
-        #: refined meshes: the build's mesh takes a last partial round to fill its leaf budget (see FILL)
-        self.fill = FILL
+        self.fill = FILL  # refined meshes: the build's mesh fills its leaf budget (see FILL)
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4
         self._extra_status: dict[int, int] = {}  # answers at extended ids (points of refined meshes)
