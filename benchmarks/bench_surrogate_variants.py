@@ -158,6 +158,7 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
             "agreement": r["other_agreement"],
             "balanced_accuracy": r["other_balanced_accuracy"],
             "simplices": r["other_simplices"],
+            "build_cpu_s": None,  # the other build's time is not recorded
         }
         for r in list(rows)
         if "other_agreement" in r
@@ -186,6 +187,27 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
                     for sd in have
                 ]
                 print(curve_row(f"{name} [{len(have)}]", v, 16, curve, need))
+    costs(rows, sets, variants, max(budgets))
+
+
+def costs(rows, sets, variants, last: int) -> None:
+    """Per set and variant at the last budget: each seed's agreement / balanced accuracy, the largest
+    complex of the grid, and the median build() and question CPU (the session's ask time / questions)."""
+    print(f"\nat {last} questions: agreement/balanced accuracy per seed; largest complex; median CPU")
+    for name in sets:
+        for v in variants:
+            mine = [r for r in rows if r["set"] == name and r["variant"] == v]
+            end = sorted((r for r in mine if r["budget"] == last), key=lambda r: r["seed"])
+            if not end or "ask_cpu_s" not in end[0]:
+                continue
+            scores = " ".join(f"{r['agreement']:.3f}/{r['balanced_accuracy']:.3f}" for r in end)
+            timed = [r["build_cpu_s"] for r in end if r["build_cpu_s"] is not None]
+            build = f"{np.median(timed):.2f} s" if timed else "-"
+            ask = np.median([1000 * r["ask_cpu_s"] / r["asked"] for r in end])
+            print(
+                f"{name:<22} {v:<16} {scores}  max simplices {max(r['simplices'] for r in mine):>7}  "
+                f"build {build}  question {ask:.0f} ms"
+            )
 
 
 def main() -> None:

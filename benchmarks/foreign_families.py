@@ -17,12 +17,14 @@ simple ring of nonzero area, contours apart in the first master stay apart).
     PYTHONPATH=$PWD .venv/bin/python benchmarks/foreign_families.py --font-dir /tmp/fontpkgs   # the check
 
 prints each family's illegal share over 4,000 uniform weights and the smallest singular value
-ratio of its centred masters (a degenerate simplex would be near 0).
+ratio of its centred masters (a degenerate simplex would be near 0). ``--scan FONT`` gives the
+illegal shares of random master sets of other glyphs and fonts (`scan`): how these were found.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 from functools import cache
 from pathlib import Path
@@ -152,9 +154,45 @@ def check(names) -> None:
         )
 
 
+def scan(font, glyphs: str, n: int = 5, draws: int = 5, seed: int = 1) -> None:
+    """How many blends are illegal for glyphs of another font: for each glyph of 1-3 contours,
+    `draws` random sets of `n` distinct axis points (each axis at its minimum, default or maximum),
+    kept when every master is legal and the masters span n - 1 dimensions; the share of 300
+    uniform weights the bundled glyph rule calls illegal, per kept set."""
+    from sfwidgets.fonts.sources import open_font
+    from sfwidgets.fonts.substitution import axes_of
+
+    axes = {a: sorted(set(v)) for a, v in axes_of(open_font(font)).items()}
+    grid = [dict(zip(axes, c)) for c in itertools.product(*axes.values())]
+    rng = np.random.default_rng(seed)
+    for glyph in glyphs:
+        shares = []
+        for _ in range(draws):
+            locations = [grid[i] for i in sorted(rng.choice(len(grid), n, replace=False))]
+            try:
+                masters = sf.fonts.glyph_masters(font, glyph, locations)
+            except (ValueError, KeyError):  # not in the font, or its structure changes between the points
+                continue
+            if len(masters[0].curves) > 3:
+                break
+            pts = np.stack([d.points * np.array([1.0, -1.0]) for d in masters])
+            rule = glyph_rule(masters[0])
+            sv = np.linalg.svd((pts[1:] - pts[0]).reshape(n - 1, -1), compute_uv=False)
+            if sv.min() < 1e-3 * sv.max() or not rule.check_batch(pts).all():
+                continue
+            w = rng.dirichlet(np.ones(n), size=300)
+            shares.append(1.0 - float(np.mean(rule.check_batch(np.einsum("kd,dnc->knc", w, pts)))))
+        print(f"{glyph!r}: {len(shares)} sets kept, illegal shares {[round(x, 2) for x in shares]}", flush=True)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--font-dir", required=True, help="directory of the unpacked npm packages")
+    ap.add_argument("--font-dir", help="directory of the unpacked npm packages (the families' check)")
+    ap.add_argument("--scan", metavar="FONT", help="instead: the illegal shares of glyphs of this font file")
+    ap.add_argument("--glyphs", default="abcdefghjklmnpqrstuvwxyzACDGJSU235689", help="with --scan")
     args = ap.parse_args()
-    use_font_dir(args.font_dir)
-    check(FAMILIES)
+    if args.scan:
+        scan(args.scan, args.glyphs)
+    else:
+        use_font_dir(args.font_dir)
+        check(FAMILIES)
