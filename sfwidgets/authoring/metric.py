@@ -55,5 +55,7 @@ def surrogate_bases(kind: str, points: np.ndarray) -> list[np.ndarray | None]:
     "auto" both, one chosen by leave-one-out on the first answers (`questions.BASIS_ANSWERS`)."""
     if kind not in SURROGATES:
         raise ValueError(f"unknown surrogate {kind!r}; choose one of {', '.join(map(repr, SURROGATES))}")
-    drawings = drawing_embedding(points, DRAWINGS_MIX) if kind != "simplex" else None
-    return {"simplex": [None], "drawings": [drawings], "auto": [None, drawings]}[kind]
+    if kind == "simplex":
+        return [None]
+    drawings = drawing_embedding(points, DRAWINGS_MIX)
+    return [drawings] if kind == "drawings" else [None, drawings]
