@@ -1,7 +1,9 @@
 """Glyph families of 5 and 6 masters from a variable font we did not make (issue #15, fifth session).
 
 The bundled glyph sets are all Roboto Flex. These families are Fraunces's ``s`` (Undercase Type,
-SIL OFL 1.1) at axis points chosen so that 10-90 % of uniform random weights are illegal; the
+SIL OFL 1.1) at axis points chosen so that 10-90 % of uniform random weights are illegal (at
+opsz 9 the font shows ``s.alt``, a design of the same structure: blends that mix the two cross
+themselves; eight other fonts' glyphs gave no illegal blend at all, benchmarks/README.md). The
 font is not bundled: fetch it and give its path, e.g.
 
     cd /tmp/fontpkgs && npm pack @fontsource-variable/fraunces@5.3.2 \\
