@@ -16,6 +16,8 @@ on `bench_labelling.held_out`'s 4,000 weights (the complex, and the surrogate's 
   drawings50  the drawings' metric with half the regular simplex's kept (mix 0.5);
   hybrid50    questions by `simplex`, the complex by `drawings50`;
   loo50       simplex and drawings50, chosen by leave-one-out as `loo`;
+  auto50      loo50 with the choice made only from 50 answers on (the regular simplex's before:
+              the same first 50 questions as `simplex`; fifth session, a screening);
   (hinge, squared-hinge refits of the mean, was measured with commit 5bec305's
   `surrogate.HINGE_STEPS` 5 and removed);
   fill, drawings50fill, hybrid50fill
@@ -51,6 +53,7 @@ from bench_labelling import curve_row, held_out, questions_to  # noqa: E402
 from foreign_families import load_set, use_font_dir  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
+from sfwidgets.authoring import questions  # noqa: E402
 from sfwidgets.authoring.metric import drawing_embedding  # noqa: E402
 from sfwidgets.authoring.questions import AuthoringState  # noqa: E402
 from sfwidgets.scores import score_labels  # noqa: E402
@@ -70,7 +73,10 @@ VARIANTS = {
     "fill": (None,),
     "drawings50fill": (0.5,),
     "hybrid50fill": (None,),
+    "auto50": (None, 0.5),
 }
+#: variants whose basis choice waits for this many answers (the regular simplex's until then)
+CHOICE_AFTER = {"auto50": 50}
 #: variants whose complex is built by a second state with these embeddings, from the same answers
 BUILT_BY = {"hybrid": "loo", "hybrid50": "drawings50", "hybrid50fill": "drawings50"}
 #: variants whose build's mesh fills its leaf budget (`AuthoringState.fill`; the others as the third session)
@@ -93,6 +99,21 @@ def use_variant(fam, variant: str) -> None:
 
 def session(task) -> list[dict]:
     name, variant, seed, budgets = task
+    if variant not in CHOICE_AFTER:
+        return _session(name, variant, seed, budgets)
+    wait, choose = CHOICE_AFTER[variant], questions.choose_basis
+
+    def late(weights, y, bases):  # y holds the examples' labels first (one per drawing)
+        return 0 if len(y) < weights.shape[1] + wait else choose(weights, y, bases)
+
+    questions.choose_basis = late  # in this worker only, for this session
+    try:
+        return _session(name, variant, seed, budgets)
+    finally:
+        questions.choose_basis = choose
+
+
+def _session(name: str, variant: str, seed: int, budgets) -> list[dict]:
     ex = load_set(name)
     w, truth = held_out(name, seed)
     t0 = time.process_time()
