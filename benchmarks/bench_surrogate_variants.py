@@ -16,11 +16,13 @@ on `bench_labelling.held_out`'s 4,000 weights (the complex, and the surrogate's 
   drawings50  the drawings' metric with half the regular simplex's kept (mix 0.5);
   hybrid50    questions by `simplex`, the complex by `drawings50`;
   loo50       simplex and drawings50, chosen by leave-one-out as `loo`;
+  auto50      loo50 with the choice made only from 50 answers on (the regular simplex's before:
+              the same first 50 questions as `simplex`; fifth session, a screening);
   (hinge, squared-hinge refits of the mean, was measured with commit 5bec305's
   `surrogate.HINGE_STEPS` 5 and removed);
   fill, drawings50fill, hybrid50fill
               `simplex`, `drawings50` and `hybrid50` with the build's mesh filling its leaf budget
-              (`questions.FILL`, a last partial round; the same questions).
+              (`AuthoringState.fill`, a last partial round; the same questions).
 
 Each session's rows are appended to the rows file as it ends (a rerun skips sessions there).
 `--tables` prints medians over seeds beside the SVM rows of a bench_labelling rows file.
@@ -48,6 +50,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_labelling import curve_row, held_out, questions_to  # noqa: E402
+from foreign_families import load_set, use_font_dir  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
 from sfwidgets.authoring import questions  # noqa: E402
@@ -70,10 +73,13 @@ VARIANTS = {
     "fill": (None,),
     "drawings50fill": (0.5,),
     "hybrid50fill": (None,),
+    "auto50": (None, 0.5),
 }
+#: variants whose basis choice waits for this many answers (the regular simplex's until then)
+CHOICE_AFTER = {"auto50": 50}
 #: variants whose complex is built by a second state with these embeddings, from the same answers
 BUILT_BY = {"hybrid": "loo", "hybrid50": "drawings50", "hybrid50fill": "drawings50"}
-#: variants whose build's mesh fills its leaf budget (`questions.FILL`; the others as the third session)
+#: variants whose build's mesh fills its leaf budget (`AuthoringState.fill`; the others as the third session)
 FILLED = {"fill", "drawings50fill", "hybrid50fill"}
 
 
@@ -85,6 +91,7 @@ def use_variant(fam, variant: str) -> None:
     """Give the family's authoring the variant's embeddings (before any answer)."""
     st = fam._state
     st.bases = bases_of(fam.example_points, variant)
+    st.fill = variant in FILLED
     st._tuned.clear()
     st._changed()
     fam._refresh_pending()
@@ -92,8 +99,22 @@ def use_variant(fam, variant: str) -> None:
 
 def session(task) -> list[dict]:
     name, variant, seed, budgets = task
-    questions.FILL = variant in FILLED
-    ex = sf.examples.load(name)
+    if variant not in CHOICE_AFTER:
+        return _session(name, variant, seed, budgets)
+    wait, choose = CHOICE_AFTER[variant], questions.choose_basis
+
+    def late(weights, y, bases):  # y holds the examples' labels first (one per drawing)
+        return 0 if len(y) < weights.shape[1] + wait else choose(weights, y, bases)
+
+    questions.choose_basis = late  # in this worker only, for this session
+    try:
+        return _session(name, variant, seed, budgets)
+    finally:
+        questions.choose_basis = choose
+
+
+def _session(name: str, variant: str, seed: int, budgets) -> list[dict]:
+    ex = load_set(name)
     w, truth = held_out(name, seed)
     t0 = time.process_time()
     fam = sf.Family(ex.drawings, rendering=ex.rendering, seed=seed)
@@ -108,16 +129,17 @@ def session(task) -> list[dict]:
         if variant in BUILT_BY:
             builder = AuthoringState(fam.n_d, seed=seed)
             builder.bases = bases_of(fam.example_points, BUILT_BY[variant])
+            builder.fill = variant in FILLED
             for pid, legal in fam.answers:
                 builder.answer(pid, legal)
         cx = builder.build()
         t_build = time.process_time() - c
         s = score_labels(np.asarray(cx.contains(w), dtype=bool), truth)
         # the other build of the same questions: with the mesh filled if this one was not, or not
-        questions.FILL = not questions.FILL
+        builder.fill = not builder.fill
         builder._mesh = {}
         other = builder.build()
-        questions.FILL = not questions.FILL
+        builder.fill = not builder.fill
         builder._mesh = {}
         o = score_labels(np.asarray(other.contains(w), dtype=bool), truth)
         sign = score_labels(builder.surrogate().mean(w) > 0, truth)
@@ -133,7 +155,7 @@ def session(task) -> list[dict]:
                 "sign_agreement": sign.agreement,
                 "sign_balanced_accuracy": sign.balanced_accuracy,
                 "simplices": len(cx),
-                "filled": questions.FILL,
+                "filled": builder.fill,
                 "other_agreement": o.agreement,
                 "other_balanced_accuracy": o.balanced_accuracy,
                 "other_simplices": len(other),
@@ -157,6 +179,7 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
             "agreement": r["other_agreement"],
             "balanced_accuracy": r["other_balanced_accuracy"],
             "simplices": r["other_simplices"],
+            "build_cpu_s": None,  # the other build's time is not recorded
         }
         for r in list(rows)
         if "other_agreement" in r
@@ -185,6 +208,27 @@ def tables(paths, svm_rows=None, measures=("agreement", "balanced_accuracy")) ->
                     for sd in have
                 ]
                 print(curve_row(f"{name} [{len(have)}]", v, 16, curve, need))
+    costs(rows, sets, variants, max(budgets))
+
+
+def costs(rows, sets, variants, last: int) -> None:
+    """Per set and variant at the last budget: each seed's agreement / balanced accuracy, the largest
+    complex of the grid, and the median build() and question CPU (the session's ask time / questions)."""
+    print(f"\nat {last} questions: agreement/balanced accuracy per seed; largest complex; median CPU")
+    for name in sets:
+        for v in variants:
+            mine = [r for r in rows if r["set"] == name and r["variant"] == v]
+            end = sorted((r for r in mine if r["budget"] == last), key=lambda r: r["seed"])
+            if not end or "ask_cpu_s" not in end[0]:
+                continue
+            scores = " ".join(f"{r['agreement']:.3f}/{r['balanced_accuracy']:.3f}" for r in end)
+            timed = [r["build_cpu_s"] for r in end if r["build_cpu_s"] is not None]
+            build = f"{np.median(timed):.2f} s" if timed else "-"
+            ask = np.median([1000 * r["ask_cpu_s"] / r["asked"] for r in end])
+            print(
+                f"{name:<22} {v:<16} {scores}  max simplices {max(r['simplices'] for r in mine):>7}  "
+                f"build {build}  question {ask:.0f} ms"
+            )
 
 
 def main() -> None:
@@ -194,6 +238,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--budgets", type=int, nargs="+", default=list(BUDGETS))
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--font-dir", help="directory of the unpacked npm font packages (foreign_families.py's sets)")
     ap.add_argument("--rows", default="benchmarks/results/surrogate_variants.rows.jsonl")
     ap.add_argument("--tables", nargs="+", metavar="JSONL", help="print the tables of these rows files and stop")
     ap.add_argument("--svm-rows", metavar="JSONL", help="with --tables: bench_labelling rows with svm sessions")
@@ -202,6 +247,7 @@ def main() -> None:
     if args.tables:
         extra = ("sign_agreement", "sign_balanced_accuracy") if args.sign else ()
         return tables(args.tables, args.svm_rows, ("agreement", "balanced_accuracy") + extra)
+    use_font_dir(args.font_dir)
     sets = args.sets or [m for m in sf.examples.names() if len(sf.examples.load(m).drawings) >= 4]
     path = Path(args.rows)
     path.parent.mkdir(parents=True, exist_ok=True)
