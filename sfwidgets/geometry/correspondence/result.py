@@ -36,7 +36,7 @@ class Correspondence:
     (approximately: evenly between anchors) ``c.drawings``. ``confidence[j]`` in [0, 1] is the
     least confident drawing's, ``confidence_by_drawing[k][j]`` each one's: whether the curve match
     is distinct (the cheapest choice of both curves, or needed by the whole matching), whether the
-    other drawings agree on it, and how well its points line up (:mod:`.confidence`; ``evidence``
+    other drawings agree on it, and how well its points line up (``correspondence.confidence``; ``evidence``
     holds the terms). It speaks of which curve is which, not of the point-to-point precision.
     """
 
@@ -54,7 +54,7 @@ class Correspondence:
     names: list[str] = field(default_factory=list)
     inputs: list[Drawing] = field(default_factory=list)  # the drawings as given to correspond
     options: dict = field(default_factory=dict)  # the options given to correspond
-    evidence: Evidence | None = None  # what each pair's confidence was computed from (:mod:`.confidence`)
+    evidence: Evidence | None = None  # what each pair's confidence was computed from (``correspondence.confidence``)
 
     def apply(self, *proposals) -> Correspondence:
         """A new correspondence of the inputs with ``proposals`` (from ``self.proposals``) carried out.
