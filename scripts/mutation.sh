@@ -74,6 +74,7 @@ MODULES=(
   "cutting|sfwidgets/authoring/cutting.py|tests/test_refinement.py tests/test_authoring.py tests/test_mutation_kills_cutting.py"
   "attachment|sfwidgets/geometry/correspondence/attachment.py|tests/test_correspond_attachment.py"
   "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
+  "dense|sfwidgets/geometry/correspondence/dense.py|tests/test_correspond_dense.py tests/test_correspond.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a

@@ -7,6 +7,8 @@ curve. A monotone path through the (i, j) grid with local slopes between 1/3 and
 the summed cost (dynamic time warping with slope limits, cf. Sebastian, Klein & Kimia 2003,
 "On aligning curves"). Every row of the grid depends only on the three rows before it, so a
 whole batch of curve pairs and start-point candidates is solved at once, one numpy step a row.
+The path is a staircase of whole samples (about 1 % of a curve each); a short moving average
+along it (``PATH_SMOOTHING``) places each matched position between samples.
 """
 
 from __future__ import annotations
@@ -15,13 +17,14 @@ import numpy as np
 
 from .sampling import resample_even, tangent_angles, turning
 
-__all__ = ["DENSE", "features", "warp_batch"]
+__all__ = ["DENSE", "features", "smooth_path", "warp_batch"]
 
 DENSE = 96  # samples per curve for the dense matching
 W_TANGENT = 1.0  # 1 - cos(difference of travel directions)
 W_TURN = 4.0  # squared difference of (smoothed) turning angles, radians
 W_POSITION = 2.0  # squared distance of positions relative to the curve, in curve lengths
 SLOPE_PENALTY = 0.02  # extra cost of each step off the diagonal: keeps arc length where features are silent
+PATH_SMOOTHING = 3  # matched positions averaged over 2 * 3 + 1 rows (triangular weights): sub-sample positions
 
 # steps (di, dj) into cell (i, j); each passes through the cells it skips in j (or i)
 STEPS = ((1, 1), (1, 2), (2, 1), (1, 3), (3, 1))
@@ -60,7 +63,7 @@ def warp_batch(cost: np.ndarray, closed: np.ndarray) -> tuple[np.ndarray, np.nda
     A step (1, k) pays the k cells of its row it crosses, a step (k, 1) the k cells of its
     column, so every path pays about as many cells whatever its slope. Returns the (P,) mean
     cost per sample along each path and (P, n) the matched position in b (a fractional sample
-    index, on the straight line of each step) of every sample of a.
+    index: the path's staircase smoothed by :func:`smooth_path`) of every sample of a.
     """
     p, n, _ = cost.shape
     total = np.full((p, n, n), np.inf)
@@ -105,4 +108,27 @@ def warp_batch(cost: np.ndarray, closed: np.ndarray) -> tuple[np.ndarray, np.nda
         at_i = np.where(active, at_i - di, at_i)
         at_j = np.where(active, at_j - dj, at_j)
     mean_cost = total[:, n - 1, n - 1] / n
-    return mean_cost, match
+    return mean_cost, smooth_path(match, closed, PATH_SMOOTHING)
+
+
+def smooth_path(match: np.ndarray, closed: np.ndarray, radius: int) -> np.ndarray:
+    """(P, n) matched positions averaged over 2 radius + 1 rows with triangular weights.
+
+    A dynamic-programming path moves in whole samples, (1, 2) then (2, 1) where the truth is a
+    straight line between them; the weighted mean puts each position between samples. Open paths
+    are continued past their ends by point reflection (their ends stay put and a straight path
+    stays straight), closed ones a lap on (j + n). A positive-weight mean of a monotone sequence
+    stays monotone.
+    """
+    p, n = match.shape
+    r = min(int(radius), n - 2)
+    if r <= 0:
+        return match
+    weights = np.concatenate([np.arange(1, r + 2), np.arange(r, 0, -1)]).astype(np.float64)
+    weights /= weights.sum()
+    lap = np.concatenate([match[:, -r:] - n, match, match[:, :r] + n], axis=1)
+    before = 2.0 * match[:, :1] - match[:, r:0:-1]
+    after = 2.0 * match[:, -1:] - match[:, -2 : -r - 2 : -1]
+    reflected = np.concatenate([before, match, after], axis=1)
+    extended = np.where(np.asarray(closed, dtype=bool)[:, None], lap, reflected)
+    return np.lib.stride_tricks.sliding_window_view(extended, 2 * r + 1, axis=1) @ weights
