@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from sfwidgets.geometry.correspondence.dense import PATH_SMOOTHING, smooth_path, warp_batch
+from sfwidgets.geometry.correspondence import dense
+from sfwidgets.geometry.correspondence.dense import DENSE, PATH_SMOOTHING, cost_batch, features, smooth_path, warp_batch
+from sfwidgets.geometry.correspondence.sampling import resample_even
 
 N = 96
 
@@ -22,13 +25,23 @@ def test_the_warp_follows_a_curved_map_between_samples():
     assert np.all(np.diff(match[0]) >= 0)
 
 
-def test_a_closed_path_is_smoothed_across_its_start_a_lap_on():
-    # a zigzag about j = i + 1/4: the triangular mean is exactly i + 1/4 everywhere, the start
-    # included, only when the rows before the start are the path's last rows a lap back
+@pytest.mark.parametrize("radius", [1, 3])
+def test_a_closed_path_is_smoothed_across_its_start_a_lap_on(radius):
+    # a zigzag about j = i + 1/4: the triangular mean of an odd radius is exactly i + 1/4
+    # everywhere, the start included, only when the rows before the start are the path's last
+    # rows a lap back
     i = np.arange(N, dtype=float)
     zigzag = i + 0.5 * (i % 2)
-    smoothed = smooth_path(zigzag[None], np.array([True]), PATH_SMOOTHING)[0]
+    smoothed = smooth_path(zigzag[None], np.array([True]), radius)[0]
     np.testing.assert_allclose(smoothed, i + 0.25, atol=1e-12)
+
+
+def test_a_straight_path_anywhere_stays_and_a_short_path_is_smoothed_within_its_length():
+    line = np.linspace(5.0, 50.0, N)[None]  # open, not starting at 0: reflected about its own ends
+    np.testing.assert_allclose(smooth_path(line, np.array([False]), PATH_SMOOTHING), line, atol=1e-9)
+    # three rows: the radius is cut to what the path can reflect (1), the middle row moves half a sample
+    short = smooth_path(np.array([[0.0, 0.0, 2.0]]), np.array([False]), 3)
+    np.testing.assert_allclose(short, [[0.0, 0.5, 2.0]], atol=1e-12)
 
 
 def test_open_paths_keep_their_ends_and_stay_monotone():
@@ -43,3 +56,108 @@ def test_open_paths_keep_their_ends_and_stay_monotone():
     # a straight path is left as it is
     line = np.linspace(0.0, N - 1, N)[None]
     np.testing.assert_allclose(smooth_path(line, np.array([False]), PATH_SMOOTHING), line, atol=1e-9)
+
+
+def test_radius_zero_leaves_the_path_as_it_is():
+    zigzag = np.arange(N) + 0.5 * (np.arange(N) % 2)
+    for closed in (True, False):
+        out = smooth_path(zigzag[None], np.array([closed]), 0)
+        np.testing.assert_array_equal(out, zigzag[None])
+
+
+@pytest.mark.parametrize(
+    "curve, closed, length",
+    [
+        # a 40 x 8 rectangle: perimeter 96, so every corner is one of the even samples
+        (np.array([[100.0, 5.0], [140.0, 5.0], [140.0, 13.0], [100.0, 13.0]]), True, 96.0),
+        (np.array([[100.0, 5.0], [130.0, 5.0], [190.0, 5.0]]), False, 90.0),  # open: no closing side
+    ],
+)
+def test_positions_are_relative_to_the_curves_centroid_over_its_length(curve, closed, length):
+    s = resample_even(curve, closed, DENSE)
+    f = features(curve, closed, np.eye(2))
+    np.testing.assert_allclose(f["pos"] * length, s - s.mean(axis=0), atol=1e-9)
+
+
+def test_a_closed_curves_directions_and_turns_wrap_round_its_start():
+    # a circle run anticlockwise: every sample, the first and last included, heads along the
+    # tangent and turns by one step of 2 pi / DENSE
+    t = 2 * np.pi * np.arange(400) / 400
+    f = features(np.column_stack([np.cos(t), np.sin(t)]), True, np.eye(2))
+    u = 2 * np.pi * np.arange(DENSE) / DENSE
+    heading = np.angle(np.exp(1j * (f["tan"] - (u + np.pi / 2))))
+    np.testing.assert_allclose(heading, 0.0, atol=1e-3)
+    np.testing.assert_allclose(f["turn"], 2 * np.pi / DENSE, atol=1e-3)
+
+
+def test_a_curve_laid_on_itself_costs_nothing_along_the_diagonal():
+    t = np.linspace(0.0, 1.0, 50)
+    curve = np.column_stack([t, 0.3 * np.sin(5 * t)])
+    f = features(curve, False, np.eye(2))
+    grid = cost_batch([(f, f)])
+    np.testing.assert_allclose(np.diagonal(grid[0]), 0.0, atol=1e-12)
+    mean_cost, match = warp_batch(grid, np.array([False]))
+    assert mean_cost[0] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(match[0], np.arange(DENSE), atol=1e-9)
+
+
+def _reference_warp(cost):
+    """The dynamic programming of warp_batch's docstring, cell by cell: (mean cost, raw path)."""
+    n = len(cost)
+    total = np.full((n, n), np.inf)
+    came = {}
+    total[0, 0] = cost[0, 0]
+    for i in range(n):
+        for j in range(n):
+            for di, dj in dense.STEPS:
+                if (i, j) == (0, 0) or i - di < 0 or j - dj < 0:
+                    continue
+                crossed = [(i, j - t) for t in range(dj)] if di == 1 else [(i - t, j) for t in range(di)]
+                c = total[i - di, j - dj] + sum(cost[a, b] for a, b in crossed) + dense.SLOPE_PENALTY * abs(di - dj)
+                if c < total[i, j]:
+                    total[i, j], came[i, j] = c, (di, dj)
+    path = np.zeros(n)
+    i = j = n - 1
+    while i > 0:
+        path[i] = j
+        di, dj = came[i, j]
+        for t in range(1, di):  # rows a long vertical step passes, on its straight line
+            path[i - t] = j - dj * t / di
+        i, j = i - di, j - dj
+    return total[n - 1, n - 1] / n, path
+
+
+def test_the_batched_warp_is_the_cell_by_cell_dynamic_programming(monkeypatch):
+    rng = np.random.default_rng(11)
+    n = 14
+    grids = rng.random((6, n, n)) ** 3  # uneven costs: long steps, steep and shallow, get taken
+    grids[0] = 0.0  # no features at all: the penalty keeps the diagonal
+    grids[1, 3:11, 3:11] += 5.0 * np.eye(8)  # a costly diagonal: a detour pays the slope penalty
+    # one free path, first step (1, 3), then diagonal, last step (3, 1): all else costs 1
+    grids[2] = 1.0
+    free = [(0, 0), (1, 1), (1, 2), (1, 3)] + [(i, i + 2) for i in range(2, n - 3)] + [(n - 3, n - 1), (n - 2, n - 1)]
+    for a, b in free + [(n - 1, n - 1)]:
+        grids[2, a, b] = 0.0
+    closed = np.array([False, True, False, True, False, False])
+    monkeypatch.setattr(dense, "PATH_SMOOTHING", 0)
+    mean_cost, raw = warp_batch(grids, closed)
+    for q in range(len(grids)):
+        want_cost, want_path = _reference_warp(grids[q])
+        assert mean_cost[q] == pytest.approx(want_cost, rel=1e-12, abs=1e-15)
+        np.testing.assert_allclose(raw[q], want_path, atol=1e-12)
+    assert mean_cost[0] == 0.0 and np.array_equal(raw[0], np.arange(n))
+    assert np.any(np.abs(raw[1] - np.arange(n)) > 0)  # the detour was taken
+    assert np.any(raw != np.round(raw))  # and some steep step, whose passed rows lie between samples
+    assert raw[2, 1] == 3.0 and mean_cost[2] == pytest.approx(4 * dense.SLOPE_PENALTY / n)
+    monkeypatch.undo()
+    _, smoothed = warp_batch(grids, closed)
+    np.testing.assert_allclose(smoothed, smooth_path(raw, closed, PATH_SMOOTHING), atol=1e-12)
+
+
+def test_a_corner_turns_over_a_few_samples():
+    # the 40 x 8 rectangle's corners fall on samples: each quarter turn is spread by the
+    # smoothing (a Gaussian of one sample), its peak 40 % of the angle, and the turns add up to a lap
+    rectangle = np.array([[0.0, 0.0], [40.0, 0.0], [40.0, 8.0], [0.0, 8.0]])
+    turn = features(rectangle, True, np.eye(2))["turn"]
+    assert turn.sum() == pytest.approx(2 * np.pi)
+    assert turn.max() == pytest.approx(0.399 * np.pi / 2, abs=0.01)

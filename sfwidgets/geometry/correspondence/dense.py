@@ -47,11 +47,6 @@ def _costs(fa: dict, fb: dict) -> np.ndarray:
     return W_TANGENT * tan + W_TURN * turn + W_POSITION * pos
 
 
-def roll_features(f: dict, shift: int) -> dict:
-    """The same closed curve's features started ``shift`` samples later."""
-    return {k: np.roll(v, -shift, axis=0) for k, v in f.items()}
-
-
 def cost_batch(pairs: list[tuple[dict, dict]]) -> np.ndarray:
     """(P, n, n) local costs of a list of feature pairs."""
     return np.stack([_costs(a, b) for a, b in pairs])
