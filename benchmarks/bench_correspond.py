@@ -131,12 +131,12 @@ def arc_length_errors(scr) -> np.ndarray:
     return np.concatenate(errors)
 
 
-def run_set(name, drawings, rule, seeds):
+def run_set(name, drawings, rule, seeds, first_seed=1000):
     right = total = 0
     errs, arc_errs, legal, times = [], [], [], []
     truth_legal = legal_share(drawings, rule)
     for seed in range(seeds):
-        rng = np.random.default_rng(1000 + seed)
+        rng = np.random.default_rng(first_seed + seed)
         scr = [scramble(d, rng) for d in drawings]
         t0 = time.perf_counter()
         c = sf.correspond([s.drawing for s in scr])
@@ -215,6 +215,7 @@ def speed(repeats: int = 3):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seeds", type=int, default=3, help="scrambles per set")
+    parser.add_argument("--first-seed", type=int, default=1000, help="seed of the first scramble (then +1, +2, ...)")
     parser.add_argument("--font", action="append", default=[], help="another variable font (woff2/ttf) to measure")
     parser.add_argument("--no-speed", action="store_true")
     parser.add_argument("--only", default=None, help="bundled, roboto or other")
@@ -236,20 +237,20 @@ def main():
         for name in sf.examples.names():
             ex = sf.examples.load(name)
             drawings = [split_edges(d, args.split_edges) for d in ex.drawings] if args.split_edges > 1 else ex.drawings
-            rows.append(run_set(name, drawings, ex.rule, args.seeds))
+            rows.append(run_set(name, drawings, ex.rule, args.seeds, args.first_seed))
         summary("bundled sets", rows)
     if args.only in (None, "roboto"):
         rows = []
         for g in ROBOTO_GLYPHS:
             drawings, rule = glyph_set(ROBOTO, g, ROBOTO_LOCATIONS, args.split_edges)
-            rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds))
+            rows.append(run_set(f"Roboto Flex {g}", drawings, rule, args.seeds, args.first_seed))
         summary("Roboto Flex glyphs", rows)
     if args.only in (None, "other"):
         for font in args.font:
             rows = []
             for g in OTHER_GLYPHS:
                 drawings, rule = glyph_set(font, g, weight_locations(font), args.split_edges)
-                rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds))
+                rows.append(run_set(f"{Path(font).stem} {g}", drawings, rule, args.seeds, args.first_seed))
             summary(f"{Path(font).stem} glyphs", rows)
     if not args.no_speed:
         speed()
