@@ -75,6 +75,7 @@ MODULES=(
   "attachment|sfwidgets/geometry/correspondence/attachment.py|tests/test_correspond_attachment.py"
   "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
   "confidence|sfwidgets/geometry/correspondence/confidence.py|tests/test_correspond_confidence.py"
+  "dense|sfwidgets/geometry/correspondence/dense.py|tests/test_correspond_dense.py tests/test_correspond.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a
