@@ -56,7 +56,7 @@ MODULES=(
   "rendering|sfwidgets/geometry/rendering.py|tests/test_rendering.py tests/test_reliability_intrinsic.py"
   "registration|sfwidgets/geometry/registration.py|tests/test_registration.py tests/test_mutation_kills_registration.py"
   "svg_read|sfwidgets/geometry/svg_read.py|tests/test_svg_read.py tests/test_reliability_svg.py"
-  "svg_write|sfwidgets/geometry/svg_write.py|tests/test_svg_read.py tests/test_reliability_svg.py tests/test_reliability_data.py"
+  "svg_write|sfwidgets/geometry/svg_write.py|tests/test_svg_read.py tests/test_reliability_svg.py tests/test_reliability_data.py tests/test_morphing.py tests/test_reliability_args.py tests/test_mutation_kills_svg_write.py"
   "surrogate|sfwidgets/authoring/surrogate.py|tests/test_strategy_surrogate.py tests/test_authoring.py tests/test_surrogate_metric.py"
   "metric|sfwidgets/authoring/metric.py|tests/test_surrogate_metric.py"
   "projection|sfwidgets/ops/projection.py|tests/test_projection.py tests/test_mutation_kills_projection.py"
