@@ -51,8 +51,10 @@ def test_extra_style_keys_are_written_with_their_values():
 
 def test_a_width_alone_sets_the_height_by_the_aspect_and_rounds_to_hundredths():
     """`width` alone gives the height that keeps the viewBox's aspect (and `height` alone the
-    width), both rounded to 0.01 px. Kills drawing_to_svg__mutmut_10 (width alone writes no size)
-    and drawing_to_svg__mutmut_30 (height None: a TypeError)."""
+    width), both rounded to 0.01 px; without a title or size nothing but elements is written.
+    Kills drawing_to_svg__mutmut_10 (width alone writes no size), _15 (neither given: a TypeError),
+    _30 (height None: a TypeError), _35 (height rounded to 0.001) and _45 (`XXXX` text written
+    when there is no title)."""
     d = square()
     vx, vy, vw, vh = fitted_viewbox([d])
     root = ET.fromstring(drawing_to_svg(d, width=100.0))
@@ -62,13 +64,20 @@ def test_a_width_alone_sets_the_height_by_the_aspect_and_rounds_to_hundredths():
     assert float(root.get("width")) == round(50.0 * vw / vh, 2) and root.get("height") == "50"
     root = ET.fromstring(drawing_to_svg(d))
     assert root.get("width") is None and root.get("height") is None
+    assert all(not (el.text or "").strip() and not (el.tail or "").strip() for el in root.iter())
 
 
 def test_the_fitted_viewbox_pads_every_side_by_the_margin():
     """The viewBox starts `margin * largest side` left of and above the drawing and is that much
-    larger on each side. Kills fitted_viewbox__mutmut_20 (x padded to the right instead)."""
+    larger on each side, also for drawings smaller than 1 unit; a side of length 0 counts as 1e-9.
+    Kills fitted_viewbox__mutmut_20 (x padded to the right instead) and _15 (sides floored at 1
+    instead of 1e-9: a 0.2 x 0.1 drawing got a 1 x 1 box)."""
     d = square(shift=3.0)  # x in 3..33, y in 3..13: largest side 30
     assert fitted_viewbox([d], margin=0.1) == pytest.approx((0.0, 0.0, 36.0, 16.0))
+    tiny = Drawing([np.array([[0.1, 0.2], [0.3, 0.2], [0.3, 0.3]])])  # 0.2 x 0.1
+    assert fitted_viewbox([tiny], margin=0.1) == pytest.approx((0.08, 0.18, 0.24, 0.14))
+    flat = Drawing([np.array([[0.0, 5.0], [2.0, 5.0]])])  # no height: a floor of 1e-9, not 0
+    assert fitted_viewbox([flat], margin=0.0) == pytest.approx((0.0, 5.0, 2.0, 1e-9), rel=1e-12, abs=1e-15)
     root = ET.fromstring(drawing_to_svg(d))
     assert [float(v) for v in root.get("viewBox").split()] == pytest.approx([1.5, 1.5, 33.0, 13.0])
 
@@ -112,15 +121,15 @@ def test_animated_svg_size_repeat_and_per_curve_style():
     """The animated SVG: width as given and the height by the aspect, both rounded to 0.01 px;
     `loop=False` plays once (repeatCount 1), the default for ever; each curve keeps its own style
     and nothing but whitespace lies between the elements. Kills animated_svg__mutmut_50 (width
-    None), _60 (height rounded to whole px), _70 (repeatCount "XX1XX"), _80 (styles not zipped:
-    an unpacking error) and _100 (elements joined by `XX\\nXX`)."""
+    None), _55 (width rounded to 0.001), _60 (height rounded to whole px), _70 (repeatCount
+    "XX1XX"), _80 (styles not zipped: an unpacking error) and _100 (elements joined by `XX\\nXX`)."""
     frames = [square(0.0), square(1.0)]
     vx, vy, vw, vh = fitted_viewbox(frames)
-    text = animated_svg(frames, width=100.0, loop=False)
+    text = animated_svg(frames, width=100.126, loop=False)
     root = ET.fromstring(text)
-    assert root.get("width") == "100"
+    assert root.get("width") == "100.13"
     height = float(root.get("height"))
-    assert height == round(100.0 * vh / vw, 2) and height != round(height)
+    assert height == round(100.126 * vh / vw, 2) and height != round(height)
     assert [a.get("repeatCount") for a in root.iter(NS + "animate")] == ["1", "1"]
     assert {a.get("repeatCount") for a in ET.fromstring(animated_svg(frames)).iter(NS + "animate")} == {"indefinite"}
     assert root.find(NS + "polygon").get("stroke") == "currentColor"
@@ -136,8 +145,12 @@ def test_strip_refuses_a_cell_that_is_not_positive(cell):
         strip_elements([square()], cell=cell)
 
 
-def test_strip_refuses_zero_columns_naming_the_argument():
-    """Kills strip_elements__mutmut_30 (the error names None instead of `columns`)."""
+def test_strip_refuses_no_drawings_and_zero_columns_naming_the_argument():
+    """An empty strip and 0 columns are refused with messages that say what is wrong. Kills
+    strip_elements__mutmut_5 (the empty-strip message None), _30 (the error names None instead
+    of `columns`) and _35 (no lower bound: 0 columns divided by zero)."""
+    with pytest.raises(ValueError, match=r"^strip_svg needs at least one drawing$"):
+        strip_svg([])
     with pytest.raises(ValueError, match=r"^columns must be an integer >= 1, got 0$"):
         strip_elements([square()], columns=0)
 
