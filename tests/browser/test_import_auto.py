@@ -165,3 +165,15 @@ def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path)
     ]
     assert shown == unsure and any(unsure)
     assert cards.nth(2).locator(".sfw-unsure .sfw-unsure-note").count() == len(unsure[2])
+
+    # Undo last edit on the card: the strokes come back apart, matching runs again and the merge is
+    # proposed again
+    before = _sent(page)
+    card.locator("[data-testid='sfw-import-edits'] [data-action='undo_edit']").click()
+    _synced(page, before)
+    assert k.value("panel.session.curve_edits(2)") == []
+    assert card.locator("[data-testid='sfw-import-edits']").count() == 0
+    assert card.locator(".sfw-curve-row[data-file-curve]").count() == 7
+    assert box.is_visible() and box.get_attribute("data-count") == "1"
+    assert box.locator("[data-testid='sfw-import-apply-proposal']").get_attribute("data-kind") == "merge"
+    assert k.value("len(panel.session.left_out(2))") == 1
