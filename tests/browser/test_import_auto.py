@@ -96,7 +96,8 @@ def _two_strokes(d: sf.Drawing, c: int, at: int) -> sf.Drawing:
 @pytest.mark.viewport(1280, 800)
 def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path):
     """Three scrambled figures, the third's left arm in two strokes: Match automatically lists a merge
-    proposal, Apply carries it out, and then every curve is matched in all three drawings. Screenshots
+    proposal, Apply carries it out, and then every curve is matched in all three drawings; the card's
+    Undo last edit takes it back and the merge is proposed again. Screenshots
     go to build/screenshots: the listed proposal (import-proposals.png, and -dark in JupyterLab Dark)
     and the card after Apply (import-proposal-applied-dark.png)."""
     from sfwidgets.importing.curve_edits import kept_curves
