@@ -139,6 +139,7 @@ def test_composite_files_are_validated(tmp_path, make, cls):
             (lambda r: r["drawings"][3]["style"][0].update(fill=None), "drawing 3 curve 0: style"),
             (lambda r: r.update(max_level=13), "subset 0: max_level must be between 1 and 12"),
             (lambda r: r.update(strategy="greedy"), "unknown strategy"),
+            (lambda r: r.update(surrogate="kernel"), "subset 0: unknown surrogate 'kernel'"),
         ]
     else:
         edits += [
@@ -164,6 +165,25 @@ def test_composite_files_are_validated(tmp_path, make, cls):
             cls.load(path)
     path.write_text(json.dumps(raw))
     cls.load(path)
+
+
+def test_a_union_gives_every_subset_its_surrogate_and_saves_it(tmp_path):
+    """UnionFamily(surrogate=...) reaches every subset's Family, is saved and comes back on load; a
+    union file written before the field existed loads with the default it was authored with."""
+    u = UnionFamily(DRAWINGS, subsets=SUBSETS, max_level=LEVEL, oracle=RULE.check, surrogate="auto")
+    assert [f.surrogate for f in u.families] == ["auto"] * len(SUBSETS)
+    assert all(len(f._state.bases) == 2 for f in u.families)  # the simplex's and the drawings' metric
+    path = u.save(tmp_path / "u.json")
+    assert json.loads(path.read_text())["surrogate"] == "auto"
+    del u
+    assert [f.surrogate for f in UnionFamily.load(path).families] == ["auto"] * len(SUBSETS)
+    raw = json.loads(path.read_text())
+    raw.pop("surrogate")
+    path.write_text(json.dumps(raw))
+    journal_path(path).unlink(missing_ok=True)
+    assert {f.surrogate for f in UnionFamily.load(path).families} == {"simplex"}
+    with pytest.raises(ValueError, match="surrogate"):
+        UnionFamily(DRAWINGS, subsets=SUBSETS, max_level=LEVEL, surrogate="kernel")
 
 
 def test_a_failed_journal_write_takes_the_composite_answer_back(tmp_path):

@@ -66,6 +66,7 @@ def union_payload(u) -> tuple[dict, str]:
             "strategy": fam0.strategy,
             "seed": fam0.seed,
             "max_level": fam0.max_level,
+            "surrogate": fam0.surrogate,
             "order": u.order,
             "share_answers": u.share_answers,
             "members": [{"events": e} for e in st["member_events"]],
@@ -120,6 +121,7 @@ def build_union(cls, oracle, path: Path, raw: dict):
         names=raw["names"],
         order=raw["order"],
         share_answers=raw["share_answers"],
+        surrogate=raw.get("surrogate", "simplex"),
     )
     return obj, [m["events"] for m in members]
 

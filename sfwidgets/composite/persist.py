@@ -6,7 +6,8 @@ composite was made from, every member's answer history and the composite's own h
 
     union:   {"format": "sfwidgets.union", "version": 1, "drawings": [...], "names": [...],
               "subsets": [[0, 1, 2], ...], "rendering": {...}, "strategy", "seed", "max_level",
-              "order", "share_answers", "members": [{"events": [[id, legal], ...]}, ...],
+              "surrogate" (optional: "simplex" when absent), "order", "share_answers",
+              "members": [{"events": [[id, legal], ...]}, ...],
               "history": [[[member, id], ...], ...], "turn", "current", "history_sha256"}
     product: {"format": "sfwidgets.product", "version": 1, "parts": [<a family file's fields,
               its answer history as "events">, ...], "point_map": [[[part, point], ...], ...],
@@ -292,6 +293,7 @@ def member_file(raw: dict, drawings, names, events) -> dict:
             max_level=raw["max_level"],
             events=events,
             current=None,
+            surrogate=raw.get("surrogate", "simplex"),
         )
     )
 

@@ -89,7 +89,7 @@ class UnionFamily(CompositePersistence):
     drawings : n registered drawings (any n >= 2; more than six is the point).
     subsets : index tuples (2..6 distinct drawings each); every drawing must be in one.
         Default: `grouping.propose_subsets(drawings, max_size=max_size)`.
-    rendering, strategy, seed, oracle : as for `Family` (every subset gets them).
+    rendering, strategy, seed, oracle, surrogate : as for `Family` (every subset gets them).
     max_level : deepest level of every subset, the same for all so that they can be built at
         one level (default: `default_union_level`).
     names : names of the n drawings.
@@ -128,12 +128,13 @@ class UnionFamily(CompositePersistence):
         order: str = "least_settled",
         share_answers: bool = True,
         max_size: int = 4,
+        surrogate: str = "simplex",
         **kwargs,
     ):
         check_kwargs(
             "UnionFamily",
             kwargs,
-            "subsets, rendering, strategy, seed, oracle, max_level, names, order, share_answers, max_size",
+            "subsets, rendering, strategy, seed, oracle, max_level, names, order, share_answers, max_size, surrogate",
         )
         super().__init__()
         drawings, self._points = check_example_drawings(drawings)
@@ -164,6 +165,7 @@ class UnionFamily(CompositePersistence):
                 oracle=oracle,
                 max_level=max_level,
                 names=[self.names[i] for i in s],
+                surrogate=surrogate,
             )
             for s in self.subsets
         ]
