@@ -31,7 +31,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_labelling import held_out  # noqa: E402
+from bench_labelling import append_rows, held_out, rows_done  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
 from sfwidgets.authoring.cutting import cut_complex  # noqa: E402
@@ -138,18 +138,14 @@ def main() -> None:
     sets = args.sets or [m for m in sf.examples.names() if len(sf.examples.load(m).drawings) >= 4]
     path = Path(args.rows)
     path.parent.mkdir(parents=True, exist_ok=True)
-    done = set()
-    if path.exists():
-        done = {(r["set"], r["seed"]) for r in map(json.loads, path.read_text().splitlines()) if r}
+    done = rows_done(path, "set", "seed")
     for seed in args.seeds:  # seed by seed: a stopped run has every set at the first seeds
         for name in sets:
             if (name, seed) in done:
                 continue
             t0 = time.process_time()
             got = session(name, seed, sorted(args.budgets))
-            with path.open("a") as log:
-                for r in got:
-                    log.write(json.dumps(r) + "\n")
+            append_rows(path, got)
             last = got[-1]
             print(
                 f"{name} seed {seed} ({time.process_time() - t0:.0f} s CPU) at {last['budget']}: "

@@ -415,6 +415,20 @@ def tables_of(path: Path, budgets=None) -> None:
     print_tables(summary, cfg["sets"], cfg["strategies"], budgets)
 
 
+def rows_done(path: Path, *keys: str) -> set:
+    """The (keys...) of every row already in the rows file at `path` (empty when there is none)."""
+    if not path.exists():
+        return set()
+    return {tuple(r[k] for k in keys) for r in map(json.loads, path.read_text().splitlines()) if r}
+
+
+def append_rows(path: Path, rows) -> None:
+    """Append one session's rows to the rows file at `path`, one JSON object a line (a stopped run keeps them)."""
+    with path.open("a") as log:
+        for r in rows:
+            log.write(json.dumps(r) + "\n")
+
+
 def read_rows(path: Path, budgets) -> list[dict]:
     """Rows of earlier sessions in a rows file (one JSON row a line), of the sessions that were
     scored at every one of `budgets` (their rows at those budgets only)."""

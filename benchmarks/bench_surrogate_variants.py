@@ -49,7 +49,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_labelling import curve_row, held_out, questions_to  # noqa: E402
+from bench_labelling import append_rows, curve_row, held_out, questions_to, rows_done  # noqa: E402
 from foreign_families import load_set, use_font_dir  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
@@ -251,9 +251,7 @@ def main() -> None:
     sets = args.sets or [m for m in sf.examples.names() if len(sf.examples.load(m).drawings) >= 4]
     path = Path(args.rows)
     path.parent.mkdir(parents=True, exist_ok=True)
-    done = set()
-    if path.exists():
-        done = {(r["set"], r["variant"], r["seed"]) for r in map(json.loads, path.read_text().splitlines()) if r}
+    done = rows_done(path, "set", "variant", "seed")
     # seed by seed: a stopped run has every set and variant at the first seeds
     tasks = [
         (name, v, seed, sorted(args.budgets))
@@ -265,9 +263,7 @@ def main() -> None:
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         for future in as_completed([pool.submit(session, t) for t in tasks]):
             got = future.result()
-            with path.open("a") as log:
-                for r in got:
-                    log.write(json.dumps(r) + "\n")
+            append_rows(path, got)
             last = got[-1]
             print(
                 f"{last['set']} {last['variant']} seed {last['seed']} ({last['session_cpu_s']:.0f} s CPU) at "
