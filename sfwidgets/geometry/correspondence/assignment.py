@@ -17,6 +17,7 @@ from scipy.optimize import linear_sum_assignment
 from ..drawing import Drawing
 from .attachment import Ends, attachment_costs, ends
 from .confidence import assignment_regret
+from .roundness import dense_turns, turn_pinning
 from .sampling import resample_even
 
 __all__ = [
@@ -58,6 +59,7 @@ class CurveSet:
     scale: float  # spread in the drawing's coordinates
     styles: np.ndarray  # (n_curves,) one integer per distinct (stroke, fill) pair across all drawings
     ends: Ends  # where the ends of open curves touch the other curves
+    pinning: np.ndarray  # (n_curves,) how firmly each curve's shape pins its own turn (:mod:`.roundness`)
 
 
 @dataclass
@@ -74,6 +76,7 @@ class PairMatch:
     leftover: list[int]  # b's curves matched to no curve of a
     residual: float  # mean cost of the matched pairs
     regret: np.ndarray | None = None  # (n_a,) extra cost of the cheapest whole matching without this pair
+    dense_turn: np.ndarray | None = None  # (n_a,) whole turn (radians) the dense matching lays b's curve at
 
 
 def prepare(drawing: Drawing) -> CurveSet:
@@ -88,7 +91,16 @@ def prepare(drawing: Drawing) -> CurveSet:
     styles = np.array([hash((st.get("stroke"), st.get("fill"))) for st in drawing.style], dtype=np.int64)
     closed = np.array(drawing.closed, dtype=bool)
     normalised = (samples - centre) / scale
-    return CurveSet(normalised, lengths / lengths.sum(), closed, centre, scale, styles, ends(normalised, closed))
+    return CurveSet(
+        normalised,
+        lengths / lengths.sum(),
+        closed,
+        centre,
+        scale,
+        styles,
+        ends(normalised, closed),
+        turn_pinning(normalised, closed),
+    )
 
 
 def _length(points: np.ndarray, closed: bool) -> float:
@@ -180,13 +192,16 @@ def pair_costs(
     return cost, flip.astype(bool), shift / m, pair_turn
 
 
-def _procrustes_rotations(a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, shift) -> list[np.ndarray]:
+def _procrustes_rotations(
+    a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, shift, upright: float = UPRIGHT, pinned: bool = False
+) -> list[np.ndarray]:
     """Rotations that lay the shapes of b's matched curves (oriented, started, each about its
     centroid) on a's: the drawing's orientation read from its curves, not from where they sit.
 
     Two candidates: all curves alike, and robust (iteratively reweighted: a curve whose own best
     turn is far from the drawing's, a limb that swung, counts less, so the parts that keep their
-    pose, a torso, set the turn). The caller keeps the one the curve costs prefer.
+    pose, a torso, set the turn). The caller keeps the one the curve costs prefer. ``pinned``
+    weights each curve by its pinning too (a circle's coarse start says nothing of the turn).
     """
     rows = np.nonzero(partner >= 0)[0]
     if len(rows) == 0:
@@ -199,21 +214,22 @@ def _procrustes_rotations(a: CurveSet, b: CurveSet, geo: Shapes, partner, flip, 
     pa = a.samples[rows] - a.samples[rows].mean(axis=1, keepdims=True)
     per_curve = np.einsum("rmi,rmj->rij", pb, pa)  # (r, 2, 2): each curve's own cross-covariance
     own = np.arctan2(per_curve[:, 0, 1] - per_curve[:, 1, 0], per_curve[:, 0, 0] + per_curve[:, 1, 1])
-    weight = np.ones(len(per_curve))
+    base = np.minimum(a.pinning[rows], b.pinning[partner[rows]]) if pinned else np.ones(len(rows))
+    weight = base
     found = []
     for _ in range(ROBUST_ROUNDS):
-        r = _rotation_of((weight[:, None, None] * per_curve).sum(axis=0))
+        r = _rotation_of((weight[:, None, None] * per_curve).sum(axis=0), upright)
         found.append(r)
         away = np.angle(np.exp(1j * (own - np.arctan2(r[1, 0], r[0, 0]))))
-        weight = 1.0 / (1.0 + (away / ROBUST_TURN) ** 2)
+        weight = base / (1.0 + (away / ROBUST_TURN) ** 2)
     return [found[0], found[-1]]
 
 
-def _rotation_of(h: np.ndarray) -> np.ndarray:
+def _rotation_of(h: np.ndarray, upright: float = UPRIGHT) -> np.ndarray:
     """The rotation R maximising trace(R h), pulled towards no turn."""
     # Found drawings are mostly upright: a prior towards no turn (adds UPRIGHT * |h| * cos(angle)),
     # so round curves, whose start and turn trade off, keep the turn the rest of the drawing allows.
-    h = h + 0.5 * UPRIGHT * np.linalg.svd(h, compute_uv=False).sum() * np.eye(2)
+    h = h + 0.5 * upright * np.linalg.svd(h, compute_uv=False).sum() * np.eye(2)
     u, _, vt = np.linalg.svd(h)
     r = (u @ vt).T
     if np.linalg.det(r) < 0:  # a rotation, never a mirror
@@ -263,7 +279,22 @@ def match_pair(a: CurveSet, b: CurveSet, rotation: np.ndarray | None = None, rou
     ends = [_refine(a, b, geo, costs, r, rounds) for costs, r in close]
     costs, r = min(ends, key=lambda e: _assigned_cost(e[0][0]))
     cost, flip, shift, turn = costs  # at the turn r and the attachments of its assignment
-    return _summarise(cost, flip, shift, turn, _assign(cost), r)
+    match = _summarise(cost, flip, shift, turn, _assign(cost), r)
+    match.dense_turn = _dense_turns(a, b, geo, match)
+    return match
+
+
+def _dense_turns(a: CurveSet, b: CurveSet, geo: Shapes, match: PairMatch) -> np.ndarray:
+    """Each matched curve's whole turn for the dense matching: barely pinned curves led towards the
+    pinned curves' turn where those agree (:func:`.roundness.dense_turns`)."""
+    rows = np.nonzero(match.partner >= 0)[0]
+    out = match.turn + _angle(match.rotation)
+    if len(rows) == 0:
+        return out
+    free = _procrustes_rotations(a, b, geo, match.partner, match.flip, match.shift, upright=0.0, pinned=True)[-1]
+    pinning = np.minimum(a.pinning[rows], b.pinning[match.partner[rows]])
+    out[rows] = dense_turns(out[rows], _angle(free), pinning, a.lengths[rows])
+    return out
 
 
 def _refine(a: CurveSet, b: CurveSet, geo: Shapes, costs, r: np.ndarray, rounds: int):
