@@ -161,3 +161,35 @@ def test_a_corner_turns_over_a_few_samples():
     turn = features(rectangle, True, np.eye(2))["turn"]
     assert turn.sum() == pytest.approx(2 * np.pi)
     assert turn.max() == pytest.approx(0.399 * np.pi / 2, abs=0.01)
+
+
+def _limb(bend_degrees, elbow, counts, rng):
+    """An open polyline of length 1, straight to its elbow at arc fraction ``elbow`` and bent there by
+    ``bend_degrees``; ``counts`` points (upper part, forearm, both ends included) at uneven spacing."""
+    turn = np.radians(bend_degrees)
+    t_upper, t_fore = (np.concatenate([[0.0], np.sort(rng.uniform(0.0, 1.0, n - 2)), [1.0]]) for n in counts)
+    upper = t_upper[:, None] * elbow * np.array([1.0, 0.0])
+    fore = upper[-1] + t_fore[1:, None] * (1.0 - elbow) * np.array([np.cos(turn), np.sin(turn)])
+    return np.vstack([upper, fore])
+
+
+def _least_squares_turn(a, b):
+    """The rotation that lays b's even samples best onto a's (as the assignment turns a matched curve)."""
+    sa, sb = (resample_even(c, False, DENSE) for c in (a, b))
+    sa, sb = sa - sa.mean(axis=0), sb - sb.mean(axis=0)
+    angle = np.arctan2((sb[:, 0] * sa[:, 1] - sb[:, 1] * sa[:, 0]).sum(), (sb * sa).sum())
+    return np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+
+
+@pytest.mark.parametrize("bend_a, bend_b", [(60, -13), (-85, 60), (30, -30), (120, -100), (45, 20)])
+def test_an_elbow_bent_the_other_way_stays_paired_with_its_counterpart(bend_a, bend_b):
+    # the figure sets' limbs: the elbow at the same arc fraction in every pose, bent either way; the
+    # truth is uniform in arc length. A squared turning difference paid less for passing two elbows
+    # bent opposite ways by each other (a^2 + b^2) than for pairing them ((a - b)^2): the path ran 3 %
+    # off the diagonal over the middle of the limb. Different point counts and spacing on each side.
+    rng = np.random.default_rng(5)
+    a = _limb(bend_a, 0.46, (10, 14), rng)
+    b = _limb(bend_b, 0.46, (17, 21), rng)
+    fa, fb = features(a, False, np.eye(2)), features(b, False, _least_squares_turn(a, b))
+    _, match = warp_batch(cost_batch([(fa, fb)]), np.array([False]))
+    assert np.abs(match[0] / (DENSE - 1) - np.linspace(0.0, 1.0, DENSE)).max() < 0.005

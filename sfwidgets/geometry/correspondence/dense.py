@@ -3,10 +3,15 @@
 Both curves are resampled evenly (``DENSE`` samples); the local cost of pairing sample i of the
 reference with sample j of the other curve compares their directions of travel, their turning
 (so corners, curvature extrema and inflections line up) and their positions relative to the
-curve. A monotone path through the (i, j) grid with local slopes between 1/3 and 3 minimises
-the summed cost (dynamic time warping with slope limits, cf. Sebastian, Klein & Kimia 2003,
-"On aligning curves"). Every row of the grid depends only on the three rows before it, so a
-whole batch of curve pairs and start-point candidates is solved at once, one numpy step a row.
+curve. The turning is compared by its absolute difference, a metric: pairing a corner with one
+turning the other way never costs more than passing both by on straight stretches, so an elbow
+bent one way in one drawing and the other way in the next stays paired with its counterpart (a
+squared difference, a^2 + b^2 + 2|ab| against a^2 + b^2 for the detour, pushed such a path a few
+samples off the diagonal over the whole limb). A monotone path through the (i, j) grid with
+local slopes between 1/3 and 3 minimises the summed cost (dynamic time warping with slope
+limits, cf. Sebastian, Klein & Kimia 2003, "On aligning curves"). Every row of the grid
+depends only on the three rows before it, so a whole batch of curve pairs and start-point
+candidates is solved at once, one numpy step a row.
 The path is a staircase of whole samples (about 1 % of a curve each); a short moving average
 along it (``PATH_SMOOTHING``) places each matched position between samples.
 """
@@ -21,7 +26,7 @@ __all__ = ["DENSE", "features", "smooth_path", "warp_batch"]
 
 DENSE = 96  # samples per curve for the dense matching
 W_TANGENT = 1.0  # 1 - cos(difference of travel directions)
-W_TURN = 4.0  # squared difference of (smoothed) turning angles, radians
+W_TURN = 0.5  # absolute difference of (smoothed) turning angles, radians: a metric (see the module docstring)
 W_POSITION = 2.0  # squared distance of positions relative to the curve, in curve lengths
 SLOPE_PENALTY = 0.02  # extra cost of each step off the diagonal: keeps arc length where features are silent
 PATH_SMOOTHING = 3  # matched positions averaged over 2 * 3 + 1 rows (triangular weights): sub-sample positions
@@ -42,7 +47,7 @@ def features(points: np.ndarray, closed: bool, rotation: np.ndarray) -> dict:
 def _costs(fa: dict, fb: dict) -> np.ndarray:
     """(n, n) local cost of pairing sample i of a with sample j of b (b already started and turned)."""
     tan = 1.0 - np.cos(fa["tan"][:, None] - fb["tan"][None, :])
-    turn = (fa["turn"][:, None] - fb["turn"][None, :]) ** 2
+    turn = np.abs(fa["turn"][:, None] - fb["turn"][None, :])
     pos = ((fa["pos"][:, None, :] - fb["pos"][None, :, :]) ** 2).sum(axis=2)
     return W_TANGENT * tan + W_TURN * turn + W_POSITION * pos
 
