@@ -193,3 +193,19 @@ def test_an_elbow_bent_the_other_way_stays_paired_with_its_counterpart(bend_a, b
     fa, fb = features(a, False, np.eye(2)), features(b, False, _least_squares_turn(a, b))
     _, match = warp_batch(cost_batch([(fa, fb)]), np.array([False]))
     assert np.abs(match[0] / (DENSE - 1) - np.linspace(0.0, 1.0, DENSE)).max() < 0.005
+
+
+def test_the_turning_cost_obeys_the_triangle_inequality():
+    # pairing two samples through a third never beats pairing them directly (turns of either sign,
+    # directions and positions alike): so passing two unlike corners by each other onto straight
+    # stretches (turn 0) never pays less than pairing them; a squared difference breaks this
+    rng = np.random.default_rng(3)
+    turns = np.concatenate([rng.uniform(-1.5, 1.5, DENSE - 1), [0.0]])
+    flat = {"pos": np.zeros((DENSE, 2)), "tan": np.zeros(DENSE)}
+    grid = cost_batch([({**flat, "turn": turns}, {**flat, "turn": turns})])[0]
+    through = grid[:, :, None] + grid[None, :, :]  # [x, y, z]: x to y, then y to z
+    excess = grid[:, None, :] - through  # [x, y, z]: direct x to z minus the way through y
+    assert excess.max() <= 1e-12
+    zero = DENSE - 1  # the straight sample: an elbow of +a and one of -b cost |a| + |b| paired
+    opposite = (turns[:, None] > 0) & (turns[None, :] < 0)
+    np.testing.assert_allclose(grid[opposite], (grid[:, zero][:, None] + grid[zero][None, :])[opposite], atol=1e-12)
