@@ -15,6 +15,8 @@ and every anchor stays on the same point of the drawing.
 
 from __future__ import annotations
 
+import contextlib
+import copy
 import math
 from dataclasses import dataclass
 
@@ -24,15 +26,17 @@ from ..checks import is_int
 from ..geometry.correspondence.fixes import cut, join_plan, joined
 from ..geometry.correspondence.sampling import vertex_fractions
 from ..geometry.drawing import Drawing
-from .anchors import Anchor
+from .anchors import Anchor, anchor_views
 from .report import plural, quoted
 from .sources import Source
+from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step, step_json
 
 __all__ = [
     "ACTIONS",
     "CurveEdits",
     "check_record",
     "edit_text",
+    "undo_text",
     "edited",
     "kept_curves",
     "remap_for",
@@ -105,6 +109,28 @@ def edit_text(record: dict) -> str:
     if record["action"] == "split":
         return f"split file curve {record['curve']} at {record['at']:.0%} of its length"
     return f"dropped file curve {record['curve']}"
+
+
+def undo_text(names, drawing: int, result: dict) -> str:
+    """What `CurveEdits.undo_edit` did (its ``result`` for ``drawing``), in plain words."""
+    words = f"Undid the last edit of {names[drawing]}: {edit_text(result)}."
+    undone = list(result["undone"])
+    undone.pop(next(i for i, (k, _) in enumerate(undone) if k == drawing))  # the drawing's own last edit
+    others = [f"{names[k]}: {edit_text(r)}" for k, r in undone]
+    if others:
+        words += f" Undone with it (made by the same step): {'; '.join(others)}."
+    if result["restored"]:
+        words += " The curve order, directions, starts and anchors are as they were before."
+    else:
+        words += " The curves changed since, so the anchors were carried back along the curves."
+    gone = result["anchors_removed"]
+    if gone:
+        which = ", ".join(map(str, gone))
+        words += (
+            f" {'Anchors' if len(gone) > 1 else 'Anchor'} {which}, placed after the edit, "
+            f"{'were' if len(gone) > 1 else 'was'} removed: not on one curve in every drawing any more."
+        )
+    return words
 
 
 def edited(d: Drawing, record: dict) -> Drawing:
@@ -254,14 +280,17 @@ def apply_remap(src: Source, anchors: list[Anchor], remap: Remap, after: Drawing
 class CurveEdits:
     """Merge, split and drop file curves of an ImportSession's drawings; saved with it, undone last first.
 
-    A mixin over the session's ``_sources``, ``_anchors``, ``_source(k)``, ``leave_out`` and
-    ``_changed()`` (set up by ``session.ImportSession``). Each method returns where every file
-    curve of the drawing went (old index -> new index), so that several edits named by the old
-    indices can be made one after the other.
+    A mixin over the session's ``_sources``, ``_anchors``, ``_next_anchor``, ``_steps``, ``_step``,
+    ``_source(k)``, ``leave_out`` and ``_changed()`` (set up by ``session.ImportSession``). Each
+    method returns where every file curve of the drawing went (old index -> new index), so that
+    several edits named by the old indices can be made one after the other.
     """
 
     _sources: list[Source]
     _anchors: list[Anchor]
+    _next_anchor: int
+    _steps: list[Step]  # undo steps, oldest first (`undo_steps`)
+    _step: Step | None  # the step being made
 
     def merge_curves(self, drawing: int, first: int, second: int) -> dict[int, int]:
         """Join open file curves ``first`` and ``second`` at their nearest ends, ``first``'s direction kept.
@@ -294,14 +323,34 @@ class CurveEdits:
         return sorted(self._source(drawing).dropped)
 
     def undo_edit(self, drawing: int) -> dict:
-        """Undo the drawing's last edit; returns its record.
+        """Undo the drawing's last edit; returns its record, with ``restored``, ``undone`` and ``anchors_removed``.
 
-        The curves come back as they were; the arrangement and anchors are moved back onto them
-        (a curve that was in use before a merge or drop is used again at its old place).
+        The curves come back as they were. When the session's curves are still the ones the edit's
+        step left (no drawing added, removed or edited since), the whole step is undone
+        (``restored`` True): every edit made with it (Apply all's, in every drawing; ``undone`` lists
+        them as [drawing, record], last first), and the arrangement and anchors come back exactly as
+        they were before it (ids and list order too). Changes of the arrangement made since are
+        undone with it; anchors placed since are moved back along the curves and kept while their
+        points sit on one curve in every drawing, the others are removed (``anchors_removed``: the
+        numbers they were shown with). Otherwise (``restored`` False) only this edit is undone and
+        the arrangement and anchors are moved back onto its curves (a curve that was in use before a
+        merge or drop is used again at its old place).
         """
         src = self._source(drawing)
         if not src.edits:
             raise ValueError(f"{quoted(src.name)} has no curve edits to undo")
+        n = len(src.edits)
+        mine = [s for s in self._steps if s.made.get(src.uid) == n and s.counts.get(src.uid, n) < n]
+        if mine and fits(mine[-1], self._sources):
+            out = self._undo_step(mine[-1], src)
+        else:
+            record = self._undo_one(src)
+            out = dict(record, restored=False, undone=[[int(drawing), dict(record)]], anchors_removed=[])
+        self._prune_steps()
+        self._changed(arrangement=True)
+        return out
+
+    def _undo_one(self, src: Source) -> dict:
         record = src.edits[-1]
         if record["action"] == "drop":
             c = record["curve"]
@@ -313,8 +362,83 @@ class CurveEdits:
             apply_remap(src, self._anchors, remap_for(src, src.drawing, before, record, undo=True), before)
             src.dropped = dropped
         src.edits.pop()
-        self._changed(arrangement=True)
         return dict(record)
+
+    def _undo_step(self, step: Step, asked: Source) -> dict:
+        """Undo every edit of ``step`` and put its copy of the arrangement and anchors back."""
+        labels = {a.id: i + 1 for i, a in enumerate(self._anchors)}
+        later = [a for a in self._anchors if a.id >= step.end_id]
+        undone = []
+        for k, src in enumerate(self._sources):
+            count = step.counts[src.uid]
+            if len(src.edits) > count:
+                while len(src.edits) > count:  # last first, carrying the later anchors back along the curves
+                    record = src.edits[-1]
+                    if record["action"] != "drop":
+                        before, _, _ = replay(src.original, src.edits[:-1], src.name)
+                        apply_remap(src, later, remap_for(src, src.drawing, before, record, undo=True), before)
+                    undone.append([k, dict(src.edits.pop())])
+                src.drawing, src.dropped, _ = replay(src.original, src.edits, src.name)
+            src.order, src.flipped, src.start, src.matched = copy.deepcopy(step.arrangement[src.uid])
+        views = anchor_views(later, self._sources)
+        fit = [v["curve"] is not None and all(e is not None for e in v["points"]) for v in views]
+        self._anchors = [Anchor(a.id, dict(a.at)) for a in step.anchors] + [a for a, ok in zip(later, fit) if ok]
+        self._steps.remove(step)
+        record = next(r for k, r in undone if self._sources[k] is asked)
+        removed = [labels[a.id] for a, ok in zip(later, fit) if not ok]
+        return dict(record, restored=True, undone=undone, anchors_removed=removed)
+
+    def _prune_steps(self) -> None:
+        """Forget the steps that can no longer be undone exactly (their edits were taken back, or a drawing
+        they knew was removed)."""
+        uids = tuple(s.uid for s in self._sources)
+        count = {s.uid: len(s.edits) for s in self._sources}
+        self._steps = [s for s in self._steps if s.uids == uids and all(s.made[u] <= count[u] for u in uids)]
+
+    @contextlib.contextmanager
+    def edit_step(self):
+        """Make the curve edits inside (and whatever follows them: Apply matches again) one undo step.
+
+        Undoing any of its edits with `undo_edit` undoes them all and gives back the arrangement and
+        anchors as they were when the step began. Steps do not nest: an inner one joins the outer.
+        """
+        if self._step is not None:
+            yield
+            return
+        step = start_step(self._sources, self._anchors)
+        self._step = step
+        try:
+            yield
+        finally:
+            self._step = None
+            step.made = {s.uid: len(s.edits) for s in self._sources}
+            step.end_id = self._next_anchor
+            if tuple(s.uid for s in self._sources) == step.uids and step.edited():
+                self._steps.append(step)
+
+    def undo_steps_json(self, sources: list[Source]) -> list[dict]:
+        """The undo steps as saved (by index of ``sources``, the saved drawings)."""
+        self._prune_steps()
+        return [d for d in (step_json(s, sources) for s in self._steps) if d is not None]
+
+    def restore_undo_steps(self, anchor_ids, next_anchor, steps, where: str) -> None:
+        """Give the anchors their saved ids and read the saved undo steps (after the anchors are restored)."""
+        ids = check_anchor_ids(anchor_ids, len(self._anchors), where)
+        if not (is_int(next_anchor) and next_anchor >= 0):
+            raise ValueError(f"{where}: next_anchor should be a non-negative int, got {next_anchor!r}")
+        if not isinstance(steps, list):
+            raise ValueError(f"{where}: undo should be a list of steps, got {type(steps).__name__}")
+        for a, i in zip(self._anchors, ids):
+            a.id = i
+        srcs = self._sources
+
+        def drawing_after(k: int, n: int) -> Drawing:
+            return replay(srcs[k].original, srcs[k].edits[:n], srcs[k].name)[0]
+
+        self._steps = [read_step(d, srcs, drawing_after, f"{where}: undo[{i}]") for i, d in enumerate(steps)]
+        self._next_anchor = max([int(next_anchor), *(i + 1 for i in ids), *(s.end_id for s in self._steps)])
+        self._prune_steps()
+        self._changed()
 
     def restore_edits(self, drawing: int, records) -> None:
         """Carry out saved edit records on the drawing as read (before its arrangement and anchors are restored)."""
@@ -324,6 +448,10 @@ class CurveEdits:
         self._changed(arrangement=True)
 
     def _edit(self, drawing: int, record: dict) -> dict[int, int]:
+        with self.edit_step():
+            return self._edit_now(drawing, record)
+
+    def _edit_now(self, drawing: int, record: dict) -> dict[int, int]:
         src = self._source(drawing)
         rec = check_record(src.drawing, src.dropped, record, src.name)
         n = len(src.drawing.curves)

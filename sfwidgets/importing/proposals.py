@@ -5,7 +5,9 @@ Match automatically gave on this session) into the session's curve edits (`curve
 saved with it, undone with ``undo_edit``) and matches again with ``match_again``. Matching
 again keeps what the author did: every position whose curves no edit changed keeps its curves,
 flips, starts and anchors; only the curves the edits changed, and curves newly matched in every
-drawing, are arranged (and anchored) as the new correspondence says.
+drawing, are arranged (and anchored) as the new correspondence says. The edits and the matching
+are one undo step (``session.edit_step``): ``undo_edit`` gives back the arrangement and anchors as
+they were before; ``find_again`` then lists the proposals again without changing the session.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from ..geometry.correspondence import Correspondence, Proposal, ProposalError, a
 from .automatic import arrange_groups, file_groups, matching_inputs
 from .report import quoted
 
-__all__ = ["apply_found_proposals", "match_again", "is_current", "touched_by"]
+__all__ = ["apply_found_proposals", "match_again", "find_again", "is_current", "touched_by"]
 
 
 def is_current(session, c: Correspondence) -> bool:
@@ -76,7 +78,7 @@ def apply_found_proposals(session, c: Correspondence, proposals: Sequence[Propos
     _, files = matching_inputs(session)
     now = [{f: f for f in range(len(session.source_drawing(k).curves))} for k in range(len(session))]
     touched: list[set[int]] = [set() for _ in range(len(session))]
-    with session.batch():
+    with session.edit_step(), session.batch():  # one undo step: the edits and the matching after them
         for p in proposals:
             k, curves = _target(p, c)
             fc = [now[k][files[k][i]] for i in curves]
@@ -95,6 +97,13 @@ def apply_found_proposals(session, c: Correspondence, proposals: Sequence[Propos
             now[k] = {old: moved[cur] for old, cur in now[k].items() if cur in moved}
             touched[k] = {moved[t] for t in touched[k] if t in moved} | new
         return match_again(session, touched, **c.options)
+
+
+def find_again(session, **options) -> Correspondence:
+    """What Match automatically finds on the session as it is, without changing the session (its
+    proposals fit the session's curves: after an undo gave the arrangement back, they are listed again)."""
+    drawings, _ = matching_inputs(session)
+    return correspond(drawings, names=session.names, **options)
 
 
 def touched_by(record: dict) -> set[int]:

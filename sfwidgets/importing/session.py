@@ -60,6 +60,8 @@ class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
         self._anchors: list[Anchor] = []
         self._next_uid = 0
         self._next_anchor = 0
+        self._steps = []  # undo steps of the curve edits (`curve_edits.CurveEdits.edit_step`)
+        self._step = None
         self._ppc = None
         self._held = None
         self._preview: tuple[int, Preview] | None = None  # (version, preview) of the last registration
@@ -425,7 +427,7 @@ class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
     # ------------------------------------------------------------------ plain data and file
     def to_dict(self) -> dict:
         """The whole session as JSON-ready data (files as SVG text)."""
-        return state_dict(self._sources, self._anchors, self.tolerance, self._ppc)
+        return state_dict(self._sources, self._anchors, self.tolerance, self._ppc, self, self._next_anchor)
 
     @classmethod
     def from_dict(cls, data: dict, where: str = "import state") -> ImportSession:

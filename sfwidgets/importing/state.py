@@ -3,7 +3,9 @@
 `state_dict` writes a session's sources (files as SVG text), arrangement and anchors as JSON-ready
 data; `restore_session` rebuilds a session from it through the session's own methods, so a
 saved state passes every check a user's call does, and a bad field is named. A source's curve
-edits (``"edits"``, version 2) are replayed on the file as read before its arrangement is set. `write_state` and
+edits (``"edits"``, version 2) are replayed on the file as read before its arrangement is set; the
+undo steps (``"undo"``, with the anchors' ids, also version 2: older readers ignore them) let an
+undo after a reload give back the arrangement and anchors as they were before the edit. `write_state` and
 `read_state` keep it on disk (atomic write, bounded read).
 """
 
@@ -32,8 +34,14 @@ def import_state_path(path) -> Path:
     return path if path.name.endswith(".import.json") else path.with_name(path.name + ".import.json")
 
 
-def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: float, points_per_curve) -> dict:
-    """A session's state as JSON-ready data (undecodable files are not kept: there is no text to keep)."""
+def state_dict(
+    sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: float, points_per_curve, undo=None, next_anchor=0
+) -> dict:
+    """A session's state as JSON-ready data (undecodable files are not kept: there is no text to keep).
+
+    ``undo`` (the session) gives its undo steps (``undo_steps_json``); when there are any, the anchors'
+    ids (``anchor_ids``, ``next_anchor``) are saved too, since the steps name anchors by id.
+    """
     items = []
     kept = [s for s in sources if s.svg is not None or s.data is not None]
     for s in kept:
@@ -49,7 +57,7 @@ def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: 
             item["matched"] = [[c, j, f, st] for c, (j, f, st) in sorted(s.matched.items())]
         items.append(item)
     rows = [[list(a.at[s.uid]) if s.uid in a.at else None for s in kept] for a in anchors]
-    return {
+    out = {
         "format": FORMAT,
         "version": VERSION if any("edits" in item for item in items) else 1,
         "tolerance": tolerance,
@@ -57,6 +65,10 @@ def state_dict(sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: 
         "sources": items,
         "anchors": rows,
     }
+    steps = [] if undo is None else undo.undo_steps_json(kept)
+    if steps:  # version 2 readers before undo steps ignore these keys
+        out.update(anchor_ids=[a.id for a in anchors], next_anchor=int(next_anchor), undo=steps)
+    return out
 
 
 def restore_session(cls, data: dict, where: str):
@@ -107,6 +119,11 @@ def restore_session(cls, data: dict, where: str):
             fail(f"anchors[{j}] should have one entry per source ({len(session)})")
         try:
             session.restore_anchor(row, where=f"anchors[{j}]")
+        except (TypeError, ValueError, IndexError) as e:
+            fail(str(e))
+    if "undo" in data:
+        try:
+            session.restore_undo_steps(data.get("anchor_ids"), data.get("next_anchor"), data["undo"], "undo")
         except (TypeError, ValueError, IndexError) as e:
             fail(str(e))
     return session

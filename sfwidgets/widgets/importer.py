@@ -23,8 +23,8 @@ import traitlets
 
 from ..importing import CURVE_COLORS, ImportSession
 from ..importing.automatic import match_automatically, matching_inputs, unsure_file_curves
-from ..importing.curve_edits import edit_text
-from ..importing.proposals import apply_found_proposals, is_current, match_again, touched_by
+from ..importing.curve_edits import edit_text, undo_text
+from ..importing.proposals import apply_found_proposals, find_again, is_current, match_again, touched_by
 from . import _assets
 from ._base import HandlesMessages, OpensWithFullState, check_kwargs, log
 from ._family_maker import FamilyMaker, issue_json
@@ -184,8 +184,7 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         elif kind == "use":
             session.use(k, curve)
         elif kind == "undo_edit":
-            record = self._panel.undo_edit(k)
-            self.status = f"Undid the last edit of {session.names[k]}: {edit_text(record)}."
+            self.status = undo_text(session.names, k, self._panel.undo_edit(k))
             return
         self.status = ""
 
@@ -308,18 +307,25 @@ class ImportPanel(FamilyMaker, widgets.VBox):
         return found
 
     def undo_edit(self, drawing: int) -> dict:
-        """Undo the last curve edit of ``drawing`` (the Undo button of its card); returns the edit's record.
+        """Undo the last curve edit of ``drawing`` (the Undo button of its card); returns the edit's record
+        (``ImportSession.undo_edit``: with ``restored``, ``undone`` and ``anchors_removed``).
 
-        After an automatic match the curves it gives back are matched again (so the proposal
-        shows again); everything else stays as it is.
+        An edit Apply made is undone with the others of the same Apply (Apply all: in every drawing)
+        and the matching after it: the arrangement and anchors come back as they were before Apply,
+        and the proposals are listed again. When that is not possible any more (another drawing was
+        edited since), only this edit is undone and, after an automatic match, the curves it gives
+        back are matched again.
         """
         record = self.session.undo_edit(drawing)
         c = self.correspondence_found
         readable = all(self.session.source_drawing(k) is not None for k in range(len(self.session)))
         if c is not None and readable:
-            touched = [set() for _ in range(len(self.session))]
-            touched[drawing] = touched_by(record)
-            self._found(match_again(self.session, touched, **c.options))
+            if record["restored"]:
+                self._found(find_again(self.session, **c.options))
+            else:
+                touched = [set() for _ in range(len(self.session))]
+                touched[drawing] = touched_by(record)
+                self._found(match_again(self.session, touched, **c.options))
         return record
 
     def _found(self, c) -> None:

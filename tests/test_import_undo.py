@@ -1,0 +1,190 @@
+"""Undoing a curve edit gives back the arrangement and anchors exactly as they were before it (and before
+the matching Apply runs after it), also after a save and reload; anchors placed after the edit are
+carried back and kept while they still sit on one curve in every drawing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import sfwidgets as sf
+from sfwidgets.importing import ImportSessionError
+from sfwidgets.importing.automatic import match_automatically
+from sfwidgets.importing.curve_edits import undo_text
+from sfwidgets.importing.proposals import apply_found_proposals
+
+ARM = 2  # the figure's left arm
+
+
+def _two_strokes(d: sf.Drawing, c: int, at: int) -> sf.Drawing:
+    pts = d.curves[c]
+    curves = d.curves[:c] + [pts[: at + 1]] + d.curves[c + 1 :] + [pts[at:]]
+    return sf.Drawing(curves, closed=d.closed[:c] + [False] + d.closed[c + 1 :] + [False])
+
+
+STROKE = np.array([[500.0, 500.0], [520.0, 530.0], [540.0, 505.0]])
+
+
+@pytest.fixture(scope="module")
+def figure_svgs():
+    """Three figures: the third's left arm in two strokes, the second and third with an extra doodle each
+    (Match automatically proposes a drop in the second, a merge and a drop in the third)."""
+    ex = sf.examples.load("figure")
+    drawings = list(ex.drawings[:3])
+    drawings[2] = _two_strokes(drawings[2], ARM, 10)
+    for k, doodle in ((1, STROKE), (2, STROKE - [300.0, -40.0])):
+        drawings[k] = sf.Drawing(drawings[k].curves + [doodle], closed=drawings[k].closed + [False])
+    return [d.to_svg() for d in drawings]
+
+
+def _state(s: sf.ImportSession):
+    """Everything an undo must give back: per drawing the curves and arrangement, and the anchors with
+    their ids, list order and exact entries (file curve and arranged)."""
+    data = s.to_dict()
+    for key in ("undo", "anchor_ids", "next_anchor"):
+        data.pop(key, None)
+    curves = [[c.tolist() for c in s.source_drawing(k).curves] for k in range(len(s))]
+    return data, curves, s.anchors, [s._source(k).matched for k in range(len(s))]
+
+
+def _author_work(s: sf.ImportSession, c) -> None:
+    """What an author does after Match automatically: a manual anchor on the arm the merge will change,
+    one elsewhere, an automatic anchor moved and another deleted."""
+    merge = next(p for p in c.proposals if p.action == "merge")
+    arm = s.order(2).index(next(f for f in merge.curves if f in s.order(2)))
+    other = (arm + 1) % len(s.order(0))
+    s.add_anchor(arm, [0.3, 0.35, 0.2])
+    s.add_anchor(other, [2, 3, 1])
+    on_arm = [a["id"] for a in s.anchors if a["curve"] == arm]
+    s.move_anchor(on_arm[0], 2, 0.125)
+    s.delete_anchor(next(a["id"] for a in s.anchors if a["curve"] == other))
+
+
+def test_undo_after_apply_gives_back_every_anchor_and_the_arrangement_exactly(figure_svgs):
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    _author_work(s, c)
+    before = _state(s)
+    merge = [p for p in c.proposals if p.action == "merge"]
+    apply_found_proposals(s, c, merge)
+    assert _state(s)[2] != before[2]  # the matching after the merge replaced the arm's anchors
+    result = s.undo_edit(2)
+    assert result["action"] == "merge" and result["restored"] is True and result["anchors_removed"] == []
+    after = _state(s)
+    assert after[0] == before[0]  # arrangement, and anchors' file entries in their order
+    assert after[1] == before[1] and after[3] == before[3]
+    assert after[2] == before[2]  # ids, labels, positions, arranged entries: exactly, no tolerance
+    assert s.curve_edits(2) == [] and s.to_dict() == before[0]  # nothing left to undo: saved as before
+
+
+def test_undo_after_a_save_and_reload_gives_back_the_anchors(figure_svgs, tmp_path):
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    _author_work(s, c)
+    before = _state(s)
+    apply_found_proposals(s, c, [p for p in c.proposals if p.action == "merge"])
+    path = s.save(tmp_path / "fam.sfw")
+    back = sf.ImportSession.load(path)
+    assert back.to_dict() == s.to_dict() and back.to_dict()["version"] == 2
+    assert [a["id"] for a in back.anchors] == [a["id"] for a in s.anchors]  # ids survive the reload
+    assert back.undo_edit(2)["restored"] is True
+    assert _state(back) == before
+
+
+def test_apply_all_is_one_step_undone_from_either_drawing(figure_svgs):
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    assert sorted((p.action, p.drawing) for p in c.proposals) == [("drop", 1), ("drop", 2), ("merge", 2)]
+    _author_work(s, c)
+    before = _state(s)
+    apply_found_proposals(s, c, c.proposals)
+    assert len(s.curve_edits(1)) == 1 and len(s.curve_edits(2)) == 2
+    result = s.undo_edit(1)  # the drop's card: the merge and drop of the same Apply all go with it
+    assert result["action"] == "drop" and [k for k, _ in result["undone"]] == [1, 2, 2]
+    assert _state(s) == before and s.curve_edits(2) == []
+    words = undo_text(s.names, 1, result)
+    assert words.startswith("Undid the last edit of drawing 2.svg: dropped file curve 6.")
+    assert "Undone with it (made by the same step): drawing 3.svg: " in words and "merged file curves 2 and 6" in words
+    assert "as they were before" in words
+
+
+def test_anchors_placed_after_the_edit_are_kept_while_they_fit(figure_svgs):
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    merge = next(p for p in c.proposals if p.action == "merge")
+    used = next(f for f in merge.curves if f in s.order(2))  # the stroke in use; the other waits, left out
+    first, second = (s.source_drawing(2).curves[f].copy() for f in sorted(merge.curves, key=lambda f: f != used))
+    before = _state(s)
+    apply_found_proposals(s, c, [merge])
+    p = next(q for q in range(len(s.order(2))) if len(s.arranged(2).curves[q]) == len(first) + len(second) - 1)
+    merged = s.arranged(2).curves[p]
+    on = [int(np.argmin(np.linalg.norm(merged - part[len(part) // 2], axis=1))) for part in (first, second)]
+    kept = s.add_anchor(p, [0.5, 0.5, on[0]])  # on the stroke that was in use: still fits after undo
+    lost = s.add_anchor(p, [0.6, 0.6, on[1]])  # on the stroke that was left out: no longer on one curve
+    elsewhere = s.add_anchor((p + 1) % len(s.order(0)), [1, 1, 1])
+    label = {a["id"]: a["label"] for a in s.anchors}
+    xy = {a["id"]: [s.point_of(k, a["positions"][k], a["points"][k]) for k in range(3)] for a in s.anchors}
+    result = s.undo_edit(2)
+    assert result["anchors_removed"] == [label[lost]]
+    views = {a["id"]: a for a in s.anchors}
+    assert lost not in views and kept in views and elsewhere in views
+    assert s.anchors[: len(before[2])] == before[2]  # the earlier anchors exactly, the kept ones after them
+    for i in (kept, elsewhere):
+        a = views[i]
+        assert a["curve"] is not None
+        assert all(np.allclose(s.point_of(k, a["positions"][k], a["points"][k]), xy[i][k]) for k in range(3))
+    assert f"Anchor {label[lost]}, placed after the edit, was removed" in undo_text(s.names, 2, result)
+
+
+def test_an_edit_in_another_drawing_since_falls_back_to_carrying_the_anchors():
+    line = np.column_stack([np.linspace(0, 4, 5), np.zeros(5)])
+    d = sf.Drawing([line[:3], line[2:], line + 5], closed=[False, False, False])
+    s = sf.ImportSession(drawings=[d, d])
+    a = s.add_anchor(0, [1, 1])
+    s.merge_curves(0, 0, 1)
+    s.merge_curves(1, 0, 1)
+    result = s.undo_edit(0)  # drawing 1 was edited since: only this edit, anchors carried along
+    assert result["restored"] is False and result["undone"] == [[0, s.curve_edits(0) or result["undone"][0][1]]]
+    assert "carried back along the curves" in undo_text(s.names, 0, result)
+    assert s.undo_edit(1)["restored"] is False  # its step knew drawing 0 merged: it cannot come back exactly
+    assert s.anchors[0]["id"] == a and s.anchors[0]["points"] == [1, 1]
+    s.merge_curves(0, 0, 1)
+    s.merge_curves(1, 0, 1)
+    assert s.undo_edit(1)["restored"] is True and s.undo_edit(0)["restored"] is True  # last first: exact
+
+
+def test_version_1_and_earlier_version_2_files_still_load(figure_svgs, tmp_path):
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    v1 = s.to_dict()
+    assert v1["version"] == 1 and "undo" not in v1 and "anchor_ids" not in v1
+    assert sf.ImportSession.from_dict(v1).to_dict() == v1
+    apply_found_proposals(s, c, [p for p in c.proposals if p.action == "merge"])
+    v2 = s.to_dict()
+    assert v2["version"] == 2 and len(v2["undo"]) == 1
+    older = {k: v for k, v in v2.items() if k not in ("undo", "anchor_ids", "next_anchor")}  # as written before
+    back = sf.ImportSession.from_dict(older)
+    assert back.to_dict() == older
+    assert back.undo_edit(2)["restored"] is False and back.curve_edits(2) == []  # undone as before: by the curves
+    bad = s.to_dict()
+    bad["undo"][0]["sources"][1]["order"] = [0, 99]
+    with pytest.raises(ImportSessionError, match=r"undo\[0\], sources\[1\]: order should list distinct file curves"):
+        sf.ImportSession.from_dict(bad)
+    bad = s.to_dict()
+    bad["anchor_ids"] = bad["anchor_ids"][:-1]
+    with pytest.raises(ImportSessionError, match="anchor_ids should be"):
+        sf.ImportSession.from_dict(bad)
+
+
+def test_the_panel_undo_lists_the_proposals_again_and_says_what_came_back(figure_svgs):
+    panel = sf.ImportPanel(files=figure_svgs)
+    panel.match_automatically()
+    texts = [p.text for p in panel.proposals]
+    before = _state(panel.session)
+    panel.view._on_msg(panel.view, {"type": "apply_proposal", "all": True, "seq": 1}, [])
+    assert panel.proposals == [] and panel.session.report().ok
+    uid = panel.session.uid(2)
+    panel.view._on_msg(panel.view, {"type": "undo_edit", "uid": uid, "seq": 2}, [])
+    assert _state(panel.session) == before and [p.text for p in panel.proposals] == texts
+    assert "Undone with it (made by the same step): drawing 2.svg: dropped file curve 6" in panel.view.status
+    assert panel.view.cards[2].get("edits") == [] and len(panel.view.summary["proposals"]) == 3
