@@ -100,7 +100,10 @@ export function proposalsBox(send, onSend) {
   return { node, update };
 }
 
-/** A card's curve edits (merged, split, dropped file curves) with a button that undoes the last one. */
+/**
+ * A card's curve edits (merged, split, dropped file curves) with a button that undoes the last one, and
+ * the other drawings whose edits it takes back too (`card.undo_with`: made by the same Apply all).
+ */
 export function editsNote(card) {
   const edits = card.edits || [];
   if (!edits.length) return null;
@@ -109,6 +112,8 @@ export function editsNote(card) {
     "data-testid": "sfw-import-edits",
     "data-count": String(edits.length),
   });
+  const others = card.undo_with || [];
+  const also = others.length ? ` (also takes back the edits of ${others.join(", ")}: applied together)` : "";
   box.append(
     el("span", {}, `Edited: ${edits.join("; ")}. `),
     el(
@@ -117,10 +122,15 @@ export function editsNote(card) {
         type: "button",
         class: "sfw-btn",
         "data-action": "undo_edit",
-        "aria-label": `Undo the last edit of ${card.name}: ${edits[edits.length - 1]}`,
+        "aria-label": `Undo the last edit of ${card.name}: ${edits[edits.length - 1]}${also}`,
+        title: `Undo the last edit${also}`,
       },
       "Undo last edit",
     ),
   );
+  if (others.length) {
+    const words = ` Undo also takes back the edits of ${others.join(", ")} (applied together).`;
+    box.append(el("span", { class: "sfw-import-undo-with", "data-testid": "sfw-import-undo-with" }, words));
+  }
   return box;
 }

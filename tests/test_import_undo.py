@@ -99,12 +99,13 @@ def test_apply_all_is_one_step_undone_from_either_drawing(figure_svgs):
     before = _state(s)
     apply_found_proposals(s, c, c.proposals)
     assert len(s.curve_edits(1)) == 1 and len(s.curve_edits(2)) == 2
+    assert s.undone_with(1) == [2] and s.undone_with(2) == [1] and s.undone_with(0) == []
     result = s.undo_edit(1)  # the drop's card: the merge and drop of the same Apply all go with it
     assert result["action"] == "drop" and [k for k, _ in result["undone"]] == [1, 2, 2]
     assert _state(s) == before and s.curve_edits(2) == []
     words = undo_text(s.names, 1, result)
     assert words.startswith("Undid the last edit of drawing 2.svg: dropped file curve 6.")
-    assert "Undone with it (made by the same step): drawing 3.svg: " in words and "merged file curves 2 and 6" in words
+    assert "Undone with it (applied together): drawing 3.svg: " in words and "merged file curves 2 and 6" in words
     assert "as they were before" in words
 
 
@@ -143,8 +144,9 @@ def test_an_edit_in_another_drawing_since_falls_back_to_carrying_the_anchors():
     a = s.add_anchor(0, [1, 1])
     s.merge_curves(0, 0, 1)
     s.merge_curves(1, 0, 1)
+    assert s.undone_with(0) == s.undone_with(1) == []  # two steps, one drawing each
     result = s.undo_edit(0)  # drawing 1 was edited since: only this edit, anchors carried along
-    assert result["restored"] is False and result["undone"] == [[0, s.curve_edits(0) or result["undone"][0][1]]]
+    assert result["restored"] is False and [(k, r["curves"]) for k, r in result["undone"]] == [(0, [0, 1])]
     assert "carried back along the curves" in undo_text(s.names, 0, result)
     assert s.undo_edit(1)["restored"] is False  # its step knew drawing 0 merged: it cannot come back exactly
     assert s.anchors[0]["id"] == a and s.anchors[0]["points"] == [1, 1]
@@ -183,8 +185,9 @@ def test_the_panel_undo_lists_the_proposals_again_and_says_what_came_back(figure
     before = _state(panel.session)
     panel.view._on_msg(panel.view, {"type": "apply_proposal", "all": True, "seq": 1}, [])
     assert panel.proposals == [] and panel.session.report().ok
+    assert [c["undo_with"] for c in panel.view.cards] == [[], ["drawing 3.svg"], ["drawing 2.svg"]]
     uid = panel.session.uid(2)
     panel.view._on_msg(panel.view, {"type": "undo_edit", "uid": uid, "seq": 2}, [])
     assert _state(panel.session) == before and [p.text for p in panel.proposals] == texts
-    assert "Undone with it (made by the same step): drawing 2.svg: dropped file curve 6" in panel.view.status
+    assert "Undone with it (applied together): drawing 2.svg: dropped file curve 6" in panel.view.status
     assert panel.view.cards[2].get("edits") == [] and len(panel.view.summary["proposals"]) == 3

@@ -27,7 +27,7 @@ from ..geometry.correspondence.fixes import cut, join_plan, joined
 from ..geometry.correspondence.sampling import vertex_fractions
 from ..geometry.drawing import Drawing
 from .anchors import Anchor, anchor_views
-from .report import plural, quoted
+from .report import edit_text, plural, quoted, undo_text  # noqa: F401 - the edit words, importable here as before
 from .sources import Source
 from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step, step_json
 
@@ -99,38 +99,6 @@ def _position(p, name: str):
     if p is None or (is_int(p) and p >= 0):
         return None if p is None else int(p)
     raise ValueError(f"{quoted(name)}: a saved position must be a non-negative int or null, got {p!r}")
-
-
-def edit_text(record: dict) -> str:
-    """An edit in plain words (file curves numbered as in the file, from 0)."""
-    if record["action"] == "merge":
-        a, b = record["curves"]
-        return f"merged file curves {a} and {b}"
-    if record["action"] == "split":
-        return f"split file curve {record['curve']} at {record['at']:.0%} of its length"
-    return f"dropped file curve {record['curve']}"
-
-
-def undo_text(names, drawing: int, result: dict) -> str:
-    """What `CurveEdits.undo_edit` did (its ``result`` for ``drawing``), in plain words."""
-    words = f"Undid the last edit of {names[drawing]}: {edit_text(result)}."
-    undone = list(result["undone"])
-    undone.pop(next(i for i, (k, _) in enumerate(undone) if k == drawing))  # the drawing's own last edit
-    others = [f"{names[k]}: {edit_text(r)}" for k, r in undone]
-    if others:
-        words += f" Undone with it (made by the same step): {'; '.join(others)}."
-    if result["restored"]:
-        words += " The curve order, directions, starts and anchors are as they were before."
-    else:
-        words += " The curves changed since, so the anchors were carried back along the curves."
-    gone = result["anchors_removed"]
-    if gone:
-        which = ", ".join(map(str, gone))
-        words += (
-            f" {'Anchors' if len(gone) > 1 else 'Anchor'} {which}, placed after the edit, "
-            f"{'were' if len(gone) > 1 else 'was'} removed: not on one curve in every drawing any more."
-        )
-    return words
 
 
 def edited(d: Drawing, record: dict) -> Drawing:
@@ -339,16 +307,28 @@ class CurveEdits:
         src = self._source(drawing)
         if not src.edits:
             raise ValueError(f"{quoted(src.name)} has no curve edits to undo")
-        n = len(src.edits)
-        mine = [s for s in self._steps if s.made.get(src.uid) == n and s.counts.get(src.uid, n) < n]
-        if mine and fits(mine[-1], self._sources):
-            out = self._undo_step(mine[-1], src)
+        step = self._step_of(src)
+        if step is not None:
+            out = self._undo_step(step, src)
         else:
             record = self._undo_one(src)
             out = dict(record, restored=False, undone=[[int(drawing), dict(record)]], anchors_removed=[])
         self._prune_steps()
         self._changed(arrangement=True)
         return out
+
+    def undone_with(self, drawing: int) -> list[int]:
+        """The other drawings whose edits `undo_edit` of ``drawing`` takes back too (made by the same step)."""
+        src = self._source(drawing)
+        step = self._step_of(src)
+        edited = set() if step is None else set(step.edited())
+        return [k for k, s in enumerate(self._sources) if s is not src and s.uid in edited]
+
+    def _step_of(self, src: Source) -> Step | None:
+        """The step that made ``src``'s last edit, when it can still be undone exactly."""
+        n = len(src.edits)
+        mine = [s for s in self._steps if s.made.get(src.uid) == n and s.counts.get(src.uid, n) < n]
+        return mine[-1] if n and mine and fits(mine[-1], self._sources) else None
 
     def _undo_one(self, src: Source) -> dict:
         record = src.edits[-1]

@@ -1,7 +1,8 @@
 """What an import session finds, in plain words: issues per drawing, the report, the preview.
 
 Also the phrasing helpers every message of the import uses (`quoted`, `plural`), so that the
-report, the errors and the panel speak alike.
+report, the errors and the panel speak alike, and the words for curve edits and their undo
+(`edit_text`, `undo_text`).
 """
 
 from __future__ import annotations
@@ -97,3 +98,35 @@ def ignored_text(message: str) -> str:
         f"{'it' if n == 1 else 'they'} should be part of the drawing, convert {'it' if n == 1 else 'them'} "
         "to paths in your drawing program (Inkscape: Path > Object to Path)."
     )
+
+
+def edit_text(record: dict) -> str:
+    """An edit in plain words (file curves numbered as in the file, from 0)."""
+    if record["action"] == "merge":
+        a, b = record["curves"]
+        return f"merged file curves {a} and {b}"
+    if record["action"] == "split":
+        return f"split file curve {record['curve']} at {record['at']:.0%} of its length"
+    return f"dropped file curve {record['curve']}"
+
+
+def undo_text(names, drawing: int, result: dict) -> str:
+    """What ``ImportSession.undo_edit`` did (its ``result`` for ``drawing``), in plain words."""
+    words = f"Undid the last edit of {names[drawing]}: {edit_text(result)}."
+    undone = list(result["undone"])
+    undone.pop(next(i for i, (k, _) in enumerate(undone) if k == drawing))  # the drawing's own last edit
+    others = [f"{names[k]}: {edit_text(r)}" for k, r in undone]
+    if others:
+        words += f" Undone with it (applied together): {'; '.join(others)}."
+    if result["restored"]:
+        words += " The curve order, directions, starts and anchors are as they were before."
+    else:
+        words += " The curves changed since, so the anchors were carried back along the curves."
+    gone = result["anchors_removed"]
+    if gone:
+        which = ", ".join(map(str, gone))
+        words += (
+            f" {'Anchors' if len(gone) > 1 else 'Anchor'} {which}, placed after the edit, "
+            f"{'were' if len(gone) > 1 else 'was'} removed: not on one curve in every drawing any more."
+        )
+    return words

@@ -11,7 +11,8 @@ file curves do not change when other drawings or curves move, so a late message 
 means what the author clicked (or names a removed drawing and is dropped). ``seq`` comes
 back in the ``seq`` trait once Python has handled it. After Match automatically the view lists
 the proposals for unequal curve counts with an Apply button each (``{"type": "apply_proposal",
-"index": i}``, or ``"all": true``); a card with curve edits has Undo last edit (``"undo_edit"``).
+"index": i}``, or ``"all": true``); a card with curve edits has Undo last edit (``"undo_edit"``), which
+names the other drawings whose edits it takes back too (the same Apply all: ``undo_with``).
 """
 
 from __future__ import annotations
@@ -108,6 +109,7 @@ class _ImportView(OpensWithFullState, HandlesMessages, anywidget.AnyWidget):
         source = session.source_drawing(k)
         if source is not None:
             card["edits"] = [edit_text(r) for r in session.curve_edits(k)]
+            card["undo_with"] = [session.names[j] for j in session.undone_with(k)] if card["edits"] else []
         if source is None:
             card["readable"] = False
             return card

@@ -178,3 +178,91 @@ def test_apply_the_merge_proposal_of_a_curve_drawn_in_two_strokes(lab, tmp_path)
     assert box.is_visible() and box.get_attribute("data-count") == "1"
     assert box.locator("[data-testid='sfw-import-apply-proposal']").get_attribute("data-kind") == "merge"
     assert k.value("len(panel.session.left_out(2))") == 1
+
+
+def _theme(page, name: str) -> None:
+    """Switch JupyterLab to theme ``name`` ("JupyterLab Light" or "JupyterLab Dark") and wait for it."""
+    light = "true" if name.endswith("Light") else "false"
+    page.evaluate(f"() => window.jupyterapp.commands.execute('apputils:change-theme', {{theme: '{name}'}})")
+    page.wait_for_function(f"() => document.body.dataset.jpThemeLight === '{light}'", timeout=30_000)
+
+
+@pytest.mark.viewport(1280, 800)
+def test_apply_all_then_undo_gives_back_the_anchors(lab, tmp_path):
+    """Three scrambled figures, the third's left arm in two strokes and an extra doodle in the second and
+    third: Match automatically proposes a drop, a merge and a drop; the author adds an anchor on the arm;
+    Apply all carries out all three (the matching after it replaces the arm's anchors), and Undo last edit
+    on one card takes back the whole Apply all: the curves, the order and every anchor, the author's too,
+    come back exactly as they were, and the proposals are listed again. Screenshots go to
+    build/screenshots: after Apply all (import-apply-all.png, JupyterLab Light) and after Undo
+    (import-apply-all-undone-dark.png, JupyterLab Dark)."""
+    drawings = list(sf.examples.load("figure").drawings[:3])
+    drawings[2] = _two_strokes(drawings[2], 2, 10)
+    doodle = np.array([[500.0, 500.0], [520.0, 530.0], [540.0, 505.0]])
+    for i, extra in ((1, doodle), (2, doodle - [300.0, -40.0])):
+        drawings[i] = sf.Drawing(drawings[i].curves + [extra], closed=drawings[i].closed + [False])
+    rng = np.random.default_rng(3)
+    scr = [scramble(d, rng, turn_degrees=20) for d in drawings]
+    page, k, panel, files = _upload(lab, tmp_path, "apply-all.ipynb", "doodle", scr)
+
+    before = _sent(page)
+    panel.locator("[data-testid='sfw-import-auto-match']").click()
+    _synced(page, before)
+    box = panel.locator("[data-testid='sfw-import-proposals']")
+    assert box.get_attribute("data-count") == "3"
+    assert sorted(k.value("[[p.action, p.drawing] for p in panel.proposals]")) == [
+        ["drop", 1],
+        ["drop", 2],
+        ["merge", 2],
+    ]
+    # the author's own anchor on the arm the merge changes (as the CorrespondenceEditor would place it)
+    k.run(
+        "_m = next(p for p in panel.proposals if p.action == 'merge')\n"
+        "_arm = next(p for p, c in enumerate(panel.session.order(2)) if c in _m.curves)\n"
+        "_mine = panel.session.add_anchor(_arm, [0.3, 0.35, 0.25])"
+    )
+    state = "[panel.session.anchors, [[panel.session.order(i), panel.session.flipped(i)] for i in range(3)]]"
+    start = k.value(state)
+    assert k.value("_mine") in [a["id"] for a in start[0]]
+
+    before = _sent(page)
+    box.locator("[data-testid='sfw-import-apply-all']").click()
+    _synced(page, before)
+    assert box.is_hidden()
+    assert panel.locator("[data-testid='sfw-status']").inner_text().startswith("Applied: ")
+    assert k.value("panel.session.report().ok") is True
+    edits = k.value("[sorted(r['action'] for r in panel.session.curve_edits(i)) for i in range(3)]")
+    assert edits == [[], ["drop"], ["drop", "merge"]]
+    assert k.value("[len(panel.session.order(i)) for i in range(3)]") == [6, 6, 6]
+    applied = k.value(state)
+    assert applied[0] != start[0] and k.value("_mine") not in [a["id"] for a in applied[0]]
+    cards = panel.locator("[data-testid='sfw-import-card']")
+    for i, count in ((1, "1"), (2, "2")):
+        assert cards.nth(i).locator("[data-testid='sfw-import-edits']").get_attribute("data-count") == count
+        assert cards.nth(i).locator(".sfw-curve-row[data-position]").count() == 6
+    assert cards.nth(0).locator("[data-testid='sfw-import-edits']").count() == 0
+    # each edited card says that its Undo takes back the other card's edits of the same Apply all
+    for i, other in ((1, "doodle-c.svg"), (2, "doodle-b.svg")):
+        note = cards.nth(i).locator("[data-testid='sfw-import-undo-with']").inner_text()
+        assert note.strip() == f"Undo also takes back the edits of {other} (applied together)."
+
+    _theme(page, "JupyterLab Light")
+    lab.open_file_browser()
+    cards.nth(2).locator("[data-testid='sfw-import-edits']").scroll_into_view_if_needed()
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "import-apply-all.png"))
+
+    # Undo last edit on the second card: the whole Apply all goes back, the author's anchor too
+    before = _sent(page)
+    cards.nth(1).locator("[data-testid='sfw-import-edits'] [data-action='undo_edit']").click()
+    _synced(page, before)
+    assert k.value(state) == start
+    assert k.value("[panel.session.curve_edits(i) for i in range(3)]") == [[], [], []]
+    status = panel.locator("[data-testid='sfw-status']").inner_text()
+    assert "Undone with it (applied together)" in status and "as they were before" in status
+    assert panel.locator("[data-testid='sfw-import-edits']").count() == 0
+    assert box.is_visible() and box.get_attribute("data-count") == "3"
+    _theme(page, "JupyterLab Dark")
+    box.scroll_into_view_if_needed()
+    page.screenshot(path=str(SHOTS / "import-apply-all-undone-dark.png"))
+    _theme(page, "JupyterLab Light")  # the theme is a server setting: leave it as the other tests expect
