@@ -7,6 +7,7 @@ import pytest
 
 import sfwidgets as sf
 from sfwidgets.geometry.correspondence import ProposalError, apply_proposals, correspond
+from sfwidgets.geometry.correspondence.fixes import check_proposals
 
 ARM = 2  # the figure's left arm
 
@@ -183,6 +184,10 @@ def test_proposals_may_not_empty_a_drawing():
     d = sf.Drawing([_line(0, 1)], closed=[False])
     with pytest.raises(ProposalError, match="would leave drawing 0 without curves"):
         apply_proposals([d, d], [_p("drop", 0, (0,))], reference=1)
+    two = sf.Drawing([_line(0, 1), _line(2, 3)], closed=[False, False])
+    plan = [_p("split", 0, (0,), (0, 1), at=0.5), _p("drop", 0, (1,))]  # a split curve's parts stay
+    assert check_proposals([two, two], plan, reference=1) == {0: {0: ("split", 0.5), 1: ("gone",)}}
+    assert [len(x.curves) for x in apply_proposals([two, two], plan, reference=1)] == [2, 2]
 
 
 _L = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])

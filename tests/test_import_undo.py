@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import sfwidgets as sf
+from sfwidgets.geometry.correspondence import Proposal, ProposalError
 from sfwidgets.importing import ImportSessionError
 from sfwidgets.importing.automatic import match_automatically
 from sfwidgets.importing.curve_edits import undo_text
@@ -191,3 +192,17 @@ def test_the_panel_undo_lists_the_proposals_again_and_says_what_came_back(figure
     assert _state(panel.session) == before and [p.text for p in panel.proposals] == texts
     assert "Undone with it (applied together): drawing 2.svg: dropped file curve 6" in panel.view.status
     assert panel.view.cards[2].get("edits") == [] and len(panel.view.summary["proposals"]) == 3
+
+
+def test_clashing_proposals_are_refused_before_any_edit(figure_svgs):
+    """Every proposal is checked before the first edit is made: a clash leaves the session untouched."""
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    merge = next(p for p in c.proposals if p.action == "merge")
+    clash = Proposal("drop", merge.drawing, (merge.curves[1],), (), "drop the merge's second stroke")
+    c.proposals.append(clash)  # as if the match had proposed both
+    before = _state(s)
+    gone = merge.curves[1]
+    with pytest.raises(ProposalError, match=rf"“drawing 3.svg”, input curve {gone}: two proposals change curve {gone}"):
+        apply_found_proposals(s, c, [p for p in c.proposals if p.action == "drop" and p.drawing == 1] + [merge, clash])
+    assert _state(s) == before and s.curve_edits(1) == s.curve_edits(2) == []

@@ -28,7 +28,7 @@ from ..geometry.correspondence.sampling import vertex_fractions
 from ..geometry.drawing import Drawing
 from .anchors import Anchor, anchor_views
 from .report import edit_text, plural, quoted, undo_text  # noqa: F401 - the edit words, importable here as before
-from .sources import Source
+from .sources import Source, dropped_curves, kept_curves  # noqa: F401 - kept_curves importable here as before
 from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step, step_json
 
 __all__ = [
@@ -117,34 +117,19 @@ def edited(d: Drawing, record: dict) -> Drawing:
     return Drawing(curves, closed=closed, style=style)
 
 
-def kept_curves(n: int, record: dict) -> dict[int, int]:
-    """File curve -> its index after the edit, for the curves the edit does not change."""
-    if record["action"] == "merge":
-        a, b = record["curves"]
-        return {c: c - (c > b) for c in range(n) if c not in (a, b)}
-    if record["action"] == "split":
-        c0 = record["curve"]
-        return {c: c + (c > c0) for c in range(n) if c != c0}
-    return {c: c for c in range(n)}
-
-
 def replay(original: Drawing, records, name: str) -> tuple[Drawing, set[int], list[dict]]:
     """The file curves after every edit in turn, the dropped ones, and the checked records."""
     if not isinstance(records, list):
         raise ValueError(f"{quoted(name)}: edits should be a list, got {type(records).__name__}")
-    d, dropped, clean = original, set(), []
+    d, clean = original, []
     for i, r in enumerate(records):
         try:
-            r = check_record(d, dropped, r, name)
+            r = check_record(d, dropped_curves(len(original.curves), clean), r, name)
         except (ValueError, IndexError) as e:
             raise type(e)(f"edit {i + 1}: {e}") from None
-        kept = kept_curves(len(d.curves), r)
-        dropped = {kept[c] for c in dropped}
-        if r["action"] == "drop":
-            dropped.add(r["curve"])
         d = edited(d, r)
         clean.append(r)
-    return d, dropped, clean
+    return d, dropped_curves(len(original.curves), clean), clean
 
 
 @dataclass
@@ -334,13 +319,11 @@ class CurveEdits:
         record = src.edits[-1]
         if record["action"] == "drop":
             c = record["curve"]
-            src.dropped.discard(c)
             if record["position"] is not None and c not in src.order:
                 src.order.insert(min(record["position"], len(src.order)), c)
         else:
-            before, dropped, _ = replay(src.original, src.edits[:-1], src.name)
+            before, _, _ = replay(src.original, src.edits[:-1], src.name)
             apply_remap(src, self._anchors, remap_for(src, src.drawing, before, record, undo=True), before)
-            src.dropped = dropped
         src.edits.pop()
         return dict(record)
 
@@ -358,7 +341,7 @@ class CurveEdits:
                         before, _, _ = replay(src.original, src.edits[:-1], src.name)
                         apply_remap(src, later, remap_for(src, src.drawing, before, record, undo=True), before)
                     undone.append([k, dict(src.edits.pop())])
-                src.drawing, src.dropped, _ = replay(src.original, src.edits, src.name)
+                src.drawing, _, _ = replay(src.original, src.edits, src.name)
             src.order, src.flipped, src.start, src.matched = copy.deepcopy(step.arrangement[src.uid])
         views = anchor_views(later, self._sources)
         fit = [v["curve"] is not None and all(e is not None for e in v["points"]) for v in views]
@@ -423,7 +406,7 @@ class CurveEdits:
     def restore_edits(self, drawing: int, records) -> None:
         """Carry out saved edit records on the drawing as read (before its arrangement and anchors are restored)."""
         src = self._source(drawing)
-        src.drawing, src.dropped, src.edits = replay(src.original, records, src.name)
+        src.drawing, _, src.edits = replay(src.original, records, src.name)
         src.reset_arrangement()
         self._changed(arrangement=True)
 
@@ -439,7 +422,6 @@ class CurveEdits:
             c = rec["curve"]
             rec["position"] = src.order.index(c) if c in src.order else None
             self.leave_out(drawing, c)
-            src.dropped.add(c)
             src.edits.append(rec)
             self._changed(arrangement=True)
             return {i: i for i in range(n)}
@@ -450,7 +432,6 @@ class CurveEdits:
         after = edited(src.drawing, rec)
         remap = remap_for(src, src.drawing, after, rec)
         apply_remap(src, self._anchors, remap, after)
-        src.dropped = {remap.kept[c] for c in src.dropped}
         src.edits.append(rec)
         self._changed(arrangement=True)
         return {**remap.kept, **remap.heirs}

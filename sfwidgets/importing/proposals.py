@@ -16,7 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..geometry.correspondence import Correspondence, Proposal, ProposalError, apply_proposals, correspond
+from ..geometry.correspondence import Correspondence, Proposal, ProposalError, correspond
+from ..geometry.correspondence.fixes import check_proposals
 from .automatic import arrange_groups, file_groups, matching_inputs
 from .report import quoted
 
@@ -50,6 +51,16 @@ def _where(session, c: Correspondence, p: Proposal) -> str:
     return f"{quoted(name)}, input curve{'s' if len(curves) != 1 else ''} {', '.join(map(str, curves))}"
 
 
+def _first_refused(c: Correspondence, proposals: list[Proposal]) -> Proposal:
+    """The first proposal that, with the ones before it, does not pass ``check_proposals``."""
+    for i, p in enumerate(proposals):
+        try:
+            check_proposals(c.inputs, proposals[: i + 1], c.reference)
+        except ProposalError:
+            return p
+    return proposals[0]
+
+
 def apply_found_proposals(session, c: Correspondence, proposals: Sequence[Proposal]) -> Correspondence:
     """Carry out ``proposals`` (of ``c.proposals``) as curve edits of ``session`` and match again.
 
@@ -72,9 +83,9 @@ def apply_found_proposals(session, c: Correspondence, proposals: Sequence[Propos
             "match automatically again"
         )
     try:
-        apply_proposals(c.inputs, proposals, c.reference)  # the same checks as Correspondence.apply
+        check_proposals(c.inputs, proposals, c.reference)  # the same checks as Correspondence.apply
     except ProposalError as e:
-        raise ProposalError(f"{_where(session, c, proposals[0])}: {e}") from None
+        raise ProposalError(f"{_where(session, c, _first_refused(c, proposals))}: {e}") from None
     _, files = matching_inputs(session)
     now = [{f: f for f in range(len(session.source_drawing(k).curves))} for k in range(len(session))]
     touched: list[set[int]] = [set() for _ in range(len(session))]

@@ -3,8 +3,9 @@
 A source is an SVG file (kept as text) or a drawing given directly, with per file curve the
 arranged order, the flips and each closed curve's start. Its methods turn entries along a
 curve (a point index or a fraction of the arc length) between file and arranged coordinates.
-Also here: the SVG text of a path, text or bytes (`svg_text`, `decode_svg`), unique names and
-the curve colours by position.
+Also here: the SVG text of a path, text or bytes (`svg_text`, `decode_svg`), unique names,
+the curve colours by position, and where a drawing's edit records leave its file curves
+(`kept_curves`, `dropped_curves`: a source's dropped curves are derived from its edits).
 """
 
 from __future__ import annotations
@@ -115,6 +116,29 @@ def strip_name(message: str) -> str:
     return re.sub(r"^(<svg text>|[^:\n]*\.svg): ", "", message, count=1)
 
 
+def kept_curves(n: int, record: dict) -> dict[int, int]:
+    """File curve -> its index after the edit, for the curves the edit does not change."""
+    if record["action"] == "merge":
+        a, b = record["curves"]
+        return {c: c - (c > b) for c in range(n) if c not in (a, b)}
+    if record["action"] == "split":
+        c0 = record["curve"]
+        return {c: c + (c > c0) for c in range(n) if c != c0}
+    return {c: c for c in range(n)}
+
+
+def dropped_curves(n: int, records) -> set[int]:
+    """The file curves left dropped by checked edit ``records`` of a drawing of ``n`` curves as read."""
+    dropped: set[int] = set()
+    for r in records:
+        kept = kept_curves(n, r)
+        dropped = {kept[c] for c in dropped}
+        if r["action"] == "drop":
+            dropped.add(r["curve"])
+        n += {"merge": -1, "split": 1}.get(r["action"], 0)
+    return dropped
+
+
 @dataclass
 class Source:
     """One drawing of a session: where it came from, what was read, and its arrangement.
@@ -136,10 +160,14 @@ class Source:
     start: list[int] = field(default_factory=list)
     original: Drawing | None = None  # the curves as read; ``drawing`` has ``edits`` carried out
     edits: list[dict] = field(default_factory=list)  # merges, splits and drops (`curve_edits`), in order
-    dropped: set[int] = field(default_factory=set)  # file curves dropped: left out of Match automatically
     # file curve -> (output curve, flipped, start) as Match automatically left it: the direction and
     # start the correspondence chose, so the heuristic orientation notes do not contradict it
     matched: dict[int, tuple[int, bool, int]] = field(default_factory=dict)
+
+    @property
+    def dropped(self) -> set[int]:
+        """The file curves the drops of ``edits`` leave out of Match automatically (derived, never stored)."""
+        return dropped_curves(len(self.original.curves), self.edits) if self.edits else set()
 
     def read(self, tolerance: float) -> None:
         """Read the SVG text into ``drawing`` (or ``error``), the skipped elements into ``ignored``."""

@@ -5,6 +5,8 @@ the proposals carried out (all at once, each naming curves by their input index)
 ``correspond`` can run again on curve counts that agree. A merge joins two open curves at
 their nearest ends; a split cuts an open curve at the arc fraction the proposal gives; a drop
 removes a curve (the reference's own curve when the proposal names only reference curves).
+``check_proposals`` makes the same checks without building the drawings (an import session
+carries the proposals out on its own file curves).
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from ..registration import RegistrationError
 from .sampling import at_fractions, vertex_fractions
 from .unequal import Proposal
 
-__all__ = ["apply_proposals", "ProposalError", "join_plan", "joined", "cut"]
+__all__ = ["apply_proposals", "check_proposals", "ProposalError", "join_plan", "joined", "cut"]
 
 
 class ProposalError(RegistrationError):
@@ -52,8 +54,12 @@ def cut(points: np.ndarray, at: float) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack([before, point]), np.vstack([point, after])
 
 
-def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], reference: int) -> list[Drawing]:
-    """The drawings with every proposal applied (see the module docstring); the inputs are not changed."""
+def check_proposals(
+    drawings: Sequence[Drawing], proposals: Sequence[Proposal], reference: int
+) -> dict[int, dict[int, tuple]]:
+    """The edits ``proposals`` make (drawing -> input curve -> edit), checked without carrying them out:
+    raises ProposalError for a curve a drawing does not have, two proposals changing one curve, a
+    merge or split of a closed curve, or a drawing left without curves."""
     edits: dict[int, dict[int, tuple]] = {}  # drawing -> input curve -> edit
     dropped: set[tuple[int, int]] = set()
     for p in proposals:
@@ -82,6 +88,15 @@ def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], 
                 dropped.add((k, c))
         else:
             raise ProposalError(f"unknown proposal action {p.action!r}; accepted: merge, split, drop")
+    for k, d in enumerate(drawings):
+        if [e[0] for e in edits.get(k, {}).values()].count("gone") == len(d.curves):  # a split curve stays
+            raise ProposalError(f"the proposals would leave drawing {k} without curves")
+    return edits
+
+
+def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], reference: int) -> list[Drawing]:
+    """The drawings with every proposal applied (see the module docstring); the inputs are not changed."""
+    edits = check_proposals(drawings, proposals, reference)
     out = []
     for k, d in enumerate(drawings):
         kept: list[np.ndarray] = []
@@ -100,7 +115,5 @@ def apply_proposals(drawings: Sequence[Drawing], proposals: Sequence[Proposal], 
             kept += parts
             closed += [cl] * len(parts)
             style += [st] * len(parts)
-        if not kept:
-            raise ProposalError(f"the proposals would leave drawing {k} without curves")
         out.append(Drawing(kept, closed=closed, style=style))
     return out
