@@ -29,14 +29,16 @@ the drawing it concerns. :meth:`ImportSession.registered` gives the registered d
 
 A drawing's file curves can be edited (:meth:`ImportSession.merge_curves`, ``split_curve``,
 ``drop_curve``, undone last first by ``undo_edit``): the edits are saved with the session and
-replayed on the files when it is loaded. Match automatically (`automatic`) arranges the curves by
+replayed on the files when it is loaded. Each edit (an Apply: all its edits and the matching after
+them) is one undo step, which gives the arrangement and anchors back exactly as they were before. Match automatically (`automatic`) arranges the curves by
 :func:`sfwidgets.correspond`, and its merge / split / drop proposals become such edits
 (`proposals`).
 
 The package, one job per module: `report` (issues, report, preview and their words),
 `sources` (one drawing and its arrangement), `anchors`, `orientation` (direction and start
 guesses), `findings` (the checks behind the report), `state` (the saved file), `anchor_edits`
-and `curve_edits` (the session's anchor and curve-edit methods), `automatic` and `proposals`
+and `curve_edits` (the session's anchor and curve-edit methods), `undo_steps` (what an undo of
+an edit gives back), `automatic` and `proposals`
 (Match automatically and its proposals) and `session` (:class:`ImportSession`, which joins them).
 """
 

@@ -11,6 +11,10 @@ Each merge or split carries the drawing's arrangement and anchors along (a `Rema
 after it change index, the merged curve (or the first part of a split one) keeps its place in
 the order and its direction, the second part of a split curve is left out until it is matched,
 and every anchor stays on the same point of the drawing.
+
+Every edit is made inside an undo step (`edit_step`, from `undo_steps`): undoing it puts back the
+copy of the arrangement and anchors the step took first, exactly; only when the session's curves
+changed since (another drawing edited, added or removed) is the edit undone by its `Remap` back.
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from ..geometry.drawing import Drawing
 from .anchors import Anchor, anchor_views
 from .report import edit_text, plural, quoted, undo_text  # noqa: F401 - the edit words, importable here as before
 from .sources import Source, dropped_curves, kept_curves  # noqa: F401 - kept_curves importable here as before
-from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step, step_json
+from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step
 
 __all__ = [
     "ACTIONS",
@@ -242,7 +246,7 @@ class CurveEdits:
     _sources: list[Source]
     _anchors: list[Anchor]
     _next_anchor: int
-    _steps: list[Step]  # undo steps, oldest first (`undo_steps`)
+    _steps: list[Step]  # undo steps, oldest first (see `undo_steps`)
     _step: Step | None  # the step being made
 
     def merge_curves(self, drawing: int, first: int, second: int) -> dict[int, int]:
@@ -378,11 +382,6 @@ class CurveEdits:
             step.end_id = self._next_anchor
             if tuple(s.uid for s in self._sources) == step.uids and step.edited():
                 self._steps.append(step)
-
-    def undo_steps_json(self, sources: list[Source]) -> list[dict]:
-        """The undo steps as saved (by index of ``sources``, the saved drawings)."""
-        self._prune_steps()
-        return [d for d in (step_json(s, sources) for s in self._steps) if d is not None]
 
     def restore_undo_steps(self, anchor_ids, next_anchor, steps, where: str) -> None:
         """Give the anchors their saved ids and read the saved undo steps (after the anchors are restored)."""

@@ -427,7 +427,8 @@ class ImportSession(AnchorEdits, CurveEdits, traitlets.HasTraits):
     # ------------------------------------------------------------------ plain data and file
     def to_dict(self) -> dict:
         """The whole session as JSON-ready data (files as SVG text)."""
-        return state_dict(self._sources, self._anchors, self.tolerance, self._ppc, self, self._next_anchor)
+        self._prune_steps()
+        return state_dict(self._sources, self._anchors, self.tolerance, self._ppc, self._steps, self._next_anchor)
 
     @classmethod
     def from_dict(cls, data: dict, where: str = "import state") -> ImportSession:

@@ -21,6 +21,7 @@ from ..geometry.drawing import Drawing
 from .anchors import Anchor
 from .report import ImportSessionError, quoted
 from .sources import Source
+from .undo_steps import Step, step_json
 
 FORMAT = "sfwidgets.import"
 VERSION = 2  # 2: sources may carry "edits" (merged, split, dropped curves); files without any are written as 1
@@ -35,12 +36,17 @@ def import_state_path(path) -> Path:
 
 
 def state_dict(
-    sources: Sequence[Source], anchors: Sequence[Anchor], tolerance: float, points_per_curve, undo=None, next_anchor=0
+    sources: Sequence[Source],
+    anchors: Sequence[Anchor],
+    tolerance: float,
+    points_per_curve,
+    steps: Sequence[Step] = (),
+    next_anchor: int = 0,
 ) -> dict:
     """A session's state as JSON-ready data (undecodable files are not kept: there is no text to keep).
 
-    ``undo`` (the session) gives its undo steps (``undo_steps_json``); when there are any, the anchors'
-    ids (``anchor_ids``, ``next_anchor``) are saved too, since the steps name anchors by id.
+    When there are undo ``steps`` that fit the saved drawings, the anchors' ids (``anchor_ids``,
+    ``next_anchor``) are saved too, since the steps name anchors by id.
     """
     items = []
     kept = [s for s in sources if s.svg is not None or s.data is not None]
@@ -65,9 +71,9 @@ def state_dict(
         "sources": items,
         "anchors": rows,
     }
-    steps = [] if undo is None else undo.undo_steps_json(kept)
-    if steps:  # version 2 readers before undo steps ignore these keys
-        out.update(anchor_ids=[a.id for a in anchors], next_anchor=int(next_anchor), undo=steps)
+    saved = [d for d in (step_json(st, kept) for st in steps) if d is not None]
+    if saved:  # version 2 readers before undo steps ignore these keys
+        out.update(anchor_ids=[a.id for a in anchors], next_anchor=int(next_anchor), undo=saved)
     return out
 
 
