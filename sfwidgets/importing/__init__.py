@@ -30,9 +30,9 @@ the drawing it concerns. :meth:`ImportSession.registered` gives the registered d
 A drawing's file curves can be edited (:meth:`ImportSession.merge_curves`, ``split_curve``,
 ``drop_curve``, undone last first by ``undo_edit``): the edits are saved with the session and
 replayed on the files when it is loaded. Each edit (an Apply: all its edits and the matching after
-them) is one undo step, which gives the arrangement and anchors back exactly as they were before. Match automatically (`automatic`) arranges the curves by
-:func:`sfwidgets.correspond`, and its merge / split / drop proposals become such edits
-(`proposals`).
+them) is one undo step, which gives the arrangement and anchors back exactly as they were
+before. Match automatically (`automatic`) arranges the curves by :func:`sfwidgets.correspond`,
+and its merge / split / drop proposals become such edits (`proposals`).
 
 The package, one job per module: `report` (issues, report, preview and their words),
 `sources` (one drawing and its arrangement), `anchors`, `orientation` (direction and start
