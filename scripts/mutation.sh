@@ -76,7 +76,8 @@ MODULES=(
   "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
   "confidence|sfwidgets/geometry/correspondence/confidence.py|tests/test_correspond_confidence.py"
   "dense|sfwidgets/geometry/correspondence/dense.py|tests/test_correspond_dense.py tests/test_correspond.py"
-  "curve_edits|sfwidgets/importing/curve_edits.py|tests/test_import_curve_edits.py tests/test_correspond_import.py tests/test_mutation_kills_curve_edits.py"
+  "curve_edits|sfwidgets/importing/curve_edits.py|tests/test_import_curve_edits.py tests/test_correspond_import.py tests/test_mutation_kills_curve_edits.py tests/test_import_undo.py"
+  "undo_steps|sfwidgets/importing/undo_steps.py|tests/test_import_undo.py tests/test_import_curve_edits.py"
 )
 
 # tests whose work runs in a child process: it imports the unmutated copy, so they cannot kill a

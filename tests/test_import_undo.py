@@ -4,6 +4,8 @@ carried back and kept while they still sit on one curve in every drawing."""
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -206,3 +208,53 @@ def test_clashing_proposals_are_refused_before_any_edit(figure_svgs):
     with pytest.raises(ProposalError, match=rf"“drawing 3.svg”, input curve {gone}: two proposals change curve {gone}"):
         apply_found_proposals(s, c, [p for p in c.proposals if p.action == "drop" and p.drawing == 1] + [merge, clash])
     assert _state(s) == before and s.curve_edits(1) == s.curve_edits(2) == []
+
+
+def _damaged(data: dict, where: str, value):
+    """``data`` with the field at path ``where`` ("undo.0.sources.1.order") set to ``value``."""
+    *path, last = [int(p) if p.isdigit() else p for p in where.split(".")]
+    node = data
+    for p in path:
+        node = node[p]
+    node[last] = value
+    return data
+
+
+@pytest.fixture(scope="module")
+def merged_state(figure_svgs):
+    """The saved state of a session after Match automatically and its merge applied (one undo step)."""
+    s = sf.ImportSession(figure_svgs)
+    c = match_automatically(s)
+    apply_found_proposals(s, c, [p for p in c.proposals if p.action == "merge"])
+    return s.to_dict()
+
+
+@pytest.mark.parametrize(
+    "where, value, message",
+    [
+        ("undo", {}, "import state: undo should be a list of steps"),
+        ("next_anchor", -1, "next_anchor should be a non-negative int"),
+        ("undo.0.sources", [], r"import state: undo\[0\]: should be an object with one entry per source \(3\)"),
+        ("undo.0.sources.0", [], r"sources\[0\]: should be an object"),
+        ("undo.0.sources.2.edits", [0, 9], r"edits \[0, 9\] should be counts with 0 <= before <= after <= 1"),
+        ("undo.0.sources.2.edits", [1], "edits should be"),
+        ("undo.0.sources.1.order", [0, 0], "order should list distinct file curves"),
+        ("undo.0.sources.1.flipped", [True], "flipped should be 7 true/false values"),
+        ("undo.0.sources.1.start", [0] * 6, "start should be 7 point indices"),
+        ("undo.0.sources.1.start", [0, 0, 3, 0, 0, 0, 0], r"start\[2\] = 3 does not fit file curve 2"),
+        ("undo.0.sources.1.matched", [[0, 1, 0, 0]], r"matched should list \[file curve, output curve"),
+        ("undo.0.end_id", "x", "end_id should be a non-negative anchor id"),
+        ("undo.0.anchors", {}, "anchors should be a list"),
+        ("undo.0.anchors.0", [999, [None, None, None]], r"anchors\[0\]: should be \[anchor id below end_id"),
+        ("undo.0.anchors.0.1", [None], r"anchors\[0\]: should have one entry per source \(3\)"),
+        ("undo.0.anchors.0.1.0", [0], "expected \\[file curve, point\\]"),
+        ("undo.0.anchors.0.1.0", [99, 0], r"undo\[0\], anchors\[0\]: file curve 99 is out of range \(0..5\)"),
+        ("undo.0.anchors.0.1.0", [0, 1.5], "entry 1.5 on file curve 0 is neither a point index"),
+        ("undo.0.anchors.1.0", 0, r"anchor ids \[0, 0, .*\] repeat"),
+    ],
+)
+def test_a_damaged_undo_step_names_the_bad_field(merged_state, where, value, message):
+    data = copy.deepcopy(merged_state)
+    assert data["undo"][0]["anchors"][0][0] == 0  # the first saved anchor has id 0
+    with pytest.raises(ImportSessionError, match=message):
+        sf.ImportSession.from_dict(_damaged(data, where, value))

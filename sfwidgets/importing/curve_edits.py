@@ -383,13 +383,14 @@ class CurveEdits:
             if tuple(s.uid for s in self._sources) == step.uids and step.edited():
                 self._steps.append(step)
 
-    def restore_undo_steps(self, anchor_ids, next_anchor, steps, where: str) -> None:
-        """Give the anchors their saved ids and read the saved undo steps (after the anchors are restored)."""
-        ids = check_anchor_ids(anchor_ids, len(self._anchors), where)
+    def restore_undo_steps(self, anchor_ids, next_anchor, steps) -> None:
+        """Give the anchors their saved ids and read the saved undo steps (after the anchors are restored);
+        a bad field raises ValueError naming it (``anchor_ids``, ``next_anchor``, ``undo[i]...``)."""
+        ids = check_anchor_ids(anchor_ids, len(self._anchors))
         if not (is_int(next_anchor) and next_anchor >= 0):
-            raise ValueError(f"{where}: next_anchor should be a non-negative int, got {next_anchor!r}")
+            raise ValueError(f"next_anchor should be a non-negative int, got {next_anchor!r}")
         if not isinstance(steps, list):
-            raise ValueError(f"{where}: undo should be a list of steps, got {type(steps).__name__}")
+            raise ValueError(f"undo should be a list of steps, got {type(steps).__name__}")
         for a, i in zip(self._anchors, ids):
             a.id = i
         srcs = self._sources
@@ -397,7 +398,7 @@ class CurveEdits:
         def drawing_after(k: int, n: int) -> Drawing:
             return replay(srcs[k].original, srcs[k].edits[:n], srcs[k].name)[0]
 
-        self._steps = [read_step(d, srcs, drawing_after, f"{where}: undo[{i}]") for i, d in enumerate(steps)]
+        self._steps = [read_step(d, srcs, drawing_after, f"undo[{i}]") for i, d in enumerate(steps)]
         self._next_anchor = max([int(next_anchor), *(i + 1 for i in ids), *(s.end_id for s in self._steps)])
         self._prune_steps()
         self._changed()

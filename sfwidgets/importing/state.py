@@ -129,7 +129,7 @@ def restore_session(cls, data: dict, where: str):
             fail(str(e))
     if "undo" in data:
         try:
-            session.restore_undo_steps(data.get("anchor_ids"), data.get("next_anchor"), data["undo"], "undo")
+            session.restore_undo_steps(data.get("anchor_ids"), data.get("next_anchor"), data["undo"])
         except (TypeError, ValueError, IndexError) as e:
             fail(str(e))
     return session

@@ -170,8 +170,8 @@ def read_step(data, sources: Sequence[Source], drawings: Callable, where: str) -
     return step
 
 
-def check_anchor_ids(ids, n: int, where: str) -> list[int]:
-    """Saved anchor ids: ``n`` distinct non-negative ints."""
+def check_anchor_ids(ids, n: int) -> list[int]:
+    """Saved anchor ids (``anchor_ids``): ``n`` distinct non-negative ints."""
     if not (isinstance(ids, list) and len(ids) == n and all(is_int(i) and i >= 0 for i in ids)) or len(set(ids)) != n:
-        raise ValueError(f"{where}: anchor_ids should be {n} distinct non-negative ints, got {ids!r}")
+        raise ValueError(f"anchor_ids should be {n} distinct non-negative ints, got {ids!r}")
     return [int(i) for i in ids]
