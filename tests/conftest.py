@@ -21,6 +21,22 @@ import pytest  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.fixture
+def older():
+    """Reopen an ImportSession as a file saved before undo steps existed does: its undo goes back by
+    the curves (each edit's Remap back), not by the copy an undo step keeps."""
+
+    def reopen(session):
+        from sfwidgets.importing import ImportSession
+
+        data = session.to_dict()
+        for key in ("undo", "anchor_ids", "next_anchor"):
+            data.pop(key, None)
+        return ImportSession.from_dict(data)
+
+    return reopen
+
+
 @pytest.fixture(scope="session")
 def docs_site():
     """Build the documentation site once per session with ``bash scripts/docs.sh`` (warnings are

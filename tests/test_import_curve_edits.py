@@ -41,7 +41,12 @@ def _xy(s, k=0):
     return out
 
 
-def test_merge_joins_the_strokes_keeps_the_arrangement_and_the_anchors_points():
+# undone by its step (exact), or by the curves as after opening a file saved before undo steps
+BY = pytest.mark.parametrize("by_curves", [False, True], ids=["step", "by-curves"])
+
+
+@BY
+def test_merge_joins_the_strokes_keeps_the_arrangement_and_the_anchors_points(by_curves, older):
     s = _session()
     s.flip(0, 3)
     s.set_start(0, 0, 4)
@@ -58,7 +63,10 @@ def test_merge_joins_the_strokes_keeps_the_arrangement_and_the_anchors_points():
     for i in ids:
         assert np.allclose(after[i], before[i])
     assert s.curve_edits(0)[0]["curves"] == [1, 2] and s.report().ok
-    s.undo_edit(0)  # curve 2 was in use: it comes back to its place, and every anchor to its point
+    s = older(s) if by_curves else s
+    assert (
+        s.undo_edit(0)["restored"] is not by_curves
+    )  # curve 2 was in use: it comes back to its place, and every anchor to its point
     assert s.order(0) == [3, 1, 0, 2] and s.flipped(0) == [False, False, False, True]
     assert all(np.allclose(_xy(s)[i], before[i]) for i in ids)
 
@@ -79,7 +87,8 @@ def test_split_cuts_where_asked_and_the_second_part_waits_left_out():
     assert np.allclose(after[a], before[a]) and np.allclose(after[b], before[b])
 
 
-def test_undo_gives_back_the_curves_arrangement_and_anchor_points():
+@BY
+def test_undo_gives_back_the_curves_arrangement_and_anchor_points(by_curves, older):
     s = _session()
     s.flip(0, 2)
     s.leave_out(0, 2)
@@ -88,6 +97,7 @@ def test_undo_gives_back_the_curves_arrangement_and_anchor_points():
     s.split_curve(0, 1, 0.5)
     s.merge_curves(0, 1, 3)  # the first part of the split with the right stroke
     s.drop_curve(0, 3)  # the lone line, in use
+    s = older(s) if by_curves else s
     assert s.dropped(0) == [3] and s.order(0) == [0, 1]
     assert s.undo_edit(0)["action"] == "drop" and s.order(0) == [0, 1, 3] and s.dropped(0) == []
     s.undo_edit(0)

@@ -61,6 +61,8 @@ def _author_work(s: sf.ImportSession, c) -> None:
     on_arm = [a["id"] for a in s.anchors if a["curve"] == arm]
     s.move_anchor(on_arm[0], 2, 0.125)
     s.delete_anchor(next(a["id"] for a in s.anchors if a["curve"] == other))
+    first = s.order(0)[0]
+    s.mark_matched(0, first, 0, flipped=not s.flipped(0)[first])  # a match that the author flipped back
 
 
 def test_undo_after_apply_gives_back_every_anchor_and_the_arrangement_exactly(figure_svgs):
@@ -150,6 +152,7 @@ def test_an_edit_in_another_drawing_since_falls_back_to_carrying_the_anchors():
     assert s.undone_with(0) == s.undone_with(1) == []  # two steps, one drawing each
     result = s.undo_edit(0)  # drawing 1 was edited since: only this edit, anchors carried along
     assert result["restored"] is False and [(k, r["curves"]) for k, r in result["undone"]] == [(0, [0, 1])]
+    assert result["anchors_removed"] == []
     assert "carried back along the curves" in undo_text(s.names, 0, result)
     assert s.undo_edit(1)["restored"] is False  # its step knew drawing 0 merged: it cannot come back exactly
     assert s.anchors[0]["id"] == a and s.anchors[0]["points"] == [1, 1]
@@ -238,14 +241,16 @@ def merged_state(figure_svgs):
         ("undo.0.sources.0", [], r"sources\[0\]: should be an object"),
         ("undo.0.sources.2.edits", [0, 9], r"edits \[0, 9\] should be counts with 0 <= before <= after <= 1"),
         ("undo.0.sources.2.edits", [1], "edits should be"),
-        ("undo.0.sources.1.order", [0, 0], "order should list distinct file curves"),
+        ("undo.0.sources.1.order", [0, 0], r"order should list distinct file curves 0\.\.6, got \[0, 0\]"),
         ("undo.0.sources.1.flipped", [True], "flipped should be 7 true/false values"),
         ("undo.0.sources.1.start", [0] * 6, "start should be 7 point indices"),
         ("undo.0.sources.1.start", [0, 0, 3, 0, 0, 0, 0], r"start\[2\] = 3 does not fit file curve 2"),
         ("undo.0.sources.1.matched", [[0, 1, 0, 0]], r"matched should list \[file curve, output curve"),
         ("undo.0.end_id", "x", "end_id should be a non-negative anchor id"),
-        ("undo.0.anchors", {}, "anchors should be a list"),
+        ("undo.0.anchors", {}, r"undo\[0\]: anchors should be a list$"),
         ("undo.0.anchors.0", [999, [None, None, None]], r"anchors\[0\]: should be \[anchor id below end_id"),
+        ("undo.0.anchors.0.0", "END", r"anchors\[0\]: should be \[anchor id below end_id"),
+        ("undo.0.sources.0.start.0", "POINTS", r"start\[0\] = \d+ does not fit file curve 0"),
         ("undo.0.anchors.0.1", [None], r"anchors\[0\]: should have one entry per source \(3\)"),
         ("undo.0.anchors.0.1.0", [0], "expected \\[file curve, point\\]"),
         ("undo.0.anchors.0.1.0", [99, 0], r"undo\[0\], anchors\[0\]: file curve 99 is out of range \(0..5\)"),
@@ -256,5 +261,18 @@ def merged_state(figure_svgs):
 def test_a_damaged_undo_step_names_the_bad_field(merged_state, where, value, message):
     data = copy.deepcopy(merged_state)
     assert data["undo"][0]["anchors"][0][0] == 0  # the first saved anchor has id 0
+    if value == "END":  # the first id the step did not make
+        value = data["undo"][0]["end_id"]
+    elif value == "POINTS":  # one past the last point of the ring
+        value = len(sf.ImportSession.from_dict(copy.deepcopy(merged_state)).source_drawing(0).curves[0])
     with pytest.raises(ImportSessionError, match=message):
         sf.ImportSession.from_dict(_damaged(data, where, value))
+
+
+def test_a_saved_step_anchor_may_lack_a_point(merged_state):
+    """An anchor placed before a drawing was added has no point there: its step still loads and undoes."""
+    data = copy.deepcopy(merged_state)
+    data["undo"][0]["anchors"][0][1][0] = None
+    back = sf.ImportSession.from_dict(data)
+    assert back.undo_edit(2)["restored"] is True
+    assert back.anchors[0]["points"][0] is None and back.anchors[0]["points"][1] is not None

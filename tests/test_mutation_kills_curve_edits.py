@@ -88,16 +88,16 @@ def test_saved_edit_errors_name_what_is_wrong():
             sf.ImportSession.from_dict(data)
 
 
-def test_merge_records_keep_both_flips_through_a_save_for_undo():
+def test_merge_records_keep_both_flips_through_a_save_for_undo(older):
     """A merge saves both curves' directions, so an undo after a load flips them back as they were
     (x_check_record__mutmut_70: the first curve's flip read from another key)."""
     s = _session([_line(0, 4, 0), _line(4, 8, 0), _line(0, 4, 4)])
     s.flip(0, 0)
     s.flip(0, 1)
     s.merge_curves(0, 0, 1)
-    back = sf.ImportSession.from_dict(s.to_dict())
+    back = older(s)  # undone by the curves: the record's flips are all it has
     assert back.curve_edits(0)[0]["first_flipped"] is True and back.curve_edits(0)[0]["second_flipped"] is True
-    back.undo_edit(0)
+    assert back.undo_edit(0)["restored"] is False
     assert back.flipped(0) == [True, True, False]
 
 
@@ -108,3 +108,14 @@ def test_restoring_edits_is_an_arrangement_change():
     before = s.arrangement
     s.restore_edits(0, [{"action": "merge", "curves": [0, 1]}])
     assert s.arrangement > before and len(s.source_drawing(0).curves) == 1
+
+
+def test_an_edit_and_its_undo_are_arrangement_changes():
+    """Widgets redraw the cards on `arrangement`: a merge and its undo each bump it
+    (xǁCurveEditsǁ_edit_now__mutmut_80: a merge reported as no arrangement change)."""
+    s = _session([_line(0, 4, 0), _line(4, 8, 0)])
+    before = s.arrangement
+    s.merge_curves(0, 0, 1)
+    merged = s.arrangement
+    s.undo_edit(0)
+    assert before < merged < s.arrangement

@@ -40,7 +40,7 @@ class Step:
 
     def edited(self) -> list[int]:
         """The uids of the drawings the step edited."""
-        return [u for u in self.uids if self.made.get(u, 0) > self.counts[u]]
+        return [u for u in self.uids if self.made[u] > self.counts[u]]
 
 
 def start_step(sources: Sequence[Source], anchors: Sequence[Anchor]) -> Step:
