@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from ..checks import is_int
 from .anchors import Anchor
+from .report import quoted
 from .sources import Source
 
 __all__ = ["Step", "start_step", "fits", "step_json", "read_step", "check_anchor_ids"]
@@ -93,6 +94,36 @@ def _check_entry(d, c, e, where: str):
     _fail(where, f"entry {e!r} on file curve {c} is neither a point index (0..{n - 1}) nor an arc fraction in [0, 1)")
 
 
+def _read_arrangement(row: dict, d, here: str) -> tuple[list[int], list[bool], list[int], dict]:
+    """A saved step's arrangement of one drawing (``d``: its curves then, None if it cannot be read), checked."""
+    n = 0 if d is None else len(d.curves)
+    order, flipped, start, matched = (row.get(key) for key in ("order", "flipped", "start", "matched"))
+    distinct = (
+        isinstance(order, list) and all(is_int(c) and 0 <= c < n for c in order) and len(set(order)) == len(order)
+    )
+    if not distinct:
+        _fail(here, f"order should list distinct file curves 0..{n - 1}, got {order!r}")
+    if not (isinstance(flipped, list) and len(flipped) == n and all(isinstance(f, bool) for f in flipped)):
+        _fail(here, f"flipped should be {n} true/false values, got {flipped!r}")
+    if not (isinstance(start, list) and len(start) == n and all(is_int(v) for v in start)):
+        _fail(here, f"start should be {n} point indices, got {start!r}")
+    for c, v in enumerate(start):
+        if not (0 <= v < len(d.curves[c])) or (v and not d.closed[c]):
+            _fail(here, f"start[{c}] = {v} does not fit file curve {c}")
+
+    def entry(m) -> bool:  # [file curve, output curve, flipped, start]
+        return isinstance(m, list) and len(m) == 4 and is_int(m[0]) and 0 <= m[0] < n and is_int(m[1])
+
+    if not (isinstance(matched, list) and all(entry(m) and isinstance(m[2], bool) and is_int(m[3]) for m in matched)):
+        _fail(here, f"matched should list [file curve, output curve, flipped, start] entries, got {matched!r}")
+    return (
+        [int(c) for c in order],
+        list(flipped),
+        [int(v) for v in start],
+        {int(c): (int(j), bool(f), int(st)) for c, j, f, st in matched},
+    )
+
+
 def read_step(data, sources: Sequence[Source], drawings: Callable, where: str) -> Step:
     """A `Step` from `step_json` data; ``drawings(k, n)`` gives source k's curves after its first ``n``
     edits. Raises ValueError naming the bad field."""
@@ -112,38 +143,8 @@ def read_step(data, sources: Sequence[Source], drawings: Callable, where: str) -
             _fail(here, f"edits {n_edits!r} should be counts with 0 <= before <= after <= {len(s.edits)}")
         d = drawings(k, before) if s.drawing is not None else None
         curves.append(d)
-        n = 0 if d is None else len(d.curves)
-        order, flipped, start, matched = (row.get(key) for key in ("order", "flipped", "start", "matched"))
-        if not (isinstance(order, list) and all(is_int(c) and 0 <= c < n for c in order)) or len(set(order)) != len(
-            order
-        ):
-            _fail(here, f"order should list distinct file curves 0..{n - 1}, got {order!r}")
-        if not (isinstance(flipped, list) and len(flipped) == n and all(isinstance(f, bool) for f in flipped)):
-            _fail(here, f"flipped should be {n} true/false values, got {flipped!r}")
-        if not (isinstance(start, list) and len(start) == n and all(is_int(v) for v in start)):
-            _fail(here, f"start should be {n} point indices, got {start!r}")
-        for c, v in enumerate(start):
-            if not (0 <= v < len(d.curves[c])) or (v and not d.closed[c]):
-                _fail(here, f"start[{c}] = {v} does not fit file curve {c}")
-        ok = isinstance(matched, list) and all(
-            isinstance(m, list)
-            and len(m) == 4
-            and is_int(m[0])
-            and 0 <= m[0] < n
-            and is_int(m[1])
-            and isinstance(m[2], bool)
-            and is_int(m[3])
-            for m in matched
-        )
-        if not ok:
-            _fail(here, f"matched should list [file curve, output curve, flipped, start] entries, got {matched!r}")
         step.counts[s.uid], step.made[s.uid] = before, after
-        step.arrangement[s.uid] = (
-            [int(c) for c in order],
-            list(flipped),
-            [int(v) for v in start],
-            {int(c): (int(j), bool(f), int(st)) for c, j, f, st in matched},
-        )
+        step.arrangement[s.uid] = _read_arrangement(row, d, here)
     end_id, anchors = data.get("end_id"), data.get("anchors")
     if not (is_int(end_id) and end_id >= 0):
         _fail(where, f"end_id should be a non-negative anchor id, got {end_id!r}")
@@ -161,7 +162,7 @@ def read_step(data, sources: Sequence[Source], drawings: Callable, where: str) -
             if e is None or d is None:
                 continue
             if not (isinstance(e, list) and len(e) == 2):
-                _fail(here, f"bad entry {e!r} for {s.name!r} (expected [file curve, point])")
+                _fail(here, f"bad entry {e!r} for {quoted(s.name)} (expected [file curve, point])")
             at[s.uid] = _check_entry(d, e[0], e[1], here)
         step.anchors.append(Anchor(int(item[0]), at))
     ids = [a.id for a in step.anchors]
