@@ -11,10 +11,16 @@ Each merge or split carries the drawing's arrangement and anchors along (a `Rema
 after it change index, the merged curve (or the first part of a split one) keeps its place in
 the order and its direction, the second part of a split curve is left out until it is matched,
 and every anchor stays on the same point of the drawing.
+
+Every edit is made inside an undo step (`edit_step`, from `undo_steps`): undoing it puts back the
+copy of the arrangement and anchors the step took first, exactly; only when the session's curves
+changed since (another drawing edited, added or removed) is the edit undone by its `Remap` back.
 """
 
 from __future__ import annotations
 
+import contextlib
+import copy
 import math
 from dataclasses import dataclass
 
@@ -24,15 +30,17 @@ from ..checks import is_int
 from ..geometry.correspondence.fixes import cut, join_plan, joined
 from ..geometry.correspondence.sampling import vertex_fractions
 from ..geometry.drawing import Drawing
-from .anchors import Anchor
-from .report import plural, quoted
-from .sources import Source
+from .anchors import Anchor, anchor_views
+from .report import edit_text, plural, quoted, undo_text  # noqa: F401 - the edit words, importable here as before
+from .sources import Source, dropped_curves, kept_curves  # noqa: F401 - kept_curves importable here as before
+from .undo_steps import Step, check_anchor_ids, fits, read_step, start_step
 
 __all__ = [
     "ACTIONS",
     "CurveEdits",
     "check_record",
     "edit_text",
+    "undo_text",
     "edited",
     "kept_curves",
     "remap_for",
@@ -97,16 +105,6 @@ def _position(p, name: str):
     raise ValueError(f"{quoted(name)}: a saved position must be a non-negative int or null, got {p!r}")
 
 
-def edit_text(record: dict) -> str:
-    """An edit in plain words (file curves numbered as in the file, from 0)."""
-    if record["action"] == "merge":
-        a, b = record["curves"]
-        return f"merged file curves {a} and {b}"
-    if record["action"] == "split":
-        return f"split file curve {record['curve']} at {record['at']:.0%} of its length"
-    return f"dropped file curve {record['curve']}"
-
-
 def edited(d: Drawing, record: dict) -> Drawing:
     """Drawing ``d`` with one checked edit carried out (the same curves as ``fixes.apply_proposals`` makes)."""
     curves, closed, style = list(d.curves), list(d.closed), list(d.style)
@@ -123,34 +121,19 @@ def edited(d: Drawing, record: dict) -> Drawing:
     return Drawing(curves, closed=closed, style=style)
 
 
-def kept_curves(n: int, record: dict) -> dict[int, int]:
-    """File curve -> its index after the edit, for the curves the edit does not change."""
-    if record["action"] == "merge":
-        a, b = record["curves"]
-        return {c: c - (c > b) for c in range(n) if c not in (a, b)}
-    if record["action"] == "split":
-        c0 = record["curve"]
-        return {c: c + (c > c0) for c in range(n) if c != c0}
-    return {c: c for c in range(n)}
-
-
 def replay(original: Drawing, records, name: str) -> tuple[Drawing, set[int], list[dict]]:
     """The file curves after every edit in turn, the dropped ones, and the checked records."""
     if not isinstance(records, list):
         raise ValueError(f"{quoted(name)}: edits should be a list, got {type(records).__name__}")
-    d, dropped, clean = original, set(), []
+    d, clean = original, []
     for i, r in enumerate(records):
         try:
-            r = check_record(d, dropped, r, name)
+            r = check_record(d, dropped_curves(len(original.curves), clean), r, name)
         except (ValueError, IndexError) as e:
             raise type(e)(f"edit {i + 1}: {e}") from None
-        kept = kept_curves(len(d.curves), r)
-        dropped = {kept[c] for c in dropped}
-        if r["action"] == "drop":
-            dropped.add(r["curve"])
         d = edited(d, r)
         clean.append(r)
-    return d, dropped, clean
+    return d, dropped_curves(len(original.curves), clean), clean
 
 
 @dataclass
@@ -254,14 +237,17 @@ def apply_remap(src: Source, anchors: list[Anchor], remap: Remap, after: Drawing
 class CurveEdits:
     """Merge, split and drop file curves of an ImportSession's drawings; saved with it, undone last first.
 
-    A mixin over the session's ``_sources``, ``_anchors``, ``_source(k)``, ``leave_out`` and
-    ``_changed()`` (set up by ``session.ImportSession``). Each method returns where every file
-    curve of the drawing went (old index -> new index), so that several edits named by the old
-    indices can be made one after the other.
+    A mixin over the session's ``_sources``, ``_anchors``, ``_next_anchor``, ``_steps``, ``_step``,
+    ``_source(k)``, ``leave_out`` and ``_changed()`` (set up by ``session.ImportSession``). Each
+    method returns where every file curve of the drawing went (old index -> new index), so that
+    several edits named by the old indices can be made one after the other.
     """
 
     _sources: list[Source]
     _anchors: list[Anchor]
+    _next_anchor: int
+    _steps: list[Step]  # undo steps, oldest first (see `undo_steps`)
+    _step: Step | None  # the step being made
 
     def merge_curves(self, drawing: int, first: int, second: int) -> dict[int, int]:
         """Join open file curves ``first`` and ``second`` at their nearest ends, ``first``'s direction kept.
@@ -294,36 +280,141 @@ class CurveEdits:
         return sorted(self._source(drawing).dropped)
 
     def undo_edit(self, drawing: int) -> dict:
-        """Undo the drawing's last edit; returns its record.
+        """Undo the drawing's last edit; returns its record, with ``restored``, ``undone`` and ``anchors_removed``.
 
-        The curves come back as they were; the arrangement and anchors are moved back onto them
-        (a curve that was in use before a merge or drop is used again at its old place).
+        The curves come back as they were. When the session's curves are still the ones the edit's
+        step left (no drawing added, removed or edited since), the whole step is undone
+        (``restored`` True): every edit made with it (Apply all's, in every drawing; ``undone`` lists
+        them as [drawing, record], last first), and the arrangement and anchors come back exactly as
+        they were before it (ids and list order too). Changes of the arrangement made since are
+        undone with it; anchors placed since are moved back along the curves and kept while their
+        points sit on one curve in every drawing, the others are removed (``anchors_removed``: the
+        numbers they were shown with). Otherwise (``restored`` False) only this edit is undone and
+        the arrangement and anchors are moved back onto its curves (a curve that was in use before a
+        merge or drop is used again at its old place).
         """
         src = self._source(drawing)
         if not src.edits:
             raise ValueError(f"{quoted(src.name)} has no curve edits to undo")
+        step = self._step_of(src)
+        if step is not None:
+            out = self._undo_step(step, src)
+        else:
+            record = self._undo_one(src)
+            out = dict(record, restored=False, undone=[[int(drawing), dict(record)]], anchors_removed=[])
+        self._prune_steps()
+        self._changed(arrangement=True)
+        return out
+
+    def undone_with(self, drawing: int) -> list[int]:
+        """The other drawings whose edits `undo_edit` of ``drawing`` takes back too (made by the same step)."""
+        src = self._source(drawing)
+        step = self._step_of(src)
+        edited = set() if step is None else set(step.edited())
+        return [k for k, s in enumerate(self._sources) if s is not src and s.uid in edited]
+
+    def _step_of(self, src: Source) -> Step | None:
+        """The step that made ``src``'s last edit, when it can still be undone exactly."""
+        n = len(src.edits)
+        mine = [s for s in self._steps if s.made.get(src.uid) == n and s.counts.get(src.uid, n) < n]
+        return mine[-1] if n and mine and fits(mine[-1], self._sources) else None
+
+    def _undo_one(self, src: Source) -> dict:
         record = src.edits[-1]
         if record["action"] == "drop":
             c = record["curve"]
-            src.dropped.discard(c)
             if record["position"] is not None and c not in src.order:
                 src.order.insert(min(record["position"], len(src.order)), c)
         else:
-            before, dropped, _ = replay(src.original, src.edits[:-1], src.name)
+            before, _, _ = replay(src.original, src.edits[:-1], src.name)
             apply_remap(src, self._anchors, remap_for(src, src.drawing, before, record, undo=True), before)
-            src.dropped = dropped
         src.edits.pop()
-        self._changed(arrangement=True)
         return dict(record)
+
+    def _undo_step(self, step: Step, asked: Source) -> dict:
+        """Undo every edit of ``step`` and put its copy of the arrangement and anchors back."""
+        labels = {a.id: i + 1 for i, a in enumerate(self._anchors)}
+        later = [a for a in self._anchors if a.id >= step.end_id]
+        undone = []
+        for k, src in enumerate(self._sources):
+            count = step.counts[src.uid]
+            if len(src.edits) > count:
+                while len(src.edits) > count:  # last first, carrying the later anchors back along the curves
+                    record = src.edits[-1]
+                    if record["action"] != "drop":
+                        before, _, _ = replay(src.original, src.edits[:-1], src.name)
+                        apply_remap(src, later, remap_for(src, src.drawing, before, record, undo=True), before)
+                    undone.append([k, dict(src.edits.pop())])
+                src.drawing, _, _ = replay(src.original, src.edits, src.name)
+            src.order, src.flipped, src.start, src.matched = copy.deepcopy(step.arrangement[src.uid])
+        views = anchor_views(later, self._sources)
+        fit = [v["curve"] is not None and all(e is not None for e in v["points"]) for v in views]
+        self._anchors = [Anchor(a.id, dict(a.at)) for a in step.anchors] + [a for a, ok in zip(later, fit) if ok]
+        self._steps.remove(step)
+        record = next(r for k, r in undone if self._sources[k] is asked)
+        removed = [labels[a.id] for a, ok in zip(later, fit) if not ok]
+        return dict(record, restored=True, undone=undone, anchors_removed=removed)
+
+    def _prune_steps(self) -> None:
+        """Forget the steps that can no longer be undone exactly (their edits were taken back, or a drawing
+        they knew was removed)."""
+        uids = tuple(s.uid for s in self._sources)
+        count = {s.uid: len(s.edits) for s in self._sources}
+        self._steps = [s for s in self._steps if s.uids == uids and all(s.made[u] <= count[u] for u in uids)]
+
+    @contextlib.contextmanager
+    def edit_step(self):
+        """Make the curve edits inside (and whatever follows them: Apply matches again) one undo step.
+
+        Undoing any of its edits with `undo_edit` undoes them all and gives back the arrangement and
+        anchors as they were when the step began. Steps do not nest: an inner one joins the outer.
+        """
+        if self._step is not None:
+            yield
+            return
+        step = start_step(self._sources, self._anchors)
+        self._step = step
+        try:
+            yield
+        finally:
+            self._step = None
+            step.made = {s.uid: len(s.edits) for s in self._sources}
+            step.end_id = self._next_anchor
+            if tuple(s.uid for s in self._sources) == step.uids and step.edited():
+                self._steps.append(step)
+
+    def restore_undo_steps(self, anchor_ids, next_anchor, steps) -> None:
+        """Give the anchors their saved ids and read the saved undo steps (after the anchors are restored);
+        a bad field raises ValueError naming it (``anchor_ids``, ``next_anchor``, ``undo[i]...``)."""
+        ids = check_anchor_ids(anchor_ids, len(self._anchors))
+        if not (is_int(next_anchor) and next_anchor >= 0):
+            raise ValueError(f"next_anchor should be a non-negative int, got {next_anchor!r}")
+        if not isinstance(steps, list):
+            raise ValueError(f"undo should be a list of steps, got {type(steps).__name__}")
+        for a, i in zip(self._anchors, ids):
+            a.id = i
+        srcs = self._sources
+
+        def drawing_after(k: int, n: int) -> Drawing:
+            return replay(srcs[k].original, srcs[k].edits[:n], srcs[k].name)[0]
+
+        self._steps = [read_step(d, srcs, drawing_after, f"undo[{i}]") for i, d in enumerate(steps)]
+        self._next_anchor = max([int(next_anchor), *(i + 1 for i in ids), *(s.end_id for s in self._steps)])
+        self._prune_steps()
+        self._changed()
 
     def restore_edits(self, drawing: int, records) -> None:
         """Carry out saved edit records on the drawing as read (before its arrangement and anchors are restored)."""
         src = self._source(drawing)
-        src.drawing, src.dropped, src.edits = replay(src.original, records, src.name)
+        src.drawing, _, src.edits = replay(src.original, records, src.name)
         src.reset_arrangement()
         self._changed(arrangement=True)
 
     def _edit(self, drawing: int, record: dict) -> dict[int, int]:
+        with self.edit_step():
+            return self._edit_now(drawing, record)
+
+    def _edit_now(self, drawing: int, record: dict) -> dict[int, int]:
         src = self._source(drawing)
         rec = check_record(src.drawing, src.dropped, record, src.name)
         n = len(src.drawing.curves)
@@ -331,7 +422,6 @@ class CurveEdits:
             c = rec["curve"]
             rec["position"] = src.order.index(c) if c in src.order else None
             self.leave_out(drawing, c)
-            src.dropped.add(c)
             src.edits.append(rec)
             self._changed(arrangement=True)
             return {i: i for i in range(n)}
@@ -342,7 +432,6 @@ class CurveEdits:
         after = edited(src.drawing, rec)
         remap = remap_for(src, src.drawing, after, rec)
         apply_remap(src, self._anchors, remap, after)
-        src.dropped = {remap.kept[c] for c in src.dropped}
         src.edits.append(rec)
         self._changed(arrangement=True)
         return {**remap.kept, **remap.heirs}
