@@ -54,6 +54,7 @@ from foreign_families import load_set, use_font_dir  # noqa: E402
 
 import sfwidgets as sf  # noqa: E402
 from sfwidgets.authoring import questions  # noqa: E402
+from sfwidgets.authoring.contacts import ContactEmbedding, ContactFeatures  # noqa: E402
 from sfwidgets.authoring.metric import drawing_embedding  # noqa: E402
 from sfwidgets.authoring.questions import AuthoringState  # noqa: E402
 from sfwidgets.scores import score_labels  # noqa: E402
@@ -74,6 +75,8 @@ VARIANTS = {
     "drawings50fill": (0.5,),
     "hybrid50fill": (None,),
     "auto50": (None, 0.5),
+    "contacts": ("c2", "c4", "c8", "c16"),
+    "auto+contacts": (None, 0.5, "c2", "c4", "c8", "c16"),
 }
 #: variants whose basis choice waits for this many answers (the regular simplex's until then)
 CHOICE_AFTER = {"auto50": 50}
@@ -83,14 +86,24 @@ BUILT_BY = {"hybrid": "loo", "hybrid50": "drawings50", "hybrid50fill": "drawings
 FILLED = {"fill", "drawings50fill", "hybrid50fill"}
 
 
-def bases_of(points, variant: str) -> list:
-    return [None if m is None else drawing_embedding(points, m) for m in VARIANTS[variant]]
+def bases_of(fam, variant: str) -> list:
+    """The variant's embeddings for a family: None, a drawings' metric mix, or "c<a>" the contact
+    features at amplitude a (`authoring/contacts.py`; one feature object shared by the amplitudes)."""
+    points, features, out = fam.example_points, None, []
+    for m in VARIANTS[variant]:
+        if isinstance(m, str):
+            if features is None:
+                features = ContactFeatures(points, fam.template.counts, fam.template.closed)
+            out.append(ContactEmbedding(features, float(m[1:])))
+        else:
+            out.append(None if m is None else drawing_embedding(points, m))
+    return out
 
 
 def use_variant(fam, variant: str) -> None:
     """Give the family's authoring the variant's embeddings (before any answer)."""
     st = fam._state
-    st.bases = bases_of(fam.example_points, variant)
+    st.bases = bases_of(fam, variant)
     st.fill = variant in FILLED
     st._tuned.clear()
     st._changed()
@@ -128,7 +141,7 @@ def _session(name: str, variant: str, seed: int, budgets) -> list[dict]:
         builder = fam._state
         if variant in BUILT_BY:
             builder = AuthoringState(fam.n_d, seed=seed)
-            builder.bases = bases_of(fam.example_points, BUILT_BY[variant])
+            builder.bases = bases_of(fam, BUILT_BY[variant])
             builder.fill = variant in FILLED
             for pid, legal in fam.answers:
                 builder.answer(pid, legal)

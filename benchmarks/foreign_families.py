@@ -130,7 +130,12 @@ def load_foreign(name: str) -> ExampleSet:
 
 
 def load_set(name: str) -> ExampleSet:
-    """A bundled example set, or a family of `FAMILIES` (whose font is found through `FONT_DIR_ENV`)."""
+    """A bundled example set, a family of `FAMILIES` (whose font is found through `FONT_DIR_ENV`), or a
+    control set of `control_rules.CONTROLS` (bundled drawings, a rule that is not about contact)."""
+    from control_rules import CONTROLS, load_control
+
+    if name in CONTROLS:
+        return load_control(name)
     return load_foreign(name) if name in FAMILIES else sf.examples.load(name)
 
 

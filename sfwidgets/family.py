@@ -103,8 +103,11 @@ class Family(FamilyBase):
     max_level : deepest subdivision level offered (default depends on the number of drawings).
     surrogate : the metric of "adaptive"'s surrogate on the weights: "simplex" (default: the
         regular simplex's distances), "drawings" (distances between the blended drawings, half
-        the simplex's kept: `authoring.metric`), or "auto" (the one of the two with the smaller
-        leave-one-out error on the first 150 answers). It changes the questions asked.
+        the simplex's kept: `authoring.metric`), "auto" (the one of the two with the smaller
+        leave-one-out error on the first 150 answers), "contacts" (the regular simplex beside the
+        blend's contact features, how near its curves come to touching or crossing:
+        `authoring.contacts`) or "auto+contacts" (the one of all these with the smallest
+        leave-one-out error). It changes the questions asked.
     fill : 4 to 6 drawings, "adaptive": the built complex's mesh fills its leaf budget with a
         last partial round of bisections (more simplices near the boundary; same questions).
     Both are saved with the family (`benchmarks/README.md`, fifth session, has the measurements).
@@ -139,7 +142,7 @@ class Family(FamilyBase):
         self.oracle = check_oracle(oracle)
         self._state = AuthoringState(len(drawings), strategy=strategy, seed=seed, max_level=max_level)
         self._surrogate = check_key("surrogate", surrogate, SURROGATES)
-        self._state.bases = surrogate_bases(surrogate, self._points)
+        self._state.bases = surrogate_bases(surrogate, self._points, self.template.counts, self.template.closed)
         self._state.fill = check_bool_label("fill", fill)
         self.complex: SimplicialComplex | None = None
         self.space = None
@@ -171,7 +174,7 @@ class Family(FamilyBase):
 
     @property
     def surrogate(self) -> str:
-        """The surrogate's metric: "simplex", "drawings" or "auto" (fixed when the family is made)."""
+        """The surrogate's metric: one of `authoring.metric.SURROGATES` (fixed when the family is made)."""
         return self._surrogate
 
     @property

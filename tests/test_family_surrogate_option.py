@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from shapely.geometry import LineString
 
 import sfwidgets as sf
 from sfwidgets.authoring.metric import DRAWINGS_MIX, drawing_embedding
@@ -41,7 +42,9 @@ def test_the_option_sets_the_states_embeddings_and_fill():
 
 
 def test_bad_values_are_refused_naming_the_accepted_ones():
-    with pytest.raises(KeyError, match=r"surrogate 'metric' is not one of: 'auto', 'drawings', 'simplex'"):
+    with pytest.raises(
+        KeyError, match=r"surrogate 'metric' is not one of: 'auto', 'auto\+contacts', 'contacts', 'drawings', 'simplex'"
+    ):
         sf.Family(drawings(), surrogate="metric")
     with pytest.raises(TypeError, match="surrogate must be a str"):
         sf.Family(drawings(), surrogate=None)
@@ -92,3 +95,41 @@ def test_fill_fills_the_built_mesh_with_the_same_answers():
     leaves = [len(f._state.refined_mesh(MAX_LEAVES[4])[0].leaves) for f in (filled, plain)]
     assert leaves[1] < 0.8 * MAX_LEAVES[4] < leaves[0] <= MAX_LEAVES[4]
     assert len(big) > len(small)
+
+
+def crossing_drawings():
+    """3 drawings of two strokes; in the third the second stroke crosses the first."""
+    a = np.c_[np.linspace(0.0, 4.0, 5), np.zeros(5)]
+    return [
+        sf.Drawing([a, np.c_[np.full(4, x), np.linspace(y, y + 2.0, 4)]], closed=[False, False])
+        for x, y in ((1.0, 1.0), (3.0, 0.5), (2.0, -1.0))
+    ]
+
+
+def strokes_apart(d: sf.Drawing) -> bool:
+    return not LineString(d.curves[0]).intersects(LineString(d.curves[1]))
+
+
+def test_contacts_option_bases_questions_and_round_trip(tmp_path):
+    from sfwidgets.authoring.contacts import CONTACT_AMPLITUDES, ContactEmbedding
+
+    fam = sf.Family(crossing_drawings(), surrogate="contacts")
+    bases = fam._state.bases
+    assert all(isinstance(b, ContactEmbedding) for b in bases)
+    assert [b.amplitude for b in bases] == list(CONTACT_AMPLITUDES)
+    assert bases[0].features is bases[-1].features and bases[0].features.names == [(0, 1)]
+    both = sf.Family(crossing_drawings(), surrogate="auto+contacts")._state.bases
+    assert both[0] is None and np.allclose(both[1], drawing_embedding(fam.example_points, DRAWINGS_MIX))
+    assert [type(b) for b in both[2:]] == [ContactEmbedding] * len(CONTACT_AMPLITUDES)
+    fam.classify_with(strokes_apart, budget=8)
+    plain = sf.Family(crossing_drawings())
+    plain.classify_with(strokes_apart, budget=8)
+    assert fam.answers != plain.answers  # the features change the surrogate, so the questions
+    path = fam.save(tmp_path / "c.json")
+    back = sf.Family.load(path)
+    assert back.surrogate == "contacts" and [b.amplitude for b in back._state.bases] == list(CONTACT_AMPLITUDES)
+    assert back.answers == fam.answers and back.pending.id == fam.pending.id
+    w = np.random.default_rng(0).dirichlet(np.ones(3), 50)
+    assert np.allclose(back._state.surrogate().mean(w), fam._state.surrogate().mean(w))
+    back.close()
+    fam.close()

@@ -17,6 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .contacts import CONTACT_AMPLITUDES, ContactEmbedding, ContactFeatures
+from .surrogate import Basis
+
 
 def drawing_embedding(points: np.ndarray, mix: float = 0.0) -> np.ndarray:
     """(n, n) matrix E: (k, n) weights W -> W @ E, whose distances are those of the blended
@@ -46,16 +49,26 @@ def drawing_embedding(points: np.ndarray, mix: float = 0.0) -> np.ndarray:
 #: (mix 0.5: at mix 0 a rule the drawings barely show is lost; benchmarks/README.md, fourth session)
 DRAWINGS_MIX = 0.5
 #: the surrogate's embeddings a family may ask for (`surrogate_bases`)
-SURROGATES = ("simplex", "drawings", "auto")
+SURROGATES = ("simplex", "drawings", "auto", "contacts", "auto+contacts")
 
 
-def surrogate_bases(kind: str, points: np.ndarray) -> list[np.ndarray | None]:
+def surrogate_bases(kind: str, points: np.ndarray, counts=None, closed=None) -> list[Basis]:
     """The embeddings for `AuthoringState.bases` of a surrogate `kind` (one of SURROGATES):
     "simplex" the regular simplex's (None), "drawings" the drawings' metric with DRAWINGS_MIX,
-    "auto" both, one chosen by leave-one-out on the first answers (`questions.BASIS_ANSWERS`)."""
+    "auto" both, one chosen by leave-one-out on the first answers (`questions.BASIS_ANSWERS`);
+    "contacts" the regular simplex with the blends' contact features (`contacts.ContactEmbedding`,
+    one basis per amplitude of CONTACT_AMPLITUDES, chosen by leave-one-out), "auto+contacts" all of
+    them and "auto"'s two. counts, closed: the curves (point counts, closed flags), for the contacts."""
     if kind not in SURROGATES:
         raise ValueError(f"unknown surrogate {kind!r}; choose one of {', '.join(map(repr, SURROGATES))}")
-    if kind == "simplex":
-        return [None]
-    drawings = drawing_embedding(points, DRAWINGS_MIX)
-    return [drawings] if kind == "drawings" else [None, drawings]
+    bases: list[Basis] = []
+    if kind in ("simplex", "auto", "auto+contacts"):
+        bases.append(None)
+    if kind in ("drawings", "auto", "auto+contacts"):
+        bases.append(drawing_embedding(points, DRAWINGS_MIX))
+    if kind in ("contacts", "auto+contacts"):
+        if counts is None or closed is None:
+            raise ValueError(f"surrogate {kind!r} needs the curves' point counts and closed flags")
+        features = ContactFeatures(points, counts, closed)
+        bases += [ContactEmbedding(features, a) for a in CONTACT_AMPLITUDES]
+    return bases

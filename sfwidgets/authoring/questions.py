@@ -37,7 +37,7 @@ from .diffusion import DEFAULT_ITERATIONS, diffuse
 from .reconstruction import reconstruct
 from .refinement import RefinedMesh, refine_boundary
 from .sample_points import EXTENDED_ID, SamplePointIndex
-from .surrogate import Surrogate, choose_basis, embed, tune
+from .surrogate import Basis, Surrogate, choose_basis, embed, tune
 
 STRATEGIES = ("adaptive", "paper", "random")
 DEFAULT_STRATEGY = "adaptive"
@@ -164,7 +164,7 @@ class AuthoringState:
         self._surrogate: Surrogate | None = None
         self._tuned: dict[tuple, tuple | int] = {}  # answer prefix -> (length scale, ridge) or basis
         #: the surrogate's embeddings (`surrogate.embed`; None: the regular simplex's; see BASIS_ANSWERS)
-        self.bases: list[np.ndarray | None] = [None]
+        self.bases: list[Basis] = [None]
         self.fill = FILL  # refined meshes: the build's mesh fills its leaf budget (see FILL)
         #: 4 to 6 drawings, "adaptive": the complex is a refined mesh cut along the surrogate's zero set
         self.refined = strategy == "adaptive" and n_d >= 4

@@ -30,6 +30,7 @@ was measured better on some sets and worse on others (benchmarks/README.md, four
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from functools import lru_cache
 
 import numpy as np
@@ -68,10 +69,18 @@ def _embedding(n: int) -> np.ndarray:
     return regular_simplex_embedding(n)
 
 
-def embed(weights: np.ndarray, basis: np.ndarray | None = None) -> np.ndarray:
+#: an embedding of the weights: None (the regular simplex), an (n, m) matrix (`metric.drawing_embedding`)
+#: or a function of (k, n) weights to (k, m) points (`contacts.ContactEmbedding`)
+Basis = np.ndarray | Callable[[np.ndarray], np.ndarray] | None
+
+
+def embed(weights: np.ndarray, basis: Basis = None) -> np.ndarray:
     """(k, n) barycentric weights -> (k, n-1) points of a regular simplex with unit edges, or
-    with `basis` ((n, m), e.g. `metric.drawing_embedding`) the points weights @ basis."""
+    with `basis` ((n, m), e.g. `metric.drawing_embedding`) the points weights @ basis, or with a
+    callable basis (`contacts.ContactEmbedding`) its points."""
     w = np.atleast_2d(np.asarray(weights, dtype=np.float64))
+    if callable(basis):
+        return np.asarray(basis(w), dtype=np.float64)
     return w @ (_embedding(w.shape[1]) if basis is None else basis)
 
 
@@ -148,7 +157,7 @@ class Surrogate:
         labels: np.ndarray,
         length_scale: float,
         ridge: float,
-        basis: np.ndarray | None = None,
+        basis: Basis = None,
     ):
         self.basis = basis  # the embedding of the weights (`embed`): None for the regular simplex
         self.x = embed(weights, basis)
