@@ -6,6 +6,11 @@ next question with nothing cached (best of 3), the same with the length-scale se
 (`time.process_time`) is the measure on a shared machine; wall time is printed beside it.
 
     PYTHONPATH=$PWD nice -n 10 .venv/bin/python benchmarks/bench_question_latency.py 5 [label]
+
+With a set name and a surrogate (`Family(surrogate=...)`), the state is that set's, its surrogate's
+embeddings, answered by its oracle: `... bench_question_latency.py figure6 [label] contacts`. A
+contact-feature surrogate keeps a cache of feature rows (the same mesh points and candidates come
+back after every answer); "next" keeps it, as after an answer, "next, cold features" clears it.
 """
 
 from __future__ import annotations
@@ -22,35 +27,63 @@ from pathlib import Path  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_construction import rule  # noqa: E402
+from foreign_families import load_set  # noqa: E402
 
+from sfwidgets.authoring.contacts import ContactEmbedding  # noqa: E402
+from sfwidgets.authoring.metric import surrogate_bases  # noqa: E402
 from sfwidgets.authoring.questions import AuthoringState  # noqa: E402
 
 
+def state_of(args: list[str]):
+    """(state, its oracle on weights, label): the abstract rule's of n drawings, or a set's with a surrogate."""
+    label = args[1] if len(args) > 1 else ""
+    if not args or args[0].isdigit():
+        return AuthoringState(int(args[0]) if args else 5), rule, label
+    ex = load_set(args[0])
+    d = ex.drawings[0]
+    st = AuthoringState(len(ex.drawings))
+    st.bases = surrogate_bases(args[2] if len(args) > 2 else "simplex", ex.points, d.counts, d.closed)
+    return st, lambda w: ex.oracle_batch(ex.blend(w)), label
+
+
 def main() -> None:
-    n_d = int(sys.argv[1]) if len(sys.argv) > 1 else 5
-    label = sys.argv[2] if len(sys.argv) > 2 else ""
-    st = AuthoringState(n_d)
+    st, oracle, label = state_of(sys.argv[1:])
+    n_d = st.n_d
     while len(st.answers) < 300:
         q = int(st.next_ids(1)[0])
-        st.answer(q, bool(rule(st.index.weights([q]))[0]))
+        st.answer(q, bool(oracle(st.index.weights([q]))[0]))
     res = {}
-    for name, retune in (("next", False), ("next+tuning", True)):
+    features = {id(b.features): b.features for b in st.bases if isinstance(b, ContactEmbedding)}.values()
+    for name, retune, cold in (
+        ("next", False, False),
+        ("next+tuning", True, False),
+        ("next, cold features", False, True),
+    ):
+        if cold and not features:
+            continue
         cpu = wall = float("inf")
         for _ in range(3):
             st._changed()
             if retune:
                 st._tuned.clear()
+            for f in features if cold else ():
+                f.clear_cache()
             c, t = time.process_time(), time.perf_counter()
             q = int(st.next_ids(1)[0])
             cpu, wall = min(cpu, time.process_time() - c), min(wall, time.perf_counter() - t)
         res[name] = f"{cpu * 1000:.1f} ms CPU / {wall * 1000:.0f} ms wall"
-    cpu = wall = float("inf")
-    for _ in range(2):
-        st._mesh = {}
-        c, t = time.process_time(), time.perf_counter()
-        cx = st.build()
-        cpu, wall = min(cpu, time.process_time() - c), min(wall, time.perf_counter() - t)
-    res["build"] = f"{cpu:.2f} s CPU / {wall:.2f} s wall, {len(cx)} simplices"
+    for name, cold in (("build", False), ("build, cold features", True)):
+        if cold and not features:
+            continue
+        cpu = wall = float("inf")
+        for _ in range(2):
+            st._mesh = {}
+            for f in features if cold else ():
+                f.clear_cache()
+            c, t = time.process_time(), time.perf_counter()
+            cx = st.build()
+            cpu, wall = min(cpu, time.process_time() - c), min(wall, time.perf_counter() - t)
+        res[name] = f"{cpu:.2f} s CPU / {wall:.2f} s wall, {len(cx)} simplices"
     print(label, n_d, "drawings, 300 answers, question", q, res, f"load {os.getloadavg()[0]:.1f}", flush=True)
 
 

@@ -277,6 +277,10 @@ class ContactFeatures:
                     value[todo[_inside(first[todo], ring[todo])], feature] *= -1.0
         return value
 
+    def clear_cache(self) -> None:
+        """Forget the cached feature rows (they are a function of the weights only: for timings)."""
+        self._keys, self._values = self._keys[:0], self._values[:0]
+
     def __call__(self, weights: np.ndarray) -> np.ndarray:
         """(k, n_features) tanh(clearance / scale): in (-1, 1), 0 where curves touch.
 
