@@ -14,16 +14,18 @@ Signed distance of two segments in the plane: when they do not meet it is the le
 from an endpoint of one to the other; when they cross, minus that least endpoint distance (how
 far an end must move to uncross). It passes through 0 as the segments touch, so it is
 continuous in w. Of a pair of polylines it is the least over their segment pairs; pairs of a
-curve with itself closer than `NEAR_FRACTION` of its points along the curve count only when
-they cross (they are always near).
+curve with itself fewer than `NEAR_FRACTION` of its segments apart count only when they cross
+(they are always near). The curves' pair value is then clipped at CLIP_SCALES scales.
 
-Cost: a blend's points are linear in w, so the difference of two segments' points lies in the
-convex hull of the examples' corner differences; its bounding box gives a lower bound on
-their distance in every blend (`_static_lower_bound`). Segment pairs that can never come
-within the clip distance (CLIP_SCALES scales) are dropped once; a feature with no pair left is
-constant and dropped. Curves of more than MAX_SEGMENTS segments are subsampled (every k-th
-point: a subsample of a blend is the blend of the subsamples). The rest is numpy over
-(weights x segment pairs), in chunks of bounded size.
+Cost: a blend's points are linear in w, so every vector between two segments' points is one
+matrix product, and their difference lies in the convex hull of the examples' corner
+differences: its bounding box bounds their distance in every blend from below
+(`_lower_bound_to_origin`). Segment pairs that can never come within the clip distance are
+dropped once; a feature with no pair left is constant and dropped. Per blend, pairs whose
+midpoints are farther apart than the clip plus their longest possible half-lengths are skipped
+before the exact test. Curves share SEGMENT_BUDGET segments (a longer curve is subsampled, every
+k-th point: a subsample of a blend is the blend of the subsamples). Rows are computed in chunks
+of bounded size and cached by the weights' bytes (CACHE_ROWS).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from ..geometry.simplex import regular_simplex_embedding
 
 #: the squashing scale, as a share of the drawing's size (root-mean-square bounding-box diagonal)
 SCALE_SHARE = 0.05
-#: clearances are clipped at this many scales (tanh(3) = 0.995): segment pairs never nearer are dropped
+#: clearances are clipped at this many scales (tanh(2) = 0.96): segment pairs never nearer are dropped
 CLIP_SCALES = 2.0
 #: the segments a drawing's curves are subsampled to, shared among its curves (each keeps at least
 #: MIN_SEGMENTS): the cost grows with their square

@@ -22,9 +22,12 @@ The length scale and ridge r are chosen by closed-form leave-one-out squared err
 deterministic function of the training points: no random restarts.
 
 Another embedding of the weights can be given (`basis`, e.g. `metric.drawing_embedding`: the
-distances between the drawings the weights blend), and `choose_basis` picks among several by the
-same leave-one-out error. The default strategy keeps the regular simplex: the drawings' metric
-was measured better on some sets and worse on others (benchmarks/README.md, fourth session).
+distances between the drawings the weights blend; or a function of the weights,
+`contacts.ContactEmbedding`: how near the blend's curves come to touching), and `choose_basis`
+picks among several by the same leave-one-out error. The default strategy keeps the regular
+simplex: the drawings' metric was measured better on some sets and worse on others, the contact
+features better on contact rules but with a costlier build (benchmarks/README.md, fourth and
+sixth sessions).
 """
 
 from __future__ import annotations
