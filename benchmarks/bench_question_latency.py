@@ -10,7 +10,8 @@ next question with nothing cached (best of 3), the same with the length-scale se
 With a set name and a surrogate (`Family(surrogate=...)`), the state is that set's, its surrogate's
 embeddings, answered by its oracle: `... bench_question_latency.py figure6 [label] contacts`. A
 contact-feature surrogate keeps a cache of feature rows (the same mesh points and candidates come
-back after every answer); "next" keeps it, as after an answer, "next, cold features" clears it.
+back after every answer); "next" keeps it, as after an answer, "next, cold features" clears it;
+"build" is then one run (what the questions cached), "build, cold features" none cached.
 """
 
 from __future__ import annotations
@@ -54,17 +55,24 @@ def main() -> None:
         st.answer(q, bool(oracle(st.index.weights([q]))[0]))
     res = {}
     features = {id(b.features): b.features for b in st.bases if isinstance(b, ContactEmbedding)}.values()
-    for name, retune, cold in (
+    # "next+tuning" recomputes every tuning (the basis choice too: a full cache is cleared), "next+retune"
+    # only the length scale and ridge (the every-10th question's work once the basis is chosen)
+    runs = (
         ("next", False, False),
         ("next+tuning", True, False),
+        ("next+retune", "scale", False),
         ("next, cold features", False, True),
-    ):
-        if cold and not features:
+    )
+    for name, retune, cold in runs:
+        if (cold or retune == "scale") and not features:
             continue
         cpu = wall = float("inf")
         for _ in range(3):
             st._changed()
-            if retune:
+            if retune == "scale":
+                for key in [k for k in st._tuned if k[:1] != ("basis",)]:
+                    del st._tuned[key]
+            elif retune:
                 st._tuned.clear()
             for f in features if cold else ():
                 f.clear_cache()
@@ -72,11 +80,13 @@ def main() -> None:
             q = int(st.next_ids(1)[0])
             cpu, wall = min(cpu, time.process_time() - c), min(wall, time.perf_counter() - t)
         res[name] = f"{cpu * 1000:.1f} ms CPU / {wall * 1000:.0f} ms wall"
+    # with contact features, "build" runs once (a second run would find every cut point cached): what
+    # the questions cached is all it reuses, as after an answer; "cold" has nothing cached (best of 2)
     for name, cold in (("build", False), ("build, cold features", True)):
         if cold and not features:
             continue
         cpu = wall = float("inf")
-        for _ in range(2):
+        for _ in range(1 if features and not cold else 2):
             st._mesh = {}
             for f in features if cold else ():
                 f.clear_cache()
