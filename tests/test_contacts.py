@@ -41,6 +41,13 @@ def test_segment_distance_signs():
     assert crossing == pytest.approx(-0.25)  # the nearest end is 0.25 past the other segment
     # apart and not facing: the distance between the nearest ends
     assert signed_segment_distance(a0, a1, np.array([3.0, 1.0]), np.array([4.0, 1.0])) == pytest.approx(np.sqrt(2))
+    # the lines cross but the segments do not (each end pair on one side of the other's line): apart
+    b0, b1 = np.array([3.0, -1.0]), np.array([3.5, 1.0])
+    assert signed_segment_distance(a0, a1, b0, b1) == pytest.approx(LineString([b0, b1]).distance(Point(a1)))
+    assert signed_segment_distance(a0, a1, np.array([1.0, -3.0]), np.array([1.5, -1.0])) > 0.0
+    # far from the origin, so a sum of ends where a difference belongs would show
+    shift = np.array([100.0, 50.0])
+    assert signed_segment_distance(a0 + shift, a1 + shift, [101.0, 49.75], [101.0, 52.0]) == pytest.approx(-0.25)
 
 
 def self_distance(c, ring):
@@ -137,12 +144,14 @@ def test_containment_and_pairs_that_never_touch():
 
 
 def test_subsampled_curves_are_blends_of_subsampled_examples(monkeypatch):
-    monkeypatch.setattr(contacts, "SEGMENT_BUDGET", 8)
+    monkeypatch.setattr(contacts, "SEGMENT_BUDGET", 9)  # 4 segments a curve (9 // 2)
     monkeypatch.setattr(contacts, "MIN_SEGMENTS", 4)
     rng = np.random.default_rng(0)
-    points, counts, closed = random_family(rng, counts=(20, 15), closed=(True, False))
+    points, counts, closed = random_family(rng, counts=(20, 14), closed=(True, False))
     cf = ContactFeatures(points, counts, closed)
-    assert len(cf.kept) < sum(counts) and cf.kept[0] == 0 and cf.kept[-1] == sum(counts) - 1  # open ends kept
+    assert cf.kept[0] == 0 and cf.kept[-1] == sum(counts) - 1  # the open curve's ends are kept
+    ring, stroke = cf.kept[cf.kept < 20], cf.kept[cf.kept >= 20]
+    assert list(ring) == [0, 5, 10, 15] and list(stroke - 20) == [0, 4, 8, 12, 13]  # at most 4 segments each
     w = rng.dirichlet(np.ones(len(points)), 5)
     assert np.allclose(cf.polylines(w), np.einsum("kn,nmc->kmc", w, points)[:, cf.kept])
 
@@ -176,3 +185,25 @@ def test_an_open_curve_contains_nothing():
     w = np.random.default_rng(4).dirichlet(np.ones(3), 20)
     clear, meets, apart = compare_with_shapely(cf, counts, closed, w)
     assert apart == 20 and (clear[:, cf.names.index((0, 1))] > 0.0).all()
+
+
+def test_a_star_shaped_ring_and_no_features():
+    """Containment in a concave ring (rays cross its outline 1, 3 or 5 times); curves that no blend
+    brings near give no features, and the embedding is the simplex's coordinates alone."""
+    t = np.linspace(0.0, 2 * np.pi, 12, endpoint=False)
+    star = np.c_[np.cos(t), np.sin(t)] * np.where(np.arange(12) % 2, 3.0, 6.0)[:, None]
+    # a small ring in the arm at 120 degrees, whose ray to +x leaves it and crosses the arm at 60 degrees
+    centres = ((-2.25, 3.9), (-2.1, 3.7), (-2.4, 4.1), (0.0, 0.0))
+    examples = np.stack([np.r_[star, square(centre, 0.3)] for centre in centres])
+    counts, closed = [12, 8], [True, True]
+    cf = ContactFeatures(examples, counts, closed)
+    w = np.random.default_rng(5).dirichlet(np.ones(4), 200)
+    clear, meets, apart = compare_with_shapely(cf, counts, closed, w)
+    assert meets > 50
+    with pytest.raises(ValueError, match="the example drawings have no extent"):
+        ContactFeatures(np.zeros((3, 4, 2)), [2, 2], [False, False])
+    # two single-segment strokes (no pairs with themselves) far apart in every example
+    far = np.stack([[[0.0, 0.0], [1.0, k], [50.0 + 5 * k, 0.0], [51.0 + 5 * k, 1.0]] for k in range(3)])
+    none = ContactFeatures(far, [2, 2], [False, False])
+    assert none.n_features == 0 and none(np.eye(3)).shape == (3, 0)
+    assert np.allclose(embed(np.eye(3), ContactEmbedding(none, 2.0)), embed(np.eye(3)))

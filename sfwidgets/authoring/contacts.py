@@ -62,15 +62,6 @@ def _lower_bound_to_origin(vectors: np.ndarray) -> np.ndarray:
     return np.hypot(gap[:, 0], gap[:, 1])
 
 
-def _point_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
-    """Distance from points p to segments s0-s1 (arrays (..., 2))."""
-    v = s1 - s0
-    vv = (v * v).sum(axis=-1)
-    t = np.clip(((p - s0) * v).sum(axis=-1) / np.where(vv > 0.0, vv, 1.0), 0.0, 1.0)
-    d = p - s0 - t[..., None] * v
-    return np.sqrt((d * d).sum(axis=-1))
-
-
 def _point_segment2(ux, uy, vx, vy) -> np.ndarray:
     """Squared distance from a point to a segment, given u = point - segment start and v = the
     segment's vector by components (arrays of one shape)."""
@@ -80,22 +71,27 @@ def _point_segment2(ux, uy, vx, vy) -> np.ndarray:
     return dx * dx + dy * dy
 
 
-def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+def _signed_from_vectors(u0, u1, va, vb) -> np.ndarray:
+    """Signed distance of segments a0-a1 and b0-b1 given u0 = b0 - a0, u1 = b1 - a0, va = a1 - a0,
+    vb = b1 - b0, each an (x, y) pair of arrays of one shape (see `signed_segment_distance`)."""
+    (u0x, u0y), (u1x, u1y), (vax, vay), (vbx, vby) = u0, u1, va, vb
+    d2 = np.minimum(
+        np.minimum(_point_segment2(u0x, u0y, vax, vay), _point_segment2(u1x, u1y, vax, vay)),
+        np.minimum(_point_segment2(-u0x, -u0y, vbx, vby), _point_segment2(vax - u0x, vay - u0y, vbx, vby)),
+    )
+    # each segment's ends on opposite sides of the other's line: a proper crossing
+    o1, o2 = vax * u0y - vay * u0x, vax * u1y - vay * u1x
+    o3, o4 = vby * u0x - vbx * u0y, vbx * (vay - u0y) - vby * (vax - u0x)
+    crossing = (o1 * o2 < 0.0) & (o3 * o4 < 0.0)
+    d = np.sqrt(d2)
+    return np.where(crossing, -d, d)
 
 
 def signed_segment_distance(a0, a1, b0, b1) -> np.ndarray:
     """Signed distance of segments a0-a1 and b0-b1 ((..., 2) arrays): their distance when
     they do not cross, minus the least endpoint-to-other-segment distance when they do."""
-    d = np.minimum(
-        np.minimum(_point_segment(a0, b0, b1), _point_segment(a1, b0, b1)),
-        np.minimum(_point_segment(b0, a0, a1), _point_segment(b1, a0, a1)),
-    )
-    ea, eb = a1 - a0, b1 - b0
-    o1, o2 = _cross(ea, b0 - a0), _cross(ea, b1 - a0)
-    o3, o4 = _cross(eb, a0 - b0), _cross(eb, a1 - b0)
-    crossing = (o1 * o2 < 0.0) & (o3 * o4 < 0.0)
-    return np.where(crossing, -d, d)
+    a0, a1, b0, b1 = (np.asarray(v, dtype=np.float64) for v in (a0, a1, b0, b1))
+    return _signed_from_vectors(*(((v[..., 0], v[..., 1])) for v in (b0 - a0, b1 - a0, a1 - a0, b1 - b0)))
 
 
 def _inside(points: np.ndarray, ring: np.ndarray) -> np.ndarray:
@@ -249,17 +245,8 @@ class ContactFeatures:
             flat = rows * (2 * p) + cols
             # the vectors are linear in w: one product each, then the near pairs' entries
             u0, u1, va, vb = ((w @ m).ravel() for m in self._linear)  # x in the first P columns, y after
-            u0x, u0y, u1x, u1y = u0[flat], u0[flat + p], u1[flat], u1[flat + p]
-            vax, vay, vbx, vby = va[flat], va[flat + p], vb[flat], vb[flat + p]
-            d2 = np.minimum(
-                np.minimum(_point_segment2(u0x, u0y, vax, vay), _point_segment2(u1x, u1y, vax, vay)),
-                np.minimum(_point_segment2(-u0x, -u0y, vbx, vby), _point_segment2(vax - u0x, vay - u0y, vbx, vby)),
-            )
-            o1, o2 = vax * u0y - vay * u0x, vax * u1y - vay * u1x
-            o3, o4 = vby * u0x - vbx * u0y, vbx * (vay - u0y) - vby * (vax - u0x)
-            crossing = (o1 * o2 < 0.0) & (o3 * o4 < 0.0)
-            d = np.sqrt(d2)
-            d = np.where(crossing, -d, np.where(self._neg[cols], self.clip, d))
+            d = _signed_from_vectors(*((v[flat], v[flat + p]) for v in (u0, u1, va, vb)))
+            d = np.where(self._neg[cols] & (d > 0.0), self.clip, d)  # near pairs count only crossing
             # (row, feature) groups are runs: nonzero is row-major and pairs are sorted by feature
             group = rows * self.n_features + self._f[cols]
             starts = np.flatnonzero(np.r_[True, group[1:] != group[:-1]])
