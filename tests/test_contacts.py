@@ -200,7 +200,7 @@ def test_a_star_shaped_ring_and_no_features():
     w = np.random.default_rng(5).dirichlet(np.ones(4), 200)
     clear, meets, apart = compare_with_shapely(cf, counts, closed, w)
     assert meets > 50
-    with pytest.raises(ValueError, match="the example drawings have no extent"):
+    with pytest.raises(ValueError, match="^the example drawings have no extent: no scale for contact features$"):
         ContactFeatures(np.zeros((3, 4, 2)), [2, 2], [False, False])
     # two single-segment strokes (no pairs with themselves) far apart in every example
     far = np.stack([[[0.0, 0.0], [1.0, k], [50.0 + 5 * k, 0.0], [51.0 + 5 * k, 1.0]] for k in range(3)])
