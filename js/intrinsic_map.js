@@ -117,8 +117,8 @@ function closeThin(L, c, s, m, x2, y2) {
 }
 
 // Render one curve from its own parameters q = [x, y, m angles, m lengths] (its slice of a
-// drawing's, IntrinsicMap.curve_map) into out (from outOff), points 0..upTo only (n points, m edges).
-function renderOne(q, n, m, closed, scratch, out, outOff, upTo) {
+// drawing's, IntrinsicMap.curve_map) into out (from outOff), points 0..upTo only (m edges).
+function renderOne(q, m, closed, scratch, out, outOff, upTo) {
   let x = q[0];
   let y = q[1];
   out[outOff] = x;
@@ -161,7 +161,7 @@ export function renderCurve(map, prm, ci, out, outOff = 0, upTo = null) {
   const q = new Float64Array(idx.length);
   for (let j = 0; j < idx.length; j++) q[j] = prm[idx[j]];
   const n = map.counts[ci];
-  renderOne(q, n, map.edges[ci], map.closed[ci] === 1, map.scratch, out, outOff, upTo == null ? n - 1 : upTo);
+  renderOne(q, map.edges[ci], map.closed[ci] === 1, map.scratch, out, outOff, upTo == null ? n - 1 : upTo);
   return out;
 }
 
@@ -209,7 +209,7 @@ export function intrinsicImages({ points, nD, params, counts, closed }) {
         const row = b * k;
         for (let j = 0; j < k; j++) q[j] = q[j] + wb * Pc[row + j];
       }
-      renderOne(q, map.counts[ci], m, closedCurve, map.scratch, out, v * width, upTo);
+      renderOne(q, m, closedCurve, map.scratch, out, v * width, upTo);
     }
     return out;
   };
