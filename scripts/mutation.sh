@@ -77,6 +77,7 @@ MODULES=(
   "fixes|sfwidgets/geometry/correspondence/fixes.py|tests/test_correspond_fixes.py"
   "confidence|sfwidgets/geometry/correspondence/confidence.py|tests/test_correspond_confidence.py"
   "dense|sfwidgets/geometry/correspondence/dense.py|tests/test_correspond_dense.py tests/test_correspond.py"
+  "roundness|sfwidgets/geometry/correspondence/roundness.py|tests/test_correspond_roundness.py tests/test_correspond.py"
   "curve_edits|sfwidgets/importing/curve_edits.py|tests/test_import_curve_edits.py tests/test_correspond_import.py tests/test_mutation_kills_curve_edits.py tests/test_import_undo.py"
   "undo_steps|sfwidgets/importing/undo_steps.py|tests/test_import_undo.py tests/test_import_curve_edits.py"
 )

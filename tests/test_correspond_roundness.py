@@ -88,3 +88,28 @@ def test_round_curve_keeps_its_turn_where_the_pinned_curves_disagree():
     assert led[3] == pytest.approx(turns[3], abs=np.radians(0.1))  # scattered by 21 degrees: no agreement
     agreed = dense_turns(np.radians([40.0, 41.0, 39.0, 45.0]), np.radians(40.0), pinning, lengths)
     assert np.degrees(agreed[3]) == pytest.approx(40.0, abs=0.2)  # agreeing within a degree: led all the way
+
+
+def test_agreement_is_the_gaussian_of_the_pinned_curves_weighted_spread():
+    """Two pinned curves 5 degrees either side of the pinned turn (spread half AGREEMENT_SPREAD), a
+    round one 12 degrees off: it is led by exp(-1/4) of the way, whatever the curves' length shares."""
+    from sfwidgets.geometry.correspondence.roundness import AGREEMENT_SPREAD
+
+    half = AGREEMENT_SPREAD / 2
+    turns = np.array([half, -half, np.radians(12.0)])
+    pinning = np.array([1.0, 1.0, 0.0])
+    expected = turns[2] - np.exp(-0.25) * turns[2]
+    for lengths in (np.array([0.3, 0.3, 0.4]), np.array([0.03, 0.03, 0.04]), np.array([3.0, 3.0, 4.0])):
+        led = dense_turns(turns, 0.0, pinning, lengths)
+        assert led[2] == pytest.approx(expected, abs=1e-12)
+        assert np.allclose(led[:2], turns[:2])
+
+
+def test_pinning_does_not_depend_on_a_curves_size_or_place():
+    curves = [CIRCLE, _ring(80, 1.0, (0, 0), lambda t: 0.08 * np.cos(2 * t)), STAR]
+    samples = np.stack([resample_even(c, True, 32) for c in curves])
+    closed = np.ones(len(curves), dtype=bool)
+    base = turn_pinning(samples, closed)
+    assert 0.0 < base[1] < 1.0  # the slight ellipse is between round and pinned: every term counts
+    for scale, shift in ((0.01, (5.0, -2.0)), (40.0, (0.0, 0.0))):
+        assert np.allclose(turn_pinning(samples * scale + shift, closed), base, atol=1e-9)
