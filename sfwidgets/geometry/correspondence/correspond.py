@@ -88,6 +88,7 @@ def _dense_maps(drawings, sets, matches, ref, kept):
         if k == ref:
             continue
         m: PairMatch = matches[ref][k]
+        assert m.dense_turn is not None  # match_pair sets it; only _backwards' reversed matches lack it
         for jj, j in enumerate(kept):
             b = int(m.partner[j])
             closed = drawings[ref].closed[j]
@@ -95,7 +96,7 @@ def _dense_maps(drawings, sets, matches, ref, kept):
             fb = features(
                 oriented(drawings[k].curves[b], drawings[k].closed[b], bool(m.flip[j])),
                 closed,
-                turn_matrix(m.dense_turn[j]) if m.dense_turn is not None else turn_matrix(m.turn[j]) @ m.rotation,
+                turn_matrix(m.dense_turn[j]),
             )
             jobs.append((k, jj, closed, fa, fb, m.shift[j]))
     grids = cost_batch([(fa, fb) for _, _, _, fa, fb, _ in jobs]) if jobs else np.zeros((0, DENSE, DENSE))
